@@ -1,0 +1,87 @@
+# biodyn - one non-recursive Makefile for src, tests, bench, man and share.
+ACLOCAL_AMFLAGS = -I m4
+
+AM_CPPFLAGS = -I$(top_srcdir)/src -DBIODYN_DATADIR='"$(pkgdatadir)"'
+AM_CFLAGS = -std=c11 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE \
+	-Wall -Wextra -Wno-unused-parameter $(OPENMP_CFLAGS)
+AM_CXXFLAGS = -std=c++17 -Wall $(EIGEN_CFLAGS) $(OPENMP_CFLAGS)
+
+# ---------------------------------------------------------------- core
+# The numerical core and the front end live in one static library so that
+# the unit tests link the very same code as the program.
+noinst_LIBRARIES = libbiodyn.a
+libbiodyn_a_SOURCES = \
+	src/status.c src/status.h \
+	src/util.c src/util.h \
+	src/model.c src/model.h \
+	src/modelfile.c src/modelfile.h \
+	src/response.c src/response.h \
+	src/poles.c src/poles.h \
+	src/table.c src/table.h \
+	src/params.c src/params.h \
+	src/selector.c src/selector.h \
+	src/objective.c src/objective.h \
+	src/session.c src/session.h \
+	src/cmd.h src/commands.c \
+	src/cmd_core.c src/cmd_io.c src/cmd_params.c src/cmd_eval.c \
+	src/cmd_stubs.c \
+	src/frontend.c src/frontend.h src/repl.c
+
+CORE_LIBS = libbiodyn.a $(CERES_LIBS) $(LAPACK_LIBS) $(READLINE_LIBS) \
+	$(NCURSES_LIBS) $(LIBS)
+
+bin_PROGRAMS = biodyn
+biodyn_SOURCES = src/main.c
+biodyn_LDADD = $(CORE_LIBS)
+# Link with the C++ compiler: the Ceres wrapper is C++.
+nodist_EXTRA_biodyn_SOURCES = dummy.cxx
+biodyn_LDFLAGS = $(OPENMP_CFLAGS)
+
+# ---------------------------------------------------------------- data
+pkgdata_DATA = \
+	share/models/paper15.model \
+	share/data/mandapuram2012_table1.txt \
+	share/params/table2.txt
+nobase_dist_pkgdata_DATA =
+EXTRA_DIST = $(pkgdata_DATA) share/examples README.md .ci/run
+
+man_MANS = man/biodyn.1
+EXTRA_DIST += $(man_MANS)
+
+# ---------------------------------------------------------------- tests
+TEST_EXTENSIONS = .test
+LOG_DRIVER = env AM_TAP_AWK='$(AWK)' $(SHELL) $(top_srcdir)/build-aux/tap-driver.sh
+TEST_LOG_DRIVER = $(LOG_DRIVER)
+AM_TESTS_ENVIRONMENT = \
+	top_srcdir='$(top_srcdir)'; top_builddir='$(top_builddir)'; \
+	BIODYN='$(abs_top_builddir)/biodyn'; \
+	BIODYN_SHARE='$(abs_top_srcdir)/share'; \
+	export top_srcdir top_builddir BIODYN BIODYN_SHARE;
+
+UNIT_TESTS = \
+	tests/unit_util \
+	tests/unit_model
+check_PROGRAMS = $(UNIT_TESTS)
+UNIT_LDADD = $(CORE_LIBS)
+tests_unit_util_SOURCES = tests/unit_util.c tests/tap.h
+tests_unit_util_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_util_SOURCES = dummy.cxx
+tests_unit_model_SOURCES = tests/unit_model.c tests/tap.h
+tests_unit_model_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_model_SOURCES = dummy.cxx
+
+SHELL_TESTS = \
+	tests/batch.test
+TESTS = $(UNIT_TESTS) $(SHELL_TESTS)
+EXTRA_DIST += tests/setup $(SHELL_TESTS)
+
+# ---------------------------------------------------------------- bench
+EXTRA_PROGRAMS = bench/bench_model
+bench_bench_model_SOURCES = bench/bench_model.c
+bench_bench_model_LDADD = $(CORE_LIBS)
+nodist_EXTRA_bench_bench_model_SOURCES = dummy.cxx
+CLEANFILES = $(EXTRA_PROGRAMS)
+
+.PHONY: bench
+bench: bench/bench_model$(EXEEXT) biodyn$(EXEEXT)
+	./bench/bench_model$(EXEEXT) $(top_srcdir)/share

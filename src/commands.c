@@ -1,0 +1,190 @@
+/* commands.c - the command dispatcher: tables, word splitting, errors. */
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cmd.h"
+
+/* Every table of commands, in the order `help` lists them. */
+static const cmd *const tables[] = {
+	cmd_table_core, cmd_table_io, cmd_table_params, cmd_table_eval,
+	cmd_table_fit, cmd_table_plot, cmd_table_diag, cmd_table_tui
+};
+#define NTABLES (sizeof tables / sizeof tables[0])
+
+const cmd *
+cmd_next(int *pos)
+{
+	int t = *pos >> 8, i = *pos & 0xff;
+
+	while ((size_t)t < NTABLES) {
+		if (tables[t][i].name != NULL) {
+			*pos = (t << 8) | (i + 1);
+			return &tables[t][i];
+		}
+		t++;
+		i = 0;
+	}
+	*pos = (int)NTABLES << 8;
+	return NULL;
+}
+
+const cmd *
+cmd_find(const char *name)
+{
+	const cmd *c;
+	int pos = 0;
+
+	while ((c = cmd_next(&pos)) != NULL)
+		if (strcmp(c->name, name) == 0)
+			return c;
+	return NULL;
+}
+
+static void
+vreport(session *s, const char *kind, const char *fmt, va_list ap)
+{
+	fflush(stdout);
+	if (s->interactive)
+		fprintf(stderr, "%s: ", kind);
+	else
+		fprintf(stderr, "%s:%ld: %s%s", s->script ? s->script : "<stdin>",
+		    s->line, strcmp(kind, "error") == 0 ? "" : kind,
+		    strcmp(kind, "error") == 0 ? "" : ": ");
+	vfprintf(stderr, fmt, ap);
+	fputc('\n', stderr);
+}
+
+int
+cmd_error(session *s, const char *fmt, ...)
+{
+	va_list ap;
+
+	va_start(ap, fmt);
+	vreport(s, "error", fmt, ap);
+	va_end(ap);
+	return CMD_FAIL;
+}
+
+void
+cmd_warn(session *s, const char *fmt, ...)
+{
+	va_list ap;
+
+	va_start(ap, fmt);
+	vreport(s, "warning", fmt, ap);
+	va_end(ap);
+}
+
+int
+cmd_usage(session *s, const cmd *c)
+{
+	return cmd_error(s, "usage: %s", c->usage);
+}
+
+int
+cmd_parse_options(session *s, int argc, char **argv, int first,
+    const char *const *keys, const char **vals)
+{
+	int i, k;
+
+	for (i = first; i < argc; i++) {
+		const char *eq = strchr(argv[i], '=');
+		size_t n;
+
+		if (eq == NULL || eq == argv[i] || eq[1] == '\0')
+			return cmd_error(s, "'%s': expected key=value", argv[i]);
+		n = (size_t)(eq - argv[i]);
+		for (k = 0; keys[k] != NULL; k++)
+			if (strlen(keys[k]) == n &&
+			    strncmp(keys[k], argv[i], n) == 0)
+				break;
+		if (keys[k] == NULL) {
+			char known[256] = "";
+			int j;
+
+			for (j = 0; keys[j] != NULL; j++) {
+				strncat(known, j ? ", " : "", sizeof known -
+				    strlen(known) - 1);
+				strncat(known, keys[j], sizeof known -
+				    strlen(known) - 1);
+			}
+			return cmd_error(s, "unknown option '%.*s' (known: %s)",
+			    (int)n, argv[i], known);
+		}
+		vals[k] = eq + 1;
+	}
+	return CMD_OK;
+}
+
+#define MAX_WORDS 256
+
+/* Splits line into words in buf.  Double quotes group words; a backslash
+ * inside quotes escapes the next character.  Returns the word count, or
+ * -1 (unterminated quote) or -2 (too many words). */
+static int
+split_words(char *buf, char **words)
+{
+	char *r = buf, *w = buf;
+	int n = 0;
+
+	for (;;) {
+		while (*r == ' ' || *r == '\t' || *r == '\r' || *r == '\n')
+			r++;
+		if (*r == '\0' || *r == '#')
+			return n;
+		if (n == MAX_WORDS)
+			return -2;
+		words[n++] = w;
+		while (*r && *r != ' ' && *r != '\t' && *r != '\r' &&
+		    *r != '\n') {
+			if (*r == '"') {
+				r++;
+				while (*r && *r != '"') {
+					if (*r == '\\' && r[1])
+						r++;
+					*w++ = *r++;
+				}
+				if (*r != '"')
+					return -1;
+				r++;
+			} else
+				*w++ = *r++;
+		}
+		if (*r)
+			r++;
+		*w++ = '\0';
+	}
+}
+
+int
+cmd_run_line(session *s, const char *line)
+{
+	char *buf, *words[MAX_WORDS];
+	const cmd *c;
+	int n, rc;
+
+	buf = strdup(line);
+	if (buf == NULL)
+		return cmd_error(s, "out of memory");
+	n = split_words(buf, words);
+	if (n == 0) {
+		free(buf);
+		return CMD_OK;
+	}
+	if (n < 0) {
+		free(buf);
+		return cmd_error(s, n == -1 ? "unterminated quote" :
+		    "too many words on one line");
+	}
+	c = cmd_find(words[0]);
+	if (c == NULL) {
+		rc = cmd_error(s, "unknown command '%s' (try 'help')", words[0]);
+		free(buf);
+		return rc;
+	}
+	rc = c->fn(s, n, words);
+	free(buf);
+	return rc;
+}

@@ -1,0 +1,136 @@
+/* main.c - biodyn: start-up, options, and the choice of batch or REPL. */
+#include <getopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "config.h"
+#include "cmd.h"
+#include "frontend.h"
+
+static void
+usage(FILE *fp)
+{
+	fputs(
+"Usage: biodyn [OPTIONS] [SCRIPT]\n"
+"Fit biodynamic models of the seated human body to measured whole-body\n"
+"vibration data (seat-to-head transmissibility and apparent mass).\n"
+"\n"
+"Commands are read from SCRIPT, or from standard input.  At a terminal\n"
+"biodyn starts an interactive session; otherwise it runs in batch mode.\n"
+"\n"
+"Options:\n"
+"  -k, --keep-going   in batch mode, go on after a failing command\n"
+"                     (the exit status is still non-zero)\n"
+"  -q, --quiet        no progress lines from long runs\n"
+"  -e, --execute CMD  run CMD before the script (may be repeated)\n"
+"  -h, --help         show this help and exit\n"
+"  -V, --version      show the version and exit\n"
+"\n"
+"Commands (type 'help COMMAND' inside biodyn for more):\n", fp);
+	{
+		const cmd *c;
+		int pos = 0;
+
+		while ((c = cmd_next(&pos)) != NULL)
+			fprintf(fp, "  %-34s %s\n", c->usage, c->help);
+	}
+	fputs(
+"\n"
+"Environment:\n"
+"  BIODYN_GNUPLOT     the gnuplot program to run (default: gnuplot on PATH)\n"
+"  BIODYN_SHARE       the folder of shipped models and data\n"
+"  BIODYN_HISTORY     the REPL history file; empty to keep no history\n"
+"\n"
+"Exit status: 0 when every command succeeded, 1 after a failing command,\n"
+"2 for bad options.  See biodyn(1).\n", fp);
+}
+
+int
+main(int argc, char **argv)
+{
+	static const struct option longopts[] = {
+		{ "keep-going", no_argument, NULL, 'k' },
+		{ "quiet", no_argument, NULL, 'q' },
+		{ "execute", required_argument, NULL, 'e' },
+		{ "help", no_argument, NULL, 'h' },
+		{ "version", no_argument, NULL, 'V' },
+		{ NULL, 0, NULL, 0 }
+	};
+	session s;
+	char **pre = NULL;
+	int npre = 0, opt, status = 0, i;
+	FILE *fp = stdin;
+
+	if (session_init(&s) != BD_OK) {
+		fprintf(stderr, "biodyn: out of memory\n");
+		return 1;
+	}
+	pre = calloc((size_t)argc, sizeof *pre);
+	while ((opt = getopt_long(argc, argv, "kqe:hV", longopts, NULL)) != -1) {
+		switch (opt) {
+		case 'k':
+			s.keep_going = 1;
+			break;
+		case 'q':
+			s.quiet = 1;
+			break;
+		case 'e':
+			if (pre != NULL)
+				pre[npre++] = optarg;
+			break;
+		case 'h':
+			usage(stdout);
+			return 0;
+		case 'V':
+			printf("biodyn %s\n", PACKAGE_VERSION);
+			return 0;
+		default:
+			fprintf(stderr, "Try 'biodyn --help' for more.\n");
+			return 2;
+		}
+	}
+	if (optind + 1 < argc) {
+		fprintf(stderr, "biodyn: one script at most "
+		    "(try 'biodyn --help')\n");
+		return 2;
+	}
+	if (optind < argc && strcmp(argv[optind], "-") != 0) {
+		fp = fopen(argv[optind], "r");
+		if (fp == NULL) {
+			perror(argv[optind]);
+			return 2;
+		}
+		s.script = argv[optind];
+	}
+	/* Batch or interactive: decided once, here. */
+	s.interactive = fp == stdin && isatty(0) && isatty(1);
+	frontend_signals(&s);
+	for (i = 0; i < npre && !s.quit; i++) {
+		s.script = "-e";
+		s.line = i + 1;
+		if (cmd_run_line(&s, pre[i]) != CMD_OK) {
+			status = 1;
+			if (!s.keep_going && !s.interactive)
+				break;
+		}
+	}
+	if (fp != stdin)
+		s.script = argv[optind];
+	else
+		s.script = "<stdin>";
+	if (!s.quit && (status == 0 || s.keep_going || s.interactive)) {
+		if (s.interactive)
+			status |= frontend_repl(&s);
+		else
+			status |= frontend_batch(&s, fp);
+	}
+	if (fp != stdin)
+		fclose(fp);
+	free(pre);
+	session_free(&s);
+	if (fflush(stdout) != 0 || ferror(stdout))
+		status = 1;
+	return status;
+}

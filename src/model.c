@@ -1,0 +1,327 @@
+/* model.c - model topology and the flat parameter array. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "model.h"
+
+const char axis_letter[AX_COUNT] = { 'x', 'y', 'z' };
+
+static const char *const channel_names[CH_COUNT] = {
+	"stht_x", "stht_y", "stht_z", "apms_x", "apms_y", "apms_z"
+};
+
+/* eqs. 16-21 number STHT x, z, y as J1, J2, J3 and APMS x, z, y as J4-J6 */
+static const int paper_j[CH_COUNT] = { 1, 3, 2, 4, 6, 5 };
+
+const char *
+channel_name(int ch)
+{
+	return ch >= 0 && ch < CH_COUNT ? channel_names[ch] : "?";
+}
+
+int
+channel_find(const char *name)
+{
+	int ch;
+
+	for (ch = 0; ch < CH_COUNT; ch++)
+		if (strcmp(name, channel_names[ch]) == 0)
+			return ch;
+	return -1;
+}
+
+int
+channel_paper_j(int ch)
+{
+	return ch >= 0 && ch < CH_COUNT ? paper_j[ch] : 0;
+}
+
+void
+model_init(model *m, const char *name)
+{
+	int ch;
+
+	memset(m, 0, sizeof *m);
+	snprintf(m->name, sizeof m->name, "%s", name ? name : "model");
+	m->head = -1;
+	for (ch = 0; ch < CH_COUNT; ch++)
+		m->sensor[ch].f = m->sensor[ch].zeta = -1;
+}
+
+/* Appends one parameter; returns its index or -1 when full. */
+static int
+add_param(model *m, int kind, int owner, int row, int col, double value)
+{
+	model_param *p;
+
+	if (m->np >= MODEL_MAX_PARAM)
+		return -1;
+	p = &m->par[m->np];
+	p->value = value;
+	p->lo = -HUGE_VAL;
+	p->hi = HUGE_VAL;
+	p->frozen = 0;
+	p->kind = kind;
+	p->owner = owner;
+	p->row = row;
+	p->col = col;
+	return m->np++;
+}
+
+static int
+valid_name(const char *s)
+{
+	size_t n = strlen(s);
+	const char *p;
+
+	if (n == 0 || n >= MODEL_NAME_MAX)
+		return 0;
+	if (!((*s >= 'a' && *s <= 'z') || (*s >= 'A' && *s <= 'Z') || *s == '_'))
+		return 0;
+	for (p = s; *p; p++)
+		if (!((*p >= 'a' && *p <= 'z') || (*p >= 'A' && *p <= 'Z') ||
+		    (*p >= '0' && *p <= '9') || *p == '_' || *p == '-'))
+			return 0;
+	return 1;
+}
+
+int
+model_add_segment(model *m, const char *name, double mass, bd_error *err)
+{
+	int i, mp;
+
+	if (!valid_name(name))
+		return bd_fail(err, BD_ERR_INVAL, "bad segment name '%s'", name);
+	if (strcmp(name, "seat") == 0 || strcmp(name, "backrest") == 0)
+		return bd_fail(err, BD_ERR_INVAL,
+		    "'%s' is the moving base, not a segment", name);
+	for (i = 0; i < m->nseg; i++)
+		if (strcmp(m->seg[i].name, name) == 0)
+			return bd_fail(err, BD_ERR_INVAL,
+			    "segment '%s' defined twice", name);
+	if (!(mass > 0.0) || !isfinite(mass))
+		return bd_fail(err, BD_ERR_RANGE,
+		    "segment '%s': mass must be positive", name);
+	if (m->nseg >= MODEL_MAX_SEG)
+		return bd_fail(err, BD_ERR_RANGE, "more than %d segments",
+		    MODEL_MAX_SEG);
+	mp = add_param(m, PAR_MASS, m->nseg, 0, 0, mass);
+	if (mp < 0)
+		return bd_fail(err, BD_ERR_RANGE, "more than %d parameters",
+		    MODEL_MAX_PARAM);
+	m->par[mp].lo = 0.0;
+	snprintf(m->seg[m->nseg].name, MODEL_NAME_MAX, "%s", name);
+	m->seg[m->nseg].mass = mp;
+	return m->nseg++;
+}
+
+int
+model_add_connection(model *m, int from, int to, bd_error *err)
+{
+	model_conn *c;
+	int i, r, k;
+
+	if (to < 0 || to >= m->nseg)
+		return bd_fail(err, BD_ERR_RANGE,
+		    "a connection must end at a segment");
+	if (!(from == MODEL_SEAT || from == MODEL_BACKREST ||
+	    (from >= 0 && from < m->nseg)))
+		return bd_fail(err, BD_ERR_RANGE, "unknown connection start");
+	if (from == to)
+		return bd_fail(err, BD_ERR_INVAL,
+		    "a connection cannot join a segment to itself");
+	if (m->nconn >= MODEL_MAX_CONN)
+		return bd_fail(err, BD_ERR_RANGE, "more than %d connections",
+		    MODEL_MAX_CONN);
+	if (m->np + 18 > MODEL_MAX_PARAM)
+		return bd_fail(err, BD_ERR_RANGE, "more than %d parameters",
+		    MODEL_MAX_PARAM);
+	i = m->nconn;
+	c = &m->conn[i];
+	c->from = from;
+	c->to = to;
+	c->eta = -1;
+	for (k = 0; k < 2; k++)
+		for (r = 0; r < 9; r++) {
+			int p = add_param(m, k ? PAR_C : PAR_K, i, r / 3, r % 3,
+			    0.0);
+			if (r == 0)
+				*(k ? &c->c : &c->k) = p;
+		}
+	return m->nconn++;
+}
+
+int
+model_add_loss_factor(model *m, int conn, bd_error *err)
+{
+	int p;
+
+	if (conn < 0 || conn >= m->nconn)
+		return bd_fail(err, BD_ERR_RANGE, "no connection %d", conn + 1);
+	if (m->conn[conn].eta >= 0)
+		return bd_fail(err, BD_ERR_INVAL,
+		    "connection %d already has a loss factor", conn + 1);
+	p = add_param(m, PAR_ETA, conn, 0, 0, 0.0);
+	if (p < 0)
+		return bd_fail(err, BD_ERR_RANGE, "more than %d parameters",
+		    MODEL_MAX_PARAM);
+	m->par[p].lo = 0.0;
+	m->conn[conn].eta = p;
+	return BD_OK;
+}
+
+int
+model_add_sensor(model *m, int ch, double f_hz, double zeta, bd_error *err)
+{
+	int pf, pz;
+
+	if (ch < 0 || ch >= CH_COUNT)
+		return bd_fail(err, BD_ERR_RANGE, "no channel %d", ch);
+	if (m->sensor[ch].f >= 0)
+		return bd_fail(err, BD_ERR_INVAL,
+		    "%s already has a sensor resonance", channel_name(ch));
+	if (!(f_hz > 0.0) || !(zeta > 0.0))
+		return bd_fail(err, BD_ERR_RANGE,
+		    "sensor frequency and damping must be positive");
+	if (m->np + 2 > MODEL_MAX_PARAM)
+		return bd_fail(err, BD_ERR_RANGE, "more than %d parameters",
+		    MODEL_MAX_PARAM);
+	pf = add_param(m, PAR_SENSOR_F, ch, 0, 0, f_hz);
+	pz = add_param(m, PAR_SENSOR_ZETA, ch, 0, 0, zeta);
+	m->par[pf].lo = 1e-3;
+	m->par[pz].lo = 1e-4;
+	m->sensor[ch].f = pf;
+	m->sensor[ch].zeta = pz;
+	return BD_OK;
+}
+
+void
+model_paper15(model *m)
+{
+	/* eq. 24 masses; connections as DESIGN.md section 1 */
+	static const char *const names[5] = {
+		"thigh", "pelvis", "spine", "abdomen", "head"
+	};
+	static const double mass[5] = { 13.416, 8.66, 19.971, 8.28, 5.237 };
+	static const int from[6] = { MODEL_SEAT, 0, 1, 2, MODEL_BACKREST, 2 };
+	static const int to[6] = { 0, 1, 2, 3, 2, 4 };
+	int i;
+
+	model_init(m, "paper15");
+	for (i = 0; i < 5; i++)
+		model_add_segment(m, names[i], mass[i], NULL);
+	for (i = 0; i < 6; i++)
+		model_add_connection(m, from[i], to[i], NULL);
+	m->head = 4;
+	m->nforce = 1;
+	m->force[0] = 0;
+}
+
+int
+model_find_node(const model *m, const char *name)
+{
+	int i;
+	char *end;
+	long n;
+
+	if (strcmp(name, "seat") == 0)
+		return MODEL_SEAT;
+	if (strcmp(name, "backrest") == 0)
+		return MODEL_BACKREST;
+	for (i = 0; i < m->nseg; i++)
+		if (strcmp(m->seg[i].name, name) == 0)
+			return i;
+	n = strtol(name, &end, 10);
+	if (end != name && *end == '\0' && n >= 1 && n <= m->nseg)
+		return (int)n - 1;
+	return -100;
+}
+
+const char *
+model_node_name(const model *m, int node)
+{
+	if (node == MODEL_SEAT)
+		return "seat";
+	if (node == MODEL_BACKREST)
+		return "backrest";
+	if (node >= 0 && node < m->nseg)
+		return m->seg[node].name;
+	return "?";
+}
+
+char *
+model_param_name(const model *m, int i, char *buf, size_t size)
+{
+	const model_param *p;
+
+	if (i < 0 || i >= m->np) {
+		snprintf(buf, size, "?");
+		return buf;
+	}
+	p = &m->par[i];
+	switch (p->kind) {
+	case PAR_K:
+	case PAR_C:
+		snprintf(buf, size, "%c%d[%c,%c]", p->kind == PAR_K ? 'K' : 'C',
+		    p->owner + 1, axis_letter[p->row], axis_letter[p->col]);
+		break;
+	case PAR_ETA:
+		snprintf(buf, size, "eta%d", p->owner + 1);
+		break;
+	case PAR_MASS:
+		snprintf(buf, size, "m.%s", m->seg[p->owner].name);
+		break;
+	case PAR_SENSOR_F:
+		snprintf(buf, size, "sensor.%s.f", channel_name(p->owner));
+		break;
+	case PAR_SENSOR_ZETA:
+		snprintf(buf, size, "sensor.%s.zeta", channel_name(p->owner));
+		break;
+	default:
+		snprintf(buf, size, "?");
+	}
+	return buf;
+}
+
+int
+model_param_find(const model *m, const char *name)
+{
+	char buf[64];
+	int i;
+
+	for (i = 0; i < m->np; i++)
+		if (strcmp(model_param_name(m, i, buf, sizeof buf), name) == 0)
+			return i;
+	return -1;
+}
+
+void
+model_get_values(const model *m, double *p)
+{
+	int i;
+
+	for (i = 0; i < m->np; i++)
+		p[i] = m->par[i].value;
+}
+
+void
+model_set_values(model *m, const double *p)
+{
+	int i;
+
+	for (i = 0; i < m->np; i++)
+		m->par[i].value = p[i];
+}
+
+double
+model_total_mass(const model *m, const double *p)
+{
+	double sum = 0.0;
+	int i;
+
+	for (i = 0; i < m->nseg; i++)
+		sum += p ? p[m->seg[i].mass] : m->par[m->seg[i].mass].value;
+	return sum;
+}

@@ -1,0 +1,137 @@
+/* model.h - a biodynamic model as data (DESIGN.md section 2).
+ *
+ * A model is a set of segments (point masses with three translational
+ * coordinates), connections between them or from the moving base (seat pan
+ * or backrest) with a full 3x3 stiffness K and damping C each, and outputs:
+ * the segment whose motion is the "head" of STHT and the connections whose
+ * force is the measured seat force of APMS.
+ *
+ * Every number that can be fitted is a parameter in one flat array, so that
+ * the fitting code sees a vector and the editor sees names.  Inside biodyn
+ * the axes are always ordered x, y, z; K entries are stored row-major in
+ * that order (K[r][c] at k + 3*r + c). */
+#ifndef BIODYN_MODEL_H
+#define BIODYN_MODEL_H
+
+#include <stddef.h>
+
+#include "status.h"
+
+#define MODEL_NAME_MAX 32
+#define MODEL_MAX_SEG 32
+#define MODEL_MAX_CONN 32
+#define MODEL_MAX_PARAM 1024
+
+enum { AX_X, AX_Y, AX_Z, AX_COUNT };
+
+/* Response channels.  The paper numbers its errors J1..J6 as STHT x, z, y,
+ * APMS x, z, y (eqs. 16-21); channel_paper_j() gives that number. */
+enum channel {
+	CH_STHT_X, CH_STHT_Y, CH_STHT_Z,
+	CH_APMS_X, CH_APMS_Y, CH_APMS_Z,
+	CH_COUNT
+};
+
+/* Base nodes: both move with the input P0. */
+enum { MODEL_SEAT = -1, MODEL_BACKREST = -2 };
+
+enum param_kind {
+	PAR_K,		/* stiffness entry, N/m */
+	PAR_C,		/* damping entry, N s/m */
+	PAR_ETA,	/* hysteretic loss factor of a connection: K (1 + i eta) */
+	PAR_MASS,	/* segment mass, kg */
+	PAR_SENSOR_F,	/* a channel's sensor or fixture resonance, Hz */
+	PAR_SENSOR_ZETA	/* its damping ratio */
+};
+
+typedef struct model_param {
+	double value;
+	double lo, hi;	/* bounds for fitting; -HUGE_VAL / HUGE_VAL if none */
+	int frozen;	/* excluded from fitting */
+	int kind;	/* enum param_kind */
+	int owner;	/* connection, segment or channel index */
+	int row, col;	/* matrix entry for PAR_K and PAR_C */
+} model_param;
+
+typedef struct model_segment {
+	char name[MODEL_NAME_MAX];
+	int mass;	/* parameter index */
+} model_segment;
+
+typedef struct model_conn {
+	int from;	/* segment index, MODEL_SEAT or MODEL_BACKREST */
+	int to;		/* segment index */
+	int k, c;	/* parameter index of K[x,x] and C[x,x]; 9 each */
+	int eta;	/* parameter index of the loss factor, or -1 */
+} model_conn;
+
+/* A second-order sensor or fixture resonance multiplying one channel:
+ * |H| = 1 / |1 - (f/fs)^2 + 2 i zeta f/fs|. */
+typedef struct model_sensor {
+	int f, zeta;	/* parameter indices, or -1 when absent */
+} model_sensor;
+
+typedef struct model {
+	char name[MODEL_NAME_MAX];
+	int nseg;
+	model_segment seg[MODEL_MAX_SEG];
+	int nconn;
+	model_conn conn[MODEL_MAX_CONN];
+	int head;		/* segment measured by STHT, -1 if unset */
+	int nforce;		/* connections carrying the measured force */
+	int force[MODEL_MAX_CONN];
+	model_sensor sensor[CH_COUNT];
+	int np;
+	model_param par[MODEL_MAX_PARAM];
+} model;
+
+/* Empties m and names it. */
+void model_init(model *m, const char *name);
+
+/* Builds the paper's 15-DoF model (eq. 24 masses, connections 1-6 of
+ * DESIGN.md section 1, head = segment 5, force = connection 1) with all K
+ * and C entries zero.  The shipped share/models/paper15.model says the
+ * same. */
+void model_paper15(model *m);
+
+/* Adds a segment; returns its index or a negative status (duplicate or
+ * reserved name, too many segments). */
+int model_add_segment(model *m, const char *name, double mass, bd_error *err);
+
+/* Adds a connection from a segment or base node to a segment, with 18 zero
+ * K and C parameters; returns its index or a negative status. */
+int model_add_connection(model *m, int from, int to, bd_error *err);
+
+/* Gives connection i a loss factor parameter (initially zero). */
+int model_add_loss_factor(model *m, int conn, bd_error *err);
+
+/* Gives a channel a sensor resonance at f_hz with damping ratio zeta. */
+int model_add_sensor(model *m, int channel, double f_hz, double zeta,
+    bd_error *err);
+
+/* Segment index for name, MODEL_SEAT for "seat", MODEL_BACKREST for
+ * "backrest", or a 1-based number "3"; -100 when unknown. */
+int model_find_node(const model *m, const char *name);
+const char *model_node_name(const model *m, int node);
+
+/* Writes a parameter's name ("K2[x,z]", "C4[y,y]", "m.pelvis", "eta3",
+ * "sensor.stht_z.f") into buf; returns buf. */
+char *model_param_name(const model *m, int i, char *buf, size_t size);
+
+/* Index of the parameter with this exact name, or -1. */
+int model_param_find(const model *m, const char *name);
+
+/* Copies the values of all parameters into p (m->np doubles) or back. */
+void model_get_values(const model *m, double *p);
+void model_set_values(model *m, const double *p);
+
+/* Sum of the segment masses, with values from p (or the model if NULL). */
+double model_total_mass(const model *m, const double *p);
+
+/* Channel helpers. */
+const char *channel_name(int ch);	/* "stht_x" ... "apms_z" */
+int channel_find(const char *name);	/* index, or -1 */
+int channel_paper_j(int ch);		/* 1..6 as in eqs. 16-21 */
+extern const char axis_letter[AX_COUNT];	/* 'x', 'y', 'z' */
+
+#endif

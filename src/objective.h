@@ -1,0 +1,33 @@
+/* objective.h - errors between a model and measured data.
+ *
+ * J_i (eqs. 16-21) is the sum over the measured frequencies of the squared
+ * difference of moduli for channel i; missing values are skipped.  The
+ * global criterion (eq. 22) is sum_i ((J_i - J_i*) / J_i*)^2 over the
+ * channels present, where J_i* is the best J_i of a fit to channel i
+ * alone. */
+#ifndef BIODYN_OBJECTIVE_H
+#define BIODYN_OBJECTIVE_H
+
+#include "model.h"
+#include "response.h"
+#include "table.h"
+
+typedef struct objective_result {
+	int have[CH_COUNT];	/* channel has data */
+	double J[CH_COUNT];	/* eqs. 16-21; 0 where !have */
+	double total;		/* plain sum of the J_i present */
+	double global;		/* eq. 22, NAN when the J_i* are unknown */
+} objective_result;
+
+/* Evaluates m (values p, or the model's if NULL) against t.  jstar may be
+ * NULL or hold J_i* per channel (<= 0 meaning unknown).  ws must be sized
+ * for t->n frequencies.  A singular system gives J = HUGE_VAL and returns
+ * BD_ERR_SINGULAR. */
+int objective_eval(const model *m, const double *p, const table *t,
+    const double *jstar, objective_result *r, response_ws *ws);
+
+/* eq. 22 from J and J*, over the channels in have. NAN if any J* <= 0. */
+double objective_global(const int *have, const double *J,
+    const double *jstar);
+
+#endif

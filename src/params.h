@@ -1,0 +1,27 @@
+/* params.h - parameter files and the paper's Table 2 (DESIGN.md section 3).
+ *
+ * A parameter file has one entry a line: NAME VALUE [free|frozen] [MIN MAX],
+ * with names as model_param_name() writes them.  Reading is all or
+ * nothing: on any error the model is left as it was. */
+#ifndef BIODYN_PARAMS_H
+#define BIODYN_PARAMS_H
+
+#include "model.h"
+
+/* Applies one parameter line (already split into words) to m.  Returns
+ * BD_OK or a negative status with a message (without file and line). */
+int params_apply_words(model *m, int nw, char **w, bd_error *err);
+
+/* Reads a parameter file into m.  Errors say "FILE:LINE: message". */
+int params_read(model *m, const char *path, bd_error *err);
+
+/* Writes every parameter of m, atomically. */
+int params_write(const model *m, const char *path, bd_error *err);
+
+/* Imports the paper's Table 2: rows like "k_{11}\t-10.8539\tc_{11}\t10.0065"
+ * (k or K, c or C), connection i, entry j = 1..9 row-major over the paper's
+ * (x, z, y) order.  Sets the K and C entries of connections 1..6 of m.
+ * All or nothing. */
+int params_import_table2(model *m, const char *path, bd_error *err);
+
+#endif

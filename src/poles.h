@@ -1,0 +1,30 @@
+/* poles.h - eigenvalues of the state matrix and physical checks.
+ *
+ * The state matrix of M x'' + C x' + K x = 0 (base fixed) is
+ * [0 I; -M^-1 K, -M^-1 C] of size 6 * nseg, with K and C the assembled
+ * totals.  Loss factors and sensor resonances are ignored here. */
+#ifndef BIODYN_POLES_H
+#define BIODYN_POLES_H
+
+#include "model.h"
+
+#define POLES_MAX (6 * MODEL_MAX_SEG)
+
+typedef struct poles_report {
+	int n;				/* number of eigenvalues */
+	double re[POLES_MAX], im[POLES_MAX];	/* rad/s, sorted by |im| */
+	int stable;			/* all re < 0 (within a tolerance) */
+	int nunstable;			/* eigenvalues with re >= 0 */
+	int k_symmetric[MODEL_MAX_CONN];	/* per connection */
+	int k_psd[MODEL_MAX_CONN];	/* symmetric part positive semidefinite */
+	int c_symmetric[MODEL_MAX_CONN];
+	int c_psd[MODEL_MAX_CONN];
+	int passive;			/* every K and C symmetric and PSD */
+} poles_report;
+
+/* Computes the report for m with values p (or the model's if NULL).
+ * Returns BD_OK, BD_ERR_SINGULAR (a zero mass) or BD_ERR_SOLVER. */
+int poles_compute(const model *m, const double *p, poles_report *r,
+    bd_error *err);
+
+#endif

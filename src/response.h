@@ -1,0 +1,49 @@
+/* response.h - frequency responses of a model (eqs. 4-15) and their
+ * analytic derivatives.
+ *
+ * For each excitation axis a the base moves as P0 = e_a; the segments
+ * answer with P = A(s)^-1 B(s) e_a, s = j 2 pi f.  The system matrix A is
+ * shared by the three axes and made of 3x3 blocks on the segment graph, so
+ * one block elimination per frequency serves all three (eqs. 4-8).
+ *
+ *   STHT_a(f) = |P_head,a / P0_a|                     (eqs. 10-12)
+ *   APMS_a(f) = |F_a| / |s^2 P0_a|, F = sum over force connections of
+ *               Z_i (P0 - P_to), Z_i = K_i (1 + i eta_i) + s C_i  (eqs. 13-15)
+ *
+ * A channel with a sensor resonance is multiplied by its modulus.  All
+ * functions are re-entrant: each thread uses its own workspace. */
+#ifndef BIODYN_RESPONSE_H
+#define BIODYN_RESPONSE_H
+
+#include "model.h"
+
+typedef struct response_ws response_ws;
+
+/* Workspace for models of m's size (segments, connections, parameters)
+ * and up to nfreq frequencies.  Returns NULL when out of memory.  The
+ * workspace may be reused for any model no larger than m. */
+response_ws *response_alloc(const model *m, int nfreq);
+void response_free(response_ws *ws);
+
+/* Evaluates all six channel moduli at nf frequencies (Hz, positive).
+ * p holds the values of all m->np parameters, or is NULL for the model's
+ * own.  out[ch * nf + k] is channel ch at freq[k].  Returns BD_OK, or
+ * BD_ERR_SINGULAR when the system cannot be solved at some frequency (the
+ * entries there are then NAN), or BD_ERR_INVAL. */
+int response_eval(const model *m, const double *p, const double *freq,
+    int nf, double *out, response_ws *ws);
+
+/* As response_eval, and also the derivatives of every output with respect
+ * to every parameter (frozen or not):
+ * jac[(ch * nf + k) * m->np + i] = d out[ch * nf + k] / d p_i.
+ * jac may be NULL. */
+int response_jacobian(const model *m, const double *p, const double *freq,
+    int nf, double *out, double *jac, response_ws *ws);
+
+/* Complex head and seat-force responses, for phase plots and checks:
+ * stht[(a * nf + k) * 2 + {0,1}] = re, im of P_head,a / P0_a, and likewise
+ * apms for F_a / (s^2 P0_a), without sensor resonances.  Either may be NULL. */
+int response_complex(const model *m, const double *p, const double *freq,
+    int nf, double *stht, double *apms, response_ws *ws);
+
+#endif

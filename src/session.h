@@ -1,0 +1,46 @@
+/* session.h - the state of one biodyn session, shared by every command. */
+#ifndef BIODYN_SESSION_H
+#define BIODYN_SESSION_H
+
+#include <signal.h>
+
+#include "model.h"
+#include "table.h"
+
+#define SESSION_MAX_MODELS 16
+
+typedef struct session {
+	/* Named models; cur is the one commands work on. */
+	model *models[SESSION_MAX_MODELS];
+	int nmodels;
+	int cur;
+	table *data;		/* measured data, or NULL */
+	double jstar[CH_COUNT];	/* J_i* for eq. 22; <= 0 unknown */
+	unsigned long seed;	/* default seed for ga/fit */
+	int interactive;	/* stdin and stdout are terminals (decided once) */
+	int quiet;		/* --quiet: no progress lines */
+	int keep_going;		/* --keep-going */
+	const char *script;	/* name for messages: a file or "<stdin>" */
+	long line;		/* line of the command being run */
+	int quit;		/* set by the quit command */
+} session;
+
+/* The model commands work on. */
+#define S_MODEL(s) ((s)->models[(s)->cur])
+
+/* Sets up a session with the paper's 15-DoF model and no data. Returns
+ * BD_OK or BD_ERR_NOMEM. */
+int session_init(session *s);
+void session_free(session *s);
+
+/* Finds a model by name; returns its index or -1. */
+int session_find_model(const session *s, const char *name);
+
+/* Stores a copy of m under its name (replacing a model of the same name);
+ * returns the index or a negative status. */
+int session_put_model(session *s, const model *m);
+
+/* Set by the SIGINT handler; long runs poll it and stop cleanly. */
+extern volatile sig_atomic_t session_interrupted;
+
+#endif

@@ -1,0 +1,39 @@
+/* table.h - measured data tables (DESIGN.md section 3).
+ *
+ * A header row names the columns: freq_hz, then any of stht_x ... apms_z,
+ * and optionally <col>_sd for a standard deviation.  Fields are separated
+ * by tabs, commas or spaces; '#' starts a comment; "nan" or an empty field
+ * is a missing value.  Frequencies are positive and strictly increasing. */
+#ifndef BIODYN_TABLE_H
+#define BIODYN_TABLE_H
+
+#include "model.h"
+
+typedef struct table {
+	int n;			/* rows */
+	double *freq;		/* Hz */
+	double *val[CH_COUNT];	/* NULL when the column is absent; NAN missing */
+	double *sd[CH_COUNT];	/* NULL when absent */
+	char *path;		/* where it was read from, or NULL */
+} table;
+
+/* Allocates a table of n rows with no channel columns. */
+table *table_alloc(int n);
+/* Adds a value (and, if with_sd, an sd) column for channel ch, filled
+ * with NAN. */
+int table_add_column(table *t, int ch, int with_sd);
+table *table_copy(const table *t);
+void table_free(table *t);
+
+/* Reads a table.  On success *out owns a new table.  On failure returns a
+ * negative status, leaves *out untouched and writes "FILE:LINE:COLUMN:
+ * message" to err. */
+int table_read(const char *path, table **out, bd_error *err);
+
+/* Writes t atomically with a header row, tab-separated. */
+int table_write(const char *path, const table *t, bd_error *err);
+
+/* Number of non-missing values in channel ch (0 when absent). */
+int table_count(const table *t, int ch);
+
+#endif
