@@ -53,6 +53,11 @@ void cmd_warn(session *s, const char *fmt, ...)
 int cmd_parse_options(session *s, int argc, char **argv, int first,
     const char *const *keys, const char **vals);
 
+/* Resolves selector words into mask (m->np entries) for the current
+ * model.  Reports the selector's error and returns -1, or returns the
+ * number selected. */
+int cmd_select(session *s, int nw, char **w, unsigned char *mask);
+
 /* The per-module tables. */
 extern const cmd cmd_table_core[];	/* help, quit, show, models, use */
 extern const cmd cmd_table_io[];	/* load, save, import, export */

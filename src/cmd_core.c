@@ -1,5 +1,7 @@
-/* cmd_core.c - help, quit. */
+/* cmd_core.c - help, quit, show, models, use, clone. */
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cmd.h"
@@ -36,10 +38,236 @@ cmd_quit(session *s, int argc, char **argv)
 	return CMD_OK;
 }
 
+static void
+show_bounds(const model_param *p)
+{
+	if (isinf(p->lo) && isinf(p->hi))
+		return;
+	printf("  [%g, %g]", p->lo, p->hi);
+}
+
+/* One matrix of connection i as a labelled 3x3 grid; '*' marks frozen. */
+static void
+show_matrix(const model *m, int i, int base, char letter)
+{
+	int r, c;
+
+	printf("%c%d %s->%s %s\n", letter, i + 1,
+	    model_node_name(m, m->conn[i].from),
+	    model_node_name(m, m->conn[i].to),
+	    letter == 'K' ? "(N/m)" : "(N s/m)");
+	printf("      %14c %14c %14c\n", 'x', 'y', 'z');
+	for (r = 0; r < 3; r++) {
+		printf("  %c  ", axis_letter[r]);
+		for (c = 0; c < 3; c++) {
+			const model_param *p = &m->par[base + 3 * r + c];
+			printf(" %13.6g%c", p->value, p->frozen ? '*' : ' ');
+		}
+		printf("\n");
+	}
+}
+
+static void
+show_params(const model *m)
+{
+	char name[64];
+	int i;
+
+	for (i = 0; i < m->nconn; i++) {
+		show_matrix(m, i, m->conn[i].k, 'K');
+		show_matrix(m, i, m->conn[i].c, 'C');
+	}
+	for (i = 0; i < m->np; i++) {
+		const model_param *p = &m->par[i];
+
+		if (p->kind == PAR_K || p->kind == PAR_C)
+			continue;
+		printf("%-20s %13.6g%c", model_param_name(m, i, name,
+		    sizeof name), p->value, p->frozen ? '*' : ' ');
+		show_bounds(p);
+		printf("\n");
+	}
+	printf("(* frozen)\n");
+}
+
+static void
+show_model(const session *s, const model *m)
+{
+	int i, nfree = 0;
+
+	printf("model %s: %d segments, %d connections, %d parameters\n",
+	    m->name, m->nseg, m->nconn, m->np);
+	for (i = 0; i < m->nseg; i++)
+		printf("  segment %d %-10s %8.4g kg%s\n", i + 1, m->seg[i].name,
+		    m->par[m->seg[i].mass].value, i == m->head ? "  (head)" : "");
+	for (i = 0; i < m->nconn; i++) {
+		int f, measured = 0;
+
+		for (f = 0; f < m->nforce; f++)
+			if (m->force[f] == i)
+				measured = 1;
+		printf("  connection %d %s -> %s%s%s\n", i + 1,
+		    model_node_name(m, m->conn[i].from),
+		    model_node_name(m, m->conn[i].to),
+		    m->conn[i].eta >= 0 ? "  (loss factor)" : "",
+		    measured ? "  (measured force)" : "");
+	}
+	for (i = 0; i < CH_COUNT; i++)
+		if (m->sensor[i].f >= 0)
+			printf("  sensor resonance on %s\n", channel_name(i));
+	for (i = 0; i < m->np; i++)
+		nfree += !m->par[i].frozen;
+	printf("  total mass %.4g kg; %d free, %d frozen\n",
+	    model_total_mass(m, NULL), nfree, m->np - nfree);
+	(void)s;
+}
+
+static void
+show_data(const table *t)
+{
+	int ch, k;
+
+	printf("# %s\n%-10s", t->path ? t->path : "data", "freq_hz");
+	for (ch = 0; ch < CH_COUNT; ch++)
+		if (t->val[ch])
+			printf(" %10s", channel_name(ch));
+	printf("\n");
+	for (k = 0; k < t->n; k++) {
+		printf("%-10g", t->freq[k]);
+		for (ch = 0; ch < CH_COUNT; ch++)
+			if (t->val[ch])
+				printf(" %10.5g", t->val[ch][k]);
+		printf("\n");
+	}
+}
+
+static int
+show_selected(session *s, int nw, char **w)
+{
+	const model *m = S_MODEL(s);
+	unsigned char mask[MODEL_MAX_PARAM];
+	char name[64];
+	int i;
+
+	if (cmd_select(s, nw, w, mask) < 0)
+		return CMD_FAIL;
+	for (i = 0; i < m->np; i++) {
+		const model_param *p = &m->par[i];
+
+		if (!mask[i])
+			continue;
+		printf("%-20s %13.6g %s", model_param_name(m, i, name,
+		    sizeof name), p->value, p->frozen ? "frozen" : "free");
+		show_bounds(p);
+		printf("\n");
+	}
+	return CMD_OK;
+}
+
+static const char *const show_words[] = {
+	"model", "params", "data", "free", "frozen", NULL
+};
+
+static int
+cmd_show(session *s, int argc, char **argv)
+{
+	if (argc == 1) {
+		show_model(s, S_MODEL(s));
+		if (s->data)
+			printf("data %s: %d frequencies\n",
+			    s->data->path ? s->data->path : "", s->data->n);
+		else
+			printf("no data loaded\n");
+		return CMD_OK;
+	}
+	if (argc == 2 && strcmp(argv[1], "model") == 0) {
+		show_model(s, S_MODEL(s));
+		return CMD_OK;
+	}
+	if (argc == 2 && strcmp(argv[1], "params") == 0) {
+		show_params(S_MODEL(s));
+		return CMD_OK;
+	}
+	if (argc == 2 && strcmp(argv[1], "data") == 0) {
+		if (s->data == NULL)
+			return cmd_error(s, "no data loaded");
+		show_data(s->data);
+		return CMD_OK;
+	}
+	return show_selected(s, argc - 1, argv + 1);
+}
+
+static int
+cmd_models(session *s, int argc, char **argv)
+{
+	int i;
+
+	if (argc != 1)
+		return cmd_usage(s, cmd_find("models"));
+	for (i = 0; i < s->nmodels; i++)
+		printf("%c %-20s %d segments, %d connections\n",
+		    i == s->cur ? '*' : ' ', s->models[i]->name,
+		    s->models[i]->nseg, s->models[i]->nconn);
+	return CMD_OK;
+}
+
+static int
+cmd_use(session *s, int argc, char **argv)
+{
+	int i;
+
+	if (argc != 2)
+		return cmd_usage(s, cmd_find("use"));
+	i = session_find_model(s, argv[1]);
+	if (i < 0)
+		return cmd_error(s, "no model '%s' (see 'models')", argv[1]);
+	s->cur = i;
+	return CMD_OK;
+}
+
+static int
+cmd_clone(session *s, int argc, char **argv)
+{
+	model *m;
+	int i;
+
+	if (argc != 2)
+		return cmd_usage(s, cmd_find("clone"));
+	if (strlen(argv[1]) >= MODEL_NAME_MAX || argv[1][0] == '\0')
+		return cmd_error(s, "model name must have 1 to %d characters",
+		    MODEL_NAME_MAX - 1);
+	if (session_find_model(s, argv[1]) >= 0)
+		return cmd_error(s, "a model '%s' exists already", argv[1]);
+	m = malloc(sizeof *m);
+	if (m == NULL)
+		return cmd_error(s, "out of memory");
+	memcpy(m, S_MODEL(s), sizeof *m);
+	snprintf(m->name, sizeof m->name, "%s", argv[1]);
+	i = session_put_model(s, m);
+	free(m);
+	if (i < 0)
+		return cmd_error(s, "too many models in the session (%d)",
+		    SESSION_MAX_MODELS);
+	s->cur = i;
+	return CMD_OK;
+}
+
 const cmd cmd_table_core[] = {
 	{ "help", "help [COMMAND]", "list the commands, or explain one",
 	  NULL, cmd_help, NULL },
 	{ "quit", "quit", "end the session (Ctrl-D does the same)",
 	  NULL, cmd_quit, NULL },
+	{ "show", "show [model|params|data|SEL...]", "show the model, its "
+	  "matrices, the data, or selected entries",
+	  "show params prints each K and C as a 3x3 grid, frozen entries\n"
+	  "marked '*'.  show free, show frozen and show SEL... list what a\n"
+	  "selector picks, with values, flags and bounds.",
+	  cmd_show, show_words },
+	{ "models", "models", "list the models of the session ('*' current)",
+	  NULL, cmd_models, NULL },
+	{ "use", "use NAME", "make another model of the session current",
+	  NULL, cmd_use, NULL },
+	{ "clone", "clone NAME", "copy the current model under a new name "
+	  "and make it current", NULL, cmd_clone, NULL },
 	{ NULL }
 };

@@ -1,4 +1,117 @@
-/* cmd_eval.c - placeholder. */
-#include <stddef.h>
+/* cmd_eval.c - eval and poles: how good and how physical a model is. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
 #include "cmd.h"
-const cmd cmd_table_eval[] = { { NULL } };
+#include "objective.h"
+#include "poles.h"
+
+/* Evaluates the current model against the data into r.  Reports errors
+ * and returns CMD_FAIL; a singular system is reported as a warning. */
+int
+cmd_objective(session *s, objective_result *r)
+{
+	response_ws *ws;
+	int rc;
+
+	if (s->data == NULL)
+		return cmd_error(s, "no data loaded (use 'load data FILE')");
+	ws = response_alloc(S_MODEL(s), s->data->n);
+	if (ws == NULL)
+		return cmd_error(s, "out of memory");
+	rc = objective_eval(S_MODEL(s), NULL, s->data, s->jstar, r, ws);
+	response_free(ws);
+	if (rc == BD_ERR_SINGULAR) {
+		cmd_warn(s, "the system is singular at a data frequency");
+		return CMD_OK;
+	}
+	if (rc != BD_OK)
+		return cmd_error(s, "eval: %s", bd_strerror(rc));
+	return CMD_OK;
+}
+
+static int
+cmd_eval(session *s, int argc, char **argv)
+{
+	objective_result r;
+	int ch;
+
+	if (argc != 1)
+		return cmd_usage(s, cmd_find("eval"));
+	if (cmd_objective(s, &r) != CMD_OK)
+		return CMD_FAIL;
+	for (ch = 0; ch < CH_COUNT; ch++)
+		if (r.have[ch])
+			printf("J %s %.6g\n", channel_name(ch), r.J[ch]);
+	printf("J total %.6g\n", r.total);
+	if (!isnan(r.global))
+		printf("J global %.6g\n", r.global);
+	return CMD_OK;
+}
+
+static int
+cmd_poles(session *s, int argc, char **argv)
+{
+	const model *m = S_MODEL(s);
+	poles_report *r;
+	bd_error err;
+	int i, all = 0;
+
+	if (argc > 2 || (argc == 2 && strcmp(argv[1], "all") != 0))
+		return cmd_usage(s, cmd_find("poles"));
+	all = argc == 2;
+	r = malloc(sizeof *r);
+	if (r == NULL)
+		return cmd_error(s, "out of memory");
+	if (poles_compute(m, NULL, r, &err) != BD_OK) {
+		free(r);
+		return cmd_error(s, "%s", err.msg);
+	}
+	printf("%-24s %10s %8s\n", "eigenvalue (rad/s)", "f (Hz)", "zeta");
+	for (i = 0; i < r->n; i++) {
+		double re = r->re[i], im = r->im[i];
+		double w = hypot(re, im);
+
+		/* Conjugate pairs: show the one with im > 0 unless asked. */
+		if (!all && im < 0.0)
+			continue;
+		printf("%11.4g %+11.4gi %10.4g %8.3g%s\n", re, im,
+		    fabs(im) / (2 * M_PI), w > 0 ? -re / w : 0.0,
+		    re >= 0.0 ? "  unstable" : "");
+	}
+	for (i = 0; i < m->nconn; i++)
+		if (!r->k_symmetric[i] || !r->k_psd[i] || !r->c_symmetric[i] ||
+		    !r->c_psd[i])
+			printf("connection %d (%s->%s):%s%s%s%s\n", i + 1,
+			    model_node_name(m, m->conn[i].from),
+			    model_node_name(m, m->conn[i].to),
+			    r->k_symmetric[i] ? "" : " K asymmetric",
+			    r->k_psd[i] ? "" : " K not PSD",
+			    r->c_symmetric[i] ? "" : " C asymmetric",
+			    r->c_psd[i] ? "" : " C not PSD");
+	printf("passive: %s\n", r->passive ? "yes" : "no");
+	if (r->stable)
+		printf("stable: yes\n");
+	else
+		printf("stable: no (%d unstable eigenvalues)\n", r->nunstable);
+	free(r);
+	return CMD_OK;
+}
+
+static const char *const poles_words[] = { "all", NULL };
+
+const cmd cmd_table_eval[] = {
+	{ "eval", "eval", "errors J_i of the current model against the data",
+	  "Prints 'J CHANNEL VALUE' for each measured channel (eqs. 16-21),\n"
+	  "'J total VALUE' (their sum) and, when the J_i* are known,\n"
+	  "'J global VALUE' (eq. 22).", cmd_eval, NULL },
+	{ "poles", "poles [all]", "eigenvalues of the state matrix, stability, "
+	  "passivity",
+	  "Lists one eigenvalue of each conjugate pair (all: both) with its\n"
+	  "frequency and damping ratio, flags each K and C that is asymmetric\n"
+	  "or not positive semidefinite, and ends with 'passive: yes|no' and\n"
+	  "'stable: yes|no'.", cmd_poles, poles_words },
+	{ NULL }
+};

@@ -1,4 +1,177 @@
-/* cmd_params.c - placeholder. */
-#include <stddef.h>
+/* cmd_params.c - set, freeze, thaw, bound: editing parameters by selector. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
 #include "cmd.h"
-const cmd cmd_table_params[] = { { NULL } };
+#include "selector.h"
+#include "util.h"
+
+/* Resolves the selector words argv[first..last) into mask.  Reports the
+ * selector's error and returns -1, or returns the count. */
+int
+cmd_select(session *s, int nw, char **w, unsigned char *mask)
+{
+	bd_error err;
+	int n;
+
+	if (nw <= 0)
+		return cmd_error(s, "no parameters selected"), -1;
+	n = selector_match(S_MODEL(s), nw, w, mask, &err);
+	if (n < 0)
+		return cmd_error(s, "%s", err.msg), -1;
+	return n;
+}
+
+/* A number for set or bound: decimal, or -inf/inf where allowed. */
+static int
+parse_value(session *s, const char *word, int allow_inf, double *v)
+{
+	int rc;
+
+	if (allow_inf && (strcmp(word, "inf") == 0 || strcmp(word, "+inf") == 0)) {
+		*v = HUGE_VAL;
+		return CMD_OK;
+	}
+	if (allow_inf && strcmp(word, "-inf") == 0) {
+		*v = -HUGE_VAL;
+		return CMD_OK;
+	}
+	rc = util_parse_double(word, v);
+	if (rc == BD_ERR_RANGE)
+		return cmd_error(s, "'%s': number out of range", word);
+	if (rc != BD_OK)
+		return cmd_error(s, "'%s': not a number", word);
+	return CMD_OK;
+}
+
+static int
+cmd_set(session *s, int argc, char **argv)
+{
+	model *m = S_MODEL(s);
+	unsigned char mask[MODEL_MAX_PARAM];
+	char name[64];
+	double v;
+	int i;
+
+	if (argc < 3)
+		return cmd_usage(s, cmd_find("set"));
+	if (parse_value(s, argv[argc - 1], 0, &v) != CMD_OK)
+		return CMD_FAIL;
+	if (cmd_select(s, argc - 2, argv + 1, mask) < 0)
+		return CMD_FAIL;
+	/* Check everything before changing anything. */
+	for (i = 0; i < m->np; i++) {
+		if (!mask[i])
+			continue;
+		model_param_name(m, i, name, sizeof name);
+		if (v < m->par[i].lo || v > m->par[i].hi)
+			return cmd_error(s, "%s: %g is outside its bounds "
+			    "[%g, %g]", name, v, m->par[i].lo, m->par[i].hi);
+		if (m->par[i].kind == PAR_MASS && !(v > 0.0))
+			return cmd_error(s, "%s: a mass must be positive", name);
+		if ((m->par[i].kind == PAR_SENSOR_F ||
+		    m->par[i].kind == PAR_SENSOR_ZETA) && !(v > 0.0))
+			return cmd_error(s, "%s: must be positive", name);
+	}
+	for (i = 0; i < m->np; i++)
+		if (mask[i])
+			m->par[i].value = v;
+	return CMD_OK;
+}
+
+static int
+set_frozen(session *s, int argc, char **argv, int frozen)
+{
+	model *m = S_MODEL(s);
+	unsigned char mask[MODEL_MAX_PARAM];
+	int i, n;
+
+	if (argc < 2)
+		return cmd_usage(s, cmd_find(argv[0]));
+	n = cmd_select(s, argc - 1, argv + 1, mask);
+	if (n < 0)
+		return CMD_FAIL;
+	for (i = 0; i < m->np; i++)
+		if (mask[i])
+			m->par[i].frozen = frozen;
+	if (s->interactive)
+		printf("%s %d %s\n", frozen ? "froze" : "thawed", n,
+		    n == 1 ? "entry" : "entries");
+	return CMD_OK;
+}
+
+static int
+cmd_freeze(session *s, int argc, char **argv)
+{
+	return set_frozen(s, argc, argv, 1);
+}
+
+static int
+cmd_thaw(session *s, int argc, char **argv)
+{
+	return set_frozen(s, argc, argv, 0);
+}
+
+static int
+cmd_bound(session *s, int argc, char **argv)
+{
+	model *m = S_MODEL(s);
+	unsigned char mask[MODEL_MAX_PARAM];
+	double lo, hi;
+	int i, moved = 0;
+
+	if (argc < 4)
+		return cmd_usage(s, cmd_find("bound"));
+	if (parse_value(s, argv[argc - 2], 1, &lo) != CMD_OK ||
+	    parse_value(s, argv[argc - 1], 1, &hi) != CMD_OK)
+		return CMD_FAIL;
+	if (lo > hi)
+		return cmd_error(s, "MIN %g is larger than MAX %g", lo, hi);
+	if (cmd_select(s, argc - 3, argv + 1, mask) < 0)
+		return CMD_FAIL;
+	for (i = 0; i < m->np; i++) {
+		if (!mask[i])
+			continue;
+		if ((m->par[i].kind == PAR_MASS || m->par[i].kind == PAR_ETA ||
+		    m->par[i].kind == PAR_SENSOR_F ||
+		    m->par[i].kind == PAR_SENSOR_ZETA) && hi <= 0.0) {
+			char name[64];
+			return cmd_error(s, "%s: must stay positive",
+			    model_param_name(m, i, name, sizeof name));
+		}
+	}
+	for (i = 0; i < m->np; i++) {
+		model_param *p = &m->par[i];
+
+		if (!mask[i])
+			continue;
+		p->lo = lo;
+		p->hi = hi;
+		if (p->value < lo || p->value > hi) {
+			p->value = p->value < lo ? lo : hi;
+			moved++;
+		}
+	}
+	if (moved)
+		cmd_warn(s, "%d %s moved into the new bounds", moved,
+		    moved == 1 ? "value" : "values");
+	return CMD_OK;
+}
+
+const cmd cmd_table_params[] = {
+	{ "set", "set SEL... VALUE", "set every entry the selector picks",
+	  "Selectors: one entry K2[x,z] C4[y,y] m.pelvis eta3; a matrix K3;\n"
+	  "wildcards K*[x,z] C2[*,y] m.*; groups K C diag offdiag all masses\n"
+	  "free frozen.  Several words select their union.  A value outside\n"
+	  "an entry's bounds is refused.", cmd_set, NULL },
+	{ "freeze", "freeze SEL...", "exclude entries from fitting", NULL,
+	  cmd_freeze, NULL },
+	{ "thaw", "thaw SEL...", "include entries in fitting again", NULL,
+	  cmd_thaw, NULL },
+	{ "bound", "bound SEL... MIN MAX", "bounds for fitting (-inf, inf allowed)",
+	  "Values outside the new bounds are moved onto them, with a warning.",
+	  cmd_bound, NULL },
+	{ NULL }
+};
