@@ -71,7 +71,8 @@ tests_unit_model_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_model_SOURCES = dummy.cxx
 
 SHELL_TESTS = \
-	tests/batch.test
+	tests/batch.test \
+	tests/docs.test
 TESTS = $(UNIT_TESTS) $(SHELL_TESTS)
 EXTRA_DIST += tests/setup $(SHELL_TESTS)
 

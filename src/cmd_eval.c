@@ -44,10 +44,10 @@ cmd_eval(session *s, int argc, char **argv)
 		return CMD_FAIL;
 	for (ch = 0; ch < CH_COUNT; ch++)
 		if (r.have[ch])
-			printf("J %s %.6g\n", channel_name(ch), r.J[ch]);
-	printf("J total %.6g\n", r.total);
+			printf("J %s %.10g\n", channel_name(ch), r.J[ch]);
+	printf("J total %.10g\n", r.total);
 	if (!isnan(r.global))
-		printf("J global %.6g\n", r.global);
+		printf("J global %.10g\n", r.global);
 	return CMD_OK;
 }
 
