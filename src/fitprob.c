@@ -1,0 +1,522 @@
+/* fitprob.c - variables, constraints, residuals and objective values. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "fitprob.h"
+
+static int
+is_matrix_kind(int kind)
+{
+	return kind == PAR_K || kind == PAR_C;
+}
+
+/* Index of the [x,x] entry of the matrix parameter i belongs to. */
+static int
+matrix_base(const model *m, int i)
+{
+	const model_param *p = &m->par[i];
+	const model_conn *c = &m->conn[p->owner];
+
+	return p->kind == PAR_K ? c->k : c->c;
+}
+
+/* Cholesky of the symmetric part of the 3x3 matrix K (row-major) into L,
+ * shifting the diagonal until it succeeds, so any start maps to a nearby
+ * positive definite matrix.  Off-diagonal entries marked frozen-zero in
+ * keep_zero stay zero. */
+static void
+start_cholesky(const double *K, double *L)
+{
+	double S[9], shift = 0.0, tr;
+	int r, c, k, tries;
+
+	for (r = 0; r < 3; r++)
+		for (c = 0; c < 3; c++)
+			S[3 * r + c] = 0.5 * (K[3 * r + c] + K[3 * c + r]);
+	tr = fabs(S[0]) + fabs(S[4]) + fabs(S[8]);
+	if (tr == 0.0)
+		tr = 1.0;
+	for (tries = 0; tries < 40; tries++) {
+		int ok = 1;
+
+		memset(L, 0, 9 * sizeof *L);
+		for (c = 0; c < 3 && ok; c++) {
+			double d = S[4 * c] + shift;
+			for (k = 0; k < c; k++)
+				d -= L[3 * c + k] * L[3 * c + k];
+			if (!(d > 0.0)) {
+				ok = 0;
+				break;
+			}
+			L[4 * c] = sqrt(d);
+			for (r = c + 1; r < 3; r++) {
+				double v = S[3 * r + c];
+				for (k = 0; k < c; k++)
+					v -= L[3 * r + k] * L[3 * c + k];
+				L[3 * r + c] = v / L[4 * c];
+			}
+		}
+		if (ok)
+			return;
+		shift = shift == 0.0 ? 1e-9 * tr : shift * 10.0;
+	}
+	memset(L, 0, 9 * sizeof *L);
+	L[0] = L[4] = L[8] = sqrt(tr / 3.0);
+}
+
+static int
+add_var(fitprob *fp, fitvar v, double lo, double hi, int logscale)
+{
+	fp->var[fp->n] = v;
+	fp->lo[fp->n] = lo;
+	fp->hi[fp->n] = hi;
+	fp->logscale[fp->n] = logscale;
+	return fp->n++;
+}
+
+static int
+setup_vars(fitprob *fp)
+{
+	const model *m = fp->m;
+	int i, a, b;
+
+	for (i = 0; i < m->np; i++) {
+		const model_param *p = &m->par[i];
+		fitvar v = { 0, i, -1, -1, 0, 0 };
+
+		if (is_matrix_kind(p->kind) && fp->constraint == FIT_PSD)
+			continue;
+		if (is_matrix_kind(p->kind) && fp->constraint == FIT_SYMMETRIC &&
+		    p->row != p->col) {
+			if (p->row > p->col || p->frozen)
+				continue;
+			v.kind = 1;
+			v.q = matrix_base(m, i) + 3 * p->col + p->row;
+		} else if (p->frozen)
+			continue;
+		add_var(fp, v, p->lo, p->hi, is_matrix_kind(p->kind));
+	}
+	if (fp->constraint != FIT_PSD)
+		return BD_OK;
+	for (i = 0; i < m->nconn; i++) {
+		int bases[2] = { m->conn[i].k, m->conn[i].c }, t;
+
+		for (t = 0; t < 2; t++) {
+			int base = bases[t], any = 0, mat;
+
+			for (a = 0; a < 9; a++)
+				any |= !m->par[base + a].frozen;
+			if (!any)
+				continue;
+			mat = fp->nmat++;
+			fp->mat_base[mat] = base;
+			start_cholesky(fp->p0 + base, fp->mat_L + 9 * mat);
+			for (a = 0; a < 3; a++)
+				for (b = 0; b <= a; b++) {
+					fitvar v = { 2, -1, -1, mat, a, b };
+					if (m->par[base + 3 * a + b].frozen &&
+					    m->par[base + 3 * b + a].frozen)
+						continue;
+					add_var(fp, v, a == b ? 0.0 : -HUGE_VAL,
+					    HUGE_VAL, 1);
+				}
+		}
+	}
+	return BD_OK;
+}
+
+static int
+setup_residuals(fitprob *fp, bd_error *err)
+{
+	const table *t = fp->t;
+	int ch, k, n = 0;
+
+	for (ch = 0; ch < CH_COUNT; ch++) {
+		if (!fp->have[ch])
+			continue;
+		if (fp->objective == FIT_OBJ_WEIGHTED && t->sd[ch] == NULL)
+			return bd_fail(err, BD_ERR_INVAL, "objective weighted "
+			    "needs standard deviations: %s has no %s_sd column",
+			    channel_name(ch), channel_name(ch));
+		if (fp->objective == FIT_OBJ_GLOBAL && !(fp->jstar[ch] > 0.0))
+			return bd_fail(err, BD_ERR_INVAL, "objective global "
+			    "needs J* for %s", channel_name(ch));
+		for (k = 0; k < t->n; k++)
+			n += !isnan(t->val[ch][k]);
+	}
+	if (fp->objective == FIT_OBJ_GLOBAL) {
+		n = 0;
+		for (ch = 0; ch < CH_COUNT; ch++)
+			n += fp->have[ch];
+	}
+	fp->res_ch = malloc(sizeof(int) * (size_t)(n + 1));
+	fp->res_k = malloc(sizeof(int) * (size_t)(n + 1));
+	fp->res_w = malloc(sizeof(double) * (size_t)(n + 1));
+	if (!fp->res_ch || !fp->res_k || !fp->res_w)
+		return bd_fail(err, BD_ERR_NOMEM, "out of memory");
+	fp->nres = 0;
+	for (ch = 0; ch < CH_COUNT; ch++) {
+		if (!fp->have[ch])
+			continue;
+		if (fp->objective == FIT_OBJ_GLOBAL) {
+			fp->res_ch[fp->nres] = ch;
+			fp->res_k[fp->nres] = -1;
+			fp->res_w[fp->nres++] = 1.0 / fp->jstar[ch];
+			continue;
+		}
+		for (k = 0; k < t->n; k++) {
+			double w = 1.0;
+
+			if (isnan(t->val[ch][k]))
+				continue;
+			if (fp->objective == FIT_OBJ_WEIGHTED) {
+				double sd = t->sd[ch][k];
+				if (!(sd > 0.0))
+					continue;
+				w = 1.0 / sd;
+			}
+			fp->res_ch[fp->nres] = ch;
+			fp->res_k[fp->nres] = k;
+			fp->res_w[fp->nres++] = w;
+		}
+	}
+	return BD_OK;
+}
+
+int
+fitprob_init(fitprob *fp, const model *m, const table *t, int constraint,
+    int objective, int channel, const double *jstar, bd_error *err)
+{
+	int ch, i, nf, rc, any = 0;
+	size_t np;
+
+	memset(fp, 0, sizeof *fp);
+	fp->m = m;
+	fp->t = t;
+	fp->constraint = constraint;
+	fp->objective = objective;
+	fp->channel = channel;
+	if (t == NULL || t->n == 0)
+		return bd_fail(err, BD_ERR_NODATA, "no data loaded");
+	for (ch = 0; ch < CH_COUNT; ch++) {
+		fp->jstar[ch] = jstar ? jstar[ch] : 0.0;
+		fp->have[ch] = table_count(t, ch) > 0 &&
+		    (objective != FIT_OBJ_CHANNEL || ch == channel);
+		any |= fp->have[ch];
+	}
+	if (!any)
+		return bd_fail(err, BD_ERR_NODATA, objective == FIT_OBJ_CHANNEL
+		    ? "no data for %s" : "the data has no channel%s",
+		    objective == FIT_OBJ_CHANNEL ? channel_name(channel) : "");
+	np = (size_t)m->np;
+	nf = t->n;
+#ifdef _OPENMP
+	fp->nthreads = omp_get_max_threads();
+#else
+	fp->nthreads = 1;
+#endif
+	fp->var = calloc(np, sizeof *fp->var);
+	fp->lo = calloc(np, sizeof *fp->lo);
+	fp->hi = calloc(np, sizeof *fp->hi);
+	fp->logscale = calloc(np, sizeof *fp->logscale);
+	fp->p0 = calloc(np, sizeof *fp->p0);
+	fp->mat_base = calloc(2 * (size_t)m->nconn + 1, sizeof *fp->mat_base);
+	fp->mat_L = calloc(18 * (size_t)m->nconn + 1, sizeof *fp->mat_L);
+	fp->ws = calloc((size_t)fp->nthreads, sizeof *fp->ws);
+	fp->scratch_p = calloc(np * (size_t)fp->nthreads, sizeof(double));
+	fp->scratch_out = calloc((size_t)(CH_COUNT * nf * fp->nthreads),
+	    sizeof(double));
+	fp->scratch_L = calloc((18 * (size_t)m->nconn + 1) *
+	    (size_t)fp->nthreads, sizeof(double));
+	fp->jac_full = calloc((size_t)(CH_COUNT * nf) * np, sizeof(double));
+	if (!fp->var || !fp->lo || !fp->hi || !fp->logscale || !fp->p0 ||
+	    !fp->mat_base || !fp->mat_L || !fp->ws || !fp->scratch_p ||
+	    !fp->scratch_out || !fp->scratch_L || !fp->jac_full) {
+		fitprob_free(fp);
+		return bd_fail(err, BD_ERR_NOMEM, "out of memory");
+	}
+	for (i = 0; i < fp->nthreads; i++)
+		if ((fp->ws[i] = response_alloc(m, nf)) == NULL) {
+			fitprob_free(fp);
+			return bd_fail(err, BD_ERR_NOMEM, "out of memory");
+		}
+	model_get_values(m, fp->p0);
+	if (constraint == FIT_SYMMETRIC)
+		/* Free pairs start from their mean. */
+		for (i = 0; i < m->np; i++) {
+			const model_param *p = &m->par[i];
+			if (is_matrix_kind(p->kind) && p->row < p->col &&
+			    !p->frozen) {
+				int q = matrix_base(m, i) + 3 * p->col + p->row;
+				fp->p0[i] = fp->p0[q] = 0.5 * (fp->p0[i] +
+				    fp->p0[q]);
+			}
+		}
+	setup_vars(fp);
+	if (fp->n == 0) {
+		fitprob_free(fp);
+		return bd_fail(err, BD_ERR_INVAL, "no free parameters "
+		    "(see 'thaw')");
+	}
+	rc = setup_residuals(fp, err);
+	if (rc != BD_OK) {
+		fitprob_free(fp);
+		return rc;
+	}
+	return BD_OK;
+}
+
+void
+fitprob_free(fitprob *fp)
+{
+	int i;
+
+	if (fp->ws)
+		for (i = 0; i < fp->nthreads; i++)
+			response_free(fp->ws[i]);
+	free(fp->ws);
+	free(fp->var);
+	free(fp->lo);
+	free(fp->hi);
+	free(fp->logscale);
+	free(fp->p0);
+	free(fp->mat_base);
+	free(fp->mat_L);
+	free(fp->res_ch);
+	free(fp->res_k);
+	free(fp->res_w);
+	free(fp->scratch_p);
+	free(fp->scratch_out);
+	free(fp->scratch_L);
+	free(fp->jac_full);
+	memset(fp, 0, sizeof *fp);
+}
+
+void
+fitprob_start(const fitprob *fp, double *x)
+{
+	int i;
+
+	for (i = 0; i < fp->n; i++) {
+		const fitvar *v = &fp->var[i];
+
+		if (v->kind == 2)
+			x[i] = fp->mat_L[9 * v->mat + 3 * v->a + v->b];
+		else
+			x[i] = fp->p0[v->p];
+		if (x[i] < fp->lo[i])
+			x[i] = fp->lo[i];
+		if (x[i] > fp->hi[i])
+			x[i] = fp->hi[i];
+	}
+}
+
+/* Expands x into p, leaving the current L matrices in L (nmat * 9). */
+static void
+expand_L(const fitprob *fp, const double *x, double *p, double *L)
+{
+	int i, mat, r, c, k;
+
+	memcpy(p, fp->p0, sizeof *p * (size_t)fp->m->np);
+	if (fp->nmat)
+		memcpy(L, fp->mat_L, sizeof *L * 9 * (size_t)fp->nmat);
+	for (i = 0; i < fp->n; i++) {
+		const fitvar *v = &fp->var[i];
+
+		if (v->kind == 0)
+			p[v->p] = x[i];
+		else if (v->kind == 1)
+			p[v->p] = p[v->q] = x[i];
+		else
+			L[9 * v->mat + 3 * v->a + v->b] = x[i];
+	}
+	for (mat = 0; mat < fp->nmat; mat++) {
+		const double *l = L + 9 * mat;
+		double *K = p + fp->mat_base[mat];
+
+		for (r = 0; r < 3; r++)
+			for (c = 0; c < 3; c++) {
+				double sum = 0.0;
+				for (k = 0; k <= (r < c ? r : c); k++)
+					sum += l[3 * r + k] * l[3 * c + k];
+				K[3 * r + c] = sum;
+			}
+	}
+}
+
+void
+fitprob_expand(const fitprob *fp, const double *x, double *p)
+{
+	double L[18 * MODEL_MAX_CONN];
+
+	expand_L(fp, x, p, L);
+}
+
+/* J per channel from the moduli in out (CH_COUNT * nf). */
+static void
+channel_errors(const fitprob *fp, const double *out, double *J)
+{
+	const table *t = fp->t;
+	int ch, k, nf = t->n;
+
+	for (ch = 0; ch < CH_COUNT; ch++) {
+		J[ch] = 0.0;
+		if (!fp->have[ch])
+			continue;
+		for (k = 0; k < nf; k++) {
+			double y = t->val[ch][k], d;
+			if (isnan(y))
+				continue;
+			d = out[ch * nf + k] - y;
+			if (fp->objective == FIT_OBJ_WEIGHTED) {
+				double sd = t->sd[ch][k];
+				if (!(sd > 0.0))
+					continue;
+				d /= sd;
+			}
+			J[ch] += d * d;
+		}
+	}
+}
+
+double
+fitprob_value(fitprob *fp, const double *x, int thread,
+    objective_result *r)
+{
+	const int nf = fp->t->n;
+	double *p = fp->scratch_p + (size_t)thread * (size_t)fp->m->np;
+	double *out = fp->scratch_out + (size_t)thread * CH_COUNT * nf;
+	double *L = fp->scratch_L + (size_t)thread * (18 * (size_t)fp->m->nconn + 1);
+	double J[CH_COUNT], value = 0.0;
+	int ch, rc;
+
+	expand_L(fp, x, p, L);
+	rc = response_eval(fp->m, p, fp->t->freq, nf, out, fp->ws[thread]);
+	if (rc != BD_OK)
+		return HUGE_VAL;
+	channel_errors(fp, out, J);
+	for (ch = 0; ch < CH_COUNT; ch++) {
+		if (!fp->have[ch])
+			continue;
+		if (fp->objective == FIT_OBJ_GLOBAL) {
+			double g = (J[ch] - fp->jstar[ch]) / fp->jstar[ch];
+			value += g * g;
+		} else
+			value += J[ch];
+	}
+	if (r != NULL) {
+		for (ch = 0; ch < CH_COUNT; ch++) {
+			r->have[ch] = fp->have[ch];
+			r->J[ch] = J[ch];
+		}
+		r->total = fp->objective == FIT_OBJ_GLOBAL ? 0.0 : value;
+		if (fp->objective == FIT_OBJ_GLOBAL)
+			for (ch = 0; ch < CH_COUNT; ch++)
+				r->total += J[ch];
+		r->global = objective_global(fp->have, J, fp->jstar);
+	}
+	return isfinite(value) ? value : HUGE_VAL;
+}
+
+/* d(row of the full Jacobian)/d x_v under the variable's mapping. */
+static double
+chain(const fitprob *fp, const double *jrow, const double *L, int v)
+{
+	const fitvar *fv = &fp->var[v];
+	const double *l;
+	int base, a, b, k;
+	double d = 0.0;
+
+	if (fv->kind == 0)
+		return jrow[fv->p];
+	if (fv->kind == 1)
+		return jrow[fv->p] + jrow[fv->q];
+	/* dK_rc/dL_ab = delta_ra L_cb + delta_ca L_rb */
+	base = fp->mat_base[fv->mat];
+	l = L + 9 * fv->mat;
+	a = fv->a;
+	b = fv->b;
+	for (k = 0; k < 3; k++)
+		d += jrow[base + 3 * a + k] * l[3 * k + b] +
+		    jrow[base + 3 * k + a] * l[3 * k + b];
+	return d;
+}
+
+int
+fitprob_residuals(fitprob *fp, const double *x, double *res, double *jac)
+{
+	const table *t = fp->t;
+	const int nf = t->n, np = fp->m->np;
+	double *p = fp->scratch_p, *out = fp->scratch_out, *L = fp->scratch_L;
+	int i, v, rc, ch;
+
+	expand_L(fp, x, p, L);
+	rc = jac ? response_jacobian(fp->m, p, t->freq, nf, out, fp->jac_full,
+	    fp->ws[0]) : response_eval(fp->m, p, t->freq, nf, out, fp->ws[0]);
+	if (rc != BD_OK)
+		return -1;
+	if (fp->objective == FIT_OBJ_GLOBAL) {
+		double J[CH_COUNT];
+
+		channel_errors(fp, out, J);
+		for (i = 0; i < fp->nres; i++) {
+			ch = fp->res_ch[i];
+			res[i] = (J[ch] - fp->jstar[ch]) * fp->res_w[i];
+			if (jac == NULL)
+				continue;
+			for (v = 0; v < fp->n; v++) {
+				double d = 0.0;
+				int k;
+				for (k = 0; k < nf; k++) {
+					double y = t->val[ch][k];
+					if (isnan(y))
+						continue;
+					d += 2.0 * (out[ch * nf + k] - y) *
+					    chain(fp, fp->jac_full +
+					    (size_t)(ch * nf + k) * np, L, v);
+				}
+				jac[(size_t)i * fp->n + v] = d * fp->res_w[i];
+			}
+		}
+	} else
+		for (i = 0; i < fp->nres; i++) {
+			int row = fp->res_ch[i] * nf + fp->res_k[i];
+			double y = t->val[fp->res_ch[i]][fp->res_k[i]];
+
+			res[i] = (out[row] - y) * fp->res_w[i];
+			if (jac == NULL)
+				continue;
+			for (v = 0; v < fp->n; v++)
+				jac[(size_t)i * fp->n + v] = fp->res_w[i] *
+				    chain(fp, fp->jac_full + (size_t)row * np,
+				    L, v);
+		}
+	for (i = 0; i < fp->nres; i++)
+		if (!isfinite(res[i]))
+			return -1;
+	return 0;
+}
+
+char *
+fitprob_var_name(const fitprob *fp, int i, char *buf, size_t size)
+{
+	const fitvar *v = &fp->var[i];
+	char a[64], b[64];
+
+	if (v->kind == 0)
+		model_param_name(fp->m, v->p, buf, size);
+	else if (v->kind == 1)
+		snprintf(buf, size, "%s=%s", model_param_name(fp->m, v->p, a,
+		    sizeof a), model_param_name(fp->m, v->q, b, sizeof b));
+	else {
+		const model_param *p = &fp->m->par[fp->mat_base[v->mat]];
+		snprintf(buf, size, "L(%c%d)[%c,%c]", p->kind == PAR_K ? 'K' :
+		    'C', p->owner + 1, axis_letter[v->a], axis_letter[v->b]);
+	}
+	return buf;
+}

@@ -1,0 +1,102 @@
+/* fitprob.h - a fitting problem: which numbers move, and what they cost.
+ *
+ * The optimisers (ga.h, refine.h) see a vector x of n free variables.  A
+ * fitprob maps x to the model's full parameter vector p under a
+ * constraint, and p to residuals and objective values against a table:
+ *
+ *   FIT_FREE       each free parameter is one variable;
+ *   FIT_SYMMETRIC  K[r,c] and K[c,r] are tied (and C likewise): the entry
+ *                  with r < c carries the pair, and its flags govern;
+ *   FIT_PSD        each K and C is L L^T with L lower triangular, so every
+ *                  fit is passive and, with positive masses, stable.  An
+ *                  L entry is free when the K (or C) entries it touches
+ *                  are; frozen off-diagonal entries stay zero.
+ *
+ * Objectives: FIT_OBJ_SUM is the plain sum of J_i (eqs. 16-21), with one
+ * residual per measured value; FIT_OBJ_WEIGHTED weights each residual by
+ * 1/sd; FIT_OBJ_GLOBAL is eq. 22, with one residual (J_i - J_i*)/J_i* per
+ * channel; FIT_OBJ_CHANNEL is one channel's J_i alone (used to find J_i*).
+ *
+ * A fitprob keeps one response workspace per thread, so value() may be
+ * called from several OpenMP threads at once with distinct thread
+ * numbers. */
+#ifndef BIODYN_FITPROB_H
+#define BIODYN_FITPROB_H
+
+#include "model.h"
+#include "objective.h"
+#include "response.h"
+#include "table.h"
+
+enum fit_constraint { FIT_FREE, FIT_SYMMETRIC, FIT_PSD };
+enum fit_objective { FIT_OBJ_SUM, FIT_OBJ_WEIGHTED, FIT_OBJ_GLOBAL,
+	FIT_OBJ_CHANNEL };
+
+/* How a variable maps onto the parameters. */
+typedef struct fitvar {
+	int kind;	/* 0 plain, 1 symmetric pair, 2 L entry */
+	int p, q;	/* plain: p; pair: p (r<c) and q (c<r) */
+	int mat;	/* L entry: which PSD matrix (index into mat_base) */
+	int a, b;	/* L entry: row a >= column b */
+} fitvar;
+
+typedef struct fitprob {
+	const model *m;
+	const table *t;
+	int constraint;		/* enum fit_constraint */
+	int objective;		/* enum fit_objective */
+	int channel;		/* for FIT_OBJ_CHANNEL */
+	double jstar[CH_COUNT];
+	int have[CH_COUNT];	/* channels with data */
+	int n;			/* variables */
+	fitvar *var;
+	double *lo, *hi;	/* variable bounds */
+	int *logscale;		/* 1 when a variable spans decades */
+	double *p0;		/* parameter values with the frozen ones */
+	int nmat;		/* FIT_PSD: matrices written as L L^T */
+	int *mat_base;		/* their [x,x] parameter index */
+	double *mat_L;		/* their starting L, 9 each, row-major */
+	int nres;		/* residuals */
+	int *res_ch, *res_k;	/* per residual: channel and row (sum/weighted) */
+	double *res_w;		/* per residual: weight */
+	int nthreads;
+	response_ws **ws;	/* one per thread */
+	double *scratch_p;	/* per thread: np */
+	double *scratch_out;	/* per thread: CH_COUNT * nf */
+	double *jac_full;	/* (CH_COUNT nf) x np, for residuals() */
+	double *scratch_L;	/* per thread: nmat * 9 */
+} fitprob;
+
+/* Sets up the problem for m's free parameters against t.  jstar is
+ * needed for FIT_OBJ_GLOBAL (every channel present must have J_i* > 0).
+ * Returns BD_OK, BD_ERR_NODATA (no data for the objective), BD_ERR_INVAL
+ * (nothing free; weighted without sd), BD_ERR_NOMEM.  m and t must
+ * outlive the problem. */
+int fitprob_init(fitprob *fp, const model *m, const table *t,
+    int constraint, int objective, int channel, const double *jstar,
+    bd_error *err);
+void fitprob_free(fitprob *fp);
+
+/* The variables that represent m's current values (n doubles).  Under
+ * FIT_PSD a matrix that is not positive definite is replaced by the
+ * nearest one found by shifting its diagonal. */
+void fitprob_start(const fitprob *fp, double *x);
+
+/* Full parameter vector for x (m->np doubles). */
+void fitprob_expand(const fitprob *fp, const double *x, double *p);
+
+/* Objective value at x, using thread's workspace; fills r when not NULL
+ * (J per channel of the expanded model).  HUGE_VAL when the model cannot
+ * be evaluated there. */
+double fitprob_value(fitprob *fp, const double *x, int thread,
+    objective_result *r);
+
+/* Residuals (nres) and, when jac is not NULL, their Jacobian (nres x n,
+ * row-major) at x.  Returns 0, or -1 when the model is singular there.
+ * Not thread-safe (uses thread 0's workspace and one Jacobian buffer). */
+int fitprob_residuals(fitprob *fp, const double *x, double *r, double *jac);
+
+/* Name of variable i ("K2[x,z]", "K2[x,z]=K2[z,x]", "L(K2)[z,x]"). */
+char *fitprob_var_name(const fitprob *fp, int i, char *buf, size_t size);
+
+#endif
