@@ -1,0 +1,112 @@
+/* plot.h - publication figures through gnuplot.
+ *
+ * The caller describes a figure (a grid of panels, each with labelled axes
+ * and series of points or curves) and plot_render() turns it into a PNG,
+ * PDF or SVG file by running gnuplot as a child process.  The module knows
+ * nothing about the model: it draws numbers it is given.
+ *
+ * All strings the caller gives (titles, labels, legend entries, notes,
+ * file names) are passed to gnuplot as quoted strings and printed
+ * literally (no enhanced-text markup).  Strings with control characters,
+ * newlines included, are refused.  The caller keeps ownership of every
+ * string and array; plot_render() only reads them. */
+#ifndef BIODYN_PLOT_H
+#define BIODYN_PLOT_H
+
+#include "status.h"
+
+/* How a series is drawn. */
+enum plot_style {
+	PLOT_LINES,		/* a model curve: coloured line, own dash type */
+	PLOT_POINTS,		/* measured data: black open markers */
+	PLOT_ERRORBARS,		/* measured data with err[] = sd: markers, bars */
+	PLOT_IMPULSES		/* residuals: bars from zero, zero line drawn */
+};
+
+/* Where a panel's legend goes. */
+enum plot_key {
+	PLOT_KEY_TOP_RIGHT,	/* the default */
+	PLOT_KEY_TOP_LEFT,
+	PLOT_KEY_BOTTOM_RIGHT,
+	PLOT_KEY_BOTTOM_LEFT,
+	PLOT_KEY_NONE
+};
+
+/* Units of plot_options.width/height for PDF and SVG. */
+enum plot_unit {
+	PLOT_INCH,
+	PLOT_CM
+};
+
+typedef struct plot_series {
+	const char *title;	/* legend entry; NULL or "" for none */
+	enum plot_style style;
+	int n;			/* points; a series with n == 0 is left out */
+	const double *x;	/* n values */
+	const double *y;	/* n values; NAN leaves a gap */
+	const double *err;	/* n values, PLOT_ERRORBARS only */
+} plot_series;
+
+typedef struct plot_panel {
+	const char *title;	/* above the panel; NULL for none */
+	const char *xlabel;	/* with units: "Frequency (Hz)" */
+	const char *ylabel;	/* with units: "STHT (-)" */
+	const char *note;	/* text inside the panel, or NULL */
+	int xlog, ylog;		/* non-zero for a logarithmic axis */
+	int has_xrange, has_yrange;	/* non-zero: use the limits below */
+	double xmin, xmax, ymin, ymax;
+	enum plot_key key;
+	const plot_series *series;
+	int nseries;
+} plot_panel;
+
+/* rows x cols panels, filled row by row; npanels <= rows * cols. */
+typedef struct plot_figure {
+	const char *title;	/* over the whole figure, or NULL */
+	int rows, cols;
+	const plot_panel *panels;
+	int npanels;
+} plot_figure;
+
+/* Output options.  width and height are pixels for PNG and inches or
+ * centimetres (unit) for PDF and SVG; 0 picks a size for the layout: one
+ * journal column (3.5 x 2.6 in, or 1050 x 780 px) for a single panel and
+ * a full page width (7 in) for a grid.  An SVG is written with 72 units an
+ * inch, so its text keeps the same size against the figure as in the PDF.
+ * fontsize is in points at the printed size; a PNG is drawn as if printed
+ * at dpi pixels an inch, so the same options give the same look in every
+ * format.  linewidth scales every line.  keep, when non-zero, also writes
+ * FIGURE.gp and FIGURE.dat beside FIGURE.ext: a standalone script and its
+ * data that reproduce the figure when gnuplot runs FIGURE.gp in that
+ * directory. */
+typedef struct plot_options {
+	double width, height;
+	enum plot_unit unit;
+	double dpi;
+	const char *font;
+	double fontsize;
+	double linewidth;
+	int keep;
+} plot_options;
+
+/* Returns the defaults: size 0 (by layout), inches, 300 dpi, DejaVu Sans
+ * at 9 pt, line width 1, keep off. */
+plot_options plot_default_options(void);
+
+/* The gnuplot program to run: $BIODYN_GNUPLOT when set and not empty,
+ * else "gnuplot" (looked up on PATH).  The string is not to be freed. */
+const char *plot_gnuplot_program(void);
+
+/* Draws fig into outfile, whose extension picks the format: .png
+ * (pngcairo), .pdf (pdfcairo) or .svg.  The file appears only when
+ * gnuplot succeeded; before that gnuplot writes to a temporary file in the
+ * same directory, removed on failure.  With o->keep, FIGURE.gp and
+ * FIGURE.dat are written the same way.  o may be NULL for the defaults.
+ * Returns BD_OK; BD_ERR_INVAL for a bad figure, string or extension;
+ * BD_ERR_IO when a file cannot be written; BD_ERR_UNSUPPORTED when gnuplot
+ * is missing or lacks the cairo terminals; BD_ERR_SOLVER when gnuplot
+ * fails, with the first lines it printed in err.  Never prints. */
+int plot_render(const plot_figure *fig, const plot_options *o,
+    const char *outfile, bd_error *err);
+
+#endif

@@ -1,0 +1,1077 @@
+/* plot_gnuplot.c - draws plot.h figures by running gnuplot.
+ *
+ * The whole figure (data as inline data blocks, then the commands) is one
+ * script fed to gnuplot's standard input through a pipe; gnuplot's
+ * standard output and error come back through a second pipe and give the
+ * error message when it fails.  gnuplot is started with posix_spawnp, never
+ * through a shell.  Every caller string reaches gnuplot as a single-quoted
+ * string, where only '' is special, and every file name gets a "./" in
+ * front when relative, so that gnuplot never reads a name as a pipe
+ * ("<cmd", "|cmd") or a pseudo-file ("-", "+"). */
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "plot.h"
+#include "util.h"
+
+extern char **environ;
+
+enum fmt { FMT_PNG, FMT_PDF, FMT_SVG };
+
+static const char *const fmt_ext[] = { ".png", ".pdf", ".svg" };
+
+#define NOT_FOUND_HINT "gnuplot not found (install the Debian package " \
+	"gnuplot-nox, or set BIODYN_GNUPLOT)"
+#define NO_CAIRO_HINT "this gnuplot has no cairo terminals (install the " \
+	"Debian package gnuplot-nox, or gnuplot-qt / gnuplot-x11, which " \
+	"also have cairo)"
+
+/* Model curves: colour-blind safe colours (Okabe and Ito), each with its
+ * own dash type so that a greyscale print still tells them apart. */
+static const char *const model_colour[] = {
+	"#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9"
+};
+#define NMODEL_STYLES 6
+/* Measured data: black open circle, square, triangle, diamond. */
+static const int measured_pt[] = { 6, 4, 8, 12 };
+#define NMEASURED_STYLES 4
+
+/* The largest PNG side accepted, in pixels. */
+#define PNG_MAX 20000
+/* gnuplot's output kept for the error message, in bytes. */
+#define ERRTEXT_MAX 8192
+
+plot_options
+plot_default_options(void)
+{
+	plot_options o;
+
+	o.width = 0;
+	o.height = 0;
+	o.unit = PLOT_INCH;
+	o.dpi = 300;
+	o.font = "DejaVu Sans";
+	o.fontsize = 9;
+	o.linewidth = 1;
+	o.keep = 0;
+	return o;
+}
+
+const char *
+plot_gnuplot_program(void)
+{
+	const char *p = getenv("BIODYN_GNUPLOT");
+
+	return p != NULL && *p != '\0' ? p : "gnuplot";
+}
+
+/* Refuses a string with control characters (newlines included), which
+ * would end a gnuplot command in the middle of a string.  what names the
+ * string in the message.  NULL is accepted. */
+static int
+check_text(const char *s, const char *what, bd_error *err)
+{
+	const unsigned char *p;
+
+	if (s == NULL)
+		return BD_OK;
+	for (p = (const unsigned char *)s; *p; p++)
+		if (*p < 0x20 || *p == 0x7f)
+			return bd_fail(err, BD_ERR_INVAL, "%s contains a %s "
+			    "(not allowed in a plot): \"%.60s\"", what,
+			    *p == '\n' ? "newline" : "control character", s);
+	return BD_OK;
+}
+
+/* Writes prefix and s as one gnuplot single-quoted string: ' becomes ''.
+ * The prefix is ours and has no quote. */
+static void
+put_quoted_after(FILE *f, const char *prefix, const char *s)
+{
+	fprintf(f, "'%s", prefix);
+	for (; *s; s++) {
+		if (*s == '\'')
+			fputc('\'', f);
+		fputc(*s, f);
+	}
+	fputc('\'', f);
+}
+
+/* Writes s as a gnuplot single-quoted string. */
+static void
+put_quoted(FILE *f, const char *s)
+{
+	put_quoted_after(f, "", s);
+}
+
+/* Writes a file name as a quoted string that gnuplot opens as a plain
+ * file: a relative name gets "./" in front. */
+static void
+put_path(FILE *f, const char *path)
+{
+	put_quoted_after(f, path[0] == '/' ? "" : "./", path);
+}
+
+/* Finds the format from the extension of path.  Sets *fmt and returns
+ * BD_OK, or BD_ERR_INVAL naming the extension. */
+static int
+format_of(const char *path, enum fmt *fmt, bd_error *err)
+{
+	const char *slash = strrchr(path, '/');
+	const char *dot = strrchr(slash != NULL ? slash + 1 : path, '.');
+	int i;
+
+	if (dot == NULL || dot[1] == '\0')
+		return bd_fail(err, BD_ERR_INVAL, "%s: no file extension "
+		    "(use .png, .pdf or .svg)", path);
+	for (i = 0; i < 3; i++)
+		if (strcasecmp(dot, fmt_ext[i]) == 0) {
+			*fmt = (enum fmt)i;
+			return BD_OK;
+		}
+	return bd_fail(err, BD_ERR_INVAL, "%s: unknown extension '%s' "
+	    "(use .png, .pdf or .svg)", path, dot);
+}
+
+/* Points of s that can be drawn: finite, and positive on a log axis. */
+static int
+usable_points(const plot_series *s, int xlog, int ylog)
+{
+	int i, n = 0;
+
+	for (i = 0; i < s->n; i++)
+		if (isfinite(s->x[i]) && isfinite(s->y[i]) &&
+		    (!xlog || s->x[i] > 0) && (!ylog || s->y[i] > 0))
+			n++;
+	return n;
+}
+
+/* Checks an axis range given by the caller. */
+static int
+check_range(int has, int log, double lo, double hi, int panel,
+    const char *axis, bd_error *err)
+{
+	if (!has)
+		return BD_OK;
+	if (!isfinite(lo) || !isfinite(hi) || !(lo < hi) || (log && lo <= 0))
+		return bd_fail(err, BD_ERR_INVAL, "panel %d: bad %s range "
+		    "[%g, %g]", panel, axis, lo, hi);
+	return BD_OK;
+}
+
+/* Checks a whole figure: layout, strings, series, ranges. */
+static int
+check_figure(const plot_figure *fig, bd_error *err)
+{
+	int i, j, rc;
+	char what[64];
+
+	if (fig == NULL || fig->panels == NULL || fig->rows < 1 ||
+	    fig->cols < 1 || fig->rows > 10 || fig->cols > 10 ||
+	    fig->npanels < 1 || fig->npanels > fig->rows * fig->cols)
+		return bd_fail(err, BD_ERR_INVAL, "plot: a figure needs 1 to "
+		    "rows x cols panels on a grid of at most 10 x 10");
+	if ((rc = check_text(fig->title, "figure title", err)) != BD_OK)
+		return rc;
+	for (i = 0; i < fig->npanels; i++) {
+		const plot_panel *p = &fig->panels[i];
+
+		const char *text[] = { p->title, p->xlabel, p->ylabel,
+		    p->note };
+		static const char *const name[] = { "title", "x label",
+		    "y label", "note" };
+
+		for (j = 0; j < 4; j++) {
+			snprintf(what, sizeof what, "panel %d %s", i + 1,
+			    name[j]);
+			if ((rc = check_text(text[j], what, err)) != BD_OK)
+				return rc;
+		}
+		if ((rc = check_range(p->has_xrange, p->xlog, p->xmin,
+		    p->xmax, i + 1, "x", err)) != BD_OK ||
+		    (rc = check_range(p->has_yrange, p->ylog, p->ymin,
+		    p->ymax, i + 1, "y", err)) != BD_OK)
+			return rc;
+		if ((unsigned)p->key > PLOT_KEY_NONE || p->nseries < 0 ||
+		    (p->nseries > 0 && p->series == NULL))
+			return bd_fail(err, BD_ERR_INVAL, "panel %d: bad key "
+			    "or series list", i + 1);
+		for (j = 0; j < p->nseries; j++) {
+			const plot_series *s = &p->series[j];
+
+			snprintf(what, sizeof what, "panel %d series %d "
+			    "title", i + 1, j + 1);
+			if ((rc = check_text(s->title, what, err)) != BD_OK)
+				return rc;
+			if ((unsigned)s->style > PLOT_IMPULSES || s->n < 0 ||
+			    (s->n > 0 && (s->x == NULL || s->y == NULL)) ||
+			    (s->n > 0 && s->style == PLOT_ERRORBARS &&
+			    s->err == NULL))
+				return bd_fail(err, BD_ERR_INVAL, "panel %d "
+				    "series %d: bad style or missing data",
+				    i + 1, j + 1);
+		}
+	}
+	return BD_OK;
+}
+
+/* Checks the options and fills in the defaults they leave open. */
+static int
+check_options(const plot_options *o, bd_error *err)
+{
+	if (!isfinite(o->width) || !isfinite(o->height) || o->width < 0 ||
+	    o->height < 0 || !(o->dpi > 0 && o->dpi < 10000) ||
+	    !(o->fontsize > 0 && o->fontsize < 200) ||
+	    !(o->linewidth > 0 && o->linewidth < 100) ||
+	    (o->unit != PLOT_INCH && o->unit != PLOT_CM))
+		return bd_fail(err, BD_ERR_INVAL, "plot: bad size, dpi, font "
+		    "size or line width");
+	if (o->font == NULL || *o->font == '\0' ||
+	    strpbrk(o->font, ",'") != NULL ||
+	    check_text(o->font, "font", err) != BD_OK)
+		return bd_fail(err, BD_ERR_INVAL, "plot: bad font name (a "
+		    "family name without commas or control characters)");
+	return BD_OK;
+}
+
+/* The printed size of the figure in inches, and for a PNG its size in
+ * pixels (*px, *py). */
+static int
+figure_size(const plot_figure *fig, const plot_options *o, enum fmt fmt,
+    double *win, double *hin, long *px, long *py, bd_error *err)
+{
+	double cellw;
+
+	if (o->width > 0 && o->height > 0) {
+		if (fmt == FMT_PNG) {
+			*win = o->width / o->dpi;
+			*hin = o->height / o->dpi;
+		} else {
+			*win = o->unit == PLOT_CM ? o->width / 2.54 : o->width;
+			*hin = o->unit == PLOT_CM ? o->height / 2.54 :
+			    o->height;
+		}
+	} else if (o->width > 0 || o->height > 0) {
+		return bd_fail(err, BD_ERR_INVAL, "plot: give both width and "
+		    "height, or neither");
+	} else if (fig->rows == 1 && fig->cols == 1) {
+		*win = 3.5;	/* one journal column */
+		*hin = 2.6;
+	} else {
+		*win = fig->cols == 1 ? 3.5 : 7.0;	/* full page width */
+		cellw = *win / fig->cols;
+		*hin = fig->rows * cellw * 0.8;
+	}
+	*px = lround(fmt == FMT_PNG && o->width > 0 ? o->width :
+	    *win * o->dpi);
+	*py = lround(fmt == FMT_PNG && o->height > 0 ? o->height :
+	    *hin * o->dpi);
+	if (fmt == FMT_PNG && (*px < 16 || *py < 16 || *px > PNG_MAX ||
+	    *py > PNG_MAX))
+		return bd_fail(err, BD_ERR_INVAL, "plot: PNG size %ldx%ld "
+		    "outside 16..%d pixels", *px, *py, PNG_MAX);
+	if (*win < 0.5 || *hin < 0.5 || *win > 100 || *hin > 100)
+		return bd_fail(err, BD_ERR_INVAL, "plot: figure size %.2gx%.2g "
+		    "in outside 0.5..100 in", *win, *hin);
+	return BD_OK;
+}
+
+/* Everything the script writer needs besides the figure. */
+typedef struct script_ctx {
+	const plot_figure *fig;
+	const plot_options *o;
+	enum fmt fmt;
+	double win, hin;	/* printed size, inches */
+	long px, py;		/* PNG size, pixels */
+	const char *output;	/* file gnuplot writes */
+	const char *datafile;	/* NULL: inline data blocks */
+} script_ctx;
+
+/* Writes one series' points, one "x y [err]" line each. */
+static void
+put_points(FILE *f, const plot_series *s)
+{
+	int i;
+
+	for (i = 0; i < s->n; i++) {
+		if (isfinite(s->x[i]) && isfinite(s->y[i]))
+			fprintf(f, "%.10g\t%.10g", s->x[i], s->y[i]);
+		else
+			fprintf(f, "%.10g\tNaN", s->x[i]);
+		if (s->style == PLOT_ERRORBARS)
+			fprintf(f, isfinite(s->err[i]) ? "\t%.10g" : "\tNaN",
+			    s->err[i]);
+		fputc('\n', f);
+	}
+}
+
+/* Writes the data of every drawn series, either as inline data blocks
+ * ($p<panel>s<series>) or as the blocks of a data file, separated by two
+ * blank lines, in the order plot_series appear (gnuplot's "index"). */
+static void
+put_data(FILE *f, const plot_figure *fig, int inline_blocks)
+{
+	int i, j, k = 0;
+
+	for (i = 0; i < fig->npanels; i++) {
+		const plot_panel *p = &fig->panels[i];
+
+		for (j = 0; j < p->nseries; j++) {
+			const plot_series *s = &p->series[j];
+
+			if (usable_points(s, p->xlog, p->ylog) == 0)
+				continue;
+			if (inline_blocks) {
+				fprintf(f, "$p%ds%d << EOD\n", i, j);
+				put_points(f, s);
+				fputs("EOD\n", f);
+			} else {
+				fprintf(f, "%s# index %d: panel %d, series %d"
+				    " '%s': x y%s\n", k ? "\n\n" : "", k,
+				    i + 1, j + 1, s->title ? s->title : "",
+				    s->style == PLOT_ERRORBARS ? " sd" : "");
+				put_points(f, s);
+			}
+			k++;
+		}
+	}
+}
+
+/* Writes the terminal and the figure-wide look. */
+static void
+put_setup(FILE *f, const script_ctx *c)
+{
+	const plot_options *o = c->o;
+	double scale = c->fmt == FMT_PNG ? o->dpi / 96.0 : 1.0;
+	int i;
+
+	fputs("set encoding utf8\n", f);
+	switch (c->fmt) {
+	case FMT_PNG:
+		/* pngcairo draws 1 pt of text as 1/96 in and a line of
+		 * width 1 as 1 pixel; pdfcairo's line of width 1 is 0.5 pt. */
+		fprintf(f, "set terminal pngcairo size %ld,%ld noenhanced "
+		    "background '#ffffff' fontscale %.4g linewidth %.4g "
+		    "pointscale %.4g dashlength 1 font ", c->px, c->py, scale,
+		    o->dpi / 144.0 * o->linewidth, scale);
+		break;
+	case FMT_PDF:
+		fprintf(f, "set terminal pdfcairo size %.4gin,%.4gin "
+		    "noenhanced fontscale 1 linewidth %.4g dashlength 1 "
+		    "font ", c->win, c->hin, o->linewidth);
+		break;
+	case FMT_SVG:
+		/* 72 units an inch: text in points keeps its size. */
+		fprintf(f, "set terminal svg size %ld,%ld fixed noenhanced "
+		    "background '#ffffff' linewidth %.4g dashlength 1 font ",
+		    lround(c->win * 72), lround(c->hin * 72), o->linewidth);
+		break;
+	}
+	fprintf(f, "'%s,%.3g'\n", o->font, o->fontsize);	/* no ' in it */
+	fputs("set output ", f);
+	put_path(f, c->output);
+	fputc('\n', f);
+
+	fputs("set border 3 back lw 1 lc rgb '#000000'\n"
+	    "set tics nomirror out scale 0.5 textcolor rgb '#000000'\n"
+	    "set style line 100 lc rgb '#d9d9d9' lw 1 dt 1\n"
+	    "set grid back ls 100\n"
+	    "set bars small\n"
+	    "set samples 500\n", f);
+	for (i = 0; i < NMODEL_STYLES; i++)
+		fprintf(f, "set style line %d lc rgb '%s' lw 2 dt %d\n",
+		    i + 1, model_colour[i], i + 1);
+	for (i = 0; i < NMEASURED_STYLES; i++)
+		fprintf(f, "set style line %d lc rgb '#000000' lw 0.8 pt %d "
+		    "ps 0.75\n", 11 + i, measured_pt[i]);
+	fputs("set style line 21 lc rgb '#555555' lw 1.5\n", f);
+}
+
+/* Margins of every panel, in inches, in units of the font's size, so
+ * that the plot areas of a grid line up. */
+typedef struct margins {
+	double left, right, bottom, top;	/* around each plot area */
+	double ftop;		/* more at the top for the figure title */
+	double plot_h;		/* height of one plot area */
+} margins;
+
+static margins
+layout_margins(const script_ctx *c)
+{
+	const plot_figure *fig = c->fig;
+	double h = c->o->fontsize / 72.0;	/* a line of text, inches */
+	margins m = { 5.4 * h, 1.5 * h, 3.8 * h, 0.8 * h, 0, 0 };
+	int i;
+
+	for (i = 0; i < fig->npanels; i++)
+		if (fig->panels[i].title != NULL && *fig->panels[i].title) {
+			m.top += 1.9 * h;
+			break;
+		}
+	if (fig->title != NULL && *fig->title)
+		m.ftop = 1.8 * h;
+	m.plot_h = (c->hin - m.ftop - fig->rows * (m.top + m.bottom)) /
+	    fig->rows;
+	return m;
+}
+
+/* Writes the multiplot layout. */
+static void
+put_layout(FILE *f, const script_ctx *c)
+{
+	margins m = layout_margins(c);
+
+	fprintf(f, "set multiplot layout %d,%d rowsfirst", c->fig->rows,
+	    c->fig->cols);
+	if (m.ftop > 0) {
+		fputs(" title ", f);
+		put_quoted(f, c->fig->title);
+		fprintf(f, " font ',%.3g'", c->o->fontsize + 1);
+	}
+	fprintf(f, " margins %.4f,%.4f,%.4f,%.4f spacing %.4f,%.4f\n",
+	    m.left / c->win, 1 - m.right / c->win, m.bottom / c->hin,
+	    1 - (m.top + m.ftop) / c->hin, (m.left + m.right) / c->win,
+	    (m.bottom + m.top) / c->hin);
+}
+
+/* Writes tics at 1, 2 and 5 times the powers of ten over [lo, hi] with
+ * minor tics between, for a log axis. */
+static void
+put_log_tics(FILE *f, const char *axis, double lo, double hi)
+{
+	static const int major[] = { 1, 2, 5 };
+	int k, m, k0, k1, first = 1;
+
+	k0 = lo > 0 ? (int)floor(log10(lo)) : 0;
+	k1 = hi > 0 ? (int)ceil(log10(hi)) : 0;
+	if (!(lo > 0) || !(hi > lo) || k1 - k0 > 6) {
+		/* no usable span, or too many decades for 1-2-5 labels */
+		fprintf(f, "set %stics autofreq\nset m%stics 10\n", axis,
+		    axis);
+		return;
+	}
+	fprintf(f, "set %stics (", axis);
+	for (k = k0; k <= k1; k++)
+		for (m = 1; m <= 9; m++) {
+			double v = m * pow(10, k);
+			int is_major = m == major[0] || m == major[1] ||
+			    m == major[2];
+
+			if (v < lo * 0.999 || v > hi * 1.001)
+				continue;
+			if (is_major)
+				fprintf(f, "%s'%g' %g", first ? "" : ", ", v, v);
+			else
+				fprintf(f, "%s'' %g 1", first ? "" : ", ", v);
+			first = 0;
+		}
+	fprintf(f, ")\nset m%stics default\n", axis);
+}
+
+/* A tic step of 1, 2 or 5 times a power of ten giving about five tics
+ * over span; gnuplot's own choice crowds small panels. */
+static double
+nice_step(double span)
+{
+	double raw = span / 5, p = pow(10, floor(log10(raw))), m = raw / p;
+
+	return (m < 1.5 ? 1 : m < 3 ? 2 : m < 7 ? 5 : 10) * p;
+}
+
+/* The span of the usable data of panel p on one axis (0 for x, 1 for
+ * y).  Returns 0 when there is none. */
+static int
+data_span(const plot_panel *p, int axis, double *lo, double *hi)
+{
+	int i, j, any = 0;
+
+	for (j = 0; j < p->nseries; j++) {
+		const plot_series *s = &p->series[j];
+
+		for (i = 0; i < s->n; i++) {
+			double x = s->x[i], y = s->y[i];
+			double v = axis ? y : x;
+
+			if (!isfinite(x) || !isfinite(y) ||
+			    (p->xlog && x <= 0) || (p->ylog && y <= 0))
+				continue;
+			if (!any || v < *lo)
+				*lo = v;
+			if (!any || v > *hi)
+				*hi = v;
+			any = 1;
+		}
+	}
+	return any;
+}
+
+/* Writes the settings of one axis of panel p. */
+static void
+put_axis(FILE *f, const plot_panel *p, int axis, int empty)
+{
+	const char *a = axis ? "y" : "x";
+	int log = axis ? p->ylog : p->xlog;
+	int has = axis ? p->has_yrange : p->has_xrange;
+	double lo = axis ? p->ymin : p->xmin, hi = axis ? p->ymax : p->xmax;
+	const char *label = axis ? p->ylabel : p->xlabel;
+
+	if (label != NULL && *label) {
+		fprintf(f, "set %slabel ", a);
+		put_quoted(f, label);
+		fputc('\n', f);
+	} else {
+		fprintf(f, "unset %slabel\n", a);
+	}
+	fprintf(f, "%s logscale %s\n", log ? "set" : "unset", a);
+	if (!has && empty) {	/* nothing to scale to: an empty frame */
+		lo = log ? 1 : 0;
+		hi = log ? 10 : 1;
+		has = 1;
+	} else if (!has && !data_span(p, axis, &lo, &hi)) {
+		lo = hi = 0;
+	} else if (!has && log && !axis && hi > lo) {
+		has = 1;	/* frequency: fit the data, not whole decades */
+	}
+	if (has)
+		fprintf(f, "set %srange [%.10g:%.10g]\n", a, lo, hi);
+	else
+		fprintf(f, "set autoscale %s%s\n", a, log ? "fix" : "");
+	if (log)
+		put_log_tics(f, a, lo, hi);
+	else if (hi > lo)
+		fprintf(f, "set %stics %.6g\nunset m%stics\n", a,
+		    nice_step(hi - lo), a);
+	else
+		fprintf(f, "set %stics autofreq\nunset m%stics\n", a, a);
+}
+
+/* Writes the "plot" command of panel i, or an empty frame when no series
+ * has data. */
+static void
+put_panel(FILE *f, const script_ctx *c, int i, int *block)
+{
+	static const char *const key_pos[] = {
+		"top right", "top left", "bottom right", "bottom left"
+	};
+	const plot_panel *p = &c->fig->panels[i];
+	int j, nmodel = 0, nmeasured = 0, drawn = 0, impulses = 0;
+	int titled = 0;
+
+	for (j = 0; j < p->nseries; j++)
+		if (usable_points(&p->series[j], p->xlog, p->ylog) > 0) {
+			drawn++;
+			if (p->series[j].title != NULL && *p->series[j].title)
+				titled++;
+			if (p->series[j].style == PLOT_IMPULSES)
+				impulses = 1;
+		}
+	fprintf(f, "\n# panel %d\n", i + 1);
+	if (p->title != NULL && *p->title) {
+		fputs("set title ", f);
+		put_quoted(f, p->title);
+		fputc('\n', f);
+	} else {
+		fputs("unset title\n", f);
+	}
+	put_axis(f, p, 0, drawn == 0);
+	put_axis(f, p, 1, drawn == 0);
+	fputs("set offsets 0, 0, 0, 0\n", f);
+	if (p->key == PLOT_KEY_NONE || titled == 0) {
+		fputs("unset key\n", f);
+	} else {
+		fprintf(f, "set key %s nobox noopaque samplen 2.5 spacing 1 "
+		    "reverse Left font ',%.3g'\n", key_pos[p->key],
+		    c->o->fontsize - 1);
+		/* Head room for the legend, so it does not sit on the data
+		 * when the range is the caller's to scale. */
+		if (!p->has_yrange && drawn > 0) {
+			margins m = layout_margins(c);
+			double room = (titled + 0.8) * c->o->fontsize /
+			    72.0 / m.plot_h;
+
+			if (room > 0.5)
+				room = 0.5;
+			fprintf(f, "set offsets 0, 0, %s%.3f, %s%.3f\n",
+			    p->key <= PLOT_KEY_TOP_LEFT ? "graph " : "",
+			    p->key <= PLOT_KEY_TOP_LEFT ? room : 0,
+			    p->key > PLOT_KEY_TOP_LEFT ? "graph " : "",
+			    p->key > PLOT_KEY_TOP_LEFT ? room : 0);
+		}
+	}
+	fputs("unset label\n", f);
+	if (p->note != NULL && *p->note) {
+		fputs("set label 1 ", f);
+		put_quoted(f, p->note);
+		fputs(" at graph 0.04,0.08 left front textcolor rgb "
+		    "'#444444'\n", f);
+	}
+	if (impulses)
+		fputs("set xzeroaxis lt -1 lw 0.8\n", f);
+	else
+		fputs("unset xzeroaxis\n", f);
+	if (drawn == 0) {
+		fputs("plot NaN notitle\n", f);
+		return;
+	}
+	fputs("plot ", f);
+	for (j = 0; j < p->nseries; j++) {
+		const plot_series *s = &p->series[j];
+
+		if (usable_points(s, p->xlog, p->ylog) == 0)
+			continue;
+		if (c->datafile == NULL)
+			fprintf(f, "$p%ds%d", i, j);
+		else {
+			put_path(f, c->datafile);
+			fprintf(f, " index %d", *block);
+		}
+		(*block)++;
+		switch (s->style) {
+		case PLOT_LINES:
+			fprintf(f, " using 1:2 with lines ls %d",
+			    1 + nmodel++ % NMODEL_STYLES);
+			break;
+		case PLOT_POINTS:
+			fprintf(f, " using 1:2 with points ls %d",
+			    11 + nmeasured++ % NMEASURED_STYLES);
+			break;
+		case PLOT_ERRORBARS:
+			fprintf(f, " using 1:2:3 with yerrorbars ls %d",
+			    11 + nmeasured++ % NMEASURED_STYLES);
+			break;
+		case PLOT_IMPULSES:
+			fputs(" using 1:2 with impulses ls 21", f);
+			break;
+		}
+		if (s->title != NULL && *s->title) {
+			fputs(" title ", f);
+			put_quoted(f, s->title);
+		} else {
+			fputs(" notitle", f);
+		}
+		fputs(--drawn > 0 ? ", \\\n    " : "\n", f);
+	}
+}
+
+/* Writes the whole gnuplot script for c to f. */
+static void
+put_script(FILE *f, const script_ctx *c)
+{
+	int i, block = 0;
+
+	if (c->datafile == NULL)
+		put_data(f, c->fig, 1);
+	put_setup(f, c);
+	put_layout(f, c);
+	for (i = 0; i < c->fig->npanels; i++)
+		put_panel(f, c, i, &block);
+	fputs("\nunset multiplot\nset output\n", f);
+}
+
+/* Builds the script for c in memory.  Returns a malloc'd string (caller
+ * frees) and its length, or NULL when out of memory. */
+static char *
+script_text(const script_ctx *c, size_t *len)
+{
+	char *buf = NULL;
+	FILE *f = open_memstream(&buf, len);
+
+	if (f == NULL)
+		return NULL;
+	put_script(f, c);
+	if (ferror(f)) {
+		fclose(f);
+		free(buf);
+		return NULL;
+	}
+	fclose(f);
+	return buf;
+}
+
+/* Gives fd the mode a newly created file would get (0666 less the
+ * umask), since mkstemp makes it 0600. */
+static void
+default_mode(int fd)
+{
+	mode_t mask = umask(0);
+
+	umask(mask);
+	fchmod(fd, 0666 & ~mask);
+}
+
+/* Shortens gnuplot's output to its first few lines of substance (no
+ * blank lines, no caret lines), joined by " | ", into out. */
+static void
+first_lines(const char *text, char *out, size_t size)
+{
+	const char *p = text;
+	size_t n = 0;
+	int lines = 0;
+
+	out[0] = '\0';
+	while (*p && lines < 3 && n + 1 < size) {
+		const char *end = strchr(p, '\n'), *q;
+		size_t len;
+
+		if (end == NULL)
+			end = p + strlen(p);
+		while (p < end && (*p == ' ' || *p == '\t'))
+			p++;
+		for (q = p; q < end && (*q == '^' || *q == ' '); q++)
+			;
+		len = (size_t)(end - p);
+		if (q < end && len > 0) {
+			if (len > 150)
+				len = 150;
+			n += snprintf(out + n, size - n, "%s%.*s",
+			    lines ? " | " : "", (int)len, p);
+			if (n >= size)
+				n = size - 1;
+			lines++;
+		}
+		p = *end ? end + 1 : end;
+	}
+	/* Control characters from gnuplot do not belong in a message. */
+	for (char *s = out; *s; s++)
+		if ((unsigned char)*s < 0x20)
+			*s = ' ';
+}
+
+/* pipe() with both ends closed on exec, so that gnuplot inherits only
+ * the ends dup'ed onto its standard streams. */
+static int
+cloexec_pipe(int fd[2])
+{
+	if (pipe(fd) != 0)
+		return -1;
+	fcntl(fd[0], F_SETFD, FD_CLOEXEC);
+	fcntl(fd[1], F_SETFD, FD_CLOEXEC);
+	return 0;
+}
+
+/* Runs prog with script on its standard input, collecting what it prints
+ * (both streams) into *text (malloc'd, caller frees).  Sets *status to
+ * the wait status.  SIGPIPE is blocked while writing, so a gnuplot that
+ * dies early gives EPIPE here rather than killing the program.  Returns
+ * BD_OK when gnuplot ran, BD_ERR_UNSUPPORTED when it cannot be started. */
+static int
+run_program(const char *prog, const char *script, size_t len, char **text,
+    int *status, bd_error *err)
+{
+	int in[2] = { -1, -1 }, out[2] = { -1, -1 };
+	posix_spawn_file_actions_t fa;
+	posix_spawnattr_t attr;
+	sigset_t pipeset, oldset, empty, pending;
+	char *argv[2];
+	char *buf;
+	size_t nbuf = 0, done = 0;
+	pid_t pid;
+	int rc, had_pipe;
+
+	*text = NULL;
+	buf = malloc(ERRTEXT_MAX + 1);
+	if (buf == NULL)
+		return bd_fail(err, BD_ERR_NOMEM, "plot: out of memory");
+	if (cloexec_pipe(in) != 0 || cloexec_pipe(out) != 0) {
+		rc = errno;
+		if (in[0] >= 0) {
+			close(in[0]);
+			close(in[1]);
+		}
+		free(buf);
+		return bd_fail(err, BD_ERR_IO, "plot: cannot make a pipe: %s",
+		    strerror(rc));
+	}
+	posix_spawn_file_actions_init(&fa);
+	posix_spawn_file_actions_adddup2(&fa, in[0], 0);
+	posix_spawn_file_actions_adddup2(&fa, out[1], 1);
+	posix_spawn_file_actions_adddup2(&fa, out[1], 2);
+	/* gnuplot starts with default SIGPIPE and no blocked signals. */
+	sigemptyset(&empty);
+	sigemptyset(&pipeset);
+	sigaddset(&pipeset, SIGPIPE);
+	posix_spawnattr_init(&attr);
+	posix_spawnattr_setsigmask(&attr, &empty);
+	posix_spawnattr_setsigdefault(&attr, &pipeset);
+	posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK |
+	    POSIX_SPAWN_SETSIGDEF);
+	argv[0] = (char *)prog;
+	argv[1] = NULL;
+	rc = posix_spawnp(&pid, prog, &fa, &attr, argv, environ);
+	posix_spawn_file_actions_destroy(&fa);
+	posix_spawnattr_destroy(&attr);
+	close(in[0]);
+	close(out[1]);
+	if (rc != 0) {
+		close(in[1]);
+		close(out[0]);
+		free(buf);
+		if (rc == ENOENT || rc == ENOTDIR)
+			return bd_fail(err, BD_ERR_UNSUPPORTED, "%s: "
+			    NOT_FOUND_HINT, prog);
+		return bd_fail(err, BD_ERR_UNSUPPORTED, "%s: cannot run "
+		    "gnuplot: %s (install the Debian package gnuplot-nox, or "
+		    "set BIODYN_GNUPLOT)", prog, strerror(rc));
+	}
+	fcntl(in[1], F_SETFL, fcntl(in[1], F_GETFL) | O_NONBLOCK);
+
+	pthread_sigmask(SIG_BLOCK, &pipeset, &oldset);
+	sigpending(&pending);
+	had_pipe = sigismember(&pending, SIGPIPE);
+	while (out[0] >= 0) {
+		struct pollfd pfd[2];
+		int np = 0, ip = -1, op;
+		ssize_t k;
+		char junk[4096];
+
+		if (in[1] >= 0) {
+			pfd[np].fd = in[1];
+			pfd[np].events = POLLOUT;
+			ip = np++;
+		}
+		pfd[np].fd = out[0];
+		pfd[np].events = POLLIN;
+		op = np++;
+		if (poll(pfd, np, -1) < 0) {
+			if (errno == EINTR)
+				continue;
+			break;
+		}
+		if (ip >= 0 && pfd[ip].revents) {
+			k = write(in[1], script + done, len - done);
+			if (k > 0)
+				done += (size_t)k;
+			if ((k < 0 && errno != EAGAIN && errno != EINTR) ||
+			    done == len) {
+				close(in[1]);	/* EOF: gnuplot finishes */
+				in[1] = -1;
+			}
+		}
+		if (pfd[op].revents) {
+			if (nbuf < ERRTEXT_MAX)
+				k = read(out[0], buf + nbuf, ERRTEXT_MAX - nbuf);
+			else
+				k = read(out[0], junk, sizeof junk);
+			if (k > 0 && nbuf < ERRTEXT_MAX)
+				nbuf += (size_t)k;
+			if (k == 0 || (k < 0 && errno != EINTR &&
+			    errno != EAGAIN)) {
+				close(out[0]);
+				out[0] = -1;
+			}
+		}
+	}
+	if (in[1] >= 0)
+		close(in[1]);
+	if (out[0] >= 0)
+		close(out[0]);
+	/* Take back a SIGPIPE our writes raised, then unblock. */
+	sigpending(&pending);
+	if (!had_pipe && sigismember(&pending, SIGPIPE)) {
+		struct timespec zero = { 0, 0 };
+
+		sigtimedwait(&pipeset, NULL, &zero);
+	}
+	pthread_sigmask(SIG_SETMASK, &oldset, NULL);
+
+	while (waitpid(pid, status, 0) < 0)
+		if (errno != EINTR) {
+			*status = -1;
+			break;
+		}
+	buf[nbuf] = '\0';
+	*text = buf;
+	return BD_OK;
+}
+
+/* Runs gnuplot on script and turns a failure into a message about
+ * outfile.  Returns BD_OK when gnuplot exited with status 0. */
+static int
+run_gnuplot(const char *script, size_t len, const char *outfile,
+    bd_error *err)
+{
+	const char *prog = plot_gnuplot_program();
+	char *text, lines[300];
+	int rc, status;
+
+	rc = run_program(prog, script, len, &text, &status, err);
+	if (rc != BD_OK)
+		return rc;
+	if (status == 0) {
+		free(text);
+		return BD_OK;
+	}
+	first_lines(text, lines, sizeof lines);
+	if (strstr(text, "unknown or ambiguous terminal type") != NULL)
+		rc = bd_fail(err, BD_ERR_UNSUPPORTED, "%s: %s", prog,
+		    NO_CAIRO_HINT);
+	else if (WIFEXITED(status) && WEXITSTATUS(status) == 127 &&
+	    *lines == '\0')
+		rc = bd_fail(err, BD_ERR_UNSUPPORTED, "%s: " NOT_FOUND_HINT,
+		    prog);
+	else if (WIFSIGNALED(status))
+		rc = bd_fail(err, BD_ERR_IO, "%s: gnuplot killed by signal "
+		    "%d%s%s", outfile, WTERMSIG(status), *lines ? ": " : "",
+		    lines);
+	else
+		rc = bd_fail(err, BD_ERR_IO, "%s: gnuplot failed (exit %d)%s%s",
+		    outfile, WIFEXITED(status) ? WEXITSTATUS(status) : -1,
+		    *lines ? ": " : "", lines);
+	free(text);
+	return rc;
+}
+
+/* Writes one keep file (the script or the data) atomically, left
+ * uncommitted in *af.  Returns BD_OK, or an error with *af released. */
+static int
+keep_open(atomic_file *af, const char *path, bd_error *err)
+{
+	int rc = atomic_open(af, path, err);
+
+	if (rc == BD_OK)
+		default_mode(fileno(af->fp));
+	return rc;
+}
+
+/* Prepares FIGURE.gp and FIGURE.dat for outfile (not yet committed). */
+static int
+keep_write(atomic_file *gp, atomic_file *dat, const script_ctx *c,
+    const char *outfile, bd_error *err)
+{
+	const char *dot = strrchr(outfile, '.');
+	const char *slash = strrchr(outfile, '/');
+	size_t base = (size_t)(dot - outfile);
+	char *gpname = malloc(base + 4), *datname = malloc(base + 5);
+	script_ctx k = *c;
+	int rc;
+
+	if (gpname == NULL || datname == NULL) {
+		free(gpname);
+		free(datname);
+		return bd_fail(err, BD_ERR_NOMEM, "plot: out of memory");
+	}
+	snprintf(gpname, base + 4, "%.*s.gp", (int)base, outfile);
+	snprintf(datname, base + 5, "%.*s.dat", (int)base, outfile);
+	rc = keep_open(gp, gpname, err);
+	if (rc == BD_OK) {
+		rc = keep_open(dat, datname, err);
+		if (rc != BD_OK)
+			atomic_abort(gp);
+	}
+	if (rc == BD_OK) {
+		/* The script runs in its own directory: plain names. */
+		k.output = slash != NULL ? slash + 1 : outfile;
+		k.datafile = slash != NULL ? strrchr(datname, '/') + 1 :
+		    datname;
+		fputs("# biodyn figure: run 'gnuplot ", gp->fp);
+		fprintf(gp->fp, "%s' in this directory.\n", slash != NULL ?
+		    strrchr(gpname, '/') + 1 : gpname);
+		put_script(gp->fp, &k);
+		fprintf(dat->fp, "# biodyn figure data for %s\n# one block "
+		    "a series, blocks apart by two blank lines (gnuplot "
+		    "index)\n", k.output);
+		put_data(dat->fp, c->fig, 0);
+	}
+	free(gpname);
+	free(datname);
+	return rc;
+}
+
+int
+plot_render(const plot_figure *fig, const plot_options *opt,
+    const char *outfile, bd_error *err)
+{
+	plot_options defaults = plot_default_options();
+	const plot_options *o = opt != NULL ? opt : &defaults;
+	script_ctx c;
+	atomic_file gp = { 0 }, dat = { 0 };
+	struct stat st;
+	char *tmp = NULL, *script = NULL;
+	size_t n, len;
+	int fd, rc;
+
+	if (outfile == NULL || *outfile == '\0')
+		return bd_fail(err, BD_ERR_INVAL, "plot: no output file");
+	if ((rc = check_text(outfile, "output file name", err)) != BD_OK ||
+	    (rc = check_figure(fig, err)) != BD_OK ||
+	    (rc = check_options(o, err)) != BD_OK)
+		return rc;
+	memset(&c, 0, sizeof c);
+	c.fig = fig;
+	c.o = o;
+	if ((rc = format_of(outfile, &c.fmt, err)) != BD_OK ||
+	    (rc = figure_size(fig, o, c.fmt, &c.win, &c.hin, &c.px, &c.py,
+	    err)) != BD_OK)
+		return rc;
+
+	/* gnuplot writes beside the target, under a name with the same
+	 * extension, and the file is renamed only on success. */
+	n = strlen(outfile) + 16;
+	if ((tmp = malloc(n)) == NULL)
+		return bd_fail(err, BD_ERR_NOMEM, "plot: out of memory");
+	snprintf(tmp, n, "%s.tmpXXXXXX%s", outfile, fmt_ext[c.fmt]);
+	fd = mkstemps(tmp, 4);
+	if (fd < 0) {
+		rc = bd_fail(err, BD_ERR_IO, "%s: cannot create: %s", outfile,
+		    strerror(errno));
+		free(tmp);
+		return rc;
+	}
+	default_mode(fd);
+	close(fd);
+	c.output = tmp;
+
+	if (o->keep && (rc = keep_write(&gp, &dat, &c, outfile, err)) !=
+	    BD_OK)
+		goto fail;
+	if ((script = script_text(&c, &len)) == NULL) {
+		rc = bd_fail(err, BD_ERR_NOMEM, "plot: out of memory");
+		goto fail;
+	}
+	if ((rc = run_gnuplot(script, len, outfile, err)) != BD_OK)
+		goto fail;
+	if (stat(tmp, &st) != 0 || st.st_size == 0) {
+		rc = bd_fail(err, BD_ERR_IO, "%s: gnuplot wrote nothing",
+		    outfile);
+		goto fail;
+	}
+	if (o->keep) {
+		rc = atomic_commit(&dat, err);
+		if (rc != BD_OK) {
+			atomic_abort(&gp);
+			goto fail_nokeep;
+		}
+		if ((rc = atomic_commit(&gp, err)) != BD_OK)
+			goto fail_nokeep;
+	}
+	if (rename(tmp, outfile) != 0) {
+		rc = bd_fail(err, BD_ERR_IO, "%s: cannot write: %s", outfile,
+		    strerror(errno));
+		goto fail_nokeep;
+	}
+	free(script);
+	free(tmp);
+	return BD_OK;
+
+fail:
+	if (o->keep && gp.tmp != NULL) {
+		atomic_abort(&gp);
+		atomic_abort(&dat);
+	}
+fail_nokeep:
+	unlink(tmp);
+	free(script);
+	free(tmp);
+	return rc;
+}
