@@ -62,7 +62,8 @@ AM_TESTS_ENVIRONMENT = \
 
 UNIT_TESTS = \
 	tests/unit_util \
-	tests/unit_model
+	tests/unit_model \
+	tests/unit_plot
 check_PROGRAMS = $(UNIT_TESTS)
 UNIT_LDADD = $(CORE_LIBS)
 tests_unit_util_SOURCES = tests/unit_util.c tests/tap.h
@@ -71,6 +72,9 @@ nodist_EXTRA_tests_unit_util_SOURCES = dummy.cxx
 tests_unit_model_SOURCES = tests/unit_model.c tests/tap.h
 tests_unit_model_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_model_SOURCES = dummy.cxx
+tests_unit_plot_SOURCES = tests/unit_plot.c tests/tap.h
+tests_unit_plot_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_plot_SOURCES = dummy.cxx
 
 SHELL_TESTS = \
 	tests/batch.test

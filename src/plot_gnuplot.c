@@ -4,8 +4,8 @@
  * script fed to gnuplot's standard input through a pipe; gnuplot's
  * standard output and error come back through a second pipe and give the
  * error message when it fails.  gnuplot is started with posix_spawnp, never
- * through a shell.  Every caller string reaches gnuplot as a single-quoted
- * string, where only '' is special, and every file name gets a "./" in
+ * through a shell.  Every caller string reaches gnuplot in single quotes,
+ * where gnuplot expands nothing, and every file name gets a "./" in
  * front when relative, so that gnuplot never reads a name as a pipe
  * ("<cmd", "|cmd") or a pseudo-file ("-", "+"). */
 #include <errno.h>
@@ -89,23 +89,44 @@ check_text(const char *s, const char *what, bd_error *err)
 	for (p = (const unsigned char *)s; *p; p++)
 		if (*p < 0x20 || *p == 0x7f)
 			return bd_fail(err, BD_ERR_INVAL, "%s contains a %s "
-			    "(not allowed in a plot): \"%.60s\"", what,
-			    *p == '\n' ? "newline" : "control character", s);
+			    "(not allowed in a plot) after \"%.*s\"", what,
+			    *p == '\n' ? "newline" : "control character",
+			    (int)((const char *)p - s < 60 ?
+			    (const char *)p - s : 60), s);
 	return BD_OK;
 }
 
-/* Writes prefix and s as one gnuplot single-quoted string: ' becomes ''.
- * The prefix is ours and has no quote. */
+/* Writes prefix and s as one gnuplot string expression.  Text goes in
+ * single quotes, where gnuplot substitutes nothing (no `command`, no
+ * @macro).  An apostrophe becomes a separate "'" joined with '.': the
+ * doubling '' that gnuplot documents fails in gnuplot 5.4 for two
+ * apostrophes in a row or at the start of a string. */
 static void
 put_quoted_after(FILE *f, const char *prefix, const char *s)
 {
-	fprintf(f, "'%s", prefix);
-	for (; *s; s++) {
-		if (*s == '\'')
-			fputc('\'', f);
-		fputc(*s, f);
-	}
-	fputc('\'', f);
+	const char *part[2] = { prefix, s };
+	int i, open = 0, any = 0;
+	const char *p;
+
+	for (i = 0; i < 2; i++)
+		for (p = part[i]; *p; p++) {
+			if (*p == '\'') {
+				if (open)
+					fputc('\'', f);
+				fputs(any ? ".\"'\"" : "\"'\"", f);
+				open = 0;
+			} else {
+				if (!open)
+					fputs(any ? ".'" : "'", f);
+				fputc(*p, f);
+				open = 1;
+			}
+			any = 1;
+		}
+	if (open)
+		fputc('\'', f);
+	else if (!any)
+		fputs("''", f);
 }
 
 /* Writes s as a gnuplot single-quoted string. */
