@@ -103,9 +103,10 @@ const char *plot_gnuplot_program(void);
  * same directory, removed on failure.  With o->keep, FIGURE.gp and
  * FIGURE.dat are written the same way.  o may be NULL for the defaults.
  * Returns BD_OK; BD_ERR_INVAL for a bad figure, string or extension;
- * BD_ERR_IO when a file cannot be written; BD_ERR_UNSUPPORTED when gnuplot
- * is missing or lacks the cairo terminals; BD_ERR_SOLVER when gnuplot
- * fails, with the first lines it printed in err.  Never prints. */
+ * BD_ERR_UNSUPPORTED when gnuplot is missing or lacks the cairo
+ * terminals; BD_ERR_IO when a file cannot be written or gnuplot fails,
+ * with the path and the first lines gnuplot printed in err.  Never
+ * prints.  Strings are drawn literally (no enhanced-text markup). */
 int plot_render(const plot_figure *fig, const plot_options *o,
     const char *outfile, bd_error *err);
 

@@ -389,7 +389,7 @@ put_setup(FILE *f, const script_ctx *c)
 		break;
 	case FMT_PDF:
 		fprintf(f, "set terminal pdfcairo size %.4gin,%.4gin "
-		    "noenhanced fontscale 1 linewidth %.4g dashlength 1 "
+		    "noenhanced fontscale 0.75 linewidth %.4g dashlength 1 "
 		    "font ", c->win, c->hin, o->linewidth);
 		break;
 	case FMT_SVG:
