@@ -26,6 +26,8 @@ libbiodyn_a_SOURCES = \
 	src/cmd.h src/commands.c \
 	src/cmd_core.c src/cmd_io.c src/cmd_params.c src/cmd_eval.c \
 	src/cmd_stubs.c \
+	src/plot.h \
+	src/plot_gnuplot.c \
 	src/frontend.c src/frontend.h src/repl.c
 
 CORE_LIBS = libbiodyn.a $(CERES_LIBS) $(LAPACK_LIBS) $(READLINE_LIBS) \
@@ -62,7 +64,7 @@ AM_TESTS_ENVIRONMENT = \
 UNIT_TESTS = \
 	tests/unit_util \
 	tests/unit_model \
-	tests/ref_table2
+	tests/unit_plot
 check_PROGRAMS = $(UNIT_TESTS)
 UNIT_LDADD = $(CORE_LIBS)
 tests_unit_util_SOURCES = tests/unit_util.c tests/tap.h
@@ -71,8 +73,9 @@ nodist_EXTRA_tests_unit_util_SOURCES = dummy.cxx
 tests_unit_model_SOURCES = tests/unit_model.c tests/tap.h
 tests_unit_model_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_model_SOURCES = dummy.cxx
-tests_ref_table2_SOURCES = tests/ref_table2.c tests/tap.h
-tests_ref_table2_LDADD = $(LAPACK_LIBS) -lm
+tests_unit_plot_SOURCES = tests/unit_plot.c tests/tap.h
+tests_unit_plot_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_plot_SOURCES = dummy.cxx
 
 SHELL_TESTS = \
 	tests/batch.test \
