@@ -22,6 +22,8 @@ libbiodyn_a_SOURCES = \
 	src/selector.c src/selector.h \
 	src/objective.c src/objective.h \
 	src/fitprob.c src/fitprob.h \
+	src/fit.c src/fit.h \
+	src/cmd_fit.c \
 	src/ga.c src/ga.h \
 	src/refine_ceres.cc src/refine.h \
 	src/session.c src/session.h \

@@ -58,6 +58,10 @@ int cmd_parse_options(session *s, int argc, char **argv, int first,
  * number selected. */
 int cmd_select(session *s, int nw, char **w, unsigned char *mask);
 
+/* Words of the objective and constrain commands, by enum value. */
+extern const char *const cmd_objective_names[];
+extern const char *const cmd_constraint_names[];
+
 /* The per-module tables. */
 extern const cmd cmd_table_core[];	/* help, quit, show, models, use */
 extern const cmd cmd_table_io[];	/* load, save, import, export */

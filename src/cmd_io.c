@@ -9,9 +9,11 @@
 #include "params.h"
 #include "response.h"
 #include "table.h"
+#include "util.h"
 
 static const char *const load_words[] = { "data", "params", "model", NULL };
-static const char *const save_words[] = { "params", "model", NULL };
+static const char *const save_words[] = { "params", "model", "session",
+	NULL };
 static const char *const import_words[] = { "table2", NULL };
 static const char *const export_words[] = { "model", NULL };
 
@@ -98,6 +100,77 @@ cmd_load(session *s, int argc, char **argv)
 	return cmd_error(s, "load: '%s' is not data, params or model", argv[1]);
 }
 
+/* Writes a script that replays the session: each model to a file beside
+ * it (PATH.NAME.model), then the data, J_i*, settings and the current
+ * model.  Paths are absolute so the script runs from anywhere. */
+static int
+save_session(session *s, const char *path)
+{
+	atomic_file af;
+	bd_error err;
+	char *dir, *abs_dir, *base, *slash, *mpath;
+	size_t n;
+	int i, ch;
+
+	dir = strdup(path);
+	if (dir == NULL)
+		return cmd_error(s, "out of memory");
+	slash = strrchr(dir, '/');
+	base = slash ? slash + 1 : dir;
+	if (slash)
+		*slash = '\0';
+	abs_dir = realpath(slash ? (dir[0] ? dir : "/") : ".", NULL);
+	if (abs_dir == NULL || strchr(abs_dir, '"') || strchr(base, '"')) {
+		free(dir);
+		free(abs_dir);
+		return cmd_error(s, "%s: cannot resolve its directory", path);
+	}
+	n = strlen(abs_dir) + strlen(base) + MODEL_NAME_MAX + 16;
+	mpath = malloc(n);
+	if (mpath == NULL || atomic_open(&af, path, &err) != BD_OK) {
+		free(dir);
+		free(abs_dir);
+		free(mpath);
+		return mpath ? cmd_error(s, "%s", err.msg) :
+		    cmd_error(s, "out of memory");
+	}
+	fprintf(af.fp, "# biodyn session: replay with 'biodyn %s'\n", base);
+	for (i = 0; i < s->nmodels; i++) {
+		snprintf(mpath, n, "%s/%s.%s.model", abs_dir, base,
+		    s->models[i]->name);
+		if (modelfile_write(s->models[i], mpath, &err) != BD_OK) {
+			atomic_abort(&af);
+			free(dir);
+			free(abs_dir);
+			free(mpath);
+			return cmd_error(s, "%s", err.msg);
+		}
+		fprintf(af.fp, "load model \"%s\"\n", mpath);
+	}
+	if (s->data != NULL && s->data->path != NULL) {
+		char *dp = realpath(s->data->path, NULL);
+
+		if (dp != NULL && strchr(dp, '"') == NULL)
+			fprintf(af.fp, "load data \"%s\"\n", dp);
+		else
+			cmd_warn(s, "%s: data path not saved", s->data->path);
+		free(dp);
+	}
+	for (ch = 0; ch < CH_COUNT; ch++)
+		if (s->jstar[ch] > 0.0)
+			fprintf(af.fp, "jstar %s %.17g\n", channel_name(ch),
+			    s->jstar[ch]);
+	fprintf(af.fp, "objective %s\nconstrain %s\nseed %lu\nuse %s\n",
+	    cmd_objective_names[s->objective],
+	    cmd_constraint_names[s->constraint], s->seed, S_MODEL(s)->name);
+	free(dir);
+	free(abs_dir);
+	free(mpath);
+	if (atomic_commit(&af, &err) != BD_OK)
+		return cmd_error(s, "%s", err.msg);
+	return CMD_OK;
+}
+
 static int
 cmd_save(session *s, int argc, char **argv)
 {
@@ -106,12 +179,15 @@ cmd_save(session *s, int argc, char **argv)
 
 	if (argc != 3)
 		return cmd_usage(s, cmd_find("save"));
+	if (strcmp(argv[1], "session") == 0)
+		return save_session(s, argv[2]);
 	if (strcmp(argv[1], "params") == 0)
 		rc = params_write(S_MODEL(s), argv[2], &err);
 	else if (strcmp(argv[1], "model") == 0)
 		rc = modelfile_write(S_MODEL(s), argv[2], &err);
 	else
-		return cmd_error(s, "save: '%s' is not params or model", argv[1]);
+		return cmd_error(s, "save: '%s' is not params, model or session",
+		    argv[1]);
 	if (rc != BD_OK)
 		return cmd_error(s, "%s", err.msg);
 	return CMD_OK;
@@ -184,8 +260,13 @@ const cmd cmd_table_io[] = {
 	  "load params sets the listed entries of the current model, all or\n"
 	  "nothing; load model reads a model file and makes it current.",
 	  cmd_load, load_words },
-	{ "save", "save params|model FILE", "write the current parameters or "
-	  "model (atomically)", NULL, cmd_save, save_words },
+	{ "save", "save params|model|session FILE", "write the parameters, "
+	  "the model, or a script that replays the session",
+	  "Every file is written to a temporary file and renamed.  save session\n"
+	  "writes FILE, a biodyn script, and FILE.NAME.model for each model;\n"
+	  "running the script restores the models, parameters, flags, bounds,\n"
+	  "data, J_i*, objective, constraint, seed and current model.",
+	  cmd_save, save_words },
 	{ "import", "import table2 FILE", "read K and C in the paper's "
 	  "Table 2 layout", "Rows k_{ij} VALUE c_{ij} VALUE; i is the "
 	  "connection, j = 1..9 row-major\nover the paper's (x, z, y) order.",

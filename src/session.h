@@ -17,6 +17,9 @@ typedef struct session {
 	table *data;		/* measured data, or NULL */
 	double jstar[CH_COUNT];	/* J_i* for eq. 22; <= 0 unknown */
 	unsigned long seed;	/* default seed for ga/fit */
+	int objective;		/* enum fit_objective, for ga/refine/fit */
+	int constraint;		/* enum fit_constraint */
+	int threads;		/* 0 = OpenMP default */
 	int interactive;	/* stdin and stdout are terminals (decided once) */
 	int quiet;		/* --quiet: no progress lines */
 	int keep_going;		/* --keep-going */

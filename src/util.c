@@ -4,6 +4,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "util.h"
@@ -74,6 +75,12 @@ atomic_open(atomic_file *af, const char *path, bd_error *err)
 		free(af->tmp);
 		return bd_fail(err, BD_ERR_IO, "%s: cannot create: %s", path,
 		    strerror(e));
+	}
+	/* mkstemp makes the file private; give it the usual mode. */
+	{
+		mode_t mask = umask(0);
+		umask(mask);
+		fchmod(fd, 0666 & ~mask);
 	}
 	af->fp = fdopen(fd, "w");
 	if (af->fp == NULL) {

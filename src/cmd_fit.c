@@ -1,0 +1,495 @@
+/* cmd_fit.c - objective, constrain, jstar, ga, refine, fit, report. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "cmd.h"
+#include "fit.h"
+#include "poles.h"
+#include "util.h"
+
+const char *const cmd_objective_names[] = {
+	"sum", "weighted", "global", NULL
+};
+const char *const cmd_constraint_names[] = {
+	"none", "symmetric", "psd", NULL
+};
+static const char *const loss_names[] = { "none", "huber", "cauchy", NULL };
+
+static int
+word_index(const char *const *list, const char *w)
+{
+	int i;
+
+	for (i = 0; list[i] != NULL; i++)
+		if (strcmp(list[i], w) == 0)
+			return i;
+	return -1;
+}
+
+/* Progress ---------------------------------------------------------- */
+
+typedef struct progress_ctx {
+	session *s;
+	double next_report;	/* batch: elapsed seconds of the next line */
+	const char *last_stage;
+} progress_ctx;
+
+/* Batch mode prints a line when a stage starts and then at most every
+ * ten seconds, to stderr; --quiet prints nothing.  At a terminal the line
+ * is rewritten in place. */
+static int
+on_progress(const fit_progress *p, void *ctx)
+{
+	progress_ctx *pc = ctx;
+	session *s = pc->s;
+
+	if (s->quiet)
+		return session_interrupted;
+	if (s->interactive) {
+		fprintf(stderr, "\r%-8s %6d%s%-6.0d best %-12.6g %6.1f s  ",
+		    p->stage, p->step, p->total ? "/" : "", p->total, p->best,
+		    p->elapsed_s);
+		fflush(stderr);
+	} else if (p->stage != pc->last_stage || p->elapsed_s >= pc->next_report) {
+		fprintf(stderr, "%s: %s step %d best %.6g (%.1f s)\n",
+		    s->script, p->stage, p->step, p->best, p->elapsed_s);
+		pc->last_stage = p->stage;
+		pc->next_report = p->elapsed_s + 10.0;
+	}
+	return session_interrupted;
+}
+
+static void
+progress_done(session *s)
+{
+	if (s->interactive && !s->quiet)
+		fprintf(stderr, "\r%70s\r", "");
+}
+
+/* Options ------------------------------------------------------------ */
+
+enum {
+	O_POP, O_GENS, O_SEED, O_THREADS, O_TIME, O_TARGET, O_PC, O_PM,
+	O_ELITE, O_MAXITER, O_RTIME, O_LOSS, O_LSCALE, O_NOPT
+};
+static const char *const option_keys[] = {
+	"pop", "gens", "seed", "threads", "time", "target", "pc", "pm",
+	"elite", "max_iter", "refine_time", "loss", "loss_scale", NULL
+};
+
+static int
+num_opt(session *s, const char *key, const char *v, double lo, double hi,
+    double *out)
+{
+	double d = 0.0;
+
+	if (util_parse_double(v, &d) != BD_OK || d < lo || d > hi)
+		return cmd_error(s, "%s=%s: expected a number in [%g, %g]", key,
+		    v, lo, hi);
+	*out = d;
+	return CMD_OK;
+}
+
+/* Fills o from the session's defaults and the key=value words. */
+static int
+parse_fit_options(session *s, int argc, char **argv, fit_options *o)
+{
+	const char *v[O_NOPT] = { NULL };
+	double d;
+	int i;
+
+	*o = fit_default_options();
+	o->objective = s->objective;
+	o->constraint = s->constraint;
+	o->ga.seed = s->seed;
+	o->ga.threads = s->threads;
+	if (cmd_parse_options(s, argc, argv, 1, option_keys, v) != CMD_OK)
+		return CMD_FAIL;
+	for (i = 0; i < O_NOPT; i++) {
+		if (v[i] == NULL)
+			continue;
+		switch (i) {
+		case O_POP:
+			if (num_opt(s, "pop", v[i], 4, 100000, &d)) return CMD_FAIL;
+			o->ga.pop = (int)d;
+			break;
+		case O_GENS:
+			if (num_opt(s, "gens", v[i], 0, 1e7, &d)) return CMD_FAIL;
+			o->ga.gens = (int)d;
+			break;
+		case O_SEED:
+			if (num_opt(s, "seed", v[i], 0, 4294967295.0, &d))
+				return CMD_FAIL;
+			o->ga.seed = (uint64_t)d;
+			break;
+		case O_THREADS:
+			if (num_opt(s, "threads", v[i], 0, 256, &d)) return CMD_FAIL;
+			o->ga.threads = (int)d;
+			break;
+		case O_TIME:
+			if (num_opt(s, "time", v[i], 0, 1e6, &d)) return CMD_FAIL;
+			o->ga.time_limit_s = d;
+			break;
+		case O_TARGET:
+			if (num_opt(s, "target", v[i], -1e300, 1e300, &d))
+				return CMD_FAIL;
+			o->ga.target = d;
+			break;
+		case O_PC:
+			if (num_opt(s, "pc", v[i], 0, 1, &d)) return CMD_FAIL;
+			o->ga.crossover_rate = d;
+			break;
+		case O_PM:
+			if (num_opt(s, "pm", v[i], 0, 1, &d)) return CMD_FAIL;
+			o->ga.mutation_rate = d;
+			break;
+		case O_ELITE:
+			if (num_opt(s, "elite", v[i], 0, 1000, &d)) return CMD_FAIL;
+			o->ga.elite = (int)d;
+			break;
+		case O_MAXITER:
+			if (num_opt(s, "max_iter", v[i], 0, 1e7, &d))
+				return CMD_FAIL;
+			o->refine.max_iter = (int)d;
+			break;
+		case O_RTIME:
+			if (num_opt(s, "refine_time", v[i], 0, 1e6, &d))
+				return CMD_FAIL;
+			o->refine.time_limit_s = d;
+			break;
+		case O_LOSS:
+			o->refine.loss = word_index(loss_names, v[i]);
+			if (o->refine.loss < 0)
+				return cmd_error(s, "loss=%s: expected none, "
+				    "huber or cauchy", v[i]);
+			break;
+		case O_LSCALE:
+			if (num_opt(s, "loss_scale", v[i], 1e-300, 1e300, &d))
+				return CMD_FAIL;
+			o->refine.loss_scale = d;
+			break;
+		}
+	}
+	if (o->ga.elite >= o->ga.pop)
+		return cmd_error(s, "elite=%d must be smaller than pop=%d",
+		    o->ga.elite, o->ga.pop);
+	return CMD_OK;
+}
+
+/* Reporting ---------------------------------------------------------- */
+
+/* Prints the J lines of r and the physical verdict of m. */
+static void
+print_result(session *s, const char *what, const fit_result *res,
+    const model *m)
+{
+	poles_report *pr = malloc(sizeof *pr);
+	int ch;
+
+	printf("%s: %s after %d %s, %.1f s; objective %.6g -> %.6g\n", what,
+	    res->message, res->steps, strcmp(what, "ga") == 0 ?
+	    "generations" : "iterations", res->time_s, res->start_value,
+	    res->final_value);
+	for (ch = 0; ch < CH_COUNT; ch++)
+		if (res->r.have[ch])
+			printf("J %s %.10g\n", channel_name(ch), res->r.J[ch]);
+	printf("J total %.10g\n", res->r.total);
+	if (!isnan(res->r.global))
+		printf("J global %.10g\n", res->r.global);
+	if (pr != NULL && poles_compute(m, NULL, pr, NULL) == BD_OK) {
+		printf("model: %s, %s\n", pr->stable ? "stable" : "UNSTABLE",
+		    pr->passive ? "passive" : "not passive");
+		if (!pr->stable)
+			cmd_warn(s, "the fitted model is unstable (%d unstable "
+			    "eigenvalues): moduli alone cannot tell; try "
+			    "'constrain psd'", pr->nunstable);
+	}
+	free(pr);
+}
+
+/* Makes sure J_i* exist when the objective needs them. */
+static int
+ensure_jstar(session *s, const fit_options *o, progress_ctx *pc)
+{
+	bd_error err;
+	int ch, missing = 0, rc;
+
+	if (o->objective != FIT_OBJ_GLOBAL)
+		return CMD_OK;
+	for (ch = 0; ch < CH_COUNT; ch++)
+		if (table_count(s->data, ch) > 0 && !(s->jstar[ch] > 0.0))
+			missing = 1;
+	if (!missing)
+		return CMD_OK;
+	if (!s->quiet)
+		fprintf(stderr, "%s: computing J_i* (one fit per channel)\n",
+		    s->interactive ? "biodyn" : s->script);
+	rc = fit_jstar(S_MODEL(s), s->data, o, on_progress, pc,
+	    &session_interrupted, s->jstar, &err);
+	progress_done(s);
+	if (rc != BD_OK)
+		return cmd_error(s, "%s", err.msg);
+	for (ch = 0; ch < CH_COUNT; ch++)
+		if (s->jstar[ch] > 0.0)
+			printf("jstar %s %.10g\n", channel_name(ch),
+			    s->jstar[ch]);
+	return CMD_OK;
+}
+
+/* Commands ----------------------------------------------------------- */
+
+static int
+run_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
+{
+	fit_options o;
+	fit_result res;
+	progress_ctx pc = { s, 0.0, NULL };
+	bd_error err;
+	int rc = BD_OK;
+
+	if (s->data == NULL)
+		return cmd_error(s, "no data loaded (use 'load data FILE')");
+	if (parse_fit_options(s, argc, argv, &o) != CMD_OK)
+		return CMD_FAIL;
+	if (ensure_jstar(s, &o, &pc) != CMD_OK)
+		return CMD_FAIL;
+	if (do_ga) {
+		rc = fit_ga(S_MODEL(s), s->data, s->jstar, &o, on_progress, &pc,
+		    &session_interrupted, &res, &err);
+		progress_done(s);
+		if (rc != BD_OK && rc != BD_ERR_INTERRUPTED)
+			return cmd_error(s, "%s", err.msg);
+		print_result(s, "ga", &res, S_MODEL(s));
+	}
+	if (do_refine && rc == BD_OK) {
+		rc = fit_refine(S_MODEL(s), s->data, s->jstar, &o, on_progress,
+		    &pc, &session_interrupted, &res, &err);
+		progress_done(s);
+		if (rc != BD_OK && rc != BD_ERR_INTERRUPTED)
+			return cmd_error(s, "%s", err.msg);
+		print_result(s, "refine", &res, S_MODEL(s));
+	}
+	if (rc == BD_ERR_INTERRUPTED)
+		cmd_warn(s, "interrupted; the best parameters found are kept");
+	return CMD_OK;
+}
+
+static int
+cmd_ga(session *s, int argc, char **argv)
+{
+	return run_stage(s, argc, argv, 1, 0);
+}
+
+static int
+cmd_refine(session *s, int argc, char **argv)
+{
+	return run_stage(s, argc, argv, 0, 1);
+}
+
+static int
+cmd_fitc(session *s, int argc, char **argv)
+{
+	return run_stage(s, argc, argv, 1, 1);
+}
+
+static int
+cmd_objective(session *s, int argc, char **argv)
+{
+	int i;
+
+	if (argc == 1) {
+		printf("objective %s\n", cmd_objective_names[s->objective]);
+		return CMD_OK;
+	}
+	if (argc != 2 || (i = word_index(cmd_objective_names, argv[1])) < 0)
+		return cmd_usage(s, cmd_find("objective"));
+	s->objective = i;
+	return CMD_OK;
+}
+
+static int
+cmd_constrain(session *s, int argc, char **argv)
+{
+	int i;
+
+	if (argc == 1) {
+		printf("constrain %s\n", cmd_constraint_names[s->constraint]);
+		return CMD_OK;
+	}
+	if (argc != 2 || (i = word_index(cmd_constraint_names, argv[1])) < 0)
+		return cmd_usage(s, cmd_find("constrain"));
+	s->constraint = i;
+	return CMD_OK;
+}
+
+static int
+cmd_jstar(session *s, int argc, char **argv)
+{
+	int ch;
+	double v;
+
+	if (argc == 1) {
+		for (ch = 0; ch < CH_COUNT; ch++)
+			if (s->jstar[ch] > 0.0)
+				printf("jstar %s %.10g\n", channel_name(ch),
+				    s->jstar[ch]);
+		return CMD_OK;
+	}
+	if (strcmp(argv[1], "compute") == 0) {
+		fit_options o;
+		progress_ctx pc = { s, 0.0, NULL };
+		double js[CH_COUNT];
+		bd_error err;
+
+		if (s->data == NULL)
+			return cmd_error(s, "no data loaded");
+		if (parse_fit_options(s, argc - 1, argv + 1, &o) != CMD_OK)
+			return CMD_FAIL;
+		if (fit_jstar(S_MODEL(s), s->data, &o, on_progress, &pc,
+		    &session_interrupted, js, &err) != BD_OK) {
+			progress_done(s);
+			return cmd_error(s, "%s", err.msg);
+		}
+		progress_done(s);
+		memcpy(s->jstar, js, sizeof js);
+		for (ch = 0; ch < CH_COUNT; ch++)
+			if (js[ch] > 0.0)
+				printf("jstar %s %.10g\n", channel_name(ch),
+				    js[ch]);
+		return CMD_OK;
+	}
+	if (argc != 3)
+		return cmd_usage(s, cmd_find("jstar"));
+	ch = channel_find(argv[1]);
+	if (ch < 0)
+		return cmd_error(s, "'%s': not a channel (stht_x ... apms_z)",
+		    argv[1]);
+	if (util_parse_double(argv[2], &v) != BD_OK || !(v > 0.0))
+		return cmd_error(s, "'%s': J* must be a positive number",
+		    argv[2]);
+	s->jstar[ch] = v;
+	return CMD_OK;
+}
+
+static int
+cmd_seed(session *s, int argc, char **argv)
+{
+	long n;
+
+	if (argc == 1) {
+		printf("seed %lu\n", s->seed);
+		return CMD_OK;
+	}
+	if (argc != 2 || util_parse_long(argv[1], 0, 4294967295L, &n) != BD_OK)
+		return cmd_usage(s, cmd_find("seed"));
+	s->seed = (unsigned long)n;
+	return CMD_OK;
+}
+
+static int
+cmd_report(session *s, int argc, char **argv)
+{
+	fit_uncertainty u;
+	bd_error err;
+	int i, j, e, shown = 0;
+
+	if (argc != 1)
+		return cmd_usage(s, cmd_find("report"));
+	if (s->data == NULL)
+		return cmd_error(s, "no data loaded");
+	if (fit_uncertainty_compute(S_MODEL(s), s->data, s->constraint, &u,
+	    &err) != BD_OK)
+		return cmd_error(s, "%s", err.msg);
+	printf("residuals %d, free variables %d, rank %d, condition %.3g\n",
+	    u.nres, u.n, u.rank, u.cond);
+	printf("rss %.10g\naicc %.10g\nbic %.10g\n", u.rss, u.aicc, u.bic);
+	printf("%-22s %14s %12s\n", "variable", "value", "std error");
+	for (i = 0; i < u.n; i++) {
+		if (isnan(u.se[i]))
+			printf("%-22s %14.6g %12s\n", u.name[i], u.value[i],
+			    "unidentified");
+		else
+			printf("%-22s %14.6g %12.4g\n", u.name[i], u.value[i],
+			    u.se[i]);
+	}
+	/* The strongest correlations among identifiable variables. */
+	for (i = 0; i < u.n; i++)
+		for (j = i + 1; j < u.n; j++) {
+			double c = u.corr[(size_t)i * u.n + j];
+			if (!isnan(c) && fabs(c) > 0.95 && shown < 10) {
+				if (shown++ == 0)
+					printf("strong correlations:\n");
+				printf("  %s ~ %s: %+.3f\n", u.name[i],
+				    u.name[j], c);
+			}
+		}
+	if (u.nnull > 0) {
+		printf("unidentifiable: %d %s the data cannot "
+		    "determine:\n", u.nnull, u.nnull == 1 ?
+		    "direction" : "directions");
+		for (e = 0; e < u.nnull && e < 12; e++) {
+			const double *v = u.null + (size_t)e * u.n;
+			int big = 0, printed = 0;
+
+			for (i = 1; i < u.n; i++)
+				if (fabs(v[i]) > fabs(v[big]))
+					big = i;
+			printf("  %d:", e + 1);
+			for (i = 0; i < u.n && printed < 6; i++)
+				if (fabs(v[i]) > 0.2) {
+					printf(" %+.2f %s", v[i], u.name[i]);
+					printed++;
+				}
+			printf("  (freeze %s)\n", u.name[big]);
+		}
+		if (u.nnull > 12)
+			printf("  ... and %d more\n", u.nnull - 12);
+	}
+	fit_uncertainty_free(&u);
+	return CMD_OK;
+}
+
+static const char *const jstar_words[] = { "compute", "stht_x", "stht_y",
+	"stht_z", "apms_x", "apms_y", "apms_z", NULL };
+
+const cmd cmd_table_fit[] = {
+	{ "objective", "objective [sum|weighted|global]", "show or choose "
+	  "what ga, refine and fit minimise",
+	  "sum: the plain sum of J_i (eqs. 16-21), the default.\n"
+	  "weighted: squared errors weighted by 1/sd^2 (needs _sd columns).\n"
+	  "global: eq. 22, sum ((J_i - J_i*)/J_i*)^2; fit computes the J_i*\n"
+	  "(one fit per channel) when they are missing.",
+	  cmd_objective, cmd_objective_names },
+	{ "constrain", "constrain [none|symmetric|psd]", "show or choose "
+	  "a physical constraint for fitting",
+	  "symmetric ties K[r,c] = K[c,r] and C likewise (the r < c entry\n"
+	  "carries the pair).  psd writes each K and C as L L^T, so every fit\n"
+	  "is passive and stable.", cmd_constrain, cmd_constraint_names },
+	{ "jstar", "jstar [compute [k=v...]|CHANNEL VALUE]", "show, compute "
+	  "or set the J_i* of eq. 22", NULL, cmd_jstar, jstar_words },
+	{ "seed", "seed [N]", "show or set the default seed of ga and fit",
+	  NULL, cmd_seed, NULL },
+	{ "ga", "ga [k=v...]", "genetic algorithm on the free entries",
+	  "Options: pop= gens= seed= threads= time= (seconds) target=\n"
+	  "pc= (crossover rate) pm= (mutation rate) elite=.  The same seed\n"
+	  "gives the same result whatever the thread count.  Ctrl-C stops\n"
+	  "and keeps the best individual.", cmd_ga, NULL },
+	{ "refine", "refine [k=v...]", "Ceres least squares from the current "
+	  "parameters",
+	  "Options: max_iter= refine_time= (seconds) loss=none|huber|cauchy\n"
+	  "loss_scale=.  Analytic derivatives; bounds and frozen entries are\n"
+	  "honoured.", cmd_refine, NULL },
+	{ "fit", "fit [k=v...]", "ga, then refine (takes the options of both)",
+	  "Reports J per channel and whether the result is stable and\n"
+	  "passive; warns when it is not.", cmd_fitc, NULL },
+	{ "report", "report", "standard errors, correlations, "
+	  "identifiability, RSS, AICc, BIC",
+	  "Standard errors come from the Jacobian at the current parameters\n"
+	  "(variables scaled by their magnitude).  Directions the data cannot\n"
+	  "determine are named with the entries they combine and the one to\n"
+	  "freeze; their entries get no standard error.", cmd_report, NULL },
+	{ NULL }
+};

@@ -1,0 +1,432 @@
+/* fit.c - GA and Ceres on a model, J_i*, and uncertainty. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "fit.h"
+
+extern void dsyev_(char *jobz, char *uplo, int *n, double *a, int *lda,
+    double *w, double *work, int *lwork, int *info);
+
+fit_options
+fit_default_options(void)
+{
+	fit_options o;
+
+	o.constraint = FIT_FREE;
+	o.objective = FIT_OBJ_SUM;
+	o.channel = 0;
+	o.ga = ga_default_options();
+	o.ga.pop = 80;
+	o.ga.gens = 150;
+	o.refine = refine_default_options();
+	o.refine.max_iter = 2000;
+	o.refine.time_limit_s = 60.0;
+	return o;
+}
+
+static double
+now_s(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* GA callbacks ------------------------------------------------------ */
+
+static double
+ga_cost(const double *x, void *ctx, int thread)
+{
+	return fitprob_value(ctx, x, thread, NULL);
+}
+
+typedef struct relay {
+	fit_progress_fn cb;
+	void *ctx;
+	const char *stage;
+	int total;
+	double t0;
+	fitprob *fp;
+} relay;
+
+static int
+ga_relay(const ga_progress *p, void *ctx)
+{
+	relay *r = ctx;
+	fit_progress fpg;
+
+	if (r->cb == NULL)
+		return 0;
+	fpg.stage = r->stage;
+	fpg.step = p->generation;
+	fpg.total = r->total;
+	fpg.best = p->best;
+	fpg.elapsed_s = now_s() - r->t0;
+	return r->cb(&fpg, r->ctx);
+}
+
+/* Fills res's closing fields from the model at x. */
+static void
+finish(fitprob *fp, model *m, const double *x, fit_result *res)
+{
+	double *p = malloc(sizeof *p * (size_t)m->np);
+
+	res->final_value = fitprob_value(fp, x, 0, &res->r);
+	if (p != NULL) {
+		fitprob_expand(fp, x, p);
+		model_set_values(m, p);
+		free(p);
+	}
+}
+
+int
+fit_ga(model *m, const table *t, const double *jstar, const fit_options *o,
+    fit_progress_fn cb, void *ctx, volatile sig_atomic_t *stop,
+    fit_result *res, bd_error *err)
+{
+	fitprob fp;
+	ga_workspace *w;
+	double *x;
+	int *scale, i, rc;
+	relay rl;
+
+	memset(res, 0, sizeof *res);
+	rc = fitprob_init(&fp, m, t, o->constraint, o->objective, o->channel, jstar,
+	    err);
+	if (rc != BD_OK)
+		return res->status = rc;
+	res->nvar = fp.n;
+	res->nres = fp.nres;
+	x = malloc(sizeof *x * (size_t)fp.n);
+	scale = malloc(sizeof *scale * (size_t)fp.n);
+	w = ga_alloc(fp.n, &o->ga);
+	if (x == NULL || scale == NULL || w == NULL) {
+		free(x);
+		free(scale);
+		ga_free(w);
+		fitprob_free(&fp);
+		return res->status = bd_fail(err, BD_ERR_NOMEM,
+		    "out of memory, or bad GA options");
+	}
+	fitprob_start(&fp, x);
+	for (i = 0; i < fp.n; i++)
+		scale[i] = fp.logscale[i] ? GA_SCALE_LOG : GA_SCALE_LINEAR;
+	res->start_value = fitprob_value(&fp, x, 0, NULL);
+	rl.cb = cb;
+	rl.ctx = ctx;
+	rl.stage = "ga";
+	rl.total = o->ga.gens;
+	rl.t0 = now_s();
+	rl.fp = &fp;
+	rc = ga_init(w, x, fp.lo, fp.hi, scale, ga_cost, &fp);
+	if (rc == BD_OK)
+		rc = ga_run(w, ga_relay, &rl, stop);
+	if (rc == BD_OK || rc == BD_ERR_INTERRUPTED) {
+		ga_progress gp;
+		double best;
+
+		ga_best(w, x, &best);
+		ga_get_progress(w, &gp);
+		res->steps = gp.generation;
+		res->evaluations = gp.evaluations;
+		if (isfinite(best))
+			finish(&fp, m, x, res);
+		else
+			res->final_value = res->start_value;
+		snprintf(res->message, sizeof res->message, "%s",
+		    rc == BD_ERR_INTERRUPTED ? "interrupted" :
+		    ga_stop_reason(w) == GA_STOP_TIME ? "time limit" :
+		    ga_stop_reason(w) == GA_STOP_TARGET ? "target reached" :
+		    "generations done");
+	} else
+		bd_fail(err, rc, "ga: %s", bd_strerror(rc));
+	res->time_s = now_s() - rl.t0;
+	ga_free(w);
+	free(x);
+	free(scale);
+	fitprob_free(&fp);
+	return res->status = rc;
+}
+
+/* Ceres callbacks --------------------------------------------------- */
+
+static int
+ceres_residuals(const double *x, double *r, double *jac, void *ctx)
+{
+	return fitprob_residuals(ctx, x, r, jac);
+}
+
+static int
+ceres_relay(int iteration, double cost, void *ctx)
+{
+	relay *r = ctx;
+	fit_progress fpg;
+
+	if (r->cb == NULL)
+		return 0;
+	fpg.stage = r->stage;
+	fpg.step = iteration;
+	fpg.total = r->total;
+	fpg.best = 2.0 * cost;
+	fpg.elapsed_s = now_s() - r->t0;
+	return r->cb(&fpg, r->ctx);
+}
+
+int
+fit_refine(model *m, const table *t, const double *jstar,
+    const fit_options *o, fit_progress_fn cb, void *ctx,
+    volatile sig_atomic_t *stop, fit_result *res, bd_error *err)
+{
+	fitprob fp;
+	refine_options ro = o->refine;
+	refine_summary sum;
+	double *x;
+	int rc;
+	relay rl;
+
+	memset(res, 0, sizeof *res);
+	memset(&sum, 0, sizeof sum);
+	rc = fitprob_init(&fp, m, t, o->constraint, o->objective, o->channel, jstar,
+	    err);
+	if (rc != BD_OK)
+		return res->status = rc;
+	res->nvar = fp.n;
+	res->nres = fp.nres;
+	x = malloc(sizeof *x * (size_t)fp.n);
+	if (x == NULL) {
+		fitprob_free(&fp);
+		return res->status = bd_fail(err, BD_ERR_NOMEM, "out of memory");
+	}
+	fitprob_start(&fp, x);
+	res->start_value = fitprob_value(&fp, x, 0, NULL);
+	rl.cb = cb;
+	rl.ctx = ctx;
+	rl.stage = "refine";
+	rl.total = ro.max_iter;
+	rl.t0 = now_s();
+	rl.fp = &fp;
+	ro.stop = stop;
+	ro.progress = ceres_relay;
+	ro.progress_ctx = &rl;
+	if (!isfinite(res->start_value)) {
+		rc = bd_fail(err, BD_ERR_SINGULAR, "refine: the model cannot be "
+		    "evaluated at its current parameters");
+	} else {
+		rc = refine_solve(&ro, fp.n, x, fp.lo, fp.hi, fp.nres,
+		    ceres_residuals, &fp, &sum);
+		if (rc == BD_OK || rc == BD_ERR_INTERRUPTED) {
+			double v = fitprob_value(&fp, x, 0, NULL);
+
+			res->steps = sum.iterations;
+			/* Keep the start if Ceres ended anywhere worse. */
+			if (v <= res->start_value)
+				finish(&fp, m, x, res);
+			else {
+				fitprob_start(&fp, x);
+				res->final_value = fitprob_value(&fp, x, 0,
+				    &res->r);
+			}
+			snprintf(res->message, sizeof res->message, "%s",
+			    rc == BD_ERR_INTERRUPTED ? "interrupted" :
+			    sum.message);
+		} else
+			bd_fail(err, rc, "refine: %s", sum.message[0] ?
+			    sum.message : bd_strerror(rc));
+	}
+	res->time_s = now_s() - rl.t0;
+	refine_summary_free(&sum);
+	free(x);
+	fitprob_free(&fp);
+	return res->status = rc;
+}
+
+int
+fit_jstar(const model *m, const table *t, const fit_options *o,
+    fit_progress_fn cb, void *ctx, volatile sig_atomic_t *stop,
+    double *jstar, bd_error *err)
+{
+	model *copy = malloc(sizeof *copy);
+	fit_options oc = *o;
+	fit_result res;
+	int ch, rc = BD_OK;
+
+	if (copy == NULL)
+		return bd_fail(err, BD_ERR_NOMEM, "out of memory");
+	oc.objective = FIT_OBJ_CHANNEL;
+	for (ch = 0; ch < CH_COUNT; ch++)
+		jstar[ch] = 0.0;
+	for (ch = 0; ch < CH_COUNT && rc == BD_OK; ch++) {
+		if (table_count(t, ch) == 0)
+			continue;
+		memcpy(copy, m, sizeof *copy);
+		oc.channel = ch;
+		rc = fit_ga(copy, t, NULL, &oc, cb, ctx, stop, &res, err);
+		if (rc == BD_OK)
+			rc = fit_refine(copy, t, NULL, &oc, cb, ctx, stop, &res,
+			    err);
+		if (rc == BD_OK)
+			jstar[ch] = res.r.J[ch];
+	}
+	free(copy);
+	return rc;
+}
+
+/* Uncertainty ------------------------------------------------------- */
+
+void
+fit_uncertainty_free(fit_uncertainty *u)
+{
+	free(u->value);
+	free(u->se);
+	free(u->corr);
+	free(u->null);
+	free(u->name);
+	memset(u, 0, sizeof *u);
+}
+
+int
+fit_uncertainty_compute(const model *m, const table *t, int constraint,
+    fit_uncertainty *u, bd_error *err)
+{
+	fitprob fp;
+	double *x = NULL, *r = NULL, *jac = NULL, *A = NULL, *w = NULL;
+	double *work = NULL, *scale = NULL, s2, tol;
+	int n, i, j, k, rc, lwork, info;
+	char jobz = 'V', uplo = 'U';
+
+	memset(u, 0, sizeof *u);
+	rc = fitprob_init(&fp, m, t, constraint, FIT_OBJ_SUM, 0, NULL, err);
+	if (rc != BD_OK)
+		return rc;
+	n = fp.n;
+	u->n = n;
+	u->nres = fp.nres;
+	lwork = 8 * n + 8;
+	x = malloc(sizeof *x * (size_t)n);
+	scale = malloc(sizeof *scale * (size_t)n);
+	r = malloc(sizeof *r * (size_t)fp.nres);
+	jac = malloc(sizeof *jac * (size_t)fp.nres * (size_t)n);
+	A = malloc(sizeof *A * (size_t)n * (size_t)n);
+	w = malloc(sizeof *w * (size_t)n);
+	work = malloc(sizeof *work * (size_t)lwork);
+	u->value = malloc(sizeof *u->value * (size_t)n);
+	u->se = malloc(sizeof *u->se * (size_t)n);
+	u->corr = malloc(sizeof *u->corr * (size_t)n * (size_t)n);
+	u->null = malloc(sizeof *u->null * (size_t)n * (size_t)n);
+	u->name = malloc(sizeof *u->name * (size_t)n);
+	if (!x || !scale || !r || !jac || !A || !w || !work || !u->value ||
+	    !u->se || !u->corr || !u->null || !u->name) {
+		rc = bd_fail(err, BD_ERR_NOMEM, "out of memory");
+		goto out;
+	}
+	fitprob_start(&fp, x);
+	if (fitprob_residuals(&fp, x, r, jac) != 0) {
+		rc = bd_fail(err, BD_ERR_SINGULAR, "the model cannot be "
+		    "evaluated at its current parameters");
+		goto out;
+	}
+	u->rss = 0.0;
+	for (i = 0; i < fp.nres; i++)
+		u->rss += r[i] * r[i];
+	/* Scale each column by the variable's magnitude (relative changes). */
+	for (j = 0; j < n; j++) {
+		double cn = 0.0;
+
+		fitprob_var_name(&fp, j, u->name[j], sizeof u->name[j]);
+		u->value[j] = x[j];
+		for (i = 0; i < fp.nres; i++)
+			cn += jac[(size_t)i * n + j] * jac[(size_t)i * n + j];
+		scale[j] = fabs(x[j]) > 0.0 ? fabs(x[j]) :
+		    (cn > 0.0 ? 1.0 / sqrt(cn) : 1.0);
+	}
+	/* A = (J S)^T (J S), column-major = row-major (symmetric). */
+	for (j = 0; j < n; j++)
+		for (k = j; k < n; k++) {
+			double sum = 0.0;
+			for (i = 0; i < fp.nres; i++)
+				sum += jac[(size_t)i * n + j] *
+				    jac[(size_t)i * n + k];
+			A[(size_t)j * n + k] = A[(size_t)k * n + j] =
+			    sum * scale[j] * scale[k];
+		}
+	dsyev_(&jobz, &uplo, &n, A, &n, w, work, &lwork, &info);
+	if (info != 0) {
+		rc = bd_fail(err, BD_ERR_SOLVER, "eigenvalue solver failed "
+		    "(info %d)", info);
+		goto out;
+	}
+	/* w ascending; column k of A (column-major) is its eigenvector.
+	 * Singular values of J S are sqrt(w); rank with a relative 1e-7. */
+	tol = 1e-14 * (w[n - 1] > 0 ? w[n - 1] : 1.0);
+	u->rank = 0;
+	u->nnull = 0;
+	for (k = 0; k < n; k++) {
+		if (w[k] > tol)
+			u->rank++;
+		else {
+			for (j = 0; j < n; j++)
+				u->null[(size_t)u->nnull * n + j] =
+				    A[(size_t)k * n + j];
+			u->nnull++;
+		}
+	}
+	u->cond = w[0] > 0 ? sqrt(w[n - 1] / w[0]) : HUGE_VAL;
+	k = n + 1;	/* parameters counted by AICc/BIC */
+	s2 = fp.nres > u->rank ? u->rss / (fp.nres - u->rank) : NAN;
+	/* Covariance in scaled units: V diag(1/w) V^T over the range. */
+	for (i = 0; i < n; i++)
+		for (j = 0; j < n; j++) {
+			double c = 0.0;
+			int e;
+			for (e = 0; e < n; e++)
+				if (w[e] > tol)
+					c += A[(size_t)e * n + i] *
+					    A[(size_t)e * n + j] / w[e];
+			u->corr[(size_t)i * n + j] = c;
+		}
+	for (i = 0; i < n; i++) {
+		int unid = 0, e;
+
+		/* A variable that takes part in a null direction has no
+		 * meaningful standard error. */
+		for (e = 0; e < u->nnull; e++)
+			if (fabs(u->null[(size_t)e * n + i]) > 0.05)
+				unid = 1;
+		u->se[i] = unid ? NAN :
+		    sqrt(u->corr[(size_t)i * n + i] * s2) * scale[i];
+	}
+	for (i = 0; i < n; i++)
+		for (j = 0; j < n; j++) {
+			double d = u->corr[(size_t)i * n + i] *
+			    u->corr[(size_t)j * n + j];
+			if (j == i)
+				continue;
+			u->corr[(size_t)i * n + j] = isnan(u->se[i]) ||
+			    isnan(u->se[j]) || !(d > 0) ? NAN :
+			    u->corr[(size_t)i * n + j] / sqrt(d);
+		}
+	for (i = 0; i < n; i++)
+		u->corr[(size_t)i * n + i] = isnan(u->se[i]) ? NAN : 1.0;
+	/* eq. for least squares with unknown variance: n ln(RSS/n) + 2k */
+	u->aicc = fp.nres * log(u->rss / fp.nres) + 2.0 * k +
+	    (fp.nres - k - 1 > 0 ? 2.0 * k * (k + 1) / (fp.nres - k - 1) :
+	    HUGE_VAL);
+	u->bic = fp.nres * log(u->rss / fp.nres) + k * log((double)fp.nres);
+	rc = BD_OK;
+out:
+	free(x);
+	free(scale);
+	free(r);
+	free(jac);
+	free(A);
+	free(w);
+	free(work);
+	fitprob_free(&fp);
+	if (rc != BD_OK)
+		fit_uncertainty_free(u);
+	return rc;
+}

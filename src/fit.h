@@ -1,0 +1,96 @@
+/* fit.h - fitting a model to data: GA, Ceres refinement, J_i*, and the
+ * uncertainty of the result.
+ *
+ * These functions sit between the optimisers (ga.h, refine.h), which know
+ * nothing of models, and the front end, which renders.  They change the
+ * model's parameter values only to a result at least as good as the start
+ * (or the best point found when interrupted), never print, and report
+ * progress through a callback. */
+#ifndef BIODYN_FIT_H
+#define BIODYN_FIT_H
+
+#include <signal.h>
+
+#include "fitprob.h"
+#include "ga.h"
+#include "refine.h"
+
+typedef struct fit_options {
+	int constraint;		/* enum fit_constraint */
+	int objective;		/* enum fit_objective */
+	int channel;		/* for FIT_OBJ_CHANNEL */
+	ga_options ga;
+	refine_options refine;
+} fit_options;
+
+/* Defaults: no constraint, plain sum objective, GA and Ceres defaults
+ * tuned for the 15-DoF model (see fit.c). */
+fit_options fit_default_options(void);
+
+typedef struct fit_progress {
+	const char *stage;	/* "ga", "refine", or a channel name for J* */
+	int step;		/* generation or iteration */
+	int total;		/* planned steps, 0 if unknown */
+	double best;		/* objective value so far */
+	double elapsed_s;
+} fit_progress;
+
+/* Returns non-zero to stop the run (the best result is kept). */
+typedef int (*fit_progress_fn)(const fit_progress *p, void *ctx);
+
+typedef struct fit_result {
+	int status;		/* BD_OK, BD_ERR_INTERRUPTED, ... */
+	double start_value;	/* objective at the start */
+	double final_value;	/* objective at the end */
+	objective_result r;	/* J per channel at the end */
+	int steps;		/* generations or iterations */
+	long evaluations;	/* GA objective calls */
+	double time_s;
+	int nvar, nres;		/* problem size */
+	char message[256];	/* termination reason */
+} fit_result;
+
+/* Runs the GA on m's free parameters, then stores the best point in m.
+ * jstar is needed for the global objective (NULL otherwise).  stop may be
+ * NULL.  Returns BD_OK, BD_ERR_INTERRUPTED (best kept), or an error with
+ * err filled (m unchanged). */
+int fit_ga(model *m, const table *t, const double *jstar,
+    const fit_options *o, fit_progress_fn cb, void *ctx,
+    volatile sig_atomic_t *stop, fit_result *res, bd_error *err);
+
+/* Refines m's free parameters with Ceres from their current values. */
+int fit_refine(model *m, const table *t, const double *jstar,
+    const fit_options *o, fit_progress_fn cb, void *ctx,
+    volatile sig_atomic_t *stop, fit_result *res, bd_error *err);
+
+/* J_i* of eq. 22: for each channel with data, fits a copy of m to that
+ * channel alone (GA then refine) and stores the J_i reached in jstar[ch];
+ * other channels get 0.  m itself is not changed. */
+int fit_jstar(const model *m, const table *t, const fit_options *o,
+    fit_progress_fn cb, void *ctx, volatile sig_atomic_t *stop,
+    double *jstar, bd_error *err);
+
+/* Uncertainty at m's current values (eqs. 16-21 residuals, the model's
+ * constraint).  The Jacobian's columns are scaled by each variable's
+ * magnitude before the analysis, so the rank and the null directions are
+ * about relative changes. */
+typedef struct fit_uncertainty {
+	int n;			/* variables */
+	int nres;		/* residuals */
+	double rss;		/* residual sum of squares */
+	double aicc, bic;	/* least squares with unknown variance */
+	int rank;		/* numerical rank of the scaled Jacobian */
+	double cond;		/* largest over smallest singular value */
+	double *value;		/* n: variable values */
+	double *se;		/* n: standard errors; NAN where unidentifiable */
+	double *corr;		/* n x n correlations (NAN unidentifiable) */
+	int nnull;		/* unidentifiable directions */
+	double *null;		/* nnull x n: unit vectors in scaled units */
+	char (*name)[64];	/* n variable names */
+} fit_uncertainty;
+
+int fit_uncertainty_compute(const model *m, const table *t,
+    int constraint, fit_uncertainty *u, bd_error *err);
+void fit_uncertainty_free(fit_uncertainty *u);
+
+#endif
