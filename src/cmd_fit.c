@@ -98,7 +98,7 @@ static int
 parse_fit_options(session *s, int argc, char **argv, fit_options *o)
 {
 	const char *v[O_NOPT] = { NULL };
-	double d;
+	double d = 0.0;
 	int i;
 
 	*o = fit_default_options();
