@@ -60,7 +60,9 @@ AM_TESTS_ENVIRONMENT = \
 
 UNIT_TESTS = \
 	tests/unit_util \
-	tests/unit_model
+	tests/unit_model \
+	tests/unit_response \
+	tests/unit_poles
 check_PROGRAMS = $(UNIT_TESTS)
 UNIT_LDADD = $(CORE_LIBS)
 tests_unit_util_SOURCES = tests/unit_util.c tests/tap.h
@@ -69,6 +71,12 @@ nodist_EXTRA_tests_unit_util_SOURCES = dummy.cxx
 tests_unit_model_SOURCES = tests/unit_model.c tests/tap.h
 tests_unit_model_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_model_SOURCES = dummy.cxx
+tests_unit_response_SOURCES = tests/unit_response.c tests/tap.h
+tests_unit_response_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_response_SOURCES = dummy.cxx
+tests_unit_poles_SOURCES = tests/unit_poles.c tests/tap.h
+tests_unit_poles_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_poles_SOURCES = dummy.cxx
 
 SHELL_TESTS = \
 	tests/batch.test

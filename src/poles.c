@@ -1,3 +1,195 @@
-/* poles.c - placeholder until the module lands. */
+/* poles.c - eigenvalues of the state matrix and passivity checks.
+ *
+ * With the base fixed, M x'' + C x' + K x = 0 where K and C are assembled
+ * like A(s) in response.c (eqs. 4-8): each connection adds its matrix to
+ * the diagonal blocks of the segments it touches and subtracts it from the
+ * two off-diagonal blocks between them.  The state matrix
+ * [0 I; -M^-1 K, -M^-1 C] goes to LAPACK dgeev.
+ *
+ * Tolerances: an eigenvalue counts as stable when re < -1e-9 max|lambda|,
+ * so a zero eigenvalue (a free mass) or an undamped pair is not stable.  A
+ * 3x3 matrix is symmetric when |K - K^T| <= 1e-9 max|K| entrywise, and
+ * positive semidefinite when the eigenvalues of (K + K^T) / 2 are all
+ * >= -1e-9 max|K|. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
 #include "poles.h"
-int poles_compute(const model *m, const double *p, poles_report *r, bd_error *err) { return BD_ERR_UNSUPPORTED; }
+
+#define POLES_RTOL 1e-9
+
+extern void dgeev_(char *jobvl, char *jobvr, int *n, double *a, int *lda,
+    double *wr, double *wi, double *vl, int *ldvl, double *vr, int *ldvr,
+    double *work, int *lwork, int *info);
+extern void dsyev_(char *jobz, char *uplo, int *n, double *a, int *lda,
+    double *w, double *work, int *lwork, int *info);
+
+typedef struct eig {
+	double re, im;
+} eig;
+
+/* By |im|, then re, then im, so the order is deterministic. */
+static int
+eig_cmp(const void *pa, const void *pb)
+{
+	const eig *a = pa, *b = pb;
+
+	if (fabs(a->im) != fabs(b->im))
+		return fabs(a->im) < fabs(b->im) ? -1 : 1;
+	if (a->re != b->re)
+		return a->re < b->re ? -1 : 1;
+	if (a->im != b->im)
+		return a->im < b->im ? -1 : 1;
+	return 0;
+}
+
+/* Sets *sym and *psd for the row-major 3x3 matrix k (see the file
+ * comment for the tolerances). */
+static void
+check_matrix(const double *k, int *sym, int *psd)
+{
+	double s[9], w[3], work[16], mx = 0.0;
+	int i, j, n = 3, lwork = 16, info;
+
+	for (i = 0; i < 9; i++)
+		if (fabs(k[i]) > mx)
+			mx = fabs(k[i]);
+	*sym = 1;
+	for (i = 0; i < 3; i++)
+		for (j = 0; j < 3; j++) {
+			if (fabs(k[3 * i + j] - k[3 * j + i]) > POLES_RTOL * mx)
+				*sym = 0;
+			s[3 * i + j] = 0.5 * (k[3 * i + j] + k[3 * j + i]);
+		}
+	if (!isfinite(mx)) {
+		*sym = *psd = 0;
+		return;
+	}
+	dsyev_("N", "U", &n, s, &n, w, work, &lwork, &info);
+	*psd = info == 0 && w[0] >= -POLES_RTOL * mx;
+}
+
+int
+poles_compute(const model *m, const double *p, poles_report *r,
+    bd_error *err)
+{
+	double *v = NULL, *a = NULL, *wr, *wi, *work, wq, mx;
+	int n3, n, i, j, rr, cc, lwork, info, st = BD_OK;
+	eig *e = NULL;
+
+	memset(r, 0, sizeof *r);
+	if (m->nseg < 1)
+		return bd_fail(err, BD_ERR_INVAL, "the model has no segments");
+	if (p == NULL) {
+		v = malloc(MODEL_MAX_PARAM * sizeof *v);
+		if (v == NULL)
+			return bd_fail(err, BD_ERR_NOMEM, "out of memory");
+		model_get_values(m, v);
+		p = v;
+	}
+	for (j = 0; j < m->nseg; j++)
+		if (!(p[m->seg[j].mass] > 0.0) || !isfinite(p[m->seg[j].mass])) {
+			st = bd_fail(err, BD_ERR_SINGULAR,
+			    "segment '%s' has mass %g: the mass matrix is "
+			    "singular", m->seg[j].name, p[m->seg[j].mass]);
+			goto out;
+		}
+	n3 = 3 * m->nseg;
+	n = 2 * n3;
+	a = calloc((size_t)n * n + 2 * n, sizeof *a);
+	e = malloc(n * sizeof *e);
+	if (a == NULL || e == NULL) {
+		st = bd_fail(err, BD_ERR_NOMEM, "out of memory");
+		goto out;
+	}
+	wr = a + (size_t)n * n;
+	wi = wr + n;
+	/* column-major: a[row + col * n]; top right is I */
+	for (i = 0; i < n3; i++)
+		a[i + (size_t)(n3 + i) * n] = 1.0;
+	for (i = 0; i < m->nconn; i++) {
+		const model_conn *c = &m->conn[i];
+		int u = c->from, b = c->to, half;
+
+		for (half = 0; half < 2; half++) {
+			const double *x = p + (half ? c->c : c->k);
+			int off = half ? n3 : 0;
+
+			for (rr = 0; rr < 3; rr++)
+				for (cc = 0; cc < 3; cc++) {
+					double val = x[3 * rr + cc];
+					size_t bb = n3 + 3 * b + rr;
+
+					/* rows n3.. hold -K and -C (divided
+					 * by the mass below) */
+					a[bb + (size_t)(off + 3 * b + cc) * n] -= val;
+					if (u < 0)
+						continue;
+					a[n3 + 3 * u + rr +
+					    (size_t)(off + 3 * u + cc) * n] -= val;
+					a[n3 + 3 * u + rr +
+					    (size_t)(off + 3 * b + cc) * n] += val;
+					a[bb + (size_t)(off + 3 * u + cc) * n] += val;
+				}
+		}
+	}
+	for (i = 0; i < n3; i++) {
+		double mi = p[m->seg[i / 3].mass];
+
+		for (j = 0; j < n; j++)
+			a[n3 + i + (size_t)j * n] /= mi;
+	}
+	for (i = 0; i < n * n; i++)
+		if (!isfinite(a[i])) {
+			st = bd_fail(err, BD_ERR_SOLVER,
+			    "the state matrix has non-finite entries");
+			goto out;
+		}
+	lwork = -1;
+	dgeev_("N", "N", &n, a, &n, wr, wi, NULL, &n, NULL, &n, &wq, &lwork,
+	    &info);
+	lwork = info == 0 && wq > 4.0 * n ? (int)wq : 4 * n;
+	work = malloc(lwork * sizeof *work);
+	if (work == NULL) {
+		st = bd_fail(err, BD_ERR_NOMEM, "out of memory");
+		goto out;
+	}
+	dgeev_("N", "N", &n, a, &n, wr, wi, NULL, &n, NULL, &n, work, &lwork,
+	    &info);
+	free(work);
+	if (info != 0) {
+		st = bd_fail(err, BD_ERR_SOLVER,
+		    "the eigenvalue solver failed (dgeev info %d)", info);
+		goto out;
+	}
+	mx = 0.0;
+	for (i = 0; i < n; i++) {
+		e[i].re = wr[i];
+		e[i].im = wi[i];
+		if (hypot(wr[i], wi[i]) > mx)
+			mx = hypot(wr[i], wi[i]);
+	}
+	qsort(e, n, sizeof *e, eig_cmp);
+	r->n = n;
+	for (i = 0; i < n; i++) {
+		r->re[i] = e[i].re;
+		r->im[i] = e[i].im;
+		if (!(e[i].re < -POLES_RTOL * mx))
+			r->nunstable++;
+	}
+	r->stable = r->nunstable == 0;
+	r->passive = 1;
+	for (i = 0; i < m->nconn; i++) {
+		check_matrix(p + m->conn[i].k, &r->k_symmetric[i], &r->k_psd[i]);
+		check_matrix(p + m->conn[i].c, &r->c_symmetric[i], &r->c_psd[i]);
+		if (!(r->k_symmetric[i] && r->k_psd[i] && r->c_symmetric[i] &&
+		    r->c_psd[i]))
+			r->passive = 0;
+	}
+out:
+	free(v);
+	free(a);
+	free(e);
+	return st;
+}

@@ -1,8 +1,954 @@
-/* response.c - placeholder until the module lands. */
+/* response.c - frequency responses and their derivatives (eqs. 4-15).
+ *
+ * At each frequency the segments obey A(s) P = B(s) P0 (eqs. 4-8).  A is
+ * made of 3x3 complex blocks: D_j = m_j s^2 I + sum of Z_i over the
+ * connections touching j on the diagonal, -Z_e between two segments joined
+ * by e.  B's block j is the sum of Z_i over the base connections ending at
+ * j.  The right-hand side is B itself (the three excitation axes at once),
+ * so each segment's answer is a 3x3 block H_j whose column a is the motion
+ * for P0 = e_a.
+ *
+ * When the segment graph is a forest (the paper's model is a tree) the
+ * system is solved by block elimination from the leaves to the roots;
+ * otherwise by a dense complex LU.  Parallel connections between the same
+ * two segments are summed into one tree edge.  Derivatives use the adjoint
+ * A^T lambda = c, solved with the same factorisation.
+ *
+ * Complex arithmetic is written out on separate real and imaginary parts
+ * in the block kernels: C99 complex multiplication calls a library routine
+ * for its infinity rules, which is several times slower. */
+#include <complex.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
 #include "response.h"
-struct response_ws { int unused; };
-response_ws *response_alloc(const model *m, int nfreq) { static response_ws w; return &w; }
-void response_free(response_ws *ws) { }
-int response_eval(const model *m, const double *p, const double *freq, int nf, double *out, response_ws *ws) { return BD_ERR_UNSUPPORTED; }
-int response_jacobian(const model *m, const double *p, const double *freq, int nf, double *out, double *jac, response_ws *ws) { return BD_ERR_UNSUPPORTED; }
-int response_complex(const model *m, const double *p, const double *freq, int nf, double *stht, double *apms, response_ws *ws) { return BD_ERR_UNSUPPORTED; }
+
+/* A 3x3 complex block, row-major. */
+typedef struct blk {
+	double re[9], im[9];
+} blk;
+
+struct response_ws {
+	int cap_seg, cap_conn;
+	char *arena;		/* every array below lives in this block */
+
+	/* topology, rebuilt when the model's connections change */
+	int topo_valid;
+	int nseg, nconn;
+	int *from, *to;		/* copy of the connections it was built for */
+	int nedge;
+	int *eu, *ev;		/* segments of each edge */
+	int *conn_edge;		/* edge of a connection, -1 from the base */
+	int tree;		/* the segment graph is a forest */
+	int *order;		/* elimination order, children first */
+	int *parent, *pedge;	/* tree parent and the edge to it, or -1 */
+	unsigned char *mark;
+
+	/* per frequency */
+	double *pv;		/* the model's own values when p is NULL */
+	blk *z;			/* Z_i per connection */
+	blk *ez;		/* summed Z per edge */
+	blk *d, *dinv, *w;	/* diagonal blocks, inverses, D^-1 Z_e */
+	blk *h;			/* right-hand side, then H_j */
+	unsigned char *hnz;	/* h[j] is not known to be zero */
+	blk *lam;		/* adjoint blocks, two per segment */
+	double complex *da;	/* dense fallback: LU of A */
+	double complex *db;	/* dense right-hand sides */
+	int *piv;
+};
+
+/* ---------------------------------------------------------------- blocks */
+
+static inline void
+blk_zero(blk *a)
+{
+	memset(a, 0, sizeof *a);
+}
+
+/* c = acc * c + sign * op(a) b, op(a) = a^T when ta.  c must not alias a
+ * or b. */
+static inline void
+blk_gemm(blk *restrict c, const blk *restrict a, int ta,
+    const blk *restrict b, int acc, double sign)
+{
+	int i, j, k;
+
+	for (i = 0; i < 3; i++)
+		for (j = 0; j < 3; j++) {
+			double sr = 0.0, si = 0.0;
+
+			for (k = 0; k < 3; k++) {
+				int ia = ta ? 3 * k + i : 3 * i + k;
+				double ar = a->re[ia], ai = a->im[ia];
+				double br = b->re[3 * k + j], bi = b->im[3 * k + j];
+
+				sr += ar * br - ai * bi;
+				si += ar * bi + ai * br;
+			}
+			if (acc) {
+				c->re[3 * i + j] += sign * sr;
+				c->im[3 * i + j] += sign * si;
+			} else {
+				c->re[3 * i + j] = sign * sr;
+				c->im[3 * i + j] = sign * si;
+			}
+		}
+}
+
+/* x = a^-1 by the adjugate.  Returns 0 when the determinant is zero or
+ * not finite. */
+static inline int
+blk_inv(blk *restrict x, const blk *restrict a)
+{
+	double cr[9], ci[9], dr = 0.0, di = 0.0, sc, nr, ir, ii;
+	int i, j;
+
+	/* signed cofactors by the cyclic rule for 3x3 matrices */
+	for (i = 0; i < 3; i++)
+		for (j = 0; j < 3; j++) {
+			int i1 = 3 * ((i + 1) % 3), i2 = 3 * ((i + 2) % 3);
+			int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+			double pr = a->re[i1 + j1], pi = a->im[i1 + j1];
+			double qr = a->re[i2 + j2], qi = a->im[i2 + j2];
+			double ur = a->re[i1 + j2], ui = a->im[i1 + j2];
+			double vr = a->re[i2 + j1], vi = a->im[i2 + j1];
+
+			cr[3 * i + j] = (pr * qr - pi * qi) - (ur * vr - ui * vi);
+			ci[3 * i + j] = (pr * qi + pi * qr) - (ur * vi + ui * vr);
+		}
+	for (j = 0; j < 3; j++) {
+		dr += a->re[j] * cr[j] - a->im[j] * ci[j];
+		di += a->re[j] * ci[j] + a->im[j] * cr[j];
+	}
+	/* 1 / det, scaled against overflow */
+	sc = fabs(dr) + fabs(di);
+	if (!(sc > 0.0) || !isfinite(sc))
+		return 0;
+	dr /= sc;
+	di /= sc;
+	nr = (dr * dr + di * di) * sc;
+	ir = dr / nr;
+	ii = -di / nr;
+	for (i = 0; i < 3; i++)
+		for (j = 0; j < 3; j++) {
+			double pr = cr[3 * j + i], pi = ci[3 * j + i];
+
+			x->re[3 * i + j] = pr * ir - pi * ii;
+			x->im[3 * i + j] = pr * ii + pi * ir;
+		}
+	return 1;
+}
+
+/* ------------------------------------------------------------- workspace */
+
+/* Lays the workspace's arrays out in one block at base and returns its
+ * size in bytes; with base NULL it only measures. */
+static size_t
+ws_layout(response_ws *ws, char *base)
+{
+	size_t off = 0;
+	int ns = ws->cap_seg, nc = ws->cap_conn, n3 = 3 * ws->cap_seg;
+
+#define CARVE(field, count) do {					\
+	size_t sz_ = ((size_t)(count) * sizeof *ws->field + 63) & ~(size_t)63; \
+	if (base)							\
+		ws->field = (void *)(base + off);			\
+	off += sz_;							\
+} while (0)
+	CARVE(from, nc);
+	CARVE(to, nc);
+	CARVE(eu, nc);
+	CARVE(ev, nc);
+	CARVE(conn_edge, nc);
+	CARVE(order, ns);
+	CARVE(parent, ns);
+	CARVE(pedge, ns);
+	CARVE(mark, ns);
+	CARVE(pv, MODEL_MAX_PARAM);
+	CARVE(z, nc);
+	CARVE(ez, nc);
+	CARVE(d, ns);
+	CARVE(dinv, ns);
+	CARVE(w, ns);
+	CARVE(h, ns);
+	CARVE(hnz, ns);
+	CARVE(lam, 2 * ns);
+	CARVE(da, (size_t)n3 * n3);
+	CARVE(db, (size_t)n3 * 6);
+	CARVE(piv, n3);
+#undef CARVE
+	return off;
+}
+
+response_ws *
+response_alloc(const model *m, int nfreq)
+{
+	response_ws *ws;
+
+	if (m == NULL || nfreq < 0)
+		return NULL;
+	ws = calloc(1, sizeof *ws);
+	if (ws == NULL)
+		return NULL;
+	ws->cap_seg = m->nseg > 0 ? m->nseg : 1;
+	ws->cap_conn = m->nconn > 0 ? m->nconn : 1;
+	ws->arena = calloc(1, ws_layout(ws, NULL));
+	if (ws->arena == NULL) {
+		free(ws);
+		return NULL;
+	}
+	ws_layout(ws, ws->arena);
+	return ws;
+}
+
+void
+response_free(response_ws *ws)
+{
+	if (ws == NULL)
+		return;
+	free(ws->arena);
+	free(ws);
+}
+
+/* -------------------------------------------------------------- topology */
+
+/* Merges parallel connections into edges, then searches the segment graph
+ * breadth first: a second way into a visited segment is a cycle.  The
+ * reversed search order puts every child before its parent. */
+static void
+topo_build(response_ws *ws, const model *m)
+{
+	int i, e, s, head, tail;
+
+	ws->nseg = m->nseg;
+	ws->nconn = m->nconn;
+	ws->nedge = 0;
+	for (i = 0; i < m->nconn; i++) {
+		int u = m->conn[i].from, v = m->conn[i].to;
+
+		ws->from[i] = u;
+		ws->to[i] = v;
+		ws->conn_edge[i] = -1;
+		if (u < 0)
+			continue;
+		if (u > v) {
+			int t = u;
+			u = v;
+			v = t;
+		}
+		for (e = 0; e < ws->nedge; e++)
+			if (ws->eu[e] == u && ws->ev[e] == v)
+				break;
+		if (e == ws->nedge) {
+			ws->eu[e] = u;
+			ws->ev[e] = v;
+			ws->nedge++;
+		}
+		ws->conn_edge[i] = e;
+	}
+	ws->tree = 1;
+	memset(ws->mark, 0, m->nseg);
+	head = tail = 0;
+	for (s = 0; s < m->nseg; s++) {
+		if (ws->mark[s])
+			continue;
+		ws->mark[s] = 1;
+		ws->parent[s] = ws->pedge[s] = -1;
+		ws->order[tail++] = s;
+		while (head < tail) {
+			int x = ws->order[head++];
+
+			for (e = 0; e < ws->nedge; e++) {
+				int y;
+
+				if (e == ws->pedge[x])
+					continue;
+				if (ws->eu[e] == x)
+					y = ws->ev[e];
+				else if (ws->ev[e] == x)
+					y = ws->eu[e];
+				else
+					continue;
+				if (ws->mark[y]) {
+					ws->tree = 0;
+					continue;
+				}
+				ws->mark[y] = 1;
+				ws->parent[y] = x;
+				ws->pedge[y] = e;
+				ws->order[tail++] = y;
+			}
+		}
+	}
+	for (i = 0; i < tail / 2; i++) {
+		int t = ws->order[i];
+		ws->order[i] = ws->order[tail - 1 - i];
+		ws->order[tail - 1 - i] = t;
+	}
+	ws->topo_valid = 1;
+}
+
+/* Rebuilds the cached topology when m's connections differ from it. */
+static void
+topo_prepare(response_ws *ws, const model *m)
+{
+	int i;
+
+	if (ws->topo_valid && ws->nseg == m->nseg && ws->nconn == m->nconn) {
+		for (i = 0; i < m->nconn; i++)
+			if (ws->from[i] != m->conn[i].from ||
+			    ws->to[i] != m->conn[i].to)
+				break;
+		if (i == m->nconn)
+			return;
+	}
+	topo_build(ws, m);
+}
+
+/* -------------------------------------------------------------- assembly */
+
+/* Fills Z_i = K_i (1 + i eta_i) + i w C_i, the diagonal blocks D_j, the
+ * right-hand side B (in h) and the summed edge blocks, at s = i w. */
+static void
+assemble(const model *m, const double *v, double w, response_ws *ws)
+{
+	int i, j, e;
+
+	for (i = 0; i < m->nconn; i++) {
+		const model_conn *c = &m->conn[i];
+		const double *k = v + c->k, *cc = v + c->c;
+		double eta = c->eta >= 0 ? v[c->eta] : 0.0;
+		blk *z = &ws->z[i];
+
+		for (j = 0; j < 9; j++) {
+			z->re[j] = k[j];
+			z->im[j] = eta * k[j] + w * cc[j];
+		}
+	}
+	for (j = 0; j < m->nseg; j++) {
+		double ms2 = -v[m->seg[j].mass] * w * w;
+
+		blk_zero(&ws->d[j]);
+		ws->d[j].re[0] = ws->d[j].re[4] = ws->d[j].re[8] = ms2;
+		ws->hnz[j] = 0;
+	}
+	for (e = 0; e < ws->nedge; e++)
+		blk_zero(&ws->ez[e]);
+	for (i = 0; i < m->nconn; i++) {
+		const blk *z = &ws->z[i];
+		int a = m->conn[i].from, b = m->conn[i].to;
+		blk *t[3];
+		int nt = 0, q;
+
+		t[nt++] = &ws->d[b];
+		if (a >= 0) {
+			t[nt++] = &ws->d[a];
+			t[nt++] = &ws->ez[ws->conn_edge[i]];
+		} else {
+			if (!ws->hnz[b])
+				blk_zero(&ws->h[b]);
+			ws->hnz[b] = 1;
+			t[nt++] = &ws->h[b];
+		}
+		for (q = 0; q < nt; q++)
+			for (j = 0; j < 9; j++) {
+				t[q]->re[j] += z->re[j];
+				t[q]->im[j] += z->im[j];
+			}
+	}
+}
+
+/* ----------------------------------------------------------- tree solver */
+
+/* Block elimination leaf to root: D_p -= Z_e D_c^-1 Z_e,
+ * R_p += Z_e D_c^-1 R_c; then P_c = D_c^-1 R_c + D_c^-1 Z_e P_p root to
+ * leaf.  Keeps D_c^-1 and W_c = D_c^-1 Z_e for the adjoint.  Returns 0 on
+ * a singular block. */
+static int
+tree_solve(response_ws *ws)
+{
+	int q, n = ws->nseg;
+	blk t;
+
+	for (q = 0; q < n; q++) {
+		int c = ws->order[q], p = ws->parent[c];
+
+		if (!blk_inv(&ws->dinv[c], &ws->d[c]))
+			return 0;
+		if (ws->hnz[c]) {
+			blk_gemm(&t, &ws->dinv[c], 0, &ws->h[c], 0, 1.0);
+			ws->h[c] = t;
+		}
+		if (p < 0)
+			continue;
+		blk_gemm(&ws->w[c], &ws->dinv[c], 0, &ws->ez[ws->pedge[c]], 0,
+		    1.0);
+		blk_gemm(&ws->d[p], &ws->ez[ws->pedge[c]], 0, &ws->w[c], 1,
+		    -1.0);
+		if (ws->hnz[c]) {
+			if (!ws->hnz[p])
+				blk_zero(&ws->h[p]);
+			ws->hnz[p] = 1;
+			blk_gemm(&ws->h[p], &ws->ez[ws->pedge[c]], 0, &ws->h[c],
+			    1, 1.0);
+		}
+	}
+	for (q = n - 1; q >= 0; q--) {
+		int c = ws->order[q], p = ws->parent[c];
+
+		if (p < 0) {
+			if (!ws->hnz[c])
+				blk_zero(&ws->h[c]);
+		} else if (ws->hnz[c])
+			blk_gemm(&ws->h[c], &ws->w[c], 0, &ws->h[p], 1, 1.0);
+		else
+			blk_gemm(&ws->h[c], &ws->w[c], 0, &ws->h[p], 0, 1.0);
+		ws->hnz[c] = 1;
+	}
+	return 1;
+}
+
+/* A^T lambda = c on the same tree, lambda in place (two blocks a
+ * segment): R_p += W_c^T R_c leaf to root, then
+ * lambda_c = D_c^-T (R_c + Z_e^T lambda_p) root to leaf. */
+static void
+tree_solve_adjoint(response_ws *ws)
+{
+	int q, k, n = ws->nseg;
+	blk t;
+
+	for (q = 0; q < n; q++) {
+		int c = ws->order[q], p = ws->parent[c];
+
+		if (p < 0)
+			continue;
+		for (k = 0; k < 2; k++)
+			blk_gemm(&ws->lam[2 * p + k], &ws->w[c], 1,
+			    &ws->lam[2 * c + k], 1, 1.0);
+	}
+	for (q = n - 1; q >= 0; q--) {
+		int c = ws->order[q], p = ws->parent[c];
+
+		for (k = 0; k < 2; k++) {
+			if (p >= 0)
+				blk_gemm(&ws->lam[2 * c + k],
+				    &ws->ez[ws->pedge[c]], 1, &ws->lam[2 * p + k],
+				    1, 1.0);
+			blk_gemm(&t, &ws->dinv[c], 1, &ws->lam[2 * c + k], 0,
+			    1.0);
+			ws->lam[2 * c + k] = t;
+		}
+	}
+}
+
+/* ---------------------------------------------------------- dense solver */
+
+static inline double
+cabs1(double complex z)
+{
+	return fabs(creal(z)) + fabs(cimag(z));
+}
+
+/* Factors the n x n row-major a in place as P a = L U (unit L) with
+ * partial pivoting.  Returns 0 on a zero or non-finite pivot. */
+static int
+lu_factor(double complex *a, int n, int *piv)
+{
+	int i, j, k;
+
+	for (k = 0; k < n; k++) {
+		int best = k;
+		double bmax = cabs1(a[k * n + k]);
+		double complex inv;
+
+		for (i = k + 1; i < n; i++)
+			if (cabs1(a[i * n + k]) > bmax) {
+				bmax = cabs1(a[i * n + k]);
+				best = i;
+			}
+		if (!(bmax > 0.0) || !isfinite(bmax))
+			return 0;
+		piv[k] = best;
+		if (best != k)
+			for (j = 0; j < n; j++) {
+				double complex t = a[k * n + j];
+				a[k * n + j] = a[best * n + j];
+				a[best * n + j] = t;
+			}
+		inv = 1.0 / a[k * n + k];
+		for (i = k + 1; i < n; i++) {
+			double complex l = a[i * n + k] * inv;
+
+			a[i * n + k] = l;
+			if (l != 0.0)
+				for (j = k + 1; j < n; j++)
+					a[i * n + j] -= l * a[k * n + j];
+		}
+	}
+	return 1;
+}
+
+/* Solves a x = b (trans = 0) or a^T x = b (trans = 1) with the factors of
+ * lu_factor; b is n x nr row-major and is overwritten by x. */
+static void
+lu_solve(const double complex *a, int n, const int *piv, int trans,
+    double complex *b, int nr)
+{
+	int i, k, r;
+
+	if (!trans) {
+		for (k = 0; k < n; k++)
+			if (piv[k] != k)
+				for (r = 0; r < nr; r++) {
+					double complex t = b[k * nr + r];
+					b[k * nr + r] = b[piv[k] * nr + r];
+					b[piv[k] * nr + r] = t;
+				}
+		for (i = 0; i < n; i++)
+			for (k = 0; k < i; k++)
+				for (r = 0; r < nr; r++)
+					b[i * nr + r] -= a[i * n + k] * b[k * nr + r];
+		for (i = n - 1; i >= 0; i--) {
+			for (k = i + 1; k < n; k++)
+				for (r = 0; r < nr; r++)
+					b[i * nr + r] -= a[i * n + k] * b[k * nr + r];
+			for (r = 0; r < nr; r++)
+				b[i * nr + r] /= a[i * n + i];
+		}
+		return;
+	}
+	/* a^T = U^T L^T P: solve U^T, then L^T, then undo the swaps */
+	for (i = 0; i < n; i++) {
+		for (k = 0; k < i; k++)
+			for (r = 0; r < nr; r++)
+				b[i * nr + r] -= a[k * n + i] * b[k * nr + r];
+		for (r = 0; r < nr; r++)
+			b[i * nr + r] /= a[i * n + i];
+	}
+	for (i = n - 1; i >= 0; i--)
+		for (k = i + 1; k < n; k++)
+			for (r = 0; r < nr; r++)
+				b[i * nr + r] -= a[k * n + i] * b[k * nr + r];
+	for (k = n - 1; k >= 0; k--)
+		if (piv[k] != k)
+			for (r = 0; r < nr; r++) {
+				double complex t = b[k * nr + r];
+				b[k * nr + r] = b[piv[k] * nr + r];
+				b[piv[k] * nr + r] = t;
+			}
+}
+
+/* Copies nb blocks a segment between blk form and the dense n3 x (3 nb)
+ * right-hand side (to_dense non-zero: blk -> dense). */
+static void
+dense_copy(response_ws *ws, blk *x, int nb, int to_dense)
+{
+	int nr = 3 * nb, j, k, r, c;
+
+	for (j = 0; j < ws->nseg; j++)
+		for (k = 0; k < nb; k++)
+			for (r = 0; r < 3; r++)
+				for (c = 0; c < 3; c++) {
+					blk *b = &x[nb * j + k];
+					double complex *t =
+					    &ws->db[(3 * j + r) * nr + 3 * k + c];
+
+					if (to_dense)
+						*t = CMPLX(b->re[3 * r + c],
+						    b->im[3 * r + c]);
+					else {
+						b->re[3 * r + c] = creal(*t);
+						b->im[3 * r + c] = cimag(*t);
+					}
+				}
+}
+
+/* Assembles the dense A from the blocks, factors it and solves for H.
+ * Returns 0 when singular. */
+static int
+dense_solve(const model *m, response_ws *ws)
+{
+	int n3 = 3 * m->nseg, i, j, r, c;
+	double complex *a = ws->da;
+
+	memset(a, 0, (size_t)n3 * n3 * sizeof *a);
+	for (j = 0; j < m->nseg; j++) {
+		if (!ws->hnz[j])
+			blk_zero(&ws->h[j]);
+		ws->hnz[j] = 1;
+		for (r = 0; r < 3; r++)
+			for (c = 0; c < 3; c++)
+				a[(3 * j + r) * n3 + 3 * j + c] =
+				    CMPLX(ws->d[j].re[3 * r + c],
+				    ws->d[j].im[3 * r + c]);
+	}
+	for (i = 0; i < m->nconn; i++) {
+		int u = m->conn[i].from, v = m->conn[i].to;
+		const blk *z = &ws->z[i];
+
+		if (u < 0)
+			continue;
+		for (r = 0; r < 3; r++)
+			for (c = 0; c < 3; c++) {
+				double complex zz = CMPLX(z->re[3 * r + c],
+				    z->im[3 * r + c]);
+
+				a[(3 * u + r) * n3 + 3 * v + c] -= zz;
+				a[(3 * v + r) * n3 + 3 * u + c] -= zz;
+			}
+	}
+	if (!lu_factor(a, n3, ws->piv))
+		return 0;
+	dense_copy(ws, ws->h, 1, 1);
+	lu_solve(a, n3, ws->piv, 0, ws->db, 3);
+	dense_copy(ws, ws->h, 1, 0);
+	return 1;
+}
+
+static void
+dense_solve_adjoint(response_ws *ws)
+{
+	dense_copy(ws, ws->lam, 2, 1);
+	lu_solve(ws->da, 3 * ws->nseg, ws->piv, 1, ws->db, 6);
+	dense_copy(ws, ws->lam, 2, 0);
+}
+
+/* --------------------------------------------------------------- outputs */
+
+/* Sensor resonance gain 1 / |1 - r^2 + 2 i zeta r|, r = f / fs, of channel
+ * ch (1 when it has none), and the derivatives of its logarithm with
+ * respect to fs and zeta. */
+static double
+sensor_gain(const model *m, const double *v, int ch, double f,
+    double *dlf, double *dlz)
+{
+	double fs, z, r, u, q;
+
+	*dlf = *dlz = 0.0;
+	if (m->sensor[ch].f < 0)
+		return 1.0;
+	fs = v[m->sensor[ch].f];
+	z = v[m->sensor[ch].zeta];
+	r = f / fs;
+	u = 1.0 - r * r;
+	q = u * u + 4.0 * z * z * r * r;
+	/* dq/dr = -4 r u + 8 zeta^2 r, dr/dfs = -r / fs */
+	*dlf = r * (-4.0 * r * u + 8.0 * z * z * r) / (2.0 * q * fs);
+	*dlz = -4.0 * z * r * r / q;
+	return 1.0 / sqrt(q);
+}
+
+/* P_node column a, component r: the base moves as e_a. */
+static inline void
+node_p(const response_ws *ws, int node, int r, int a, double *pr, double *pi)
+{
+	if (node < 0) {
+		*pr = r == a;
+		*pi = 0.0;
+	} else {
+		*pr = ws->h[node].re[3 * r + a];
+		*pi = ws->h[node].im[3 * r + a];
+	}
+}
+
+/* The complex responses at one frequency: ys[a] = H_head[a][a] (eqs.
+ * 10-12) and yf[a] = F_a = e_a^T sum_f Z_f (P_from - P_to) (eqs. 13-15). */
+static void
+responses(const model *m, const response_ws *ws, double complex *ys,
+    double complex *yf)
+{
+	int a, q, c;
+
+	for (a = 0; a < 3; a++) {
+		double fr = 0.0, fi = 0.0;
+
+		ys[a] = CMPLX(ws->h[m->head].re[4 * a],
+		    ws->h[m->head].im[4 * a]);
+		for (q = 0; q < m->nforce; q++) {
+			int i = m->force[q];
+			const blk *z = &ws->z[i];
+
+			for (c = 0; c < 3; c++) {
+				double ur, ui, vr, vi, dr, di;
+				double zr = z->re[3 * a + c], zi = z->im[3 * a + c];
+
+				node_p(ws, m->conn[i].from, c, a, &ur, &ui);
+				node_p(ws, m->conn[i].to, c, a, &vr, &vi);
+				dr = ur - vr;
+				di = ui - vi;
+				fr += zr * dr - zi * di;
+				fi += zr * di + zi * dr;
+			}
+		}
+		yf[a] = CMPLX(fr, fi);
+	}
+}
+
+/* conj(y) / |y| * scale, or 0 when y = 0. */
+static double complex
+mod_weight(double complex y, double scale)
+{
+	double r = cabs(y);
+
+	return r > 0.0 ? conj(y) * (scale / r) : 0.0;
+}
+
+/* Adjoint right-hand sides: lam[2j] column a = wS[a] e_a at the head;
+ * lam[2j+1] column a = wF[a] dF_a/dP_j = wF[a] (+-Z_f^T e_a) at the ends
+ * of each force connection. */
+static void
+adjoint_rhs(const model *m, response_ws *ws, const double complex *wS,
+    const double complex *wF)
+{
+	int j, a, q, r;
+
+	for (j = 0; j < 2 * m->nseg; j++)
+		blk_zero(&ws->lam[j]);
+	for (a = 0; a < 3; a++) {
+		ws->lam[2 * m->head].re[4 * a] = creal(wS[a]);
+		ws->lam[2 * m->head].im[4 * a] = cimag(wS[a]);
+	}
+	for (q = 0; q < m->nforce; q++) {
+		int i = m->force[q], end[2], s;
+
+		end[0] = m->conn[i].from;
+		end[1] = m->conn[i].to;
+		for (s = 0; s < 2; s++) {
+			blk *l;
+			double sign = s ? -1.0 : 1.0;
+
+			if (end[s] < 0)
+				continue;
+			l = &ws->lam[2 * end[s] + 1];
+			for (a = 0; a < 3; a++)
+				for (r = 0; r < 3; r++) {
+					double zr = ws->z[i].re[3 * a + r];
+					double zi = ws->z[i].im[3 * a + r];
+					double wr = creal(wF[a]), wi = cimag(wF[a]);
+
+					l->re[3 * r + a] += sign * (zr * wr - zi * wi);
+					l->im[3 * r + a] += sign * (zr * wi + zi * wr);
+				}
+		}
+	}
+}
+
+/* Fills the six Jacobian rows of frequency k from H and lambda (weights
+ * already folded into lambda): for connection i, dy/dZ_rc =
+ * -dlam_r dP_c (+ the direct term of a force connection), dlam and dP
+ * taken from end to end with the base at lambda = 0, P = e_a. */
+static void
+jac_rows(const model *m, const double *v, double w, const double *out,
+    const double *dlf, const double *dlz, const double complex *wF,
+    const response_ws *ws, int k, int nf, double *jac)
+{
+	int ch, i, j, r, c;
+
+	for (ch = 0; ch < CH_COUNT; ch++) {
+		int a = ch % 3, q = ch / 3;
+		double *row = jac + (size_t)(ch * nf + k) * m->np;
+
+		memset(row, 0, m->np * sizeof *row);
+		for (i = 0; i < m->nconn; i++) {
+			const model_conn *cn = &m->conn[i];
+			double lr[3], li[3], pr[3], pi[3], eta, deta = 0.0;
+			int nfc = 0, f;
+
+			eta = cn->eta >= 0 ? v[cn->eta] : 0.0;
+			if (q == 1)
+				for (f = 0; f < m->nforce; f++)
+					nfc += m->force[f] == i;
+			for (r = 0; r < 3; r++) {
+				double ur, ui, vr, vi;
+
+				node_p(ws, cn->from, r, a, &ur, &ui);
+				node_p(ws, cn->to, r, a, &vr, &vi);
+				pr[r] = ur - vr;
+				pi[r] = ui - vi;
+				lr[r] = li[r] = 0.0;
+				if (cn->from >= 0) {
+					lr[r] += ws->lam[2 * cn->from + q].re[3 * r + a];
+					li[r] += ws->lam[2 * cn->from + q].im[3 * r + a];
+				}
+				lr[r] -= ws->lam[2 * cn->to + q].re[3 * r + a];
+				li[r] -= ws->lam[2 * cn->to + q].im[3 * r + a];
+			}
+			for (r = 0; r < 3; r++)
+				for (c = 0; c < 3; c++) {
+					double gr = -(lr[r] * pr[c] - li[r] * pi[c]);
+					double gi = -(lr[r] * pi[c] + li[r] * pr[c]);
+
+					if (nfc && r == a) {
+						gr += nfc * (creal(wF[a]) * pr[c] -
+						    cimag(wF[a]) * pi[c]);
+						gi += nfc * (creal(wF[a]) * pi[c] +
+						    cimag(wF[a]) * pr[c]);
+					}
+					/* dZ/dK = 1 + i eta, dZ/dC = i w,
+					 * dZ/deta = i K */
+					row[cn->k + 3 * r + c] = gr - eta * gi;
+					row[cn->c + 3 * r + c] = -w * gi;
+					deta -= v[cn->k + 3 * r + c] * gi;
+				}
+			if (cn->eta >= 0)
+				row[cn->eta] = deta;
+		}
+		/* dA/dm_j = s^2 I at (j, j) */
+		for (j = 0; j < m->nseg; j++) {
+			double s = 0.0;
+
+			for (r = 0; r < 3; r++)
+				s += ws->lam[2 * j + q].re[3 * r + a] *
+				    ws->h[j].re[3 * r + a] -
+				    ws->lam[2 * j + q].im[3 * r + a] *
+				    ws->h[j].im[3 * r + a];
+			row[m->seg[j].mass] = w * w * s;
+		}
+		if (m->sensor[ch].f >= 0) {
+			row[m->sensor[ch].f] = out[ch] * dlf[ch];
+			row[m->sensor[ch].zeta] = out[ch] * dlz[ch];
+		}
+	}
+}
+
+/* ---------------------------------------------------------------- driver */
+
+static int
+check_args(const model *m, const double *freq, int nf, response_ws *ws)
+{
+	int k;
+
+	if (m == NULL || ws == NULL || nf < 0 || (nf > 0 && freq == NULL))
+		return BD_ERR_INVAL;
+	if (m->nseg < 1 || m->nseg > ws->cap_seg || m->nconn > ws->cap_conn ||
+	    m->np > MODEL_MAX_PARAM)
+		return BD_ERR_INVAL;
+	if (m->head < 0 || m->head >= m->nseg)
+		return BD_ERR_INVAL;
+	for (k = 0; k < m->nforce; k++)
+		if (m->force[k] < 0 || m->force[k] >= m->nconn)
+			return BD_ERR_INVAL;
+	for (k = 0; k < nf; k++)
+		if (!(freq[k] > 0.0) || !isfinite(freq[k]))
+			return BD_ERR_INVAL;
+	return BD_OK;
+}
+
+/* Marks frequency k as singular in every requested output. */
+static void
+put_nan(const model *m, int k, int nf, double *out, double *jac,
+    double *cs, double *ca)
+{
+	int ch, a, i;
+
+	for (ch = 0; ch < CH_COUNT; ch++) {
+		if (out)
+			out[ch * nf + k] = NAN;
+		if (jac)
+			for (i = 0; i < m->np; i++)
+				jac[(size_t)(ch * nf + k) * m->np + i] = NAN;
+	}
+	for (a = 0; a < 3; a++) {
+		if (cs)
+			cs[(a * nf + k) * 2] = cs[(a * nf + k) * 2 + 1] = NAN;
+		if (ca)
+			ca[(a * nf + k) * 2] = ca[(a * nf + k) * 2 + 1] = NAN;
+	}
+}
+
+/* The one loop behind the three public functions: any of out, jac, cs
+ * (complex STHT) and ca (complex APMS) may be NULL. */
+static int
+run(const model *m, const double *p, const double *freq, int nf,
+    double *out, double *jac, double *cs, double *ca, response_ws *ws)
+{
+	const double *v;
+	int k, a, ch, st, status = BD_OK;
+
+	st = check_args(m, freq, nf, ws);
+	if (st != BD_OK)
+		return st;
+	if (p == NULL) {
+		model_get_values(m, ws->pv);
+		v = ws->pv;
+	} else
+		v = p;
+	topo_prepare(ws, m);
+	for (k = 0; k < nf; k++) {
+		double w = 2.0 * M_PI * freq[k], o[CH_COUNT];
+		double dlf[CH_COUNT], dlz[CH_COUNT], g[CH_COUNT];
+		double complex ys[3], yf[3], wS[3], wF[3];
+		int ok;
+
+		assemble(m, v, w, ws);
+		ok = ws->tree ? tree_solve(ws) : dense_solve(m, ws);
+		if (ok) {
+			responses(m, ws, ys, yf);
+			for (a = 0; a < 3; a++)
+				if (!isfinite(creal(ys[a])) ||
+				    !isfinite(cimag(ys[a])) ||
+				    !isfinite(creal(yf[a])) ||
+				    !isfinite(cimag(yf[a])))
+					ok = 0;
+		}
+		if (!ok) {
+			put_nan(m, k, nf, out, jac, cs, ca);
+			status = BD_ERR_SINGULAR;
+			continue;
+		}
+		for (ch = 0; ch < CH_COUNT; ch++)
+			g[ch] = sensor_gain(m, v, ch, freq[k], &dlf[ch],
+			    &dlz[ch]);
+		for (a = 0; a < 3; a++) {
+			o[a] = cabs(ys[a]) * g[a];
+			o[3 + a] = cabs(yf[a]) / (w * w) * g[3 + a];
+			if (cs) {
+				cs[(a * nf + k) * 2] = creal(ys[a]);
+				cs[(a * nf + k) * 2 + 1] = cimag(ys[a]);
+			}
+			if (ca) {
+				/* F / s^2 = -F / w^2 */
+				ca[(a * nf + k) * 2] = -creal(yf[a]) / (w * w);
+				ca[(a * nf + k) * 2 + 1] = -cimag(yf[a]) / (w * w);
+			}
+		}
+		if (out)
+			for (ch = 0; ch < CH_COUNT; ch++)
+				out[ch * nf + k] = o[ch];
+		if (jac == NULL)
+			continue;
+		for (a = 0; a < 3; a++) {
+			wS[a] = mod_weight(ys[a], g[a]);
+			wF[a] = mod_weight(yf[a], g[3 + a] / (w * w));
+		}
+		adjoint_rhs(m, ws, wS, wF);
+		if (ws->tree)
+			tree_solve_adjoint(ws);
+		else
+			dense_solve_adjoint(ws);
+		jac_rows(m, v, w, o, dlf, dlz, wF, ws, k, nf, jac);
+	}
+	return status;
+}
+
+int
+response_eval(const model *m, const double *p, const double *freq, int nf,
+    double *out, response_ws *ws)
+{
+	return run(m, p, freq, nf, out, NULL, NULL, NULL, ws);
+}
+
+int
+response_jacobian(const model *m, const double *p, const double *freq,
+    int nf, double *out, double *jac, response_ws *ws)
+{
+	return run(m, p, freq, nf, out, jac, NULL, NULL, ws);
+}
+
+int
+response_complex(const model *m, const double *p, const double *freq,
+    int nf, double *stht, double *apms, response_ws *ws)
+{
+	return run(m, p, freq, nf, NULL, NULL, stht, apms, ws);
+}
