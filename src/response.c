@@ -74,10 +74,13 @@ blk_gemm(blk *restrict c, const blk *restrict a, int ta,
 {
 	int i, j, k;
 
+#pragma GCC unroll 3
 	for (i = 0; i < 3; i++)
+#pragma GCC unroll 3
 		for (j = 0; j < 3; j++) {
 			double sr = 0.0, si = 0.0;
 
+#pragma GCC unroll 3
 			for (k = 0; k < 3; k++) {
 				int ia = ta ? 3 * k + i : 3 * i + k;
 				double ar = a->re[ia], ai = a->im[ia];
@@ -105,7 +108,9 @@ blk_inv(blk *restrict x, const blk *restrict a)
 	int i, j;
 
 	/* signed cofactors by the cyclic rule for 3x3 matrices */
+#pragma GCC unroll 3
 	for (i = 0; i < 3; i++)
+#pragma GCC unroll 3
 		for (j = 0; j < 3; j++) {
 			int i1 = 3 * ((i + 1) % 3), i2 = 3 * ((i + 2) % 3);
 			int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
