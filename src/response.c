@@ -14,9 +14,12 @@
  * two segments are summed into one tree edge.  Derivatives use the adjoint
  * A^T lambda = c, solved with the same factorisation.
  *
- * Complex arithmetic is written out on separate real and imaginary parts
- * in the block kernels: C99 complex multiplication calls a library routine
- * for its infinity rules, which is several times slower. */
+ * Assembly and the tree elimination run on LANES frequencies at once;
+ * the rest (outputs, adjoint, Jacobian rows, dense fallback) one frequency
+ * at a time.  Complex arithmetic is written out on separate real and
+ * imaginary parts in the block kernels: C99 complex multiplication calls
+ * a library routine for its infinity rules, which is several times
+ * slower. */
 #include <complex.h>
 #include <math.h>
 #include <stdlib.h>
@@ -28,6 +31,14 @@
 typedef struct blk {
 	double re[9], im[9];
 } blk;
+
+/* LANES frequencies of one block side by side: assembly and the tree
+ * elimination run the same steps at every frequency, so the innermost
+ * loops over lanes vectorise. */
+#define LANES 4
+typedef struct vblk {
+	double re[9][LANES], im[9][LANES];
+} vblk;
 
 struct response_ws {
 	int cap_seg, cap_conn;
@@ -53,6 +64,7 @@ struct response_ws {
 	blk *h;			/* right-hand side, then H_j */
 	unsigned char *hnz;	/* h[j] is not known to be zero */
 	blk *lam;		/* adjoint blocks, two per segment */
+	vblk *vz, *vez, *vd, *vdinv, *vw, *vh;	/* the same, LANES at once */
 	double complex *da;	/* dense fallback: LU of A */
 	double complex *db;	/* dense right-hand sides */
 	int *piv;
@@ -99,50 +111,108 @@ blk_gemm(blk *restrict c, const blk *restrict a, int ta,
 		}
 }
 
-/* x = a^-1 by the adjugate.  Returns 0 when the determinant is zero or
- * not finite. */
-static inline int
-blk_inv(blk *restrict x, const blk *restrict a)
+/* c = acc * c + sign * a b on every lane; c must not alias a or b. */
+static inline void
+vblk_gemm(vblk *restrict c, const vblk *restrict a, const vblk *restrict b,
+    int acc, double sign)
 {
-	double cr[9], ci[9], dr = 0.0, di = 0.0, sc, nr, ir, ii;
-	int i, j;
+	int i, j, k, l;
 
-	/* signed cofactors by the cyclic rule for 3x3 matrices */
+#pragma GCC unroll 3
+	for (i = 0; i < 3; i++)
+		for (j = 0; j < 3; j++) {
+			double sr[LANES] = { 0 }, si[LANES] = { 0 };
+
+#pragma GCC unroll 3
+			for (k = 0; k < 3; k++)
+				for (l = 0; l < LANES; l++) {
+					double ar = a->re[3 * i + k][l];
+					double ai = a->im[3 * i + k][l];
+					double br = b->re[3 * k + j][l];
+					double bi = b->im[3 * k + j][l];
+
+					sr[l] += ar * br - ai * bi;
+					si[l] += ar * bi + ai * br;
+				}
+			for (l = 0; l < LANES; l++)
+				if (acc) {
+					c->re[3 * i + j][l] += sign * sr[l];
+					c->im[3 * i + j][l] += sign * si[l];
+				} else {
+					c->re[3 * i + j][l] = sign * sr[l];
+					c->im[3 * i + j][l] = sign * si[l];
+				}
+		}
+}
+
+/* x = a^-1 on every lane by the adjugate; returns a mask of the lanes
+ * whose determinant is zero or not finite (their x is garbage). */
+static inline unsigned
+vblk_inv(vblk *restrict x, const vblk *restrict a)
+{
+	double cr[9][LANES], ci[9][LANES], dr[LANES] = { 0 }, di[LANES] = { 0 };
+	double ir[LANES], ii[LANES];
+	unsigned bad = 0;
+	int i, j, l;
+
 #pragma GCC unroll 3
 	for (i = 0; i < 3; i++)
 #pragma GCC unroll 3
 		for (j = 0; j < 3; j++) {
 			int i1 = 3 * ((i + 1) % 3), i2 = 3 * ((i + 2) % 3);
 			int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
-			double pr = a->re[i1 + j1], pi = a->im[i1 + j1];
-			double qr = a->re[i2 + j2], qi = a->im[i2 + j2];
-			double ur = a->re[i1 + j2], ui = a->im[i1 + j2];
-			double vr = a->re[i2 + j1], vi = a->im[i2 + j1];
 
-			cr[3 * i + j] = (pr * qr - pi * qi) - (ur * vr - ui * vi);
-			ci[3 * i + j] = (pr * qi + pi * qr) - (ur * vi + ui * vr);
+			for (l = 0; l < LANES; l++) {
+				double pr = a->re[i1 + j1][l], pi = a->im[i1 + j1][l];
+				double qr = a->re[i2 + j2][l], qi = a->im[i2 + j2][l];
+				double ur = a->re[i1 + j2][l], ui = a->im[i1 + j2][l];
+				double vr = a->re[i2 + j1][l], vi = a->im[i2 + j1][l];
+
+				cr[3 * i + j][l] = (pr * qr - pi * qi) -
+				    (ur * vr - ui * vi);
+				ci[3 * i + j][l] = (pr * qi + pi * qr) -
+				    (ur * vi + ui * vr);
+			}
 		}
-	for (j = 0; j < 3; j++) {
-		dr += a->re[j] * cr[j] - a->im[j] * ci[j];
-		di += a->re[j] * ci[j] + a->im[j] * cr[j];
+	for (j = 0; j < 3; j++)
+		for (l = 0; l < LANES; l++) {
+			dr[l] += a->re[j][l] * cr[j][l] - a->im[j][l] * ci[j][l];
+			di[l] += a->re[j][l] * ci[j][l] + a->im[j][l] * cr[j][l];
+		}
+	for (l = 0; l < LANES; l++) {
+		double sc = fabs(dr[l]) + fabs(di[l]), nr, er, ei;
+
+		if (!(sc > 0.0) || !isfinite(sc)) {
+			bad |= 1u << l;
+			sc = 1.0;
+		}
+		er = dr[l] / sc;
+		ei = di[l] / sc;
+		nr = (er * er + ei * ei) * sc;
+		ir[l] = er / nr;
+		ii[l] = -ei / nr;
 	}
-	/* 1 / det, scaled against overflow */
-	sc = fabs(dr) + fabs(di);
-	if (!(sc > 0.0) || !isfinite(sc))
-		return 0;
-	dr /= sc;
-	di /= sc;
-	nr = (dr * dr + di * di) * sc;
-	ir = dr / nr;
-	ii = -di / nr;
 	for (i = 0; i < 3; i++)
-		for (j = 0; j < 3; j++) {
-			double pr = cr[3 * j + i], pi = ci[3 * j + i];
+		for (j = 0; j < 3; j++)
+			for (l = 0; l < LANES; l++) {
+				double pr = cr[3 * j + i][l], pi = ci[3 * j + i][l];
 
-			x->re[3 * i + j] = pr * ir - pi * ii;
-			x->im[3 * i + j] = pr * ii + pi * ir;
-		}
-	return 1;
+				x->re[3 * i + j][l] = pr * ir[l] - pi * ii[l];
+				x->im[3 * i + j][l] = pr * ii[l] + pi * ir[l];
+			}
+	return bad;
+}
+
+/* Copies lane l of src into dst. */
+static inline void
+lane_get(blk *dst, const vblk *src, int l)
+{
+	int j;
+
+	for (j = 0; j < 9; j++) {
+		dst->re[j] = src->re[j][l];
+		dst->im[j] = src->im[j][l];
+	}
 }
 
 /* ------------------------------------------------------------- workspace */
@@ -179,6 +249,12 @@ ws_layout(response_ws *ws, char *base)
 	CARVE(h, ns);
 	CARVE(hnz, ns);
 	CARVE(lam, 2 * ns);
+	CARVE(vz, nc);
+	CARVE(vez, nc);
+	CARVE(vd, ns);
+	CARVE(vdinv, ns);
+	CARVE(vw, ns);
+	CARVE(vh, ns);
 	CARVE(da, (size_t)n3 * n3);
 	CARVE(db, (size_t)n3 * 6);
 	CARVE(piv, n3);
@@ -313,90 +389,94 @@ topo_prepare(response_ws *ws, const model *m)
 
 /* -------------------------------------------------------------- assembly */
 
-/* Fills Z_i = K_i (1 + i eta_i) + i w C_i, the diagonal blocks D_j, the
- * right-hand side B (in h) and the summed edge blocks, at s = i w. */
+/* Fills, on every lane l, Z_i = K_i (1 + i eta_i) + i w_l C_i, the
+ * diagonal blocks D_j, the right-hand side B (in vh) and the summed edge
+ * blocks, at s = i w_l. */
 static void
-assemble(const model *m, const double *v, double w, response_ws *ws)
+assemble(const model *m, const double *v, const double *w, response_ws *ws)
 {
-	int i, j, e;
+	int i, j, e, l;
 
 	for (i = 0; i < m->nconn; i++) {
 		const model_conn *c = &m->conn[i];
 		const double *k = v + c->k, *cc = v + c->c;
 		double eta = c->eta >= 0 ? v[c->eta] : 0.0;
-		blk *z = &ws->z[i];
+		vblk *z = &ws->vz[i];
 
-		for (j = 0; j < 9; j++) {
-			z->re[j] = k[j];
-			z->im[j] = eta * k[j] + w * cc[j];
-		}
+		for (j = 0; j < 9; j++)
+			for (l = 0; l < LANES; l++) {
+				z->re[j][l] = k[j];
+				z->im[j][l] = eta * k[j] + w[l] * cc[j];
+			}
 	}
 	for (j = 0; j < m->nseg; j++) {
-		double ms2 = -v[m->seg[j].mass] * w * w;
+		double ms = -v[m->seg[j].mass];
 
-		blk_zero(&ws->d[j]);
-		ws->d[j].re[0] = ws->d[j].re[4] = ws->d[j].re[8] = ms2;
+		memset(&ws->vd[j], 0, sizeof ws->vd[j]);
+		for (l = 0; l < LANES; l++)
+			ws->vd[j].re[0][l] = ws->vd[j].re[4][l] =
+			    ws->vd[j].re[8][l] = ms * w[l] * w[l];
 		ws->hnz[j] = 0;
 	}
 	for (e = 0; e < ws->nedge; e++)
-		blk_zero(&ws->ez[e]);
+		memset(&ws->vez[e], 0, sizeof ws->vez[e]);
 	for (i = 0; i < m->nconn; i++) {
-		const blk *z = &ws->z[i];
+		const vblk *z = &ws->vz[i];
 		int a = m->conn[i].from, b = m->conn[i].to;
-		blk *t[3];
+		vblk *t[3];
 		int nt = 0, q;
 
-		t[nt++] = &ws->d[b];
+		t[nt++] = &ws->vd[b];
 		if (a >= 0) {
-			t[nt++] = &ws->d[a];
-			t[nt++] = &ws->ez[ws->conn_edge[i]];
+			t[nt++] = &ws->vd[a];
+			t[nt++] = &ws->vez[ws->conn_edge[i]];
 		} else {
 			if (!ws->hnz[b])
-				blk_zero(&ws->h[b]);
+				memset(&ws->vh[b], 0, sizeof ws->vh[b]);
 			ws->hnz[b] = 1;
-			t[nt++] = &ws->h[b];
+			t[nt++] = &ws->vh[b];
 		}
 		for (q = 0; q < nt; q++)
-			for (j = 0; j < 9; j++) {
-				t[q]->re[j] += z->re[j];
-				t[q]->im[j] += z->im[j];
-			}
+			for (j = 0; j < 9; j++)
+				for (l = 0; l < LANES; l++) {
+					t[q]->re[j][l] += z->re[j][l];
+					t[q]->im[j][l] += z->im[j][l];
+				}
 	}
 }
 
 /* ----------------------------------------------------------- tree solver */
 
-/* Block elimination leaf to root: D_p -= Z_e D_c^-1 Z_e,
+/* Block elimination leaf to root on every lane: D_p -= Z_e D_c^-1 Z_e,
  * R_p += Z_e D_c^-1 R_c; then P_c = D_c^-1 R_c + D_c^-1 Z_e P_p root to
- * leaf.  Keeps D_c^-1 and W_c = D_c^-1 Z_e for the adjoint.  Returns 0 on
- * a singular block. */
-static int
+ * leaf.  Keeps D_c^-1 and W_c = D_c^-1 Z_e for the adjoint.  Returns the
+ * mask of lanes with a singular block. */
+static unsigned
 tree_solve(response_ws *ws)
 {
 	int q, n = ws->nseg;
-	blk t;
+	unsigned bad = 0;
+	vblk t;
 
 	for (q = 0; q < n; q++) {
 		int c = ws->order[q], p = ws->parent[c];
+		const vblk *ez;
 
-		if (!blk_inv(&ws->dinv[c], &ws->d[c]))
-			return 0;
+		bad |= vblk_inv(&ws->vdinv[c], &ws->vd[c]);
 		if (ws->hnz[c]) {
-			blk_gemm(&t, &ws->dinv[c], 0, &ws->h[c], 0, 1.0);
-			ws->h[c] = t;
+			vblk_gemm(&t, &ws->vdinv[c], &ws->vh[c], 0, 1.0);
+			ws->vh[c] = t;
 		}
 		if (p < 0)
 			continue;
-		blk_gemm(&ws->w[c], &ws->dinv[c], 0, &ws->ez[ws->pedge[c]], 0,
-		    1.0);
-		blk_gemm(&ws->d[p], &ws->ez[ws->pedge[c]], 0, &ws->w[c], 1,
-		    -1.0);
+		ez = &ws->vez[ws->pedge[c]];
+		vblk_gemm(&ws->vw[c], &ws->vdinv[c], ez, 0, 1.0);
+		vblk_gemm(&ws->vd[p], ez, &ws->vw[c], 1, -1.0);
 		if (ws->hnz[c]) {
 			if (!ws->hnz[p])
-				blk_zero(&ws->h[p]);
+				memset(&ws->vh[p], 0, sizeof ws->vh[p]);
 			ws->hnz[p] = 1;
-			blk_gemm(&ws->h[p], &ws->ez[ws->pedge[c]], 0, &ws->h[c],
-			    1, 1.0);
+			vblk_gemm(&ws->vh[p], ez, &ws->vh[c], 1, 1.0);
 		}
 	}
 	for (q = n - 1; q >= 0; q--) {
@@ -404,14 +484,41 @@ tree_solve(response_ws *ws)
 
 		if (p < 0) {
 			if (!ws->hnz[c])
-				blk_zero(&ws->h[c]);
-		} else if (ws->hnz[c])
-			blk_gemm(&ws->h[c], &ws->w[c], 0, &ws->h[p], 1, 1.0);
-		else
-			blk_gemm(&ws->h[c], &ws->w[c], 0, &ws->h[p], 0, 1.0);
+				memset(&ws->vh[c], 0, sizeof ws->vh[c]);
+		} else
+			vblk_gemm(&ws->vh[c], &ws->vw[c], &ws->vh[p],
+			    ws->hnz[c], 1.0);
 		ws->hnz[c] = 1;
 	}
-	return 1;
+	return bad;
+}
+
+/* Copies lane l of the blocks the rest of the work reads into the scalar
+ * arrays: Z always; H, D^-1, W and the edges after a tree solve (the
+ * latter two only when the adjoint follows); D and B otherwise, for the
+ * dense solver. */
+static void
+lane_extract(const model *m, response_ws *ws, int l, int adjoint)
+{
+	int i, j;
+
+	for (i = 0; i < m->nconn; i++)
+		lane_get(&ws->z[i], &ws->vz[i], l);
+	for (j = 0; j < m->nseg; j++) {
+		if (ws->tree || ws->hnz[j])
+			lane_get(&ws->h[j], &ws->vh[j], l);
+		else
+			blk_zero(&ws->h[j]);
+		if (!ws->tree)
+			lane_get(&ws->d[j], &ws->vd[j], l);
+		else if (adjoint) {
+			lane_get(&ws->dinv[j], &ws->vdinv[j], l);
+			lane_get(&ws->w[j], &ws->vw[j], l);
+		}
+	}
+	if (ws->tree && adjoint)
+		for (i = 0; i < ws->nedge; i++)
+			lane_get(&ws->ez[i], &ws->vez[i], l);
 }
 
 /* A^T lambda = c on the same tree, lambda in place (two blocks a
@@ -579,9 +686,6 @@ dense_solve(const model *m, response_ws *ws)
 
 	memset(a, 0, (size_t)n3 * n3 * sizeof *a);
 	for (j = 0; j < m->nseg; j++) {
-		if (!ws->hnz[j])
-			blk_zero(&ws->h[j]);
-		ws->hnz[j] = 1;
 		for (r = 0; r < 3; r++)
 			for (c = 0; c < 3; c++)
 				a[(3 * j + r) * n3 + 3 * j + c] =
@@ -862,6 +966,69 @@ put_nan(const model *m, int k, int nf, double *out, double *jac,
 	}
 }
 
+/* Finishes frequency k (f Hz) from lane l of the batch: the dense solve
+ * when the graph is not a forest, the outputs, and with jac the adjoint
+ * and the Jacobian rows.  solved is zero when the tree solve met a
+ * singular block.  Returns BD_OK or BD_ERR_SINGULAR. */
+static int
+one_freq(const model *m, const double *v, double f, int k, int nf,
+    int solved, int l, double *out, double *jac, double *cs, double *ca,
+    response_ws *ws)
+{
+	double w = 2.0 * M_PI * f, o[CH_COUNT];
+	double dlf[CH_COUNT], dlz[CH_COUNT], g[CH_COUNT];
+	double complex ys[3], yf[3], wS[3], wF[3];
+	int a, ch, ok = solved;
+
+	lane_extract(m, ws, l, jac != NULL);
+	if (!ws->tree)
+		ok = dense_solve(m, ws);
+	if (ok) {
+		responses(m, ws, ys, yf);
+		for (a = 0; a < 3; a++)
+			if (!isfinite(creal(ys[a])) ||
+			    !isfinite(cimag(ys[a])) ||
+			    !isfinite(creal(yf[a])) ||
+			    !isfinite(cimag(yf[a])))
+				ok = 0;
+	}
+	if (!ok) {
+		put_nan(m, k, nf, out, jac, cs, ca);
+		return BD_ERR_SINGULAR;
+	}
+	for (ch = 0; ch < CH_COUNT; ch++)
+		g[ch] = sensor_gain(m, v, ch, f, &dlf[ch], &dlz[ch]);
+	for (a = 0; a < 3; a++) {
+		o[a] = cabs(ys[a]) * g[a];
+		o[3 + a] = cabs(yf[a]) / (w * w) * g[3 + a];
+		if (cs) {
+			cs[(a * nf + k) * 2] = creal(ys[a]);
+			cs[(a * nf + k) * 2 + 1] = cimag(ys[a]);
+		}
+		if (ca) {
+			/* F / s^2 = -F / w^2 */
+			ca[(a * nf + k) * 2] = -creal(yf[a]) / (w * w);
+			ca[(a * nf + k) * 2 + 1] = -cimag(yf[a]) / (w * w);
+		}
+	}
+	if (out)
+		for (ch = 0; ch < CH_COUNT; ch++)
+			out[ch * nf + k] = o[ch];
+	if (jac == NULL)
+		return BD_OK;
+	for (a = 0; a < 3; a++) {
+		wS[a] = mod_weight(ys[a], g[a]);
+		wF[a] = mod_weight(yf[a], g[3 + a] / (w * w));
+	}
+	adjoint_rhs(m, ws, wS, wF);
+	if (ws->tree)
+		tree_solve_adjoint(ws);
+	else
+		dense_solve_adjoint(ws);
+	jac_rows(m, v, w, o, dlf, dlz, wF, ws, k, nf, jac);
+	return BD_OK;
+}
+
 /* The one loop behind the three public functions: any of out, jac, cs
  * (complex STHT) and ca (complex APMS) may be NULL. */
 static int
@@ -869,7 +1036,7 @@ run(const model *m, const double *p, const double *freq, int nf,
     double *out, double *jac, double *cs, double *ca, response_ws *ws)
 {
 	const double *v;
-	int k, a, ch, st, status = BD_OK;
+	int k0, st, status = BD_OK;
 
 	st = check_args(m, freq, nf, ws);
 	if (st != BD_OK)
@@ -880,59 +1047,23 @@ run(const model *m, const double *p, const double *freq, int nf,
 	} else
 		v = p;
 	topo_prepare(ws, m);
-	for (k = 0; k < nf; k++) {
-		double w = 2.0 * M_PI * freq[k], o[CH_COUNT];
-		double dlf[CH_COUNT], dlz[CH_COUNT], g[CH_COUNT];
-		double complex ys[3], yf[3], wS[3], wF[3];
-		int ok;
+	for (k0 = 0; k0 < nf; k0 += LANES) {
+		double wl[LANES];
+		unsigned bad = 0;
+		int l;
 
-		assemble(m, v, w, ws);
-		ok = ws->tree ? tree_solve(ws) : dense_solve(m, ws);
-		if (ok) {
-			responses(m, ws, ys, yf);
-			for (a = 0; a < 3; a++)
-				if (!isfinite(creal(ys[a])) ||
-				    !isfinite(cimag(ys[a])) ||
-				    !isfinite(creal(yf[a])) ||
-				    !isfinite(cimag(yf[a])))
-					ok = 0;
-		}
-		if (!ok) {
-			put_nan(m, k, nf, out, jac, cs, ca);
-			status = BD_ERR_SINGULAR;
-			continue;
-		}
-		for (ch = 0; ch < CH_COUNT; ch++)
-			g[ch] = sensor_gain(m, v, ch, freq[k], &dlf[ch],
-			    &dlz[ch]);
-		for (a = 0; a < 3; a++) {
-			o[a] = cabs(ys[a]) * g[a];
-			o[3 + a] = cabs(yf[a]) / (w * w) * g[3 + a];
-			if (cs) {
-				cs[(a * nf + k) * 2] = creal(ys[a]);
-				cs[(a * nf + k) * 2 + 1] = cimag(ys[a]);
-			}
-			if (ca) {
-				/* F / s^2 = -F / w^2 */
-				ca[(a * nf + k) * 2] = -creal(yf[a]) / (w * w);
-				ca[(a * nf + k) * 2 + 1] = -cimag(yf[a]) / (w * w);
-			}
-		}
-		if (out)
-			for (ch = 0; ch < CH_COUNT; ch++)
-				out[ch * nf + k] = o[ch];
-		if (jac == NULL)
-			continue;
-		for (a = 0; a < 3; a++) {
-			wS[a] = mod_weight(ys[a], g[a]);
-			wF[a] = mod_weight(yf[a], g[3 + a] / (w * w));
-		}
-		adjoint_rhs(m, ws, wS, wF);
+		/* a short last batch repeats its last frequency */
+		for (l = 0; l < LANES; l++)
+			wl[l] = 2.0 * M_PI * freq[k0 + l < nf ? k0 + l : nf - 1];
+		assemble(m, v, wl, ws);
 		if (ws->tree)
-			tree_solve_adjoint(ws);
-		else
-			dense_solve_adjoint(ws);
-		jac_rows(m, v, w, o, dlf, dlz, wF, ws, k, nf, jac);
+			bad = tree_solve(ws);
+		for (l = 0; l < LANES && k0 + l < nf; l++) {
+			st = one_freq(m, v, freq[k0 + l], k0 + l, nf,
+			    !(bad >> l & 1), l, out, jac, cs, ca, ws);
+			if (st != BD_OK)
+				status = st;
+		}
 	}
 	return status;
 }
