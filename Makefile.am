@@ -70,7 +70,9 @@ UNIT_TESTS = \
 	tests/unit_model \
 	tests/unit_plot \
 	tests/unit_ga \
-	tests/unit_refine
+	tests/unit_refine \
+	tests/unit_response \
+	tests/unit_poles
 check_PROGRAMS = $(UNIT_TESTS)
 UNIT_LDADD = $(CORE_LIBS)
 tests_unit_util_SOURCES = tests/unit_util.c tests/tap.h
@@ -88,6 +90,12 @@ nodist_EXTRA_tests_unit_ga_SOURCES = dummy.cxx
 tests_unit_refine_SOURCES = tests/unit_refine.c tests/tap.h
 tests_unit_refine_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_refine_SOURCES = dummy.cxx
+tests_unit_response_SOURCES = tests/unit_response.c tests/tap.h
+tests_unit_response_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_response_SOURCES = dummy.cxx
+tests_unit_poles_SOURCES = tests/unit_poles.c tests/tap.h
+tests_unit_poles_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_poles_SOURCES = dummy.cxx
 
 SHELL_TESTS = \
 	tests/batch.test \
