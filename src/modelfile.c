@@ -1,4 +1,319 @@
-/* modelfile.c - placeholder until the module lands. */
+/* modelfile.c - model files: topology keywords plus parameter lines.
+ *
+ * The file is read twice: the first pass builds the topology from the
+ * keyword lines (name, segment, connection, loss, sensor, head, force),
+ * the second applies every other line as a parameter line, so parameter
+ * lines may name anything the topology defines, wherever they stand. */
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
 #include "modelfile.h"
-int modelfile_read(model *m, const char *path, bd_error *err) { return bd_fail(err, BD_ERR_UNSUPPORTED, "not yet"); }
-int modelfile_write(const model *m, const char *path, bd_error *err) { return BD_ERR_UNSUPPORTED; }
+#include "params.h"
+#include "util.h"
+
+#define MAX_WORDS (MODEL_MAX_CONN + 2)
+
+static const char *const keywords[] = {
+	"name", "segment", "connection", "loss", "sensor", "head", "force"
+};
+
+static int
+is_keyword(const char *w)
+{
+	size_t i;
+
+	for (i = 0; i < sizeof keywords / sizeof keywords[0]; i++)
+		if (strcmp(w, keywords[i]) == 0)
+			return 1;
+	return 0;
+}
+
+/* Checks that keyword w[0] has between lo and hi arguments. */
+static int
+nargs(int nw, char **w, int lo, int hi, const char *usage, bd_error *err)
+{
+	if (nw - 1 < lo || nw - 1 > hi)
+		return bd_fail(err, BD_ERR_PARSE, "usage: %s %s", w[0], usage);
+	return BD_OK;
+}
+
+static int
+parse_number(const char *what, const char *s, double *v, bd_error *err)
+{
+	int st = util_parse_double(s, v);
+
+	return st == BD_OK ? BD_OK : bd_fail(err, st, "bad %s '%s'", what, s);
+}
+
+/* A 1-based connection number of m. */
+static int
+parse_conn(const model *m, const char *s, int *c, bd_error *err)
+{
+	long n;
+	int st = util_parse_long(s, 1, MODEL_MAX_CONN, &n);
+
+	if (st == BD_ERR_PARSE)
+		return bd_fail(err, st, "'%s' is not a connection number", s);
+	if (st != BD_OK || n > m->nconn)
+		return bd_fail(err, BD_ERR_RANGE,
+		    "no connection %s (the model has %d so far)", s, m->nconn);
+	*c = (int)n - 1;
+	return BD_OK;
+}
+
+/* "force N [N...]": each connection once, each starting at the base. */
+static int
+set_force(model *m, int nw, char **w, bd_error *err)
+{
+	int k, j, c, st;
+
+	if (m->nforce > 0)
+		return bd_fail(err, BD_ERR_INVAL, "force given twice");
+	for (k = 1; k < nw; k++) {
+		if ((st = parse_conn(m, w[k], &c, err)) != BD_OK)
+			return st;
+		if (m->conn[c].from != MODEL_SEAT &&
+		    m->conn[c].from != MODEL_BACKREST)
+			return bd_fail(err, BD_ERR_INVAL, "force: connection %d "
+			    "starts at %s, not at the seat or backrest", c + 1,
+			    model_node_name(m, m->conn[c].from));
+		for (j = 0; j < m->nforce; j++)
+			if (m->force[j] == c)
+				return bd_fail(err, BD_ERR_INVAL,
+				    "force: connection %d listed twice", c + 1);
+		m->force[m->nforce++] = c;
+	}
+	return BD_OK;
+}
+
+/* Applies one topology line to m. */
+static int
+topology_line(model *m, int nw, char **w, int *named, bd_error *err)
+{
+	double a, b;
+	int from, to, c, ch, st;
+
+	if (strcmp(w[0], "name") == 0) {
+		if ((st = nargs(nw, w, 1, 1, "NAME", err)) != BD_OK)
+			return st;
+		if (*named)
+			return bd_fail(err, BD_ERR_INVAL, "name given twice");
+		if (strlen(w[1]) >= MODEL_NAME_MAX)
+			return bd_fail(err, BD_ERR_RANGE, "name longer than %d "
+			    "characters", MODEL_NAME_MAX - 1);
+		snprintf(m->name, sizeof m->name, "%s", w[1]);
+		*named = 1;
+		return BD_OK;
+	}
+	if (strcmp(w[0], "segment") == 0) {
+		if ((st = nargs(nw, w, 2, 2, "NAME MASS", err)) != BD_OK ||
+		    (st = parse_number("mass", w[2], &a, err)) != BD_OK)
+			return st;
+		st = model_add_segment(m, w[1], a, err);
+		return st < 0 ? st : BD_OK;
+	}
+	if (strcmp(w[0], "connection") == 0) {
+		if ((st = nargs(nw, w, 2, 2, "FROM TO", err)) != BD_OK)
+			return st;
+		from = model_find_node(m, w[1]);
+		to = model_find_node(m, w[2]);
+		if (from == -100 || to == -100)
+			return bd_fail(err, BD_ERR_INVAL, "connection: unknown "
+			    "node '%s' (seat, backrest or a segment defined "
+			    "above)", from == -100 ? w[1] : w[2]);
+		if (to < 0)
+			return bd_fail(err, BD_ERR_INVAL, "connection: '%s' is "
+			    "the base; a connection ends at a segment", w[2]);
+		st = model_add_connection(m, from, to, err);
+		return st < 0 ? st : BD_OK;
+	}
+	if (strcmp(w[0], "loss") == 0) {
+		if ((st = nargs(nw, w, 1, 1, "CONNECTION", err)) != BD_OK ||
+		    (st = parse_conn(m, w[1], &c, err)) != BD_OK)
+			return st;
+		return model_add_loss_factor(m, c, err);
+	}
+	if (strcmp(w[0], "sensor") == 0) {
+		if ((st = nargs(nw, w, 3, 3, "CHANNEL F_HZ ZETA", err)) != BD_OK)
+			return st;
+		if ((ch = channel_find(w[1])) < 0)
+			return bd_fail(err, BD_ERR_INVAL, "sensor: unknown "
+			    "channel '%s'", w[1]);
+		if ((st = parse_number("frequency", w[2], &a, err)) != BD_OK ||
+		    (st = parse_number("damping ratio", w[3], &b, err)) != BD_OK)
+			return st;
+		return model_add_sensor(m, ch, a, b, err);
+	}
+	if (strcmp(w[0], "head") == 0) {
+		if ((st = nargs(nw, w, 1, 1, "SEGMENT", err)) != BD_OK)
+			return st;
+		if (m->head >= 0)
+			return bd_fail(err, BD_ERR_INVAL, "head given twice");
+		if ((m->head = model_find_node(m, w[1])) < 0) {
+			m->head = -1;
+			return bd_fail(err, BD_ERR_INVAL, "head: no segment '%s' "
+			    "defined above", w[1]);
+		}
+		return BD_OK;
+	}
+	if ((st = nargs(nw, w, 1, MODEL_MAX_CONN, "CONNECTION...", err)) !=
+	    BD_OK)
+		return st;
+	return set_force(m, nw, w, err);
+}
+
+/* What a complete model needs: a segment, a head, and force connections
+ * (all connections from the seat when the file has no force line). */
+static int
+finish(model *m, bd_error *err)
+{
+	int i;
+
+	if (m->nseg == 0)
+		return bd_fail(err, BD_ERR_INVAL, "no segment defined");
+	if (m->head < 0)
+		return bd_fail(err, BD_ERR_INVAL, "no head line (which "
+		    "segment does STHT measure?)");
+	if (m->nforce == 0) {
+		for (i = 0; i < m->nconn; i++)
+			if (m->conn[i].from == MODEL_SEAT)
+				m->force[m->nforce++] = i;
+		if (m->nforce == 0)
+			return bd_fail(err, BD_ERR_INVAL, "no connection from "
+			    "the seat: give a force line");
+	}
+	return BD_OK;
+}
+
+/* One pass over the file: topology lines when pass is 0, parameter lines
+ * when it is 1. */
+static int
+read_pass(model *m, FILE *fp, const char *path, int pass, long *seen,
+    long *lineno, bd_error *err)
+{
+	char *line = NULL, *w[MAX_WORDS];
+	size_t cap = 0;
+	int st, nw, named = 0;
+	bd_error e;
+
+	*lineno = 0;
+	while ((st = util_getline(fp, path, &line, &cap, lineno, err)) == 1) {
+		nw = util_split(line, w, MAX_WORDS, 0);
+		if (nw == 0)
+			continue;
+		if (nw < 0) {
+			st = bd_fail(err, BD_ERR_PARSE, "%s:%ld: too many words",
+			    path, *lineno);
+			break;
+		}
+		if (is_keyword(w[0]) != (pass == 0))
+			continue;
+		st = pass == 0 ? topology_line(m, nw, w, &named, &e) :
+		    params_apply_line(m, nw, w, *lineno, seen, &e);
+		if (st != BD_OK) {
+			bd_fail(err, st, "%s:%ld: %s", path, *lineno, e.msg);
+			break;
+		}
+	}
+	free(line);
+	return st;
+}
+
+/* Starts nm named after the file (its base name without extension), for
+ * files without a name line. */
+static void
+default_name(model *nm, const char *path)
+{
+	const char *base = strrchr(path, '/'), *dot;
+	char name[MODEL_NAME_MAX];
+	size_t n;
+
+	base = base != NULL ? base + 1 : path;
+	dot = strrchr(base, '.');
+	n = dot != NULL && dot != base ? (size_t)(dot - base) : strlen(base);
+	if (n >= sizeof name)
+		n = sizeof name - 1;
+	memcpy(name, base, n);
+	name[n] = '\0';
+	model_init(nm, n > 0 ? name : "model");
+}
+
+int
+modelfile_read(model *m, const char *path, bd_error *err)
+{
+	FILE *fp;
+	model *nm;
+	long *seen = NULL, lineno;
+	int st;
+	bd_error e;
+
+	if ((fp = fopen(path, "r")) == NULL)
+		return bd_fail(err, BD_ERR_IO, "%s: cannot open: %s", path,
+		    strerror(errno));
+	if ((nm = malloc(sizeof *nm)) == NULL) {
+		fclose(fp);
+		return bd_fail(err, BD_ERR_NOMEM, "%s: out of memory", path);
+	}
+	default_name(nm, path);
+	st = read_pass(nm, fp, path, 0, NULL, &lineno, err);
+	if (st == 0 && (st = finish(nm, &e)) != BD_OK)
+		bd_fail(err, st, "%s:%ld: %s", path, lineno > 0 ? lineno : 1,
+		    e.msg);
+	if (st == 0 && (seen = calloc((size_t)nm->np + 1, sizeof *seen)) ==
+	    NULL)
+		st = bd_fail(err, BD_ERR_NOMEM, "%s: out of memory", path);
+	if (st == 0) {
+		rewind(fp);
+		st = read_pass(nm, fp, path, 1, seen, &lineno, err);
+	}
+	if (st == 0)
+		*m = *nm;
+	fclose(fp);
+	free(seen);
+	free(nm);
+	return st == 0 ? BD_OK : st;
+}
+
+/* The topology is written in parameter order (each segment, connection,
+ * loss factor and sensor where its first parameter stands), so that
+ * reading the file back builds the parameters in the same order. */
+int
+modelfile_write(const model *m, const char *path, bd_error *err)
+{
+	atomic_file af;
+	int i, st;
+
+	if ((st = atomic_open(&af, path, err)) != BD_OK)
+		return st;
+	fprintf(af.fp, "# biodyn model\nname %s\n", m->name);
+	for (i = 0; i < m->np; i++) {
+		const model_param *p = &m->par[i];
+		const model_conn *c = &m->conn[p->owner];
+
+		if (p->kind == PAR_MASS)
+			fprintf(af.fp, "segment %s %.17g\n",
+			    m->seg[p->owner].name, p->value);
+		else if (p->kind == PAR_K && i == c->k)
+			fprintf(af.fp, "connection %s %s\t# %d\n",
+			    model_node_name(m, c->from),
+			    model_node_name(m, c->to), p->owner + 1);
+		else if (p->kind == PAR_ETA)
+			fprintf(af.fp, "loss %d\n", p->owner + 1);
+		else if (p->kind == PAR_SENSOR_F)
+			fprintf(af.fp, "sensor %s %.17g %.17g\n",
+			    channel_name(p->owner), p->value,
+			    m->par[m->sensor[p->owner].zeta].value);
+	}
+	if (m->head >= 0)
+		fprintf(af.fp, "head %s\n", model_node_name(m, m->head));
+	if (m->nforce > 0) {
+		fputs("force", af.fp);
+		for (i = 0; i < m->nforce; i++)
+			fprintf(af.fp, " %d", m->force[i] + 1);
+		fputc('\n', af.fp);
+	}
+	params_print(m, af.fp);
+	return atomic_commit(&af, err);
+}

@@ -1,4 +1,88 @@
-/* objective.c - placeholder until the module lands. */
+/* objective.c - errors between a model and measured data (eqs. 16-22). */
+#include <math.h>
+#include <stdlib.h>
+
 #include "objective.h"
-int objective_eval(const model *m, const double *p, const table *t, const double *jstar, objective_result *r, response_ws *ws) { return BD_ERR_UNSUPPORTED; }
-double objective_global(const int *have, const double *J, const double *jstar) { return 0; }
+
+/* eq. 22: sum over the channels present of ((J_i - J_i*) / J_i*)^2. */
+double
+objective_global(const int *have, const double *J, const double *jstar)
+{
+	double sum = 0.0, d;
+	int ch;
+
+	if (jstar == NULL)
+		return NAN;
+	for (ch = 0; ch < CH_COUNT; ch++) {
+		if (!have[ch])
+			continue;
+		if (!(jstar[ch] > 0.0))
+			return NAN;
+		d = (J[ch] - jstar[ch]) / jstar[ch];
+		sum += d * d;
+	}
+	return sum;
+}
+
+/* Fills r for the channels of t, computing J_i by eqs. 16-21 from the
+ * model moduli in out (out[ch * t->n + k]).  Missing values are
+ * skipped. */
+static void
+sum_errors(const table *t, const double *out, objective_result *r)
+{
+	int ch, k;
+
+	for (ch = 0; ch < CH_COUNT; ch++) {
+		const double *v = t->val[ch];
+		double sum = 0.0, d;
+
+		if (!r->have[ch])
+			continue;
+		for (k = 0; k < t->n; k++)
+			if (!isnan(v[k])) {
+				d = v[k] - out[ch * t->n + k];
+				sum += d * d;
+			}
+		r->J[ch] = sum;
+		r->total += sum;
+	}
+}
+
+/* The output buffer is allocated per call: its cost is small next to the
+ * response itself, and response_ws is not ours to extend.  Returns
+ * BD_ERR_NODATA when t has no channel with a value. */
+int
+objective_eval(const model *m, const double *p, const table *t,
+    const double *jstar, objective_result *r, response_ws *ws)
+{
+	double *out;
+	int ch, st, any = 0;
+
+	for (ch = 0; ch < CH_COUNT; ch++) {
+		r->have[ch] = table_count(t, ch) > 0;
+		r->J[ch] = 0.0;
+		any |= r->have[ch];
+	}
+	r->total = 0.0;
+	r->global = NAN;
+	if (!any)
+		return BD_ERR_NODATA;
+	out = malloc((size_t)CH_COUNT * (size_t)t->n * sizeof *out);
+	if (out == NULL)
+		return BD_ERR_NOMEM;
+	st = response_eval(m, p, t->freq, t->n, out, ws);
+	if (st == BD_OK) {
+		sum_errors(t, out, r);
+	} else {
+		/* singular: the worst possible fit; otherwise unknown */
+		double bad = st == BD_ERR_SINGULAR ? HUGE_VAL : NAN;
+
+		for (ch = 0; ch < CH_COUNT; ch++)
+			if (r->have[ch])
+				r->J[ch] = bad;
+		r->total = bad;
+	}
+	free(out);
+	r->global = objective_global(r->have, r->J, jstar);
+	return st;
+}

@@ -6,11 +6,23 @@
 #ifndef BIODYN_PARAMS_H
 #define BIODYN_PARAMS_H
 
+#include <stdio.h>
+
 #include "model.h"
 
 /* Applies one parameter line (already split into words) to m.  Returns
  * BD_OK or a negative status with a message (without file and line). */
 int params_apply_words(model *m, int nw, char **w, bd_error *err);
+
+/* As params_apply_words, for one line of a file: seen holds m->np line
+ * numbers (0 = not yet given) and refuses a name given twice. */
+int params_apply_line(model *m, int nw, char **w, long line, long *seen,
+    bd_error *err);
+
+/* Writes one line per parameter of m to fp (no header): NAME VALUE
+ * free|frozen, then MIN MAX where the bounds say something.  Values use
+ * %.17g so that reading them back is exact. */
+void params_print(const model *m, FILE *fp);
 
 /* Reads a parameter file into m.  Errors say "FILE:LINE: message". */
 int params_read(model *m, const char *path, bd_error *err);

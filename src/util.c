@@ -168,3 +168,29 @@ util_chomp(char *s)
 	if (n > 0 && s[n - 1] == '\r')
 		s[--n] = '\0';
 }
+
+/* A NUL byte makes getline's length differ from strlen: such a file is
+ * not text, and reading on would silently drop the rest of the line. */
+int
+util_getline(FILE *fp, const char *path, char **line, size_t *cap,
+    long *lineno, bd_error *err)
+{
+	ssize_t len;
+
+	errno = 0;
+	len = getline(line, cap, fp);
+	if (len < 0) {
+		if (ferror(fp))
+			return bd_fail(err, BD_ERR_IO, "%s:%ld: read error: %s",
+			    path, *lineno + 1, strerror(errno));
+		return 0;
+	}
+	++*lineno;
+	if ((size_t)len != strlen(*line))
+		return bd_fail(err, BD_ERR_PARSE,
+		    "%s:%ld: NUL byte: this is not a text file", path, *lineno);
+	if (*lineno == 1 && strncmp(*line, "\xef\xbb\xbf", 3) == 0)
+		memmove(*line, *line + 3, (size_t)len - 2);
+	util_chomp(*line);
+	return 1;
+}

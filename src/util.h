@@ -37,4 +37,11 @@ int util_split(char *line, char **words, int max, int commas);
 /* Removes a trailing "\n" or "\r\n" in place. */
 void util_chomp(char *s);
 
+/* Reads the next line of fp with getline into *line (growing *cap),
+ * counts it in *lineno, strips a UTF-8 byte order mark on line 1 and the
+ * line end.  Returns 1, 0 at the end of the file, or a negative status
+ * with "PATH:LINE: message" for a NUL byte or a read error. */
+int util_getline(FILE *fp, const char *path, char **line, size_t *cap,
+    long *lineno, bd_error *err);
+
 #endif
