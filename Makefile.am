@@ -60,7 +60,12 @@ AM_TESTS_ENVIRONMENT = \
 
 UNIT_TESTS = \
 	tests/unit_util \
-	tests/unit_model
+	tests/unit_model \
+	tests/unit_table \
+	tests/unit_params \
+	tests/unit_modelfile \
+	tests/unit_selector \
+	tests/unit_objective
 check_PROGRAMS = $(UNIT_TESTS)
 UNIT_LDADD = $(CORE_LIBS)
 tests_unit_util_SOURCES = tests/unit_util.c tests/tap.h
@@ -69,6 +74,21 @@ nodist_EXTRA_tests_unit_util_SOURCES = dummy.cxx
 tests_unit_model_SOURCES = tests/unit_model.c tests/tap.h
 tests_unit_model_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_model_SOURCES = dummy.cxx
+tests_unit_table_SOURCES = tests/unit_table.c tests/tap.h
+tests_unit_table_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_table_SOURCES = dummy.cxx
+tests_unit_params_SOURCES = tests/unit_params.c tests/tap.h
+tests_unit_params_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_params_SOURCES = dummy.cxx
+tests_unit_modelfile_SOURCES = tests/unit_modelfile.c tests/tap.h
+tests_unit_modelfile_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_modelfile_SOURCES = dummy.cxx
+tests_unit_selector_SOURCES = tests/unit_selector.c tests/tap.h
+tests_unit_selector_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_selector_SOURCES = dummy.cxx
+tests_unit_objective_SOURCES = tests/unit_objective.c tests/tap.h
+tests_unit_objective_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_objective_SOURCES = dummy.cxx
 
 SHELL_TESTS = \
 	tests/batch.test
