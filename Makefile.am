@@ -74,13 +74,14 @@ nodist_EXTRA_tests_unit_util_SOURCES = dummy.cxx
 tests_unit_model_SOURCES = tests/unit_model.c tests/tap.h
 tests_unit_model_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_model_SOURCES = dummy.cxx
-tests_unit_table_SOURCES = tests/unit_table.c tests/tap.h
+tests_unit_table_SOURCES = tests/unit_table.c tests/tap.h tests/testdir.h
 tests_unit_table_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_table_SOURCES = dummy.cxx
-tests_unit_params_SOURCES = tests/unit_params.c tests/tap.h
+tests_unit_params_SOURCES = tests/unit_params.c tests/tap.h tests/testdir.h
 tests_unit_params_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_params_SOURCES = dummy.cxx
-tests_unit_modelfile_SOURCES = tests/unit_modelfile.c tests/tap.h
+tests_unit_modelfile_SOURCES = tests/unit_modelfile.c tests/tap.h \
+	tests/testdir.h
 tests_unit_modelfile_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_modelfile_SOURCES = dummy.cxx
 tests_unit_selector_SOURCES = tests/unit_selector.c tests/tap.h

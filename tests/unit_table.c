@@ -6,25 +6,7 @@
 
 #include "table.h"
 #include "tap.h"
-
-static char dir[] = "/tmp/biodyn-table-XXXXXX";
-
-/* Writes len bytes of s to a file named name in the test folder and
- * returns its path (static storage, valid until the next call). */
-static const char *
-put(const char *name, const char *s, size_t len)
-{
-	static char path[256];
-	FILE *fp;
-
-	snprintf(path, sizeof path, "%s/%s", dir, name);
-	fp = fopen(path, "wb");
-	if (fp == NULL || fwrite(s, 1, len, fp) != len || fclose(fp) != 0) {
-		printf("Bail out! cannot write %s\n", path);
-		exit(1);
-	}
-	return path;
-}
+#include "testdir.h"
 
 /* Checks that content is refused with status want and a message starting
  * "PATH:LINE:COL:" and containing frag. */
@@ -39,7 +21,7 @@ refuse(const char *what, const char *s, size_t len, int want, int line,
 	int st, ok;
 
 	snprintf(name, sizeof name, "bad%d.txt", tap_n + 1);
-	path = put(name, s, len);
+	path = testdir_put(name, s, len);
 	st = table_read(path, &t, &err);
 	snprintf(prefix, sizeof prefix, "%s:%d:%d: ", path, line, col);
 	ok = st == want && t == NULL &&
@@ -61,7 +43,7 @@ good(const char *s, size_t len)
 {
 	table *t = NULL;
 	bd_error err = { "" };
-	const char *path = put("good.txt", s, len);
+	const char *path = testdir_put("good.txt", s, len);
 
 	if (table_read(path, &t, &err) != BD_OK)
 		printf("# unexpected refusal: %s\n", err.msg);
@@ -81,10 +63,9 @@ refusals(void)
 {
 	table *t = (table *)1;
 	bd_error err = { "" };
-	char path[300];
+	const char *path = testdir_path("none.txt");
 	int st;
 
-	snprintf(path, sizeof path, "%s/none.txt", dir);
 	st = table_read(path, &t, &err);
 	tap_ok(st == BD_ERR_IO && t == (table *)1 &&
 	    strncmp(err.msg, path, strlen(path)) == 0 &&
@@ -229,7 +210,7 @@ long_lines(void)
 	for (k = 0; k < n; k++)
 		*p++ = '7';
 	p += sprintf(p, "\n");
-	path = put("long.txt", s, (size_t)(p - s));
+	path = testdir_put("long.txt", s, (size_t)(p - s));
 	st = table_read(path, &t, &err);
 	tap_ok(st == BD_ERR_RANGE && t == NULL && strstr(err.msg, ":2:2: ") &&
 	    strlen(err.msg) < 200, "a 1 MB number: refused with a short message");
@@ -241,10 +222,9 @@ write_read(void)
 {
 	table *t = table_alloc(3), *u = NULL, *c;
 	bd_error err = { "" };
-	char path[300];
+	const char *path = testdir_path("out.txt");
 	int i, ch, ok = 1;
 
-	snprintf(path, sizeof path, "%s/out.txt", dir);
 	tap_ok(t != NULL && t->n == 3 && table_add_column(t, CH_APMS_Y, 1) ==
 	    BD_OK && table_add_column(t, CH_STHT_X, 0) == BD_OK &&
 	    isnan(t->val[CH_APMS_Y][2]) && isnan(t->sd[CH_APMS_Y][0]),
@@ -287,7 +267,7 @@ write_read(void)
 	table_free(c);
 	table_free(t);
 	table_free(u);
-	snprintf(path, sizeof path, "%s/nodir/out.txt", dir);
+	path = testdir_path("nodir/out.txt");
 	t = table_alloc(1);
 	tap_ok(table_write(path, t, &err) == BD_ERR_IO &&
 	    strstr(err.msg, "nodir") != NULL, "table_write names an unwritable "
@@ -324,19 +304,12 @@ shipped(void)
 int
 main(void)
 {
-	char cmd[64];
-
-	if (mkdtemp(dir) == NULL) {
-		printf("Bail out! mkdtemp\n");
-		return 1;
-	}
+	testdir_make();
 	refusals();
 	good_tables();
 	long_lines();
 	write_read();
 	shipped();
-	snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-	if (system(cmd) != 0)
-		printf("# could not remove %s\n", dir);
+	testdir_remove();
 	return tap_done();
 }
