@@ -283,6 +283,7 @@ int
 modelfile_write(const model *m, const char *path, bd_error *err)
 {
 	atomic_file af;
+	char a[32], b[32];
 	int i, st;
 
 	if ((st = atomic_open(&af, path, err)) != BD_OK)
@@ -293,8 +294,9 @@ modelfile_write(const model *m, const char *path, bd_error *err)
 		const model_conn *c = &m->conn[p->owner];
 
 		if (p->kind == PAR_MASS)
-			fprintf(af.fp, "segment %s %.17g\n",
-			    m->seg[p->owner].name, p->value);
+			fprintf(af.fp, "segment %s %s\n",
+			    m->seg[p->owner].name,
+			    util_format_exact(a, sizeof a, p->value));
 		else if (p->kind == PAR_K && i == c->k)
 			fprintf(af.fp, "connection %s %s\t# %d\n",
 			    model_node_name(m, c->from),
@@ -302,9 +304,11 @@ modelfile_write(const model *m, const char *path, bd_error *err)
 		else if (p->kind == PAR_ETA)
 			fprintf(af.fp, "loss %d\n", p->owner + 1);
 		else if (p->kind == PAR_SENSOR_F)
-			fprintf(af.fp, "sensor %s %.17g %.17g\n",
-			    channel_name(p->owner), p->value,
-			    m->par[m->sensor[p->owner].zeta].value);
+			fprintf(af.fp, "sensor %s %s %s\n",
+			    channel_name(p->owner),
+			    util_format_exact(a, sizeof a, p->value),
+			    util_format_exact(b, sizeof b,
+			    m->par[m->sensor[p->owner].zeta].value));
 	}
 	if (m->head >= 0)
 		fprintf(af.fp, "head %s\n", model_node_name(m, m->head));

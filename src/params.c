@@ -175,15 +175,6 @@ out:
 	return st;
 }
 
-/* Writes a bound as %.17g, or -inf / inf. */
-static void
-print_bound(FILE *fp, double v)
-{
-	if (isinf(v))
-		fputs(v < 0 ? " -inf" : " inf", fp);
-	else
-		fprintf(fp, " %.17g", v);
-}
 
 /* K and C entries start without bounds, so an unbounded entry needs none
  * written; other kinds start bounded (masses at 0, for instance), so
@@ -191,19 +182,19 @@ print_bound(FILE *fp, double v)
 void
 params_print(const model *m, FILE *fp)
 {
-	char name[64];
+	char name[64], a[32], b[32];
 	int i;
 
 	for (i = 0; i < m->np; i++) {
 		const model_param *p = &m->par[i];
 		int kc = p->kind == PAR_K || p->kind == PAR_C;
 
-		fprintf(fp, "%-10s %.17g %s", model_param_name(m, i, name,
-		    sizeof name), p->value, p->frozen ? "frozen" : "free");
-		if (!kc || isfinite(p->lo) || isfinite(p->hi)) {
-			print_bound(fp, p->lo);
-			print_bound(fp, p->hi);
-		}
+		fprintf(fp, "%-10s %s %s", model_param_name(m, i, name,
+		    sizeof name), util_format_exact(a, sizeof a, p->value),
+		    p->frozen ? "frozen" : "free");
+		if (!kc || isfinite(p->lo) || isfinite(p->hi))
+			fprintf(fp, " %s %s", util_format_exact(a, sizeof a,
+			    p->lo), util_format_exact(b, sizeof b, p->hi));
 		fputc('\n', fp);
 	}
 }

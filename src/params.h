@@ -21,7 +21,7 @@ int params_apply_line(model *m, int nw, char **w, long line, long *seen,
 
 /* Writes one line per parameter of m to fp (no header): NAME VALUE
  * free|frozen, then MIN MAX where the bounds say something.  Values use
- * %.17g so that reading them back is exact. */
+ * the fewest digits that read back exactly (util_format_exact). */
 void params_print(const model *m, FILE *fp);
 
 /* Reads a parameter file into m.  Errors say "FILE:LINE: message". */

@@ -194,3 +194,17 @@ util_getline(FILE *fp, const char *path, char **line, size_t *cap,
 	util_chomp(*line);
 	return 1;
 }
+
+char *
+util_format_exact(char *buf, size_t size, double v)
+{
+	int digits;
+
+	for (digits = 15; digits < 17; digits++) {
+		snprintf(buf, size, "%.*g", digits, v);
+		if (strtod(buf, NULL) == v)
+			return buf;
+	}
+	snprintf(buf, size, "%.17g", v);
+	return buf;
+}

@@ -37,6 +37,10 @@ int util_split(char *line, char **words, int max, int commas);
 /* Removes a trailing "\n" or "\r\n" in place. */
 void util_chomp(char *s);
 
+/* Writes v into buf with the fewest significant digits (15 to 17) that
+ * read back to exactly v; returns buf.  Infinities are "inf" / "-inf". */
+char *util_format_exact(char *buf, size_t size, double v);
+
 /* Reads the next line of fp with getline into *line (growing *cap),
  * counts it in *lineno, strips a UTF-8 byte order mark on line 1 and the
  * line end.  Returns 1, 0 at the end of the file, or a negative status
