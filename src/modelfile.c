@@ -76,9 +76,9 @@ set_force(model *m, int nw, char **w, bd_error *err)
 			return st;
 		if (m->conn[c].from != MODEL_SEAT &&
 		    m->conn[c].from != MODEL_BACKREST)
-			return bd_fail(err, BD_ERR_INVAL, "force: connection %d "
-			    "starts at %s, not at the seat or backrest", c + 1,
-			    model_node_name(m, m->conn[c].from));
+			return bd_fail(err, BD_ERR_INVAL, "force: connection "
+			    "%d starts at %s, not at the seat or backrest",
+			    c + 1, model_node_name(m, m->conn[c].from));
 		for (j = 0; j < m->nforce; j++)
 			if (m->force[j] == c)
 				return bd_fail(err, BD_ERR_INVAL,
@@ -136,13 +136,15 @@ topology_line(model *m, int nw, char **w, int *named, bd_error *err)
 		return model_add_loss_factor(m, c, err);
 	}
 	if (strcmp(w[0], "sensor") == 0) {
-		if ((st = nargs(nw, w, 3, 3, "CHANNEL F_HZ ZETA", err)) != BD_OK)
+		st = nargs(nw, w, 3, 3, "CHANNEL F_HZ ZETA", err);
+		if (st != BD_OK)
 			return st;
 		if ((ch = channel_find(w[1])) < 0)
 			return bd_fail(err, BD_ERR_INVAL, "sensor: unknown "
 			    "channel '%s'", w[1]);
 		if ((st = parse_number("frequency", w[2], &a, err)) != BD_OK ||
-		    (st = parse_number("damping ratio", w[3], &b, err)) != BD_OK)
+		    (st = parse_number("damping ratio", w[3], &b, err)) !=
+		    BD_OK)
 			return st;
 		return model_add_sensor(m, ch, a, b, err);
 	}
@@ -153,8 +155,8 @@ topology_line(model *m, int nw, char **w, int *named, bd_error *err)
 			return bd_fail(err, BD_ERR_INVAL, "head given twice");
 		if ((m->head = model_find_node(m, w[1])) < 0) {
 			m->head = -1;
-			return bd_fail(err, BD_ERR_INVAL, "head: no segment '%s' "
-			    "defined above", w[1]);
+			return bd_fail(err, BD_ERR_INVAL, "head: no segment "
+			    "'%s' defined above", w[1]);
 		}
 		return BD_OK;
 	}
@@ -204,8 +206,8 @@ read_pass(model *m, FILE *fp, const char *path, int pass, long *seen,
 		if (nw == 0)
 			continue;
 		if (nw < 0) {
-			st = bd_fail(err, BD_ERR_PARSE, "%s:%ld: too many words",
-			    path, *lineno);
+			st = bd_fail(err, BD_ERR_PARSE,
+			    "%s:%ld: too many words", path, *lineno);
 			break;
 		}
 		if (is_keyword(w[0]) != (pass == 0))

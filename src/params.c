@@ -83,7 +83,8 @@ params_apply_words(model *m, int nw, char **w, bd_error *err)
 	}
 	if (nw - k == 1)
 		return bd_fail(err, BD_ERR_PARSE,
-		    "%s: bound '%s' needs a second bound (MIN MAX)", w[0], w[k]);
+		    "%s: bound '%s' needs a second bound (MIN MAX)", w[0],
+		    w[k]);
 	if (nw - k > 2)
 		return bd_fail(err, BD_ERR_PARSE, "%s: extra words from '%s'",
 		    w[0], w[k + 2]);
@@ -150,9 +151,9 @@ params_read(model *m, const char *path, bd_error *err)
 	while ((st = util_getline(fp, path, &line, &cap, &lineno, err)) == 1) {
 		nw = util_split(line, w, 8, 0);
 		if (nw < 0) {
-			st = bd_fail(err, BD_ERR_PARSE, "%s:%ld: too many words "
-			    "(NAME VALUE [free|frozen] [MIN MAX])", path,
-			    lineno);
+			st = bd_fail(err, BD_ERR_PARSE, "%s:%ld: too many "
+			    "words (NAME VALUE [free|frozen] [MIN MAX])",
+			    path, lineno);
 			break;
 		}
 		if (nw == 0)

@@ -415,7 +415,8 @@ read_header(reader *r)
 			    "(expected stht_x, stht_y, stht_z, apms_x, apms_y, "
 			    "apms_z or one of them with _sd)");
 		for (k = 1; k < j; k++)
-			if (r->col[k].kind == c->kind && r->col[k].ch == c->ch) {
+			if (r->col[k].kind == c->kind &&
+			    r->col[k].ch == c->ch) {
 				char msg[64];
 
 				snprintf(msg, sizeof msg,
