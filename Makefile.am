@@ -72,7 +72,12 @@ UNIT_TESTS = \
 	tests/unit_ga \
 	tests/unit_refine \
 	tests/unit_response \
-	tests/unit_poles
+	tests/unit_poles \
+	tests/unit_table \
+	tests/unit_params \
+	tests/unit_modelfile \
+	tests/unit_selector \
+	tests/unit_objective
 check_PROGRAMS = $(UNIT_TESTS)
 UNIT_LDADD = $(CORE_LIBS)
 tests_unit_util_SOURCES = tests/unit_util.c tests/tap.h
@@ -96,6 +101,22 @@ nodist_EXTRA_tests_unit_response_SOURCES = dummy.cxx
 tests_unit_poles_SOURCES = tests/unit_poles.c tests/tap.h
 tests_unit_poles_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_poles_SOURCES = dummy.cxx
+tests_unit_table_SOURCES = tests/unit_table.c tests/tap.h tests/testdir.h
+tests_unit_table_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_table_SOURCES = dummy.cxx
+tests_unit_params_SOURCES = tests/unit_params.c tests/tap.h tests/testdir.h
+tests_unit_params_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_params_SOURCES = dummy.cxx
+tests_unit_modelfile_SOURCES = tests/unit_modelfile.c tests/tap.h \
+	tests/testdir.h
+tests_unit_modelfile_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_modelfile_SOURCES = dummy.cxx
+tests_unit_selector_SOURCES = tests/unit_selector.c tests/tap.h
+tests_unit_selector_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_selector_SOURCES = dummy.cxx
+tests_unit_objective_SOURCES = tests/unit_objective.c tests/tap.h
+tests_unit_objective_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_objective_SOURCES = dummy.cxx
 
 SHELL_TESTS = \
 	tests/batch.test \
