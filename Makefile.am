@@ -22,6 +22,7 @@ libbiodyn_a_SOURCES = \
 	src/selector.c src/selector.h \
 	src/objective.c src/objective.h \
 	src/residual.c src/residual.h \
+	src/extend.c src/extend.h \
 	src/session.c src/session.h \
 	src/cmd.h src/commands.c \
 	src/cmd_core.c src/cmd_io.c src/cmd_params.c src/cmd_eval.c \
@@ -62,7 +63,8 @@ AM_TESTS_ENVIRONMENT = \
 UNIT_TESTS = \
 	tests/unit_util \
 	tests/unit_model \
-	tests/unit_residual
+	tests/unit_residual \
+	tests/unit_extend
 check_PROGRAMS = $(UNIT_TESTS)
 UNIT_LDADD = $(CORE_LIBS)
 tests_unit_util_SOURCES = tests/unit_util.c tests/tap.h
@@ -74,6 +76,9 @@ nodist_EXTRA_tests_unit_model_SOURCES = dummy.cxx
 tests_unit_residual_SOURCES = tests/unit_residual.c tests/tap.h
 tests_unit_residual_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_residual_SOURCES = dummy.cxx
+tests_unit_extend_SOURCES = tests/unit_extend.c tests/tap.h
+tests_unit_extend_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_extend_SOURCES = dummy.cxx
 
 SHELL_TESTS = \
 	tests/batch.test \
