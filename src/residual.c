@@ -112,6 +112,7 @@ line_fit(const double *x, const double *y, const double *w, int n,
 typedef struct work {
 	int m;
 	int *idx;		/* input index of used point j */
+	char *taken;		/* points inside a feature found already */
 	double *f, *y, *r, *mag, *sig, *z, *zs, *tmp, *tmp2;
 } work;
 
@@ -266,7 +267,7 @@ features(work *w, const residual_options *o, residual_report *rep)
 {
 	int m = w->m, j, nc = 0, k;
 	double thr;
-	char *taken;
+	char *taken = w->taken;
 
 	for (j = 0; j < m; j++) {
 		if (m == 1)
@@ -298,9 +299,7 @@ features(work *w, const residual_options *o, residual_report *rep)
 	qsort(w->tmp, nc, 2 * sizeof *w->tmp, cmp_abs_desc);
 
 	rep->nfeature = rep->nfeature_all = 0;
-	taken = calloc(m, 1);
-	if (!taken)
-		nc = 0;	/* the caller's arrays are fine; no features then */
+	memset(taken, 0, m);
 	for (k = 0; k < nc; k++) {
 		int jc = (int)w->tmp[2 * k + 1], s = w->tmp[2 * k] > 0 ? 1 : -1;
 		int jl = jc, jr = jc, open = 0;
@@ -336,7 +335,6 @@ features(work *w, const residual_options *o, residual_report *rep)
 		ft->index = w->idx[jc];
 		ft->open = open;
 	}
-	free(taken);
 }
 
 int
@@ -352,10 +350,14 @@ residual_analyse(const double *f, const double *y, const double *yhat,
 	memset(rep, 0, sizeof *rep);
 	if (n < 0 || !f || !y || !yhat)
 		return bd_fail(err, BD_ERR_INVAL, "residual: bad arguments");
-	for (i = 0; i < n; i++)
+	for (i = 0; i < n; i++) {
+		if (!(f[i] > 0.0) || (i > 0 && !(f[i] > f[i - 1])))
+			return bd_fail(err, BD_ERR_INVAL, "residual: "
+			    "frequencies must be positive and increasing");
 		if (isfinite(y[i]) && isfinite(yhat[i]) && (!sd ||
 		    (isfinite(sd[i]) && sd[i] > 0.0)))
 			m++;
+	}
 	if (m < 4)
 		return bd_fail(err, BD_ERR_NODATA,
 		    "residual: %d usable points, need at least 4", m);
@@ -363,10 +365,12 @@ residual_analyse(const double *f, const double *y, const double *yhat,
 	rep->r = malloc(3 * (size_t)n * sizeof *rep->r);
 	buf = malloc(11 * (size_t)m * sizeof *buf);
 	w.idx = malloc((size_t)m * sizeof *w.idx);
-	if (!rep->r || !buf || !w.idx) {
+	w.taken = malloc((size_t)m);
+	if (!rep->r || !buf || !w.idx || !w.taken) {
 		free(rep->r);
 		free(buf);
 		free(w.idx);
+		free(w.taken);
 		rep->r = NULL;
 		return bd_fail(err, BD_ERR_NOMEM, "residual: out of memory");
 	}
@@ -438,6 +442,7 @@ residual_analyse(const double *f, const double *y, const double *yhat,
 	features(&w, &o, rep);
 	free(buf);
 	free(w.idx);
+	free(w.taken);
 	return BD_OK;
 }
 

@@ -128,7 +128,8 @@ residual_options residual_default_options(void);
  * how.  opt may be NULL for the defaults.  On success rep owns three
  * arrays to be released with residual_report_free.  Returns BD_OK,
  * BD_ERR_NODATA with fewer than 4 usable points, BD_ERR_NOMEM, or
- * BD_ERR_INVAL; on error rep holds nothing to free. */
+ * BD_ERR_INVAL (also when f is not positive and strictly increasing); on
+ * error rep holds nothing to free. */
 int residual_analyse(const double *f, const double *y, const double *yhat,
     const double *sd, int n, const residual_options *opt,
     residual_report *rep, bd_error *err);

@@ -169,6 +169,9 @@ test_runs_closed_form(void)
 	tap_close(rep.acf1, (2 - 2 + 3 - 6 - 2 + 2 + 2 - 1) / 26.0, 1e-12,
 	    "lag-1 autocorrelation about zero");
 	residual_report_free(&rep);
+	ff[4] = ff[3];
+	tap_ok(residual_analyse(ff, y, zero, sd, 9, NULL, &rep, NULL) ==
+	    BD_ERR_INVAL && rep.r == NULL, "repeated frequency refused");
 }
 
 static void
