@@ -26,6 +26,8 @@ libbiodyn_a_SOURCES = \
 	src/cmd_fit.c \
 	src/ga.c src/ga.h \
 	src/refine_ceres.cc src/refine.h \
+	src/residual.c src/residual.h \
+	src/extend.c src/extend.h \
 	src/session.c src/session.h \
 	src/cmd.h src/commands.c \
 	src/cmd_core.c src/cmd_io.c src/cmd_params.c src/cmd_eval.c \
@@ -77,7 +79,9 @@ UNIT_TESTS = \
 	tests/unit_params \
 	tests/unit_modelfile \
 	tests/unit_selector \
-	tests/unit_objective
+	tests/unit_objective \
+	tests/unit_residual \
+	tests/unit_extend
 check_PROGRAMS = $(UNIT_TESTS)
 UNIT_LDADD = $(CORE_LIBS)
 tests_unit_util_SOURCES = tests/unit_util.c tests/tap.h
@@ -117,6 +121,12 @@ nodist_EXTRA_tests_unit_selector_SOURCES = dummy.cxx
 tests_unit_objective_SOURCES = tests/unit_objective.c tests/tap.h
 tests_unit_objective_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_objective_SOURCES = dummy.cxx
+tests_unit_residual_SOURCES = tests/unit_residual.c tests/tap.h
+tests_unit_residual_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_residual_SOURCES = dummy.cxx
+tests_unit_extend_SOURCES = tests/unit_extend.c tests/tap.h
+tests_unit_extend_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_extend_SOURCES = dummy.cxx
 
 SHELL_TESTS = \
 	tests/batch.test \
