@@ -79,7 +79,7 @@ cmd_poles(session *s, int argc, char **argv)
 			continue;
 		printf("%11.4g %+11.4gi %10.4g %8.3g%s\n", re, im,
 		    fabs(im) / (2 * M_PI), w > 0 ? -re / w : 0.0,
-		    re >= 0.0 ? "  unstable" : "");
+		    re > 0.0 ? "  unstable" : re == 0.0 ? "  marginal" : "");
 	}
 	for (i = 0; i < m->nconn; i++)
 		if (!r->k_symmetric[i] || !r->k_psd[i] || !r->c_symmetric[i] ||
@@ -92,10 +92,14 @@ cmd_poles(session *s, int argc, char **argv)
 			    r->c_symmetric[i] ? "" : " C asymmetric",
 			    r->c_psd[i] ? "" : " C not PSD");
 	printf("passive: %s\n", r->passive ? "yes" : "no");
-	if (r->stable)
+	if (r->stable && r->certified && r->nmarginal)
+		printf("stable: yes (passive, K and C positive definite; %d "
+		    "slow modes below the solver's resolution)\n", r->nmarginal);
+	else if (r->stable)
 		printf("stable: yes\n");
 	else
-		printf("stable: no (%d unstable eigenvalues)\n", r->nunstable);
+		printf("stable: no (%d unstable, %d marginal eigenvalues)\n",
+		    r->nunstable, r->nmarginal);
 	free(r);
 	return CMD_OK;
 }

@@ -122,8 +122,12 @@ setup_vars(fitprob *fp)
 					if (m->par[base + 3 * a + b].frozen &&
 					    m->par[base + 3 * b + a].frozen)
 						continue;
-					add_var(fp, v, a == b ? 0.0 : -HUGE_VAL,
-					    HUGE_VAL, 1);
+					/* A positive diagonal keeps L L^T
+					 * positive definite, hence every mode
+					 * damped and the model stable. */
+					add_var(fp, v, a == b ? (t == 0 ?
+					    FITPROB_LK_MIN : FITPROB_LC_MIN) :
+					    -HUGE_VAL, HUGE_VAL, 1);
 				}
 		}
 	}

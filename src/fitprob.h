@@ -29,6 +29,13 @@
 #include "table.h"
 
 enum fit_constraint { FIT_FREE, FIT_SYMMETRIC, FIT_PSD };
+
+/* Under FIT_PSD the diagonal of L is kept at or above these (sqrt of
+ * 1 N/m for K, of 0.1 N s/m for C): physically negligible, but L stays
+ * nonsingular, so every K and C is positive definite and every mode is
+ * damped. */
+#define FITPROB_LK_MIN 1.0
+#define FITPROB_LC_MIN 0.316227766016838
 enum fit_objective { FIT_OBJ_SUM, FIT_OBJ_WEIGHTED, FIT_OBJ_GLOBAL,
 	FIT_OBJ_CHANNEL };
 

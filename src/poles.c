@@ -6,8 +6,10 @@
  * two off-diagonal blocks between them.  The state matrix
  * [0 I; -M^-1 K, -M^-1 C] goes to LAPACK dgeev.
  *
- * Tolerances: an eigenvalue counts as stable when re < -1e-9 max|lambda|,
- * so a zero eigenvalue (a free mass) or an undamped pair is not stable.  A
+ * Tolerances: an eigenvalue counts as unstable when re > 1e-9 max|lambda|
+ * and as marginal when |re| is within that; a model with a marginal mode
+ * (a free mass, an undamped pair) is stable only when poles.h's passivity
+ * theorem applies.  A
  * 3x3 matrix is symmetric when |K - K^T| <= 1e-9 max|K| entrywise, and
  * positive semidefinite when the eigenvalues of (K + K^T) / 2 are all
  * >= -1e-9 max|K|. */
@@ -42,6 +44,59 @@ eig_cmp(const void *pa, const void *pb)
 	if (a->im != b->im)
 		return a->im < b->im ? -1 : 1;
 	return 0;
+}
+
+/* Whether the assembled total K (damping 0) or C (damping 1) of m is
+ * positive definite: a Cholesky factorisation of its symmetric part
+ * succeeds with every pivot above 1e-13 of the largest diagonal entry. */
+static int
+assembled_definite(const model *m, const double *p, int damping)
+{
+	int n = 3 * m->nseg, i, j, k, r, c, ok = 1;
+	double *a = calloc((size_t)n * n, sizeof *a), dmax = 0.0;
+
+	if (a == NULL)
+		return 0;
+	for (i = 0; i < m->nconn; i++) {
+		const model_conn *cn = &m->conn[i];
+		const double *x = p + (damping ? cn->c : cn->k);
+		int u = cn->from, b = cn->to;
+
+		for (r = 0; r < 3; r++)
+			for (c = 0; c < 3; c++) {
+				double v = 0.5 * (x[3 * r + c] + x[3 * c + r]);
+
+				a[(3 * b + r) * n + 3 * b + c] += v;
+				if (u < 0)
+					continue;
+				a[(3 * u + r) * n + 3 * u + c] += v;
+				a[(3 * u + r) * n + 3 * b + c] -= v;
+				a[(3 * b + r) * n + 3 * u + c] -= v;
+			}
+	}
+	for (i = 0; i < n; i++)
+		if (a[i * n + i] > dmax)
+			dmax = a[i * n + i];
+	for (j = 0; j < n && ok; j++) {
+		double d = a[j * n + j];
+
+		for (k = 0; k < j; k++)
+			d -= a[j * n + k] * a[j * n + k];
+		if (!(d > 1e-13 * dmax)) {
+			ok = 0;
+			break;
+		}
+		d = sqrt(d);
+		a[j * n + j] = d;
+		for (i = j + 1; i < n; i++) {
+			double v = a[i * n + j];
+			for (k = 0; k < j; k++)
+				v -= a[i * n + k] * a[j * n + k];
+			a[i * n + j] = v / d;
+		}
+	}
+	free(a);
+	return ok;
 }
 
 /* Sets *sym and *psd for the row-major 3x3 matrix k (see the file
@@ -175,10 +230,11 @@ poles_compute(const model *m, const double *p, poles_report *r,
 	for (i = 0; i < n; i++) {
 		r->re[i] = e[i].re;
 		r->im[i] = e[i].im;
-		if (!(e[i].re < -POLES_RTOL * mx))
+		if (e[i].re > POLES_RTOL * mx)
 			r->nunstable++;
+		else if (!(e[i].re < -POLES_RTOL * mx))
+			r->nmarginal++;
 	}
-	r->stable = r->nunstable == 0;
 	r->passive = 1;
 	for (i = 0; i < m->nconn; i++) {
 		check_matrix(p + m->conn[i].k, &r->k_symmetric[i], &r->k_psd[i]);
@@ -187,6 +243,9 @@ poles_compute(const model *m, const double *p, poles_report *r,
 		    r->c_psd[i]))
 			r->passive = 0;
 	}
+	r->certified = r->passive && r->nunstable == 0 &&
+	    assembled_definite(m, p, 0) && assembled_definite(m, p, 1);
+	r->stable = r->certified || (r->nunstable == 0 && r->nmarginal == 0);
 out:
 	free(v);
 	free(a);

@@ -2,7 +2,13 @@
  *
  * The state matrix of M x'' + C x' + K x = 0 (base fixed) is
  * [0 I; -M^-1 K, -M^-1 C] of size 6 * nseg, with K and C the assembled
- * totals.  Loss factors and sensor resonances are ignored here. */
+ * totals.  Loss factors and sensor resonances are ignored here.
+ *
+ * The verdict: a passive model (every K and C symmetric and positive
+ * semidefinite) whose assembled K and C are positive definite is stable
+ * by theorem, whatever the eigenvalue solver's rounding says of its
+ * slowest modes.  Otherwise the eigenvalues decide: stable when every real
+ * part is below minus the tolerance (1e-9 max|lambda|). */
 #ifndef BIODYN_POLES_H
 #define BIODYN_POLES_H
 
@@ -13,8 +19,11 @@
 typedef struct poles_report {
 	int n;				/* number of eigenvalues */
 	double re[POLES_MAX], im[POLES_MAX];	/* rad/s, sorted by |im| */
-	int stable;			/* all re < 0 (within a tolerance) */
-	int nunstable;			/* eigenvalues with re >= 0 */
+	int stable;			/* every mode decays */
+	int nunstable;			/* eigenvalues with re > tolerance */
+	int nmarginal;			/* |re| within the tolerance */
+	int certified;			/* stable because passive with K and C
+					   positive definite (no tolerance) */
 	int k_symmetric[MODEL_MAX_CONN];	/* per connection */
 	int k_psd[MODEL_MAX_CONN];	/* symmetric part positive semidefinite */
 	int c_symmetric[MODEL_MAX_CONN];

@@ -120,7 +120,24 @@ test_single(void)
 	diag3(c, 0, 0, 0);
 	set_kc(&m, 0, k, c);
 	poles_compute(&m, NULL, &r, NULL);
-	tap_ok(!r.stable && r.nunstable == 6, "undamped: not stable");
+	tap_ok(!r.stable && r.nunstable == 0 && r.nmarginal == 6,
+	    "undamped: six marginal poles, not stable");
+
+	/* overdamped and passive: the slow poles -k/c sit far below the
+	 * eigenvalue solver's resolution, yet the model is stable by the
+	 * passivity theorem */
+	diag3(k, 1.0, 1.0, 1.0);
+	diag3(c, 1e9, 1e9, 1e9);
+	set_kc(&m, 0, k, c);
+	poles_compute(&m, NULL, &r, NULL);
+	tap_ok(r.stable && r.certified && r.nmarginal == 3,
+	    "overdamped passive: stable by the theorem (%d marginal)",
+	    r.nmarginal);
+	/* the same with an asymmetric K is not certified */
+	k[1] = 0.5;
+	set_kc(&m, 0, k, c);
+	poles_compute(&m, NULL, &r, NULL);
+	tap_ok(!r.stable && !r.certified, "asymmetric: no certificate");
 
 	/* a free mass: zero eigenvalues are not stable */
 	diag3(k, 0, 0, 0);
