@@ -73,11 +73,13 @@ progress_done(session *s)
 
 enum {
 	O_POP, O_GENS, O_SEED, O_THREADS, O_TIME, O_TARGET, O_PC, O_PM,
-	O_ELITE, O_MAXITER, O_RTIME, O_LOSS, O_LSCALE, O_NOPT
+	O_ELITE, O_MAXITER, O_RTIME, O_LOSS, O_LSCALE, O_FTOL, O_GTOL, O_PTOL,
+	O_NOPT
 };
 static const char *const option_keys[] = {
 	"pop", "gens", "seed", "threads", "time", "target", "pc", "pm",
-	"elite", "max_iter", "refine_time", "loss", "loss_scale", NULL
+	"elite", "max_iter", "refine_time", "loss", "loss_scale", "ftol",
+	"gtol", "ptol", NULL
 };
 
 static int
@@ -170,6 +172,14 @@ parse_fit_options(session *s, int argc, char **argv, fit_options *o)
 			if (num_opt(s, "loss_scale", v[i], 1e-300, 1e300, &d))
 				return CMD_FAIL;
 			o->refine.loss_scale = d;
+			break;
+		case O_FTOL:
+		case O_GTOL:
+		case O_PTOL:
+			if (num_opt(s, option_keys[i], v[i], 0, 1, &d))
+				return CMD_FAIL;
+			*(i == O_FTOL ? &o->refine.function_tol : i == O_GTOL ?
+			    &o->refine.gradient_tol : &o->refine.parameter_tol) = d;
 			break;
 		}
 	}
@@ -480,7 +490,8 @@ const cmd cmd_table_fit[] = {
 	{ "refine", "refine [k=v...]", "Ceres least squares from the current "
 	  "parameters",
 	  "Options: max_iter= refine_time= (seconds) loss=none|huber|cauchy\n"
-	  "loss_scale=.  Analytic derivatives; bounds and frozen entries are\n"
+	  "loss_scale= ftol= gtol= ptol= (function, gradient and parameter\n"
+	  "tolerances).  Analytic derivatives; bounds and frozen entries are\n"
 	  "honoured.", cmd_refine, NULL },
 	{ "fit", "fit [k=v...]", "ga, then refine (takes the options of both)",
 	  "Reports J per channel and whether the result is stable and\n"

@@ -217,6 +217,15 @@ model_paper15(model *m)
 	m->head = 4;
 	m->nforce = 1;
 	m->force[0] = 0;
+	/* A neutral start for fitting: diagonal, isotropic, passive. */
+	for (i = 0; i < 6; i++) {
+		int a;
+
+		for (a = 0; a < 3; a++) {
+			m->par[m->conn[i].k + 4 * a].value = MODEL_START_K;
+			m->par[m->conn[i].c + 4 * a].value = MODEL_START_C;
+		}
+	}
 }
 
 int

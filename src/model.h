@@ -89,9 +89,12 @@ typedef struct model {
 void model_init(model *m, const char *name);
 
 /* Builds the paper's 15-DoF model (eq. 24 masses, connections 1-6 of
- * DESIGN.md section 1, head = segment 5, force = connection 1) with all K
- * and C entries zero.  The shipped share/models/paper15.model says the
+ * DESIGN.md section 1, head = segment 5, force = connection 1) with a
+ * neutral start: diagonal K = MODEL_START_K and C = MODEL_START_C, zero
+ * off-diagonal entries.  The shipped share/models/paper15.model says the
  * same. */
+#define MODEL_START_K 2e4	/* N/m */
+#define MODEL_START_C 200.0	/* N s/m */
 void model_paper15(model *m);
 
 /* Adds a segment; returns its index or a negative status (duplicate or

@@ -448,6 +448,9 @@ test_singular(void)
 	ws = response_alloc(&m, NF);
 	/* all K and C zero, and a massless head: its block is zero */
 	model_get_values(&m, p);
+	for (i = 0; i < m.np; i++)
+		if (m.par[i].kind == PAR_K || m.par[i].kind == PAR_C)
+			p[i] = 0.0;
 	p[m.seg[4].mass] = 0.0;
 	st = response_eval(&m, p, freqs, NF, out, ws);
 	for (i = 0; i < CH_COUNT * NF; i++)
