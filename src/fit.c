@@ -22,7 +22,7 @@ fit_default_options(void)
 	o.ga.pop = 80;
 	o.ga.gens = 150;
 	o.refine = refine_default_options();
-	o.refine.max_iter = 2000;
+	o.refine.max_iter = 20000;
 	o.refine.time_limit_s = 60.0;
 	return o;
 }
