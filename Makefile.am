@@ -82,7 +82,8 @@ UNIT_TESTS = \
 	tests/unit_objective \
 	tests/unit_residual \
 	tests/unit_extend \
-	tests/ref_table2
+	tests/ref_table2 \
+	tests/unit_fit
 check_PROGRAMS = $(UNIT_TESTS)
 UNIT_LDADD = $(CORE_LIBS)
 tests_unit_util_SOURCES = tests/unit_util.c tests/tap.h
@@ -128,13 +129,17 @@ nodist_EXTRA_tests_unit_residual_SOURCES = dummy.cxx
 tests_unit_extend_SOURCES = tests/unit_extend.c tests/tap.h
 tests_unit_extend_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_extend_SOURCES = dummy.cxx
+tests_unit_fit_SOURCES = tests/unit_fit.c tests/tap.h
+tests_unit_fit_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_fit_SOURCES = dummy.cxx
 tests_ref_table2_SOURCES = tests/ref_table2.c tests/tap.h
 tests_ref_table2_LDADD = $(LAPACK_LIBS) -lm
 
 SHELL_TESTS = \
 	tests/batch.test \
 	tests/docs.test \
-	tests/commands.test
+	tests/commands.test \
+	tests/fit.test
 TESTS = $(UNIT_TESTS) $(SHELL_TESTS)
 EXTRA_DIST += tests/setup $(SHELL_TESTS)
 

@@ -74,12 +74,12 @@ progress_done(session *s)
 enum {
 	O_POP, O_GENS, O_SEED, O_THREADS, O_TIME, O_TARGET, O_PC, O_PM,
 	O_ELITE, O_MAXITER, O_RTIME, O_LOSS, O_LSCALE, O_FTOL, O_GTOL, O_PTOL,
-	O_NOPT
+	O_STARTS, O_SCREEN, O_NOPT
 };
 static const char *const option_keys[] = {
 	"pop", "gens", "seed", "threads", "time", "target", "pc", "pm",
 	"elite", "max_iter", "refine_time", "loss", "loss_scale", "ftol",
-	"gtol", "ptol", NULL
+	"gtol", "ptol", "starts", "screen_iter", NULL
 };
 
 static int
@@ -181,6 +181,16 @@ parse_fit_options(session *s, int argc, char **argv, fit_options *o)
 			*(i == O_FTOL ? &o->refine.function_tol : i == O_GTOL ?
 			    &o->refine.gradient_tol : &o->refine.parameter_tol) = d;
 			break;
+		case O_STARTS:
+			if (num_opt(s, "starts", v[i], 1, 1000, &d))
+				return CMD_FAIL;
+			o->starts = (int)d;
+			break;
+		case O_SCREEN:
+			if (num_opt(s, "screen_iter", v[i], 0, 1e7, &d))
+				return CMD_FAIL;
+			o->screen_iter = (int)d;
+			break;
 		}
 	}
 	if (o->ga.elite >= o->ga.pop)
@@ -266,15 +276,32 @@ run_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 		return CMD_FAIL;
 	if (ensure_jstar(s, &o, &pc) != CMD_OK)
 		return CMD_FAIL;
-	if (do_ga) {
+	if (do_ga && do_refine) {
+		double *sv = calloc((size_t)o.starts, sizeof *sv);
+		int k;
+
+		rc = fit_run(S_MODEL(s), s->data, s->jstar, &o, on_progress, &pc,
+		    &session_interrupted, &res, sv, &err);
+		progress_done(s);
+		if (rc != BD_OK && rc != BD_ERR_INTERRUPTED) {
+			free(sv);
+			return cmd_error(s, "%s", err.msg);
+		}
+		for (k = 0; sv && k < o.starts; k++)
+			if (sv[k] > 0.0)
+				printf("start %d: objective %.6g after ga and %d "
+				    "refine iterations\n", k + 1, sv[k],
+				    o.screen_iter);
+		free(sv);
+		print_result(s, "fit", &res, S_MODEL(s));
+	} else if (do_ga) {
 		rc = fit_ga(S_MODEL(s), s->data, s->jstar, &o, on_progress, &pc,
 		    &session_interrupted, &res, &err);
 		progress_done(s);
 		if (rc != BD_OK && rc != BD_ERR_INTERRUPTED)
 			return cmd_error(s, "%s", err.msg);
 		print_result(s, "ga", &res, S_MODEL(s));
-	}
-	if (do_refine && rc == BD_OK) {
+	} else {
 		rc = fit_refine(S_MODEL(s), s->data, s->jstar, &o, on_progress,
 		    &pc, &session_interrupted, &res, &err);
 		progress_done(s);
@@ -493,9 +520,12 @@ const cmd cmd_table_fit[] = {
 	  "loss_scale= ftol= gtol= ptol= (function, gradient and parameter\n"
 	  "tolerances).  Analytic derivatives; bounds and frozen entries are\n"
 	  "honoured.", cmd_refine, NULL },
-	{ "fit", "fit [k=v...]", "ga, then refine (takes the options of both)",
-	  "Reports J per channel and whether the result is stable and\n"
-	  "passive; warns when it is not.", cmd_fitc, NULL },
+	{ "fit", "fit [k=v...]", "several ga starts, each refined; the best "
+	  "refined in full",
+	  "Takes the options of ga and refine, and starts= (independent GA\n"
+	  "runs, default 4) and screen_iter= (refine iterations for each\n"
+	  "start, default 1500).  Reports J per channel and whether the result\n"
+	  "is stable and passive; warns when it is not.", cmd_fitc, NULL },
 	{ "report", "report", "standard errors, correlations, "
 	  "identifiability, RSS, AICc, BIC",
 	  "Standard errors come from the Jacobian at the current parameters\n"

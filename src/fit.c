@@ -24,6 +24,8 @@ fit_default_options(void)
 	o.refine = refine_default_options();
 	o.refine.max_iter = 20000;
 	o.refine.time_limit_s = 60.0;
+	o.starts = 4;
+	o.screen_iter = 1500;
 	return o;
 }
 
@@ -241,6 +243,69 @@ fit_refine(model *m, const table *t, const double *jstar,
 	refine_summary_free(&sum);
 	free(x);
 	fitprob_free(&fp);
+	return res->status = rc;
+}
+
+int
+fit_run(model *m, const table *t, const double *jstar, const fit_options *o,
+    fit_progress_fn cb, void *ctx, volatile sig_atomic_t *stop,
+    fit_result *res, double *start_values, bd_error *err)
+{
+	model *best = malloc(sizeof *best), *trial = malloc(sizeof *trial);
+	fit_options so = *o;
+	fit_result r;
+	double best_value = HUGE_VAL, t0 = now_s(), v0 = HUGE_VAL;
+	long evals = 0;
+	int k, rc = BD_OK, starts = o->starts > 0 ? o->starts : 1;
+
+	memset(res, 0, sizeof *res);
+	if (best == NULL || trial == NULL) {
+		free(best);
+		free(trial);
+		return res->status = bd_fail(err, BD_ERR_NOMEM, "out of memory");
+	}
+	so.refine.max_iter = o->screen_iter < o->refine.max_iter ?
+	    o->screen_iter : o->refine.max_iter;
+	for (k = 0; k < starts; k++) {
+		memcpy(trial, m, sizeof *trial);
+		/* Distinct, reproducible seeds (Knuth's multiplicative
+		 * constant spreads consecutive starts). */
+		so.ga.seed = o->ga.seed + (uint64_t)k * 2654435761u;
+		rc = fit_ga(trial, t, jstar, &so, cb, ctx, stop, &r, err);
+		if (k == 0)
+			v0 = r.start_value;
+		evals += r.evaluations;
+		if (rc == BD_OK)
+			rc = fit_refine(trial, t, jstar, &so, cb, ctx, stop, &r,
+			    err);
+		if (rc != BD_OK && rc != BD_ERR_INTERRUPTED)
+			break;
+		if (start_values != NULL)
+			start_values[k] = r.final_value;
+		if (r.final_value < best_value) {
+			best_value = r.final_value;
+			memcpy(best, trial, sizeof *best);
+		}
+		if (rc == BD_ERR_INTERRUPTED)
+			break;
+	}
+	if (rc == BD_OK) {
+		rc = fit_refine(best, t, jstar, o, cb, ctx, stop, &r, err);
+		if (rc == BD_OK || rc == BD_ERR_INTERRUPTED)
+			best_value = r.final_value;
+	}
+	if (isfinite(best_value) && (rc == BD_OK || rc == BD_ERR_INTERRUPTED)) {
+		memcpy(m, best, sizeof *m);
+		*res = r;
+		res->start_value = v0;
+		res->evaluations = evals;
+		res->time_s = now_s() - t0;
+		if (rc == BD_ERR_INTERRUPTED)
+			snprintf(res->message, sizeof res->message,
+			    "interrupted");
+	}
+	free(best);
+	free(trial);
 	return res->status = rc;
 }
 

@@ -21,6 +21,8 @@ typedef struct fit_options {
 	int channel;		/* for FIT_OBJ_CHANNEL */
 	ga_options ga;
 	refine_options refine;
+	int starts;		/* fit_run: independent GA starts */
+	int screen_iter;	/* fit_run: refine iterations per start */
 } fit_options;
 
 /* Defaults: no constraint, plain sum objective, GA and Ceres defaults
@@ -62,6 +64,17 @@ int fit_ga(model *m, const table *t, const double *jstar,
 int fit_refine(model *m, const table *t, const double *jstar,
     const fit_options *o, fit_progress_fn cb, void *ctx,
     volatile sig_atomic_t *stop, fit_result *res, bd_error *err);
+
+/* The `fit` strategy: o->starts independent GA runs (seeds derived from
+ * o->ga.seed), each refined for o->screen_iter iterations; the best of
+ * them is refined in full (o->refine).  Moduli-only fits of the matrix
+ * model have many local minima, so a few starts beat one long run.
+ * Stores the result in m.  start_values, when not NULL, receives the
+ * screened objective of each start (o->starts values). */
+int fit_run(model *m, const table *t, const double *jstar,
+    const fit_options *o, fit_progress_fn cb, void *ctx,
+    volatile sig_atomic_t *stop, fit_result *res, double *start_values,
+    bd_error *err);
 
 /* J_i* of eq. 22: for each channel with data, fits a copy of m to that
  * channel alone (GA then refine) and stores the J_i reached in jstar[ch];

@@ -111,7 +111,10 @@ model_add_segment(model *m, const char *name, double mass, bd_error *err)
 	if (mp < 0)
 		return bd_fail(err, BD_ERR_RANGE, "more than %d parameters",
 		    MODEL_MAX_PARAM);
+	/* Masses come from anatomy (eq. 24), not from the fit: frozen until
+	 * thawed. */
 	m->par[mp].lo = 0.0;
+	m->par[mp].frozen = 1;
 	snprintf(m->seg[m->nseg].name, MODEL_NAME_MAX, "%s", name);
 	m->seg[m->nseg].mass = mp;
 	return m->nseg++;

@@ -105,7 +105,8 @@ main(void)
 	counts("diag offdiag", 108);
 	counts("K K3 K2[x,x]", 54);
 	counts("K2[x,z] C4[y,y] m.head", 3);
-	counts("free", 113);
+	counts("free", 108);	/* masses start frozen */
+	counts("frozen", 5);
 	diag = 1;
 	match("diag", &err);
 	for (i = 0; i < m.np; i++)
@@ -114,7 +115,6 @@ main(void)
 			diag = 0;
 	tap_ok(diag, "diag is exactly the K and C entries with row == col");
 
-	refuses("frozen", BD_ERR_NOMATCH, "frozen: no parameter is frozen");
 	refuses("K7", BD_ERR_RANGE, "K7: no connection 7 (the model has 6)");
 	refuses("K0[x,x]", BD_ERR_RANGE, "no connection 0");
 	refuses("K2[x,w]", BD_ERR_RANGE, "K2[x,w]: axis must be x, y or z");
@@ -135,6 +135,9 @@ main(void)
 	tap_ok(selector_match(&m, 0, NULL, mask, &err) == BD_ERR_PARSE,
 	    "no words: refused");
 
+	for (i = 0; i < m.np; i++)
+		m.par[i].frozen = 0;
+	refuses("frozen", BD_ERR_NOMATCH, "frozen: no parameter is frozen");
 	m.par[model_param_find(&m, "K1[x,x]")].frozen = 1;
 	m.par[model_param_find(&m, "m.head")].frozen = 1;
 	model_add_loss_factor(&m, 2, NULL);

@@ -1,0 +1,314 @@
+/* unit_fit.c - the fitting layer: chain-rule Jacobians, recovery of known
+ * parameters, frozen entries and bounds, reproducibility across threads,
+ * passive fits, summaries, and rank deficiency. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "fit.h"
+#include "poles.h"
+#include "tap.h"
+
+#define NF 40
+
+static model truth;
+static table *data;
+
+/* Synthetic, noise-free data of all six channels from the truth model. */
+static void
+make_data(void)
+{
+	response_ws *ws;
+	double out[CH_COUNT * NF];
+	int ch, k;
+
+	model_paper15(&truth);
+	truth.par[model_param_find(&truth, "K1[z,z]")].value = 5e4;
+	truth.par[model_param_find(&truth, "C1[z,z]")].value = 800;
+	truth.par[model_param_find(&truth, "K6[x,x]")].value = 1.5e4;
+	truth.par[model_param_find(&truth, "C3[y,y]")].value = 450;
+	truth.par[model_param_find(&truth, "K2[x,z]")].value = 3e3;
+	truth.par[model_param_find(&truth, "K2[z,x]")].value = 3e3;
+	data = table_alloc(NF);
+	for (k = 0; k < NF; k++)
+		data->freq[k] = 0.5 * (k + 1);
+	ws = response_alloc(&truth, NF);
+	response_eval(&truth, NULL, data->freq, NF, out, ws);
+	response_free(ws);
+	for (ch = 0; ch < CH_COUNT; ch++) {
+		table_add_column(data, ch, 0);
+		for (k = 0; k < NF; k++)
+			data->val[ch][k] = out[ch * NF + k];
+	}
+}
+
+static void
+freeze_all_but(model *m, const char *const *names)
+{
+	int i;
+
+	for (i = 0; i < m->np; i++)
+		m->par[i].frozen = 1;
+	for (; *names; names++)
+		m->par[model_param_find(m, *names)].frozen = 0;
+}
+
+/* The residual Jacobian of fitprob against central differences. */
+static void
+test_chain(int constraint, int objective, const char *what)
+{
+	static model m;
+	fitprob fp;
+	double *x, *r0, *r1, *r2, *jac, h, err = 0.0, scale = 0.0;
+	double js[CH_COUNT];
+	int i, j, ok;
+
+	memcpy(&m, &truth, sizeof m);
+	/* Perturb so that nothing sits at a symmetric optimum. */
+	for (i = 0; i < m.np; i++)
+		if (m.par[i].kind == PAR_K || m.par[i].kind == PAR_C)
+			m.par[i].value *= 1.0 + 0.1 * sin(3.0 * i);
+	m.par[model_param_find(&m, "K3[x,y]")].value = 2e3;
+	m.par[model_param_find(&m, "C4[z,x]")].value = 30;
+	for (i = 0; i < CH_COUNT; i++)
+		js[i] = 0.01 * (i + 1);
+	ok = fitprob_init(&fp, &m, data, constraint, objective, 0, js, NULL)
+	    == BD_OK;
+	if (!ok) {
+		tap_ok(0, "%s: fitprob_init", what);
+		return;
+	}
+	x = malloc(sizeof *x * fp.n);
+	r0 = malloc(sizeof *r0 * fp.nres);
+	r1 = malloc(sizeof *r1 * fp.nres);
+	r2 = malloc(sizeof *r2 * fp.nres);
+	jac = malloc(sizeof *jac * fp.nres * fp.n);
+	fitprob_start(&fp, x);
+	fitprob_residuals(&fp, x, r0, jac);
+	for (j = 0; j < fp.n; j++) {
+		double xj = x[j];
+
+		h = 1e-6 * (fabs(xj) > 1.0 ? fabs(xj) : 1.0);
+		x[j] = xj + h;
+		fitprob_residuals(&fp, x, r1, NULL);
+		x[j] = xj - h;
+		fitprob_residuals(&fp, x, r2, NULL);
+		x[j] = xj;
+		for (i = 0; i < fp.nres; i++) {
+			double fd = (r1[i] - r2[i]) / (2 * h);
+			double a = jac[(size_t)i * fp.n + j];
+			double d = fabs(fd - a) * (fabs(xj) > 1.0 ? fabs(xj) : 1.0);
+
+			if (d > err)
+				err = d;
+			if (fabs(a) * (fabs(xj) > 1.0 ? fabs(xj) : 1.0) > scale)
+				scale = fabs(a) * (fabs(xj) > 1.0 ? fabs(xj) : 1.0);
+		}
+	}
+	tap_ok(err <= 1e-5 * scale, "%s: Jacobian matches central "
+	    "differences (%d variables, rel err %.2g)", what, fp.n,
+	    err / scale);
+	free(x);
+	free(r0);
+	free(r1);
+	free(r2);
+	free(jac);
+	fitprob_free(&fp);
+}
+
+static void
+test_recovery(void)
+{
+	static const char *const free_names[] = {
+		"K1[z,z]", "C1[z,z]", "K6[x,x]", "C3[y,y]", NULL
+	};
+	static model m;
+	fit_options o = fit_default_options();
+	fit_result res;
+	objective_result direct;
+	response_ws *ws;
+	bd_error err;
+	int i, moved = 0, rc;
+	double rel = 0.0;
+
+	memcpy(&m, &truth, sizeof m);
+	freeze_all_but(&m, free_names);
+	for (i = 0; free_names[i]; i++)
+		m.par[model_param_find(&m, free_names[i])].value *= 1.4;
+	rc = fit_refine(&m, data, NULL, &o, NULL, NULL, NULL, &res, &err);
+	tap_ok(rc == BD_OK, "refine from a 40%% error: status %d", rc);
+	for (i = 0; free_names[i]; i++) {
+		int p = model_param_find(&m, free_names[i]);
+		double e = fabs(m.par[p].value / truth.par[p].value - 1.0);
+		if (e > rel)
+			rel = e;
+	}
+	tap_ok(rel < 1e-5, "recovers the four true values (worst rel err %.2g)",
+	    rel);
+	for (i = 0; i < m.np; i++)
+		if (m.par[i].frozen && m.par[i].value != truth.par[i].value)
+			moved++;
+	tap_ok(moved == 0, "frozen entries never move (%d moved)", moved);
+	/* The summary's final value is what a direct evaluation gives. */
+	ws = response_alloc(&m, NF);
+	objective_eval(&m, NULL, data, NULL, &direct, ws);
+	response_free(ws);
+	tap_close(res.final_value, direct.total, 1e-12,
+	    "summary's final cost equals a direct evaluation");
+	tap_ok(res.final_value < 1e-12 && res.start_value > 1e-3,
+	    "cost fell from %.3g to %.3g", res.start_value, res.final_value);
+}
+
+static void
+test_bounds(void)
+{
+	static const char *const free_names[] = { "K1[z,z]", "C1[z,z]", NULL };
+	static model m;
+	fit_options o = fit_default_options();
+	fit_result res;
+	bd_error err;
+	int k = model_param_find(&truth, "K1[z,z]");
+	int c = model_param_find(&truth, "C1[z,z]");
+
+	memcpy(&m, &truth, sizeof m);
+	freeze_all_but(&m, free_names);
+	/* The truth (5e4) lies outside [1e4, 3e4]: the fit ends on a bound. */
+	m.par[k].lo = 1e4;
+	m.par[k].hi = 3e4;
+	m.par[k].value = 2e4;
+	m.par[c].lo = 100;
+	m.par[c].hi = 2000;
+	o.ga.gens = 30;
+	o.ga.pop = 20;
+	fit_ga(&m, data, NULL, &o, NULL, NULL, NULL, &res, &err);
+	tap_ok(m.par[k].value >= 1e4 && m.par[k].value <= 3e4 &&
+	    m.par[c].value >= 100 && m.par[c].value <= 2000,
+	    "ga keeps the bounds");
+	fit_refine(&m, data, NULL, &o, NULL, NULL, NULL, &res, &err);
+	tap_ok(m.par[k].value >= 1e4 && m.par[k].value <= 3e4 &&
+	    m.par[c].value >= 100 && m.par[c].value <= 2000,
+	    "refine keeps the bounds");
+	tap_close(m.par[k].value, 3e4, 1e-9, "K1[z,z] ends on its upper bound");
+}
+
+static void
+test_threads(void)
+{
+	static model a, b;
+	fit_options o = fit_default_options();
+	fit_result ra, rb;
+	bd_error err;
+	int i, same = 1;
+
+	memcpy(&a, &truth, sizeof a);
+	for (i = 0; i < a.np; i++)
+		if (a.par[i].kind == PAR_MASS)
+			a.par[i].frozen = 1;
+	memcpy(&b, &a, sizeof b);
+	o.ga.pop = 24;
+	o.ga.gens = 15;
+	o.ga.seed = 7;
+	o.ga.threads = 1;
+	fit_ga(&a, data, NULL, &o, NULL, NULL, NULL, &ra, &err);
+	o.ga.threads = 2;
+	fit_ga(&b, data, NULL, &o, NULL, NULL, NULL, &rb, &err);
+	for (i = 0; i < a.np; i++)
+		if (a.par[i].value != b.par[i].value)
+			same = 0;
+	tap_ok(same && ra.final_value == rb.final_value,
+	    "same seed: identical GA result with 1 and 2 threads");
+	memcpy(&b, &truth, sizeof b);
+	for (i = 0; i < b.np; i++)
+		if (b.par[i].kind == PAR_MASS)
+			b.par[i].frozen = 1;
+	o.ga.seed = 8;
+	fit_ga(&b, data, NULL, &o, NULL, NULL, NULL, &rb, &err);
+	tap_ok(rb.final_value != ra.final_value, "another seed differs");
+}
+
+static void
+test_psd(void)
+{
+	static model m;
+	fit_options o = fit_default_options();
+	fit_result res;
+	poles_report pr;
+	bd_error err;
+	int i;
+
+	model_paper15(&m);
+	/* An unstable, non-passive start: negative and asymmetric. */
+	for (i = 0; i < m.np; i++)
+		if (m.par[i].kind == PAR_K)
+			m.par[i].value = (i % 3 ? -1.0 : 1.0) * 1e4 * (1 + i % 5);
+	o.constraint = FIT_PSD;
+	o.ga.gens = 20;
+	o.ga.pop = 30;
+	o.refine.max_iter = 200;
+	fit_ga(&m, data, NULL, &o, NULL, NULL, NULL, &res, &err);
+	fit_refine(&m, data, NULL, &o, NULL, NULL, NULL, &res, &err);
+	poles_compute(&m, NULL, &pr, NULL);
+	tap_ok(pr.passive && pr.stable, "constrain psd: the fit is passive "
+	    "and stable");
+	tap_ok(res.final_value < res.start_value, "constrain psd: the fit "
+	    "improved (%.3g -> %.3g)", res.start_value, res.final_value);
+}
+
+static void
+test_rank(void)
+{
+	static const char *const free_names[] = {
+		"K1[z,z]", "K4[x,x]", "K4[y,y]", NULL
+	};
+	static model m;
+	fit_uncertainty u;
+	table *t;
+	int i, bad = 0, which = -1;
+
+	/* In a model without coupling between axes, STHT z alone cannot see
+	 * the abdomen's horizontal stiffness. */
+	memcpy(&m, &truth, sizeof m);
+	m.par[model_param_find(&m, "K2[x,z]")].value = 0.0;
+	m.par[model_param_find(&m, "K2[z,x]")].value = 0.0;
+	freeze_all_but(&m, free_names);
+	t = table_copy(data);
+	for (i = 0; i < CH_COUNT; i++)
+		if (i != CH_STHT_Z) {
+			free(t->val[i]);
+			t->val[i] = NULL;
+		}
+	fit_uncertainty_compute(&m, t, FIT_FREE, &u, NULL);
+	tap_ok(u.n == 3 && u.rank == 1 && u.nnull == 2,
+	    "rank deficiency found (rank %d of %d)", u.rank, u.n);
+	for (i = 0; i < u.n; i++) {
+		if (strcmp(u.name[i], "K1[z,z]") == 0)
+			which = i;
+		else if (!isnan(u.se[i]))
+			bad++;
+	}
+	tap_ok(which >= 0 && !isnan(u.se[which]) && bad == 0,
+	    "unidentifiable entries get no standard error; K1[z,z] does");
+	fit_uncertainty_free(&u);
+	table_free(t);
+}
+
+int
+main(void)
+{
+	make_data();
+	test_chain(FIT_FREE, FIT_OBJ_SUM, "free, sum");
+	test_chain(FIT_SYMMETRIC, FIT_OBJ_SUM, "symmetric, sum");
+	test_chain(FIT_PSD, FIT_OBJ_SUM, "psd, sum");
+	test_chain(FIT_FREE, FIT_OBJ_GLOBAL, "free, global (eq. 22)");
+	test_chain(FIT_PSD, FIT_OBJ_CHANNEL, "psd, one channel");
+	test_recovery();
+	test_bounds();
+	test_threads();
+	test_psd();
+	test_rank();
+	table_free(data);
+	return tap_done();
+}
