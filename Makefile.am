@@ -25,7 +25,13 @@ libbiodyn_a_SOURCES = \
 	src/cmd.h src/commands.c \
 	src/cmd_core.c src/cmd_io.c src/cmd_params.c src/cmd_eval.c \
 	src/cmd_stubs.c \
-	src/frontend.c src/frontend.h src/repl.c
+	src/frontend.c src/frontend.h src/repl.c \
+	src/tui_fmt.c src/tui_fmt.h \
+	src/tui_edit.c src/tui_edit.h \
+	src/tui_screen.c src/tui_screen.h \
+	src/tui_edit_screen.c \
+	src/tui_view.c src/tui_view.h \
+	src/cmd_tui.c
 
 CORE_LIBS = libbiodyn.a $(CERES_LIBS) $(LAPACK_LIBS) $(READLINE_LIBS) \
 	$(NCURSES_LIBS) $(LIBS)
@@ -60,7 +66,9 @@ AM_TESTS_ENVIRONMENT = \
 
 UNIT_TESTS = \
 	tests/unit_util \
-	tests/unit_model
+	tests/unit_model \
+	tests/unit_tui_edit \
+	tests/unit_tui_view
 check_PROGRAMS = $(UNIT_TESTS)
 UNIT_LDADD = $(CORE_LIBS)
 tests_unit_util_SOURCES = tests/unit_util.c tests/tap.h
@@ -69,11 +77,21 @@ nodist_EXTRA_tests_unit_util_SOURCES = dummy.cxx
 tests_unit_model_SOURCES = tests/unit_model.c tests/tap.h
 tests_unit_model_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_model_SOURCES = dummy.cxx
+tests_unit_tui_edit_SOURCES = tests/unit_tui_edit.c tests/tap.h
+tests_unit_tui_edit_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_tui_edit_SOURCES = dummy.cxx
+tests_unit_tui_view_SOURCES = tests/unit_tui_view.c tests/tap.h
+tests_unit_tui_view_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_tui_view_SOURCES = dummy.cxx
 
 SHELL_TESTS = \
-	tests/batch.test
+	tests/batch.test \
+	tests/repl.test \
+	tests/tui_batch.test \
+	tests/edit_pty.test
 TESTS = $(UNIT_TESTS) $(SHELL_TESTS)
 EXTRA_DIST += tests/setup $(SHELL_TESTS)
+EXTRA_DIST += tests/pty
 
 # ---------------------------------------------------------------- bench
 EXTRA_PROGRAMS = bench/bench_model

@@ -6,4 +6,3 @@
 const cmd cmd_table_fit[] = { { NULL } };
 const cmd cmd_table_plot[] = { { NULL } };
 const cmd cmd_table_diag[] = { { NULL } };
-const cmd cmd_table_tui[] = { { NULL } };

@@ -1,23 +1,428 @@
-/* repl.c - the interactive loop, over GNU readline. */
+/* repl.c - the interactive loop, over GNU readline.
+ *
+ * Readline is used behind a few small functions: line_read, history_load,
+ * history_save and the completion hook.  The history file is
+ * $BIODYN_HISTORY when set (empty: no history), else
+ * $XDG_STATE_HOME/biodyn/history when XDG_STATE_HOME is set, else
+ * ~/.biodyn_history.  It keeps the last HISTORY_MAX lines. */
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include <readline/history.h>
 #include <readline/readline.h>
 
 #include "cmd.h"
 #include "frontend.h"
+#include "util.h"
+
+#define HISTORY_MAX 1000
+
+static session *repl_session;
+
+/* ------------------------------------------------------------ history */
+
+/* Returns the history file path (malloc'd), or NULL for no history. */
+static char *
+history_path(void)
+{
+	const char *env = getenv("BIODYN_HISTORY"), *base;
+	char *p;
+	size_t n;
+
+	if (env != NULL)
+		return *env ? strdup(env) : NULL;
+	base = getenv("XDG_STATE_HOME");
+	if (base != NULL && *base == '/') {
+		n = strlen(base) + sizeof "/biodyn/history";
+		if ((p = malloc(n)) == NULL)
+			return NULL;
+		snprintf(p, n, "%s/biodyn", base);
+		mkdir(base, 0700);
+		mkdir(p, 0700);
+		snprintf(p, n, "%s/biodyn/history", base);
+		return p;
+	}
+	base = getenv("HOME");
+	if (base == NULL || *base == '\0')
+		return NULL;
+	n = strlen(base) + sizeof "/.biodyn_history";
+	if ((p = malloc(n)) == NULL)
+		return NULL;
+	snprintf(p, n, "%s/.biodyn_history", base);
+	return p;
+}
+
+/* Reads the lines of path into a malloc'd array (*n entries, last
+ * HISTORY_MAX kept).  A missing file gives no lines. */
+static char **
+history_read_file(const char *path, int *n)
+{
+	char **v, *line = NULL;
+	size_t cap = 0;
+	FILE *fp;
+
+	*n = 0;
+	v = calloc(HISTORY_MAX, sizeof *v);
+	if (v == NULL || (fp = fopen(path, "r")) == NULL)
+		return v;
+	while (getline(&line, &cap, fp) >= 0) {
+		util_chomp(line);
+		if (*line == '\0')
+			continue;
+		if (*n == HISTORY_MAX) {
+			free(v[0]);
+			memmove(v, v + 1, (HISTORY_MAX - 1) * sizeof *v);
+			(*n)--;
+		}
+		if ((v[*n] = strdup(line)) != NULL)
+			(*n)++;
+	}
+	free(line);
+	fclose(fp);
+	return v;
+}
+
+static void
+history_free_lines(char **v, int n)
+{
+	while (n-- > 0)
+		free(v[n]);
+	free(v);
+}
+
+/* Loads the history file into readline's list. */
+static void
+history_load(const char *path)
+{
+	char **v;
+	int n, i;
+
+	stifle_history(HISTORY_MAX);
+	if (path == NULL)
+		return;
+	v = history_read_file(path, &n);
+	for (i = 0; i < n; i++)
+		add_history(v[i]);
+	history_free_lines(v, n);
+}
+
+/* Appends this session's lines (the last `added` entries) to the
+ * file as it is now, so that two sessions do not lose each other's lines,
+ * keeps the last HISTORY_MAX lines, and writes the file atomically. */
+static void
+history_save(const char *path, int added)
+{
+	HIST_ENTRY **h = history_list();
+	atomic_file af;
+	bd_error err;
+	char **v;
+	int n, i, first;
+
+	if (path == NULL || h == NULL || added == 0)
+		return;
+	v = history_read_file(path, &n);
+	if (atomic_open(&af, path, &err) != BD_OK) {
+		fprintf(stderr, "biodyn: history not saved: %s\n", err.msg);
+		history_free_lines(v, n);
+		return;
+	}
+	/* The in-memory list may have dropped old entries (stifled). */
+	first = history_length - added;
+	if (first < 0)
+		first = 0;
+	i = n + (history_length - first) - HISTORY_MAX;
+	for (i = i > 0 ? i : 0; i < n; i++)
+		fprintf(af.fp, "%s\n", v[i]);
+	for (i = first; i < history_length; i++)
+		fprintf(af.fp, "%s\n", h[i]->line);
+	if (atomic_commit(&af, &err) != BD_OK)
+		fprintf(stderr, "biodyn: history not saved: %s\n", err.msg);
+	history_free_lines(v, n);
+}
+
+/* --------------------------------------------------------- completion */
+
+/* Option keys of commands that take key=value words.  cmd.h has no field
+ * for them, so they live here. */
+static const char *const opt_ga[] = { "pop=", "gens=", "seed=", "threads=",
+	"time=", "target=", "pc=", "pm=", "elite=", NULL };
+static const char *const opt_refine[] = { "max_iter=", "time=", "loss=",
+	NULL };
+static const char *const opt_fit[] = { "pop=", "gens=", "seed=",
+	"threads=", "time=", "target=", "pc=", "pm=", "elite=", "max_iter=",
+	"loss=", NULL };
+static const char *const opt_plot[] = { "to=", "size=", "font=", "log=",
+	"keep", NULL };
+static const struct {
+	const char *cmd;
+	const char *const *keys;
+} cmd_options[] = {
+	{ "ga", opt_ga }, { "refine", opt_refine }, { "fit", opt_fit },
+	{ "plot", opt_plot }
+};
+
+static const char *const sel_groups[] = { "K", "C", "diag", "offdiag",
+	"all", "masses", "free", "frozen", NULL };
+
+/* Commands whose words are selectors. */
+static const char *const sel_cmds[] = { "set", "freeze", "thaw", "bound",
+	"show", NULL };
+
+static int
+in_list(const char *const *list, const char *w)
+{
+	for (; list != NULL && *list != NULL; list++)
+		if (strcmp(*list, w) == 0)
+			return 1;
+	return 0;
+}
+
+/* The candidates of one completion, built in full and handed out by
+ * gen_list. */
+static struct {
+	char **v;
+	int n, cap;
+} cand;
+
+static void
+cand_clear(void)
+{
+	while (cand.n > 0)
+		free(cand.v[--cand.n]);
+}
+
+static void
+cand_add(const char *text, const char *word)
+{
+	char **g;
+	int i;
+
+	if (strncmp(word, text, strlen(text)) != 0)
+		return;
+	for (i = 0; i < cand.n; i++)
+		if (strcmp(cand.v[i], word) == 0)
+			return;
+	if (cand.n == cand.cap) {
+		g = realloc(cand.v, (size_t)(cand.cap * 2 + 16) * sizeof *g);
+		if (g == NULL)
+			return;
+		cand.v = g;
+		cand.cap = cand.cap * 2 + 16;
+	}
+	if ((cand.v[cand.n] = strdup(word)) != NULL)
+		cand.n++;
+}
+
+static void
+cand_add_list(const char *text, const char *const *list)
+{
+	for (; list != NULL && *list != NULL; list++)
+		cand_add(text, *list);
+}
+
+/* Parameter names of the current model.  Entries of a matrix are offered
+ * once the word has a '[' (K2[x, gives K2[x,x] K2[x,y] K2[x,z]); before
+ * that the matrix names K1 ... C6 stand for them. */
+static void
+cand_add_params(const char *text)
+{
+	const model *m = S_MODEL(repl_session);
+	char buf[64];
+	int i;
+
+	cand_add_list(text, sel_groups);
+	for (i = 0; i < m->np; i++) {
+		const model_param *p = &m->par[i];
+
+		model_param_name(m, i, buf, sizeof buf);
+		if (p->kind == PAR_K || p->kind == PAR_C) {
+			char *br = strchr(buf, '[');
+			size_t mlen = (size_t)(br - buf);
+
+			/* Offer "K2" alone until the word reads "K2". */
+			*br = '\0';
+			if (strlen(text) >= mlen &&
+			    strncmp(text, buf, mlen) == 0) {
+				cand_add(text, buf);
+				*br = '[';
+			}
+		}
+		cand_add(text, buf);
+	}
+}
+
+static char *
+gen_list(const char *text, int state)
+{
+	static int i;
+
+	(void)text;
+	if (state == 0)
+		i = 0;
+	return i < cand.n ? strdup(cand.v[i++]) : NULL;
+}
+
+/* Splits the first `end` characters of the line into words (at most
+ * max); returns their number. */
+static int
+words_before(const char *line, int end, char **w, int max)
+{
+	int n = 0, i = 0, j;
+
+	while (i < end && n < max) {
+		while (i < end && (line[i] == ' ' || line[i] == '\t'))
+			i++;
+		if (i >= end)
+			break;
+		j = i;
+		while (j < end && line[j] != ' ' && line[j] != '\t')
+			j++;
+		w[n++] = strndup(line + i, (size_t)(j - i));
+		i = j;
+	}
+	return n;
+}
+
+/* Is this word position one that takes a file name? */
+static int
+wants_file(int nw, char **w, const char *text, int after_eq)
+{
+	if (strchr(text, '/') != NULL || text[0] == '~' || text[0] == '.')
+		return 1;
+	if (after_eq)
+		return nw > 0 && strcmp(w[nw - 1], "to=") == 0;
+	if (nw >= 2 && strcmp(w[nw - 1], "to") == 0)
+		return 1;
+	if (nw == 2 && (strcmp(w[0], "load") == 0 || strcmp(w[0], "save") == 0))
+		return 1;
+	if (nw == 2 && strcmp(w[0], "import") == 0 &&
+	    strcmp(w[1], "table2") == 0)
+		return 1;
+	return nw == 2 && strcmp(w[0], "export") == 0 &&
+	    strcmp(w[1], "model") == 0;
+}
+
+/* readline's completion hook: commands, sub-words, key= options,
+ * parameter names and selector groups, file names. */
+static char **
+complete(const char *text, int start, int end)
+{
+	char *w[64];
+	const cmd *c;
+	int nw, i, pos = 0, after_eq;
+	char **r = NULL;
+
+	(void)end;
+	rl_attempted_completion_over = 1;
+	rl_completion_suppress_append = 0;
+	after_eq = start > 0 && rl_line_buffer[start - 1] == '=';
+	/* "to=FILE": the break at '=' leaves "to=" as the last word. */
+	nw = words_before(rl_line_buffer, start, w, 64);
+	if (after_eq && nw > 0) {
+		char *eq = strrchr(w[nw - 1], '=');
+
+		if (eq != NULL)
+			eq[1] = '\0';
+	}
+	cand_clear();
+	if (wants_file(nw, w, text, after_eq)) {
+		r = rl_completion_matches(text, rl_filename_completion_function);
+		goto out;
+	}
+	if (after_eq)
+		goto out;
+	if (nw == 0) {
+		while ((c = cmd_next(&pos)) != NULL)
+			cand_add(text, c->name);
+	} else {
+		c = cmd_find(w[0]);
+		if (c != NULL && nw == 1 && c->subwords != NULL)
+			cand_add_list(text, c->subwords);
+		for (i = 0; i < (int)(sizeof cmd_options /
+		    sizeof cmd_options[0]); i++)
+			if (strcmp(cmd_options[i].cmd, w[0]) == 0 &&
+			    (nw > 1 || c == NULL || c->subwords == NULL))
+				cand_add_list(text, cmd_options[i].keys);
+		if (in_list(sel_cmds, w[0]))
+			cand_add_params(text);
+		else if (strcmp(w[0], "help") == 0 && nw == 1)
+			while ((c = cmd_next(&pos)) != NULL)
+				cand_add(text, c->name);
+	}
+	if (cand.n == 1 && cand.v[0][strlen(cand.v[0]) - 1] == '=')
+		rl_completion_suppress_append = 1;
+	if (cand.n > 0)
+		r = rl_completion_matches(text, gen_list);
+out:
+	while (nw > 0)
+		free(w[--nw]);
+	return r;
+}
+
+/* ------------------------------------------------------------ signals */
+
+/* Called by readline when a read is interrupted by a signal: Ctrl-C at
+ * the prompt drops the line being typed and shows a fresh prompt. */
+static int
+on_signal_event(void)
+{
+	if (!session_interrupted)
+		return 0;
+	session_interrupted = 0;
+	rl_replace_line("", 0);
+	rl_crlf();
+	rl_on_new_line();
+	rl_redisplay();
+	return 0;
+}
+
+/* --------------------------------------------------------------- loop */
+
+static void
+line_setup(void)
+{
+	static char breaks[] = " \t\n\"=";
+	static char quotes[] = "\"";
+
+	rl_readline_name = "biodyn";
+	rl_attempted_completion_function = complete;
+	rl_completer_word_break_characters = breaks;
+	rl_completer_quote_characters = quotes;
+	rl_filename_quote_characters = breaks;
+	/* Our SIGINT handler only sets a flag; the event hook redraws. */
+	rl_catch_signals = 0;
+	rl_signal_event_hook = on_signal_event;
+}
+
+/* Reads one line at the prompt; NULL at end of input (Ctrl-D). */
+static char *
+line_read(const char *prompt)
+{
+	return readline(prompt);
+}
 
 int
 frontend_repl(session *s)
 {
-	char *line;
+	char *line, *path;
+	int added = 0;
+	HIST_ENTRY *last;
 
+	repl_session = s;
+	line_setup();
+	path = history_path();
+	history_load(path);
 	printf("biodyn: type 'help' for commands, Ctrl-D to quit.\n");
-	while (!s->quit && (line = readline("biodyn> ")) != NULL) {
-		if (*line)
+	while (!s->quit && (line = line_read("biodyn> ")) != NULL) {
+		last = history_length > 0 ? history_get(history_base +
+		    history_length - 1) : NULL;
+		if (*line && (last == NULL || strcmp(last->line, line) != 0)) {
 			add_history(line);
+			added++;
+		}
 		s->line++;
 		session_interrupted = 0;
 		cmd_run_line(s, line);
@@ -25,5 +430,9 @@ frontend_repl(session *s)
 	}
 	if (!s->quit)
 		putchar('\n');
+	history_save(path, added);
+	free(path);
+	cand_clear();
+	free(cand.v);
 	return 0;
 }

@@ -1,0 +1,31 @@
+/* tui_view.h - text plots in the terminal through gnuplot's dumb
+ * terminal: measured points against a model curve. */
+#ifndef BIODYN_TUI_VIEW_H
+#define BIODYN_TUI_VIEW_H
+
+#include <stdio.h>
+
+#include "status.h"
+
+typedef struct tui_view_panel {
+	const char *title;		/* e.g. "STHT z" */
+	const char *ylabel;		/* e.g. "|P5/P0|" */
+	const double *mf, *mv;		/* model curve, mn points, or NULL */
+	int mn;
+	const double *df, *dv;		/* measured points (NAN skipped) */
+	int dn;
+} tui_view_panel;
+
+/* Draws the panels (one, or a grid of them) as a cols x lines text plot
+ * on standard output by running `program` (gnuplot) with the script on a
+ * pipe; no shell is involved.  Returns BD_OK, or BD_ERR_IO when the
+ * program cannot be run or fails, BD_ERR_NODATA when no panel has a
+ * point, with a message. */
+int tui_view_plot(const char *program, const tui_view_panel *p, int np,
+    int cols, int lines, bd_error *err);
+
+/* Appends s to fp as a double-quoted gnuplot string.  Returns BD_OK, or
+ * BD_ERR_INVAL when s holds a newline. */
+int tui_view_quote(FILE *fp, const char *s);
+
+#endif
