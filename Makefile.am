@@ -31,6 +31,7 @@ libbiodyn_a_SOURCES = \
 	src/tui_screen.c src/tui_screen.h \
 	src/tui_edit_screen.c \
 	src/tui_view.c src/tui_view.h \
+	src/tui_monitor.c src/tui_monitor.h \
 	src/cmd_tui.c
 
 CORE_LIBS = libbiodyn.a $(CERES_LIBS) $(LAPACK_LIBS) $(READLINE_LIBS) \
@@ -68,7 +69,8 @@ UNIT_TESTS = \
 	tests/unit_util \
 	tests/unit_model \
 	tests/unit_tui_edit \
-	tests/unit_tui_view
+	tests/unit_tui_view \
+	tests/unit_tui_monitor
 check_PROGRAMS = $(UNIT_TESTS)
 UNIT_LDADD = $(CORE_LIBS)
 tests_unit_util_SOURCES = tests/unit_util.c tests/tap.h
@@ -83,6 +85,9 @@ nodist_EXTRA_tests_unit_tui_edit_SOURCES = dummy.cxx
 tests_unit_tui_view_SOURCES = tests/unit_tui_view.c tests/tap.h
 tests_unit_tui_view_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_tui_view_SOURCES = dummy.cxx
+tests_unit_tui_monitor_SOURCES = tests/unit_tui_monitor.c tests/tap.h
+tests_unit_tui_monitor_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_tui_monitor_SOURCES = dummy.cxx
 
 SHELL_TESTS = \
 	tests/batch.test \
