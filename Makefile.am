@@ -34,7 +34,14 @@ libbiodyn_a_SOURCES = \
 	src/cmd_stubs.c \
 	src/plot.h \
 	src/plot_gnuplot.c \
-	src/frontend.c src/frontend.h src/repl.c
+	src/frontend.c src/frontend.h src/repl.c \
+	src/tui_fmt.c src/tui_fmt.h \
+	src/tui_edit.c src/tui_edit.h \
+	src/tui_screen.c src/tui_screen.h \
+	src/tui_edit_screen.c \
+	src/tui_view.c src/tui_view.h \
+	src/tui_monitor.c src/tui_monitor.h \
+	src/cmd_tui.c
 
 CORE_LIBS = libbiodyn.a $(CERES_LIBS) $(LAPACK_LIBS) $(READLINE_LIBS) \
 	$(NCURSES_LIBS) $(LIBS)
@@ -83,7 +90,10 @@ UNIT_TESTS = \
 	tests/unit_residual \
 	tests/unit_extend \
 	tests/ref_table2 \
-	tests/unit_fit
+	tests/unit_fit \
+	tests/unit_tui_edit \
+	tests/unit_tui_view \
+	tests/unit_tui_monitor
 check_PROGRAMS = $(UNIT_TESTS)
 UNIT_LDADD = $(CORE_LIBS)
 tests_unit_util_SOURCES = tests/unit_util.c tests/tap.h
@@ -135,13 +145,27 @@ nodist_EXTRA_tests_unit_fit_SOURCES = dummy.cxx
 tests_ref_table2_SOURCES = tests/ref_table2.c tests/tap.h
 tests_ref_table2_LDADD = $(LAPACK_LIBS) -lm
 
+tests_unit_tui_edit_SOURCES = tests/unit_tui_edit.c tests/tap.h
+tests_unit_tui_edit_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_tui_edit_SOURCES = dummy.cxx
+tests_unit_tui_view_SOURCES = tests/unit_tui_view.c tests/tap.h
+tests_unit_tui_view_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_tui_view_SOURCES = dummy.cxx
+tests_unit_tui_monitor_SOURCES = tests/unit_tui_monitor.c tests/tap.h
+tests_unit_tui_monitor_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_tui_monitor_SOURCES = dummy.cxx
+
 SHELL_TESTS = \
 	tests/batch.test \
 	tests/docs.test \
 	tests/commands.test \
-	tests/fit.test
+	tests/fit.test \
+	tests/repl.test \
+	tests/tui_batch.test \
+	tests/edit_pty.test
 TESTS = $(UNIT_TESTS) $(SHELL_TESTS)
 EXTRA_DIST += tests/setup $(SHELL_TESTS)
+EXTRA_DIST += tests/pty
 
 # ---------------------------------------------------------------- bench
 EXTRA_PROGRAMS = bench/bench_model

@@ -5,4 +5,3 @@
 
 const cmd cmd_table_plot[] = { { NULL } };
 const cmd cmd_table_diag[] = { { NULL } };
-const cmd cmd_table_tui[] = { { NULL } };
