@@ -8,6 +8,7 @@
 #include "cmd.h"
 #include "fit.h"
 #include "poles.h"
+#include "tui_monitor.h"
 #include "util.h"
 
 const char *const cmd_objective_names[] = {
@@ -33,40 +34,59 @@ word_index(const char *const *list, const char *w)
 
 typedef struct progress_ctx {
 	session *s;
-	double next_report;	/* batch: elapsed seconds of the next line */
-	const char *last_stage;
+	tui_monitor *mon;
+	const char *stage;	/* the monitor's stage */
+	long last_step;
+	struct timespec t0;	/* batch: when the command started */
 } progress_ctx;
 
-/* Batch mode prints a line when a stage starts and then at most every
- * ten seconds, to stderr; --quiet prints nothing.  At a terminal the line
- * is rewritten in place. */
+/* Feeds the run monitor (tui_monitor.h).  At a terminal each stage (a GA
+ * run, a refinement) gets its own screen; in batch mode one monitor
+ * covers the whole command, so a long fit prints only a few lines. */
 static int
 on_progress(const fit_progress *p, void *ctx)
 {
 	progress_ctx *pc = ctx;
-	session *s = pc->s;
+	monitor_state st;
+	int ch;
 
-	if (s->quiet)
-		return session_interrupted;
-	if (s->interactive) {
-		fprintf(stderr, "\r%-8s %6d%s%-6.0d best %-12.6g %6.1f s  ",
-		    p->stage, p->step, p->total ? "/" : "", p->total, p->best,
-		    p->elapsed_s);
-		fflush(stderr);
-	} else if (p->stage != pc->last_stage || p->elapsed_s >= pc->next_report) {
-		fprintf(stderr, "%s: %s step %d best %.6g (%.1f s)\n",
-		    s->script, p->stage, p->step, p->best, p->elapsed_s);
-		pc->last_stage = p->stage;
-		pc->next_report = p->elapsed_s + 10.0;
+	if (!pc->s->interactive) {
+		if (pc->mon == NULL) {
+			pc->mon = tui_monitor_open(pc->s, "run", 0);
+			clock_gettime(CLOCK_MONOTONIC, &pc->t0);
+		}
+	} else if (pc->mon == NULL || p->stage != pc->stage ||
+	    p->step < pc->last_step) {
+		tui_monitor_close(pc->mon, NULL);
+		pc->mon = tui_monitor_open(pc->s, p->stage, p->total);
+		pc->stage = p->stage;
 	}
+	pc->last_step = p->step;
+	memset(&st, 0, sizeof st);
+	st.step = p->step;
+	st.best = p->best;
+	st.elapsed = p->elapsed_s;
+	if (!pc->s->interactive) {
+		struct timespec t;
+
+		clock_gettime(CLOCK_MONOTONIC, &t);
+		st.elapsed = (double)(t.tv_sec - pc->t0.tv_sec) +
+		    1e-9 * (double)(t.tv_nsec - pc->t0.tv_nsec);
+	}
+	for (ch = 0; ch < CH_COUNT && p->have_J; ch++) {
+		st.have[ch] = p->J.have[ch];
+		st.J[ch] = p->J.J[ch];
+	}
+	tui_monitor_update(pc->mon, &st);
 	return session_interrupted;
 }
 
 static void
-progress_done(session *s)
+progress_done(progress_ctx *pc)
 {
-	if (s->interactive && !s->quiet)
-		fprintf(stderr, "\r%70s\r", "");
+	tui_monitor_close(pc->mon, NULL);
+	pc->mon = NULL;
+	pc->stage = NULL;
 }
 
 /* Options ------------------------------------------------------------ */
@@ -249,7 +269,7 @@ ensure_jstar(session *s, const fit_options *o, progress_ctx *pc)
 		    s->interactive ? "biodyn" : s->script);
 	rc = fit_jstar(S_MODEL(s), s->data, o, on_progress, pc,
 	    &session_interrupted, s->jstar, &err);
-	progress_done(s);
+	progress_done(pc);
 	if (rc != BD_OK)
 		return cmd_error(s, "%s", err.msg);
 	for (ch = 0; ch < CH_COUNT; ch++)
@@ -266,7 +286,7 @@ run_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 {
 	fit_options o;
 	fit_result res;
-	progress_ctx pc = { s, 0.0, NULL };
+	progress_ctx pc = { s, NULL, NULL, 0, { 0, 0 } };
 	bd_error err;
 	int rc = BD_OK;
 
@@ -282,7 +302,7 @@ run_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 
 		rc = fit_run(S_MODEL(s), s->data, s->jstar, &o, on_progress, &pc,
 		    &session_interrupted, &res, sv, &err);
-		progress_done(s);
+		progress_done(&pc);
 		if (rc != BD_OK && rc != BD_ERR_INTERRUPTED) {
 			free(sv);
 			return cmd_error(s, "%s", err.msg);
@@ -297,14 +317,14 @@ run_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 	} else if (do_ga) {
 		rc = fit_ga(S_MODEL(s), s->data, s->jstar, &o, on_progress, &pc,
 		    &session_interrupted, &res, &err);
-		progress_done(s);
+		progress_done(&pc);
 		if (rc != BD_OK && rc != BD_ERR_INTERRUPTED)
 			return cmd_error(s, "%s", err.msg);
 		print_result(s, "ga", &res, S_MODEL(s));
 	} else {
 		rc = fit_refine(S_MODEL(s), s->data, s->jstar, &o, on_progress,
 		    &pc, &session_interrupted, &res, &err);
-		progress_done(s);
+		progress_done(&pc);
 		if (rc != BD_OK && rc != BD_ERR_INTERRUPTED)
 			return cmd_error(s, "%s", err.msg);
 		print_result(s, "refine", &res, S_MODEL(s));
@@ -377,7 +397,7 @@ cmd_jstar(session *s, int argc, char **argv)
 	}
 	if (strcmp(argv[1], "compute") == 0) {
 		fit_options o;
-		progress_ctx pc = { s, 0.0, NULL };
+		progress_ctx pc = { s, NULL, NULL, 0, { 0, 0 } };
 		double js[CH_COUNT];
 		bd_error err;
 
@@ -387,10 +407,10 @@ cmd_jstar(session *s, int argc, char **argv)
 			return CMD_FAIL;
 		if (fit_jstar(S_MODEL(s), s->data, &o, on_progress, &pc,
 		    &session_interrupted, js, &err) != BD_OK) {
-			progress_done(s);
+			progress_done(&pc);
 			return cmd_error(s, "%s", err.msg);
 		}
-		progress_done(s);
+		progress_done(&pc);
 		memcpy(s->jstar, js, sizeof js);
 		for (ch = 0; ch < CH_COUNT; ch++)
 			if (js[ch] > 0.0)

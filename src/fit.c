@@ -53,6 +53,8 @@ typedef struct relay {
 	int total;
 	double t0;
 	fitprob *fp;
+	ga_workspace *ga;	/* GA stages: for the best point's J_i */
+	double *x;		/* scratch, fp->n */
 } relay;
 
 static int
@@ -68,6 +70,11 @@ ga_relay(const ga_progress *p, void *ctx)
 	fpg.total = r->total;
 	fpg.best = p->best;
 	fpg.elapsed_s = now_s() - r->t0;
+	fpg.have_J = 0;
+	if (r->ga != NULL && r->x != NULL && isfinite(p->best)) {
+		ga_best(r->ga, r->x, NULL);
+		fpg.have_J = isfinite(fitprob_value(r->fp, r->x, 0, &fpg.J));
+	}
 	return r->cb(&fpg, r->ctx);
 }
 
@@ -124,6 +131,8 @@ fit_ga(model *m, const table *t, const double *jstar, const fit_options *o,
 	rl.total = o->ga.gens;
 	rl.t0 = now_s();
 	rl.fp = &fp;
+	rl.ga = w;
+	rl.x = x;	/* ga_init copies x0, so x is free during the run */
 	rc = ga_init(w, x, fp.lo, fp.hi, scale, ga_cost, &fp);
 	if (rc == BD_OK)
 		rc = ga_run(w, ga_relay, &rl, stop);
@@ -175,6 +184,7 @@ ceres_relay(int iteration, double cost, void *ctx)
 	fpg.total = r->total;
 	fpg.best = 2.0 * cost;
 	fpg.elapsed_s = now_s() - r->t0;
+	fpg.have_J = 0;
 	return r->cb(&fpg, r->ctx);
 }
 
@@ -211,6 +221,8 @@ fit_refine(model *m, const table *t, const double *jstar,
 	rl.total = ro.max_iter;
 	rl.t0 = now_s();
 	rl.fp = &fp;
+	rl.ga = NULL;
+	rl.x = NULL;
 	ro.stop = stop;
 	ro.progress = ceres_relay;
 	ro.progress_ctx = &rl;

@@ -35,6 +35,8 @@ typedef struct fit_progress {
 	int total;		/* planned steps, 0 if unknown */
 	double best;		/* objective value so far */
 	double elapsed_s;
+	int have_J;		/* J below is filled (GA stages) */
+	objective_result J;	/* J_i of the best point so far */
 } fit_progress;
 
 /* Returns non-zero to stop the run (the best result is kept). */
