@@ -162,7 +162,8 @@ SHELL_TESTS = \
 	tests/fit.test \
 	tests/repl.test \
 	tests/tui_batch.test \
-	tests/edit_pty.test
+	tests/edit_pty.test \
+	tests/interrupt_pty.test
 TESTS = $(UNIT_TESTS) $(SHELL_TESTS)
 EXTRA_DIST += tests/setup $(SHELL_TESTS)
 EXTRA_DIST += tests/pty
