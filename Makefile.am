@@ -54,12 +54,17 @@ nodist_EXTRA_biodyn_SOURCES = dummy.cxx
 biodyn_LDFLAGS = $(OPENMP_CFLAGS)
 
 # ---------------------------------------------------------------- data
-pkgdata_DATA = \
-	share/models/paper15.model \
-	share/data/mandapuram2012_table1.txt \
-	share/params/table2.txt
-nobase_dist_pkgdata_DATA =
-EXTRA_DIST = $(pkgdata_DATA) share/examples README.md .ci/run
+# Installed under $(pkgdatadir) with the same folders as in share/.
+biodyn_datadir = $(pkgdatadir)/data
+dist_biodyn_data_DATA = share/data/mandapuram2012_table1.txt
+biodyn_paramsdir = $(pkgdatadir)/params
+dist_biodyn_params_DATA = share/params/table2.txt
+biodyn_modelsdir = $(pkgdatadir)/models
+dist_biodyn_models_DATA = share/models/paper15.model
+biodyn_examplesdir = $(pkgdatadir)/examples
+dist_biodyn_examples_DATA = \
+	share/examples/quickstart.bd
+EXTRA_DIST = README.md .ci/run setup.sh
 
 man_MANS = man/biodyn.1
 EXTRA_DIST += $(man_MANS)

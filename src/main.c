@@ -40,7 +40,6 @@ usage(FILE *fp)
 "\n"
 "Environment:\n"
 "  BIODYN_GNUPLOT     the gnuplot program to run (default: gnuplot on PATH)\n"
-"  BIODYN_SHARE       the folder of shipped models and data\n"
 "  BIODYN_HISTORY     the REPL history file; empty to keep no history\n"
 "\n"
 "Exit status: 0 when every command succeeded, 1 after a failing command,\n"
