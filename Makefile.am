@@ -168,7 +168,8 @@ SHELL_TESTS = \
 	tests/repl.test \
 	tests/tui_batch.test \
 	tests/edit_pty.test \
-	tests/interrupt_pty.test
+	tests/interrupt_pty.test \
+	tests/repl_bad.test
 TESTS = $(UNIT_TESTS) $(SHELL_TESTS)
 EXTRA_DIST += tests/setup $(SHELL_TESTS)
 EXTRA_DIST += tests/pty
