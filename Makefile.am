@@ -32,6 +32,7 @@ libbiodyn_a_SOURCES = \
 	src/cmd.h src/commands.c \
 	src/cmd_core.c src/cmd_io.c src/cmd_params.c src/cmd_eval.c \
 	src/cmd_stubs.c \
+	src/cmd_plot.c \
 	src/plot.h \
 	src/plot_gnuplot.c \
 	src/frontend.c src/frontend.h src/repl.c

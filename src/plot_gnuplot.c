@@ -432,7 +432,7 @@ layout_margins(const script_ctx *c)
 {
 	const plot_figure *fig = c->fig;
 	double h = c->o->fontsize / 72.0;	/* a line of text, inches */
-	margins m = { 5.4 * h, 1.5 * h, 3.8 * h, 0.8 * h, 0, 0 };
+	margins m = { 6.0 * h, 1.5 * h, 3.8 * h, 0.8 * h, 0, 0 };
 	int i;
 
 	for (i = 0; i < fig->npanels; i++)
@@ -500,14 +500,20 @@ put_log_tics(FILE *f, const char *axis, double lo, double hi)
 	fprintf(f, ")\nset m%stics default\n", axis);
 }
 
-/* A tic step of 1, 2 or 5 times a power of ten giving about five tics
- * over span; gnuplot's own choice crowds small panels. */
+/* The smallest tic step of 1, 2 or 5 times a power of ten that puts at
+ * most six intervals over span; gnuplot's own choice, and even five tics
+ * of a fine step, crowd the small panels of a grid. */
 static double
 nice_step(double span)
 {
-	double raw = span / 5, p = pow(10, floor(log10(raw))), m = raw / p;
+	static const double mult[] = { 1, 2, 5, 10 };
+	double p = pow(10, floor(log10(span / 6)));
+	int i;
 
-	return (m < 1.5 ? 1 : m < 3 ? 2 : m < 7 ? 5 : 10) * p;
+	for (i = 0; i < 3; i++)
+		if (span / (mult[i] * p) <= 6)
+			break;
+	return mult[i] * p;
 }
 
 /* The span of the usable data of panel p on one axis (0 for x, 1 for
@@ -587,7 +593,8 @@ put_panel(FILE *f, const script_ctx *c, int i, int *block)
 	};
 	const plot_panel *p = &c->fig->panels[i];
 	int j, nmodel = 0, nmeasured = 0, drawn = 0, impulses = 0;
-	int titled = 0;
+	int titled = 0, noted = p->note != NULL && *p->note;
+	int keyed;
 
 	for (j = 0; j < p->nseries; j++)
 		if (usable_points(&p->series[j], p->xlog, p->ylog) > 0) {
@@ -608,34 +615,47 @@ put_panel(FILE *f, const script_ctx *c, int i, int *block)
 	put_axis(f, p, 0, drawn == 0);
 	put_axis(f, p, 1, drawn == 0);
 	fputs("set offsets 0, 0, 0, 0\n", f);
-	if (p->key == PLOT_KEY_NONE || titled == 0) {
+	keyed = p->key != PLOT_KEY_NONE && titled > 0;
+	if (!keyed)
 		fputs("unset key\n", f);
-	} else {
-		fprintf(f, "set key %s nobox noopaque samplen 2.5 spacing 1 "
+	else
+		fprintf(f, "set key %s nobox noopaque samplen 2.5 spacing 1 width -2 "
 		    "reverse Left font ',%.3g'\n", key_pos[p->key],
 		    c->o->fontsize - 1);
-		/* Head room for the legend, so it does not sit on the data
-		 * when the range is the caller's to scale. */
+	if (keyed || noted) {
+		/* Head room for the legend and the note, so that they do
+		 * not sit on the data when the range is the caller's to
+		 * scale. */
 		if (!p->has_yrange && drawn > 0) {
 			margins m = layout_margins(c);
-			double room = (titled + 0.8) * c->o->fontsize /
-			    72.0 / m.plot_h;
+			double room = ((keyed ? titled : 0) + noted + 0.8) *
+			    c->o->fontsize / 72.0 / m.plot_h;
 
 			if (room > 0.5)
 				room = 0.5;
+			int top = !keyed || p->key <= PLOT_KEY_TOP_LEFT;
+
 			fprintf(f, "set offsets 0, 0, %s%.3f, %s%.3f\n",
-			    p->key <= PLOT_KEY_TOP_LEFT ? "graph " : "",
-			    p->key <= PLOT_KEY_TOP_LEFT ? room : 0,
-			    p->key > PLOT_KEY_TOP_LEFT ? "graph " : "",
-			    p->key > PLOT_KEY_TOP_LEFT ? room : 0);
+			    top ? "graph " : "", top ? room : 0,
+			    top ? "" : "graph ", top ? 0 : room);
 		}
 	}
 	fputs("unset label\n", f);
-	if (p->note != NULL && *p->note) {
+	if (noted) {
+		/* Under the legend's entries, on the legend's side; at the
+		 * top right without a legend. */
+		int left = keyed && (p->key == PLOT_KEY_TOP_LEFT ||
+		    p->key == PLOT_KEY_BOTTOM_LEFT);
+		int bottom = keyed && p->key >= PLOT_KEY_BOTTOM_RIGHT;
+
 		fputs("set label 1 ", f);
 		put_quoted(f, p->note);
-		fputs(" at graph 0.04,0.08 left front textcolor rgb "
-		    "'#444444'\n", f);
+		fprintf(f, " at graph %d,%d %s offset character %d,%.2f front "
+		    "font ',%.3g' textcolor rgb '#444444'\n", left ? 0 : 1,
+		    bottom ? 0 : 1, left ? "left" : "right", left ? 1 : -1,
+		    bottom ? 0.8 : -((keyed ? titled : 0) + 0.7) *
+		    (c->o->fontsize - 1) / c->o->fontsize,
+		    c->o->fontsize - 1);
 	}
 	if (impulses)
 		fputs("set xzeroaxis lt -1 lw 0.8\n", f);

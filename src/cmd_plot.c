@@ -1,0 +1,713 @@
+/* cmd_plot.c - plot: figures of models against the measured data.
+ *
+ * The command builds a plot.h figure (panels of measured points and model
+ * curves) and leaves the drawing to plot_render(), which quotes every
+ * string it passes to gnuplot.  Model curves are evaluated on a fine
+ * frequency grid, not only at the measured frequencies. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "cmd.h"
+#include "objective.h"
+#include "plot.h"
+#include "response.h"
+#include "util.h"
+
+enum fig_kind { FIG_ONE, FIG_ALL, FIG_RESIDUALS, FIG_COMPARE };
+
+/* Frequencies used when there is no data: the span of the paper's
+ * Table 1. */
+#define FREQ_LO 0.5
+#define FREQ_HI 20.0
+#define DEFAULT_POINTS 400
+#define LEGEND_MAX (MODEL_NAME_MAX + 48)
+
+/* What the command line asked for. */
+typedef struct plot_request {
+	int kind;		/* enum fig_kind */
+	int ch;			/* the channel, or -1 for every channel */
+	int model[SESSION_MAX_MODELS];	/* session indices */
+	int nmodel;
+	int xlog, ylog;
+	int npts;		/* points of each model curve */
+	const char *title;	/* figure title, or NULL */
+	const char *out;	/* output file, or NULL for the default */
+	plot_options o;
+	char font[128];		/* storage for o.font */
+} plot_request;
+
+/* Everything a figure points at; plot_render only reads it. */
+typedef struct figure_store {
+	plot_panel panel[CH_COUNT];
+	plot_series series[CH_COUNT][SESSION_MAX_MODELS + 2];
+	char legend[CH_COUNT][SESSION_MAX_MODELS + 2][LEGEND_MAX];
+	char ptitle[CH_COUNT][64];
+	double *grid;		/* npts frequencies */
+	double *curve[SESSION_MAX_MODELS];	/* CH_COUNT * npts each */
+	double *fitted;		/* model at the data, CH_COUNT * n */
+	double *resid;		/* measured - model, CH_COUNT * n */
+	objective_result J[SESSION_MAX_MODELS];
+	int singular;		/* some curve point could not be solved */
+} figure_store;
+
+static const char *const kind_words[] = { "stht", "apms", "all",
+	"residuals", "compare", NULL };
+
+static const char *const ylabel_of[2] = { "STHT (-)", "Apparent mass (kg)" };
+static const char *const kind_upper[2] = { "STHT", "APMS" };
+
+/* Options ------------------------------------------------------------ */
+
+enum { O_SIZE, O_FONT, O_LOG, O_POINTS, O_TITLE, O_CHANNEL, O_MODEL,
+	O_DPI, O_NOPT };
+static const char *const option_keys[] = {
+	"size", "font", "log", "points", "title", "channel", "model", "dpi",
+	NULL
+};
+
+/* Parses "WxH" with an optional unit suffix (px, in, cm) into r->o.
+ * Pixels are for PNG; inches or centimetres for every format (a PNG
+ * then gets size times dpi pixels).  Checked against the output format
+ * once it is known, by check_size. */
+static int
+parse_size(session *s, const char *v, plot_request *r, char *unit)
+{
+	char *buf = strdup(v), *x, *suffix;
+	double w = 0, h = 0;
+	int ok;
+
+	if (buf == NULL)
+		return cmd_error(s, "out of memory");
+	*unit = 'p';
+	suffix = buf + strlen(buf);
+	while (suffix > buf && suffix[-1] >= 'a' && suffix[-1] <= 'z')
+		suffix--;
+	if (strcmp(suffix, "in") == 0)
+		*unit = 'i';
+	else if (strcmp(suffix, "cm") == 0)
+		*unit = 'c';
+	ok = *suffix == '\0' || strcmp(suffix, "px") == 0 || *unit != 'p';
+	*suffix = '\0';
+	x = strchr(buf, 'x');
+	if (ok && x != NULL) {
+		*x = '\0';
+		ok = util_parse_double(buf, &w) == BD_OK &&
+		    util_parse_double(x + 1, &h) == BD_OK && w > 0 && h > 0;
+	} else
+		ok = 0;
+	free(buf);
+	if (!ok)
+		return cmd_error(s, "size=%s: expected WxH (pixels for PNG, "
+		    "or with 'in' or 'cm', e.g. size=3.5x2.6in)", v);
+	r->o.width = w;
+	r->o.height = h;
+	r->o.unit = *unit == 'c' ? PLOT_CM : PLOT_INCH;
+	return CMD_OK;
+}
+
+/* Parses font="Name,12", "Name" or ",12". */
+static int
+parse_font(session *s, const char *v, plot_request *r)
+{
+	const char *comma = strrchr(v, ',');
+	size_t n = comma != NULL ? (size_t)(comma - v) : strlen(v);
+	double pt;
+
+	if (comma != NULL) {
+		if (util_parse_double(comma + 1, &pt) != BD_OK || pt < 2 ||
+		    pt > 100)
+			return cmd_error(s, "font=%s: the size after the comma "
+			    "must be a number of points in [2, 100]", v);
+		r->o.fontsize = pt;
+	}
+	if (n >= sizeof r->font)
+		return cmd_error(s, "font=%s: name too long", v);
+	if (n > 0) {
+		memcpy(r->font, v, n);
+		r->font[n] = '\0';
+		if (strchr(r->font, ',') != NULL ||
+		    strchr(r->font, '\'') != NULL)
+			return cmd_error(s, "font=%s: a font name has no commas "
+			    "or apostrophes", v);
+		r->o.font = r->font;
+	}
+	return CMD_OK;
+}
+
+/* Applies the key=value options in v to r. */
+static int
+apply_options(session *s, const char **v, plot_request *r, char *unit)
+{
+	double d;
+	int ch, i;
+
+	if (v[O_SIZE] != NULL && parse_size(s, v[O_SIZE], r, unit) != CMD_OK)
+		return CMD_FAIL;
+	if (v[O_FONT] != NULL && parse_font(s, v[O_FONT], r) != CMD_OK)
+		return CMD_FAIL;
+	if (v[O_LOG] != NULL) {
+		const char *l = v[O_LOG];
+
+		if (strcmp(l, "none") == 0)
+			r->xlog = r->ylog = 0;
+		else if (strcmp(l, "x") == 0 || strcmp(l, "y") == 0 ||
+		    strcmp(l, "xy") == 0 || strcmp(l, "yx") == 0) {
+			r->xlog = strchr(l, 'x') != NULL;
+			r->ylog = strchr(l, 'y') != NULL;
+		} else
+			return cmd_error(s, "log=%s: expected x, y, xy or none",
+			    l);
+	}
+	if (v[O_POINTS] != NULL) {
+		if (util_parse_double(v[O_POINTS], &d) != BD_OK || d < 10 ||
+		    d > 100000 || d != floor(d))
+			return cmd_error(s, "points=%s: expected a whole number "
+			    "in [10, 100000]", v[O_POINTS]);
+		r->npts = (int)d;
+	}
+	if (v[O_DPI] != NULL) {
+		if (util_parse_double(v[O_DPI], &d) != BD_OK || d < 30 ||
+		    d > 2400)
+			return cmd_error(s, "dpi=%s: expected a number in "
+			    "[30, 2400]", v[O_DPI]);
+		r->o.dpi = d;
+	}
+	r->title = v[O_TITLE];
+	if (v[O_CHANNEL] != NULL) {
+		if (r->kind == FIG_ONE || r->kind == FIG_ALL)
+			return cmd_error(s, "channel= is for 'plot compare' and "
+			    "'plot residuals'");
+		ch = channel_find(v[O_CHANNEL]);
+		if (ch < 0)
+			return cmd_error(s, "channel=%s: unknown channel "
+			    "(expected stht_x, stht_y, stht_z, apms_x, apms_y "
+			    "or apms_z)", v[O_CHANNEL]);
+		r->ch = ch;
+	}
+	if (v[O_MODEL] != NULL) {
+		if (r->kind == FIG_COMPARE)
+			return cmd_error(s, "model= is not for 'plot compare' "
+			    "(name the models after 'compare')");
+		i = session_find_model(s, v[O_MODEL]);
+		if (i < 0)
+			return cmd_error(s, "model=%s: no such model (see "
+			    "'models')", v[O_MODEL]);
+		r->model[0] = i;
+	}
+	return CMD_OK;
+}
+
+/* Parsing ------------------------------------------------------------ */
+
+/* Reads the figure words: "stht x", "apms_z", "all", "residuals",
+ * "compare MODEL...".  Returns the index of the first word after them,
+ * or -1 after reporting an error. */
+static int
+parse_figure(session *s, int argc, char **argv, plot_request *r)
+{
+	const char *w = argv[1];
+	int i = 2, k, ch;
+
+	if ((ch = channel_find(w)) >= 0) {
+		r->kind = FIG_ONE;
+		r->ch = ch;
+		return 2;
+	}
+	for (k = 0; kind_words[k] != NULL; k++)
+		if (strcmp(w, kind_words[k]) == 0)
+			break;
+	switch (k) {
+	case 0:
+	case 1:
+		if (argc < 3 || strlen(argv[2]) != 1 ||
+		    strchr("xyz", argv[2][0]) == NULL) {
+			cmd_error(s, "plot %s: %s%s%s (expected x, y or z)", w,
+			    argc < 3 ? "missing axis" : "unknown axis '",
+			    argc < 3 ? "" : argv[2], argc < 3 ? "" : "'");
+			return -1;
+		}
+		r->kind = FIG_ONE;
+		r->ch = (k == 0 ? CH_STHT_X : CH_APMS_X) +
+		    (int)(strchr("xyz", argv[2][0]) - "xyz");
+		return 3;
+	case 2:
+		r->kind = FIG_ALL;
+		return 2;
+	case 3:
+		r->kind = FIG_RESIDUALS;
+		return 2;
+	case 4:
+		r->kind = FIG_COMPARE;
+		r->nmodel = 0;
+		for (; i < argc && strcmp(argv[i], "to") != 0 &&
+		    strcmp(argv[i], "keep") != 0 &&
+		    strchr(argv[i], '=') == NULL; i++) {
+			int m = session_find_model(s, argv[i]);
+
+			if (m < 0) {
+				cmd_error(s, "plot compare: no model '%s' (see "
+				    "'models')", argv[i]);
+				return -1;
+			}
+			if (r->nmodel == SESSION_MAX_MODELS) {
+				cmd_error(s, "plot compare: at most %d models",
+				    SESSION_MAX_MODELS);
+				return -1;
+			}
+			r->model[r->nmodel++] = m;
+		}
+		if (r->nmodel == 0) {
+			cmd_error(s, "plot compare: name the models to compare "
+			    "(see 'models')");
+			return -1;
+		}
+		return i;
+	}
+	cmd_error(s, "plot: unknown figure '%s' (expected stht AXIS, apms "
+	    "AXIS, all, residuals or compare MODEL...)", w);
+	return -1;
+}
+
+/* Fills r from the command line. */
+static int
+parse_request(session *s, int argc, char **argv, plot_request *r)
+{
+	const char *v[O_NOPT] = { NULL };
+	char **opt;
+	char unit = 'p';
+	int i, nopt = 0, rc;
+
+	memset(r, 0, sizeof *r);
+	r->ch = -1;
+	r->model[0] = s->cur;
+	r->nmodel = 1;
+	r->npts = DEFAULT_POINTS;
+	r->o = plot_default_options();
+	if (argc < 2)
+		return cmd_usage(s, cmd_find("plot"));
+	if ((i = parse_figure(s, argc, argv, r)) < 0)
+		return CMD_FAIL;
+	opt = malloc((size_t)argc * sizeof *opt);
+	if (opt == NULL)
+		return cmd_error(s, "out of memory");
+	for (rc = CMD_OK; i < argc && rc == CMD_OK; i++) {
+		if (strcmp(argv[i], "to") == 0) {
+			if (i + 1 >= argc || r->out != NULL)
+				rc = cmd_error(s, "plot: 'to' takes one FILE");
+			else
+				r->out = argv[++i];
+		} else if (strcmp(argv[i], "keep") == 0) {
+			r->o.keep = 1;
+		} else if (strchr(argv[i], '=') != NULL) {
+			opt[nopt++] = argv[i];
+		} else {
+			rc = cmd_error(s, "plot: unexpected word '%s' (options "
+			    "are 'to FILE', 'keep' and key=value)", argv[i]);
+		}
+	}
+	if (rc == CMD_OK)
+		rc = cmd_parse_options(s, nopt, opt, 0, option_keys, v);
+	free(opt);
+	if (rc == CMD_OK)
+		rc = apply_options(s, v, r, &unit);
+	if (rc == CMD_OK && r->out != NULL && unit == 'p' && r->o.width > 0) {
+		const char *dot = strrchr(r->out, '.');
+
+		if (dot == NULL || strcmp(dot, ".png") != 0)
+			rc = cmd_error(s, "size in pixels is for PNG; give "
+			    "inches or centimetres (size=3.5x2.6in)");
+	}
+	if (rc == CMD_OK && unit != 'p' && r->o.width > 0) {
+		const char *dot = r->out != NULL ? strrchr(r->out, '.') : NULL;
+
+		/* A PNG in inches: the driver wants pixels. */
+		if (r->out == NULL || (dot != NULL && strcmp(dot, ".png") == 0)) {
+			double k = r->o.dpi / (unit == 'c' ? 2.54 : 1.0);
+
+			r->o.width = round(r->o.width * k);
+			r->o.height = round(r->o.height * k);
+			r->o.unit = PLOT_INCH;
+		}
+	}
+	return rc;
+}
+
+/* Building the figure ------------------------------------------------ */
+
+/* Frequency span of the figure: the data's, or the paper's. */
+static void
+freq_span(const session *s, double *lo, double *hi)
+{
+	if (s->data != NULL && s->data->n > 0) {
+		*lo = s->data->freq[0];
+		*hi = s->data->freq[s->data->n - 1];
+	} else {
+		*lo = FREQ_LO;
+		*hi = FREQ_HI;
+	}
+	if (!(*hi > *lo))
+		*hi = *lo * 2;
+}
+
+/* Fills fs->grid with r->npts frequencies: log spaced over [lo, hi] on a
+ * log axis; on a linear axis evenly spaced up to hi from near zero, so
+ * that the curve starts at the left edge of an axis drawn from 0. */
+static void
+make_grid(const plot_request *r, double lo, double hi, double *grid)
+{
+	int k, n = r->npts;
+
+	for (k = 0; k < n; k++)
+		if (r->xlog)
+			grid[k] = lo * pow(hi / lo, (double)k / (n - 1));
+		else
+			grid[k] = hi * (k + 1) / n;
+	if (r->xlog)
+		grid[n - 1] = hi;
+}
+
+/* Evaluates each requested model on the grid, at the data, and against
+ * the data (J per channel, eqs. 16-21).  Returns CMD_OK or reports. */
+static int
+evaluate(session *s, const plot_request *r, figure_store *fs)
+{
+	const table *t = s->data;
+	int i, n = t != NULL ? t->n : 0, rc;
+
+	for (i = 0; i < r->nmodel; i++) {
+		const model *m = s->models[r->model[i]];
+		response_ws *ws = response_alloc(m, r->npts > n ? r->npts : n);
+
+		fs->curve[i] = malloc((size_t)CH_COUNT * r->npts *
+		    sizeof(double));
+		if (ws == NULL || fs->curve[i] == NULL) {
+			response_free(ws);
+			return cmd_error(s, "out of memory");
+		}
+		rc = response_eval(m, NULL, fs->grid, r->npts, fs->curve[i], ws);
+		if (rc == BD_ERR_SINGULAR)
+			fs->singular = 1;
+		else if (rc != BD_OK) {
+			response_free(ws);
+			return cmd_error(s, "plot: model %s: %s", m->name,
+			    bd_strerror(rc));
+		}
+		memset(&fs->J[i], 0, sizeof fs->J[i]);
+		if (t != NULL)
+			objective_eval(m, NULL, t, NULL, &fs->J[i], ws);
+		if (r->kind == FIG_RESIDUALS && i == 0 && t != NULL) {
+			fs->fitted = malloc((size_t)CH_COUNT * n * sizeof(double));
+			fs->resid = malloc((size_t)CH_COUNT * n * sizeof(double));
+			if (fs->fitted == NULL || fs->resid == NULL) {
+				response_free(ws);
+				return cmd_error(s, "out of memory");
+			}
+			if (response_eval(m, NULL, t->freq, n, fs->fitted, ws) ==
+			    BD_ERR_SINGULAR)
+				fs->singular = 1;
+		}
+		response_free(ws);
+	}
+	return CMD_OK;
+}
+
+/* Common settings of a panel for channel ch. */
+static void
+panel_frame(const plot_request *r, figure_store *fs, plot_panel *p, int ch,
+    double lo, double hi, int titled)
+{
+	memset(p, 0, sizeof *p);
+	p->xlabel = "Frequency (Hz)";
+	p->ylabel = ylabel_of[ch >= CH_APMS_X];
+	p->xlog = r->xlog;
+	p->ylog = r->ylog;
+	p->has_xrange = 1;
+	p->xmin = r->xlog ? lo : 0;
+	p->xmax = hi;
+	p->key = PLOT_KEY_TOP_RIGHT;
+	if (titled) {
+		int n = snprintf(fs->ptitle[ch], sizeof fs->ptitle[ch],
+		    "%s %c", kind_upper[ch >= CH_APMS_X], axis_letter[ch % 3]);
+
+		/* One model in a grid: its J goes in the title, so that the
+		 * legend stays narrow. */
+		if (r->nmodel == 1 && fs->J[0].have[ch])
+			snprintf(fs->ptitle[ch] + n, sizeof fs->ptitle[ch] - n,
+			    " (J = %.3g)", fs->J[0].J[ch]);
+		p->title = fs->ptitle[ch];
+	}
+}
+
+/* Formats a legend entry "WHAT" or "WHAT (J = 0.0123)". */
+static void
+legend(char *buf, const char *what, const objective_result *J, int ch)
+{
+	if (J->have[ch])
+		snprintf(buf, LEGEND_MAX, "%s (J = %.3g)", what, J->J[ch]);
+	else
+		snprintf(buf, LEGEND_MAX, "%s", what);
+}
+
+/* Builds the panel of channel ch: measured points (with error bars when
+ * the data has sd) and one curve for each requested model. */
+static void
+model_panel(session *s, const plot_request *r, figure_store *fs,
+    plot_panel *p, int ch, double lo, double hi, int titled)
+{
+	const table *t = s->data;
+	plot_series *sr = fs->series[ch];
+	int i, ns = 0;
+
+	panel_frame(r, fs, p, ch, lo, hi, titled);
+	if (t != NULL && table_count(t, ch) > 0) {
+		sr[ns].title = "Measured";
+		sr[ns].style = t->sd[ch] != NULL ? PLOT_ERRORBARS : PLOT_POINTS;
+		sr[ns].n = t->n;
+		sr[ns].x = t->freq;
+		sr[ns].y = t->val[ch];
+		sr[ns].err = t->sd[ch];
+		ns++;
+	} else {
+		p->note = "no measured data";
+	}
+	for (i = 0; i < r->nmodel; i++) {
+		const char *name = r->kind == FIG_COMPARE ?
+		    s->models[r->model[i]]->name : "Model";
+
+		if (titled && r->nmodel == 1)
+			snprintf(fs->legend[ch][ns], LEGEND_MAX, "%s", name);
+		else
+			legend(fs->legend[ch][ns], name, &fs->J[i], ch);
+		sr[ns].title = fs->legend[ch][ns];
+		sr[ns].style = PLOT_LINES;
+		sr[ns].n = r->npts;
+		sr[ns].x = fs->grid;
+		sr[ns].y = fs->curve[i] + (size_t)ch * r->npts;
+		ns++;
+	}
+	p->series = sr;
+	p->nseries = ns;
+}
+
+/* Builds the residual panel of channel ch (measured - model at the
+ * measured frequencies, drawn as stems with markers). */
+static void
+residual_panel(session *s, const plot_request *r, figure_store *fs,
+    plot_panel *p, int ch, double lo, double hi, int titled)
+{
+	const table *t = s->data;
+	plot_series *sr = fs->series[ch];
+	double *res = fs->resid + (size_t)ch * t->n;
+	int k;
+
+	panel_frame(r, fs, p, ch, lo, hi, titled);
+	p->ylog = 0;
+	p->ylabel = ch >= CH_APMS_X ? "Residual (kg)" : "Residual (-)";
+	for (k = 0; k < t->n; k++)
+		res[k] = t->val[ch][k] - fs->fitted[(size_t)ch * t->n + k];
+	sr[0].style = PLOT_IMPULSES;
+	sr[0].n = t->n;
+	sr[0].x = t->freq;
+	sr[0].y = res;
+	if (titled)
+		snprintf(fs->legend[ch][1], LEGEND_MAX, "Measured - model");
+	else
+		legend(fs->legend[ch][1], "Measured - model", &fs->J[0], ch);
+	sr[1].title = fs->legend[ch][1];
+	sr[1].style = t->sd[ch] != NULL ? PLOT_ERRORBARS : PLOT_POINTS;
+	sr[1].n = t->n;
+	sr[1].x = t->freq;
+	sr[1].y = res;
+	sr[1].err = t->sd[ch];
+	p->series = sr;
+	p->nseries = 2;
+}
+
+/* Lays out the figure of r in fig, with panels in fs.  Returns CMD_OK or
+ * reports an error. */
+static int
+build_figure(session *s, const plot_request *r, figure_store *fs,
+    plot_figure *fig)
+{
+	double lo, hi;
+	int ch, np = 0, present[CH_COUNT];
+
+	freq_span(s, &lo, &hi);
+	memset(fig, 0, sizeof *fig);
+	fig->title = r->title;
+	fig->panels = fs->panel;
+	if (r->kind == FIG_RESIDUALS) {
+		if (s->data == NULL)
+			return cmd_error(s, "plot residuals: no data loaded "
+			    "(use 'load data FILE')");
+		for (ch = 0; ch < CH_COUNT; ch++)
+			if ((r->ch < 0 || r->ch == ch) &&
+			    table_count(s->data, ch) > 0)
+				present[np++] = ch;
+		if (np == 0)
+			return cmd_error(s, "plot residuals: %s has no measured "
+			    "values", r->ch < 0 ? "the data" :
+			    channel_name(r->ch));
+		for (ch = 0; ch < np; ch++)
+			residual_panel(s, r, fs, &fs->panel[ch], present[ch], lo,
+			    hi, np > 1);
+		fig->cols = np < 3 ? np : 3;
+		fig->rows = (np + 2) / 3;
+		fig->npanels = np;
+		return CMD_OK;
+	}
+	if (r->ch >= 0) {
+		model_panel(s, r, fs, &fs->panel[0], r->ch, lo, hi, 0);
+		fig->rows = fig->cols = fig->npanels = 1;
+		return CMD_OK;
+	}
+	if (r->kind == FIG_COMPARE) {
+		/* Rows x, y, z; columns STHT, APMS: a legend of several
+		 * models with their J needs the width of half a page. */
+		for (np = 0; np < CH_COUNT; np++) {
+			ch = (np & 1 ? CH_APMS_X : CH_STHT_X) + np / 2;
+			model_panel(s, r, fs, &fs->panel[np], ch, lo, hi, 1);
+		}
+		fig->rows = 3;
+		fig->cols = 2;
+	} else {
+		for (ch = 0; ch < CH_COUNT; ch++)
+			model_panel(s, r, fs, &fs->panel[ch], ch, lo, hi, 1);
+		fig->rows = 2;
+		fig->cols = 3;
+	}
+	fig->npanels = CH_COUNT;
+	return CMD_OK;
+}
+
+/* A grid gets a full page width and room for its legends unless a size
+ * was given: 7 in wide, GRID_ROW_IN a row. */
+#define GRID_WIDTH_IN 7.0
+#define GRID_ROW_IN 2.3
+static void
+grid_size(const plot_figure *fig, const char *out, plot_options *o)
+{
+	const char *dot = strrchr(out, '.');
+	double k;
+
+	if (o->width > 0 || (fig->rows == 1 && fig->cols == 1))
+		return;
+	k = dot != NULL && strcmp(dot, ".png") == 0 ? o->dpi : 1.0;
+	o->width = round(GRID_WIDTH_IN * k);
+	o->height = round(GRID_ROW_IN * fig->rows * k);
+	o->unit = PLOT_INCH;
+}
+
+static void
+store_free(figure_store *fs)
+{
+	int i;
+
+	if (fs == NULL)
+		return;
+	for (i = 0; i < SESSION_MAX_MODELS; i++)
+		free(fs->curve[i]);
+	free(fs->grid);
+	free(fs->fitted);
+	free(fs->resid);
+	free(fs);
+}
+
+/* The default file name of r: biodyn-stht-x.png, biodyn-all.png,
+ * biodyn-residuals.png, biodyn-compare.png, biodyn-compare-stht-x.png. */
+static void
+default_name(const plot_request *r, char *buf, size_t size)
+{
+	static const char *const kind[] = { "", "all", "residuals",
+	    "compare" };
+	char chn[16] = "";
+
+	if (r->ch >= 0)
+		snprintf(chn, sizeof chn, "%s-%c", r->ch >= CH_APMS_X ? "apms" :
+		    "stht", axis_letter[r->ch % 3]);
+	snprintf(buf, size, "biodyn-%s%s%s.png", kind[r->kind],
+	    r->kind != FIG_ONE && *chn ? "-" : "", chn);
+}
+
+/* Prints where the figure went: "plot: wrote FILE", the kept files, and
+ * at a terminal whether an older file was replaced. */
+static void
+say_written(session *s, const plot_request *r, const char *out, int existed)
+{
+	const char *dot = strrchr(out, '.');
+	int base = (int)(dot - out);
+
+	printf("plot: wrote %s", out);
+	if (r->o.keep)
+		printf(" (and %.*s.gp, %.*s.dat)", base, out, base, out);
+	if (s->interactive && existed)
+		printf(" (replaced the older file)");
+	putchar('\n');
+}
+
+static int
+cmd_plot(session *s, int argc, char **argv)
+{
+	plot_request *r = malloc(sizeof *r);
+	figure_store *fs = calloc(1, sizeof *fs);
+	plot_figure fig;
+	bd_error err;
+	char defname[64];
+	const char *out;
+	struct stat st;
+	double lo, hi;
+	int rc = CMD_FAIL, existed;
+
+	if (r == NULL || fs == NULL) {
+		rc = cmd_error(s, "out of memory");
+		goto done;
+	}
+	if (parse_request(s, argc, argv, r) != CMD_OK)
+		goto done;
+	freq_span(s, &lo, &hi);
+	if ((fs->grid = malloc((size_t)r->npts * sizeof *fs->grid)) == NULL) {
+		rc = cmd_error(s, "out of memory");
+		goto done;
+	}
+	make_grid(r, lo, hi, fs->grid);
+	if (evaluate(s, r, fs) != CMD_OK ||
+	    build_figure(s, r, fs, &fig) != CMD_OK)
+		goto done;
+	if (fs->singular)
+		cmd_warn(s, "the system is singular at some frequencies; the "
+		    "curve has gaps there");
+	default_name(r, defname, sizeof defname);
+	out = r->out != NULL ? r->out : defname;
+	grid_size(&fig, out, &r->o);
+	existed = stat(out, &st) == 0;
+	if (plot_render(&fig, &r->o, out, &err) != BD_OK) {
+		rc = cmd_error(s, "plot: %s", err.msg);
+		goto done;
+	}
+	say_written(s, r, out, existed);
+	rc = CMD_OK;
+done:
+	free(r);
+	store_free(fs);
+	return rc;
+}
+
+const cmd cmd_table_plot[] = {
+	{ "plot", "plot stht|apms x|y|z | all | residuals | compare MODEL... "
+	  "[to FILE] [keep] [k=v...]",
+	  "figures of the model against the data, through gnuplot",
+	  "stht x, apms z, ...: one response, measured points and the model\n"
+	  "curve.  all: the six responses, rows STHT and APMS, columns x y z.\n"
+	  "residuals: measured minus model for each measured channel.\n"
+	  "compare MODEL...: several models of the session, each with its J.\n"
+	  "to FILE: .png, .pdf or .svg (default biodyn-WHAT.png here).\n"
+	  "keep: also FILE.gp and FILE.dat, to restyle it with gnuplot.\n"
+	  "Options: size=WxH (pixels for PNG; 3.5x2.6in or 9x6cm for any)\n"
+	  "font=\"Name,9\" log=x|y|xy|none points=N (curve points, 400)\n"
+	  "dpi=N (PNG, 300) title=TEXT model=NAME channel=CHANNEL (compare,\n"
+	  "residuals).", cmd_plot, kind_words },
+	{ NULL }
+};
