@@ -57,6 +57,7 @@ EXTRA_DIST = $(pkgdata_DATA) share/examples README.md .ci/run
 
 man_MANS = man/biodyn.1
 EXTRA_DIST += $(man_MANS)
+EXTRA_DIST += docs/paper-panel.png
 
 # ---------------------------------------------------------------- tests
 TEST_EXTENSIONS = .test
@@ -135,6 +136,7 @@ tests_ref_table2_LDADD = $(LAPACK_LIBS) -lm
 SHELL_TESTS = \
 	tests/batch.test \
 	tests/docs.test \
+	tests/plot.test \
 	tests/commands.test
 TESTS = $(UNIT_TESTS) $(SHELL_TESTS)
 EXTRA_DIST += tests/setup $(SHELL_TESTS)

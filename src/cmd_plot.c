@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "cmd.h"
 #include "objective.h"
@@ -633,16 +634,23 @@ default_name(const plot_request *r, char *buf, size_t size)
 }
 
 /* Prints where the figure went: "plot: wrote FILE", the kept files, and
- * at a terminal whether an older file was replaced. */
+ * at a terminal the folder of a default name and whether an older file
+ * was replaced. */
 static void
 say_written(session *s, const plot_request *r, const char *out, int existed)
 {
 	const char *dot = strrchr(out, '.');
 	int base = (int)(dot - out);
+	char *cwd;
 
 	printf("plot: wrote %s", out);
 	if (r->o.keep)
 		printf(" (and %.*s.gp, %.*s.dat)", base, out, base, out);
+	if (s->interactive && r->out == NULL &&
+	    (cwd = getcwd(NULL, 0)) != NULL) {
+		printf(" in %s", cwd);
+		free(cwd);
+	}
 	if (s->interactive && existed)
 		printf(" (replaced the older file)");
 	putchar('\n');
