@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -203,6 +204,15 @@ apply_options(session *s, const char **v, plot_request *r, char *unit)
 
 /* Parsing ------------------------------------------------------------ */
 
+/* Whether the driver will write out as a PNG (the default name is one). */
+static int
+is_png_name(const char *out)
+{
+	const char *dot = out != NULL ? strrchr(out, '.') : NULL;
+
+	return out == NULL || (dot != NULL && strcasecmp(dot, ".png") == 0);
+}
+
 /* Reads the figure words: "stht x", "apms_z", "all", "residuals",
  * "compare MODEL...".  Returns the index of the first word after them,
  * or -1 after reporting an error. */
@@ -288,7 +298,9 @@ parse_request(session *s, int argc, char **argv, plot_request *r)
 	r->npts = DEFAULT_POINTS;
 	r->o = plot_default_options();
 	if (argc < 2)
-		return cmd_usage(s, cmd_find("plot"));
+		return cmd_error(s, "usage: %s (WHAT: stht AXIS, apms AXIS, "
+		    "all, residuals or compare MODEL...; see 'help plot')",
+		    cmd_find("plot")->usage);
 	if ((i = parse_figure(s, argc, argv, r)) < 0)
 		return CMD_FAIL;
 	opt = malloc((size_t)argc * sizeof *opt);
@@ -314,24 +326,18 @@ parse_request(session *s, int argc, char **argv, plot_request *r)
 	free(opt);
 	if (rc == CMD_OK)
 		rc = apply_options(s, v, r, &unit);
-	if (rc == CMD_OK && r->out != NULL && unit == 'p' && r->o.width > 0) {
-		const char *dot = strrchr(r->out, '.');
-
-		if (dot == NULL || strcmp(dot, ".png") != 0)
-			rc = cmd_error(s, "size in pixels is for PNG; give "
-			    "inches or centimetres (size=3.5x2.6in)");
-	}
-	if (rc == CMD_OK && unit != 'p' && r->o.width > 0) {
-		const char *dot = r->out != NULL ? strrchr(r->out, '.') : NULL;
-
+	if (rc == CMD_OK && unit == 'p' && r->o.width > 0 &&
+	    !is_png_name(r->out))
+		rc = cmd_error(s, "size in pixels is for PNG; give inches or "
+		    "centimetres (size=3.5x2.6in)");
+	if (rc == CMD_OK && unit != 'p' && r->o.width > 0 &&
+	    is_png_name(r->out)) {
 		/* A PNG in inches: the driver wants pixels. */
-		if (r->out == NULL || (dot != NULL && strcmp(dot, ".png") == 0)) {
-			double k = r->o.dpi / (unit == 'c' ? 2.54 : 1.0);
+		double k = r->o.dpi / (unit == 'c' ? 2.54 : 1.0);
 
-			r->o.width = round(r->o.width * k);
-			r->o.height = round(r->o.height * k);
-			r->o.unit = PLOT_INCH;
-		}
+		r->o.width = round(r->o.width * k);
+		r->o.height = round(r->o.height * k);
+		r->o.unit = PLOT_INCH;
 	}
 	return rc;
 }
@@ -591,12 +597,11 @@ build_figure(session *s, const plot_request *r, figure_store *fs,
 static void
 grid_size(const plot_figure *fig, const char *out, plot_options *o)
 {
-	const char *dot = strrchr(out, '.');
 	double k;
 
 	if (o->width > 0 || (fig->rows == 1 && fig->cols == 1))
 		return;
-	k = dot != NULL && strcmp(dot, ".png") == 0 ? o->dpi : 1.0;
+	k = is_png_name(out) ? o->dpi : 1.0;
 	o->width = round(GRID_WIDTH_IN * k);
 	o->height = round(GRID_ROW_IN * fig->rows * k);
 	o->unit = PLOT_INCH;
@@ -704,9 +709,9 @@ done:
 }
 
 const cmd cmd_table_plot[] = {
-	{ "plot", "plot stht|apms x|y|z | all | residuals | compare MODEL... "
-	  "[to FILE] [keep] [k=v...]",
+	{ "plot", "plot WHAT [to FILE] [keep] [k=v...]",
 	  "figures of the model against the data, through gnuplot",
+	  "WHAT is one of:\n"
 	  "stht x, apms z, ...: one response, measured points and the model\n"
 	  "curve.  all: the six responses, rows STHT and APMS, columns x y z.\n"
 	  "residuals: measured minus model for each measured channel.\n"
