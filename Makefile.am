@@ -32,6 +32,7 @@ libbiodyn_a_SOURCES = \
 	src/cmd.h src/commands.c \
 	src/cmd_core.c src/cmd_io.c src/cmd_params.c src/cmd_eval.c \
 	src/cmd_stubs.c \
+	src/cmd_plot.c \
 	src/plot.h \
 	src/plot_gnuplot.c \
 	src/frontend.c src/frontend.h src/repl.c \
@@ -63,11 +64,13 @@ biodyn_modelsdir = $(pkgdatadir)/models
 dist_biodyn_models_DATA = share/models/paper15.model
 biodyn_examplesdir = $(pkgdatadir)/examples
 dist_biodyn_examples_DATA = \
-	share/examples/quickstart.bd
+	share/examples/quickstart.bd \
+	share/examples/paper-figures.bd
 EXTRA_DIST = README.md .ci/run setup.sh
 
 man_MANS = man/biodyn.1
 EXTRA_DIST += $(man_MANS)
+EXTRA_DIST += docs/paper-panel.png
 
 # ---------------------------------------------------------------- tests
 TEST_EXTENSIONS = .test
@@ -169,7 +172,8 @@ SHELL_TESTS = \
 	tests/tui_batch.test \
 	tests/edit_pty.test \
 	tests/interrupt_pty.test \
-	tests/repl_bad.test
+	tests/repl_bad.test \
+	tests/plot.test
 TESTS = $(UNIT_TESTS) $(SHELL_TESTS)
 EXTRA_DIST += tests/setup $(SHELL_TESTS)
 EXTRA_DIST += tests/pty

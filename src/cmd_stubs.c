@@ -3,5 +3,4 @@
 
 #include "cmd.h"
 
-const cmd cmd_table_plot[] = { { NULL } };
 const cmd cmd_table_diag[] = { { NULL } };
