@@ -7,6 +7,8 @@
 #ifndef BIODYN_CMD_H
 #define BIODYN_CMD_H
 
+#include <stdio.h>
+
 #include "session.h"
 
 typedef struct cmd {
@@ -28,6 +30,10 @@ const cmd *cmd_find(const char *name);
 /* Iterates over every command: call with *pos = 0, then repeatedly;
  * returns NULL at the end. */
 const cmd *cmd_next(int *pos);
+
+/* Prints every command's usage and one-line help, as `help` and --help
+ * show them. */
+void cmd_print_table(FILE *fp);
 
 /* Splits a line into words (quotes "..." keep spaces; '#' starts a
  * comment) and runs it.  Returns CMD_OK, CMD_FAIL; an empty line is OK. */

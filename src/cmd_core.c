@@ -10,7 +10,6 @@ static int
 cmd_help(session *s, int argc, char **argv)
 {
 	const cmd *c;
-	int pos = 0;
 
 	if (argc > 2)
 		return cmd_usage(s, cmd_find("help"));
@@ -24,8 +23,7 @@ cmd_help(session *s, int argc, char **argv)
 			printf("\n%s\n", c->more);
 		return CMD_OK;
 	}
-	while ((c = cmd_next(&pos)) != NULL)
-		printf("  %-34s %s\n", c->usage, c->help);
+	cmd_print_table(stdout);
 	return CMD_OK;
 }
 

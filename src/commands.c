@@ -30,6 +30,20 @@ cmd_next(int *pos)
 	return NULL;
 }
 
+void
+cmd_print_table(FILE *fp)
+{
+	const cmd *c;
+	int pos = 0;
+
+	while ((c = cmd_next(&pos)) != NULL) {
+		if (strlen(c->usage) <= 34)
+			fprintf(fp, "  %-34s %s\n", c->usage, c->help);
+		else
+			fprintf(fp, "  %s\n  %-34s %s\n", c->usage, "", c->help);
+	}
+}
+
 const cmd *
 cmd_find(const char *name)
 {

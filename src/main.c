@@ -29,13 +29,7 @@ usage(FILE *fp)
 "  -V, --version      show the version and exit\n"
 "\n"
 "Commands (type 'help COMMAND' inside biodyn for more):\n", fp);
-	{
-		const cmd *c;
-		int pos = 0;
-
-		while ((c = cmd_next(&pos)) != NULL)
-			fprintf(fp, "  %-34s %s\n", c->usage, c->help);
-	}
+	cmd_print_table(fp);
 	fputs(
 "\n"
 "Environment:\n"
