@@ -28,6 +28,8 @@ libbiodyn_a_SOURCES = \
 	src/refine_ceres.cc src/refine.h \
 	src/residual.c src/residual.h \
 	src/extend.c src/extend.h \
+	src/diagnose.c src/diagnose.h \
+	src/cmd_diag.c \
 	src/session.c src/session.h \
 	src/cmd.h src/commands.c \
 	src/cmd_core.c src/cmd_io.c src/cmd_params.c src/cmd_eval.c \
@@ -84,6 +86,12 @@ UNIT_TESTS = \
 	tests/unit_extend \
 	tests/ref_table2
 check_PROGRAMS = $(UNIT_TESTS)
+# Writes data with a hidden effect for tests/diagnose.test.
+check_PROGRAMS += \
+	tests/gen_diag
+tests_gen_diag_SOURCES = tests/gen_diag.c
+tests_gen_diag_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_gen_diag_SOURCES = dummy.cxx
 UNIT_LDADD = $(CORE_LIBS)
 tests_unit_util_SOURCES = tests/unit_util.c tests/tap.h
 tests_unit_util_LDADD = $(UNIT_LDADD)
@@ -134,7 +142,8 @@ tests_ref_table2_LDADD = $(LAPACK_LIBS) -lm
 SHELL_TESTS = \
 	tests/batch.test \
 	tests/docs.test \
-	tests/commands.test
+	tests/commands.test \
+	tests/diagnose.test
 TESTS = $(UNIT_TESTS) $(SHELL_TESTS)
 EXTRA_DIST += tests/setup $(SHELL_TESTS)
 

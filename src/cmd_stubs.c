@@ -4,5 +4,4 @@
 #include "cmd.h"
 
 const cmd cmd_table_plot[] = { { NULL } };
-const cmd cmd_table_diag[] = { { NULL } };
 const cmd cmd_table_tui[] = { { NULL } };

@@ -1,0 +1,566 @@
+/* cmd_diag.c - diagnose, extend, compare: what the fit gets wrong, and
+ * which extended model explains the data better. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cmd.h"
+#include "diagnose.h"
+#include "fit.h"
+#include "objective.h"
+#include "util.h"
+
+/* Keeps a copy of m in the session under name; returns its index or
+ * reports the error and returns -1. */
+static int
+keep_model(session *s, const model *m, const char *name)
+{
+	model *c = malloc(sizeof *c);
+	int i;
+
+	if (c == NULL)
+		return cmd_error(s, "out of memory"), -1;
+	memcpy(c, m, sizeof *c);
+	snprintf(c->name, sizeof c->name, "%s", name);
+	i = session_put_model(s, c);
+	free(c);
+	if (i < 0)
+		cmd_error(s, "too many models in the session (%d)",
+		    SESSION_MAX_MODELS);
+	return i;
+}
+
+/* diagnose ------------------------------------------------------------ */
+
+static int
+on_diag_progress(const char *stage, int done, int total, void *ctx)
+{
+	session *s = ctx;
+
+	if (!s->quiet)
+		fprintf(stderr, "%s: diagnose: %s (%d)\n", s->interactive ?
+		    "biodyn" : s->script, stage, total);
+	return session_interrupted;
+}
+
+static void
+print_residuals(const diag_report *r)
+{
+	int ch, i;
+
+	printf("residuals of the model as given (z = residual / noise):\n");
+	printf("  %-7s %-9s %8s %7s %7s %7s %s\n", "channel", "noise",
+	    "level", "chi2/n", "runs_p", "acf1", "verdict");
+	for (ch = 0; ch < CH_COUNT; ch++) {
+		const residual_report *p = &r->ch[ch].rep;
+		char lvl[32];
+
+		if (!r->ch[ch].have)
+			continue;
+		if (p->noise == RESIDUAL_NOISE_SD)
+			snprintf(lvl, sizeof lvl, "given");
+		else if (p->noise == RESIDUAL_NOISE_RELATIVE)
+			snprintf(lvl, sizeof lvl, "%.3g%%", 100 * p->noise_c);
+		else
+			snprintf(lvl, sizeof lvl, "%.3g", p->noise_c);
+		printf("  %-7s %-9s %8s %7.3g %7.2g %7.2f %s\n",
+		    channel_name(ch), residual_noise_name(p->noise), lvl,
+		    p->chi2_n, p->runs_p, p->acf1,
+		    p->structured ? "structured" : "random");
+		for (i = 0; i < p->nfeature; i++)
+			printf("    %s at %.3g Hz, width %.3g Hz%s, %+.1f noise "
+			    "units\n", p->feature[i].sign > 0 ? "peak" : "dip",
+			    p->feature[i].f_hz, p->feature[i].width_hz,
+			    p->feature[i].open ? "+" : "", p->feature[i].size);
+		if (fabs(p->t_z_logf) > 3.0)
+			printf("    trend: %+.2g noise units per neper of f "
+			    "(t = %.1f)\n", p->slope_z_logf, p->t_z_logf);
+		if (r->ch[ch].have_lowfreq) {
+			const residual_lowfreq *lf = &r->ch[ch].lf;
+
+			if (ch < CH_APMS_X)
+				printf("    low frequency: %.4g below %.3g Hz, "
+				    "expected 1 (%+.1f noise units)%s\n",
+				    lf->mean, lf->f_hi, lf->dev, lf->flag ?
+				    "  FLAG" : "");
+			else
+				printf("    low frequency: seat carries %.4g kg "
+				    "below %.3g Hz, model total %.4g kg%s\n",
+				    lf->supported_mass, lf->f_hi, lf->expected,
+				    lf->flag ? "  FLAG: more than the model's "
+				    "mass" : "");
+		}
+	}
+}
+
+static void
+print_checks(const diag_report *r, const model *m)
+{
+	char nm[64];
+	int i;
+
+	printf("physical checks:\n");
+	if (r->have_poles)
+		printf("  poles: %s (%d unstable), %s\n", r->poles.stable ?
+		    "stable" : "UNSTABLE", r->poles.nunstable,
+		    r->poles.passive ? "passive" : "not passive");
+	printf("  total mass %.4g kg\n", r->total_mass);
+	for (i = 0; i < r->nbound; i++)
+		printf("  %s at its %s bound\n", model_param_name(m,
+		    r->bound_par[i], nm, sizeof nm), r->bound_hi[i] ?
+		    "upper" : "lower");
+	if (r->nnull > 0) {
+		printf("  %d unidentifiable directions, led by", r->nnull);
+		for (i = 0; i < r->nnull && i < 3; i++)
+			printf(" %s", r->null_main[i]);
+		printf("\n");
+	} else if (r->nnull == 0)
+		printf("  every free parameter is identifiable\n");
+}
+
+static void
+print_candidates(const diag_report *r)
+{
+	int i, j, ch;
+
+	printf("base refitted in noise units: chi2 %.4g over %d values, "
+	    "k %d, AICc %.2f, BIC %.2f, held-out chi2 %.4g\n", r->base.rss,
+	    r->base.n, r->base.k, r->base.aicc, r->base.bic, r->base.cv_err);
+	printf("%-28s %5s %9s %9s %8s  %s\n", "candidate", "k+", "dAICc",
+	    "dBIC", "cv_gain", "dchi2 per channel");
+	for (i = 0; i < r->ncand; i++) {
+		const diag_candidate *c = &r->cand[i];
+
+		if (c->skip[0] != '\0' || !c->fit.ok) {
+			printf("%-28s skipped: %s\n", c->label, c->skip[0] ?
+			    c->skip : "the refit failed");
+			continue;
+		}
+		printf("%-28s %5d %9.2f %9.2f %8.3f ", c->label,
+		    c->fit.k - r->base.k, c->daicc, c->dbic, c->cv_gain);
+		for (ch = 0; ch < CH_COUNT; ch++)
+			if (r->ch[ch].have)
+				printf(" %s %+.3g", channel_name(ch),
+				    c->dchi2[ch]);
+		printf("%s\n", c->significant ? "  *" : "");
+		printf("    ");
+		if (c->kind == EXT_MISSING_SEGMENT)
+			printf("main resonance %.3g Hz along %c, mass %.3g kg; ",
+			    c->freq_hz, axis_letter[c->axis], c->mass_kg);
+		if (c->kind == EXT_MASS_MISMATCH)
+			printf("total mass %.4g kg; ", c->mass_kg);
+		if (c->kind == EXT_SENSOR_RESONANCE)
+			printf("resonance %.3g Hz on %s; ", c->freq_hz,
+			    channel_name(c->channel));
+		for (j = 0; j < c->npar; j++)
+			printf("%s%s=%.4g", j ? " " : "", c->parname[j],
+			    c->parval[j]);
+		printf("  (%d starts)\n", c->starts);
+	}
+}
+
+static void
+print_verdict(const diag_report *r, const model *base)
+{
+	const diag_candidate *c;
+
+	if (r->verdict < 0) {
+		double best = 0.0, cvg = 0.0;
+		int i;
+
+		for (i = 0; i < r->ncand; i++)
+			if (r->cand[i].fit.ok && r->cand[i].daicc < best) {
+				best = r->cand[i].daicc;
+				cvg = r->cand[i].cv_gain;
+			}
+		printf("no candidate improves the fit clearly\n");
+		printf("verdict: none delta_aicc=%.2f cv_gain=%.3f\n", best, cvg);
+		return;
+	}
+	c = &r->cand[r->verdict];
+	if (r->tie >= 0)
+		printf("%s and %s explain the data about equally well "
+		    "(dAICc %.2f and %.2f)\n", c->label, r->cand[r->tie].label,
+		    c->daicc, r->cand[r->tie].daicc);
+	if (r->where >= 0)
+		printf("the location is uncertain: attached to %s fits about "
+		    "as well (dAICc %.2f)\n", model_node_name(base,
+		    r->cand[r->where].attach), r->cand[r->where].daicc);
+	printf("verdict: %s delta_aicc=%.2f delta_bic=%.2f cv_gain=%.3f",
+	    extend_kind_name(c->kind), c->daicc, c->dbic, c->cv_gain);
+	switch (c->kind) {
+	case EXT_MISSING_SEGMENT:
+		printf(" attach=%s freq_hz=%.3g axis=%c mass_kg=%.3g",
+		    model_node_name(base, c->attach), c->freq_hz,
+		    axis_letter[c->axis], c->mass_kg);
+		break;
+	case EXT_MASS_MISMATCH:
+		printf(" mass_kg=%.4g", c->mass_kg);
+		break;
+	case EXT_SENSOR_RESONANCE:
+		printf(" channel=%s freq_hz=%.3g", channel_name(c->channel),
+		    c->freq_hz);
+		break;
+	}
+	if (r->tie >= 0)
+		printf(" also=%s", extend_kind_name(r->cand[r->tie].kind));
+	printf("\n");
+}
+
+enum { D_KINDS, D_ITER, D_START, D_BLOCKS, D_AICC, D_BIC, D_CV, D_THREADS,
+	D_N };
+static const char *const diag_keys[] = {
+	"kinds", "max_iter", "start_iter", "blocks", "aicc", "bic", "cv",
+	"threads", NULL
+};
+
+static int
+parse_kinds(session *s, const char *v, unsigned *kinds)
+{
+	char *buf = strdup(v), *w, *save = NULL;
+
+	if (buf == NULL)
+		return cmd_error(s, "out of memory");
+	*kinds = 0;
+	for (w = strtok_r(buf, ",", &save); w; w = strtok_r(NULL, ",", &save)) {
+		int k = extend_kind_find(w);
+
+		if (k < 0) {
+			cmd_error(s, "kinds: unknown cause '%s'", w);
+			free(buf);
+			return CMD_FAIL;
+		}
+		*kinds |= 1u << k;
+	}
+	free(buf);
+	return CMD_OK;
+}
+
+static int
+diag_number(session *s, const char *key, const char *v, double lo,
+    double hi, double *out)
+{
+	if (util_parse_double(v, out) != BD_OK || *out < lo || *out > hi)
+		return cmd_error(s, "%s=%s: expected a number in [%g, %g]", key,
+		    v, lo, hi);
+	return CMD_OK;
+}
+
+static int
+parse_diag_options(session *s, int argc, char **argv, diag_options *o)
+{
+	const char *v[D_N] = { NULL };
+	double d;
+
+	*o = diag_default_options();
+	o->constraint = s->constraint;
+	o->threads = s->threads;
+	if (cmd_parse_options(s, argc, argv, 1, diag_keys, v) != CMD_OK)
+		return CMD_FAIL;
+	if (v[D_KINDS] && parse_kinds(s, v[D_KINDS], &o->kinds) != CMD_OK)
+		return CMD_FAIL;
+	if (v[D_ITER]) {
+		if (diag_number(s, "max_iter", v[D_ITER], 1, 1e6, &d))
+			return CMD_FAIL;
+		o->max_iter = (int)d;
+	}
+	if (v[D_START]) {
+		if (diag_number(s, "start_iter", v[D_START], 1, 1e6, &d))
+			return CMD_FAIL;
+		o->start_iter = (int)d;
+	}
+	if (v[D_BLOCKS]) {
+		if (diag_number(s, "blocks", v[D_BLOCKS], 2, 50, &d))
+			return CMD_FAIL;
+		o->nblocks = (int)d;
+	}
+	if (v[D_AICC] && diag_number(s, "aicc", v[D_AICC], -1e6, 0,
+	    &o->aicc_max))
+		return CMD_FAIL;
+	if (v[D_BIC] && diag_number(s, "bic", v[D_BIC], -1e6, 0, &o->bic_max))
+		return CMD_FAIL;
+	if (v[D_CV] && diag_number(s, "cv", v[D_CV], -1, 1, &o->cv_min))
+		return CMD_FAIL;
+	if (v[D_THREADS]) {
+		if (diag_number(s, "threads", v[D_THREADS], 0, 256, &d))
+			return CMD_FAIL;
+		o->threads = (int)d;
+	}
+	return CMD_OK;
+}
+
+static int
+cmd_diagnose(session *s, int argc, char **argv)
+{
+	const model *m = S_MODEL(s);
+	diag_options o;
+	diag_report *r;
+	bd_error err;
+	char name[MODEL_NAME_MAX];
+	int rc;
+
+	if (s->data == NULL)
+		return cmd_error(s, "no data loaded (use 'load data FILE')");
+	if (parse_diag_options(s, argc, argv, &o) != CMD_OK)
+		return CMD_FAIL;
+	r = calloc(1, sizeof *r);
+	if (r == NULL)
+		return cmd_error(s, "out of memory");
+	rc = diag_run(m, s->data, &o, on_diag_progress, s, &session_interrupted,
+	    r, &err);
+	if (rc != BD_OK && rc != BD_ERR_INTERRUPTED) {
+		free(r);
+		return cmd_error(s, "%s", err.msg);
+	}
+	print_residuals(r);
+	print_checks(r, m);
+	print_candidates(r);
+	if (rc == BD_ERR_INTERRUPTED)
+		cmd_warn(s, "interrupted: the comparison is incomplete");
+	if (r->verdict >= 0) {
+		const diag_candidate *c = &r->cand[r->verdict];
+
+		diag_model_name(m->name, c->kind, name, sizeof name);
+		if (keep_model(s, c->m, name) >= 0)
+			printf("kept the extended model as %s (see 'models', "
+			    "'use %s', 'compare')\n", name, name);
+	}
+	printf("diagnose took %.1f s\n", r->time_s);
+	print_verdict(r, r->base_model);
+	diag_report_free(r);
+	free(r);
+	return rc == BD_OK ? CMD_OK : CMD_FAIL;
+}
+
+/* extend -------------------------------------------------------------- */
+
+static int
+parse_conns(session *s, const model *m, int argc, char **argv, int first,
+    int *conns)
+{
+	int i;
+	long v;
+
+	for (i = first; i < argc; i++) {
+		if (util_parse_long(argv[i], 1, m->nconn, &v) != BD_OK) {
+			cmd_error(s, "%s: expected a connection number 1..%d",
+			    argv[i], m->nconn);
+			return -1;
+		}
+		conns[i - first] = (int)v - 1;
+	}
+	return argc - first;
+}
+
+static int
+ext_number(session *s, const char *what, const char *v, double *out)
+{
+	if (util_parse_double(v, out) != BD_OK)
+		return cmd_error(s, "%s: '%s' is not a number", what, v);
+	return CMD_OK;
+}
+
+/* Applies extension kind with its arguments argv[2..] to m. */
+static int
+apply_extension(session *s, model *m, int kind, int argc, char **argv,
+    extend_result *er, bd_error *err)
+{
+	int conns[MODEL_MAX_CONN], n;
+	double a, b, c = 0.2;
+
+	switch (kind) {
+	case EXT_MISSING_SEGMENT: {
+		int att;
+
+		if (argc < 5 || argc > 6)
+			return cmd_usage(s, cmd_find("extend"));
+		att = model_find_node(m, argv[2]);
+		if (att == -100)
+			return cmd_error(s, "no segment '%s'", argv[2]);
+		if (ext_number(s, "MASS", argv[3], &a) ||
+		    ext_number(s, "F_HZ", argv[4], &b) ||
+		    (argc == 6 && ext_number(s, "ZETA", argv[5], &c)))
+			return CMD_FAIL;
+		n = extend_segment(m, att, a, extend_segment_k(b, a),
+		    extend_segment_c(c, extend_segment_k(b, a), a), NULL, er,
+		    err);
+		break;
+	}
+	case EXT_MASS_MISMATCH:
+		if (argc > 3)
+			return cmd_usage(s, cmd_find("extend"));
+		if (argc == 3) {
+			if (ext_number(s, "FACTOR", argv[2], &a))
+				return CMD_FAIL;
+			n = extend_mass_scale(m, a, er, err);
+		} else
+			n = extend_free_masses(m, er, err);
+		break;
+	case EXT_SENSOR_RESONANCE: {
+		int ch;
+
+		if (argc < 4 || argc > 5)
+			return cmd_usage(s, cmd_find("extend"));
+		ch = channel_find(argv[2]);
+		if (ch < 0)
+			return cmd_error(s, "no channel '%s'", argv[2]);
+		c = 0.1;
+		if (ext_number(s, "F_HZ", argv[3], &a) ||
+		    (argc == 5 && ext_number(s, "ZETA", argv[4], &c)))
+			return CMD_FAIL;
+		n = extend_sensor(m, ch, a, c, er, err);
+		break;
+	}
+	case EXT_HYSTERETIC_DAMPING:
+	case EXT_AXIS_COUPLING:
+		n = parse_conns(s, m, argc, argv, 2, conns);
+		if (n < 0)
+			return CMD_FAIL;
+		n = kind == EXT_AXIS_COUPLING ? extend_coupling(m,
+		    n ? conns : NULL, n, er, err) : extend_hysteretic(m,
+		    n ? conns : NULL, n, 0.1, er, err);
+		break;
+	case EXT_SEAT_CUSHION:
+		if (argc != 4)
+			return cmd_usage(s, cmd_find("extend"));
+		if (ext_number(s, "K", argv[2], &a) ||
+		    ext_number(s, "C", argv[3], &b))
+			return CMD_FAIL;
+		n = extend_cushion(m, a, b, er, err);
+		break;
+	default:
+		return cmd_usage(s, cmd_find("extend"));
+	}
+	if (n != BD_OK)
+		return cmd_error(s, "extend %s: %s", argv[1], err->msg);
+	return CMD_OK;
+}
+
+static int
+cmd_extend(session *s, int argc, char **argv)
+{
+	model *m;
+	extend_result er;
+	bd_error err;
+	char name[MODEL_NAME_MAX], pn[64];
+	int kind, i;
+
+	if (argc < 2)
+		return cmd_usage(s, cmd_find("extend"));
+	kind = extend_kind_find(argv[1]);
+	if (kind < 0)
+		return cmd_error(s, "unknown extension '%s' (missing-segment, "
+		    "mass-mismatch, sensor-resonance, hysteretic-damping, "
+		    "seat-cushion, axis-coupling)", argv[1]);
+	m = malloc(sizeof *m);
+	if (m == NULL)
+		return cmd_error(s, "out of memory");
+	memcpy(m, S_MODEL(s), sizeof *m);
+	if (apply_extension(s, m, kind, argc, argv, &er, &err) != CMD_OK) {
+		free(m);
+		return CMD_FAIL;
+	}
+	diag_model_name(S_MODEL(s)->name, kind, name, sizeof name);
+	i = keep_model(s, m, name);
+	if (i >= 0) {
+		s->cur = i;
+		printf("model %s: %s; total mass %.4g kg; new or thawed:",
+		    name, extend_describe(kind), er.total_mass);
+		for (i = 0; i < er.npar; i++)
+			printf(" %s", model_param_name(m, er.par[i], pn,
+			    sizeof pn));
+		printf("\n");
+	}
+	free(m);
+	return i >= 0 ? CMD_OK : CMD_FAIL;
+}
+
+/* compare ------------------------------------------------------------- */
+
+static int
+compare_one(session *s, const model *m)
+{
+	response_ws *ws = response_alloc(m, s->data->n);
+	objective_result r;
+	int ch, n = 0, k = 1, i;
+
+	if (ws == NULL)
+		return cmd_error(s, "out of memory");
+	if (objective_eval(m, NULL, s->data, s->jstar, &r, ws) != BD_OK) {
+		response_free(ws);
+		printf("%-28s cannot be evaluated (singular)\n", m->name);
+		return CMD_OK;
+	}
+	response_free(ws);
+	for (ch = 0; ch < CH_COUNT; ch++)
+		n += table_count(s->data, ch);
+	for (i = 0; i < m->np; i++)
+		k += !m->par[i].frozen;
+	printf("%-24s", m->name);
+	for (ch = 0; ch < CH_COUNT; ch++)
+		if (r.have[ch])
+			printf(" %10.4g", r.J[ch]);
+	printf(" %10.4g %10.2f %10.2f %5d\n", r.total,
+	    residual_aicc(r.total, n, k), residual_bic(r.total, n, k), k - 1);
+	return CMD_OK;
+}
+
+static int
+cmd_compare(session *s, int argc, char **argv)
+{
+	int i, ch;
+
+	if (s->data == NULL)
+		return cmd_error(s, "no data loaded (use 'load data FILE')");
+	for (i = 1; i < argc; i++)
+		if (session_find_model(s, argv[i]) < 0)
+			return cmd_error(s, "no model '%s' (see 'models')",
+			    argv[i]);
+	printf("%-24s", "model");
+	for (ch = 0; ch < CH_COUNT; ch++)
+		if (table_count(s->data, ch) > 0)
+			printf(" %10s", channel_name(ch));
+	printf(" %10s %10s %10s %5s\n", "RSS", "AICc", "BIC", "free");
+	if (argc == 1)
+		for (i = 0; i < s->nmodels; i++)
+			compare_one(s, s->models[i]);
+	for (i = 1; i < argc; i++)
+		compare_one(s, s->models[session_find_model(s, argv[i])]);
+	return CMD_OK;
+}
+
+static const char *const extend_words[] = {
+	"missing-segment", "mass-mismatch", "sensor-resonance",
+	"hysteretic-damping", "seat-cushion", "axis-coupling", NULL
+};
+
+const cmd cmd_table_diag[] = {
+	{ "diagnose", "diagnose [kinds=K,K...] [max_iter=N] [start_iter=N] "
+	  "[blocks=N] [aicc=D] [bic=D] [cv=G] [threads=N]",
+	  "what the fit gets wrong, and which extension explains it",
+	  "Analyses the residuals of the current model per channel, checks\n"
+	  "poles, passivity, bounds and identifiability, then refits each\n"
+	  "candidate extension (warm-started, several starts) and the base\n"
+	  "in noise units.  A cause is named only when dAICc < aicc (-10),\n"
+	  "dBIC < bic (-10) and the gain on held-out frequency blocks\n"
+	  "exceeds cv (0.05).  The chosen model is kept as BASE+CAUSE.\n"
+	  "Last line: verdict: CAUSE delta_aicc=D cv_gain=G ...",
+	  cmd_diagnose, NULL },
+	{ "extend", "extend KIND [ARGS...]",
+	  "extend the current model into a new model BASE+KIND",
+	  "extend missing-segment ATTACH MASS F_HZ [ZETA]\n"
+	  "extend mass-mismatch [FACTOR]   (no FACTOR: free the masses)\n"
+	  "extend sensor-resonance CHANNEL F_HZ [ZETA]\n"
+	  "extend hysteretic-damping [CONN...]\n"
+	  "extend seat-cushion K C\n"
+	  "extend axis-coupling [CONN...]\n"
+	  "The new model becomes current.",
+	  cmd_extend, extend_words },
+	{ "compare", "compare [MODEL...]",
+	  "J per channel, RSS, AICc, BIC and free parameters of models",
+	  "Without names, every model of the session.  RSS is the plain sum\n"
+	  "of J_i (eqs. 16-21); AICc and BIC use k = free + 1.",
+	  cmd_compare, NULL },
+	{ NULL }
+};

@@ -1,0 +1,136 @@
+/* diagnose.h - what a fitted model gets wrong, and which extension fixes it.
+ *
+ * diagnose_run takes a model fitted to a table and does three things:
+ *
+ * 1. Residual analysis per channel (residual.h): noise level, randomness,
+ *    peaks and dips, trends, low-frequency asymptotes; and physical checks
+ *    of the model (poles, passivity, parameters at bounds, unidentifiable
+ *    directions).
+ * 2. For each candidate cause (extend.h) it builds the extended model and
+ *    refits it, warm-started from the base, from several starts for the new
+ *    parameters (a grid guided by the residual features).  The base is
+ *    refitted the same way, so that both are compared on equal terms.
+ * 3. It compares each candidate with the base by delta AICc and delta BIC
+ *    (k = free variables + 1, n = measured values, residuals in noise
+ *    units) and by cross-validation on held-out frequency blocks, and
+ *    names a cause only when all three agree clearly.
+ *
+ * All fits minimise the squared residuals in noise units: the measured sd
+ * where the table has it, else the noise residual_analyse estimates from
+ * the starting residuals.  The numerical core never prints; the report is
+ * a struct and progress goes through a callback. */
+#ifndef BIODYN_DIAGNOSE_H
+#define BIODYN_DIAGNOSE_H
+
+#include <signal.h>
+
+#include "extend.h"
+#include "model.h"
+#include "poles.h"
+#include "residual.h"
+#include "table.h"
+
+#define DIAG_MAX_CAND 16	/* candidates kept in a report */
+#define DIAG_MAX_EXTPAR 24	/* extension parameters listed per candidate */
+#define DIAG_MAX_BOUND 16	/* parameters at bounds listed */
+
+typedef struct diag_options {
+	unsigned kinds;		/* bit (1u << kind) for each cause tried */
+	int constraint;		/* enum fit_constraint of the refits */
+	int max_iter;		/* Ceres iterations of a full refit: 300 */
+	int start_iter;		/* iterations of a start's refit: 60 */
+	int nblocks;		/* cross-validation blocks: 5 */
+	double aicc_max;	/* significant: delta AICc below this: -10 */
+	double bic_max;		/* ... and delta BIC below this: -10 */
+	double cv_min;		/* ... and cv gain above this: 0.05 */
+	double tie_aicc;	/* two candidates within this AICc: 4 */
+	int threads;		/* OpenMP threads, 0 = default */
+} diag_options;
+
+diag_options diag_default_options(void);
+
+/* Progress: stage name, work done and planned.  Returns non-zero to stop. */
+typedef int (*diag_progress_fn)(const char *stage, int done, int total,
+    void *ctx);
+
+typedef struct diag_channel {
+	int have;
+	residual_report rep;	/* of the model as given */
+	int have_lowfreq;
+	residual_lowfreq lf;
+} diag_channel;
+
+/* One fitted model, base or extended. */
+typedef struct diag_fit {
+	int ok;			/* the fit ran */
+	int k;			/* free variables + 1 */
+	int n;			/* measured values */
+	double rss;		/* sum of squared residuals in noise units */
+	double chi2[CH_COUNT];	/* the same per channel */
+	double aicc, bic;
+	double cv_err;		/* held-out squared error, summed */
+} diag_fit;
+
+typedef struct diag_candidate {
+	int kind;		/* enum extend_kind */
+	char label[64];		/* e.g. "missing-segment@pelvis" */
+	char skip[128];		/* why it was not tried, or "" */
+	diag_fit fit;
+	double daicc, dbic;	/* candidate minus base */
+	double dchi2[CH_COUNT];	/* per channel, candidate minus base */
+	double cv_gain;		/* 1 - cv_err / base cv_err; > 0 is better */
+	int significant;
+	int starts;		/* starts tried */
+	int start;		/* internal: the start it grew from */
+	/* what the extension found */
+	int attach;		/* missing-segment: segment index or base node */
+	int axis;		/* its main axis (AX_*), -1 if none */
+	double freq_hz;		/* its resonance on that axis, or the sensor's */
+	double mass_kg;		/* mass-mismatch: total mass; segment: its mass */
+	int channel;		/* sensor-resonance: the channel, else -1 */
+	int npar;
+	char parname[DIAG_MAX_EXTPAR][48];
+	double parval[DIAG_MAX_EXTPAR];
+	model *m;		/* the fitted extended model (owned) */
+} diag_candidate;
+
+typedef struct diag_report {
+	int nres;		/* measured values used */
+	diag_channel ch[CH_COUNT];
+	/* physical checks of the model as given */
+	int have_poles;
+	poles_report poles;
+	int nbound;		/* free parameters at a bound */
+	int bound_par[DIAG_MAX_BOUND];
+	int bound_hi[DIAG_MAX_BOUND];	/* 1 at the upper bound */
+	int nnull;		/* unidentifiable directions (-1 unknown) */
+	char null_main[3][64];	/* largest component of the first ones */
+	double total_mass;	/* of the model, kg */
+	/* the comparison */
+	diag_fit base;
+	model *base_model;	/* the base refitted (owned) */
+	int ncand;
+	diag_candidate cand[DIAG_MAX_CAND];
+	int verdict;		/* index into cand, or -1 for none */
+	int tie;		/* a significant candidate of another kind
+				 * this close, or -1 */
+	int where;		/* missing-segment: another attachment point
+				 * within tie_aicc, or -1 */
+	double time_s;
+} diag_report;
+
+/* Diagnoses m against t.  m should be fitted already; it is not changed.
+ * o may be NULL for the defaults; cb may be NULL; stop may be NULL.  On
+ * success (and on BD_ERR_INTERRUPTED, with what was done) rep owns the
+ * fitted models: release with diag_report_free.  Returns BD_OK,
+ * BD_ERR_NODATA, BD_ERR_INTERRUPTED, BD_ERR_NOMEM or the status of a
+ * failing step with err filled; on error rep holds nothing to free. */
+int diag_run(const model *m, const table *t, const diag_options *o,
+    diag_progress_fn cb, void *ctx, volatile sig_atomic_t *stop,
+    diag_report *rep, bd_error *err);
+void diag_report_free(diag_report *rep);
+
+/* The name under which a candidate's model is kept: "BASE+KIND". */
+void diag_model_name(const char *base, int kind, char *buf, size_t size);
+
+#endif
