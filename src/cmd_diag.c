@@ -544,7 +544,7 @@ const cmd cmd_table_diag[] = {
 	  "candidate extension (warm-started, several starts) and the base\n"
 	  "in noise units.  A cause is named only when dAICc < aicc (-10),\n"
 	  "dBIC < bic (-10) and the gain on held-out frequency blocks\n"
-	  "exceeds cv (0.05).  The chosen model is kept as BASE+CAUSE.\n"
+	  "exceeds cv (0.1).  The chosen model is kept as BASE+CAUSE.\n"
 	  "Last line: verdict: CAUSE delta_aicc=D cv_gain=G ...",
 	  cmd_diagnose, NULL },
 	{ "extend", "extend KIND [ARGS...]",

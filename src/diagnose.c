@@ -30,7 +30,7 @@ diag_default_options(void)
 	o.nblocks = 5;
 	o.aicc_max = -10.0;
 	o.bic_max = -10.0;
-	o.cv_min = 0.05;
+	o.cv_min = 0.1;
 	o.tie_aicc = 4.0;
 	o.threads = 0;
 	return o;

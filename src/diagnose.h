@@ -42,7 +42,7 @@ typedef struct diag_options {
 	int nblocks;		/* cross-validation blocks: 5 */
 	double aicc_max;	/* significant: delta AICc below this: -10 */
 	double bic_max;		/* ... and delta BIC below this: -10 */
-	double cv_min;		/* ... and cv gain above this: 0.05 */
+	double cv_min;		/* ... and cv gain above this: 0.1 */
 	double tie_aicc;	/* two candidates within this AICc: 4 */
 	int threads;		/* OpenMP threads, 0 = default */
 } diag_options;

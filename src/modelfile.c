@@ -278,13 +278,29 @@ modelfile_read(model *m, const char *path, bd_error *err)
 	return st == 0 ? BD_OK : st;
 }
 
+/* Writes the segment line of node (a segment index) unless done. */
+static void
+write_segment(const model *m, int node, unsigned char *done, FILE *fp)
+{
+	char a[32];
+
+	if (node < 0 || done[node])
+		return;
+	done[node] = 1;
+	fprintf(fp, "segment %s %s\n", m->seg[node].name,
+	    util_format_exact(a, sizeof a, m->par[m->seg[node].mass].value));
+}
+
 /* The topology is written in parameter order (each segment, connection,
  * loss factor and sensor where its first parameter stands), so that
- * reading the file back builds the parameters in the same order. */
+ * reading the file back builds the parameters in the same order.  A
+ * segment added after a connection that now reaches it (a seat cushion)
+ * is written just before that connection instead. */
 int
 modelfile_write(const model *m, const char *path, bd_error *err)
 {
 	atomic_file af;
+	unsigned char done[MODEL_MAX_SEG] = { 0 };
 	char a[32], b[32];
 	int i, st;
 
@@ -296,14 +312,14 @@ modelfile_write(const model *m, const char *path, bd_error *err)
 		const model_conn *c = &m->conn[p->owner];
 
 		if (p->kind == PAR_MASS)
-			fprintf(af.fp, "segment %s %s\n",
-			    m->seg[p->owner].name,
-			    util_format_exact(a, sizeof a, p->value));
-		else if (p->kind == PAR_K && i == c->k)
+			write_segment(m, p->owner, done, af.fp);
+		else if (p->kind == PAR_K && i == c->k) {
+			write_segment(m, c->from, done, af.fp);
+			write_segment(m, c->to, done, af.fp);
 			fprintf(af.fp, "connection %s %s\t# %d\n",
 			    model_node_name(m, c->from),
 			    model_node_name(m, c->to), p->owner + 1);
-		else if (p->kind == PAR_ETA)
+		} else if (p->kind == PAR_ETA)
 			fprintf(af.fp, "loss %d\n", p->owner + 1);
 		else if (p->kind == PAR_SENSOR_F)
 			fprintf(af.fp, "sensor %s %s %s\n",

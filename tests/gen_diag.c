@@ -6,7 +6,7 @@
  * (none, segment, mass, sensor, hysteretic, cushion) with the extend_*
  * functions, evaluates all six channels at 40 frequencies from 0.5 to 20
  * Hz, multiplies each value by 1 + 0.03 N(0, 1) (seeded) and writes
- * DIR/data.txt.  With "full" the base also has small off-diagonal
+ * DIR/data.txt, and the true model to DIR/truth.model.  With "full" the base also has small off-diagonal
  * entries.  Prints the largest effect on any channel in noise units. */
 #include <math.h>
 #include <stdint.h>
@@ -100,7 +100,7 @@ main(int argc, char **argv)
 	else if (strcmp(argv[2], "sensor") == 0)
 		rc = extend_sensor(&m, CH_STHT_Z, 14.0, 0.15, &er, &err);
 	else if (strcmp(argv[2], "hysteretic") == 0)
-		rc = extend_hysteretic(&m, NULL, 0, 0.4, &er, &err);
+		rc = extend_hysteretic(&m, NULL, 0, 0.25, &er, &err);
 	else if (strcmp(argv[2], "cushion") == 0) {
 		double kc = extend_segment_k(8.0, model_total_mass(&m, NULL));
 
@@ -135,6 +135,11 @@ main(int argc, char **argv)
 			if (e > big)
 				big = e;
 		}
+	}
+	snprintf(path, sizeof path, "%s/truth.model", argv[1]);
+	if (modelfile_write(&m, path, &err) != BD_OK) {
+		fprintf(stderr, "%s\n", err.msg);
+		return 1;
 	}
 	snprintf(path, sizeof path, "%s/data.txt", argv[1]);
 	if (table_write(path, t, &err) != BD_OK) {
