@@ -438,6 +438,13 @@ make_starts(const model *base, const table *t, const diag_report *rep,
 		if (masses_free(base))
 			snprintf(skip[EXT_MASS_MISMATCH], 128, "the base fits "
 			    "its masses already");
+		else if (!rep->ch[CH_APMS_X].have && !rep->ch[CH_APMS_Y].have &&
+		    !rep->ch[CH_APMS_Z].have)
+			/* STHT does not change when M, K and C scale
+			 * together, so without APMS a mass scale only
+			 * stands in for unconverged stiffnesses. */
+			snprintf(skip[EXT_MASS_MISMATCH], 128, "STHT alone "
+			    "cannot see a total-mass scale (no APMS data)");
 		else
 			for (i = 0; i < NMASS_GRID && rc == BD_OK; i++) {
 				start s = start_of(EXT_MASS_MISMATCH);
