@@ -55,6 +55,13 @@ pkgdata_DATA = \
 	share/params/table2.txt
 nobase_dist_pkgdata_DATA =
 EXTRA_DIST = $(pkgdata_DATA) share/examples README.md .ci/run
+EXTRA_DIST += \
+	bench/diagnose.sh \
+	docs/diagnose-table1.bd \
+	docs/diagnose-table1.gp \
+	docs/diagnose-table1-base.txt \
+	docs/diagnose-table1-ext.txt \
+	docs/diagnose-table1.png
 
 man_MANS = man/biodyn.1
 EXTRA_DIST += $(man_MANS)
@@ -155,5 +162,7 @@ nodist_EXTRA_bench_bench_model_SOURCES = dummy.cxx
 CLEANFILES = $(EXTRA_PROGRAMS)
 
 .PHONY: bench
-bench: bench/bench_model$(EXEEXT) biodyn$(EXEEXT)
+bench: bench/bench_model$(EXEEXT) biodyn$(EXEEXT) tests/gen_diag$(EXEEXT)
 	./bench/bench_model$(EXEEXT) $(top_srcdir)/share
+	$(SHELL) $(top_srcdir)/bench/diagnose.sh ./biodyn$(EXEEXT) \
+		./tests/gen_diag$(EXEEXT)
