@@ -60,7 +60,6 @@ EXTRA_DIST += \
 	docs/diagnose-table1.bd \
 	docs/diagnose-table1.gp \
 	docs/diagnose-table1-base.txt \
-	docs/diagnose-table1-ext.txt \
 	docs/diagnose-table1.png
 
 man_MANS = man/biodyn.1

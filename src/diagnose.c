@@ -304,6 +304,9 @@ done:
 typedef struct start {
 	int kind;
 	int attach, axis, channel, conn;
+	int given;		/* built on the model as given, not the base
+				 * refitted: the refit may have bent the base
+				 * around the very effect sought */
 	double f_hz, x;		/* frequency; eta, zeta, factor or sign */
 	double chi2;		/* after the start's refit */
 	model *m;		/* the extended model after that refit */
@@ -347,23 +350,59 @@ start_of(int kind)
 	return s;
 }
 
+/* Feature frequencies per channel that guide the starts: the two largest
+ * of the model as given and of the base refitted. */
+#define FEAT_MAX 4
+typedef struct features {
+	int n[CH_COUNT];
+	double f[CH_COUNT][FEAT_MAX];
+} features;
+
+static void
+add_features(features *ft, int ch, const residual_report *r)
+{
+	int i;
+
+	for (i = 0; i < r->nfeature && i < 2 && ft->n[ch] < FEAT_MAX; i++)
+		ft->f[ch][ft->n[ch]++] = r->feature[i].f_hz;
+}
+
+/* Adds the features of m's residuals against wt (noise as in wt). */
+static void
+refit_features(const model *m, const table *wt, features *ft)
+{
+	response_ws *ws = response_alloc(m, wt->n);
+	double *out = malloc(sizeof *out * CH_COUNT * (size_t)wt->n);
+	residual_report r;
+	int ch;
+
+	if (ws != NULL && out != NULL &&
+	    response_eval(m, NULL, wt->freq, wt->n, out, ws) == BD_OK)
+		for (ch = 0; ch < CH_COUNT; ch++) {
+			if (wt->val[ch] == NULL || table_count(wt, ch) < 4 ||
+			    residual_analyse(wt->freq, wt->val[ch],
+			    out + ch * wt->n, wt->sd[ch], wt->n, NULL, &r,
+			    NULL) != BD_OK)
+				continue;
+			add_features(ft, ch, &r);
+			residual_report_free(&r);
+		}
+	response_free(ws);
+	free(out);
+}
+
 /* Frequencies to try on one axis: the residual features of its channels,
  * then a coarse grid over the data range. */
 static int
-axis_freqs(const diag_report *rep, const table *t, int axis, double *f,
+axis_freqs(const features *ft, const table *t, int axis, double *f,
     int max)
 {
 	static const double grid[] = { 2.0, 4.0, 7.0, 12.0 };
 	int n = 0, ch, i;
 
-	for (ch = 0; ch < CH_COUNT; ch++) {
-		const residual_report *r = &rep->ch[ch].rep;
-
-		if (!rep->ch[ch].have || (axis >= 0 && ch % 3 != axis))
-			continue;
-		for (i = 0; i < r->nfeature && i < 2 && n < max; i++)
-			f[n++] = r->feature[i].f_hz;
-	}
+	for (ch = axis; ch < CH_COUNT; ch += 3)
+		for (i = 0; i < ft->n[ch] && n < max; i++)
+			f[n++] = ft->f[ch][i];
 	for (i = 0; i < 4 && n < max; i++)
 		if (grid[i] >= t->freq[0] && grid[i] <= t->freq[t->n - 1])
 			f[n++] = grid[i];
@@ -414,7 +453,8 @@ static const double mass_grid[] = { 0.6, 0.7, 0.8, 0.9, 1.1, 1.25, 1.4,
 /* Lists the starts of every kind asked for; records skipped kinds. */
 static int
 make_starts(const model *base, const table *t, const diag_report *rep,
-    const diag_options *o, startlist *l, char skip[EXT_COUNT][128])
+    const features *ft, const diag_options *o, startlist *l,
+    char skip[EXT_COUNT][128])
 {
 	double f[16];
 	int a, i, nf, att, ch, rc = BD_OK;
@@ -424,7 +464,7 @@ make_starts(const model *base, const table *t, const diag_report *rep,
 			for (a = 0; a < AX_COUNT; a++) {
 				if (!axis_has_data(rep, a))
 					continue;
-				nf = axis_freqs(rep, t, a, f, 16);
+				nf = axis_freqs(ft, t, a, f, 16);
 				for (i = 0; i < nf && rc == BD_OK; i++) {
 					start s = start_of(EXT_MISSING_SEGMENT);
 
@@ -458,8 +498,8 @@ make_starts(const model *base, const table *t, const diag_report *rep,
 			if (!rep->ch[ch].have || base->sensor[ch].f >= 0)
 				continue;
 			nf = 0;
-			for (i = 0; i < rep->ch[ch].rep.nfeature && i < 2; i++)
-				f[nf++] = rep->ch[ch].rep.feature[i].f_hz;
+			for (i = 0; i < ft->n[ch]; i++)
+				f[nf++] = ft->f[ch][i];
 			f[nf++] = 6.0;
 			f[nf++] = 12.0;
 			f[nf++] = 20.0;
@@ -634,7 +674,7 @@ mass_factor(const startlist *l, int best)
 	for (i = 0; i < l->n; i++) {
 		if (l->s[i].kind != EXT_MASS_MISMATCH)
 			continue;
-		if (&l->s[i] == &l->s[best])
+		if (&l->s[i] == &l->s[best] || l->s[i].given != l->s[best].given)
 			continue;
 		if (l->s[i].x < l->s[best].x &&
 		    (j < 0 || l->s[i].x > l->s[j].x))
@@ -775,8 +815,9 @@ diag_run(const model *m, const table *t, const diag_options *opt,
 	diag_options o = opt ? *opt : diag_default_options();
 	char skip[EXT_COUNT][128];
 	startlist l = { 0, 0, NULL };
+	features ft;
 	table *wt = NULL;
-	int *block_of = NULL, kind, i, rc, nt, ncv;
+	int *block_of = NULL, kind, i, rc, nt, ncv, nt0;
 	double t0 = now_s(), *cv = NULL;
 	int interrupted = 0;
 
@@ -806,7 +847,11 @@ diag_run(const model *m, const table *t, const diag_options *opt,
 	/* The base, refitted in noise units like every candidate. */
 	report_progress(cb, ctx, "base", 0, 1);
 	memcpy(rep->base_model, m, sizeof *m);
-	refit(rep->base_model, wt, o.constraint, o.max_iter, stop, &rep->base);
+	/* Every candidate starts from this point and gets start_iter +
+	 * max_iter more iterations; so that it cannot win by convergence
+	 * alone, the base gets several times that. */
+	refit(rep->base_model, wt, o.constraint, 4 * (o.max_iter +
+	    o.start_iter), stop, &rep->base);
 	rep->nres = rep->base.n;
 	if (!rep->base.ok) {
 		rc = bd_fail(err, BD_ERR_SOLVER, "diagnose: the base model "
@@ -815,7 +860,18 @@ diag_run(const model *m, const table *t, const diag_options *opt,
 	}
 
 	/* Every start, refitting its new parameters alone. */
-	rc = make_starts(rep->base_model, t, rep, &o, &l, skip);
+	memset(&ft, 0, sizeof ft);
+	for (i = 0; i < CH_COUNT; i++)
+		if (rep->ch[i].have)
+			add_features(&ft, i, &rep->ch[i].rep);
+	refit_features(rep->base_model, wt, &ft);
+	rc = make_starts(rep->base_model, t, rep, &ft, &o, &l, skip);
+	for (i = 0, nt0 = l.n; i < nt0 && rc == BD_OK; i++) {
+		start s = l.s[i];
+
+		s.given = 1;
+		rc = push(&l, s);
+	}
 	if (rc != BD_OK) {
 		rc = bd_fail(err, rc, "out of memory");
 		goto fail;
@@ -825,7 +881,8 @@ diag_run(const model *m, const table *t, const diag_options *opt,
 #pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
 	for (i = 0; i < l.n; i++)
 		if (!(stop && *stop))
-			run_start(rep->base_model, wt, &o, &l.s[i], stop);
+			run_start(l.s[i].given ? m : rep->base_model, wt, &o,
+			    &l.s[i], stop);
 
 	/* The best start of each kind becomes its candidate; a missing
 	 * segment gets one candidate per attachment point, so that its
@@ -871,7 +928,8 @@ diag_run(const model *m, const table *t, const diag_options *opt,
 				start s = l.s[b];
 
 				s.x = mass_factor(&l, b);
-				build(rep->base_model, &s, c->m, err);
+				build(s.given ? m : rep->base_model, &s, c->m,
+				    err);
 			} else
 				memcpy(c->m, l.s[b].m, sizeof *c->m);
 		}
