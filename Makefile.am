@@ -28,10 +28,11 @@ libbiodyn_a_SOURCES = \
 	src/refine_ceres.cc src/refine.h \
 	src/residual.c src/residual.h \
 	src/extend.c src/extend.h \
+	src/diagnose.c src/diagnose.h \
+	src/cmd_diag.c \
 	src/session.c src/session.h \
 	src/cmd.h src/commands.c \
 	src/cmd_core.c src/cmd_io.c src/cmd_params.c src/cmd_eval.c \
-	src/cmd_stubs.c \
 	src/cmd_plot.c \
 	src/plot.h \
 	src/plot_gnuplot.c \
@@ -67,6 +68,12 @@ dist_biodyn_examples_DATA = \
 	share/examples/quickstart.bd \
 	share/examples/paper-figures.bd
 EXTRA_DIST = README.md .ci/run setup.sh
+EXTRA_DIST += \
+	bench/diagnose.sh \
+	docs/diagnose-table1.bd \
+	docs/diagnose-table1.gp \
+	docs/diagnose-table1-base.txt \
+	docs/diagnose-table1.png
 
 man_MANS = man/biodyn.1
 EXTRA_DIST += $(man_MANS)
@@ -103,6 +110,12 @@ UNIT_TESTS = \
 	tests/unit_tui_view \
 	tests/unit_tui_monitor
 check_PROGRAMS = $(UNIT_TESTS)
+# Writes data with a hidden effect for tests/diagnose.test.
+check_PROGRAMS += \
+	tests/gen_diag
+tests_gen_diag_SOURCES = tests/gen_diag.c
+tests_gen_diag_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_gen_diag_SOURCES = dummy.cxx
 UNIT_LDADD = $(CORE_LIBS)
 tests_unit_util_SOURCES = tests/unit_util.c tests/tap.h
 tests_unit_util_LDADD = $(UNIT_LDADD)
@@ -173,7 +186,8 @@ SHELL_TESTS = \
 	tests/edit_pty.test \
 	tests/interrupt_pty.test \
 	tests/repl_bad.test \
-	tests/plot.test
+	tests/plot.test \
+	tests/diagnose.test
 TESTS = $(UNIT_TESTS) $(SHELL_TESTS)
 EXTRA_DIST += tests/setup $(SHELL_TESTS)
 EXTRA_DIST += tests/pty
@@ -186,5 +200,7 @@ nodist_EXTRA_bench_bench_model_SOURCES = dummy.cxx
 CLEANFILES = $(EXTRA_PROGRAMS)
 
 .PHONY: bench
-bench: bench/bench_model$(EXEEXT) biodyn$(EXEEXT)
+bench: bench/bench_model$(EXEEXT) biodyn$(EXEEXT) tests/gen_diag$(EXEEXT)
 	./bench/bench_model$(EXEEXT) $(top_srcdir)/share
+	$(SHELL) $(top_srcdir)/bench/diagnose.sh ./biodyn$(EXEEXT) \
+		./tests/gen_diag$(EXEEXT)

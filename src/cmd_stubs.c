@@ -1,6 +1,0 @@
-/* cmd_stubs.c - command tables of modules that have not landed yet. */
-#include <stddef.h>
-
-#include "cmd.h"
-
-const cmd cmd_table_diag[] = { { NULL } };
