@@ -74,8 +74,8 @@ extern const cmd cmd_table_io[];	/* load, save, import, export */
 extern const cmd cmd_table_params[];	/* set, freeze, thaw, bound */
 extern const cmd cmd_table_eval[];	/* eval, poles */
 extern const cmd cmd_table_fit[];	/* ga, refine, fit, objective, ... */
-extern const cmd cmd_table_plot[];	/* plot, view */
+extern const cmd cmd_table_plot[];	/* plot */
 extern const cmd cmd_table_diag[];	/* diagnose, extend, compare */
-extern const cmd cmd_table_tui[];	/* edit */
+extern const cmd cmd_table_tui[];	/* edit, view */
 
 #endif
