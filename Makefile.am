@@ -71,8 +71,6 @@ EXTRA_DIST = README.md .ci/run setup.sh
 EXTRA_DIST += \
 	bench/diagnose.sh \
 	docs/diagnose-table1.bd \
-	docs/diagnose-table1.gp \
-	docs/diagnose-table1-base.txt \
 	docs/diagnose-table1.png
 
 man_MANS = man/biodyn.1
