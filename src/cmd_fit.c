@@ -37,7 +37,7 @@ typedef struct progress_ctx {
 	tui_monitor *mon;
 	const char *stage;	/* the monitor's stage */
 	long last_step;
-	struct timespec t0;	/* batch: when the command started */
+	double t0;		/* batch: when the command started */
 } progress_ctx;
 
 /* Feeds the run monitor (tui_monitor.h).  At a terminal each stage (a GA
@@ -53,7 +53,7 @@ on_progress(const fit_progress *p, void *ctx)
 	if (!pc->s->interactive) {
 		if (pc->mon == NULL) {
 			pc->mon = tui_monitor_open(pc->s, "run", 0);
-			clock_gettime(CLOCK_MONOTONIC, &pc->t0);
+			pc->t0 = util_now();
 		}
 	} else if (pc->mon == NULL || p->stage != pc->stage ||
 	    p->step < pc->last_step) {
@@ -66,13 +66,8 @@ on_progress(const fit_progress *p, void *ctx)
 	st.step = p->step;
 	st.best = p->best;
 	st.elapsed = p->elapsed_s;
-	if (!pc->s->interactive) {
-		struct timespec t;
-
-		clock_gettime(CLOCK_MONOTONIC, &t);
-		st.elapsed = (double)(t.tv_sec - pc->t0.tv_sec) +
-		    1e-9 * (double)(t.tv_nsec - pc->t0.tv_nsec);
-	}
+	if (!pc->s->interactive)
+		st.elapsed = util_now() - pc->t0;
 	for (ch = 0; ch < CH_COUNT && p->have_J; ch++) {
 		st.have[ch] = p->J.have[ch];
 		st.J[ch] = p->J.J[ch];
@@ -286,7 +281,7 @@ run_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 {
 	fit_options o;
 	fit_result res;
-	progress_ctx pc = { s, NULL, NULL, 0, { 0, 0 } };
+	progress_ctx pc = { s, NULL, NULL, 0, 0.0 };
 	bd_error err;
 	int rc = BD_OK;
 
@@ -397,7 +392,7 @@ cmd_jstar(session *s, int argc, char **argv)
 	}
 	if (strcmp(argv[1], "compute") == 0) {
 		fit_options o;
-		progress_ctx pc = { s, NULL, NULL, 0, { 0, 0 } };
+		progress_ctx pc = { s, NULL, NULL, 0, 0.0 };
 		double js[CH_COUNT];
 		bd_error err;
 

@@ -13,6 +13,7 @@
 #include "diagnose.h"
 #include "fit.h"
 #include "response.h"
+#include "util.h"
 
 #define KIND_BIT(k) (1u << (k))
 
@@ -41,15 +42,6 @@ diag_model_name(const char *base, int kind, char *buf, size_t size)
 {
 	snprintf(buf, size, "%.*s+%s", (int)(MODEL_NAME_MAX - 2 -
 	    strlen(extend_kind_name(kind))), base, extend_kind_name(kind));
-}
-
-static double
-now_s(void)
-{
-	struct timespec ts;
-
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 /* Fitting in noise units ------------------------------------------- */
@@ -818,7 +810,7 @@ diag_run(const model *m, const table *t, const diag_options *opt,
 	features ft;
 	table *wt = NULL;
 	int *block_of = NULL, kind, i, rc, nt, ncv, nt0;
-	double t0 = now_s(), *cv = NULL;
+	double t0 = util_now(), *cv = NULL;
 	int interrupted = 0;
 
 	memset(rep, 0, sizeof *rep);
@@ -1003,7 +995,7 @@ diag_run(const model *m, const table *t, const diag_options *opt,
 		rc = BD_ERR_INTERRUPTED;
 	if (rc == BD_ERR_INTERRUPTED)
 		bd_fail(err, rc, "diagnose: interrupted");
-	rep->time_s = now_s() - t0;
+	rep->time_s = util_now() - t0;
 	goto done;
 fail:
 	diag_report_free(rep);

@@ -6,6 +6,8 @@
 #include <time.h>
 
 #include "fit.h"
+#include "residual.h"
+#include "util.h"
 
 extern void dsyev_(char *jobz, char *uplo, int *n, double *a, int *lda,
     double *w, double *work, int *lwork, int *info);
@@ -27,15 +29,6 @@ fit_default_options(void)
 	o.starts = 4;
 	o.screen_iter = 1500;
 	return o;
-}
-
-static double
-now_s(void)
-{
-	struct timespec ts;
-
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 /* GA callbacks ------------------------------------------------------ */
@@ -69,7 +62,7 @@ ga_relay(const ga_progress *p, void *ctx)
 	fpg.step = p->generation;
 	fpg.total = r->total;
 	fpg.best = p->best;
-	fpg.elapsed_s = now_s() - r->t0;
+	fpg.elapsed_s = util_now() - r->t0;
 	fpg.have_J = 0;
 	if (r->ga != NULL && r->x != NULL && isfinite(p->best)) {
 		ga_best(r->ga, r->x, NULL);
@@ -129,7 +122,7 @@ fit_ga(model *m, const table *t, const double *jstar, const fit_options *o,
 	rl.ctx = ctx;
 	rl.stage = "ga";
 	rl.total = o->ga.gens;
-	rl.t0 = now_s();
+	rl.t0 = util_now();
 	rl.fp = &fp;
 	rl.ga = w;
 	rl.x = x;	/* ga_init copies x0, so x is free during the run */
@@ -155,7 +148,7 @@ fit_ga(model *m, const table *t, const double *jstar, const fit_options *o,
 		    "generations done");
 	} else
 		bd_fail(err, rc, "ga: %s", bd_strerror(rc));
-	res->time_s = now_s() - rl.t0;
+	res->time_s = util_now() - rl.t0;
 	ga_free(w);
 	free(x);
 	free(scale);
@@ -183,7 +176,7 @@ ceres_relay(int iteration, double cost, void *ctx)
 	fpg.step = iteration;
 	fpg.total = r->total;
 	fpg.best = 2.0 * cost;
-	fpg.elapsed_s = now_s() - r->t0;
+	fpg.elapsed_s = util_now() - r->t0;
 	fpg.have_J = 0;
 	return r->cb(&fpg, r->ctx);
 }
@@ -219,7 +212,7 @@ fit_refine(model *m, const table *t, const double *jstar,
 	rl.ctx = ctx;
 	rl.stage = "refine";
 	rl.total = ro.max_iter;
-	rl.t0 = now_s();
+	rl.t0 = util_now();
 	rl.fp = &fp;
 	rl.ga = NULL;
 	rl.x = NULL;
@@ -251,7 +244,7 @@ fit_refine(model *m, const table *t, const double *jstar,
 			bd_fail(err, rc, "refine: %s", sum.message[0] ?
 			    sum.message : bd_strerror(rc));
 	}
-	res->time_s = now_s() - rl.t0;
+	res->time_s = util_now() - rl.t0;
 	refine_summary_free(&sum);
 	free(x);
 	fitprob_free(&fp);
@@ -266,7 +259,7 @@ fit_run(model *m, const table *t, const double *jstar, const fit_options *o,
 	model *best = malloc(sizeof *best), *trial = malloc(sizeof *trial);
 	fit_options so = *o;
 	fit_result r;
-	double best_value = HUGE_VAL, t0 = now_s(), v0 = HUGE_VAL;
+	double best_value = HUGE_VAL, t0 = util_now(), v0 = HUGE_VAL;
 	long evals = 0;
 	int k, rc = BD_OK, starts = o->starts > 0 ? o->starts : 1;
 
@@ -311,7 +304,7 @@ fit_run(model *m, const table *t, const double *jstar, const fit_options *o,
 		*res = r;
 		res->start_value = v0;
 		res->evaluations = evals;
-		res->time_s = now_s() - t0;
+		res->time_s = util_now() - t0;
 		if (rc == BD_ERR_INTERRUPTED)
 			snprintf(res->message, sizeof res->message,
 			    "interrupted");
@@ -488,11 +481,9 @@ fit_uncertainty_compute(const model *m, const table *t, int constraint,
 		}
 	for (i = 0; i < n; i++)
 		u->corr[(size_t)i * n + i] = isnan(u->se[i]) ? NAN : 1.0;
-	/* eq. for least squares with unknown variance: n ln(RSS/n) + 2k */
-	u->aicc = fp.nres * log(u->rss / fp.nres) + 2.0 * k +
-	    (fp.nres - k - 1 > 0 ? 2.0 * k * (k + 1) / (fp.nres - k - 1) :
-	    HUGE_VAL);
-	u->bic = fp.nres * log(u->rss / fp.nres) + k * log((double)fp.nres);
+	/* least squares with unknown variance; k counts the variance too */
+	u->aicc = residual_aicc(u->rss, fp.nres, k);
+	u->bic = residual_bic(u->rss, fp.nres, k);
 	rc = BD_OK;
 out:
 	free(x);

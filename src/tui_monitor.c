@@ -11,6 +11,7 @@
 #include "tui_fmt.h"
 #include "tui_monitor.h"
 #include "tui_screen.h"
+#include "util.h"
 
 #define TRACE_MAX 2048	/* points of the convergence trace kept */
 
@@ -29,15 +30,6 @@ struct tui_monitor {
 	int ntrace, stride, skipped;
 };
 
-static double
-now(void)
-{
-	struct timespec ts;
-
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return ts.tv_sec + ts.tv_nsec * 1e-9;
-}
-
 tui_monitor *
 tui_monitor_open(session *s, const char *what, long total_steps)
 {
@@ -50,7 +42,7 @@ tui_monitor_open(session *s, const char *what, long total_steps)
 	mon->total = total_steps;
 	mon->quiet = s->quiet;
 	mon->stride = 1;
-	mon->last_print = now();
+	mon->last_print = util_now();
 	if (s->interactive && tui_screen_open(&err) == BD_OK)
 		mon->screen = 1;
 	return mon;
@@ -138,8 +130,8 @@ batch_update(tui_monitor *mon, const monitor_state *st)
 		    mon->total);
 		mon->next_quarter++;
 		print_line(mon, st, when);
-	} else if (now() - mon->last_print >= 10.0 || !mon->have_last) {
-		mon->last_print = now();
+	} else if (util_now() - mon->last_print >= 10.0 || !mon->have_last) {
+		mon->last_print = util_now();
 		print_line(mon, st, "");
 	}
 }
@@ -239,7 +231,7 @@ tui_monitor_update(tui_monitor *mon, const monitor_state *st)
 		return;
 	trace_add(mon, st);
 	if (mon->screen) {
-		t = now();
+		t = util_now();
 		if (t - mon->last_draw >= 0.1 || !mon->have_last) {
 			mon->last_draw = t;
 			screen_draw(mon, st);

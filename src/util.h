@@ -34,6 +34,9 @@ void atomic_abort(atomic_file *af);
  * pointers; returns the number of words, or -1 when there are more. */
 int util_split(char *line, char **words, int max, int commas);
 
+/* Seconds on a monotonic clock, for timing runs. */
+double util_now(void);
+
 /* Removes a trailing "\n" or "\r\n" in place. */
 void util_chomp(char *s);
 
