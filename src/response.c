@@ -55,6 +55,9 @@ struct response_ws {
 	int *order;		/* elimination order, children first */
 	int *parent, *pedge;	/* tree parent and the edge to it, or -1 */
 	unsigned char *mark;
+	int head, nforce;	/* outputs it was built for */
+	int *force;
+	unsigned char *need;	/* H_j is read by the outputs (tree only) */
 
 	/* per frequency */
 	double *pv;		/* the model's own values when p is NULL */
@@ -65,6 +68,7 @@ struct response_ws {
 	unsigned char *hnz;	/* h[j] is not known to be zero */
 	blk *lam;		/* adjoint blocks, two per segment */
 	vblk *vz, *vez, *vd, *vdinv, *vw, *vh;	/* the same, LANES at once */
+	vblk *vlam;
 	double complex *da;	/* dense fallback: LU of A */
 	double complex *db;	/* dense right-hand sides */
 	int *piv;
@@ -141,6 +145,69 @@ vblk_gemm(vblk *restrict c, const vblk *restrict a, const vblk *restrict b,
 				} else {
 					c->re[3 * i + j][l] = sign * sr[l];
 					c->im[3 * i + j][l] = sign * si[l];
+				}
+		}
+}
+
+/* The diagonal of c (+)= a b on every lane; the rest of c is left as
+ * it is.  c must not alias a or b. */
+static inline void
+vblk_diag_gemm(vblk *restrict c, const vblk *restrict a,
+    const vblk *restrict b, int acc)
+{
+	int i, k, l;
+
+	for (i = 0; i < 3; i++) {
+		double sr[LANES] = { 0 }, si[LANES] = { 0 };
+
+		for (k = 0; k < 3; k++)
+			for (l = 0; l < LANES; l++) {
+				double ar = a->re[3 * i + k][l];
+				double ai = a->im[3 * i + k][l];
+				double br = b->re[3 * k + i][l];
+				double bi = b->im[3 * k + i][l];
+
+				sr[l] += ar * br - ai * bi;
+				si[l] += ar * bi + ai * br;
+			}
+		for (l = 0; l < LANES; l++) {
+			c->re[4 * i][l] = (acc ? c->re[4 * i][l] : 0.0) + sr[l];
+			c->im[4 * i][l] = (acc ? c->im[4 * i][l] : 0.0) + si[l];
+		}
+	}
+}
+
+/* c = acc * c + a^T b on every lane; c must not alias a or b. */
+static inline void
+vblk_gemm_t(vblk *restrict c, const vblk *restrict a, const vblk *restrict b,
+    int acc)
+{
+	int i, j, k, l;
+
+#pragma GCC unroll 3
+	for (i = 0; i < 3; i++)
+#pragma GCC unroll 3
+		for (j = 0; j < 3; j++) {
+			double sr[LANES] = { 0 }, si[LANES] = { 0 };
+
+#pragma GCC unroll 3
+			for (k = 0; k < 3; k++)
+				for (l = 0; l < LANES; l++) {
+					double ar = a->re[3 * k + i][l];
+					double ai = a->im[3 * k + i][l];
+					double br = b->re[3 * k + j][l];
+					double bi = b->im[3 * k + j][l];
+
+					sr[l] += ar * br - ai * bi;
+					si[l] += ar * bi + ai * br;
+				}
+			for (l = 0; l < LANES; l++)
+				if (acc) {
+					c->re[3 * i + j][l] += sr[l];
+					c->im[3 * i + j][l] += si[l];
+				} else {
+					c->re[3 * i + j][l] = sr[l];
+					c->im[3 * i + j][l] = si[l];
 				}
 		}
 }
@@ -239,7 +306,9 @@ ws_layout(response_ws *ws, char *base)
 	CARVE(order, ns);
 	CARVE(parent, ns);
 	CARVE(pedge, ns);
-	CARVE(mark, ns);
+	CARVE(mark, 2 * ns);
+	CARVE(force, nc);
+	CARVE(need, ns);
 	CARVE(pv, MODEL_MAX_PARAM);
 	CARVE(z, nc);
 	CARVE(ez, nc);
@@ -255,6 +324,7 @@ ws_layout(response_ws *ws, char *base)
 	CARVE(vdinv, ns);
 	CARVE(vw, ns);
 	CARVE(vh, ns);
+	CARVE(vlam, 2 * ns);
 	CARVE(da, (size_t)n3 * n3);
 	CARVE(db, (size_t)n3 * 6);
 	CARVE(piv, n3);
@@ -293,6 +363,33 @@ response_free(response_ws *ws)
 }
 
 /* -------------------------------------------------------------- topology */
+
+/* Marks, on a forest, the segments whose whole H the outputs read: the
+ * ends of the force connections and every segment between them and their
+ * root, and the path from the head's parent to its root.  The head itself
+ * needs only its diagonal unless it is marked on another account. */
+static void
+mark_needed(response_ws *ws, const model *m)
+{
+	int q, s, x;
+
+	ws->head = m->head;
+	ws->nforce = m->nforce;
+	memset(ws->need, 0, m->nseg);
+	for (q = 0; q < m->nforce; q++) {
+		int i = m->force[q];
+
+		ws->force[q] = i;
+		for (s = 0; s < 2; s++) {
+			x = s ? m->conn[i].to : m->conn[i].from;
+			for (; x >= 0 && !ws->need[x]; x = ws->parent[x])
+				ws->need[x] = 1;
+		}
+	}
+	for (x = ws->parent[m->head]; x >= 0 && !ws->need[x];
+	    x = ws->parent[x])
+		ws->need[x] = 1;
+}
 
 /* Merges parallel connections into edges, then searches the segment graph
  * breadth first: a second way into a visited segment is a cycle.  The
@@ -367,6 +464,7 @@ topo_build(response_ws *ws, const model *m)
 		ws->order[i] = ws->order[tail - 1 - i];
 		ws->order[tail - 1 - i] = t;
 	}
+	mark_needed(ws, m);
 	ws->topo_valid = 1;
 }
 
@@ -374,14 +472,18 @@ topo_build(response_ws *ws, const model *m)
 static void
 topo_prepare(response_ws *ws, const model *m)
 {
-	int i;
+	int i, q;
 
-	if (ws->topo_valid && ws->nseg == m->nseg && ws->nconn == m->nconn) {
+	if (ws->topo_valid && ws->nseg == m->nseg && ws->nconn == m->nconn &&
+	    ws->head == m->head && ws->nforce == m->nforce) {
 		for (i = 0; i < m->nconn; i++)
 			if (ws->from[i] != m->conn[i].from ||
 			    ws->to[i] != m->conn[i].to)
 				break;
-		if (i == m->nconn)
+		for (q = 0; i == m->nconn && q < m->nforce; q++)
+			if (ws->force[q] != m->force[q])
+				break;
+		if (i == m->nconn && q == m->nforce)
 			return;
 	}
 	topo_build(ws, m);
@@ -449,10 +551,12 @@ assemble(const model *m, const double *v, const double *w, response_ws *ws)
 
 /* Block elimination leaf to root on every lane: D_p -= Z_e D_c^-1 Z_e,
  * R_p += Z_e D_c^-1 R_c; then P_c = D_c^-1 R_c + D_c^-1 Z_e P_p root to
- * leaf.  Keeps D_c^-1 and W_c = D_c^-1 Z_e for the adjoint.  Returns the
- * mask of lanes with a singular block. */
+ * leaf.  Keeps D_c^-1 and W_c = D_c^-1 Z_e for the adjoint.  Without
+ * full, the way back computes only the blocks the outputs read (ws->need)
+ * and the head's diagonal.  Returns the mask of lanes with a singular
+ * block. */
 static unsigned
-tree_solve(response_ws *ws)
+tree_solve(response_ws *ws, int full)
 {
 	int q, n = ws->nseg;
 	unsigned bad = 0;
@@ -485,9 +589,12 @@ tree_solve(response_ws *ws)
 		if (p < 0) {
 			if (!ws->hnz[c])
 				memset(&ws->vh[c], 0, sizeof ws->vh[c]);
-		} else
+		} else if (full || ws->need[c])
 			vblk_gemm(&ws->vh[c], &ws->vw[c], &ws->vh[p],
 			    ws->hnz[c], 1.0);
+		else if (c == ws->head)
+			vblk_diag_gemm(&ws->vh[c], &ws->vw[c], &ws->vh[p],
+			    ws->hnz[c]);
 		ws->hnz[c] = 1;
 	}
 	return bad;
@@ -921,6 +1028,367 @@ jac_rows(const model *m, const double *v, double w, const double *out,
 	}
 }
 
+static void put_nan(const model *m, int k, int nf, double *out,
+    double *jac, double *cs, double *ca);
+
+/* ------------------------------------------------------ batched outputs */
+
+/* The outputs, the adjoint and the Jacobian rows of a tree, on every lane
+ * of a batch straight from the lane blocks. */
+
+/* One complex number per axis and lane. */
+typedef struct vc3 {
+	double re[3][LANES], im[3][LANES];
+} vc3;
+
+static const double lane_one[8] = { 1, 1, 1, 1, 1, 1, 1, 1 };
+static const double lane_zero[8];
+_Static_assert(LANES <= 8, "lane_one holds 8 lanes");
+
+/* The lanes of P_node column a, component r: the base moves as e_a. */
+static inline void
+vnode(const response_ws *ws, int node, int r, int a, const double **pr,
+    const double **pi)
+{
+	if (node < 0) {
+		*pr = r == a ? lane_one : lane_zero;
+		*pi = lane_zero;
+	} else {
+		*pr = ws->vh[node].re[3 * r + a];
+		*pi = ws->vh[node].im[3 * r + a];
+	}
+}
+
+/* ys[a] = H_head[a][a] (eqs. 10-12) and yf[a] = F_a = e_a^T sum_f Z_f
+ * (P_from - P_to) (eqs. 13-15) on every lane. */
+static void
+batch_responses(const model *m, const response_ws *ws, vc3 *ys, vc3 *yf)
+{
+	int a, q, c, l;
+
+	for (a = 0; a < 3; a++) {
+		double fr[LANES] = { 0 }, fi[LANES] = { 0 };
+
+		for (l = 0; l < LANES; l++) {
+			ys->re[a][l] = ws->vh[m->head].re[4 * a][l];
+			ys->im[a][l] = ws->vh[m->head].im[4 * a][l];
+		}
+		for (q = 0; q < m->nforce; q++) {
+			int i = m->force[q];
+			const vblk *z = &ws->vz[i];
+
+			for (c = 0; c < 3; c++) {
+				const double *ur, *ui, *vr, *vi;
+				const double *zr = z->re[3 * a + c];
+				const double *zi = z->im[3 * a + c];
+
+				vnode(ws, m->conn[i].from, c, a, &ur, &ui);
+				vnode(ws, m->conn[i].to, c, a, &vr, &vi);
+				for (l = 0; l < LANES; l++) {
+					double dr = ur[l] - vr[l];
+					double di = ui[l] - vi[l];
+
+					fr[l] += zr[l] * dr - zi[l] * di;
+					fi[l] += zr[l] * di + zi[l] * dr;
+				}
+			}
+		}
+		for (l = 0; l < LANES; l++) {
+			yf->re[a][l] = fr[l];
+			yf->im[a][l] = fi[l];
+		}
+	}
+}
+
+/* Adjoint right-hand sides on every lane, as adjoint_rhs. */
+static void
+batch_adjoint_rhs(const model *m, response_ws *ws, const vc3 *wS,
+    const vc3 *wF)
+{
+	int a, q, r, s, l;
+
+	memset(ws->mark, 0, 2 * (size_t)m->nseg);
+	memset(&ws->vlam[2 * m->head], 0, sizeof ws->vlam[0]);
+	ws->mark[2 * m->head] = 1;
+	for (a = 0; a < 3; a++)
+		for (l = 0; l < LANES; l++) {
+			ws->vlam[2 * m->head].re[4 * a][l] = wS->re[a][l];
+			ws->vlam[2 * m->head].im[4 * a][l] = wS->im[a][l];
+		}
+	for (q = 0; q < m->nforce; q++) {
+		int i = m->force[q];
+		const vblk *z = &ws->vz[i];
+
+		for (s = 0; s < 2; s++) {
+			int end = s ? m->conn[i].to : m->conn[i].from;
+			double sign = s ? -1.0 : 1.0;
+			vblk *lb;
+
+			if (end < 0)
+				continue;
+			lb = &ws->vlam[2 * end + 1];
+			if (!ws->mark[2 * end + 1])
+				memset(lb, 0, sizeof *lb);
+			ws->mark[2 * end + 1] = 1;
+			for (a = 0; a < 3; a++)
+				for (r = 0; r < 3; r++)
+					for (l = 0; l < LANES; l++) {
+						double zr = z->re[3 * a + r][l];
+						double zi = z->im[3 * a + r][l];
+						double wr = wF->re[a][l];
+						double wi = wF->im[a][l];
+
+						lb->re[3 * r + a][l] += sign *
+						    (zr * wr - zi * wi);
+						lb->im[3 * r + a][l] += sign *
+						    (zr * wi + zi * wr);
+					}
+		}
+	}
+}
+
+/* A^T lambda = c on every lane, lambda in place, skipping the blocks
+ * known to be zero (ws->mark, two a segment): R_p += W_c^T R_c leaf to
+ * root, then lambda_c = D_c^-T (R_c + Z_e^T lambda_p) root to leaf. */
+static void
+batch_solve_adjoint(const model *m, response_ws *ws)
+{
+	int q, k, n = ws->nseg;
+	unsigned char *nz = ws->mark;
+	vblk t;
+
+	for (q = 0; q < n; q++) {
+		int c = ws->order[q], p = ws->parent[c];
+
+		if (p < 0)
+			continue;
+		for (k = 0; k < 2; k++) {
+			if (!nz[2 * c + k])
+				continue;
+			vblk_gemm_t(&ws->vlam[2 * p + k], &ws->vw[c],
+			    &ws->vlam[2 * c + k], nz[2 * p + k]);
+			nz[2 * p + k] = 1;
+		}
+	}
+	for (q = n - 1; q >= 0; q--) {
+		int c = ws->order[q], p = ws->parent[c];
+
+		for (k = 0; k < 2; k++) {
+			vblk *lc = &ws->vlam[2 * c + k];
+
+			if (p >= 0) {
+				vblk_gemm_t(lc, &ws->vez[ws->pedge[c]],
+				    &ws->vlam[2 * p + k], nz[2 * c + k]);
+				nz[2 * c + k] = 1;
+			}
+			if (nz[2 * c + k]) {
+				vblk_gemm_t(&t, &ws->vdinv[c], lc, 0);
+				*lc = t;
+			} else
+				memset(lc, 0, sizeof *lc);
+		}
+	}
+	(void)m;
+}
+
+/* The Jacobian rows of the nl lanes of the batch at frequency k0, as
+ * jac_rows. */
+static void
+batch_jac_rows(const model *m, const double *v, const double *w,
+    const double (*o)[LANES], const double (*dlf)[LANES],
+    const double (*dlz)[LANES], const vc3 *wF, const response_ws *ws,
+    int k0, int nl, int nf, double *jac)
+{
+	int ch, i, j, r, c, l;
+
+	for (ch = 0; ch < CH_COUNT; ch++) {
+		int a = ch % 3, q = ch / 3;
+		double *row[LANES];
+
+		for (l = 0; l < nl; l++) {
+			row[l] = jac + (size_t)(ch * nf + k0 + l) * m->np;
+			memset(row[l], 0, m->np * sizeof *row[l]);
+		}
+		for (i = 0; i < m->nconn; i++) {
+			const model_conn *cn = &m->conn[i];
+			double pr[3][LANES], pi[3][LANES], lr[3][LANES];
+			double li[3][LANES], deta[LANES] = { 0 }, eta;
+			int nfc = 0, f;
+
+			eta = cn->eta >= 0 ? v[cn->eta] : 0.0;
+			if (q == 1)
+				for (f = 0; f < m->nforce; f++)
+					nfc += m->force[f] == i;
+			for (r = 0; r < 3; r++) {
+				const double *ur, *ui, *vr, *vi, *ar, *ai;
+				const vblk *lt = &ws->vlam[2 * cn->to + q];
+
+				vnode(ws, cn->from, r, a, &ur, &ui);
+				vnode(ws, cn->to, r, a, &vr, &vi);
+				if (cn->from >= 0) {
+					ar = ws->vlam[2 * cn->from + q].re[3 * r + a];
+					ai = ws->vlam[2 * cn->from + q].im[3 * r + a];
+				} else
+					ar = ai = lane_zero;
+				for (l = 0; l < LANES; l++) {
+					pr[r][l] = ur[l] - vr[l];
+					pi[r][l] = ui[l] - vi[l];
+					lr[r][l] = ar[l] - lt->re[3 * r + a][l];
+					li[r][l] = ai[l] - lt->im[3 * r + a][l];
+				}
+			}
+			for (r = 0; r < 3; r++)
+				for (c = 0; c < 3; c++) {
+					double dk[LANES], dc[LANES];
+					double vk = v[cn->k + 3 * r + c];
+					int direct = nfc && r == a;
+
+					for (l = 0; l < LANES; l++) {
+						double gr = -(lr[r][l] * pr[c][l] -
+						    li[r][l] * pi[c][l]);
+						double gi = -(lr[r][l] * pi[c][l] +
+						    li[r][l] * pr[c][l]);
+
+						if (direct) {
+							gr += nfc * (wF->re[a][l] *
+							    pr[c][l] - wF->im[a][l] *
+							    pi[c][l]);
+							gi += nfc * (wF->re[a][l] *
+							    pi[c][l] + wF->im[a][l] *
+							    pr[c][l]);
+						}
+						/* dZ/dK = 1 + i eta, dZ/dC = i w,
+						 * dZ/deta = i K */
+						dk[l] = gr - eta * gi;
+						dc[l] = -w[l] * gi;
+						deta[l] -= vk * gi;
+					}
+					for (l = 0; l < nl; l++) {
+						row[l][cn->k + 3 * r + c] = dk[l];
+						row[l][cn->c + 3 * r + c] = dc[l];
+					}
+				}
+			if (cn->eta >= 0)
+				for (l = 0; l < nl; l++)
+					row[l][cn->eta] = deta[l];
+		}
+		/* dA/dm_j = s^2 I at (j, j) */
+		for (j = 0; j < m->nseg; j++) {
+			const vblk *lb = &ws->vlam[2 * j + q], *h = &ws->vh[j];
+			double sm[LANES] = { 0 };
+
+			for (r = 0; r < 3; r++)
+				for (l = 0; l < LANES; l++)
+					sm[l] += lb->re[3 * r + a][l] *
+					    h->re[3 * r + a][l] -
+					    lb->im[3 * r + a][l] *
+					    h->im[3 * r + a][l];
+			for (l = 0; l < nl; l++)
+				row[l][m->seg[j].mass] = w[l] * w[l] * sm[l];
+		}
+		if (m->sensor[ch].f >= 0)
+			for (l = 0; l < nl; l++) {
+				row[l][m->sensor[ch].f] = o[ch][l] * dlf[ch][l];
+				row[l][m->sensor[ch].zeta] = o[ch][l] * dlz[ch][l];
+			}
+	}
+}
+
+/* conj(y) / |y| * scale, or 0 when y = 0, on one lane. */
+static inline void
+lane_weight(double yr, double yi, double scale, double *wr, double *wi)
+{
+	double r = sqrt(yr * yr + yi * yi);
+
+	*wr = r > 0.0 ? yr * (scale / r) : 0.0;
+	*wi = r > 0.0 ? -yi * (scale / r) : 0.0;
+}
+
+/* Finishes the nl frequencies freq[k0 ..] of a tree batch whose lanes in
+ * the mask bad met a singular block: outputs, and with jac the adjoint
+ * and the Jacobian rows.  Returns BD_OK or BD_ERR_SINGULAR. */
+static int
+tree_batch(const model *m, const double *v, const double *freq, int k0,
+    int nl, int nf, unsigned bad, double *out, double *jac, double *cs,
+    double *ca, response_ws *ws)
+{
+	double w[LANES], o[CH_COUNT][LANES], dlf[CH_COUNT][LANES];
+	double dlz[CH_COUNT][LANES], g[CH_COUNT][LANES];
+	vc3 ys, yf, wS, wF;
+	unsigned ok = 0;
+	int a, ch, l;
+
+	batch_responses(m, ws, &ys, &yf);
+	for (l = 0; l < nl; l++) {
+		int fin = !(bad >> l & 1);
+
+		w[l] = 2.0 * M_PI * freq[k0 + l];
+		for (a = 0; a < 3; a++)
+			fin = fin && isfinite(ys.re[a][l]) &&
+			    isfinite(ys.im[a][l]) && isfinite(yf.re[a][l]) &&
+			    isfinite(yf.im[a][l]);
+		if (fin)
+			ok |= 1u << l;
+	}
+	for (; l < LANES; l++)
+		w[l] = w[nl - 1];
+	for (ch = 0; ch < CH_COUNT; ch++)
+		for (l = 0; l < LANES; l++)
+			g[ch][l] = sensor_gain(m, v, ch,
+			    freq[k0 + (l < nl ? l : nl - 1)], &dlf[ch][l],
+			    &dlz[ch][l]);
+	for (a = 0; a < 3; a++)
+		for (l = 0; l < LANES; l++) {
+			double sr = ys.re[a][l], si = ys.im[a][l];
+			double fr = yf.re[a][l], fi = yf.im[a][l];
+
+			o[a][l] = sqrt(sr * sr + si * si) * g[a][l];
+			o[3 + a][l] = sqrt(fr * fr + fi * fi) /
+			    (w[l] * w[l]) * g[3 + a][l];
+		}
+	for (l = 0; l < nl; l++) {
+		int k = k0 + l;
+
+		if (!(ok >> l & 1))
+			continue;
+		for (a = 0; a < 3; a++) {
+			if (cs) {
+				cs[(a * nf + k) * 2] = ys.re[a][l];
+				cs[(a * nf + k) * 2 + 1] = ys.im[a][l];
+			}
+			if (ca) {
+				/* F / s^2 = -F / w^2 */
+				ca[(a * nf + k) * 2] = -yf.re[a][l] /
+				    (w[l] * w[l]);
+				ca[(a * nf + k) * 2 + 1] = -yf.im[a][l] /
+				    (w[l] * w[l]);
+			}
+		}
+		if (out)
+			for (ch = 0; ch < CH_COUNT; ch++)
+				out[ch * nf + k] = o[ch][l];
+	}
+	if (jac != NULL && ok) {
+		for (a = 0; a < 3; a++)
+			for (l = 0; l < LANES; l++) {
+				lane_weight(ys.re[a][l], ys.im[a][l], g[a][l],
+				    &wS.re[a][l], &wS.im[a][l]);
+				lane_weight(yf.re[a][l], yf.im[a][l],
+				    g[3 + a][l] / (w[l] * w[l]), &wF.re[a][l],
+				    &wF.im[a][l]);
+			}
+		batch_adjoint_rhs(m, ws, &wS, &wF);
+		batch_solve_adjoint(m, ws);
+		batch_jac_rows(m, v, w, (const double (*)[LANES])o,
+		    (const double (*)[LANES])dlf, (const double (*)[LANES])dlz,
+		    &wF, ws, k0, nl, nf, jac);
+	}
+	for (l = 0; l < nl; l++)
+		if (!(ok >> l & 1))
+			put_nan(m, k0 + l, nf, out, jac, cs, ca);
+	return ok == (1u << nl) - 1 ? BD_OK : BD_ERR_SINGULAR;
+}
+
 /* ---------------------------------------------------------------- driver */
 
 static int
@@ -1056,8 +1524,15 @@ run(const model *m, const double *p, const double *freq, int nf,
 		for (l = 0; l < LANES; l++)
 			wl[l] = 2.0 * M_PI * freq[k0 + l < nf ? k0 + l : nf - 1];
 		assemble(m, v, wl, ws);
-		if (ws->tree)
-			bad = tree_solve(ws);
+		if (ws->tree) {
+			bad = tree_solve(ws, jac != NULL);
+			st = tree_batch(m, v, freq, k0,
+			    nf - k0 < LANES ? nf - k0 : LANES, nf, bad, out, jac,
+			    cs, ca, ws);
+			if (st != BD_OK)
+				status = st;
+			continue;
+		}
 		for (l = 0; l < LANES && k0 + l < nf; l++) {
 			st = one_freq(m, v, freq[k0 + l], k0 + l, nf,
 			    !(bad >> l & 1), l, out, jac, cs, ca, ws);
