@@ -115,10 +115,11 @@ blk_gemm(blk *restrict c, const blk *restrict a, int ta,
 		}
 }
 
-/* c = acc * c + sign * a b on every lane; c must not alias a or b. */
+/* c = acc * c + sign * op(a) b on every lane, op(a) = a^T when ta; c
+ * must not alias a or b. */
 static inline void
-vblk_gemm(vblk *restrict c, const vblk *restrict a, const vblk *restrict b,
-    int acc, double sign)
+vblk_gemm_op(vblk *restrict c, const vblk *restrict a, int ta,
+    const vblk *restrict b, int acc, double sign)
 {
 	int i, j, k, l;
 
@@ -130,8 +131,9 @@ vblk_gemm(vblk *restrict c, const vblk *restrict a, const vblk *restrict b,
 #pragma GCC unroll 3
 			for (k = 0; k < 3; k++)
 				for (l = 0; l < LANES; l++) {
-					double ar = a->re[3 * i + k][l];
-					double ai = a->im[3 * i + k][l];
+					int ia = ta ? 3 * k + i : 3 * i + k;
+					double ar = a->re[ia][l];
+					double ai = a->im[ia][l];
 					double br = b->re[3 * k + j][l];
 					double bi = b->im[3 * k + j][l];
 
@@ -147,6 +149,20 @@ vblk_gemm(vblk *restrict c, const vblk *restrict a, const vblk *restrict b,
 					c->im[3 * i + j][l] = sign * si[l];
 				}
 		}
+}
+
+static inline void
+vblk_gemm(vblk *restrict c, const vblk *restrict a, const vblk *restrict b,
+    int acc, double sign)
+{
+	vblk_gemm_op(c, a, 0, b, acc, sign);
+}
+
+static inline void
+vblk_gemm_t(vblk *restrict c, const vblk *restrict a, const vblk *restrict b,
+    int acc)
+{
+	vblk_gemm_op(c, a, 1, b, acc, 1.0);
 }
 
 /* The diagonal of c (+)= a b on every lane; the rest of c is left as
@@ -175,41 +191,6 @@ vblk_diag_gemm(vblk *restrict c, const vblk *restrict a,
 			c->im[4 * i][l] = (acc ? c->im[4 * i][l] : 0.0) + si[l];
 		}
 	}
-}
-
-/* c = acc * c + a^T b on every lane; c must not alias a or b. */
-static inline void
-vblk_gemm_t(vblk *restrict c, const vblk *restrict a, const vblk *restrict b,
-    int acc)
-{
-	int i, j, k, l;
-
-#pragma GCC unroll 3
-	for (i = 0; i < 3; i++)
-#pragma GCC unroll 3
-		for (j = 0; j < 3; j++) {
-			double sr[LANES] = { 0 }, si[LANES] = { 0 };
-
-#pragma GCC unroll 3
-			for (k = 0; k < 3; k++)
-				for (l = 0; l < LANES; l++) {
-					double ar = a->re[3 * k + i][l];
-					double ai = a->im[3 * k + i][l];
-					double br = b->re[3 * k + j][l];
-					double bi = b->im[3 * k + j][l];
-
-					sr[l] += ar * br - ai * bi;
-					si[l] += ar * bi + ai * br;
-				}
-			for (l = 0; l < LANES; l++)
-				if (acc) {
-					c->re[3 * i + j][l] += sr[l];
-					c->im[3 * i + j][l] += si[l];
-				} else {
-					c->re[3 * i + j][l] = sr[l];
-					c->im[3 * i + j][l] = si[l];
-				}
-		}
 }
 
 /* x = a^-1 on every lane by the adjugate; returns a mask of the lanes
