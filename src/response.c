@@ -27,10 +27,32 @@
 
 #include "response.h"
 
+/* The lane kernels are also built for AVX2, chosen at run time, where
+ * the compiler and the loader support it: the default build stays
+ * portable. */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
+    defined(__ELF__) && defined(__linux__)
+#define LANE_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define LANE_CLONES
+#endif
+/* Lane kernels are inlined into their callers, so each clone gets its
+ * own copy. */
+#ifdef __GNUC__
+#define LANE_INLINE static inline __attribute__((always_inline))
+#else
+#define LANE_INLINE static inline
+#endif
+
 /* A 3x3 complex block, row-major. */
 typedef struct blk {
 	double re[9], im[9];
 } blk;
+
+/* Real parts summed over connections: K, eta K and C. */
+typedef struct rsum {
+	double k[9], ke[9], c[9];
+} rsum;
 
 /* LANES frequencies of one block side by side: assembly and the tree
  * elimination run the same steps at every frequency, so the innermost
@@ -69,6 +91,8 @@ struct response_ws {
 	blk *lam;		/* adjoint blocks, two per segment */
 	vblk *vz, *vez, *vd, *vdinv, *vw, *vh;	/* the same, LANES at once */
 	vblk *vlam;
+	rsum *sd, *sez, *sb;	/* summed parts of D, the edges and B */
+	unsigned char *bnz;	/* sb[j] is not zero */
 	double complex *da;	/* dense fallback: LU of A */
 	double complex *db;	/* dense right-hand sides */
 	int *piv;
@@ -117,7 +141,7 @@ blk_gemm(blk *restrict c, const blk *restrict a, int ta,
 
 /* c = acc * c + sign * op(a) b on every lane, op(a) = a^T when ta; c
  * must not alias a or b. */
-static inline void
+LANE_INLINE void
 vblk_gemm_op(vblk *restrict c, const vblk *restrict a, int ta,
     const vblk *restrict b, int acc, double sign)
 {
@@ -151,14 +175,14 @@ vblk_gemm_op(vblk *restrict c, const vblk *restrict a, int ta,
 		}
 }
 
-static inline void
+LANE_INLINE void
 vblk_gemm(vblk *restrict c, const vblk *restrict a, const vblk *restrict b,
     int acc, double sign)
 {
 	vblk_gemm_op(c, a, 0, b, acc, sign);
 }
 
-static inline void
+LANE_INLINE void
 vblk_gemm_t(vblk *restrict c, const vblk *restrict a, const vblk *restrict b,
     int acc)
 {
@@ -167,7 +191,7 @@ vblk_gemm_t(vblk *restrict c, const vblk *restrict a, const vblk *restrict b,
 
 /* The diagonal of c (+)= a b on every lane; the rest of c is left as
  * it is.  c must not alias a or b. */
-static inline void
+LANE_INLINE void
 vblk_diag_gemm(vblk *restrict c, const vblk *restrict a,
     const vblk *restrict b, int acc)
 {
@@ -195,7 +219,7 @@ vblk_diag_gemm(vblk *restrict c, const vblk *restrict a,
 
 /* x = a^-1 on every lane by the adjugate; returns a mask of the lanes
  * whose determinant is zero or not finite (their x is garbage). */
-static inline unsigned
+LANE_INLINE unsigned
 vblk_inv(vblk *restrict x, const vblk *restrict a)
 {
 	double cr[9][LANES], ci[9][LANES], dr[LANES] = { 0 }, di[LANES] = { 0 };
@@ -306,6 +330,10 @@ ws_layout(response_ws *ws, char *base)
 	CARVE(vw, ns);
 	CARVE(vh, ns);
 	CARVE(vlam, 2 * ns);
+	CARVE(sd, ns);
+	CARVE(sez, nc);
+	CARVE(sb, ns);
+	CARVE(bnz, ns);
 	CARVE(da, (size_t)n3 * n3);
 	CARVE(db, (size_t)n3 * 6);
 	CARVE(piv, n3);
@@ -472,60 +500,86 @@ topo_prepare(response_ws *ws, const model *m)
 
 /* -------------------------------------------------------------- assembly */
 
+/* Sums, once a call, K, eta K and C of the connections into what each
+ * diagonal block, edge block and right-hand side block adds up to. */
+static void
+sum_blocks(const model *m, const double *v, response_ws *ws)
+{
+	int i, j, q;
+
+	memset(ws->sd, 0, m->nseg * sizeof *ws->sd);
+	memset(ws->sb, 0, m->nseg * sizeof *ws->sb);
+	memset(ws->sez, 0, ws->nedge * sizeof *ws->sez);
+	memset(ws->bnz, 0, m->nseg);
+	for (i = 0; i < m->nconn; i++) {
+		const model_conn *c = &m->conn[i];
+		double eta = c->eta >= 0 ? v[c->eta] : 0.0;
+		rsum *t[3];
+		int nt = 0;
+
+		t[nt++] = &ws->sd[c->to];
+		if (c->from >= 0) {
+			t[nt++] = &ws->sd[c->from];
+			t[nt++] = &ws->sez[ws->conn_edge[i]];
+		} else {
+			t[nt++] = &ws->sb[c->to];
+			ws->bnz[c->to] = 1;
+		}
+		for (q = 0; q < nt; q++)
+			for (j = 0; j < 9; j++) {
+				t[q]->k[j] += v[c->k + j];
+				t[q]->ke[j] += eta * v[c->k + j];
+				t[q]->c[j] += v[c->c + j];
+			}
+	}
+}
+
+/* z = K (1 + i eta) + i w_l C on every lane, from summed parts, less
+ * shift_l on the diagonal when shift is not NULL. */
+LANE_INLINE void
+fill_block(vblk *z, const double *k, const double *ke, const double *c,
+    const double *w, const double *shift)
+{
+	int j, l;
+
+	for (j = 0; j < 9; j++)
+		for (l = 0; l < LANES; l++) {
+			z->re[j][l] = k[j] - (shift && j % 4 == 0 ? shift[l] : 0.0);
+			z->im[j][l] = ke[j] + w[l] * c[j];
+		}
+}
+
 /* Fills, on every lane l, Z_i = K_i (1 + i eta_i) + i w_l C_i, the
  * diagonal blocks D_j, the right-hand side B (in vh) and the summed edge
- * blocks, at s = i w_l. */
-static void
+ * blocks, at s = i w_l, from the sums of sum_blocks. */
+LANE_CLONES static void
 assemble(const model *m, const double *v, const double *w, response_ws *ws)
 {
+	double mw2[LANES], ke[9];
 	int i, j, e, l;
 
 	for (i = 0; i < m->nconn; i++) {
 		const model_conn *c = &m->conn[i];
-		const double *k = v + c->k, *cc = v + c->c;
 		double eta = c->eta >= 0 ? v[c->eta] : 0.0;
-		vblk *z = &ws->vz[i];
 
 		for (j = 0; j < 9; j++)
-			for (l = 0; l < LANES; l++) {
-				z->re[j][l] = k[j];
-				z->im[j][l] = eta * k[j] + w[l] * cc[j];
-			}
+			ke[j] = eta * v[c->k + j];
+		fill_block(&ws->vz[i], v + c->k, ke, v + c->c, w, NULL);
 	}
 	for (j = 0; j < m->nseg; j++) {
-		double ms = -v[m->seg[j].mass];
+		const rsum *d = &ws->sd[j];
 
-		memset(&ws->vd[j], 0, sizeof ws->vd[j]);
 		for (l = 0; l < LANES; l++)
-			ws->vd[j].re[0][l] = ws->vd[j].re[4][l] =
-			    ws->vd[j].re[8][l] = ms * w[l] * w[l];
-		ws->hnz[j] = 0;
+			mw2[l] = v[m->seg[j].mass] * w[l] * w[l];
+		fill_block(&ws->vd[j], d->k, d->ke, d->c, w, mw2);
+		ws->hnz[j] = ws->bnz[j];
+		if (ws->bnz[j])
+			fill_block(&ws->vh[j], ws->sb[j].k, ws->sb[j].ke,
+			    ws->sb[j].c, w, NULL);
 	}
 	for (e = 0; e < ws->nedge; e++)
-		memset(&ws->vez[e], 0, sizeof ws->vez[e]);
-	for (i = 0; i < m->nconn; i++) {
-		const vblk *z = &ws->vz[i];
-		int a = m->conn[i].from, b = m->conn[i].to;
-		vblk *t[3];
-		int nt = 0, q;
-
-		t[nt++] = &ws->vd[b];
-		if (a >= 0) {
-			t[nt++] = &ws->vd[a];
-			t[nt++] = &ws->vez[ws->conn_edge[i]];
-		} else {
-			if (!ws->hnz[b])
-				memset(&ws->vh[b], 0, sizeof ws->vh[b]);
-			ws->hnz[b] = 1;
-			t[nt++] = &ws->vh[b];
-		}
-		for (q = 0; q < nt; q++)
-			for (j = 0; j < 9; j++)
-				for (l = 0; l < LANES; l++) {
-					t[q]->re[j][l] += z->re[j][l];
-					t[q]->im[j][l] += z->im[j][l];
-				}
-	}
+		fill_block(&ws->vez[e], ws->sez[e].k, ws->sez[e].ke,
+		    ws->sez[e].c, w, NULL);
 }
 
 /* ----------------------------------------------------------- tree solver */
@@ -536,7 +590,7 @@ assemble(const model *m, const double *v, const double *w, response_ws *ws)
  * full, the way back computes only the blocks the outputs read (ws->need)
  * and the head's diagonal.  Returns the mask of lanes with a singular
  * block. */
-static unsigned
+LANE_CLONES static unsigned
 tree_solve(response_ws *ws, int full)
 {
 	int q, n = ws->nseg;
@@ -1027,7 +1081,7 @@ static const double lane_zero[8];
 _Static_assert(LANES <= 8, "lane_one holds 8 lanes");
 
 /* The lanes of P_node column a, component r: the base moves as e_a. */
-static inline void
+LANE_INLINE void
 vnode(const response_ws *ws, int node, int r, int a, const double **pr,
     const double **pi)
 {
@@ -1042,7 +1096,7 @@ vnode(const response_ws *ws, int node, int r, int a, const double **pr,
 
 /* ys[a] = H_head[a][a] (eqs. 10-12) and yf[a] = F_a = e_a^T sum_f Z_f
  * (P_from - P_to) (eqs. 13-15) on every lane. */
-static void
+LANE_INLINE void
 batch_responses(const model *m, const response_ws *ws, vc3 *ys, vc3 *yf)
 {
 	int a, q, c, l;
@@ -1082,7 +1136,7 @@ batch_responses(const model *m, const response_ws *ws, vc3 *ys, vc3 *yf)
 }
 
 /* Adjoint right-hand sides on every lane, as adjoint_rhs. */
-static void
+LANE_INLINE void
 batch_adjoint_rhs(const model *m, response_ws *ws, const vc3 *wS,
     const vc3 *wF)
 {
@@ -1131,7 +1185,7 @@ batch_adjoint_rhs(const model *m, response_ws *ws, const vc3 *wS,
 /* A^T lambda = c on every lane, lambda in place, skipping the blocks
  * known to be zero (ws->mark, two a segment): R_p += W_c^T R_c leaf to
  * root, then lambda_c = D_c^-T (R_c + Z_e^T lambda_p) root to leaf. */
-static void
+LANE_INLINE void
 batch_solve_adjoint(const model *m, response_ws *ws)
 {
 	int q, k, n = ws->nseg;
@@ -1174,7 +1228,7 @@ batch_solve_adjoint(const model *m, response_ws *ws)
 
 /* The Jacobian rows of the nl lanes of the batch at frequency k0, as
  * jac_rows. */
-static void
+LANE_INLINE void
 batch_jac_rows(const model *m, const double *v, const double *w,
     const double (*o)[LANES], const double (*dlf)[LANES],
     const double (*dlz)[LANES], const vc3 *wF, const response_ws *ws,
@@ -1288,7 +1342,7 @@ lane_weight(double yr, double yi, double scale, double *wr, double *wi)
 /* Finishes the nl frequencies freq[k0 ..] of a tree batch whose lanes in
  * the mask bad met a singular block: outputs, and with jac the adjoint
  * and the Jacobian rows.  Returns BD_OK or BD_ERR_SINGULAR. */
-static int
+LANE_CLONES static int
 tree_batch(const model *m, const double *v, const double *freq, int k0,
     int nl, int nf, unsigned bad, double *out, double *jac, double *cs,
     double *ca, response_ws *ws)
@@ -1496,6 +1550,7 @@ run(const model *m, const double *p, const double *freq, int nf,
 	} else
 		v = p;
 	topo_prepare(ws, m);
+	sum_blocks(m, v, ws);
 	for (k0 = 0; k0 < nf; k0 += LANES) {
 		double wl[LANES];
 		unsigned bad = 0;
