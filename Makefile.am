@@ -139,12 +139,34 @@ TESTS = $(UNIT_TESTS) $(SHELL_TESTS)
 EXTRA_DIST += tests/setup $(SHELL_TESTS)
 
 # ---------------------------------------------------------------- bench
-EXTRA_PROGRAMS = bench/bench_model
+EXTRA_PROGRAMS = \
+	bench/bench_model \
+	bench/bench_fit
 bench_bench_model_SOURCES = bench/bench_model.c
 bench_bench_model_LDADD = $(CORE_LIBS)
 nodist_EXTRA_bench_bench_model_SOURCES = dummy.cxx
-CLEANFILES = $(EXTRA_PROGRAMS)
+bench_bench_fit_SOURCES = bench/bench_fit.c
+bench_bench_fit_LDADD = $(CORE_LIBS)
+nodist_EXTRA_bench_bench_fit_SOURCES = dummy.cxx
+EXTRA_DIST += \
+	bench/README \
+	bench/peer_scipy.py
+CLEANFILES = $(EXTRA_PROGRAMS) bench/fit_trace.txt
 
 .PHONY: bench
-bench: bench/bench_model$(EXEEXT) biodyn$(EXEEXT)
+bench: bench/bench_model$(EXEEXT) bench/bench_fit$(EXEEXT) biodyn$(EXEEXT)
 	./bench/bench_model$(EXEEXT) $(top_srcdir)/share
+	./bench/bench_fit$(EXEEXT) $(top_srcdir)/share bench/fit_trace.txt
+	@py=; for c in '$(PYTHON3)' /usr/bin/python3; do \
+	  if test -n "$$c" && "$$c" -c 'import numpy, scipy' 2>/dev/null; \
+	  then py=$$c; break; fi; \
+	done; \
+	if test -z "$$py"; then \
+	  echo 'peer_scipy: skipped (no python3 with numpy and scipy; Debian: python3-scipy)'; \
+	else \
+	  "$$py" $(top_srcdir)/bench/peer_scipy.py \
+	    $(top_srcdir)/share/data/mandapuram2012_table1.txt \
+	    bench/fit_trace.txt $(PEER_BUDGET_S); \
+	fi
+# CPU seconds the peer may spend; keeps make bench to a few minutes.
+PEER_BUDGET_S = 90
