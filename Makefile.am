@@ -74,6 +74,7 @@ UNIT_TESTS = \
 	tests/unit_ga \
 	tests/unit_refine \
 	tests/unit_response \
+	tests/unit_jacmask \
 	tests/unit_poles \
 	tests/unit_table \
 	tests/unit_params \
@@ -103,6 +104,9 @@ nodist_EXTRA_tests_unit_refine_SOURCES = dummy.cxx
 tests_unit_response_SOURCES = tests/unit_response.c tests/tap.h
 tests_unit_response_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_response_SOURCES = dummy.cxx
+tests_unit_jacmask_SOURCES = tests/unit_jacmask.c tests/tap.h
+tests_unit_jacmask_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_jacmask_SOURCES = dummy.cxx
 tests_unit_poles_SOURCES = tests/unit_poles.c tests/tap.h
 tests_unit_poles_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_poles_SOURCES = dummy.cxx

@@ -1,8 +1,9 @@
 /* bench_model.c - speed of the model engine on the paper's 15-DoF model.
  *
  * Prints `name value unit` lines: single-threaded response evaluations
- * and Jacobians per second at the 40 frequencies of Table 1
- * (0.5 ... 20 Hz in steps of 0.5), and the time of one evaluation. */
+ * and Jacobians (all rows, and the STHT rows alone) per second of thread
+ * CPU time at the 40 frequencies of Table 1 (0.5 ... 20 Hz in steps of
+ * 0.5), and the time of one evaluation. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
@@ -43,7 +44,9 @@ fill(const model *m, double *p)
 		}
 }
 
-/* Runs f until about a second has passed; returns calls per second. */
+/* Runs an evaluation (jac 0), a Jacobian (1) or a Jacobian of the STHT
+ * rows alone (2, what a fit to Table 1 asks for) until about a second of
+ * CPU time has passed; returns calls per second. */
 static double
 rate(int jac, const model *m, const double *p, const double *freq,
     double *out, double *jm, response_ws *ws)
@@ -53,7 +56,11 @@ rate(int jac, const model *m, const double *p, const double *freq,
 
 	do {
 		for (i = 0; i < batch; i++)
-			if (jac)
+			if (jac == 2)
+				response_jacobian_channels(m, p, freq, NF,
+				    1u << CH_STHT_X | 1u << CH_STHT_Y |
+				    1u << CH_STHT_Z, out, jm, ws);
+			else if (jac)
 				response_jacobian(m, p, freq, NF, out, jm, ws);
 			else
 				response_eval(m, p, freq, NF, out, ws);
@@ -92,6 +99,8 @@ main(int argc, char **argv)
 	printf("eval_us %.2f us\n", 1e6 / r);
 	printf("model_jacobians_per_s %.0f jac/s\n",
 	    rate(1, &m, p, freq, out, jm, ws));
+	printf("model_jacobians_stht_per_s %.0f jac/s\n",
+	    rate(2, &m, p, freq, out, jm, ws));
 	free(jm);
 	response_free(ws);
 	return 0;

@@ -458,10 +458,15 @@ fitprob_residuals(fitprob *fp, const double *x, double *res, double *jac)
 	const int nf = t->n, np = fp->m->np;
 	double *p = fp->scratch_p, *out = fp->scratch_out, *L = fp->scratch_L;
 	int i, v, rc, ch;
+	unsigned mask;
 
 	expand_L(fp, x, p, L);
-	rc = jac ? response_jacobian(fp->m, p, t->freq, nf, out, fp->jac_full,
-	    fp->ws[0]) : response_eval(fp->m, p, t->freq, nf, out, fp->ws[0]);
+	for (ch = 0, mask = 0; ch < CH_COUNT; ch++)
+		mask |= fp->have[ch] ? 1u << ch : 0;
+	/* only the rows of channels with data are read below */
+	rc = jac ? response_jacobian_channels(fp->m, p, t->freq, nf, mask, out,
+	    fp->jac_full, fp->ws[0]) :
+	    response_eval(fp->m, p, t->freq, nf, out, fp->ws[0]);
 	if (rc != BD_OK)
 		return -1;
 	if (fp->objective == FIT_OBJ_GLOBAL) {

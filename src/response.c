@@ -44,6 +44,10 @@
 #define LANE_INLINE static inline
 #endif
 
+#define CH_STHT_MASK (1u << CH_STHT_X | 1u << CH_STHT_Y | 1u << CH_STHT_Z)
+#define CH_APMS_MASK (1u << CH_APMS_X | 1u << CH_APMS_Y | 1u << CH_APMS_Z)
+#define CH_ALL_MASK (CH_STHT_MASK | CH_APMS_MASK)
+
 /* A 3x3 complex block, row-major. */
 typedef struct blk {
 	double re[9], im[9];
@@ -92,6 +96,7 @@ struct response_ws {
 	vblk *vz, *vez, *vd, *vdinv, *vw, *vh;	/* the same, LANES at once */
 	vblk *vlam;
 	rsum *sd, *sez, *sb;	/* summed parts of D, the edges and B */
+	unsigned chmask;	/* channels whose Jacobian rows are wanted */
 	unsigned char *bnz;	/* sb[j] is not zero */
 	double complex *da;	/* dense fallback: LU of A */
 	double complex *db;	/* dense right-hand sides */
@@ -1000,6 +1005,8 @@ jac_rows(const model *m, const double *v, double w, const double *out,
 		int a = ch % 3, q = ch / 3;
 		double *row = jac + (size_t)(ch * nf + k) * m->np;
 
+		if (!(ws->chmask >> ch & 1))
+			continue;
 		memset(row, 0, m->np * sizeof *row);
 		for (i = 0; i < m->nconn; i++) {
 			const model_conn *cn = &m->conn[i];
@@ -1145,12 +1152,12 @@ batch_adjoint_rhs(const model *m, response_ws *ws, const vc3 *wS,
 	memset(ws->mark, 0, 2 * (size_t)m->nseg);
 	memset(&ws->vlam[2 * m->head], 0, sizeof ws->vlam[0]);
 	ws->mark[2 * m->head] = 1;
-	for (a = 0; a < 3; a++)
+	for (a = 0; a < 3 && (ws->chmask & CH_STHT_MASK); a++)
 		for (l = 0; l < LANES; l++) {
 			ws->vlam[2 * m->head].re[4 * a][l] = wS->re[a][l];
 			ws->vlam[2 * m->head].im[4 * a][l] = wS->im[a][l];
 		}
-	for (q = 0; q < m->nforce; q++) {
+	for (q = 0; q < m->nforce && (ws->chmask & CH_APMS_MASK); q++) {
 		int i = m->force[q];
 		const vblk *z = &ws->vz[i];
 
@@ -1211,6 +1218,8 @@ batch_solve_adjoint(const model *m, response_ws *ws)
 		for (k = 0; k < 2; k++) {
 			vblk *lc = &ws->vlam[2 * c + k];
 
+			if (!(ws->chmask & (k ? CH_APMS_MASK : CH_STHT_MASK)))
+				continue;
 			if (p >= 0) {
 				vblk_gemm_t(lc, &ws->vez[ws->pedge[c]],
 				    &ws->vlam[2 * p + k], nz[2 * c + k]);
@@ -1240,6 +1249,8 @@ batch_jac_rows(const model *m, const double *v, const double *w,
 		int a = ch % 3, q = ch / 3;
 		double *row[LANES];
 
+		if (!(ws->chmask >> ch & 1))
+			continue;
 		for (l = 0; l < nl; l++) {
 			row[l] = jac + (size_t)(ch * nf + k0 + l) * m->np;
 			memset(row[l], 0, m->np * sizeof *row[l]);
@@ -1536,7 +1547,8 @@ one_freq(const model *m, const double *v, double f, int k, int nf,
  * (complex STHT) and ca (complex APMS) may be NULL. */
 static int
 run(const model *m, const double *p, const double *freq, int nf,
-    double *out, double *jac, double *cs, double *ca, response_ws *ws)
+    double *out, double *jac, unsigned chmask, double *cs, double *ca,
+    response_ws *ws)
 {
 	const double *v;
 	int k0, st, status = BD_OK;
@@ -1551,6 +1563,7 @@ run(const model *m, const double *p, const double *freq, int nf,
 		v = p;
 	topo_prepare(ws, m);
 	sum_blocks(m, v, ws);
+	ws->chmask = chmask;
 	for (k0 = 0; k0 < nf; k0 += LANES) {
 		double wl[LANES];
 		unsigned bad = 0;
@@ -1583,19 +1596,28 @@ int
 response_eval(const model *m, const double *p, const double *freq, int nf,
     double *out, response_ws *ws)
 {
-	return run(m, p, freq, nf, out, NULL, NULL, NULL, ws);
+	return run(m, p, freq, nf, out, NULL, 0, NULL, NULL, ws);
 }
 
 int
 response_jacobian(const model *m, const double *p, const double *freq,
     int nf, double *out, double *jac, response_ws *ws)
 {
-	return run(m, p, freq, nf, out, jac, NULL, NULL, ws);
+	return run(m, p, freq, nf, out, jac, CH_ALL_MASK, NULL, NULL, ws);
 }
 
 int
 response_complex(const model *m, const double *p, const double *freq,
     int nf, double *stht, double *apms, response_ws *ws)
 {
-	return run(m, p, freq, nf, NULL, NULL, stht, apms, ws);
+	return run(m, p, freq, nf, NULL, NULL, 0, stht, apms, ws);
+}
+
+int
+response_jacobian_channels(const model *m, const double *p,
+    const double *freq, int nf, unsigned channels, double *out, double *jac,
+    response_ws *ws)
+{
+	return run(m, p, freq, nf, out, jac, channels & CH_ALL_MASK, NULL,
+	    NULL, ws);
 }

@@ -40,6 +40,14 @@ int response_eval(const model *m, const double *p, const double *freq,
 int response_jacobian(const model *m, const double *p, const double *freq,
     int nf, double *out, double *jac, response_ws *ws);
 
+/* As response_jacobian, but fills only the Jacobian rows of the channels
+ * whose bit (1u << ch) is set in channels; the other rows of jac are left
+ * as they were.  out is filled whole.  Fits whose data lack some channels
+ * skip their adjoint solves this way. */
+int response_jacobian_channels(const model *m, const double *p,
+    const double *freq, int nf, unsigned channels, double *out, double *jac,
+    response_ws *ws);
+
 /* Complex head and seat-force responses, for phase plots and checks:
  * stht[(a * nf + k) * 2 + {0,1}] = re, im of P_head,a / P0_a, and likewise
  * apms for F_a / (s^2 P0_a), without sensor resonances.  Either may be NULL. */
