@@ -84,6 +84,7 @@ struct response_ws {
 	int head, nforce;	/* outputs it was built for */
 	int *force;
 	unsigned char *need;	/* H_j is read by the outputs (tree only) */
+	unsigned char *isforce;	/* connection i carries the measured force */
 
 	/* per frequency */
 	double *pv;		/* the model's own values when p is NULL */
@@ -319,6 +320,7 @@ ws_layout(response_ws *ws, char *base)
 	CARVE(mark, 2 * ns);
 	CARVE(force, nc);
 	CARVE(need, ns);
+	CARVE(isforce, nc);
 	CARVE(pv, MODEL_MAX_PARAM);
 	CARVE(z, nc);
 	CARVE(ez, nc);
@@ -390,10 +392,12 @@ mark_needed(response_ws *ws, const model *m)
 	ws->head = m->head;
 	ws->nforce = m->nforce;
 	memset(ws->need, 0, m->nseg);
+	memset(ws->isforce, 0, m->nconn);
 	for (q = 0; q < m->nforce; q++) {
 		int i = m->force[q];
 
 		ws->force[q] = i;
+		ws->isforce[i] = 1;
 		for (s = 0; s < 2; s++) {
 			x = s ? m->conn[i].to : m->conn[i].from;
 			for (; x >= 0 && !ws->need[x]; x = ws->parent[x])
@@ -542,21 +546,27 @@ sum_blocks(const model *m, const double *v, response_ws *ws)
 /* z = K (1 + i eta) + i w_l C on every lane, from summed parts, less
  * shift_l on the diagonal when shift is not NULL. */
 LANE_INLINE void
-fill_block(vblk *z, const double *k, const double *ke, const double *c,
-    const double *w, const double *shift)
+fill_block(vblk *restrict z, const double *restrict k,
+    const double *restrict ke, const double *restrict c,
+    const double *restrict w, const double *restrict shift)
 {
 	int j, l;
 
 	for (j = 0; j < 9; j++)
 		for (l = 0; l < LANES; l++) {
-			z->re[j][l] = k[j] - (shift && j % 4 == 0 ? shift[l] : 0.0);
+			z->re[j][l] = k[j];
 			z->im[j][l] = ke[j] + w[l] * c[j];
 		}
+	if (shift)
+		for (j = 0; j < 9; j += 4)
+			for (l = 0; l < LANES; l++)
+				z->re[j][l] -= shift[l];
 }
 
-/* Fills, on every lane l, Z_i = K_i (1 + i eta_i) + i w_l C_i, the
- * diagonal blocks D_j, the right-hand side B (in vh) and the summed edge
- * blocks, at s = i w_l, from the sums of sum_blocks. */
+/* Fills, on every lane l, the diagonal blocks D_j, the right-hand side B
+ * (in vh) and the summed edge blocks at s = i w_l from the sums of
+ * sum_blocks, and Z_i = K_i (1 + i eta_i) + i w_l C_i of the connections
+ * that the rest reads: on a tree only the force connections. */
 LANE_CLONES static void
 assemble(const model *m, const double *v, const double *w, response_ws *ws)
 {
@@ -567,6 +577,8 @@ assemble(const model *m, const double *v, const double *w, response_ws *ws)
 		const model_conn *c = &m->conn[i];
 		double eta = c->eta >= 0 ? v[c->eta] : 0.0;
 
+		if (ws->tree && !ws->isforce[i])
+			continue;
 		for (j = 0; j < 9; j++)
 			ke[j] = eta * v[c->k + j];
 		fill_block(&ws->vz[i], v + c->k, ke, v + c->c, w, NULL);
@@ -1283,11 +1295,16 @@ batch_jac_rows(const model *m, const double *v, const double *w,
 					li[r][l] = ai[l] - lt->im[3 * r + a][l];
 				}
 			}
+			/* a force connection's direct term wF dF/dZ folds
+			 * into row a of dlam */
+			for (l = 0; l < LANES && nfc; l++) {
+				lr[a][l] -= nfc * wF->re[a][l];
+				li[a][l] -= nfc * wF->im[a][l];
+			}
 			for (r = 0; r < 3; r++)
 				for (c = 0; c < 3; c++) {
 					double dk[LANES], dc[LANES];
 					double vk = v[cn->k + 3 * r + c];
-					int direct = nfc && r == a;
 
 					for (l = 0; l < LANES; l++) {
 						double gr = -(lr[r][l] * pr[c][l] -
@@ -1295,14 +1312,6 @@ batch_jac_rows(const model *m, const double *v, const double *w,
 						double gi = -(lr[r][l] * pi[c][l] +
 						    li[r][l] * pr[c][l]);
 
-						if (direct) {
-							gr += nfc * (wF->re[a][l] *
-							    pr[c][l] - wF->im[a][l] *
-							    pi[c][l]);
-							gi += nfc * (wF->re[a][l] *
-							    pi[c][l] + wF->im[a][l] *
-							    pr[c][l]);
-						}
 						/* dZ/dK = 1 + i eta, dZ/dC = i w,
 						 * dZ/deta = i K */
 						dk[l] = gr - eta * gi;
