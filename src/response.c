@@ -29,9 +29,9 @@
 
 /* The lane kernels are also built for AVX2, chosen at run time, where
  * the compiler and the loader support it: the default build stays
- * portable. */
+ * portable.  -DBIODYN_NO_CLONES builds the plain version alone. */
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
-    defined(__ELF__) && defined(__linux__)
+    defined(__ELF__) && defined(__linux__) && !defined(BIODYN_NO_CLONES)
 #define LANE_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define LANE_CLONES
