@@ -94,6 +94,7 @@ UNIT_TESTS = \
 	tests/unit_ga \
 	tests/unit_refine \
 	tests/unit_response \
+	tests/unit_jacmask \
 	tests/unit_poles \
 	tests/unit_table \
 	tests/unit_params \
@@ -133,6 +134,9 @@ nodist_EXTRA_tests_unit_refine_SOURCES = dummy.cxx
 tests_unit_response_SOURCES = tests/unit_response.c tests/tap.h
 tests_unit_response_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_response_SOURCES = dummy.cxx
+tests_unit_jacmask_SOURCES = tests/unit_jacmask.c tests/tap.h
+tests_unit_jacmask_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_jacmask_SOURCES = dummy.cxx
 tests_unit_poles_SOURCES = tests/unit_poles.c tests/tap.h
 tests_unit_poles_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_poles_SOURCES = dummy.cxx
@@ -191,14 +195,36 @@ EXTRA_DIST += tests/setup $(SHELL_TESTS)
 EXTRA_DIST += tests/pty
 
 # ---------------------------------------------------------------- bench
-EXTRA_PROGRAMS = bench/bench_model
+EXTRA_PROGRAMS = \
+	bench/bench_model \
+	bench/bench_fit
 bench_bench_model_SOURCES = bench/bench_model.c
 bench_bench_model_LDADD = $(CORE_LIBS)
 nodist_EXTRA_bench_bench_model_SOURCES = dummy.cxx
-CLEANFILES = $(EXTRA_PROGRAMS)
+bench_bench_fit_SOURCES = bench/bench_fit.c
+bench_bench_fit_LDADD = $(CORE_LIBS)
+nodist_EXTRA_bench_bench_fit_SOURCES = dummy.cxx
+EXTRA_DIST += \
+	bench/README \
+	bench/peer_scipy.py
+CLEANFILES = $(EXTRA_PROGRAMS) bench/fit_trace.txt
 
 .PHONY: bench
-bench: bench/bench_model$(EXEEXT) biodyn$(EXEEXT) tests/gen_diag$(EXEEXT)
+bench: bench/bench_model$(EXEEXT) bench/bench_fit$(EXEEXT) biodyn$(EXEEXT) tests/gen_diag$(EXEEXT)
 	./bench/bench_model$(EXEEXT) $(top_srcdir)/share
+	./bench/bench_fit$(EXEEXT) $(top_srcdir)/share bench/fit_trace.txt
 	$(SHELL) $(top_srcdir)/bench/diagnose.sh ./biodyn$(EXEEXT) \
 		./tests/gen_diag$(EXEEXT)
+	@py=; for c in '$(PYTHON3)' /usr/bin/python3; do \
+	  if test -n "$$c" && "$$c" -c 'import numpy, scipy' 2>/dev/null; \
+	  then py=$$c; break; fi; \
+	done; \
+	if test -z "$$py"; then \
+	  echo 'peer_scipy: skipped (no python3 with numpy and scipy; Debian: python3-scipy)'; \
+	else \
+	  "$$py" $(top_srcdir)/bench/peer_scipy.py \
+	    $(top_srcdir)/share/data/mandapuram2012_table1.txt \
+	    bench/fit_trace.txt $(PEER_BUDGET_S); \
+	fi
+# CPU seconds the peer may spend; keeps make bench to a few minutes.
+PEER_BUDGET_S = 90

@@ -27,10 +27,36 @@
 
 #include "response.h"
 
+/* The lane kernels are also built for AVX2, chosen at run time, where
+ * the compiler and the loader support it: the default build stays
+ * portable.  -DBIODYN_NO_CLONES builds the plain version alone. */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
+    defined(__ELF__) && defined(__linux__) && !defined(BIODYN_NO_CLONES)
+#define LANE_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define LANE_CLONES
+#endif
+/* Lane kernels are inlined into their callers, so each clone gets its
+ * own copy. */
+#ifdef __GNUC__
+#define LANE_INLINE static inline __attribute__((always_inline))
+#else
+#define LANE_INLINE static inline
+#endif
+
+#define CH_STHT_MASK (1u << CH_STHT_X | 1u << CH_STHT_Y | 1u << CH_STHT_Z)
+#define CH_APMS_MASK (1u << CH_APMS_X | 1u << CH_APMS_Y | 1u << CH_APMS_Z)
+#define CH_ALL_MASK (CH_STHT_MASK | CH_APMS_MASK)
+
 /* A 3x3 complex block, row-major. */
 typedef struct blk {
 	double re[9], im[9];
 } blk;
+
+/* Real parts summed over connections: K, eta K and C. */
+typedef struct rsum {
+	double k[9], ke[9], c[9];
+} rsum;
 
 /* LANES frequencies of one block side by side: assembly and the tree
  * elimination run the same steps at every frequency, so the innermost
@@ -55,6 +81,10 @@ struct response_ws {
 	int *order;		/* elimination order, children first */
 	int *parent, *pedge;	/* tree parent and the edge to it, or -1 */
 	unsigned char *mark;
+	int head, nforce;	/* outputs it was built for */
+	int *force;
+	unsigned char *need;	/* H_j is read by the outputs (tree only) */
+	unsigned char *isforce;	/* connection i carries the measured force */
 
 	/* per frequency */
 	double *pv;		/* the model's own values when p is NULL */
@@ -65,6 +95,10 @@ struct response_ws {
 	unsigned char *hnz;	/* h[j] is not known to be zero */
 	blk *lam;		/* adjoint blocks, two per segment */
 	vblk *vz, *vez, *vd, *vdinv, *vw, *vh;	/* the same, LANES at once */
+	vblk *vlam;
+	rsum *sd, *sez, *sb;	/* summed parts of D, the edges and B */
+	unsigned chmask;	/* channels whose Jacobian rows are wanted */
+	unsigned char *bnz;	/* sb[j] is not zero */
 	double complex *da;	/* dense fallback: LU of A */
 	double complex *db;	/* dense right-hand sides */
 	int *piv;
@@ -111,10 +145,11 @@ blk_gemm(blk *restrict c, const blk *restrict a, int ta,
 		}
 }
 
-/* c = acc * c + sign * a b on every lane; c must not alias a or b. */
-static inline void
-vblk_gemm(vblk *restrict c, const vblk *restrict a, const vblk *restrict b,
-    int acc, double sign)
+/* c = acc * c + sign * op(a) b on every lane, op(a) = a^T when ta; c
+ * must not alias a or b. */
+LANE_INLINE void
+vblk_gemm_op(vblk *restrict c, const vblk *restrict a, int ta,
+    const vblk *restrict b, int acc, double sign)
 {
 	int i, j, k, l;
 
@@ -126,8 +161,9 @@ vblk_gemm(vblk *restrict c, const vblk *restrict a, const vblk *restrict b,
 #pragma GCC unroll 3
 			for (k = 0; k < 3; k++)
 				for (l = 0; l < LANES; l++) {
-					double ar = a->re[3 * i + k][l];
-					double ai = a->im[3 * i + k][l];
+					int ia = ta ? 3 * k + i : 3 * i + k;
+					double ar = a->re[ia][l];
+					double ai = a->im[ia][l];
 					double br = b->re[3 * k + j][l];
 					double bi = b->im[3 * k + j][l];
 
@@ -145,9 +181,51 @@ vblk_gemm(vblk *restrict c, const vblk *restrict a, const vblk *restrict b,
 		}
 }
 
+LANE_INLINE void
+vblk_gemm(vblk *restrict c, const vblk *restrict a, const vblk *restrict b,
+    int acc, double sign)
+{
+	vblk_gemm_op(c, a, 0, b, acc, sign);
+}
+
+LANE_INLINE void
+vblk_gemm_t(vblk *restrict c, const vblk *restrict a, const vblk *restrict b,
+    int acc)
+{
+	vblk_gemm_op(c, a, 1, b, acc, 1.0);
+}
+
+/* The diagonal of c (+)= a b on every lane; the rest of c is left as
+ * it is.  c must not alias a or b. */
+LANE_INLINE void
+vblk_diag_gemm(vblk *restrict c, const vblk *restrict a,
+    const vblk *restrict b, int acc)
+{
+	int i, k, l;
+
+	for (i = 0; i < 3; i++) {
+		double sr[LANES] = { 0 }, si[LANES] = { 0 };
+
+		for (k = 0; k < 3; k++)
+			for (l = 0; l < LANES; l++) {
+				double ar = a->re[3 * i + k][l];
+				double ai = a->im[3 * i + k][l];
+				double br = b->re[3 * k + i][l];
+				double bi = b->im[3 * k + i][l];
+
+				sr[l] += ar * br - ai * bi;
+				si[l] += ar * bi + ai * br;
+			}
+		for (l = 0; l < LANES; l++) {
+			c->re[4 * i][l] = (acc ? c->re[4 * i][l] : 0.0) + sr[l];
+			c->im[4 * i][l] = (acc ? c->im[4 * i][l] : 0.0) + si[l];
+		}
+	}
+}
+
 /* x = a^-1 on every lane by the adjugate; returns a mask of the lanes
  * whose determinant is zero or not finite (their x is garbage). */
-static inline unsigned
+LANE_INLINE unsigned
 vblk_inv(vblk *restrict x, const vblk *restrict a)
 {
 	double cr[9][LANES], ci[9][LANES], dr[LANES] = { 0 }, di[LANES] = { 0 };
@@ -239,7 +317,10 @@ ws_layout(response_ws *ws, char *base)
 	CARVE(order, ns);
 	CARVE(parent, ns);
 	CARVE(pedge, ns);
-	CARVE(mark, ns);
+	CARVE(mark, 2 * ns);
+	CARVE(force, nc);
+	CARVE(need, ns);
+	CARVE(isforce, nc);
 	CARVE(pv, MODEL_MAX_PARAM);
 	CARVE(z, nc);
 	CARVE(ez, nc);
@@ -255,6 +336,11 @@ ws_layout(response_ws *ws, char *base)
 	CARVE(vdinv, ns);
 	CARVE(vw, ns);
 	CARVE(vh, ns);
+	CARVE(vlam, 2 * ns);
+	CARVE(sd, ns);
+	CARVE(sez, nc);
+	CARVE(sb, ns);
+	CARVE(bnz, ns);
 	CARVE(da, (size_t)n3 * n3);
 	CARVE(db, (size_t)n3 * 6);
 	CARVE(piv, n3);
@@ -293,6 +379,35 @@ response_free(response_ws *ws)
 }
 
 /* -------------------------------------------------------------- topology */
+
+/* Marks, on a forest, the segments whose whole H the outputs read: the
+ * ends of the force connections and every segment between them and their
+ * root, and the path from the head's parent to its root.  The head itself
+ * needs only its diagonal unless it is marked on another account. */
+static void
+mark_needed(response_ws *ws, const model *m)
+{
+	int q, s, x;
+
+	ws->head = m->head;
+	ws->nforce = m->nforce;
+	memset(ws->need, 0, m->nseg);
+	memset(ws->isforce, 0, m->nconn);
+	for (q = 0; q < m->nforce; q++) {
+		int i = m->force[q];
+
+		ws->force[q] = i;
+		ws->isforce[i] = 1;
+		for (s = 0; s < 2; s++) {
+			x = s ? m->conn[i].to : m->conn[i].from;
+			for (; x >= 0 && !ws->need[x]; x = ws->parent[x])
+				ws->need[x] = 1;
+		}
+	}
+	for (x = ws->parent[m->head]; x >= 0 && !ws->need[x];
+	    x = ws->parent[x])
+		ws->need[x] = 1;
+}
 
 /* Merges parallel connections into edges, then searches the segment graph
  * breadth first: a second way into a visited segment is a cycle.  The
@@ -367,6 +482,7 @@ topo_build(response_ws *ws, const model *m)
 		ws->order[i] = ws->order[tail - 1 - i];
 		ws->order[tail - 1 - i] = t;
 	}
+	mark_needed(ws, m);
 	ws->topo_valid = 1;
 }
 
@@ -374,14 +490,18 @@ topo_build(response_ws *ws, const model *m)
 static void
 topo_prepare(response_ws *ws, const model *m)
 {
-	int i;
+	int i, q;
 
-	if (ws->topo_valid && ws->nseg == m->nseg && ws->nconn == m->nconn) {
+	if (ws->topo_valid && ws->nseg == m->nseg && ws->nconn == m->nconn &&
+	    ws->head == m->head && ws->nforce == m->nforce) {
 		for (i = 0; i < m->nconn; i++)
 			if (ws->from[i] != m->conn[i].from ||
 			    ws->to[i] != m->conn[i].to)
 				break;
-		if (i == m->nconn)
+		for (q = 0; i == m->nconn && q < m->nforce; q++)
+			if (ws->force[q] != m->force[q])
+				break;
+		if (i == m->nconn && q == m->nforce)
 			return;
 	}
 	topo_build(ws, m);
@@ -389,70 +509,106 @@ topo_prepare(response_ws *ws, const model *m)
 
 /* -------------------------------------------------------------- assembly */
 
-/* Fills, on every lane l, Z_i = K_i (1 + i eta_i) + i w_l C_i, the
- * diagonal blocks D_j, the right-hand side B (in vh) and the summed edge
- * blocks, at s = i w_l. */
+/* Sums, once a call, K, eta K and C of the connections into what each
+ * diagonal block, edge block and right-hand side block adds up to. */
 static void
+sum_blocks(const model *m, const double *v, response_ws *ws)
+{
+	int i, j, q;
+
+	memset(ws->sd, 0, m->nseg * sizeof *ws->sd);
+	memset(ws->sb, 0, m->nseg * sizeof *ws->sb);
+	memset(ws->sez, 0, ws->nedge * sizeof *ws->sez);
+	memset(ws->bnz, 0, m->nseg);
+	for (i = 0; i < m->nconn; i++) {
+		const model_conn *c = &m->conn[i];
+		double eta = c->eta >= 0 ? v[c->eta] : 0.0;
+		rsum *t[3];
+		int nt = 0;
+
+		t[nt++] = &ws->sd[c->to];
+		if (c->from >= 0) {
+			t[nt++] = &ws->sd[c->from];
+			t[nt++] = &ws->sez[ws->conn_edge[i]];
+		} else {
+			t[nt++] = &ws->sb[c->to];
+			ws->bnz[c->to] = 1;
+		}
+		for (q = 0; q < nt; q++)
+			for (j = 0; j < 9; j++) {
+				t[q]->k[j] += v[c->k + j];
+				t[q]->ke[j] += eta * v[c->k + j];
+				t[q]->c[j] += v[c->c + j];
+			}
+	}
+}
+
+/* z = K (1 + i eta) + i w_l C on every lane, from summed parts, less
+ * shift_l on the diagonal when shift is not NULL. */
+LANE_INLINE void
+fill_block(vblk *restrict z, const double *restrict k,
+    const double *restrict ke, const double *restrict c,
+    const double *restrict w, const double *restrict shift)
+{
+	int j, l;
+
+	for (j = 0; j < 9; j++)
+		for (l = 0; l < LANES; l++) {
+			z->re[j][l] = k[j];
+			z->im[j][l] = ke[j] + w[l] * c[j];
+		}
+	if (shift)
+		for (j = 0; j < 9; j += 4)
+			for (l = 0; l < LANES; l++)
+				z->re[j][l] -= shift[l];
+}
+
+/* Fills, on every lane l, the diagonal blocks D_j, the right-hand side B
+ * (in vh) and the summed edge blocks at s = i w_l from the sums of
+ * sum_blocks, and Z_i = K_i (1 + i eta_i) + i w_l C_i of the connections
+ * that the rest reads: on a tree only the force connections. */
+LANE_CLONES static void
 assemble(const model *m, const double *v, const double *w, response_ws *ws)
 {
+	double mw2[LANES], ke[9];
 	int i, j, e, l;
 
 	for (i = 0; i < m->nconn; i++) {
 		const model_conn *c = &m->conn[i];
-		const double *k = v + c->k, *cc = v + c->c;
 		double eta = c->eta >= 0 ? v[c->eta] : 0.0;
-		vblk *z = &ws->vz[i];
 
+		if (ws->tree && !ws->isforce[i])
+			continue;
 		for (j = 0; j < 9; j++)
-			for (l = 0; l < LANES; l++) {
-				z->re[j][l] = k[j];
-				z->im[j][l] = eta * k[j] + w[l] * cc[j];
-			}
+			ke[j] = eta * v[c->k + j];
+		fill_block(&ws->vz[i], v + c->k, ke, v + c->c, w, NULL);
 	}
 	for (j = 0; j < m->nseg; j++) {
-		double ms = -v[m->seg[j].mass];
+		const rsum *d = &ws->sd[j];
 
-		memset(&ws->vd[j], 0, sizeof ws->vd[j]);
 		for (l = 0; l < LANES; l++)
-			ws->vd[j].re[0][l] = ws->vd[j].re[4][l] =
-			    ws->vd[j].re[8][l] = ms * w[l] * w[l];
-		ws->hnz[j] = 0;
+			mw2[l] = v[m->seg[j].mass] * w[l] * w[l];
+		fill_block(&ws->vd[j], d->k, d->ke, d->c, w, mw2);
+		ws->hnz[j] = ws->bnz[j];
+		if (ws->bnz[j])
+			fill_block(&ws->vh[j], ws->sb[j].k, ws->sb[j].ke,
+			    ws->sb[j].c, w, NULL);
 	}
 	for (e = 0; e < ws->nedge; e++)
-		memset(&ws->vez[e], 0, sizeof ws->vez[e]);
-	for (i = 0; i < m->nconn; i++) {
-		const vblk *z = &ws->vz[i];
-		int a = m->conn[i].from, b = m->conn[i].to;
-		vblk *t[3];
-		int nt = 0, q;
-
-		t[nt++] = &ws->vd[b];
-		if (a >= 0) {
-			t[nt++] = &ws->vd[a];
-			t[nt++] = &ws->vez[ws->conn_edge[i]];
-		} else {
-			if (!ws->hnz[b])
-				memset(&ws->vh[b], 0, sizeof ws->vh[b]);
-			ws->hnz[b] = 1;
-			t[nt++] = &ws->vh[b];
-		}
-		for (q = 0; q < nt; q++)
-			for (j = 0; j < 9; j++)
-				for (l = 0; l < LANES; l++) {
-					t[q]->re[j][l] += z->re[j][l];
-					t[q]->im[j][l] += z->im[j][l];
-				}
-	}
+		fill_block(&ws->vez[e], ws->sez[e].k, ws->sez[e].ke,
+		    ws->sez[e].c, w, NULL);
 }
 
 /* ----------------------------------------------------------- tree solver */
 
 /* Block elimination leaf to root on every lane: D_p -= Z_e D_c^-1 Z_e,
  * R_p += Z_e D_c^-1 R_c; then P_c = D_c^-1 R_c + D_c^-1 Z_e P_p root to
- * leaf.  Keeps D_c^-1 and W_c = D_c^-1 Z_e for the adjoint.  Returns the
- * mask of lanes with a singular block. */
-static unsigned
-tree_solve(response_ws *ws)
+ * leaf.  Keeps D_c^-1 and W_c = D_c^-1 Z_e for the adjoint.  Without
+ * full, the way back computes only the blocks the outputs read (ws->need)
+ * and the head's diagonal.  Returns the mask of lanes with a singular
+ * block. */
+LANE_CLONES static unsigned
+tree_solve(response_ws *ws, int full)
 {
 	int q, n = ws->nseg;
 	unsigned bad = 0;
@@ -485,9 +641,12 @@ tree_solve(response_ws *ws)
 		if (p < 0) {
 			if (!ws->hnz[c])
 				memset(&ws->vh[c], 0, sizeof ws->vh[c]);
-		} else
+		} else if (full || ws->need[c])
 			vblk_gemm(&ws->vh[c], &ws->vw[c], &ws->vh[p],
 			    ws->hnz[c], 1.0);
+		else if (c == ws->head)
+			vblk_diag_gemm(&ws->vh[c], &ws->vw[c], &ws->vh[p],
+			    ws->hnz[c]);
 		ws->hnz[c] = 1;
 	}
 	return bad;
@@ -858,6 +1017,8 @@ jac_rows(const model *m, const double *v, double w, const double *out,
 		int a = ch % 3, q = ch / 3;
 		double *row = jac + (size_t)(ch * nf + k) * m->np;
 
+		if (!(ws->chmask >> ch & 1))
+			continue;
 		memset(row, 0, m->np * sizeof *row);
 		for (i = 0; i < m->nconn; i++) {
 			const model_conn *cn = &m->conn[i];
@@ -919,6 +1080,368 @@ jac_rows(const model *m, const double *v, double w, const double *out,
 			row[m->sensor[ch].zeta] = out[ch] * dlz[ch];
 		}
 	}
+}
+
+static void put_nan(const model *m, int k, int nf, double *out,
+    double *jac, double *cs, double *ca);
+
+/* ------------------------------------------------------ batched outputs */
+
+/* The outputs, the adjoint and the Jacobian rows of a tree, on every lane
+ * of a batch straight from the lane blocks. */
+
+/* One complex number per axis and lane. */
+typedef struct vc3 {
+	double re[3][LANES], im[3][LANES];
+} vc3;
+
+static const double lane_one[8] = { 1, 1, 1, 1, 1, 1, 1, 1 };
+static const double lane_zero[8];
+_Static_assert(LANES <= 8, "lane_one holds 8 lanes");
+
+/* The lanes of P_node column a, component r: the base moves as e_a. */
+LANE_INLINE void
+vnode(const response_ws *ws, int node, int r, int a, const double **pr,
+    const double **pi)
+{
+	if (node < 0) {
+		*pr = r == a ? lane_one : lane_zero;
+		*pi = lane_zero;
+	} else {
+		*pr = ws->vh[node].re[3 * r + a];
+		*pi = ws->vh[node].im[3 * r + a];
+	}
+}
+
+/* ys[a] = H_head[a][a] (eqs. 10-12) and yf[a] = F_a = e_a^T sum_f Z_f
+ * (P_from - P_to) (eqs. 13-15) on every lane. */
+LANE_INLINE void
+batch_responses(const model *m, const response_ws *ws, vc3 *ys, vc3 *yf)
+{
+	int a, q, c, l;
+
+	for (a = 0; a < 3; a++) {
+		double fr[LANES] = { 0 }, fi[LANES] = { 0 };
+
+		for (l = 0; l < LANES; l++) {
+			ys->re[a][l] = ws->vh[m->head].re[4 * a][l];
+			ys->im[a][l] = ws->vh[m->head].im[4 * a][l];
+		}
+		for (q = 0; q < m->nforce; q++) {
+			int i = m->force[q];
+			const vblk *z = &ws->vz[i];
+
+			for (c = 0; c < 3; c++) {
+				const double *ur, *ui, *vr, *vi;
+				const double *zr = z->re[3 * a + c];
+				const double *zi = z->im[3 * a + c];
+
+				vnode(ws, m->conn[i].from, c, a, &ur, &ui);
+				vnode(ws, m->conn[i].to, c, a, &vr, &vi);
+				for (l = 0; l < LANES; l++) {
+					double dr = ur[l] - vr[l];
+					double di = ui[l] - vi[l];
+
+					fr[l] += zr[l] * dr - zi[l] * di;
+					fi[l] += zr[l] * di + zi[l] * dr;
+				}
+			}
+		}
+		for (l = 0; l < LANES; l++) {
+			yf->re[a][l] = fr[l];
+			yf->im[a][l] = fi[l];
+		}
+	}
+}
+
+/* Adjoint right-hand sides on every lane, as adjoint_rhs. */
+LANE_INLINE void
+batch_adjoint_rhs(const model *m, response_ws *ws, const vc3 *wS,
+    const vc3 *wF)
+{
+	int a, q, r, s, l;
+
+	memset(ws->mark, 0, 2 * (size_t)m->nseg);
+	memset(&ws->vlam[2 * m->head], 0, sizeof ws->vlam[0]);
+	ws->mark[2 * m->head] = 1;
+	for (a = 0; a < 3 && (ws->chmask & CH_STHT_MASK); a++)
+		for (l = 0; l < LANES; l++) {
+			ws->vlam[2 * m->head].re[4 * a][l] = wS->re[a][l];
+			ws->vlam[2 * m->head].im[4 * a][l] = wS->im[a][l];
+		}
+	for (q = 0; q < m->nforce && (ws->chmask & CH_APMS_MASK); q++) {
+		int i = m->force[q];
+		const vblk *z = &ws->vz[i];
+
+		for (s = 0; s < 2; s++) {
+			int end = s ? m->conn[i].to : m->conn[i].from;
+			double sign = s ? -1.0 : 1.0;
+			vblk *lb;
+
+			if (end < 0)
+				continue;
+			lb = &ws->vlam[2 * end + 1];
+			if (!ws->mark[2 * end + 1])
+				memset(lb, 0, sizeof *lb);
+			ws->mark[2 * end + 1] = 1;
+			for (a = 0; a < 3; a++)
+				for (r = 0; r < 3; r++)
+					for (l = 0; l < LANES; l++) {
+						double zr = z->re[3 * a + r][l];
+						double zi = z->im[3 * a + r][l];
+						double wr = wF->re[a][l];
+						double wi = wF->im[a][l];
+
+						lb->re[3 * r + a][l] += sign *
+						    (zr * wr - zi * wi);
+						lb->im[3 * r + a][l] += sign *
+						    (zr * wi + zi * wr);
+					}
+		}
+	}
+}
+
+/* A^T lambda = c on every lane, lambda in place, skipping the blocks
+ * known to be zero (ws->mark, two a segment): R_p += W_c^T R_c leaf to
+ * root, then lambda_c = D_c^-T (R_c + Z_e^T lambda_p) root to leaf. */
+LANE_INLINE void
+batch_solve_adjoint(const model *m, response_ws *ws)
+{
+	int q, k, n = ws->nseg;
+	unsigned char *nz = ws->mark;
+	vblk t;
+
+	for (q = 0; q < n; q++) {
+		int c = ws->order[q], p = ws->parent[c];
+
+		if (p < 0)
+			continue;
+		for (k = 0; k < 2; k++) {
+			if (!nz[2 * c + k])
+				continue;
+			vblk_gemm_t(&ws->vlam[2 * p + k], &ws->vw[c],
+			    &ws->vlam[2 * c + k], nz[2 * p + k]);
+			nz[2 * p + k] = 1;
+		}
+	}
+	for (q = n - 1; q >= 0; q--) {
+		int c = ws->order[q], p = ws->parent[c];
+
+		for (k = 0; k < 2; k++) {
+			vblk *lc = &ws->vlam[2 * c + k];
+
+			if (!(ws->chmask & (k ? CH_APMS_MASK : CH_STHT_MASK)))
+				continue;
+			if (p >= 0) {
+				vblk_gemm_t(lc, &ws->vez[ws->pedge[c]],
+				    &ws->vlam[2 * p + k], nz[2 * c + k]);
+				nz[2 * c + k] = 1;
+			}
+			if (nz[2 * c + k]) {
+				vblk_gemm_t(&t, &ws->vdinv[c], lc, 0);
+				*lc = t;
+			} else
+				memset(lc, 0, sizeof *lc);
+		}
+	}
+	(void)m;
+}
+
+/* The Jacobian rows of the nl lanes of the batch at frequency k0, as
+ * jac_rows. */
+LANE_INLINE void
+batch_jac_rows(const model *m, const double *v, const double *w,
+    const double (*o)[LANES], const double (*dlf)[LANES],
+    const double (*dlz)[LANES], const vc3 *wF, const response_ws *ws,
+    int k0, int nl, int nf, double *jac)
+{
+	int ch, i, j, r, c, l;
+
+	for (ch = 0; ch < CH_COUNT; ch++) {
+		int a = ch % 3, q = ch / 3;
+		double *row[LANES];
+
+		if (!(ws->chmask >> ch & 1))
+			continue;
+		for (l = 0; l < nl; l++) {
+			row[l] = jac + (size_t)(ch * nf + k0 + l) * m->np;
+			memset(row[l], 0, m->np * sizeof *row[l]);
+		}
+		for (i = 0; i < m->nconn; i++) {
+			const model_conn *cn = &m->conn[i];
+			double pr[3][LANES], pi[3][LANES], lr[3][LANES];
+			double li[3][LANES], deta[LANES] = { 0 }, eta;
+			int nfc = 0, f;
+
+			eta = cn->eta >= 0 ? v[cn->eta] : 0.0;
+			if (q == 1)
+				for (f = 0; f < m->nforce; f++)
+					nfc += m->force[f] == i;
+			for (r = 0; r < 3; r++) {
+				const double *ur, *ui, *vr, *vi, *ar, *ai;
+				const vblk *lt = &ws->vlam[2 * cn->to + q];
+
+				vnode(ws, cn->from, r, a, &ur, &ui);
+				vnode(ws, cn->to, r, a, &vr, &vi);
+				if (cn->from >= 0) {
+					ar = ws->vlam[2 * cn->from + q].re[3 * r + a];
+					ai = ws->vlam[2 * cn->from + q].im[3 * r + a];
+				} else
+					ar = ai = lane_zero;
+				for (l = 0; l < LANES; l++) {
+					pr[r][l] = ur[l] - vr[l];
+					pi[r][l] = ui[l] - vi[l];
+					lr[r][l] = ar[l] - lt->re[3 * r + a][l];
+					li[r][l] = ai[l] - lt->im[3 * r + a][l];
+				}
+			}
+			/* a force connection's direct term wF dF/dZ folds
+			 * into row a of dlam */
+			for (l = 0; l < LANES && nfc; l++) {
+				lr[a][l] -= nfc * wF->re[a][l];
+				li[a][l] -= nfc * wF->im[a][l];
+			}
+			for (r = 0; r < 3; r++)
+				for (c = 0; c < 3; c++) {
+					double dk[LANES], dc[LANES];
+					double vk = v[cn->k + 3 * r + c];
+
+					for (l = 0; l < LANES; l++) {
+						double gr = -(lr[r][l] * pr[c][l] -
+						    li[r][l] * pi[c][l]);
+						double gi = -(lr[r][l] * pi[c][l] +
+						    li[r][l] * pr[c][l]);
+
+						/* dZ/dK = 1 + i eta, dZ/dC = i w,
+						 * dZ/deta = i K */
+						dk[l] = gr - eta * gi;
+						dc[l] = -w[l] * gi;
+						deta[l] -= vk * gi;
+					}
+					for (l = 0; l < nl; l++) {
+						row[l][cn->k + 3 * r + c] = dk[l];
+						row[l][cn->c + 3 * r + c] = dc[l];
+					}
+				}
+			if (cn->eta >= 0)
+				for (l = 0; l < nl; l++)
+					row[l][cn->eta] = deta[l];
+		}
+		/* dA/dm_j = s^2 I at (j, j) */
+		for (j = 0; j < m->nseg; j++) {
+			const vblk *lb = &ws->vlam[2 * j + q], *h = &ws->vh[j];
+			double sm[LANES] = { 0 };
+
+			for (r = 0; r < 3; r++)
+				for (l = 0; l < LANES; l++)
+					sm[l] += lb->re[3 * r + a][l] *
+					    h->re[3 * r + a][l] -
+					    lb->im[3 * r + a][l] *
+					    h->im[3 * r + a][l];
+			for (l = 0; l < nl; l++)
+				row[l][m->seg[j].mass] = w[l] * w[l] * sm[l];
+		}
+		if (m->sensor[ch].f >= 0)
+			for (l = 0; l < nl; l++) {
+				row[l][m->sensor[ch].f] = o[ch][l] * dlf[ch][l];
+				row[l][m->sensor[ch].zeta] = o[ch][l] * dlz[ch][l];
+			}
+	}
+}
+
+/* conj(y) / |y| * scale, or 0 when y = 0, on one lane. */
+static inline void
+lane_weight(double yr, double yi, double scale, double *wr, double *wi)
+{
+	double r = sqrt(yr * yr + yi * yi);
+
+	*wr = r > 0.0 ? yr * (scale / r) : 0.0;
+	*wi = r > 0.0 ? -yi * (scale / r) : 0.0;
+}
+
+/* Finishes the nl frequencies freq[k0 ..] of a tree batch whose lanes in
+ * the mask bad met a singular block: outputs, and with jac the adjoint
+ * and the Jacobian rows.  Returns BD_OK or BD_ERR_SINGULAR. */
+LANE_CLONES static int
+tree_batch(const model *m, const double *v, const double *freq, int k0,
+    int nl, int nf, unsigned bad, double *out, double *jac, double *cs,
+    double *ca, response_ws *ws)
+{
+	double w[LANES], o[CH_COUNT][LANES], dlf[CH_COUNT][LANES];
+	double dlz[CH_COUNT][LANES], g[CH_COUNT][LANES];
+	vc3 ys, yf, wS, wF;
+	unsigned ok = 0;
+	int a, ch, l;
+
+	batch_responses(m, ws, &ys, &yf);
+	for (l = 0; l < nl; l++) {
+		int fin = !(bad >> l & 1);
+
+		w[l] = 2.0 * M_PI * freq[k0 + l];
+		for (a = 0; a < 3; a++)
+			fin = fin && isfinite(ys.re[a][l]) &&
+			    isfinite(ys.im[a][l]) && isfinite(yf.re[a][l]) &&
+			    isfinite(yf.im[a][l]);
+		if (fin)
+			ok |= 1u << l;
+	}
+	for (; l < LANES; l++)
+		w[l] = w[nl - 1];
+	for (ch = 0; ch < CH_COUNT; ch++)
+		for (l = 0; l < LANES; l++)
+			g[ch][l] = sensor_gain(m, v, ch,
+			    freq[k0 + (l < nl ? l : nl - 1)], &dlf[ch][l],
+			    &dlz[ch][l]);
+	for (a = 0; a < 3; a++)
+		for (l = 0; l < LANES; l++) {
+			double sr = ys.re[a][l], si = ys.im[a][l];
+			double fr = yf.re[a][l], fi = yf.im[a][l];
+
+			o[a][l] = sqrt(sr * sr + si * si) * g[a][l];
+			o[3 + a][l] = sqrt(fr * fr + fi * fi) /
+			    (w[l] * w[l]) * g[3 + a][l];
+		}
+	for (l = 0; l < nl; l++) {
+		int k = k0 + l;
+
+		if (!(ok >> l & 1))
+			continue;
+		for (a = 0; a < 3; a++) {
+			if (cs) {
+				cs[(a * nf + k) * 2] = ys.re[a][l];
+				cs[(a * nf + k) * 2 + 1] = ys.im[a][l];
+			}
+			if (ca) {
+				/* F / s^2 = -F / w^2 */
+				ca[(a * nf + k) * 2] = -yf.re[a][l] /
+				    (w[l] * w[l]);
+				ca[(a * nf + k) * 2 + 1] = -yf.im[a][l] /
+				    (w[l] * w[l]);
+			}
+		}
+		if (out)
+			for (ch = 0; ch < CH_COUNT; ch++)
+				out[ch * nf + k] = o[ch][l];
+	}
+	if (jac != NULL && ok) {
+		for (a = 0; a < 3; a++)
+			for (l = 0; l < LANES; l++) {
+				lane_weight(ys.re[a][l], ys.im[a][l], g[a][l],
+				    &wS.re[a][l], &wS.im[a][l]);
+				lane_weight(yf.re[a][l], yf.im[a][l],
+				    g[3 + a][l] / (w[l] * w[l]), &wF.re[a][l],
+				    &wF.im[a][l]);
+			}
+		batch_adjoint_rhs(m, ws, &wS, &wF);
+		batch_solve_adjoint(m, ws);
+		batch_jac_rows(m, v, w, (const double (*)[LANES])o,
+		    (const double (*)[LANES])dlf, (const double (*)[LANES])dlz,
+		    &wF, ws, k0, nl, nf, jac);
+	}
+	for (l = 0; l < nl; l++)
+		if (!(ok >> l & 1))
+			put_nan(m, k0 + l, nf, out, jac, cs, ca);
+	return ok == (1u << nl) - 1 ? BD_OK : BD_ERR_SINGULAR;
 }
 
 /* ---------------------------------------------------------------- driver */
@@ -1033,7 +1556,8 @@ one_freq(const model *m, const double *v, double f, int k, int nf,
  * (complex STHT) and ca (complex APMS) may be NULL. */
 static int
 run(const model *m, const double *p, const double *freq, int nf,
-    double *out, double *jac, double *cs, double *ca, response_ws *ws)
+    double *out, double *jac, unsigned chmask, double *cs, double *ca,
+    response_ws *ws)
 {
 	const double *v;
 	int k0, st, status = BD_OK;
@@ -1047,6 +1571,8 @@ run(const model *m, const double *p, const double *freq, int nf,
 	} else
 		v = p;
 	topo_prepare(ws, m);
+	sum_blocks(m, v, ws);
+	ws->chmask = chmask;
 	for (k0 = 0; k0 < nf; k0 += LANES) {
 		double wl[LANES];
 		unsigned bad = 0;
@@ -1056,8 +1582,15 @@ run(const model *m, const double *p, const double *freq, int nf,
 		for (l = 0; l < LANES; l++)
 			wl[l] = 2.0 * M_PI * freq[k0 + l < nf ? k0 + l : nf - 1];
 		assemble(m, v, wl, ws);
-		if (ws->tree)
-			bad = tree_solve(ws);
+		if (ws->tree) {
+			bad = tree_solve(ws, jac != NULL);
+			st = tree_batch(m, v, freq, k0,
+			    nf - k0 < LANES ? nf - k0 : LANES, nf, bad, out, jac,
+			    cs, ca, ws);
+			if (st != BD_OK)
+				status = st;
+			continue;
+		}
 		for (l = 0; l < LANES && k0 + l < nf; l++) {
 			st = one_freq(m, v, freq[k0 + l], k0 + l, nf,
 			    !(bad >> l & 1), l, out, jac, cs, ca, ws);
@@ -1072,19 +1605,28 @@ int
 response_eval(const model *m, const double *p, const double *freq, int nf,
     double *out, response_ws *ws)
 {
-	return run(m, p, freq, nf, out, NULL, NULL, NULL, ws);
+	return run(m, p, freq, nf, out, NULL, 0, NULL, NULL, ws);
 }
 
 int
 response_jacobian(const model *m, const double *p, const double *freq,
     int nf, double *out, double *jac, response_ws *ws)
 {
-	return run(m, p, freq, nf, out, jac, NULL, NULL, ws);
+	return run(m, p, freq, nf, out, jac, CH_ALL_MASK, NULL, NULL, ws);
 }
 
 int
 response_complex(const model *m, const double *p, const double *freq,
     int nf, double *stht, double *apms, response_ws *ws)
 {
-	return run(m, p, freq, nf, NULL, NULL, stht, apms, ws);
+	return run(m, p, freq, nf, NULL, NULL, 0, stht, apms, ws);
+}
+
+int
+response_jacobian_channels(const model *m, const double *p,
+    const double *freq, int nf, unsigned channels, double *out, double *jac,
+    response_ws *ws)
+{
+	return run(m, p, freq, nf, out, jac, channels & CH_ALL_MASK, NULL,
+	    NULL, ws);
 }
