@@ -71,7 +71,8 @@ EXTRA_DIST = README.md .ci/run setup.sh
 EXTRA_DIST += \
 	bench/diagnose.sh \
 	docs/diagnose-table1.bd \
-	docs/diagnose-table1.png
+	docs/diagnose-table1.png \
+	docs/diagnose-table1-residuals.png
 
 man_MANS = man/biodyn.1
 EXTRA_DIST += $(man_MANS)

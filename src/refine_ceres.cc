@@ -252,7 +252,7 @@ solve(const refine_options *o, int n, double *x, const double *lo,
 	ceres::Solver::Options so;
 	so.minimizer_type = ceres::TRUST_REGION;
 	so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-	so.linear_solver_type = ceres::DENSE_QR;
+	so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
 	so.max_num_iterations = o->max_iter;
 	so.max_solver_time_in_seconds =
 	    o->time_limit_s > 0.0 ? o->time_limit_s : 1e9;
