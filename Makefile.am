@@ -148,3 +148,70 @@ CLEANFILES = $(EXTRA_PROGRAMS)
 .PHONY: bench
 bench: bench/bench_model$(EXEEXT) biodyn$(EXEEXT)
 	./bench/bench_model$(EXEEXT) $(top_srcdir)/share
+
+# ---------------------------------------------------------------- fuzz
+# Replay drivers: each fuzz harness built with the normal compiler and a
+# main() that feeds it the saved inputs of tests/fuzz/NAME/ (and
+# regressions/).  `make fuzz` builds the harnesses with clang and
+# libFuzzer and runs each for FUZZ_TIME seconds (tests/fuzz/README).
+FUZZ_REPLAYS = \
+	tests/fuzz/replay_table \
+	tests/fuzz/replay_params \
+	tests/fuzz/replay_modelfile \
+	tests/fuzz/replay_selector \
+	tests/fuzz/replay_cmdline
+check_PROGRAMS += $(FUZZ_REPLAYS)
+TESTS += $(FUZZ_REPLAYS)
+FUZZ_REPLAY_SOURCES = tests/fuzz/replay.c tests/fuzz/fuzz_util.c \
+	tests/fuzz/fuzz.h
+FUZZ_CPPFLAGS = $(AM_CPPFLAGS) -DFUZZ_SRCDIR='"$(abs_top_srcdir)"'
+tests_fuzz_replay_table_SOURCES = $(FUZZ_REPLAY_SOURCES) \
+	tests/fuzz/fuzz_table.c
+tests_fuzz_replay_table_CPPFLAGS = $(FUZZ_CPPFLAGS) -DFUZZ_NAME='"table"'
+tests_fuzz_replay_table_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_fuzz_replay_table_SOURCES = dummy.cxx
+tests_fuzz_replay_params_SOURCES = $(FUZZ_REPLAY_SOURCES) \
+	tests/fuzz/fuzz_params.c
+tests_fuzz_replay_params_CPPFLAGS = $(FUZZ_CPPFLAGS) -DFUZZ_NAME='"params"'
+tests_fuzz_replay_params_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_fuzz_replay_params_SOURCES = dummy.cxx
+tests_fuzz_replay_modelfile_SOURCES = $(FUZZ_REPLAY_SOURCES) \
+	tests/fuzz/fuzz_modelfile.c
+tests_fuzz_replay_modelfile_CPPFLAGS = $(FUZZ_CPPFLAGS) \
+	-DFUZZ_NAME='"modelfile"'
+tests_fuzz_replay_modelfile_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_fuzz_replay_modelfile_SOURCES = dummy.cxx
+tests_fuzz_replay_selector_SOURCES = $(FUZZ_REPLAY_SOURCES) \
+	tests/fuzz/fuzz_selector.c
+tests_fuzz_replay_selector_CPPFLAGS = $(FUZZ_CPPFLAGS) \
+	-DFUZZ_NAME='"selector"'
+tests_fuzz_replay_selector_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_fuzz_replay_selector_SOURCES = dummy.cxx
+tests_fuzz_replay_cmdline_SOURCES = $(FUZZ_REPLAY_SOURCES) \
+	tests/fuzz/fuzz_cmdline.c
+tests_fuzz_replay_cmdline_CPPFLAGS = $(FUZZ_CPPFLAGS) -DFUZZ_NAME='"cmdline"'
+tests_fuzz_replay_cmdline_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_fuzz_replay_cmdline_SOURCES = dummy.cxx
+EXTRA_DIST += \
+	tests/fuzz/README \
+	tests/fuzz/run.sh \
+	tests/fuzz/table \
+	tests/fuzz/params \
+	tests/fuzz/modelfile \
+	tests/fuzz/selector \
+	tests/fuzz/cmdline
+
+FUZZ_TIME = 60
+FUZZ_JOBS = 1
+.PHONY: fuzz
+fuzz:
+	FUZZ_TIME='$(FUZZ_TIME)' FUZZ_JOBS='$(FUZZ_JOBS)' \
+	$(SHELL) $(top_srcdir)/tests/fuzz/run.sh '$(abs_top_srcdir)' \
+	    '$(abs_top_builddir)' '$(libbiodyn_a_SOURCES)' \
+	    '$(CERES_LIBS) $(LAPACK_LIBS) $(READLINE_LIBS) $(NCURSES_LIBS) $(LIBS)'
+
+# ---------------------------------------------------------------- robustness
+SHELL_TESTS += \
+	tests/bad.test
+EXTRA_DIST += \
+	tests/bad

@@ -1,0 +1,1 @@
+set K2[x,z] nan
