@@ -1,4 +1,5 @@
 /* main.c - biodyn: start-up, options, and the choice of batch or REPL. */
+#include <errno.h>
 #include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -130,7 +131,13 @@ main(int argc, char **argv)
 		fclose(fp);
 	free(pre);
 	session_free(&s);
-	if (fflush(stdout) != 0 || ferror(stdout))
+	errno = 0;
+	if (fflush(stdout) != 0 || ferror(stdout)) {
+		/* After an earlier failed write, fflush may have nothing
+		 * left to say. */
+		fprintf(stderr, "biodyn: standard output: %s\n",
+		    errno ? strerror(errno) : "write error");
 		status = 1;
+	}
 	return status;
 }

@@ -52,10 +52,31 @@ util_parse_long(const char *s, long lo, long hi, long *v)
 	return BD_OK;
 }
 
+/* A path that exists and is not a regular file (a device such as
+ * /dev/full, a pipe, a symbolic link such as /dev/stdout) is written in
+ * place: renaming over it would replace the device or the link.  af->tmp
+ * stays NULL, so commit only flushes and closes. */
+static int
+open_direct(atomic_file *af, const char *path, bd_error *err)
+{
+	free(af->tmp);
+	af->tmp = NULL;
+	if ((af->fp = fopen(path, "w")) == NULL) {
+		int e = errno;
+
+		free(af->path);
+		af->path = NULL;
+		return bd_fail(err, BD_ERR_IO, "%s: cannot write: %s", path,
+		    strerror(e));
+	}
+	return BD_OK;
+}
+
 int
 atomic_open(atomic_file *af, const char *path, bd_error *err)
 {
 	size_t n = strlen(path);
+	struct stat st;
 	int fd;
 
 	af->fp = NULL;
@@ -66,6 +87,8 @@ atomic_open(atomic_file *af, const char *path, bd_error *err)
 		free(af->tmp);
 		return bd_fail(err, BD_ERR_NOMEM, "%s: out of memory", path);
 	}
+	if (lstat(path, &st) == 0 && !S_ISREG(st.st_mode))
+		return open_direct(af, path, err);
 	/* Same directory as the target, so rename() stays atomic. */
 	snprintf(af->tmp, n + 16, "%s.tmpXXXXXX", path);
 	fd = mkstemp(af->tmp);
@@ -110,12 +133,13 @@ atomic_commit(atomic_file *af, bd_error *err)
 		e = errno;
 	}
 	af->fp = NULL;
-	if (!bad && rename(af->tmp, af->path) != 0) {
+	if (!bad && af->tmp != NULL && rename(af->tmp, af->path) != 0) {
 		bad = 1;
 		e = errno;
 	}
 	if (bad) {
-		unlink(af->tmp);
+		if (af->tmp != NULL)
+			unlink(af->tmp);
 		bd_fail(err, BD_ERR_IO, "%s: write failed: %s", af->path,
 		    e ? strerror(e) : "I/O error");
 	}

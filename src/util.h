@@ -18,7 +18,10 @@ int util_parse_long(const char *s, long lo, long hi, long *v);
 /* An output file that appears under its final name only when complete.
  * atomic_open creates a temporary file in the directory of path;
  * atomic_commit flushes, syncs, closes and renames it over path;
- * atomic_abort closes and removes it.  Both free the handle. */
+ * atomic_abort closes and removes it.  Both free the handle.  A path that
+ * exists and is not a regular file (a device such as /dev/full, a pipe,
+ * a symbolic link such as /dev/stdout) is written directly, without the
+ * rename; write errors still show at commit. */
 typedef struct atomic_file {
 	FILE *fp;
 	char *path;
