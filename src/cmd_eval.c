@@ -74,11 +74,13 @@ cmd_poles(session *s, int argc, char **argv)
 		double re = r->re[i], im = r->im[i];
 		double w = hypot(re, im);
 
-		/* Conjugate pairs: show the one with im > 0 unless asked. */
+		/* Conjugate pairs: show the one with im > 0 unless asked.
+		 * zeta is 0.0 - re / w so that a pole on the axis shows 0,
+		 * not -0. */
 		if (!all && im < 0.0)
 			continue;
 		printf("%11.4g %+11.4gi %10.4g %8.3g%s\n", re, im,
-		    fabs(im) / (2 * M_PI), w > 0 ? -re / w : 0.0,
+		    fabs(im) / (2 * M_PI), w > 0 ? 0.0 - re / w : 0.0,
 		    re > 0.0 ? "  unstable" : re == 0.0 ? "  marginal" : "");
 	}
 	for (i = 0; i < m->nconn; i++)
