@@ -203,15 +203,36 @@ EXTRA_DIST += \
 
 FUZZ_TIME = 60
 FUZZ_JOBS = 1
+FUZZ_HARNESSES = table params modelfile selector cmdline
 .PHONY: fuzz
 fuzz:
 	FUZZ_TIME='$(FUZZ_TIME)' FUZZ_JOBS='$(FUZZ_JOBS)' \
 	$(SHELL) $(top_srcdir)/tests/fuzz/run.sh '$(abs_top_srcdir)' \
 	    '$(abs_top_builddir)' '$(libbiodyn_a_SOURCES)' \
-	    '$(CERES_LIBS) $(LAPACK_LIBS) $(READLINE_LIBS) $(NCURSES_LIBS) $(LIBS)'
+	    '$(CERES_LIBS) $(LAPACK_LIBS) $(READLINE_LIBS) $(NCURSES_LIBS) $(LIBS)' \
+	    $(FUZZ_HARNESSES)
 
 # ---------------------------------------------------------------- robustness
 SHELL_TESTS += \
 	tests/bad.test
 EXTRA_DIST += \
 	tests/bad
+SHELL_TESTS += \
+	tests/signals.test \
+	tests/writes.test \
+	tests/numeric.test
+
+# ---------------------------------------------------------------- sanitizers
+# The whole suite again in an ASan + UBSan build.  The source tree is
+# configured in place, so the build gets its own copy of the distribution
+# (make distdir), configured with --enable-sanitizers in build-san/.
+SAN_DIR = build-san
+.PHONY: check-sanitizers
+check-sanitizers:
+	rm -rf $(SAN_DIR)
+	$(MAKE) $(AM_MAKEFLAGS) distdir distdir=$(SAN_DIR)
+	cd $(SAN_DIR) && ./configure -q --enable-sanitizers && \
+	    $(MAKE) $(AM_MAKEFLAGS) && \
+	    ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 \
+	    UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	    $(MAKE) $(AM_MAKEFLAGS) check

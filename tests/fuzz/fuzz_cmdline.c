@@ -4,7 +4,8 @@
  * fresh session with the paper's model and Table 1 loaded, standard
  * output sent to /dev/null.  Lines that would write files, read other
  * files or start a screen are skipped; ga, refine and fit get tiny limits
- * appended (a later key=value wins). */
+ * appended (a later key=value wins), and are skipped when a quote or a
+ * comment could hide them. */
 #include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -76,14 +77,15 @@ LLVMFuzzerTestOneInput(const uint8_t *in, size_t size)
 		if ((next = strchr(line, '\n')) != NULL)
 			*next++ = '\0';
 		s.line++;
-		if (has_word(line, skipped))
-			continue;
 		n = strlen(line);
+		/* A quote or a comment could hide the appended limits. */
+		if (has_word(line, skipped) || (has_word(line, limited) &&
+		    (memchr(line, '"', n) != NULL || memchr(line, '#', n) != NULL)))
+			continue;
 		if ((buf = malloc(n + sizeof limits)) == NULL)
 			break;
 		memcpy(buf, line, n + 1);
-		if (has_word(line, limited) && memchr(line, '"', n) == NULL &&
-		    memchr(line, '#', n) == NULL)
+		if (has_word(line, limited))
 			memcpy(buf + n, limits, sizeof limits);
 		session_interrupted = 0;
 		(void)cmd_run_line(&s, buf);
