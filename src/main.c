@@ -83,25 +83,29 @@ main(int argc, char **argv)
 			break;
 		case 'h':
 			usage(stdout);
-			return 0;
+			goto done;
 		case 'V':
 			printf("biodyn %s\n", PACKAGE_VERSION);
-			return 0;
+			goto done;
 		default:
 			fprintf(stderr, "Try 'biodyn --help' for more.\n");
-			return 2;
+			status = 2;
+			goto done;
 		}
 	}
 	if (optind + 1 < argc) {
 		fprintf(stderr, "biodyn: one script at most "
 		    "(try 'biodyn --help')\n");
-		return 2;
+		status = 2;
+		goto done;
 	}
 	if (optind < argc && strcmp(argv[optind], "-") != 0) {
 		fp = fopen(argv[optind], "r");
 		if (fp == NULL) {
 			perror(argv[optind]);
-			return 2;
+			fp = stdin;
+			status = 2;
+			goto done;
 		}
 		s.script = argv[optind];
 	}
@@ -127,6 +131,7 @@ main(int argc, char **argv)
 		else
 			status |= frontend_batch(&s, fp);
 	}
+done:
 	if (fp != stdin)
 		fclose(fp);
 	free(pre);
