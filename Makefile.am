@@ -236,3 +236,18 @@ check-sanitizers:
 	    ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 \
 	    UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	    $(MAKE) $(AM_MAKEFLAGS) check
+
+# ---------------------------------------------------------------- valgrind
+# The batch-mode (shell) tests with biodyn under valgrind: no errors, no
+# leaks.  Slow runs get longer time limits.
+VALGRIND_ENV = BIODYN_REAL='$(abs_top_builddir)/biodyn'; \
+	BIODYN='$(abs_top_srcdir)/tests/valgrind-biodyn'; \
+	BAD_TIMEOUT=900; SIGNAL_TIMEOUT=600; \
+	export BIODYN_REAL BIODYN BAD_TIMEOUT SIGNAL_TIMEOUT;
+.PHONY: check-valgrind
+check-valgrind: biodyn$(EXEEXT)
+	$(MAKE) $(AM_MAKEFLAGS) check TESTS='$(SHELL_TESTS)' \
+	    TESTS_ENVIRONMENT="$(VALGRIND_ENV)"
+EXTRA_DIST += \
+	tests/valgrind-biodyn \
+	tests/valgrind.supp
