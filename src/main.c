@@ -1,4 +1,5 @@
 /* main.c - biodyn: start-up, options, and the choice of batch or REPL. */
+#include <errno.h>
 #include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -75,25 +76,29 @@ main(int argc, char **argv)
 			break;
 		case 'h':
 			usage(stdout);
-			return 0;
+			goto done;
 		case 'V':
 			printf("biodyn %s\n", PACKAGE_VERSION);
-			return 0;
+			goto done;
 		default:
 			fprintf(stderr, "Try 'biodyn --help' for more.\n");
-			return 2;
+			status = 2;
+			goto done;
 		}
 	}
 	if (optind + 1 < argc) {
 		fprintf(stderr, "biodyn: one script at most "
 		    "(try 'biodyn --help')\n");
-		return 2;
+		status = 2;
+		goto done;
 	}
 	if (optind < argc && strcmp(argv[optind], "-") != 0) {
 		fp = fopen(argv[optind], "r");
 		if (fp == NULL) {
 			perror(argv[optind]);
-			return 2;
+			fp = stdin;
+			status = 2;
+			goto done;
 		}
 		s.script = argv[optind];
 	}
@@ -119,11 +124,18 @@ main(int argc, char **argv)
 		else
 			status |= frontend_batch(&s, fp);
 	}
+done:
 	if (fp != stdin)
 		fclose(fp);
 	free(pre);
 	session_free(&s);
-	if (fflush(stdout) != 0 || ferror(stdout))
+	errno = 0;
+	if (fflush(stdout) != 0 || ferror(stdout)) {
+		/* After an earlier failed write, fflush may have nothing
+		 * left to say. */
+		fprintf(stderr, "biodyn: standard output: %s\n",
+		    errno ? strerror(errno) : "write error");
 		status = 1;
+	}
 	return status;
 }
