@@ -64,6 +64,11 @@ int cmd_parse_options(session *s, int argc, char **argv, int first,
  * number selected. */
 int cmd_select(session *s, int nw, char **w, unsigned char *mask);
 
+/* Stores a copy of m in the session under name (m's own name if NULL),
+ * replacing a model of that name.  Returns its index, or reports the
+ * error and returns -1. */
+int cmd_keep_model(session *s, const model *m, const char *name);
+
 /* Words of the objective and constrain commands, by enum value. */
 extern const char *const cmd_objective_names[];
 extern const char *const cmd_constraint_names[];

@@ -226,7 +226,6 @@ cmd_use(session *s, int argc, char **argv)
 static int
 cmd_clone(session *s, int argc, char **argv)
 {
-	model *m;
 	int i;
 
 	if (argc != 2)
@@ -236,16 +235,9 @@ cmd_clone(session *s, int argc, char **argv)
 		    MODEL_NAME_MAX - 1);
 	if (session_find_model(s, argv[1]) >= 0)
 		return cmd_error(s, "a model '%s' exists already", argv[1]);
-	m = malloc(sizeof *m);
-	if (m == NULL)
-		return cmd_error(s, "out of memory");
-	memcpy(m, S_MODEL(s), sizeof *m);
-	snprintf(m->name, sizeof m->name, "%s", argv[1]);
-	i = session_put_model(s, m);
-	free(m);
+	i = cmd_keep_model(s, S_MODEL(s), argv[1]);
 	if (i < 0)
-		return cmd_error(s, "too many models in the session (%d)",
-		    SESSION_MAX_MODELS);
+		return CMD_FAIL;
 	s->cur = i;
 	return CMD_OK;
 }

@@ -11,26 +11,6 @@
 #include "objective.h"
 #include "util.h"
 
-/* Keeps a copy of m in the session under name; returns its index or
- * reports the error and returns -1. */
-static int
-keep_model(session *s, const model *m, const char *name)
-{
-	model *c = malloc(sizeof *c);
-	int i;
-
-	if (c == NULL)
-		return cmd_error(s, "out of memory"), -1;
-	memcpy(c, m, sizeof *c);
-	snprintf(c->name, sizeof c->name, "%s", name);
-	i = session_put_model(s, c);
-	free(c);
-	if (i < 0)
-		cmd_error(s, "too many models in the session (%d)",
-		    SESSION_MAX_MODELS);
-	return i;
-}
-
 /* diagnose ------------------------------------------------------------ */
 
 static int
@@ -322,7 +302,7 @@ cmd_diagnose(session *s, int argc, char **argv)
 		const diag_candidate *c = &r->cand[r->verdict];
 
 		diag_model_name(m->name, c->kind, name, sizeof name);
-		if (keep_model(s, c->m, name) >= 0)
+		if (cmd_keep_model(s, c->m, name) >= 0)
 			printf("kept the extended model as %s (see 'models', "
 			    "'use %s', 'compare')\n", name, name);
 	}
@@ -462,7 +442,7 @@ cmd_extend(session *s, int argc, char **argv)
 		return CMD_FAIL;
 	}
 	diag_model_name(S_MODEL(s)->name, kind, name, sizeof name);
-	i = keep_model(s, m, name);
+	i = cmd_keep_model(s, m, name);
 	if (i >= 0) {
 		s->cur = i;
 		printf("model %s: %s; total mass %.4g kg; new or thawed:",

@@ -68,11 +68,10 @@ load_model(session *s, const char *path)
 		free(m);
 		return cmd_error(s, "%s", err.msg);
 	}
-	i = session_put_model(s, m);
+	i = cmd_keep_model(s, m, NULL);
 	free(m);
 	if (i < 0)
-		return cmd_error(s, "too many models in the session (%d)",
-		    SESSION_MAX_MODELS);
+		return CMD_FAIL;
 	s->cur = i;
 	if (!s->quiet)
 		printf("model: %s: %d segments, %d connections, %d parameters\n",

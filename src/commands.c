@@ -98,6 +98,25 @@ cmd_usage(session *s, const cmd *c)
 }
 
 int
+cmd_keep_model(session *s, const model *m, const char *name)
+{
+	model *c = malloc(sizeof *c);
+	int i;
+
+	if (c == NULL)
+		return cmd_error(s, "out of memory"), -1;
+	memcpy(c, m, sizeof *c);
+	if (name != NULL)
+		snprintf(c->name, sizeof c->name, "%s", name);
+	i = session_put_model(s, c);
+	free(c);
+	if (i < 0)
+		cmd_error(s, "too many models in the session (%d)",
+		    SESSION_MAX_MODELS);
+	return i;
+}
+
+int
 cmd_parse_options(session *s, int argc, char **argv, int first,
     const char *const *keys, const char **vals)
 {

@@ -31,6 +31,24 @@ fit_default_options(void)
 	return o;
 }
 
+/* Clears res and sets up the problem of m against t under o; on failure
+ * res->status holds the status. */
+static int
+start_problem(fitprob *fp, model *m, const table *t, const double *jstar,
+    const fit_options *o, fit_result *res, bd_error *err)
+{
+	int rc;
+
+	memset(res, 0, sizeof *res);
+	rc = fitprob_init(fp, m, t, o->constraint, o->objective, o->channel,
+	    jstar, err);
+	if (rc != BD_OK)
+		return res->status = rc;
+	res->nvar = fp->n;
+	res->nres = fp->nres;
+	return BD_OK;
+}
+
 /* GA callbacks ------------------------------------------------------ */
 
 static double
@@ -96,13 +114,9 @@ fit_ga(model *m, const table *t, const double *jstar, const fit_options *o,
 	int *scale, i, rc;
 	relay rl;
 
-	memset(res, 0, sizeof *res);
-	rc = fitprob_init(&fp, m, t, o->constraint, o->objective, o->channel, jstar,
-	    err);
+	rc = start_problem(&fp, m, t, jstar, o, res, err);
 	if (rc != BD_OK)
-		return res->status = rc;
-	res->nvar = fp.n;
-	res->nres = fp.nres;
+		return rc;
 	x = malloc(sizeof *x * (size_t)fp.n);
 	scale = malloc(sizeof *scale * (size_t)fp.n);
 	w = ga_alloc(fp.n, &o->ga);
@@ -193,14 +207,10 @@ fit_refine(model *m, const table *t, const double *jstar,
 	int rc;
 	relay rl;
 
-	memset(res, 0, sizeof *res);
 	memset(&sum, 0, sizeof sum);
-	rc = fitprob_init(&fp, m, t, o->constraint, o->objective, o->channel, jstar,
-	    err);
+	rc = start_problem(&fp, m, t, jstar, o, res, err);
 	if (rc != BD_OK)
-		return res->status = rc;
-	res->nvar = fp.n;
-	res->nres = fp.nres;
+		return rc;
 	x = malloc(sizeof *x * (size_t)fp.n);
 	if (x == NULL) {
 		fitprob_free(&fp);
