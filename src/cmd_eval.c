@@ -94,14 +94,16 @@ cmd_poles(session *s, int argc, char **argv)
 			    r->c_symmetric[i] ? "" : " C asymmetric",
 			    r->c_psd[i] ? "" : " C not PSD");
 	printf("passive: %s\n", r->passive ? "yes" : "no");
+	/* The verdict stands alone on the last line (the scripting
+	 * contract); its reasons come on the line before. */
 	if (r->stable && r->certified && r->nmarginal)
-		printf("stable: yes (passive, K and C positive definite; %d "
-		    "slow modes below the solver's resolution)\n", r->nmarginal);
-	else if (r->stable)
-		printf("stable: yes\n");
-	else
-		printf("stable: no (%d unstable, %d marginal eigenvalues)\n",
-		    r->nunstable, r->nmarginal);
+		printf("(passive, K and C positive definite: stable by theorem; "
+		    "%d slow modes are below the solver's resolution)\n",
+		    r->nmarginal);
+	else if (!r->stable)
+		printf("(%d unstable, %d marginal eigenvalues)\n", r->nunstable,
+		    r->nmarginal);
+	printf("stable: %s\n", r->stable ? "yes" : "no");
 	free(r);
 	return CMD_OK;
 }

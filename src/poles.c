@@ -6,7 +6,10 @@
  * two off-diagonal blocks between them.  The state matrix
  * [0 I; -M^-1 K, -M^-1 C] goes to LAPACK dgeev.
  *
- * Tolerances: an eigenvalue counts as unstable when re > 1e-9 max|lambda|
+ * Tolerances: an eigenvalue counts as unstable when re > 1e-12 max|lambda|
+ * (dgeev is accurate to about DBL_EPSILON times the matrix norm, so this
+ * is some thousands of roundings; a looser tolerance would hide clearly
+ * growing modes of a model whose stiffest mode is 1e10 rad/s)
  * and as marginal when |re| is within that; a model with a marginal mode
  * (a free mass, an undamped pair) is stable only when poles.h's passivity
  * theorem applies.  A
@@ -20,6 +23,7 @@
 #include "poles.h"
 
 #define POLES_RTOL 1e-9
+#define POLES_EIG_RTOL 1e-12
 
 extern void dgeev_(char *jobvl, char *jobvr, int *n, double *a, int *lda,
     double *wr, double *wi, double *vl, int *ldvl, double *vr, int *ldvr,
@@ -230,9 +234,9 @@ poles_compute(const model *m, const double *p, poles_report *r,
 	for (i = 0; i < n; i++) {
 		r->re[i] = e[i].re;
 		r->im[i] = e[i].im;
-		if (e[i].re > POLES_RTOL * mx)
+		if (e[i].re > POLES_EIG_RTOL * mx)
 			r->nunstable++;
-		else if (!(e[i].re < -POLES_RTOL * mx))
+		else if (!(e[i].re < -POLES_EIG_RTOL * mx))
 			r->nmarginal++;
 	}
 	r->passive = 1;

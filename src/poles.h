@@ -8,7 +8,7 @@
  * semidefinite) whose assembled K and C are positive definite is stable
  * by theorem, whatever the eigenvalue solver's rounding says of its
  * slowest modes.  Otherwise the eigenvalues decide: stable when every real
- * part is below minus the tolerance (1e-9 max|lambda|). */
+ * part is below minus the tolerance (1e-12 max|lambda|). */
 #ifndef BIODYN_POLES_H
 #define BIODYN_POLES_H
 

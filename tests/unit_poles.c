@@ -133,6 +133,17 @@ test_single(void)
 	tap_ok(r.stable && r.certified && r.nmarginal == 3,
 	    "overdamped passive: stable by the theorem (%d marginal)",
 	    r.nmarginal);
+	/* a growing mode beside a very stiff, very damped one: the stiff mode
+	 * sets max|lambda| near 1e11 rad/s, which must not hide re = +10 */
+	diag3(k, 1e4, -1e3, 1e4);
+	diag3(c, 1e12, 1.0, 1.0);
+	set_kc(&m, 0, k, c);
+	poles_compute(&m, NULL, &r, NULL);
+	tap_ok(!r.stable && r.nunstable >= 1, "a slow growing mode is "
+	    "unstable beside a 1e11 rad/s mode (%d unstable)", r.nunstable);
+	diag3(k, 1.0, 1.0, 1.0);
+	diag3(c, 1e9, 1e9, 1e9);
+	set_kc(&m, 0, k, c);
 	/* the same with an asymmetric K is not certified */
 	k[1] = 0.5;
 	set_kc(&m, 0, k, c);
