@@ -289,6 +289,8 @@ cmd_diagnose(session *s, int argc, char **argv)
 		return cmd_error(s, "out of memory");
 	rc = diag_run(m, s->data, &o, on_diag_progress, s, &session_interrupted,
 	    r, &err);
+	if (rc == BD_ERR_INTERRUPTED)
+		session_use_interrupt(s);
 	if (rc != BD_OK && rc != BD_ERR_INTERRUPTED) {
 		free(r);
 		return cmd_error(s, "%s", err.msg);

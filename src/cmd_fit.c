@@ -265,6 +265,8 @@ ensure_jstar(session *s, const fit_options *o, progress_ctx *pc)
 	rc = fit_jstar(S_MODEL(s), s->data, o, on_progress, pc,
 	    &session_interrupted, s->jstar, &err);
 	progress_done(pc);
+	if (rc == BD_ERR_INTERRUPTED)
+		session_use_interrupt(s);
 	if (rc != BD_OK)
 		return cmd_error(s, "%s", err.msg);
 	for (ch = 0; ch < CH_COUNT; ch++)
@@ -324,8 +326,10 @@ run_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 			return cmd_error(s, "%s", err.msg);
 		print_result(s, "refine", &res, S_MODEL(s));
 	}
-	if (rc == BD_ERR_INTERRUPTED)
+	if (rc == BD_ERR_INTERRUPTED) {
+		session_use_interrupt(s);
 		cmd_warn(s, "interrupted; the best parameters found are kept");
+	}
 	return CMD_OK;
 }
 
@@ -395,17 +399,19 @@ cmd_jstar(session *s, int argc, char **argv)
 		progress_ctx pc = { s, NULL, NULL, 0, 0.0 };
 		double js[CH_COUNT];
 		bd_error err;
+		int rc;
 
 		if (s->data == NULL)
 			return cmd_error(s, "no data loaded");
 		if (parse_fit_options(s, argc - 1, argv + 1, &o) != CMD_OK)
 			return CMD_FAIL;
-		if (fit_jstar(S_MODEL(s), s->data, &o, on_progress, &pc,
-		    &session_interrupted, js, &err) != BD_OK) {
-			progress_done(&pc);
-			return cmd_error(s, "%s", err.msg);
-		}
+		rc = fit_jstar(S_MODEL(s), s->data, &o, on_progress, &pc,
+		    &session_interrupted, js, &err);
 		progress_done(&pc);
+		if (rc == BD_ERR_INTERRUPTED)
+			session_use_interrupt(s);
+		if (rc != BD_OK)
+			return cmd_error(s, "%s", err.msg);
 		memcpy(s->jstar, js, sizeof js);
 		for (ch = 0; ch < CH_COUNT; ch++)
 			if (js[ch] > 0.0)

@@ -1,18 +1,50 @@
 /* frontend.c - batch mode: commands from a script or a pipe. */
 #include <errno.h>
+#include <limits.h>
+#include <pthread.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "cmd.h"
 #include "frontend.h"
 #include "util.h"
 
+/* How long after a long run stopped on SIGINT further SIGINTs still
+ * count as part of that interruption (a key pressed twice, a burst of
+ * signals): they are dropped, not taken as a request to stop the
+ * script. */
+#define ABSORB_MS 1000
+
+static struct timespec started;	/* when the handler was installed */
+static volatile sig_atomic_t absorb_until_ms;	/* 0 = absorb nothing */
+static pthread_t main_thread;	/* the one that reads and runs commands */
+
+/* Milliseconds since frontend_signals; async-signal-safe. */
+static long
+now_ms(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (long)(ts.tv_sec - started.tv_sec) * 1000 +
+	    (ts.tv_nsec - started.tv_nsec) / 1000000;
+}
+
+/* SIGINT may land on any thread, e.g. an idle OpenMP worker left from a
+ * parallel run; the handler passes it on to the main thread, so that a
+ * blocking read there (the script, readline) returns EINTR. */
 static void
 on_sigint(int sig)
 {
-	(void)sig;
+	if (!pthread_equal(pthread_self(), main_thread)) {
+		pthread_kill(main_thread, sig);
+		return;
+	}
+	if (absorb_until_ms > 0 && now_ms() < absorb_until_ms)
+		return;
 	session_interrupted = 1;
 }
 
@@ -22,12 +54,53 @@ frontend_signals(session *s)
 	struct sigaction sa;
 
 	(void)s;
+	clock_gettime(CLOCK_MONOTONIC, &started);
+	main_thread = pthread_self();
 	memset(&sa, 0, sizeof sa);
 	sa.sa_handler = on_sigint;
 	sigemptyset(&sa.sa_mask);
+	/* No SA_RESTART: a blocking read of the script (a pipe) returns
+	 * EINTR, so Ctrl-C ends a script that waits for input, and the
+	 * REPL's readline sees the signal at once. */
 	sigaction(SIGINT, &sa, NULL);
 	/* Writing to a closed pipe ends quietly (biodyn < s | head). */
 	signal(SIGPIPE, SIG_DFL);
+}
+
+/* After a command: a SIGINT its long run stopped on is used up, and so
+ * are those that arrive until the command returns or within ABSORB_MS
+ * after.  Returns whether an unused SIGINT is pending. */
+static int
+sigint_pending(session *s)
+{
+	if (s->interrupt_used) {
+		long until = now_ms() + ABSORB_MS;
+
+		s->interrupt_used = 0;
+		absorb_until_ms = until < INT_MAX ? (sig_atomic_t)until : 0;
+		session_interrupted = 0;
+	}
+	return session_interrupted != 0;
+}
+
+/* Stops the script for a SIGINT that no long run used; line is where
+ * the script stopped. */
+static int
+stop_interrupted(session *s, long line)
+{
+	s->line = line > 0 ? line : 1;
+	fflush(stdout);
+	fprintf(stderr, "%s:%ld: interrupted\n", s->script, s->line);
+	return FRONTEND_INTERRUPTED;
+}
+
+/* Frees the two line buffers of frontend_batch; returns status. */
+static int
+finish(char *line, char *cmdline, int status)
+{
+	free(line);
+	free(cmdline);
+	return status;
 }
 
 int
@@ -37,12 +110,26 @@ frontend_batch(session *s, FILE *fp)
 	size_t cap = 0, len = 0;
 	ssize_t n;
 	long lineno = 0, start = 0;
-	int status = 0, cont = 0;
+	int status = 0, cont = 0, rc;
 
-	while ((n = getline(&line, &cap, fp)) >= 0) {
+	for (;;) {
 		size_t ln;
 		char *grown;
 
+		errno = 0;
+		if ((n = getline(&line, &cap, fp)) < 0) {
+			if (errno != EINTR)
+				break;
+			/* A SIGINT during a blocking read of the script. */
+			if (sigint_pending(s))
+				return finish(line, cmdline,
+				    stop_interrupted(s, lineno));
+			clearerr(fp);
+			continue;
+		}
+		if (sigint_pending(s))
+			return finish(line, cmdline,
+			    stop_interrupted(s, lineno));
 		lineno++;
 		if (memchr(line, '\0', (size_t)n) != NULL) {
 			s->line = lineno;
@@ -75,8 +162,11 @@ frontend_batch(session *s, FILE *fp)
 		if (cont)
 			continue;
 		s->line = start;
-		session_interrupted = 0;
-		if (cmd_run_line(s, cmdline) != CMD_OK) {
+		s->interrupt_used = 0;
+		rc = cmd_run_line(s, cmdline);
+		if (sigint_pending(s))
+			return finish(line, cmdline, stop_interrupted(s, start));
+		if (rc != CMD_OK) {
 			status = 1;
 			if (!s->keep_going)
 				break;
@@ -90,7 +180,5 @@ frontend_batch(session *s, FILE *fp)
 		    "(a line ends with a backslash)");
 		status = 1;
 	}
-	free(line);
-	free(cmdline);
-	return status;
+	return finish(line, cmdline, status);
 }

@@ -121,8 +121,11 @@ main(int argc, char **argv)
 	if (!s.quit && (status == 0 || s.keep_going || s.interactive)) {
 		if (s.interactive)
 			status |= frontend_repl(&s);
-		else
-			status |= frontend_batch(&s, fp);
+		else {
+			int rc = frontend_batch(&s, fp);
+
+			status = rc == FRONTEND_INTERRUPTED ? rc : status | rc;
+		}
 	}
 done:
 	if (fp != stdin)

@@ -60,3 +60,10 @@ session_put_model(session *s, const model *m)
 		memcpy(s->models[i], m, sizeof *m);
 	return i;
 }
+
+void
+session_use_interrupt(session *s)
+{
+	s->interrupt_used = 1;
+	session_interrupted = 0;
+}

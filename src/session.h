@@ -26,6 +26,7 @@ typedef struct session {
 	const char *script;	/* name for messages: a file or "<stdin>" */
 	long line;		/* line of the command being run */
 	int quit;		/* set by the quit command */
+	int interrupt_used;	/* the command's long run stopped on SIGINT */
 } session;
 
 /* The model commands work on. */
@@ -45,5 +46,10 @@ int session_put_model(session *s, const model *m);
 
 /* Set by the SIGINT handler; long runs poll it and stop cleanly. */
 extern volatile sig_atomic_t session_interrupted;
+
+/* Called by a command whose long run (ga, refine, fit, jstar, diagnose)
+ * stopped because of session_interrupted: the SIGINT is used up, so a
+ * script goes on with its next command.  Clears session_interrupted. */
+void session_use_interrupt(session *s);
 
 #endif
