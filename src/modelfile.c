@@ -248,7 +248,7 @@ modelfile_read(model *m, const char *path, bd_error *err)
 	FILE *fp;
 	model *nm;
 	long *seen = NULL, lineno;
-	int st;
+	int st, fin = BD_OK;
 	bd_error e;
 
 	if ((fp = fopen(path, "r")) == NULL)
@@ -260,16 +260,20 @@ modelfile_read(model *m, const char *path, bd_error *err)
 	}
 	default_name(nm, path);
 	st = read_pass(nm, fp, path, 0, NULL, &lineno, err);
-	if (st == 0 && (st = finish(nm, &e)) != BD_OK)
-		bd_fail(err, st, "%s:%ld: %s", path, lineno > 0 ? lineno : 1,
-		    e.msg);
+	if (st == 0)
+		fin = finish(nm, &e);
 	if (st == 0 && (seen = calloc((size_t)nm->np + 1, sizeof *seen)) ==
 	    NULL)
 		st = bd_fail(err, BD_ERR_NOMEM, "%s: out of memory", path);
+	/* The parameter lines are read even when the topology is incomplete,
+	 * so that an unknown word is reported at its line first. */
 	if (st == 0) {
 		rewind(fp);
 		st = read_pass(nm, fp, path, 1, seen, &lineno, err);
 	}
+	if (st == 0 && fin != BD_OK)
+		st = bd_fail(err, fin, "%s:%ld: %s", path,
+		    lineno > 0 ? lineno : 1, e.msg);
 	if (st == 0)
 		*m = *nm;
 	fclose(fp);

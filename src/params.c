@@ -309,7 +309,10 @@ params_import_table2(model *m, const char *path, bd_error *err)
 		copy->par[copy->conn[i - 1].c + 3 * p2a[(j - 1) / 3] +
 		    p2a[(j - 1) % 3]].value = cv;
 	}
-	if (st == 0 && left > 0) {
+	if (st == 0 && left == 54) {
+		st = bd_fail(err, BD_ERR_NODATA, "%s: no Table 2 rows "
+		    "(expected 54)", path);
+	} else if (st == 0 && left > 0) {
 		for (i = 0; seen[i / 9][i % 9]; i++)
 			;
 		st = bd_fail(err, BD_ERR_NODATA, "%s:%ld: k_{%d%d} missing "
