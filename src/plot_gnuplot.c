@@ -1029,6 +1029,88 @@ keep_write(atomic_file *gp, atomic_file *dat, const script_ctx *c,
 	return rc;
 }
 
+/* Whether outfile exists and is not a regular file (a device, a pipe, a
+ * symbolic link): such a target is written in place, as atomic_open does
+ * (util.h), never renamed over. */
+static int
+in_place(const char *outfile)
+{
+	struct stat st;
+
+	return lstat(outfile, &st) == 0 && !S_ISREG(st.st_mode);
+}
+
+/* Creates the temporary file gnuplot draws into, with the extension of
+ * the format: beside outfile, so that rename() stays atomic, or in
+ * $TMPDIR (default /tmp) when outfile is written in place.  Stores the
+ * malloc'd name in *tmp; returns BD_OK or fills err. */
+static int
+make_tmp(const char *outfile, int direct, const char *ext, char **tmp,
+    bd_error *err)
+{
+	const char *dir = getenv("TMPDIR");
+	size_t n;
+	int fd, e;
+
+	if (dir == NULL || *dir == '\0')
+		dir = "/tmp";
+	n = strlen(direct ? dir : outfile) + strlen(ext) + 24;
+	if ((*tmp = malloc(n)) == NULL)
+		return bd_fail(err, BD_ERR_NOMEM, "plot: out of memory");
+	if (direct)
+		snprintf(*tmp, n, "%s/biodyn-plotXXXXXX%s", dir, ext);
+	else
+		snprintf(*tmp, n, "%s.tmpXXXXXX%s", outfile, ext);
+	if ((fd = mkstemps(*tmp, (int)strlen(ext))) < 0) {
+		e = errno;
+		free(*tmp);
+		*tmp = NULL;
+		return bd_fail(err, BD_ERR_IO, "%s: cannot create a temporary "
+		    "file: %s", outfile, strerror(e));
+	}
+	default_mode(fd);
+	close(fd);
+	if (check_text(*tmp, "temporary file name", err) != BD_OK) {
+		unlink(*tmp);
+		free(*tmp);
+		*tmp = NULL;
+		return BD_ERR_INVAL;
+	}
+	return BD_OK;
+}
+
+/* Copies the figure gnuplot drew in tmp into outfile, written in place
+ * (see in_place).  Returns BD_OK or BD_ERR_IO with the path in err. */
+static int
+copy_into(const char *tmp, const char *outfile, bd_error *err)
+{
+	atomic_file out;
+	FILE *in;
+	char buf[65536];
+	size_t k;
+	int rc, e;
+
+	if ((in = fopen(tmp, "rb")) == NULL)
+		return bd_fail(err, BD_ERR_IO, "%s: cannot read: %s", tmp,
+		    strerror(errno));
+	if ((rc = atomic_open(&out, outfile, err)) != BD_OK) {
+		fclose(in);
+		return rc;
+	}
+	while ((k = fread(buf, 1, sizeof buf, in)) > 0)
+		if (fwrite(buf, 1, k, out.fp) != k)
+			break;
+	if (ferror(in)) {
+		e = errno;
+		fclose(in);
+		atomic_abort(&out);
+		return bd_fail(err, BD_ERR_IO, "%s: cannot read: %s", tmp,
+		    strerror(e));
+	}
+	fclose(in);
+	return atomic_commit(&out, err);
+}
+
 int
 plot_render(const plot_figure *fig, const plot_options *opt,
     const char *outfile, bd_error *err)
@@ -1039,8 +1121,8 @@ plot_render(const plot_figure *fig, const plot_options *opt,
 	atomic_file gp = { 0 }, dat = { 0 };
 	struct stat st;
 	char *tmp = NULL, *script = NULL;
-	size_t n, len;
-	int fd, rc;
+	size_t len;
+	int direct, rc;
 
 	if (outfile == NULL || *outfile == '\0')
 		return bd_fail(err, BD_ERR_INVAL, "plot: no output file");
@@ -1056,21 +1138,12 @@ plot_render(const plot_figure *fig, const plot_options *opt,
 	    err)) != BD_OK)
 		return rc;
 
-	/* gnuplot writes beside the target, under a name with the same
-	 * extension, and the file is renamed only on success. */
-	n = strlen(outfile) + 16;
-	if ((tmp = malloc(n)) == NULL)
-		return bd_fail(err, BD_ERR_NOMEM, "plot: out of memory");
-	snprintf(tmp, n, "%s.tmpXXXXXX%s", outfile, fmt_ext[c.fmt]);
-	fd = mkstemps(tmp, 4);
-	if (fd < 0) {
-		rc = bd_fail(err, BD_ERR_IO, "%s: cannot create: %s", outfile,
-		    strerror(errno));
-		free(tmp);
+	/* gnuplot writes a temporary file under a name with the same
+	 * extension; the target gets it only on success. */
+	direct = in_place(outfile);
+	if ((rc = make_tmp(outfile, direct, fmt_ext[c.fmt], &tmp, err)) !=
+	    BD_OK)
 		return rc;
-	}
-	default_mode(fd);
-	close(fd);
 	c.output = tmp;
 
 	if (o->keep && (rc = keep_write(&gp, &dat, &c, outfile, err)) !=
@@ -1096,7 +1169,11 @@ plot_render(const plot_figure *fig, const plot_options *opt,
 		if ((rc = atomic_commit(&gp, err)) != BD_OK)
 			goto fail_nokeep;
 	}
-	if (rename(tmp, outfile) != 0) {
+	if (direct) {
+		if ((rc = copy_into(tmp, outfile, err)) != BD_OK)
+			goto fail_nokeep;
+		unlink(tmp);
+	} else if (rename(tmp, outfile) != 0) {
 		rc = bd_fail(err, BD_ERR_IO, "%s: cannot write: %s", outfile,
 		    strerror(errno));
 		goto fail_nokeep;
