@@ -3,8 +3,8 @@
  * Minimises 0.5 * sum_i rho(r_i(x)^2) over n variables within bounds, by
  * Ceres' trust-region Levenberg-Marquardt with a dense normal-equation
  * Cholesky solver.  rho is the identity or a robust loss.  The residuals
- * and their analytic
- * Jacobian come from a callback.  Ceres prints nothing through this
+ * and their analytic Jacobian come from a callback.  Ceres prints nothing
+ * through this
  * wrapper: its glog output is switched off (FLAGS_minloglevel = FATAL) the
  * first time a function here runs, and its own reports are silenced.
  *
