@@ -124,10 +124,18 @@ setup_vars(fitprob *fp)
 						continue;
 					/* A positive diagonal keeps L L^T
 					 * positive definite, hence every mode
-					 * damped and the model stable. */
-					add_var(fp, v, a == b ? (t == 0 ?
-					    FITPROB_LK_MIN : FITPROB_LC_MIN) :
-					    -HUGE_VAL, HUGE_VAL, 1);
+					 * damped and the model stable.  The
+					 * diagonal is searched as log L_aa,
+					 * the rest as L_ab / L_bb: both are
+					 * scale-free, so the GA's linear box
+					 * (x0 -/+ 1) is sensible. */
+					if (a == b)
+						add_var(fp, v, log(t == 0 ?
+						    FITPROB_LK_MIN :
+						    FITPROB_LC_MIN), HUGE_VAL, 0);
+					else
+						add_var(fp, v, -HUGE_VAL,
+						    HUGE_VAL, 0);
 				}
 		}
 	}
@@ -309,8 +317,12 @@ fitprob_start(const fitprob *fp, double *x)
 	for (i = 0; i < fp->n; i++) {
 		const fitvar *v = &fp->var[i];
 
-		if (v->kind == 2)
-			x[i] = fp->mat_L[9 * v->mat + 3 * v->a + v->b];
+		if (v->kind == 2) {
+			const double *l = fp->mat_L + 9 * v->mat;
+
+			x[i] = v->a == v->b ? log(l[4 * v->a]) :
+			    l[3 * v->a + v->b] / l[4 * v->b];
+		}
 		else
 			x[i] = fp->p0[v->p];
 		if (x[i] < fp->lo[i])
@@ -336,8 +348,16 @@ expand_L(const fitprob *fp, const double *x, double *p, double *L)
 			p[v->p] = x[i];
 		else if (v->kind == 1)
 			p[v->p] = p[v->q] = x[i];
-		else
-			L[9 * v->mat + 3 * v->a + v->b] = x[i];
+		else if (v->a == v->b)
+			L[9 * v->mat + 4 * v->a] = exp(x[i]);
+	}
+	/* an off-diagonal variable is L_ab / L_bb */
+	for (i = 0; i < fp->n; i++) {
+		const fitvar *v = &fp->var[i];
+
+		if (v->kind == 2 && v->a != v->b)
+			L[9 * v->mat + 3 * v->a + v->b] = x[i] *
+			    L[9 * v->mat + 4 * v->b];
 	}
 	for (mat = 0; mat < fp->nmat; mat++) {
 		const double *l = L + 9 * mat;
@@ -427,27 +447,50 @@ fitprob_value(fitprob *fp, const double *x, int thread,
 	return isfinite(value) ? value : HUGE_VAL;
 }
 
-/* d(row of the full Jacobian)/d x_v under the variable's mapping. */
+/* d(row of the full Jacobian)/d L_ab of matrix mat, with
+ * dK_rc/dL_ab = delta_ra L_cb + delta_ca L_rb. */
+static double
+dk_dl(const fitprob *fp, const double *jrow, const double *L, int mat,
+    int a, int b)
+{
+	const double *l = L + 9 * mat;
+	int base = fp->mat_base[mat], k;
+	double d = 0.0;
+
+	for (k = 0; k < 3; k++)
+		d += jrow[base + 3 * a + k] * l[3 * k + b] +
+		    jrow[base + 3 * k + a] * l[3 * k + b];
+	return d;
+}
+
+/* d(row of the full Jacobian)/d x_v under the variable's mapping: a
+ * diagonal variable is log L_bb and also scales the off-diagonal
+ * variables L_ab = x L_bb of its column. */
 static double
 chain(const fitprob *fp, const double *jrow, const double *L, int v)
 {
 	const fitvar *fv = &fp->var[v];
 	const double *l;
-	int base, a, b, k;
-	double d = 0.0;
+	int a, b, w;
+	double d;
 
 	if (fv->kind == 0)
 		return jrow[fv->p];
 	if (fv->kind == 1)
 		return jrow[fv->p] + jrow[fv->q];
-	/* dK_rc/dL_ab = delta_ra L_cb + delta_ca L_rb */
-	base = fp->mat_base[fv->mat];
 	l = L + 9 * fv->mat;
 	a = fv->a;
 	b = fv->b;
-	for (k = 0; k < 3; k++)
-		d += jrow[base + 3 * a + k] * l[3 * k + b] +
-		    jrow[base + 3 * k + a] * l[3 * k + b];
+	if (a != b)
+		return dk_dl(fp, jrow, L, fv->mat, a, b) * l[4 * b];
+	d = dk_dl(fp, jrow, L, fv->mat, b, b) * l[4 * b];
+	for (w = 0; w < fp->n; w++) {
+		const fitvar *o = &fp->var[w];
+		if (o->kind == 2 && o->mat == fv->mat && o->b == b &&
+		    o->a != b)
+			d += dk_dl(fp, jrow, L, o->mat, o->a, b) *
+			    l[3 * o->a + b];
+	}
 	return d;
 }
 

@@ -10,7 +10,10 @@
  *   FIT_PSD        each K and C is L L^T with L lower triangular, so every
  *                  fit is passive and, with positive masses, stable.  An
  *                  L entry is free when the K (or C) entries it touches
- *                  are; frozen off-diagonal entries stay zero.
+ *                  are; frozen off-diagonal entries stay zero.  The
+ *                  variables are log L_aa for the diagonal and
+ *                  L_ab / L_bb below it, so that they do not depend on
+ *                  the matrix's scale.
  *
  * Objectives: FIT_OBJ_SUM is the plain sum of J_i (eqs. 16-21), with one
  * residual per measured value; FIT_OBJ_WEIGHTED weights each residual by
@@ -44,7 +47,8 @@ typedef struct fitvar {
 	int kind;	/* 0 plain, 1 symmetric pair, 2 L entry */
 	int p, q;	/* plain: p; pair: p (r<c) and q (c<r) */
 	int mat;	/* L entry: which PSD matrix (index into mat_base) */
-	int a, b;	/* L entry: row a >= column b */
+	int a, b;	/* L entry: row a >= column b; the variable is
+			 * log L_aa when a == b, else L_ab / L_bb */
 } fitvar;
 
 typedef struct fitprob {
