@@ -118,9 +118,8 @@ parse_fit_options(session *s, int argc, char **argv, fit_options *o)
 	double d = 0.0;
 	int i;
 
-	*o = fit_default_options();
+	*o = fit_constraint_options(s->constraint);
 	o->objective = s->objective;
-	o->constraint = s->constraint;
 	o->ga.seed = s->seed;
 	o->ga.threads = s->threads;
 	if (cmd_parse_options(s, argc, argv, 1, option_keys, v) != CMD_OK)

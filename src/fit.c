@@ -31,6 +31,23 @@ fit_default_options(void)
 	return o;
 }
 
+/* Passive fits of Table 1 end in one of many local minima, and which one
+ * depends mostly on the GA start: 40 starts screened for 300 iterations
+ * reach J of 3.5-6.9 over seeds 1-7 (4 starts of 1500: 5.5-10.5), and 80
+ * starts found nothing better than 40. */
+fit_options
+fit_constraint_options(int constraint)
+{
+	fit_options o = fit_default_options();
+
+	o.constraint = constraint;
+	if (constraint == FIT_PSD) {
+		o.starts = 40;
+		o.screen_iter = 300;
+	}
+	return o;
+}
+
 /* Clears res and sets up the problem of m against t under o; on failure
  * res->status holds the status. */
 static int

@@ -29,6 +29,10 @@ typedef struct fit_options {
  * tuned for the 15-DoF model (see fit.c). */
 fit_options fit_default_options(void);
 
+/* The defaults with o.constraint = constraint and the starts tuned for
+ * it: under FIT_PSD more starts with shorter screening. */
+fit_options fit_constraint_options(int constraint);
+
 typedef struct fit_progress {
 	const char *stage;	/* "ga", "refine", or a channel name for J* */
 	int step;		/* generation or iteration */
