@@ -236,10 +236,14 @@ print_result(session *s, const char *what, const fit_result *res,
 	if (pr != NULL && poles_compute(m, NULL, pr, NULL) == BD_OK) {
 		printf("model: %s, %s\n", pr->stable ? "stable" : "UNSTABLE",
 		    pr->passive ? "passive" : "not passive");
-		if (!pr->stable)
+		if (!pr->stable && pr->nunstable > 0)
 			cmd_warn(s, "the fitted model is unstable (%d unstable "
 			    "eigenvalues): moduli alone cannot tell; try "
 			    "'constrain psd'", pr->nunstable);
+		else if (!pr->stable)
+			cmd_warn(s, "the fitted model is not shown stable: %d "
+			    "eigenvalues sit on the imaginary axis within the "
+			    "solver's resolution (see 'poles')", pr->nmarginal);
 	}
 	free(pr);
 }
