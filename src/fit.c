@@ -285,7 +285,7 @@ fit_run(model *m, const table *t, const double *jstar, const fit_options *o,
 {
 	model *best = malloc(sizeof *best), *trial = malloc(sizeof *trial);
 	fit_options so = *o;
-	fit_result r;
+	fit_result r, best_res;
 	double best_value = HUGE_VAL, t0 = util_now(), v0 = HUGE_VAL;
 	long evals = 0;
 	int k, rc = BD_OK, starts = o->starts > 0 ? o->starts : 1;
@@ -316,6 +316,7 @@ fit_run(model *m, const table *t, const double *jstar, const fit_options *o,
 			start_values[k] = r.final_value;
 		if (r.final_value < best_value) {
 			best_value = r.final_value;
+			best_res = r;
 			memcpy(best, trial, sizeof *best);
 		}
 		if (rc == BD_ERR_INTERRUPTED)
@@ -324,11 +325,14 @@ fit_run(model *m, const table *t, const double *jstar, const fit_options *o,
 	if (rc == BD_OK) {
 		rc = fit_refine(best, t, jstar, o, cb, ctx, stop, &r, err);
 		if (rc == BD_OK || rc == BD_ERR_INTERRUPTED)
-			best_value = r.final_value;
+			best_res = r;
 	}
+	/* The result reported is that of the model kept: the full
+	 * refinement's, or, when a start was interrupted, the best start's
+	 * (not the interrupted start's). */
 	if (isfinite(best_value) && (rc == BD_OK || rc == BD_ERR_INTERRUPTED)) {
 		memcpy(m, best, sizeof *m);
-		*res = r;
+		*res = best_res;
 		res->start_value = v0;
 		res->evaluations = evals;
 		res->time_s = util_now() - t0;

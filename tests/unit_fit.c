@@ -257,6 +257,45 @@ test_psd(void)
 	    "improved (%.3g -> %.3g)", res.start_value, res.final_value);
 }
 
+static int ga_starts;
+
+/* Stops the run once the third GA start has begun. */
+static int
+stop_in_third_start(const fit_progress *p, void *ctx)
+{
+	(void)ctx;
+	if (strcmp(p->stage, "ga") == 0 && p->step == 1)
+		ga_starts++;
+	return ga_starts >= 3;
+}
+
+static void
+test_interrupted_run(void)
+{
+	static model m;
+	fit_options o = fit_default_options();
+	fit_result res;
+	objective_result direct;
+	response_ws *ws;
+	bd_error err;
+	int rc;
+
+	model_paper15(&m);
+	o.starts = 4;
+	o.screen_iter = 100;
+	o.ga.pop = 20;
+	o.ga.gens = 10;
+	ga_starts = 0;
+	rc = fit_run(&m, data, NULL, &o, stop_in_third_start, NULL, NULL,
+	    &res, NULL, &err);
+	tap_ok(rc == BD_ERR_INTERRUPTED, "fit_run stops when asked (%d)", rc);
+	ws = response_alloc(&m, NF);
+	objective_eval(&m, NULL, data, NULL, &direct, ws);
+	response_free(ws);
+	tap_close(res.final_value, direct.total, 1e-12,
+	    "interrupted fit_run reports the model it kept");
+}
+
 static void
 test_rank(void)
 {
@@ -308,6 +347,7 @@ main(void)
 	test_bounds();
 	test_threads();
 	test_psd();
+	test_interrupted_run();
 	test_rank();
 	table_free(data);
 	return tap_done();
