@@ -230,8 +230,9 @@ cmd_clone(session *s, int argc, char **argv)
 
 	if (argc != 2)
 		return cmd_usage(s, cmd_find("clone"));
-	if (strlen(argv[1]) >= MODEL_NAME_MAX || argv[1][0] == '\0')
-		return cmd_error(s, "model name must have 1 to %d characters",
+	if (!model_name_ok(argv[1]))
+		return cmd_error(s, "'%s': a model name has 1 to %d letters, "
+		    "digits and _ - + . (not starting with . or -)", argv[1],
 		    MODEL_NAME_MAX - 1);
 	if (session_find_model(s, argv[1]) >= 0)
 		return cmd_error(s, "a model '%s' exists already", argv[1]);

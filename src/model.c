@@ -38,6 +38,15 @@ channel_paper_j(int ch)
 	return ch >= 0 && ch < CH_COUNT ? paper_j[ch] : 0;
 }
 
+int
+model_name_ok(const char *s)
+{
+	size_t n = strlen(s);
+
+	return n > 0 && n < MODEL_NAME_MAX && s[0] != '.' && s[0] != '-' &&
+	    strspn(s, MODEL_NAME_CHARS) == n;
+}
+
 void
 model_init(model *m, const char *name)
 {

@@ -85,6 +85,13 @@ typedef struct model {
 	model_param par[MODEL_MAX_PARAM];
 } model;
 
+/* Whether s can name a model: 1 to MODEL_NAME_MAX - 1 letters, digits
+ * and _ - + . , not starting with . or -.  Model names become parts of
+ * file names (save session) and words of scripts. */
+int model_name_ok(const char *s);
+#define MODEL_NAME_CHARS \
+	"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_-+."
+
 /* Empties m and names it. */
 void model_init(model *m, const char *name);
 

@@ -103,6 +103,10 @@ topology_line(model *m, int nw, char **w, int *named, bd_error *err)
 		if (strlen(w[1]) >= MODEL_NAME_MAX)
 			return bd_fail(err, BD_ERR_RANGE, "name longer than %d "
 			    "characters", MODEL_NAME_MAX - 1);
+		if (!model_name_ok(w[1]))
+			return bd_fail(err, BD_ERR_INVAL, "name '%s': 1 to %d "
+			    "letters, digits and _ - + . (not starting with . "
+			    "or -)", w[1], MODEL_NAME_MAX - 1);
 		snprintf(m->name, sizeof m->name, "%s", w[1]);
 		*named = 1;
 		return BD_OK;
@@ -239,7 +243,11 @@ default_name(model *nm, const char *path)
 		n = sizeof name - 1;
 	memcpy(name, base, n);
 	name[n] = '\0';
-	model_init(nm, n > 0 ? name : "model");
+	/* Other characters become '_', so the name stays a valid one. */
+	for (n = 0; name[n] != '\0'; n++)
+		if (strchr(MODEL_NAME_CHARS, name[n]) == NULL)
+			name[n] = '_';
+	model_init(nm, model_name_ok(name) ? name : "model");
 }
 
 int

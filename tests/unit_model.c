@@ -38,5 +38,12 @@ main(void)
 	    model_param_find(&m, "sensor.stht_z.f") >= 0, "sensor parameters");
 	tap_ok(channel_paper_j(CH_STHT_Z) == 2 && channel_paper_j(CH_APMS_Y) == 6,
 	    "paper J numbering (eqs. 16-21)");
+	tap_ok(model_name_ok("paper15+axis-coupling") && model_name_ok("m_2.b"),
+	    "model names with + - _ . are fine");
+	tap_ok(!model_name_ok("") && !model_name_ok("../x") &&
+	    !model_name_ok("a\"b") && !model_name_ok("a b") &&
+	    !model_name_ok("-x") && !model_name_ok(".x") &&
+	    !model_name_ok("abcdefghijklmnopqrstuvwxyz0123456"),
+	    "model names that would break a path or a script are refused");
 	return tap_done();
 }
