@@ -332,3 +332,8 @@ check-valgrind: biodyn$(EXEEXT)
 EXTRA_DIST += \
 	tests/valgrind-biodyn \
 	tests/valgrind.supp
+
+# ---------------------------------------------------------------- models
+# Honest poles, the seat-fixed mass and the library of published models.
+SHELL_TESTS += \
+	tests/poles.test

@@ -69,6 +69,13 @@ int cmd_select(session *s, int nw, char **w, unsigned char *mask);
  * error and returns -1. */
 int cmd_keep_model(session *s, const model *m, const char *name);
 
+/* Prints one line naming the coordinates of m that no connection reaches,
+ * which r (poles.h) leaves out of its verdict: an axis when every
+ * segment is free along it, SEGMENT.AXIS otherwise.  Prints nothing when
+ * there are none. */
+struct poles_report;
+void cmd_print_unconstrained(const model *m, const struct poles_report *r);
+
 /* Words of the objective and constrain commands, by enum value. */
 extern const char *const cmd_objective_names[];
 extern const char *const cmd_constraint_names[];

@@ -51,6 +51,28 @@ cmd_eval(session *s, int argc, char **argv)
 	return CMD_OK;
 }
 
+void
+cmd_print_unconstrained(const model *m, const poles_report *r)
+{
+	int count[AX_COUNT] = { 0 }, i, q;
+
+	if (r->nunconstrained == 0)
+		return;
+	for (i = 0; i < r->nunconstrained; i++)
+		count[r->unconstrained[i] % 3]++;
+	printf("unconstrained:");
+	for (q = 0; q < AX_COUNT; q++)
+		if (count[q] == m->nseg)
+			printf(" %c", axis_letter[q]);
+	for (i = 0; i < r->nunconstrained; i++) {
+		q = r->unconstrained[i];
+		if (count[q % 3] != m->nseg)
+			printf(" %s.%c", m->seg[q / 3].name, axis_letter[q % 3]);
+	}
+	printf(" (no connection reaches %s; left out of the stability "
+	    "verdict)\n", r->nunconstrained == 1 ? "it" : "them");
+}
+
 static int
 cmd_poles(session *s, int argc, char **argv)
 {
@@ -69,7 +91,10 @@ cmd_poles(session *s, int argc, char **argv)
 		free(r);
 		return cmd_error(s, "%s", err.msg);
 	}
-	printf("%-24s %10s %8s\n", "eigenvalue (rad/s)", "f (Hz)", "zeta");
+	/* fn = |lambda| / 2 pi is the undamped natural frequency papers
+	 * quote; fd = |im| / 2 pi the damped one. */
+	printf("%-24s %10s %8s %10s\n", "eigenvalue (rad/s)", "fn (Hz)",
+	    "zeta", "fd (Hz)");
 	for (i = 0; i < r->n; i++) {
 		double re = r->re[i], im = r->im[i];
 		double w = hypot(re, im);
@@ -79,8 +104,9 @@ cmd_poles(session *s, int argc, char **argv)
 		 * not -0. */
 		if (!all && im < 0.0)
 			continue;
-		printf("%11.4g %+11.4gi %10.4g %8.3g%s\n", re, im,
-		    fabs(im) / (2 * M_PI), w > 0 ? 0.0 - re / w : 0.0,
+		printf("%11.4g %+11.4gi %10.4g %8.3g %10.4g%s\n", re, im,
+		    w / (2 * M_PI), w > 0 ? 0.0 - re / w : 0.0,
+		    fabs(im) / (2 * M_PI),
 		    re > 0.0 ? "  unstable" : re == 0.0 ? "  marginal" : "");
 	}
 	for (i = 0; i < m->nconn; i++)
@@ -93,10 +119,13 @@ cmd_poles(session *s, int argc, char **argv)
 			    r->k_psd[i] ? "" : " K not PSD",
 			    r->c_symmetric[i] ? "" : " C asymmetric",
 			    r->c_psd[i] ? "" : " C not PSD");
+	cmd_print_unconstrained(m, r);
 	printf("passive: %s\n", r->passive ? "yes" : "no");
 	/* The verdict stands alone on the last line (the scripting
 	 * contract); its reasons come on the line before. */
-	if (r->stable && r->certified && r->nmarginal)
+	if (r->n == 0)
+		printf("(no connection reaches any degree of freedom)\n");
+	else if (r->stable && r->certified && r->nmarginal)
 		printf("(passive, K and C positive definite: stable by theorem; "
 		    "%d slow modes are below the solver's resolution)\n",
 		    r->nmarginal);
@@ -115,11 +144,14 @@ const cmd cmd_table_eval[] = {
 	  "Prints 'J CHANNEL VALUE' for each measured channel (eqs. 16-21),\n"
 	  "'J total VALUE' (their sum) and, when the J_i* are known,\n"
 	  "'J global VALUE' (eq. 22).", cmd_eval, NULL },
-	{ "poles", "poles [all]", "eigenvalues of the state matrix, stability, "
-	  "passivity",
+	{ "poles", "poles [all]", "eigenvalues of the state matrix: fn, zeta, "
+	  "fd; stability, passivity",
 	  "Lists one eigenvalue of each conjugate pair (all: both) with its\n"
-	  "frequency and damping ratio, flags each K and C that is asymmetric\n"
-	  "or not positive semidefinite, and ends with 'passive: yes|no' and\n"
-	  "'stable: yes|no'.", cmd_poles, poles_words },
+	  "undamped natural frequency fn = |lambda|/2pi, damping ratio zeta =\n"
+	  "-re/|lambda| and damped frequency fd = |im|/2pi; flags each K and C\n"
+	  "that is asymmetric or not positive semidefinite; names the\n"
+	  "unconstrained axes (no connection reaches them: x and y of a\n"
+	  "vertical-only model), which the verdict leaves out; and ends with\n"
+	  "'passive: yes|no' and 'stable: yes|no'.", cmd_poles, poles_words },
 	{ NULL }
 };

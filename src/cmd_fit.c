@@ -236,6 +236,7 @@ print_result(session *s, const char *what, const fit_result *res,
 	if (pr != NULL && poles_compute(m, NULL, pr, NULL) == BD_OK) {
 		printf("model: %s, %s\n", pr->stable ? "stable" : "UNSTABLE",
 		    pr->passive ? "passive" : "not passive");
+		cmd_print_unconstrained(m, pr);
 		if (!pr->stable && pr->nunstable > 0)
 			cmd_warn(s, "the fitted model is unstable (%d unstable "
 			    "eigenvalues): moduli alone cannot tell; try "

@@ -6,6 +6,12 @@
  * two off-diagonal blocks between them.  The state matrix
  * [0 I; -M^-1 K, -M^-1 C] goes to LAPACK dgeev.
  *
+ * A coordinate (a segment along one axis) that no connection reaches, its
+ * row and column zero in every connection's K and C, is left out of the
+ * state matrix: it is a free mass decoupled from the rest, whose two zero
+ * eigenvalues say nothing about the model (a vertical-only model leaves x
+ * and y so).  The report names these coordinates instead.
+ *
  * Tolerances: an eigenvalue counts as unstable when re > 1e-12 max|lambda|
  * (dgeev is accurate to about DBL_EPSILON times the matrix norm, so this
  * is some thousands of roundings; a looser tolerance would hide clearly
@@ -50,14 +56,48 @@ eig_cmp(const void *pa, const void *pb)
 	return 0;
 }
 
-/* Whether the assembled total K (damping 0) or C (damping 1) of m is
- * positive definite: a Cholesky factorisation of its symmetric part
- * succeeds with every pivot above 1e-13 of the largest diagonal entry. */
+/* Numbers the coordinates 3 * segment + axis that some connection reaches
+ * (a nonzero K or C entry in that axis's row or column, at either end):
+ * idx[q] is q's place among them, or -1.  Returns how many there are. */
 static int
-assembled_definite(const model *m, const double *p, int damping)
+reached_coords(const model *m, const double *p, int *idx)
 {
-	int n = 3 * m->nseg, i, j, k, r, c, ok = 1;
-	double *a = calloc((size_t)n * n, sizeof *a), dmax = 0.0;
+	int n3 = 3 * m->nseg, i, q, r, c, half, n = 0;
+
+	for (q = 0; q < n3; q++)
+		idx[q] = 0;
+	for (i = 0; i < m->nconn; i++) {
+		const model_conn *cn = &m->conn[i];
+
+		for (half = 0; half < 2; half++) {
+			const double *x = p + (half ? cn->c : cn->k);
+
+			for (r = 0; r < 3; r++)
+				for (c = 0; c < 3; c++) {
+					if (x[3 * r + c] == 0.0)
+						continue;
+					idx[3 * cn->to + r] = idx[3 * cn->to + c] = 1;
+					if (cn->from >= 0)
+						idx[3 * cn->from + r] =
+						    idx[3 * cn->from + c] = 1;
+				}
+		}
+	}
+	for (q = 0; q < n3; q++)
+		idx[q] = idx[q] ? n++ : -1;
+	return n;
+}
+
+/* Whether the assembled total K (damping 0) or C (damping 1) of m, on the
+ * n coordinates that idx numbers, is positive definite: a Cholesky
+ * factorisation of its symmetric part succeeds with every pivot above
+ * 1e-13 of the largest diagonal entry. */
+static int
+assembled_definite(const model *m, const double *p, const int *idx, int n,
+    int damping)
+{
+	int i, j, k, r, c, ok = 1;
+	double *a = calloc((size_t)n * n + 1, sizeof *a), dmax = 0.0;
 
 	if (a == NULL)
 		return 0;
@@ -69,13 +109,17 @@ assembled_definite(const model *m, const double *p, int damping)
 		for (r = 0; r < 3; r++)
 			for (c = 0; c < 3; c++) {
 				double v = 0.5 * (x[3 * r + c] + x[3 * c + r]);
+				int br = idx[3 * b + r], bc = idx[3 * b + c];
 
-				a[(3 * b + r) * n + 3 * b + c] += v;
+				/* a nonzero entry joins reached coordinates */
+				if (v == 0.0)
+					continue;
+				a[br * n + bc] += v;
 				if (u < 0)
 					continue;
-				a[(3 * u + r) * n + 3 * u + c] += v;
-				a[(3 * u + r) * n + 3 * b + c] -= v;
-				a[(3 * b + r) * n + 3 * u + c] -= v;
+				a[idx[3 * u + r] * n + idx[3 * u + c]] += v;
+				a[idx[3 * u + r] * n + bc] -= v;
+				a[br * n + idx[3 * u + c]] -= v;
 			}
 	}
 	for (i = 0; i < n; i++)
@@ -100,7 +144,7 @@ assembled_definite(const model *m, const double *p, int damping)
 		}
 	}
 	free(a);
-	return ok;
+	return ok && n > 0;
 }
 
 /* Sets *sym and *psd for the row-major 3x3 matrix k (see the file
@@ -134,7 +178,8 @@ poles_compute(const model *m, const double *p, poles_report *r,
     bd_error *err)
 {
 	double *v = NULL, *a = NULL, *wr, *wi, *work, wq, mx;
-	int n3, n, i, j, rr, cc, lwork, info, st = BD_OK;
+	int idx[3 * MODEL_MAX_SEG];
+	int n3, n, i, j, q, rr, cc, lwork, info, st = BD_OK;
 	eig *e = NULL;
 
 	memset(r, 0, sizeof *r);
@@ -154,10 +199,13 @@ poles_compute(const model *m, const double *p, poles_report *r,
 			    "singular", m->seg[j].name, p[m->seg[j].mass]);
 			goto out;
 		}
-	n3 = 3 * m->nseg;
+	n3 = reached_coords(m, p, idx);
+	for (q = 0; q < 3 * m->nseg; q++)
+		if (idx[q] < 0)
+			r->unconstrained[r->nunconstrained++] = q;
 	n = 2 * n3;
-	a = calloc((size_t)n * n + 2 * n, sizeof *a);
-	e = malloc(n * sizeof *e);
+	a = calloc((size_t)n * n + 2 * n + 1, sizeof *a);
+	e = malloc((n + 1) * sizeof *e);
 	if (a == NULL || e == NULL) {
 		st = bd_fail(err, BD_ERR_NOMEM, "out of memory");
 		goto out;
@@ -178,26 +226,34 @@ poles_compute(const model *m, const double *p, poles_report *r,
 			for (rr = 0; rr < 3; rr++)
 				for (cc = 0; cc < 3; cc++) {
 					double val = x[3 * rr + cc];
-					size_t bb = n3 + 3 * b + rr;
+					size_t br, bc, ur, uc;
 
+					/* a nonzero entry joins reached
+					 * coordinates */
+					if (val == 0.0)
+						continue;
 					/* rows n3.. hold -K and -C (divided
 					 * by the mass below) */
-					a[bb + (size_t)(off + 3 * b + cc) * n] -= val;
+					br = n3 + idx[3 * b + rr];
+					bc = off + idx[3 * b + cc];
+					a[br + bc * n] -= val;
 					if (u < 0)
 						continue;
-					a[n3 + 3 * u + rr +
-					    (size_t)(off + 3 * u + cc) * n] -= val;
-					a[n3 + 3 * u + rr +
-					    (size_t)(off + 3 * b + cc) * n] += val;
-					a[bb + (size_t)(off + 3 * u + cc) * n] += val;
+					ur = n3 + idx[3 * u + rr];
+					uc = off + idx[3 * u + cc];
+					a[ur + uc * n] -= val;
+					a[ur + bc * n] += val;
+					a[br + uc * n] += val;
 				}
 		}
 	}
-	for (i = 0; i < n3; i++) {
-		double mi = p[m->seg[i / 3].mass];
+	for (q = 0; q < 3 * m->nseg; q++) {
+		double mi = p[m->seg[q / 3].mass];
 
+		if (idx[q] < 0)
+			continue;
 		for (j = 0; j < n; j++)
-			a[n3 + i + (size_t)j * n] /= mi;
+			a[n3 + idx[q] + (size_t)j * n] /= mi;
 	}
 	for (i = 0; i < n * n; i++)
 		if (!isfinite(a[i])) {
@@ -205,22 +261,25 @@ poles_compute(const model *m, const double *p, poles_report *r,
 			    "the state matrix has non-finite entries");
 			goto out;
 		}
-	lwork = -1;
-	dgeev_("N", "N", &n, a, &n, wr, wi, NULL, &n, NULL, &n, &wq, &lwork,
-	    &info);
-	lwork = info == 0 && wq > 4.0 * n ? (int)wq : 4 * n;
-	work = malloc(lwork * sizeof *work);
-	if (work == NULL) {
-		st = bd_fail(err, BD_ERR_NOMEM, "out of memory");
-		goto out;
-	}
-	dgeev_("N", "N", &n, a, &n, wr, wi, NULL, &n, NULL, &n, work, &lwork,
-	    &info);
-	free(work);
-	if (info != 0) {
-		st = bd_fail(err, BD_ERR_SOLVER,
-		    "the eigenvalue solver failed (dgeev info %d)", info);
-		goto out;
+	if (n > 0) {
+		lwork = -1;
+		dgeev_("N", "N", &n, a, &n, wr, wi, NULL, &n, NULL, &n, &wq,
+		    &lwork, &info);
+		lwork = info == 0 && wq > 4.0 * n ? (int)wq : 4 * n;
+		work = malloc(lwork * sizeof *work);
+		if (work == NULL) {
+			st = bd_fail(err, BD_ERR_NOMEM, "out of memory");
+			goto out;
+		}
+		dgeev_("N", "N", &n, a, &n, wr, wi, NULL, &n, NULL, &n, work,
+		    &lwork, &info);
+		free(work);
+		if (info != 0) {
+			st = bd_fail(err, BD_ERR_SOLVER,
+			    "the eigenvalue solver failed (dgeev info %d)",
+			    info);
+			goto out;
+		}
 	}
 	mx = 0.0;
 	for (i = 0; i < n; i++) {
@@ -247,9 +306,13 @@ poles_compute(const model *m, const double *p, poles_report *r,
 		    r->c_psd[i]))
 			r->passive = 0;
 	}
+	/* A model that no connection holds at all is not stable: nothing
+	 * in it is shown to come back to rest. */
 	r->certified = r->passive && r->nunstable == 0 &&
-	    assembled_definite(m, p, 0) && assembled_definite(m, p, 1);
-	r->stable = r->certified || (r->nunstable == 0 && r->nmarginal == 0);
+	    assembled_definite(m, p, idx, n3, 0) &&
+	    assembled_definite(m, p, idx, n3, 1);
+	r->stable = n > 0 && (r->certified ||
+	    (r->nunstable == 0 && r->nmarginal == 0));
 out:
 	free(v);
 	free(a);

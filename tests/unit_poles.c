@@ -207,6 +207,82 @@ test_two_mass(void)
 	tap_ok(r.stable, "two masses: stable");
 }
 
+/* A vertical-only chain seat -k1,c1- m1 -k2,c2- m2 along z: x and y are
+ * reached by no connection, so they are left out, named, and the verdict
+ * is that of the z modes (the two-mass closed form of test_two_mass). */
+static void
+test_vertical(void)
+{
+	static model m;
+	const double m1 = 10.0, m2 = 4.0, alpha = 0.002, k1 = 6.0e4, k2 = 3.0e4;
+	double k[9], c[9], e, qa, qb, qc, disc;
+	double complex want[4];
+	poles_report r;
+	int s, i, ok;
+
+	model_init(&m, "vertical");
+	model_add_segment(&m, "low", m1, NULL);
+	model_add_segment(&m, "top", m2, NULL);
+	model_add_connection(&m, MODEL_SEAT, 0, NULL);
+	model_add_connection(&m, 0, 1, NULL);
+	diag3(k, 0, 0, k1);
+	diag3(c, 0, 0, alpha * k1);
+	set_kc(&m, 0, k, c);
+	diag3(k, 0, 0, k2);
+	diag3(c, 0, 0, alpha * k2);
+	set_kc(&m, 1, k, c);
+	qa = m1 * m2;
+	qb = -(m1 * k2 + m2 * (k1 + k2));
+	qc = k1 * k2;
+	disc = sqrt(qb * qb - 4 * qa * qc);
+	for (s = 0; s < 2; s++) {
+		double w = sqrt((-qb + (s ? disc : -disc)) / (2 * qa));
+		double zr = alpha * w / 2;
+
+		want[2 * s] = -zr * w + I * w * sqrt(1 - zr * zr);
+		want[2 * s + 1] = conj(want[2 * s]);
+	}
+	tap_ok(poles_compute(&m, NULL, &r, NULL) == BD_OK,
+	    "vertical-only: ok");
+	tap_ok(r.n == 4, "vertical-only: 4 eigenvalues, the z modes (%d)",
+	    r.n);
+	e = match(&r, want, 4);
+	tap_ok(e < 1e-10, "vertical-only: the z modes' closed form (rel %g)", e);
+	ok = r.nunconstrained == 4;
+	for (i = 0; ok && i < 4; i++)
+		ok = r.unconstrained[i] % 3 != AX_Z;
+	tap_ok(ok, "vertical-only: x and y of both segments unconstrained "
+	    "(%d)", r.nunconstrained);
+	tap_ok(r.stable && r.certified && r.nunstable == 0 &&
+	    r.nmarginal == 0, "vertical-only: stable");
+
+	/* x reaches the lower segment alone: top.x is unconstrained */
+	m.par[m.conn[0].k].value = 2.0e4;
+	m.par[m.conn[0].c].value = 100.0;
+	poles_compute(&m, NULL, &r, NULL);
+	tap_ok(r.n == 6 && r.nunconstrained == 3 && r.stable,
+	    "x on connection 1 alone: 6 eigenvalues, 3 unconstrained, stable");
+	ok = 0;
+	for (i = 0; i < r.nunconstrained; i++)
+		ok += r.unconstrained[i] == 3 * 1 + AX_X;
+	tap_ok(ok == 1, "... among them top.x");
+
+	/* an off-diagonal entry reaches both of its axes */
+	m.par[m.conn[1].k + 3 * AX_Y + AX_Z].value = 1.0e3;
+	poles_compute(&m, NULL, &r, NULL);
+	tap_ok(r.nunconstrained == 1 && r.unconstrained[0] == 3 * 1 + AX_X &&
+	    !r.stable && r.nmarginal > 0, "K2[y,z] reaches y of both ends, "
+	    "which nothing holds: not stable (%d marginal)", r.nmarginal);
+
+	/* nothing connected: no eigenvalue, not stable */
+	for (i = 0; i < m.np; i++)
+		if (m.par[i].kind == PAR_K || m.par[i].kind == PAR_C)
+			m.par[i].value = 0.0;
+	tap_ok(poles_compute(&m, NULL, &r, NULL) == BD_OK && r.n == 0 &&
+	    r.nunconstrained == 6 && !r.stable, "nothing connected: every "
+	    "coordinate unconstrained, not stable");
+}
+
 /* Symmetry and definiteness flags of single connections. */
 static void
 test_flags(void)
@@ -238,6 +314,7 @@ main(void)
 {
 	test_single();
 	test_two_mass();
+	test_vertical();
 	test_flags();
 	return tap_done();
 }
