@@ -336,4 +336,9 @@ EXTRA_DIST += \
 # ---------------------------------------------------------------- models
 # Honest poles, the seat-fixed mass and the library of published models.
 SHELL_TESTS += \
-	tests/poles.test
+	tests/poles.test \
+	tests/seatmass.test
+UNIT_TESTS += tests/unit_seatmass
+tests_unit_seatmass_SOURCES = tests/unit_seatmass.c tests/tap.h
+tests_unit_seatmass_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_seatmass_SOURCES = dummy.cxx

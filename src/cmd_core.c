@@ -113,6 +113,9 @@ show_model(const session *s, const model *m)
 	for (i = 0; i < CH_COUNT; i++)
 		if (m->sensor[i].f >= 0)
 			printf("  sensor resonance on %s\n", channel_name(i));
+	if (m->seatmass >= 0)
+		printf("  seat mass %.4g kg (m.seat, moves with the seat)\n",
+		    m->par[m->seatmass].value);
 	for (i = 0; i < m->np; i++)
 		nfree += !m->par[i].frozen;
 	printf("  total mass %.4g kg; %d free, %d frozen\n",

@@ -71,6 +71,9 @@ cmd_set(session *s, int argc, char **argv)
 			    "[%g, %g]", name, v, m->par[i].lo, m->par[i].hi);
 		if (m->par[i].kind == PAR_MASS && !(v > 0.0))
 			return cmd_error(s, "%s: a mass must be positive", name);
+		if (m->par[i].kind == PAR_SEAT_MASS && !(v >= 0.0))
+			return cmd_error(s, "%s: a seat mass cannot be negative",
+			    name);
 		if ((m->par[i].kind == PAR_SENSOR_F ||
 		    m->par[i].kind == PAR_SENSOR_ZETA) && !(v > 0.0))
 			return cmd_error(s, "%s: must be positive", name);
@@ -141,6 +144,12 @@ cmd_bound(session *s, int argc, char **argv)
 			return cmd_error(s, "%s: must stay positive",
 			    model_param_name(m, i, name, sizeof name));
 		}
+		if (m->par[i].kind == PAR_SEAT_MASS && lo < 0.0) {
+			char name[64];
+			return cmd_error(s, "%s: a seat mass cannot be negative "
+			    "(MIN %g)", model_param_name(m, i, name,
+			    sizeof name), lo);
+		}
 	}
 	for (i = 0; i < m->np; i++) {
 		model_param *p = &m->par[i];
@@ -162,10 +171,12 @@ cmd_bound(session *s, int argc, char **argv)
 
 const cmd cmd_table_params[] = {
 	{ "set", "set SEL... VALUE", "set every entry the selector picks",
-	  "Selectors: one entry K2[x,z] C4[y,y] m.pelvis eta3; a matrix K3;\n"
-	  "wildcards K*[x,z] C2[*,y] m.*; groups K C diag offdiag all masses\n"
-	  "free frozen.  Several words select their union.  A value outside\n"
-	  "an entry's bounds is refused.", cmd_set, NULL },
+	  "Selectors: one entry K2[x,z] C4[y,y] m.pelvis m.seat eta3; a matrix\n"
+	  "K3; wildcards K*[x,z] C2[*,y] m.*; groups K C diag offdiag all\n"
+	  "masses free frozen.  m.seat is the seat mass (model files:\n"
+	  "seatmass M); m.* and masses take it too.  Several words select\n"
+	  "their union.  A value outside an entry's bounds is refused.",
+	  cmd_set, NULL },
 	{ "freeze", "freeze SEL...", "exclude entries from fitting", NULL,
 	  cmd_freeze, NULL },
 	{ "thaw", "thaw SEL...", "include entries in fitting again", NULL,

@@ -55,6 +55,7 @@ model_init(model *m, const char *name)
 	memset(m, 0, sizeof *m);
 	snprintf(m->name, sizeof m->name, "%s", name ? name : "model");
 	m->head = -1;
+	m->seatmass = -1;
 	for (ch = 0; ch < CH_COUNT; ch++)
 		m->sensor[ch].f = m->sensor[ch].zeta = -1;
 }
@@ -209,6 +210,27 @@ model_add_sensor(model *m, int ch, double f_hz, double zeta, bd_error *err)
 	return BD_OK;
 }
 
+int
+model_add_seat_mass(model *m, double mass, bd_error *err)
+{
+	int p;
+
+	if (m->seatmass >= 0)
+		return bd_fail(err, BD_ERR_INVAL,
+		    "the model already has a seat mass");
+	if (!(mass >= 0.0) || !isfinite(mass))
+		return bd_fail(err, BD_ERR_RANGE,
+		    "a seat mass must be zero or positive");
+	if ((p = add_param(m, PAR_SEAT_MASS, 0, 0, 0, mass)) < 0)
+		return bd_fail(err, BD_ERR_RANGE, "more than %d parameters",
+		    MODEL_MAX_PARAM);
+	/* Free, unlike the segment masses: the part of the body that moves
+	 * with the seat is found from the APMS, not from anatomy. */
+	m->par[p].lo = 0.0;
+	m->seatmass = p;
+	return BD_OK;
+}
+
 void
 model_paper15(model *m)
 {
@@ -300,6 +322,9 @@ model_param_name(const model *m, int i, char *buf, size_t size)
 	case PAR_SENSOR_ZETA:
 		snprintf(buf, size, "sensor.%s.zeta", channel_name(p->owner));
 		break;
+	case PAR_SEAT_MASS:
+		snprintf(buf, size, "m.seat");
+		break;
 	default:
 		snprintf(buf, size, "?");
 	}
@@ -344,5 +369,7 @@ model_total_mass(const model *m, const double *p)
 
 	for (i = 0; i < m->nseg; i++)
 		sum += p ? p[m->seg[i].mass] : m->par[m->seg[i].mass].value;
+	if (m->seatmass >= 0)
+		sum += p ? p[m->seatmass] : m->par[m->seatmass].value;
 	return sum;
 }

@@ -41,7 +41,8 @@ enum param_kind {
 	PAR_ETA,	/* hysteretic loss factor of a connection: K (1 + i eta) */
 	PAR_MASS,	/* segment mass, kg */
 	PAR_SENSOR_F,	/* a channel's sensor or fixture resonance, Hz */
-	PAR_SENSOR_ZETA	/* its damping ratio */
+	PAR_SENSOR_ZETA,	/* its damping ratio */
+	PAR_SEAT_MASS	/* a mass fixed rigidly to the seat, kg (m.seat) */
 };
 
 typedef struct model_param {
@@ -81,6 +82,7 @@ typedef struct model {
 	int nforce;		/* connections carrying the measured force */
 	int force[MODEL_MAX_CONN];
 	model_sensor sensor[CH_COUNT];
+	int seatmass;		/* parameter index of m.seat, or -1 */
 	int np;
 	model_param par[MODEL_MAX_PARAM];
 } model;
@@ -119,13 +121,20 @@ int model_add_loss_factor(model *m, int conn, bd_error *err);
 int model_add_sensor(model *m, int channel, double f_hz, double zeta,
     bd_error *err);
 
+/* Gives m a mass fixed rigidly to the seat, the parameter m.seat (kg,
+ * free, bounded below by 0).  It moves with the base, so it adds itself
+ * to the seat force along every axis, F_a += m.seat s^2 P0_a: APMS_a
+ * becomes |F_a / s^2 P0_a + m.seat|.  STHT and the poles do not change.
+ * Returns BD_OK or a negative status (already present, negative mass). */
+int model_add_seat_mass(model *m, double mass, bd_error *err);
+
 /* Segment index for name, MODEL_SEAT for "seat", MODEL_BACKREST for
  * "backrest", or a 1-based number "3"; -100 when unknown. */
 int model_find_node(const model *m, const char *name);
 const char *model_node_name(const model *m, int node);
 
-/* Writes a parameter's name ("K2[x,z]", "C4[y,y]", "m.pelvis", "eta3",
- * "sensor.stht_z.f") into buf; returns buf. */
+/* Writes a parameter's name ("K2[x,z]", "C4[y,y]", "m.pelvis", "m.seat",
+ * "eta3", "sensor.stht_z.f") into buf; returns buf. */
 char *model_param_name(const model *m, int i, char *buf, size_t size);
 
 /* Index of the parameter with this exact name, or -1. */
@@ -135,7 +144,8 @@ int model_param_find(const model *m, const char *name);
 void model_get_values(const model *m, double *p);
 void model_set_values(model *m, const double *p);
 
-/* Sum of the segment masses, with values from p (or the model if NULL). */
+/* Sum of the segment masses and the seat mass (the mass the seat carries),
+ * with values from p (or the model if NULL). */
 double model_total_mass(const model *m, const double *p);
 
 /* Channel helpers. */

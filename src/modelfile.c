@@ -1,7 +1,8 @@
 /* modelfile.c - model files: topology keywords plus parameter lines.
  *
  * The file is read twice: the first pass builds the topology from the
- * keyword lines (name, segment, connection, loss, sensor, head, force),
+ * keyword lines (name, segment, connection, loss, sensor, seatmass, head,
+ * force),
  * the second applies every other line as a parameter line, so parameter
  * lines may name anything the topology defines, wherever they stand. */
 #include <errno.h>
@@ -16,7 +17,8 @@
 #define MAX_WORDS (MODEL_MAX_CONN + 2)
 
 static const char *const keywords[] = {
-	"name", "segment", "connection", "loss", "sensor", "head", "force"
+	"name", "segment", "connection", "loss", "sensor", "seatmass", "head",
+	"force"
 };
 
 static int
@@ -151,6 +153,12 @@ topology_line(model *m, int nw, char **w, int *named, bd_error *err)
 		    BD_OK)
 			return st;
 		return model_add_sensor(m, ch, a, b, err);
+	}
+	if (strcmp(w[0], "seatmass") == 0) {
+		if ((st = nargs(nw, w, 1, 1, "MASS", err)) != BD_OK ||
+		    (st = parse_number("seat mass", w[1], &a, err)) != BD_OK)
+			return st;
+		return model_add_seat_mass(m, a, err);
 	}
 	if (strcmp(w[0], "head") == 0) {
 		if ((st = nargs(nw, w, 1, 1, "SEGMENT", err)) != BD_OK)
@@ -304,7 +312,7 @@ write_segment(const model *m, int node, unsigned char *done, FILE *fp)
 }
 
 /* The topology is written in parameter order (each segment, connection,
- * loss factor and sensor where its first parameter stands), so that
+ * loss factor, sensor and seat mass where its first parameter stands), so that
  * reading the file back builds the parameters in the same order.  A
  * segment added after a connection that now reaches it (a seat cushion)
  * is written just before that connection instead. */
@@ -333,6 +341,9 @@ modelfile_write(const model *m, const char *path, bd_error *err)
 			    model_node_name(m, c->to), p->owner + 1);
 		} else if (p->kind == PAR_ETA)
 			fprintf(af.fp, "loss %d\n", p->owner + 1);
+		else if (p->kind == PAR_SEAT_MASS)
+			fprintf(af.fp, "seatmass %s\n",
+			    util_format_exact(a, sizeof a, p->value));
 		else if (p->kind == PAR_SENSOR_F)
 			fprintf(af.fp, "sensor %s %s %s\n",
 			    channel_name(p->owner),

@@ -7,6 +7,7 @@
  *   connection backrest spine
  *   loss 3                         # connection 3 gets a loss factor eta3
  *   sensor stht_z 12.0 0.2         # a sensor resonance on one channel
+ *   seatmass 6.5                   # a mass fixed to the seat: m.seat
  *   head head
  *   force 1                        # connections whose force APMS measures
  *   K1[z,z] 5e4 free 0 1e6         # any parameter-file line

@@ -907,6 +907,15 @@ sensor_gain(const model *m, const double *v, int ch, double f,
 	return 1.0 / sqrt(q);
 }
 
+/* The seat mass m.seat (model_add_seat_mass) moves with the base, which
+ * pushes it with m.seat s^2 P0_a = -m.seat w^2 along every axis a: this
+ * adds to the seat force F_a, and dF_a/dm.seat = -w^2.  0 without one. */
+static inline double
+seat_force(const model *m, const double *v, double w)
+{
+	return m->seatmass >= 0 ? -v[m->seatmass] * w * w : 0.0;
+}
+
 /* P_node column a, component r: the base moves as e_a. */
 static inline void
 node_p(const response_ws *ws, int node, int r, int a, double *pr, double *pi)
@@ -1075,6 +1084,8 @@ jac_rows(const model *m, const double *v, double w, const double *out,
 				    ws->h[j].im[3 * r + a];
 			row[m->seg[j].mass] = w * w * s;
 		}
+		if (q == 1 && m->seatmass >= 0)
+			row[m->seatmass] = -w * w * creal(wF[a]);
 		if (m->sensor[ch].f >= 0) {
 			row[m->sensor[ch].f] = out[ch] * dlf[ch];
 			row[m->sensor[ch].zeta] = out[ch] * dlz[ch];
@@ -1341,6 +1352,10 @@ batch_jac_rows(const model *m, const double *v, const double *w,
 			for (l = 0; l < nl; l++)
 				row[l][m->seg[j].mass] = w[l] * w[l] * sm[l];
 		}
+		if (q == 1 && m->seatmass >= 0)
+			for (l = 0; l < nl; l++)
+				row[l][m->seatmass] = -w[l] * w[l] *
+				    wF->re[a][l];
 		if (m->sensor[ch].f >= 0)
 			for (l = 0; l < nl; l++) {
 				row[l][m->sensor[ch].f] = o[ch][l] * dlf[ch][l];
@@ -1378,6 +1393,8 @@ tree_batch(const model *m, const double *v, const double *freq, int k0,
 		int fin = !(bad >> l & 1);
 
 		w[l] = 2.0 * M_PI * freq[k0 + l];
+		for (a = 0; a < 3; a++)
+			yf.re[a][l] += seat_force(m, v, w[l]);
 		for (a = 0; a < 3; a++)
 			fin = fin && isfinite(ys.re[a][l]) &&
 			    isfinite(ys.im[a][l]) && isfinite(yf.re[a][l]) &&
@@ -1508,6 +1525,8 @@ one_freq(const model *m, const double *v, double f, int k, int nf,
 		ok = dense_solve(m, ws);
 	if (ok) {
 		responses(m, ws, ys, yf);
+		for (a = 0; a < 3; a++)
+			yf[a] += seat_force(m, v, w);
 		for (a = 0; a < 3; a++)
 			if (!isfinite(creal(ys[a])) ||
 			    !isfinite(cimag(ys[a])) ||

@@ -9,6 +9,7 @@
  *   STHT_a(f) = |P_head,a / P0_a|                     (eqs. 10-12)
  *   APMS_a(f) = |F_a| / |s^2 P0_a|, F = sum over force connections of
  *               Z_i (P0 - P_to), Z_i = K_i (1 + i eta_i) + s C_i  (eqs. 13-15)
+ *               plus m.seat s^2 P0 when the model has a seat mass
  *
  * A channel with a sensor resonance is multiplied by its modulus.  All
  * functions are re-entrant: each thread uses its own workspace. */

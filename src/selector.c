@@ -13,6 +13,7 @@
 #define KIND_BIT(k) (1u << (k))
 #define KINDS_KC (KIND_BIT(PAR_K) | KIND_BIT(PAR_C))
 #define KINDS_SENSOR (KIND_BIT(PAR_SENSOR_F) | KIND_BIT(PAR_SENSOR_ZETA))
+#define KINDS_MASS (KIND_BIT(PAR_MASS) | KIND_BIT(PAR_SEAT_MASS))
 
 enum { DIAG_ANY, DIAG_ONLY, DIAG_OFF };
 
@@ -132,19 +133,26 @@ parse_matrix(const model *m, const char *word, pattern *p, bd_error *err)
 	    &p->col, err);
 }
 
-/* "m.NAME" or "m.*". */
+/* "m.NAME", "m.seat" (the seat mass) or "m.*" (all of them). */
 static int
 parse_mass(const model *m, const char *word, pattern *p, bd_error *err)
 {
 	const char *name = word + 2;
 	int i;
 
-	*p = pattern_any(KIND_BIT(PAR_MASS));
+	*p = pattern_any(KINDS_MASS);
 	if (*name == '\0')
 		return bd_fail(err, BD_ERR_PARSE,
 		    "%s: not a selector (expected m.SEGMENT or m.*)", word);
 	if (strcmp(name, "*") == 0)
 		return BD_OK;
+	if (strcmp(name, "seat") == 0) {
+		p->kinds = KIND_BIT(PAR_SEAT_MASS);
+		return m->seatmass >= 0 ? BD_OK : bd_fail(err, BD_ERR_NOMATCH,
+		    "%s: the model has no seat mass (a model file gives it "
+		    "with 'seatmass M')", word);
+	}
+	p->kinds = KIND_BIT(PAR_MASS);
 	for (i = 0; i < m->nseg; i++)
 		if (strcmp(m->seg[i].name, name) == 0) {
 			p->owner = i;
@@ -212,7 +220,7 @@ parse_word(const model *m, const char *w, pattern *p, bd_error *err)
 		{ "all", ~0u, DIAG_ANY, -1 },
 		{ "diag", KINDS_KC, DIAG_ONLY, -1 },
 		{ "offdiag", KINDS_KC, DIAG_OFF, -1 },
-		{ "masses", KIND_BIT(PAR_MASS), DIAG_ANY, -1 },
+		{ "masses", KINDS_MASS, DIAG_ANY, -1 },
 		{ "free", ~0u, DIAG_ANY, 0 },
 		{ "frozen", ~0u, DIAG_ANY, 1 },
 	};

@@ -1,9 +1,10 @@
 /* selector.h - choosing parameters by name (DESIGN.md section 5).
  *
- * A selector is one entry "K2[x,z]", "C4[y,y]", "m.pelvis", "eta3"; a
- * whole matrix "K3"; a wildcard "K*[x,z]", "C2[*,y]", "m.*"; or a group:
- * "K", "C", "diag", "offdiag", "all", "masses", "free", "frozen".  Several
- * words select the union. */
+ * A selector is one entry "K2[x,z]", "C4[y,y]", "m.pelvis", "m.seat" (the
+ * seat mass), "eta3"; a whole matrix "K3"; a wildcard "K*[x,z]",
+ * "C2[*,y]", "m.*" (the segment masses and the seat mass); or a group:
+ * "K", "C", "diag", "offdiag", "all", "masses" (as m.*), "free", "frozen".
+ * Several words select the union. */
 #ifndef BIODYN_SELECTOR_H
 #define BIODYN_SELECTOR_H
 

@@ -37,6 +37,8 @@ same_model(const model *a, const model *b)
 		if (a->sensor[i].f != b->sensor[i].f ||
 		    a->sensor[i].zeta != b->sensor[i].zeta)
 			return printf("# sensor %d differs\n", i), 0;
+	if (a->seatmass != b->seatmass)
+		return printf("# seat mass differs\n"), 0;
 	for (i = 0; i < a->np; i++) {
 		const model_param *p = &a->par[i], *q = &b->par[i];
 
@@ -87,6 +89,9 @@ round_trip(void)
 	model_add_connection(&m, MODEL_SEAT, i, NULL);
 	model_add_connection(&m, i, 0, NULL);
 	model_add_loss_factor(&m, 2, NULL);
+	model_add_seat_mass(&m, 4.0 / 3.0, NULL);
+	m.par[m.seatmass].frozen = 1;
+	m.par[m.seatmass].hi = 10.0;
 	m.force[m.nforce++] = 4;	/* backrest */
 	for (i = 0; i < m.np; i++)
 		if (m.par[i].kind == PAR_K || m.par[i].kind == PAR_C)
@@ -146,6 +151,13 @@ files(void)
 	    "no force line: the connections from the seat");
 	tap_ok(m.par[m.conn[0].k + 8].value == 5e4 &&
 	    m.par[m.conn[0].k + 8].hi == 1e6, "parameter lines apply");
+	tap_ok(m.seatmass == -1, "no seatmass line: no seat mass");
+	text = TOP "head b\nm.seat 6.5 frozen 1 8\nseatmass 5\n";
+	path = testdir_put("seat.model", text, strlen(text));
+	tap_ok(modelfile_read(&m, path, &err) == BD_OK && m.seatmass >= 0 &&
+	    m.par[m.seatmass].value == 6.5 && m.par[m.seatmass].frozen &&
+	    m.par[m.seatmass].lo == 1 && m.par[m.seatmass].hi == 8,
+	    "seatmass M gives m.seat; a parameter line sets it");
 
 	refuse("an empty file", "# nothing\n", BD_ERR_INVAL, 1, "no segment");
 	refuse("no head", TOP, BD_ERR_INVAL, 4, "no head");
@@ -180,6 +192,14 @@ files(void)
 	    BD_ERR_RANGE, 6, "K3[x,x]: no connection 3 (the model has 2)");
 	refuse("a parameter given twice", TOP "head b\nm.a 3\nm.a 4\n",
 	    BD_ERR_INVAL, 7, "m.a given twice (first at line 6)");
+	refuse("a negative seat mass", TOP "seatmass -2\nhead b\n",
+	    BD_ERR_RANGE, 5, "zero or positive");
+	refuse("two seat masses", TOP "seatmass 2\nhead b\nseatmass 3\n",
+	    BD_ERR_INVAL, 7, "already has a seat mass");
+	refuse("a seatmass without its mass", TOP "seatmass\nhead b\n",
+	    BD_ERR_PARSE, 5, "usage: seatmass MASS");
+	refuse("m.seat without a seatmass line", TOP "head b\nm.seat 3\n",
+	    BD_ERR_RANGE, 6, "no seat mass");
 	refuse("a name too long", "name abcdefghijabcdefghijabcdefghijabcdefghij\n",
 	    BD_ERR_RANGE, 1, "name longer");
 

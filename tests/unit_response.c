@@ -235,6 +235,9 @@ reference(const model *m, const double *p, double w, double complex *ys,
 				yf[a] += zz * (pa - X[3 * tb + c][a]);
 			}
 		}
+		/* the seat pushes the seat mass with m.seat s^2 P0_a */
+		if (m->seatmass >= 0)
+			yf[a] -= p[m->seatmass] * w * w;
 	}
 	return 0;
 }
@@ -354,12 +357,12 @@ check_jacobian(model *m, const double *p0, response_ws *ws, int *worst_par,
 	free(jac);
 	free(op);
 	free(om);
-	return ok && kinds == 0x3f;
+	return ok && kinds == 0x7f;
 }
 
-/* The paper's model with extras: loss factors on two connections and
- * sensor resonances on two channels, so that every parameter kind is
- * present. */
+/* The paper's model with extras: loss factors on two connections,
+ * sensor resonances on two channels and a seat mass, so that every
+ * parameter kind is present. */
 static void
 paper_extended(model *m)
 {
@@ -368,6 +371,7 @@ paper_extended(model *m)
 	model_add_loss_factor(m, 5, NULL);
 	model_add_sensor(m, CH_STHT_Z, 9.0, 0.2, NULL);
 	model_add_sensor(m, CH_APMS_X, 11.0, 0.3, NULL);
+	model_add_seat_mass(m, 4.5, NULL);
 }
 
 static void
