@@ -44,22 +44,33 @@ show_bounds(const model_param *p)
 	printf("  [%g, %g]", p->lo, p->hi);
 }
 
-/* One matrix of connection i as a labelled 3x3 grid; '*' marks frozen. */
+/* One matrix of connection i as a labelled grid, 3x3 or over the axes
+ * the connection acts along; '*' marks frozen. */
 static void
 show_matrix(const model *m, int i, int base, char letter)
 {
+	unsigned off = m->conn[i].off_axes;
 	int r, c;
 
 	printf("%c%d %s->%s %s\n", letter, i + 1,
 	    model_node_name(m, m->conn[i].from),
 	    model_node_name(m, m->conn[i].to),
 	    letter == 'K' ? "(N/m)" : "(N s/m)");
-	printf("      %14c %14c %14c\n", 'x', 'y', 'z');
+	printf("     ");
+	for (c = 0; c < 3; c++)
+		if (!(off >> c & 1u))
+			printf(" %14c", axis_letter[c]);
+	printf("\n");
 	for (r = 0; r < 3; r++) {
+		if (off >> r & 1u)
+			continue;
 		printf("  %c  ", axis_letter[r]);
 		for (c = 0; c < 3; c++) {
 			const model_param *p = &m->par[base + 3 * r + c];
-			printf(" %13.6g%c", p->value, p->frozen ? '*' : ' ');
+
+			if (!(off >> c & 1u))
+				printf(" %13.6g%c", p->value,
+				    p->frozen ? '*' : ' ');
 		}
 		printf("\n");
 	}
@@ -88,13 +99,25 @@ show_params(const model *m)
 	printf("(* frozen)\n");
 }
 
+/* "  (along z)" for a connection that acts along some axes alone. */
+static const char *
+conn_axes_note(const model_conn *c)
+{
+	static const char *const note[8] = {
+		"", "  (along y z)", "  (along x z)", "  (along z)",
+		"  (along x y)", "  (along y)", "  (along x)", ""
+	};
+
+	return note[c->off_axes & 7u];
+}
+
 static void
 show_model(const session *s, const model *m)
 {
 	int i, nfree = 0;
 
 	printf("model %s: %d segments, %d connections, %d parameters\n",
-	    m->name, m->nseg, m->nconn, m->np);
+	    m->name, m->nseg, m->nconn, model_param_count(m));
 	for (i = 0; i < m->nseg; i++)
 		printf("  segment %d %-10s %8.4g kg%s\n", i + 1, m->seg[i].name,
 		    m->par[m->seg[i].mass].value, i == m->head ? "  (head)" : "");
@@ -104,9 +127,10 @@ show_model(const session *s, const model *m)
 		for (f = 0; f < m->nforce; f++)
 			if (m->force[f] == i)
 				measured = 1;
-		printf("  connection %d %s -> %s%s%s\n", i + 1,
+		printf("  connection %d %s -> %s%s%s%s\n", i + 1,
 		    model_node_name(m, m->conn[i].from),
 		    model_node_name(m, m->conn[i].to),
+		    conn_axes_note(&m->conn[i]),
 		    m->conn[i].eta >= 0 ? "  (loss factor)" : "",
 		    measured ? "  (measured force)" : "");
 	}
@@ -119,7 +143,7 @@ show_model(const session *s, const model *m)
 	for (i = 0; i < m->np; i++)
 		nfree += !m->par[i].frozen;
 	printf("  total mass %.4g kg; %d free, %d frozen\n",
-	    model_total_mass(m, NULL), nfree, m->np - nfree);
+	    model_total_mass(m, NULL), nfree, model_param_count(m) - nfree);
 	(void)s;
 }
 

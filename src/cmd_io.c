@@ -76,7 +76,7 @@ load_model(session *s, const char *path)
 	if (!s->quiet)
 		printf("model: %s: %d segments, %d connections, %d parameters\n",
 		    S_MODEL(s)->name, S_MODEL(s)->nseg, S_MODEL(s)->nconn,
-		    S_MODEL(s)->np);
+		    model_param_count(S_MODEL(s)));
 	return CMD_OK;
 }
 

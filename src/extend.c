@@ -402,8 +402,8 @@ extend_coupling(model *m, const int *conns, int nconn, extend_result *res,
 		for (mat = 0; mat < 2; mat++)
 			for (e = 0; e < 9; e++) {
 				int p = (mat ? cn->c : cn->k) + e;
-				if (e % 4 == 0)
-					continue;	/* a diagonal entry */
+				if (e % 4 == 0 || model_param_absent(&d->m, p))
+					continue;	/* diagonal, or absent */
 				d->m.par[p].frozen = 0;
 				note(d, p);
 			}

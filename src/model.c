@@ -167,6 +167,52 @@ model_add_connection(model *m, int from, int to, bd_error *err)
 }
 
 int
+model_conn_set_axes(model *m, int conn, unsigned axes, bd_error *err)
+{
+	model_conn *c;
+	int half, e;
+
+	if (conn < 0 || conn >= m->nconn)
+		return bd_fail(err, BD_ERR_RANGE, "no connection %d", conn + 1);
+	if (axes == 0 || axes > 7u)
+		return bd_fail(err, BD_ERR_RANGE,
+		    "a connection acts along at least one of x, y, z");
+	c = &m->conn[conn];
+	c->off_axes = 7u & ~axes;
+	for (half = 0; half < 2; half++)
+		for (e = 0; e < 9; e++) {
+			model_param *p = &m->par[(half ? c->c : c->k) + e];
+
+			if (!model_param_absent(m, (half ? c->c : c->k) + e))
+				continue;
+			p->value = p->lo = p->hi = 0.0;
+			p->frozen = 1;
+		}
+	return BD_OK;
+}
+
+int
+model_param_absent(const model *m, int i)
+{
+	const model_param *p = &m->par[i];
+
+	if (p->kind != PAR_K && p->kind != PAR_C)
+		return 0;
+	return (m->conn[p->owner].off_axes >> p->row & 1u) ||
+	    (m->conn[p->owner].off_axes >> p->col & 1u);
+}
+
+int
+model_param_count(const model *m)
+{
+	int i, n = 0;
+
+	for (i = 0; i < m->np; i++)
+		n += !model_param_absent(m, i);
+	return n;
+}
+
+int
 model_add_loss_factor(model *m, int conn, bd_error *err)
 {
 	int p;

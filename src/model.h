@@ -64,6 +64,8 @@ typedef struct model_conn {
 	int to;		/* segment index */
 	int k, c;	/* parameter index of K[x,x] and C[x,x]; 9 each */
 	int eta;	/* parameter index of the loss factor, or -1 */
+	unsigned off_axes;	/* bit a: the connection does not act along
+				   axis a (model_conn_set_axes); 0 for all */
 } model_conn;
 
 /* A second-order sensor or fixture resonance multiplying one channel:
@@ -113,6 +115,20 @@ int model_add_segment(model *m, const char *name, double mass, bd_error *err);
 /* Adds a connection from a segment or base node to a segment, with 18 zero
  * K and C parameters; returns its index or a negative status. */
 int model_add_connection(model *m, int from, int to, bd_error *err);
+
+/* Makes connection conn act along the axes whose bits (1 << AX_X ...) are
+ * set in axes, and along no other: a vertical connection of a published
+ * model has axes = 1 << AX_Z.  The K and C entries in a row or column of
+ * another axis are absent: zero, frozen, bounded to [0, 0], and no
+ * selector, parameter line or listing shows them.  Returns BD_OK or a
+ * negative status (no such connection, axes empty or out of range). */
+int model_conn_set_axes(model *m, int conn, unsigned axes, bd_error *err);
+
+/* Whether parameter i is an entry its connection does not have. */
+int model_param_absent(const model *m, int i);
+
+/* The number of parameters m has: m->np less the absent entries. */
+int model_param_count(const model *m);
 
 /* Gives connection i a loss factor parameter (initially zero). */
 int model_add_loss_factor(model *m, int conn, bd_error *err);

@@ -65,6 +65,26 @@ parse_conn(const model *m, const char *s, int *c, bd_error *err)
 	return BD_OK;
 }
 
+/* The axes a connection acts along: distinct letters of x, y, z ("z",
+ * "xz"), into a mask of 1 << AX_X .... */
+static int
+parse_axes(const char *s, unsigned *axes, bd_error *err)
+{
+	const char *p, *q;
+
+	*axes = 0;
+	for (p = s; *p != '\0'; p++) {
+		q = memchr(axis_letter, *p, AX_COUNT);
+		if (q == NULL || (*axes >> (q - axis_letter) & 1u))
+			return bd_fail(err, BD_ERR_PARSE, "connection: axes "
+			    "'%s': distinct letters of x, y, z, like z or xz",
+			    s);
+		*axes |= 1u << (q - axis_letter);
+	}
+	return *axes ? BD_OK : bd_fail(err, BD_ERR_PARSE,
+	    "connection: no axes given");
+}
+
 /* "force N [N...]": each connection once, each starting at the base. */
 static int
 set_force(model *m, int nw, char **w, bd_error *err)
@@ -121,7 +141,10 @@ topology_line(model *m, int nw, char **w, int *named, bd_error *err)
 		return st < 0 ? st : BD_OK;
 	}
 	if (strcmp(w[0], "connection") == 0) {
-		if ((st = nargs(nw, w, 2, 2, "FROM TO", err)) != BD_OK)
+		unsigned axes = 7u;
+
+		if ((st = nargs(nw, w, 2, 3, "FROM TO [AXES]", err)) != BD_OK ||
+		    (nw == 4 && (st = parse_axes(w[3], &axes, err)) != BD_OK))
 			return st;
 		from = model_find_node(m, w[1]);
 		to = model_find_node(m, w[2]);
@@ -132,8 +155,9 @@ topology_line(model *m, int nw, char **w, int *named, bd_error *err)
 		if (to < 0)
 			return bd_fail(err, BD_ERR_INVAL, "connection: '%s' is "
 			    "the base; a connection ends at a segment", w[2]);
-		st = model_add_connection(m, from, to, err);
-		return st < 0 ? st : BD_OK;
+		if ((st = model_add_connection(m, from, to, err)) < 0)
+			return st;
+		return axes == 7u ? BD_OK : model_conn_set_axes(m, st, axes, err);
 	}
 	if (strcmp(w[0], "loss") == 0) {
 		if ((st = nargs(nw, w, 1, 1, "CONNECTION", err)) != BD_OK ||
@@ -311,6 +335,25 @@ write_segment(const model *m, int node, unsigned char *done, FILE *fp)
 	    util_format_exact(a, sizeof a, m->par[m->seg[node].mass].value));
 }
 
+/* " xz" for a connection that acts along x and z alone, "" for one that
+ * acts along all three. */
+static const char *
+conn_axes(const model_conn *c, char *buf, size_t size)
+{
+	size_t n = 0;
+	int a;
+
+	buf[0] = '\0';
+	if (c->off_axes == 0 || size < AX_COUNT + 2)
+		return buf;
+	buf[n++] = ' ';
+	for (a = 0; a < AX_COUNT; a++)
+		if (!(c->off_axes >> a & 1u))
+			buf[n++] = axis_letter[a];
+	buf[n] = '\0';
+	return buf;
+}
+
 /* The topology is written in parameter order (each segment, connection,
  * loss factor, sensor and seat mass where its first parameter stands), so that
  * reading the file back builds the parameters in the same order.  A
@@ -321,7 +364,7 @@ modelfile_write(const model *m, const char *path, bd_error *err)
 {
 	atomic_file af;
 	unsigned char done[MODEL_MAX_SEG] = { 0 };
-	char a[32], b[32];
+	char a[32], b[32], ax[8];
 	int i, st;
 
 	if ((st = atomic_open(&af, path, err)) != BD_OK)
@@ -336,9 +379,10 @@ modelfile_write(const model *m, const char *path, bd_error *err)
 		else if (p->kind == PAR_K && i == c->k) {
 			write_segment(m, c->from, done, af.fp);
 			write_segment(m, c->to, done, af.fp);
-			fprintf(af.fp, "connection %s %s\t# %d\n",
+			fprintf(af.fp, "connection %s %s%s\t# %d\n",
 			    model_node_name(m, c->from),
-			    model_node_name(m, c->to), p->owner + 1);
+			    model_node_name(m, c->to),
+			    conn_axes(c, ax, sizeof ax), p->owner + 1);
 		} else if (p->kind == PAR_ETA)
 			fprintf(af.fp, "loss %d\n", p->owner + 1);
 		else if (p->kind == PAR_SEAT_MASS)

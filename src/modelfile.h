@@ -5,6 +5,7 @@
  *   segment thigh 13.416
  *   connection seat thigh          # K1, C1
  *   connection backrest spine
+ *   connection seat pelvis z       # along z alone: K3[z,z], C3[z,z]
  *   loss 3                         # connection 3 gets a loss factor eta3
  *   sensor stht_z 12.0 0.2         # a sensor resonance on one channel
  *   seatmass 6.5                   # a mass fixed to the seat: m.seat

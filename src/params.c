@@ -58,7 +58,7 @@ params_apply_words(model *m, int nw, char **w, bd_error *err)
 
 	if (nw < 1)
 		return bd_fail(err, BD_ERR_PARSE, "empty parameter line");
-	if ((i = model_param_find(m, w[0])) < 0)
+	if ((i = model_param_find(m, w[0])) < 0 || model_param_absent(m, i))
 		return unknown_name(m, w[0], err);
 	p = &m->par[i];
 	if (nw < 2)
@@ -190,6 +190,8 @@ params_print(const model *m, FILE *fp)
 		const model_param *p = &m->par[i];
 		int kc = p->kind == PAR_K || p->kind == PAR_C;
 
+		if (model_param_absent(m, i))
+			continue;
 		fprintf(fp, "%-10s %s %s", model_param_name(m, i, name,
 		    sizeof name), util_format_exact(a, sizeof a, p->value),
 		    p->frozen ? "frozen" : "free");

@@ -19,7 +19,8 @@ int params_apply_words(model *m, int nw, char **w, bd_error *err);
 int params_apply_line(model *m, int nw, char **w, long line, long *seen,
     bd_error *err);
 
-/* Writes one line per parameter of m to fp (no header): NAME VALUE
+/* Writes one line per parameter of m (not the absent entries of a
+ * connection that acts along some axes alone) to fp (no header): NAME VALUE
  * free|frozen, then MIN MAX where the bounds say something.  Values use
  * the fewest digits that read back exactly (util_format_exact). */
 void params_print(const model *m, FILE *fp);

@@ -259,6 +259,18 @@ nomatch(const model *m, const char *w, const pattern *p, bd_error *err)
 	if ((p->kinds & KINDS_KC) == p->kinds && m->nconn == 0)
 		return bd_fail(err, BD_ERR_NOMATCH,
 		    "%s: the model has no connections", w);
+	if ((p->kinds & KINDS_KC) == p->kinds && p->owner >= 0 &&
+	    m->conn[p->owner].off_axes != 0) {
+		char ax[AX_COUNT + 1];
+		int a, n = 0;
+
+		for (a = 0; a < AX_COUNT; a++)
+			if (!(m->conn[p->owner].off_axes >> a & 1u))
+				ax[n++] = axis_letter[a];
+		ax[n] = '\0';
+		return bd_fail(err, BD_ERR_NOMATCH, "%s: connection %d acts "
+		    "along %s alone", w, p->owner + 1, ax);
+	}
 	if (p->kinds == KIND_BIT(PAR_ETA))
 		return bd_fail(err, BD_ERR_NOMATCH,
 		    "%s: no connection has a loss factor", w);
@@ -283,7 +295,8 @@ selector_match(const model *m, int nw, char **words, unsigned char *mask,
 		if ((st = parse_word(m, words[k], &p, err)) != BD_OK)
 			return st;
 		for (i = n = 0; i < m->np; i++)
-			if (pattern_fits(&p, &m->par[i])) {
+			if (pattern_fits(&p, &m->par[i]) &&
+			    !model_param_absent(m, i)) {
 				n++;
 				if (!mask[i])
 					total++;

@@ -4,7 +4,8 @@
  * seat mass), "eta3"; a whole matrix "K3"; a wildcard "K*[x,z]",
  * "C2[*,y]", "m.*" (the segment masses and the seat mass); or a group:
  * "K", "C", "diag", "offdiag", "all", "masses" (as m.*), "free", "frozen".
- * Several words select the union. */
+ * Several words select the union.  The absent entries of a connection
+ * that acts along some axes alone are never selected. */
 #ifndef BIODYN_SELECTOR_H
 #define BIODYN_SELECTOR_H
 

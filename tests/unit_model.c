@@ -36,6 +36,23 @@ main(void)
 	    "base name refused as a segment");
 	tap_ok(model_add_sensor(&m, CH_STHT_Z, 12.0, 0.1, NULL) == BD_OK &&
 	    model_param_find(&m, "sensor.stht_z.f") >= 0, "sensor parameters");
+	i = model_add_connection(&m, MODEL_SEAT, 4, NULL);
+	m.par[m.conn[i].k].value = 7.0;
+	tap_ok(model_conn_set_axes(&m, i, 1u << AX_Z, NULL) == BD_OK &&
+	    model_param_absent(&m, m.conn[i].k + 3 * AX_X + AX_Z) &&
+	    model_param_absent(&m, m.conn[i].c + 3 * AX_Y + AX_Y) &&
+	    !model_param_absent(&m, m.conn[i].k + 3 * AX_Z + AX_Z) &&
+	    !model_param_absent(&m, m.seg[0].mass),
+	    "a connection along z alone: its z,z entries only");
+	tap_ok(m.par[m.conn[i].k].value == 0.0 && m.par[m.conn[i].k].frozen &&
+	    m.par[m.conn[i].k].lo == 0.0 && m.par[m.conn[i].k].hi == 0.0,
+	    "absent entries are zero, frozen and bounded to [0, 0]");
+	tap_ok(model_param_count(&m) == m.np - 16,
+	    "absent entries are not counted (%d of %d)", model_param_count(&m),
+	    m.np);
+	tap_ok(model_conn_set_axes(&m, i, 0, NULL) < 0 &&
+	    model_conn_set_axes(&m, i, 8, NULL) < 0 &&
+	    model_conn_set_axes(&m, 99, 1, NULL) < 0, "bad axes refused");
 	tap_ok(channel_paper_j(CH_STHT_Z) == 2 && channel_paper_j(CH_APMS_Y) == 6,
 	    "paper J numbering (eqs. 16-21)");
 	tap_ok(model_name_ok("paper15+axis-coupling") && model_name_ok("m_2.b"),

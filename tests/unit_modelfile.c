@@ -28,7 +28,8 @@ same_model(const model *a, const model *b)
 		    a->conn[i].to != b->conn[i].to ||
 		    a->conn[i].k != b->conn[i].k ||
 		    a->conn[i].c != b->conn[i].c ||
-		    a->conn[i].eta != b->conn[i].eta)
+		    a->conn[i].eta != b->conn[i].eta ||
+		    a->conn[i].off_axes != b->conn[i].off_axes)
 			return printf("# connection %d differs\n", i + 1), 0;
 	for (i = 0; i < a->nforce; i++)
 		if (a->force[i] != b->force[i])
@@ -90,11 +91,13 @@ round_trip(void)
 	model_add_connection(&m, i, 0, NULL);
 	model_add_loss_factor(&m, 2, NULL);
 	model_add_seat_mass(&m, 4.0 / 3.0, NULL);
+	model_conn_set_axes(&m, 7, 1u << AX_X | 1u << AX_Z, NULL);
 	m.par[m.seatmass].frozen = 1;
 	m.par[m.seatmass].hi = 10.0;
 	m.force[m.nforce++] = 4;	/* backrest */
 	for (i = 0; i < m.np; i++)
-		if (m.par[i].kind == PAR_K || m.par[i].kind == PAR_C)
+		if ((m.par[i].kind == PAR_K || m.par[i].kind == PAR_C) &&
+		    !model_param_absent(&m, i))
 			m.par[i].value = (i % 3 - 1) * 1e4 / (i + 7.0);
 	m.par[m.conn[6].k + 8].frozen = 1;
 	m.par[m.conn[6].k + 8].lo = 0;
@@ -152,6 +155,25 @@ files(void)
 	tap_ok(m.par[m.conn[0].k + 8].value == 5e4 &&
 	    m.par[m.conn[0].k + 8].hi == 1e6, "parameter lines apply");
 	tap_ok(m.seatmass == -1, "no seatmass line: no seat mass");
+	tap_ok(m.conn[0].off_axes == 0 && model_param_count(&m) == m.np,
+	    "a connection without axes acts along all three");
+	text = "segment a 2\nconnection seat a z\nhead a\nK1[z,z] 3e4\n";
+	path = testdir_put("vert.model", text, strlen(text));
+	tap_ok(modelfile_read(&m, path, &err) == BD_OK &&
+	    m.conn[0].off_axes == (1u << AX_X | 1u << AX_Y) &&
+	    model_param_count(&m) == 3 &&
+	    m.par[m.conn[0].k + 8].value == 3e4 &&
+	    !m.par[m.conn[0].k + 8].frozen && m.par[m.conn[0].k].frozen &&
+	    m.par[m.conn[0].c + 4].hi == 0.0,
+	    "connection seat a z: K1[z,z] and C1[z,z] alone, the rest "
+	    "absent (frozen at 0)");
+	text = "segment a 2\nconnection seat a zx\nhead a\n";
+	path = testdir_put("xz.model", text, strlen(text));
+	tap_ok(modelfile_read(&m, path, &err) == BD_OK &&
+	    m.conn[0].off_axes == 1u << AX_Y && model_param_count(&m) == 9 &&
+	    !model_param_absent(&m, m.conn[0].k + 3 * AX_Z + AX_X) &&
+	    model_param_absent(&m, m.conn[0].c + 3 * AX_Z + AX_Y),
+	    "connection seat a zx: the x-z block of K and C");
 	text = TOP "head b\nm.seat 6.5 frozen 1 8\nseatmass 5\n";
 	path = testdir_put("seat.model", text, strlen(text));
 	tap_ok(modelfile_read(&m, path, &err) == BD_OK && m.seatmass >= 0 &&
@@ -187,7 +209,7 @@ files(void)
 	refuse("a bad sensor", TOP "sensor stht_q 1 1\nhead b\n",
 	    BD_ERR_INVAL, 5, "unknown channel");
 	refuse("a keyword with wrong arguments", TOP "connection seat\n",
-	    BD_ERR_PARSE, 5, "usage: connection FROM TO");
+	    BD_ERR_PARSE, 5, "usage: connection FROM TO [AXES]");
 	refuse("a bad parameter line", TOP "head b\nK3[x,x] 1\n",
 	    BD_ERR_RANGE, 6, "K3[x,x]: no connection 3 (the model has 2)");
 	refuse("a parameter given twice", TOP "head b\nm.a 3\nm.a 4\n",
@@ -200,6 +222,13 @@ files(void)
 	    BD_ERR_PARSE, 5, "usage: seatmass MASS");
 	refuse("m.seat without a seatmass line", TOP "head b\nm.seat 3\n",
 	    BD_ERR_RANGE, 6, "no seat mass");
+	refuse("a connection with bad axes", TOP "connection seat b zq\n",
+	    BD_ERR_PARSE, 5, "axes 'zq'");
+	refuse("a connection with an axis twice", TOP "connection seat b zz\n",
+	    BD_ERR_PARSE, 5, "distinct letters");
+	refuse("an absent entry named", "segment a 1\nconnection seat a z\n"
+	    "head a\nK1[x,z] 5\n", BD_ERR_RANGE, 4, "K1[x,z]: connection 1 "
+	    "acts along z alone");
 	refuse("a name too long", "name abcdefghijabcdefghijabcdefghijabcdefghij\n",
 	    BD_ERR_RANGE, 1, "name longer");
 
