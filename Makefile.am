@@ -58,11 +58,15 @@ biodyn_LDFLAGS = $(OPENMP_CFLAGS)
 # ---------------------------------------------------------------- data
 # Installed under $(pkgdatadir) with the same folders as in share/.
 biodyn_datadir = $(pkgdatadir)/data
-dist_biodyn_data_DATA = share/data/mandapuram2012_table1.txt
+dist_biodyn_data_DATA = share/data/mandapuram2012_table1.txt \
+	share/data/iso5982_2001_stht_z.txt
 biodyn_paramsdir = $(pkgdatadir)/params
 dist_biodyn_params_DATA = share/params/table2.txt
 biodyn_modelsdir = $(pkgdatadir)/models
-dist_biodyn_models_DATA = share/models/paper15.model
+dist_biodyn_models_DATA = share/models/paper15.model \
+	share/models/giacomin2007_75kg.model \
+	share/models/dri_stech_payne1969.model \
+	share/models/README
 biodyn_examplesdir = $(pkgdatadir)/examples
 dist_biodyn_examples_DATA = \
 	share/examples/quickstart.bd \
@@ -337,7 +341,8 @@ EXTRA_DIST += \
 # Honest poles, the seat-fixed mass and the library of published models.
 SHELL_TESTS += \
 	tests/poles.test \
-	tests/seatmass.test
+	tests/seatmass.test \
+	tests/library.test
 UNIT_TESTS += tests/unit_seatmass
 tests_unit_seatmass_SOURCES = tests/unit_seatmass.c tests/tap.h
 tests_unit_seatmass_LDADD = $(UNIT_LDADD)

@@ -257,7 +257,12 @@ const cmd cmd_table_io[] = {
 	  "parameters or a model",
 	  "load data replaces the measured data (and forgets the J_i*);\n"
 	  "load params sets the listed entries of the current model, all or\n"
-	  "nothing; load model reads a model file and makes it current.",
+	  "nothing; load model reads a model file and makes it current.\n"
+	  "Model files: segment NAME MASS, connection FROM TO [AXES] (AXES:\n"
+	  "the axes it acts along, like z; its other entries do not exist),\n"
+	  "seatmass M (m.seat: a mass fixed to the seat, added to the APMS),\n"
+	  "head, force, loss, sensor and parameter lines.  Published models,\n"
+	  "each with its citation, ship in share/models (see its README).",
 	  cmd_load, load_words },
 	{ "save", "save params|model|session FILE", "write the parameters, "
 	  "the model, or a script that replays the session",

@@ -33,6 +33,13 @@ usage(FILE *fp)
 	cmd_print_table(fp);
 	fputs(
 "\n"
+"Files:\n"
+"  " BIODYN_DATADIR "/models\n"
+"                     published models (one-mass allometric, DRI spine),\n"
+"                     each with its citation; see README there\n"
+"  " BIODYN_DATADIR "/data\n"
+"                     the paper's Table 1 and the ISO 5982 STHT curve\n"
+"\n"
 "Environment:\n"
 "  BIODYN_GNUPLOT     the gnuplot program to run (default: gnuplot on PATH)\n"
 "  BIODYN_HISTORY     the REPL history file; empty to keep no history\n"
