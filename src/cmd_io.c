@@ -196,11 +196,22 @@ static int
 cmd_import(session *s, int argc, char **argv)
 {
 	bd_error err;
+	const model *m = S_MODEL(s);
+	int i, out = 0;
 
 	if (argc != 3 || strcmp(argv[1], "table2") != 0)
 		return cmd_usage(s, cmd_find("import"));
 	if (params_import_table2(S_MODEL(s), argv[2], &err) != BD_OK)
 		return cmd_error(s, "%s", err.msg);
+	/* Table 2 is loaded as printed, negative diagonal entries and all;
+	 * a fit would start by moving them onto their bounds. */
+	for (i = 0; i < m->np; i++)
+		out += m->par[i].value < m->par[i].lo ||
+		    m->par[i].value > m->par[i].hi;
+	if (out > 0)
+		cmd_warn(s, "%d of the imported values lie outside their "
+		    "bounds (see 'show params'); a fit moves them onto the "
+		    "bounds first", out);
 	return CMD_OK;
 }
 

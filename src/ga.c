@@ -182,17 +182,15 @@ set_box(ga_workspace *w, int i, double x0, double lo, double hi)
 	double mag, wide;
 
 	if (w->scale[i] == GA_SCALE_LOG) {
+		/* The reference comes from the start alone: a wide safety
+		 * bound (K <= 1e8) must not coarsen the search near x0. */
 		mag = fabs(x0);
-		if (isfinite(lo) && fabs(lo) > mag)
-			mag = fabs(lo);
-		if (isfinite(hi) && fabs(hi) > mag)
-			mag = fabs(hi);
 		if (mag == 0.0)
 			mag = 1.0;
 		w->xref[i] = mag * pow(10.0, -w->o.decades);
 		wide = mag * pow(10.0, w->o.decades);
-		w->xlo[i] = isfinite(lo) ? lo : -wide;
-		w->xhi[i] = isfinite(hi) ? hi : wide;
+		w->xlo[i] = fmax(lo, -wide);
+		w->xhi[i] = fmin(hi, wide);
 	} else {
 		w->xref[i] = 0.0;
 		wide = w->o.span * (fabs(x0) > 1.0 ? fabs(x0) : 1.0);

@@ -8,13 +8,12 @@
  *   GA_SCALE_LINEAR  u = x
  *   GA_SCALE_LOG     u = sign(x) * log10(1 + |x| / x_ref)
  * The signed log spreads values over decades (stiffnesses) while staying
- * continuous through zero.  x_ref = M * 10^-decades, where M is the largest
- * of |x0| and the finite |lo|, |hi| (1 if all are zero); magnitudes well
- * below x_ref are searched almost linearly.
- * An infinite bound is replaced for the search by
- *   linear: x0 -/+ span * max(|x0|, 1)
+ * continuous through zero.  x_ref = M * 10^-decades, where M is |x0| (1 if
+ * x0 is zero); magnitudes well below x_ref are searched almost linearly.
+ * The search box is [lo, hi] intersected with
+ *   linear: x0 -/+ span * max(|x0|, 1) where a bound is infinite
  *   log:    -/+ M * 10^decades
- * (intersected with the finite bound, if any).  Every x handed to f lies
+ * so that a wide safety bound does not widen the search.  Every x handed to f lies
  * within [lo, hi] and within that search box.
  *
  * Reproducibility.  All random numbers come from the workspace's own

@@ -159,6 +159,13 @@ model_add_connection(model *m, int from, int to, bd_error *err)
 		for (r = 0; r < 9; r++) {
 			int p = add_param(m, k ? PAR_C : PAR_K, i, r / 3, r % 3,
 			    0.0);
+			double top = k ? MODEL_C_MAX : MODEL_K_MAX;
+
+			/* A passive spring or damper cannot push the wrong
+			 * way, and entries beyond these make the response
+			 * solve lose its digits (see model.h). */
+			m->par[p].lo = r % 4 == 0 ? 0.0 : -top;
+			m->par[p].hi = top;
 			if (r == 0)
 				*(k ? &c->c : &c->k) = p;
 		}

@@ -108,8 +108,17 @@ void model_paper15(model *m);
  * reserved name, too many segments). */
 int model_add_segment(model *m, const char *name, double mass, bd_error *err);
 
+/* Default bounds of a connection's entries: the diagonal of K and C in
+ * [0, MAX], the off-diagonal entries in [-MAX, MAX].  A passive spring or
+ * damper cannot push the wrong way, and a body segment is not stiffer
+ * than 1e8 N/m: past that the 15x15 solve at 0.5 Hz loses most of its
+ * digits and a fit would only tune round-off. */
+#define MODEL_K_MAX 1e8		/* N/m */
+#define MODEL_C_MAX 1e6		/* N s/m */
+
 /* Adds a connection from a segment or base node to a segment, with 18 zero
- * K and C parameters; returns its index or a negative status. */
+ * K and C parameters under the default bounds above; returns its index or
+ * a negative status. */
 int model_add_connection(model *m, int from, int to, bd_error *err);
 
 /* Gives connection i a loss factor parameter (initially zero). */

@@ -183,20 +183,19 @@ out:
 void
 params_print(const model *m, FILE *fp)
 {
-	char name[64], a[32], b[32];
+	char name[64], a[32], b[32], c[32];
 	int i;
 
 	for (i = 0; i < m->np; i++) {
 		const model_param *p = &m->par[i];
-		int kc = p->kind == PAR_K || p->kind == PAR_C;
 
-		fprintf(fp, "%-10s %s %s", model_param_name(m, i, name,
+		/* Bounds always: a line without them keeps the bounds the
+		 * model has, which are not infinite by default. */
+		fprintf(fp, "%-10s %s %s %s %s\n", model_param_name(m, i, name,
 		    sizeof name), util_format_exact(a, sizeof a, p->value),
-		    p->frozen ? "frozen" : "free");
-		if (!kc || isfinite(p->lo) || isfinite(p->hi))
-			fprintf(fp, " %s %s", util_format_exact(a, sizeof a,
-			    p->lo), util_format_exact(b, sizeof b, p->hi));
-		fputc('\n', fp);
+		    p->frozen ? "frozen" : "free", util_format_exact(b,
+		    sizeof b, p->lo), util_format_exact(c, sizeof c,
+		    p->hi));
 	}
 }
 

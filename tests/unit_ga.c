@@ -297,10 +297,11 @@ test_log(void)
 	tap_ok(rc == BD_OK && p.outside == 0 && fabs(x[0] / 3e5 - 1.0) < 1e-3,
 	    "log scale finds 3e5 in [0, 1e7]: %.6g", x[0]);
 
-	/* x_ref = M * 10^-decades with M = 1e7. */
+	/* x_ref = M * 10^-decades with M = |x0| = 1e3: the bound 1e7 does
+	 * not coarsen the search near the start. */
 	w = ga_alloc(2, &o);
 	ga_init(w, x0, p.lo, p.hi, scale, objective, &p);
-	xref = 1e7 * pow(10.0, -o.decades);
+	xref = 1e3 * pow(10.0, -o.decades);
 	u = ga_to_search(w, 0, 3e5);
 	tap_close(u, log10(1.0 + 3e5 / xref), 1e-14, "signed log coordinate");
 	tap_close(ga_to_search(w, 0, -3e5), -u, 1e-14, "odd in x");

@@ -41,9 +41,13 @@ round_trip(void)
 	for (i = 0; i < m.np; i++) {
 		model_param *p = &m.par[i];
 
-		if (p->kind == PAR_K || p->kind == PAR_C)
+		if (p->kind == PAR_K || p->kind == PAR_C) {
+			/* no bounds, so that any value may stand */
+			p->lo = -HUGE_VAL;
+			p->hi = HUGE_VAL;
 			p->value = (i % 2 ? -1.0 : 1.0) * exp(0.37 * i - 20.0) /
 			    3.0;
+		}
 		if (i % 7 == 0)
 			p->frozen = 1;
 	}
