@@ -21,8 +21,10 @@ libbiodyn_a_SOURCES = \
 	src/params.c src/params.h \
 	src/selector.c src/selector.h \
 	src/objective.c src/objective.h \
+	src/noise.c src/noise.h \
 	src/fitprob.c src/fitprob.h \
 	src/fit.c src/fit.h \
+	src/search.c src/search.h \
 	src/cmd_fit.c \
 	src/ga.c src/ga.h \
 	src/refine_ceres.cc src/refine.h \
@@ -116,6 +118,12 @@ check_PROGRAMS += \
 tests_gen_diag_SOURCES = tests/gen_diag.c
 tests_gen_diag_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_gen_diag_SOURCES = dummy.cxx
+# Tables with hidden effects drawn from random truths, for
+# tests/diagnose_cases.test and make bench-diagnose.
+check_PROGRAMS += tests/gen_cases
+tests_gen_cases_SOURCES = tests/gen_cases.c
+tests_gen_cases_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_gen_cases_SOURCES = dummy.cxx
 UNIT_LDADD = $(CORE_LIBS)
 tests_unit_util_SOURCES = tests/unit_util.c tests/tap.h
 tests_unit_util_LDADD = $(UNIT_LDADD)

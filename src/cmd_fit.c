@@ -8,11 +8,13 @@
 #include "cmd.h"
 #include "fit.h"
 #include "poles.h"
+#include "search.h"
 #include "tui_monitor.h"
 #include "util.h"
 
+/* Indexed by enum fit_objective. */
 const char *const cmd_objective_names[] = {
-	"sum", "weighted", "global", NULL
+	"sum", "weighted", "global", "noise", "auto", NULL
 };
 const char *const cmd_constraint_names[] = {
 	"none", "symmetric", "psd", NULL
@@ -89,12 +91,12 @@ progress_done(progress_ctx *pc)
 enum {
 	O_POP, O_GENS, O_SEED, O_THREADS, O_TIME, O_TARGET, O_PC, O_PM,
 	O_ELITE, O_MAXITER, O_RTIME, O_LOSS, O_LSCALE, O_FTOL, O_GTOL, O_PTOL,
-	O_STARTS, O_SCREEN, O_NOPT
+	O_STARTS, O_SCREEN, O_BUDGET, O_NOPT
 };
 static const char *const option_keys[] = {
 	"pop", "gens", "seed", "threads", "time", "target", "pc", "pm",
 	"elite", "max_iter", "refine_time", "loss", "loss_scale", "ftol",
-	"gtol", "ptol", "starts", "screen_iter", NULL
+	"gtol", "ptol", "starts", "screen_iter", "budget", NULL
 };
 
 static int
@@ -121,7 +123,7 @@ parse_fit_options(session *s, int argc, char **argv, fit_options *o)
 	*o = fit_constraint_options(s->constraint);
 	o->objective = s->objective;
 	o->ga.seed = s->seed;
-	o->ga.threads = s->threads;
+	o->ga.threads = o->threads = s->threads;
 	if (cmd_parse_options(s, argc, argv, 1, option_keys, v) != CMD_OK)
 		return CMD_FAIL;
 	for (i = 0; i < O_NOPT; i++) {
@@ -143,7 +145,7 @@ parse_fit_options(session *s, int argc, char **argv, fit_options *o)
 			break;
 		case O_THREADS:
 			if (num_opt(s, "threads", v[i], 0, 256, &d)) return CMD_FAIL;
-			o->ga.threads = (int)d;
+			o->ga.threads = o->threads = (int)d;
 			break;
 		case O_TIME:
 			if (num_opt(s, "time", v[i], 0, 1e6, &d)) return CMD_FAIL;
@@ -205,6 +207,14 @@ parse_fit_options(session *s, int argc, char **argv, fit_options *o)
 				return CMD_FAIL;
 			o->screen_iter = (int)d;
 			break;
+		case O_BUDGET:
+			if (num_opt(s, "budget", v[i], 0.01, 1e6, &d))
+				return CMD_FAIL;
+			o->budget_s = d;
+			/* budget= alone: as many starts as it allows */
+			if (v[O_STARTS] == NULL)
+				o->starts = 0;
+			break;
 		}
 	}
 	if (o->ga.elite >= o->ga.pop)
@@ -214,6 +224,29 @@ parse_fit_options(session *s, int argc, char **argv, fit_options *o)
 }
 
 /* Reporting ---------------------------------------------------------- */
+
+/* Says what was minimised when the session's objective is auto or
+ * noise: the choice, and the noise estimated per channel. */
+static void
+print_objective(session *s, const fit_result *res)
+{
+	int ch, any = 0;
+
+	if (s->objective != FIT_OBJ_AUTO && s->objective != FIT_OBJ_NOISE)
+		return;
+	printf("objective: %s%s", cmd_objective_names[res->objective],
+	    s->objective == FIT_OBJ_AUTO ? " (auto)" : "");
+	for (ch = 0; ch < CH_COUNT; ch++)
+		if (res->r.have[ch] && res->objective == FIT_OBJ_NOISE) {
+			if (isnan(res->noise_c[ch]))
+				printf("%s %s sd", any++ ? "," : "; noise",
+				    channel_name(ch));
+			else
+				printf("%s %s %.2g%%", any++ ? "," : "; noise",
+				    channel_name(ch), 100.0 * res->noise_c[ch]);
+		}
+	putchar('\n');
+}
 
 /* Prints the J lines of r and the physical verdict of m. */
 static void
@@ -227,6 +260,7 @@ print_result(session *s, const char *what, const fit_result *res,
 	    res->message, res->steps, strcmp(what, "ga") == 0 ?
 	    "generations" : "iterations", res->time_s, res->start_value,
 	    res->final_value);
+	print_objective(s, res);
 	for (ch = 0; ch < CH_COUNT; ch++)
 		if (res->r.have[ch])
 			printf("J %s %.10g\n", channel_name(ch), res->r.J[ch]);
@@ -246,6 +280,35 @@ print_result(session *s, const char *what, const fit_result *res,
 			    "solver's resolution (see 'poles')", pr->nmarginal);
 	}
 	free(pr);
+}
+
+/* What the starts of a fit found: how many ran, how many came within
+ * 1 % of the best (a cheap sign of whether the global optimum was
+ * found), and whether the budget or the iteration cap cut anything. */
+static void
+print_starts(session *s, const fit_options *o, const search_result *sr,
+    const fit_result *res)
+{
+	int k;
+
+	if (sr->nstarts == 0)
+		return;
+	if (sr->nstarts <= 8)
+		for (k = 0; k < sr->nstarts; k++)
+			printf("start %d: objective %.6g after ga and %d "
+			    "refine iterations\n", k + 1, sr->value[k],
+			    o->screen_iter);
+	printf("starts: %d run, %d within 1%% of the best (start %d)\n",
+	    sr->nstarts, sr->near, sr->best + 1);
+	if (sr->budget_hit && o->starts > 0)
+		cmd_warn(s, "the budget of %g s stopped the fit after %d of %d "
+		    "starts; the result depends on the machine's speed "
+		    "(give budget= or starts=)", o->budget_s, sr->nstarts,
+		    o->starts);
+	if (sr->cap_hit)
+		cmd_warn(s, "the full refine stopped at its cap of %d "
+		    "iterations, not converged (objective %.6g); 'refine' "
+		    "goes on from here", o->refine.max_iter, res->final_value);
 }
 
 /* Makes sure J_i* exist when the objective needs them. */
@@ -297,22 +360,17 @@ run_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 	if (ensure_jstar(s, &o, &pc) != CMD_OK)
 		return CMD_FAIL;
 	if (do_ga && do_refine) {
-		double *sv = calloc((size_t)o.starts, sizeof *sv);
-		int k;
+		search_result sr;
 
 		rc = fit_run(S_MODEL(s), s->data, s->jstar, &o, on_progress, &pc,
-		    &session_interrupted, &res, sv, &err);
+		    &session_interrupted, &res, &sr, &err);
 		progress_done(&pc);
 		if (rc != BD_OK && rc != BD_ERR_INTERRUPTED) {
-			free(sv);
+			search_result_free(&sr);
 			return cmd_error(s, "%s", err.msg);
 		}
-		for (k = 0; sv && k < o.starts; k++)
-			if (sv[k] > 0.0)
-				printf("start %d: objective %.6g after ga and %d "
-				    "refine iterations\n", k + 1, sv[k],
-				    o.screen_iter);
-		free(sv);
+		print_starts(s, &o, &sr, &res);
+		search_result_free(&sr);
 		print_result(s, "fit", &res, S_MODEL(s));
 	} else if (do_ga) {
 		rc = fit_ga(S_MODEL(s), s->data, s->jstar, &o, on_progress, &pc,
@@ -360,7 +418,13 @@ cmd_objective(session *s, int argc, char **argv)
 	int i;
 
 	if (argc == 1) {
-		printf("objective %s\n", cmd_objective_names[s->objective]);
+		if (s->objective == FIT_OBJ_AUTO && s->data != NULL)
+			printf("objective auto (%s for these data)\n",
+			    cmd_objective_names[fitprob_objective_auto(
+			    s->data)]);
+		else
+			printf("objective %s\n",
+			    cmd_objective_names[s->objective]);
 		return CMD_OK;
 	}
 	if (argc != 2 || (i = word_index(cmd_objective_names, argv[1])) < 0)
@@ -517,12 +581,18 @@ static const char *const jstar_words[] = { "compute", "stht_x", "stht_y",
 	"stht_z", "apms_x", "apms_y", "apms_z", NULL };
 
 const cmd cmd_table_fit[] = {
-	{ "objective", "objective [sum|weighted|global]", "show or choose "
+	{ "objective", "objective [auto|sum|weighted|noise|global]", "show or choose "
 	  "what ga, refine and fit minimise",
-	  "sum: the plain sum of J_i (eqs. 16-21), the default.\n"
+	  "auto, the default: noise when the data have _sd columns or hold\n"
+	  "both STHT and APMS (their units differ), else sum.\n"
+	  "sum: the plain sum of J_i (eqs. 16-21).\n"
 	  "weighted: squared errors weighted by 1/sd^2 (needs _sd columns).\n"
+	  "noise: errors in noise units: 1/sd where the data have sd, else\n"
+	  "the relative noise of each channel estimated from the measured\n"
+	  "values alone (their scatter about a smooth local curve).\n"
 	  "global: eq. 22, sum ((J_i - J_i*)/J_i*)^2; fit computes the J_i*\n"
-	  "(one fit per channel) when they are missing.",
+	  "(one fit per channel) when they are missing.\n"
+	  "The J_i printed are always the paper's, unweighted.",
 	  cmd_objective, cmd_objective_names },
 	{ "constrain", "constrain [none|symmetric|psd]", "show or choose "
 	  "a physical constraint for fitting",
@@ -547,9 +617,16 @@ const cmd cmd_table_fit[] = {
 	{ "fit", "fit [k=v...]", "several ga starts, each refined; the best "
 	  "refined in full",
 	  "Takes the options of ga and refine, and starts= (independent GA\n"
-	  "runs, default 4) and screen_iter= (refine iterations for each\n"
-	  "start, default 1500).  Reports J per channel and whether the result\n"
-	  "is stable and passive; warns when it is not.", cmd_fitc, NULL },
+	  "runs, default 32; they run in parallel, one a core, and the same\n"
+	  "seed gives the same result whatever the number of threads),\n"
+	  "screen_iter= (refine iterations for each start, default 1500) and\n"
+	  "budget= (seconds: with starts=, a cap on launching them, default\n"
+	  "60; alone, an anytime fit that launches starts until the time is\n"
+	  "spent).  Then the best start is refined in full (max_iter=).\n"
+	  "Reports how many starts ran and how many came within 1 % of the\n"
+	  "best, J per channel and whether the result is stable and passive;\n"
+	  "warns when it is not, and when the budget or the cap cut it.",
+	  cmd_fitc, NULL },
 	{ "report", "report", "standard errors, correlations, "
 	  "identifiability, RSS, AICc, BIC",
 	  "Standard errors come from the Jacobian at the current parameters\n"

@@ -6,6 +6,7 @@
 #include <time.h>
 
 #include "fit.h"
+#include "search.h"
 #include "residual.h"
 #include "util.h"
 
@@ -26,8 +27,10 @@ fit_default_options(void)
 	o.refine = refine_default_options();
 	o.refine.max_iter = 20000;
 	o.refine.time_limit_s = 60.0;
-	o.starts = 4;
+	o.starts = FIT_DEFAULT_STARTS;
 	o.screen_iter = 1500;
+	o.budget_s = FIT_DEFAULT_BUDGET_S;
+	o.threads = 0;
 	return o;
 }
 
@@ -63,6 +66,8 @@ start_problem(fitprob *fp, model *m, const table *t, const double *jstar,
 		return res->status = rc;
 	res->nvar = fp->n;
 	res->nres = fp->nres;
+	res->objective = fp->objective;
+	memcpy(res->noise_c, fp->noise_c, sizeof res->noise_c);
 	return BD_OK;
 }
 
@@ -281,68 +286,40 @@ fit_refine(model *m, const table *t, const double *jstar,
 int
 fit_run(model *m, const table *t, const double *jstar, const fit_options *o,
     fit_progress_fn cb, void *ctx, volatile sig_atomic_t *stop,
-    fit_result *res, double *start_values, bd_error *err)
+    fit_result *res, search_result *sr, bd_error *err)
 {
-	model *best = malloc(sizeof *best), *trial = malloc(sizeof *trial);
-	fit_options so = *o;
-	fit_result r, best_res;
-	double best_value = HUGE_VAL, t0 = util_now(), v0 = HUGE_VAL;
-	long evals = 0;
-	int k, rc = BD_OK, starts = o->starts > 0 ? o->starts : 1;
+	search_options so = search_default_options();
+	search_result r;
+	fit_options z = *o;
+	fit_result r0;
+	int rc;
 
 	memset(res, 0, sizeof *res);
-	if (best == NULL || trial == NULL) {
-		free(best);
-		free(trial);
-		return res->status = bd_fail(err, BD_ERR_NOMEM, "out of memory");
-	}
-	so.refine.max_iter = o->screen_iter < o->refine.max_iter ?
-	    o->screen_iter : o->refine.max_iter;
-	for (k = 0; k < starts; k++) {
-		memcpy(trial, m, sizeof *trial);
-		/* Distinct, reproducible seeds (Knuth's multiplicative
-		 * constant spreads consecutive starts). */
-		so.ga.seed = o->ga.seed + (uint64_t)k * 2654435761u;
-		rc = fit_ga(trial, t, jstar, &so, cb, ctx, stop, &r, err);
-		if (k == 0)
-			v0 = r.start_value;
-		evals += r.evaluations;
-		if (rc == BD_OK)
-			rc = fit_refine(trial, t, jstar, &so, cb, ctx, stop, &r,
-			    err);
-		if (rc != BD_OK && rc != BD_ERR_INTERRUPTED)
-			break;
-		if (start_values != NULL)
-			start_values[k] = r.final_value;
-		if (r.final_value < best_value) {
-			best_value = r.final_value;
-			best_res = r;
-			memcpy(best, trial, sizeof *best);
-		}
-		if (rc == BD_ERR_INTERRUPTED)
-			break;
-	}
-	if (rc == BD_OK) {
-		rc = fit_refine(best, t, jstar, o, cb, ctx, stop, &r, err);
-		if (rc == BD_OK || rc == BD_ERR_INTERRUPTED)
-			best_res = r;
-	}
-	/* The result reported is that of the model kept: the full
-	 * refinement's, or, when a start was interrupted, the best start's
-	 * (not the interrupted start's). */
-	if (isfinite(best_value) && (rc == BD_OK || rc == BD_ERR_INTERRUPTED)) {
-		memcpy(m, best, sizeof *m);
-		*res = best_res;
-		res->start_value = v0;
-		res->evaluations = evals;
-		res->time_s = util_now() - t0;
+	/* The objective of m as given: a refine of no iterations. */
+	z.refine.max_iter = 0;
+	rc = fit_refine(m, t, jstar, &z, NULL, NULL, NULL, &r0, err);
+	if (rc != BD_OK && rc != BD_ERR_SINGULAR)
+		return res->status = rc;
+	so.starts = o->starts;
+	so.budget_s = o->budget_s;
+	so.threads = o->threads;
+	so.final_iter = o->refine.max_iter;
+	rc = search_run(m, t, jstar, o, &so, search_ga_starts, NULL, cb, ctx,
+	    stop, &r, err);
+	if (r.best >= 0) {
+		*res = r.final;
+		res->start_value = r0.start_value;
+		res->time_s = r.time_s;
 		if (rc == BD_ERR_INTERRUPTED)
 			snprintf(res->message, sizeof res->message,
 			    "interrupted");
 	}
-	free(best);
-	free(trial);
-	return res->status = rc;
+	res->status = rc;
+	if (sr != NULL)
+		*sr = r;
+	else
+		search_result_free(&r);
+	return rc;
 }
 
 int

@@ -21,12 +21,22 @@ typedef struct fit_options {
 	int channel;		/* for FIT_OBJ_CHANNEL */
 	ga_options ga;
 	refine_options refine;
-	int starts;		/* fit_run: independent GA starts */
+	int starts;		/* fit_run: independent GA starts; 0 = as many
+				 * as the budget allows */
 	int screen_iter;	/* fit_run: refine iterations per start */
+	double budget_s;	/* fit_run: wall seconds for launching
+				 * starts; 0 = no limit */
+	int threads;		/* fit_run: parallel starts; 0 = default */
 } fit_options;
 
-/* Defaults: no constraint, plain sum objective, GA and Ceres defaults
- * tuned for the 15-DoF model (see fit.c). */
+/* fit's defaults: this many starts, launched for at most this many
+ * seconds (see fit.c for the measurements behind them). */
+#define FIT_DEFAULT_STARTS 32
+#define FIT_DEFAULT_BUDGET_S 60.0
+
+/* Defaults: no constraint, the plain sum objective (the session
+ * chooses auto), GA and Ceres
+ * defaults tuned for the 15-DoF model (see fit.c). */
 fit_options fit_default_options(void);
 
 /* The defaults with o.constraint = constraint and the starts tuned for
@@ -55,6 +65,9 @@ typedef struct fit_result {
 	long evaluations;	/* GA objective calls */
 	double time_s;
 	int nvar, nres;		/* problem size */
+	int objective;		/* the objective minimised (auto resolved) */
+	double noise_c[CH_COUNT];	/* FIT_OBJ_NOISE: relative noise
+				 * estimated per channel, NAN where sd */
 	char message[256];	/* termination reason */
 } fit_result;
 
@@ -71,15 +84,20 @@ int fit_refine(model *m, const table *t, const double *jstar,
     const fit_options *o, fit_progress_fn cb, void *ctx,
     volatile sig_atomic_t *stop, fit_result *res, bd_error *err);
 
-/* The `fit` strategy: o->starts independent GA runs (seeds derived from
- * o->ga.seed), each refined for o->screen_iter iterations; the best of
- * them is refined in full (o->refine).  Moduli-only fits of the matrix
- * model have many local minima, so a few starts beat one long run.
- * Stores the result in m.  start_values, when not NULL, receives the
- * screened objective of each start (o->starts values). */
+struct search_result;
+
+/* The `fit` strategy, on the search of search.h: o->starts independent
+ * GA runs (seeds derived from o->ga.seed, run in parallel), each refined
+ * for o->screen_iter iterations, the launching stopped by o->budget_s;
+ * the best of them is refined in full (o->refine).  Moduli-only fits of
+ * the matrix model have many local minima, so many starts beat one long
+ * run.  Stores the result in m; res->start_value is the objective of m
+ * as given.  sr, when not NULL, receives the search's account (every
+ * start's objective, how many came near the best; release it with
+ * search_result_free). */
 int fit_run(model *m, const table *t, const double *jstar,
     const fit_options *o, fit_progress_fn cb, void *ctx,
-    volatile sig_atomic_t *stop, fit_result *res, double *start_values,
+    volatile sig_atomic_t *stop, fit_result *res, struct search_result *sr,
     bd_error *err);
 
 /* J_i* of eq. 22: for each channel with data, fits a copy of m to that

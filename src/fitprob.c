@@ -8,6 +8,7 @@
 #endif
 
 #include "fitprob.h"
+#include "noise.h"
 
 static int
 is_matrix_kind(int kind)
@@ -142,24 +143,88 @@ setup_vars(fitprob *fp)
 	return BD_OK;
 }
 
+int
+fitprob_objective_auto(const table *t)
+{
+	int ch, stht = 0, apms = 0, sd = 0;
+
+	for (ch = 0; ch < CH_COUNT; ch++) {
+		if (t == NULL || table_count(t, ch) == 0)
+			continue;
+		*(ch < CH_APMS_X ? &stht : &apms) = 1;
+		sd |= t->sd[ch] != NULL;
+	}
+	return sd || (stht && apms) ? FIT_OBJ_NOISE : FIT_OBJ_SUM;
+}
+
+/* Fills fp->wk, the weight of each measured value. */
+static int
+setup_weights(fitprob *fp, bd_error *err)
+{
+	const table *t = fp->t;
+	const int nf = t->n;
+	double *sigma = NULL;
+	int ch, k;
+
+	if (fp->objective == FIT_OBJ_NOISE) {
+		sigma = malloc(sizeof *sigma * CH_COUNT * (size_t)nf);
+		if (sigma == NULL)
+			return bd_fail(err, BD_ERR_NOMEM, "out of memory");
+		noise_sigma(t, sigma, fp->noise_c);
+	} else
+		for (ch = 0; ch < CH_COUNT; ch++)
+			fp->noise_c[ch] = NAN;
+	for (ch = 0; ch < CH_COUNT; ch++) {
+		if (!fp->have[ch])
+			continue;
+		if (fp->objective == FIT_OBJ_WEIGHTED && t->sd[ch] == NULL) {
+			free(sigma);
+			return bd_fail(err, BD_ERR_INVAL, "objective weighted "
+			    "needs standard deviations: %s has no %s_sd column",
+			    channel_name(ch), channel_name(ch));
+		}
+		if (fp->objective == FIT_OBJ_NOISE && t->sd[ch] == NULL &&
+		    isnan(fp->noise_c[ch])) {
+			free(sigma);
+			return bd_fail(err, BD_ERR_INVAL, "objective noise: "
+			    "%s has too few values to estimate its noise "
+			    "(give a %s_sd column, or use objective sum)",
+			    channel_name(ch), channel_name(ch));
+		}
+		for (k = 0; k < nf; k++) {
+			double w = 1.0, y = t->val[ch][k];
+
+			if (isnan(y))
+				w = 0.0;
+			else if (fp->objective == FIT_OBJ_WEIGHTED)
+				w = t->sd[ch][k] > 0.0 ? 1.0 / t->sd[ch][k] :
+				    0.0;
+			else if (fp->objective == FIT_OBJ_NOISE)
+				w = sigma[ch * nf + k] > 0.0 ? 1.0 /
+				    sigma[ch * nf + k] : 0.0;
+			fp->wk[ch * nf + k] = w;
+		}
+	}
+	free(sigma);
+	return BD_OK;
+}
+
 static int
 setup_residuals(fitprob *fp, bd_error *err)
 {
 	const table *t = fp->t;
-	int ch, k, n = 0;
+	int ch, k, n = 0, rc;
 
+	if ((rc = setup_weights(fp, err)) != BD_OK)
+		return rc;
 	for (ch = 0; ch < CH_COUNT; ch++) {
 		if (!fp->have[ch])
 			continue;
-		if (fp->objective == FIT_OBJ_WEIGHTED && t->sd[ch] == NULL)
-			return bd_fail(err, BD_ERR_INVAL, "objective weighted "
-			    "needs standard deviations: %s has no %s_sd column",
-			    channel_name(ch), channel_name(ch));
 		if (fp->objective == FIT_OBJ_GLOBAL && !(fp->jstar[ch] > 0.0))
 			return bd_fail(err, BD_ERR_INVAL, "objective global "
 			    "needs J* for %s", channel_name(ch));
 		for (k = 0; k < t->n; k++)
-			n += !isnan(t->val[ch][k]);
+			n += fp->wk[ch * t->n + k] > 0.0;
 	}
 	if (fp->objective == FIT_OBJ_GLOBAL) {
 		n = 0;
@@ -182,16 +247,10 @@ setup_residuals(fitprob *fp, bd_error *err)
 			continue;
 		}
 		for (k = 0; k < t->n; k++) {
-			double w = 1.0;
+			double w = fp->wk[ch * t->n + k];
 
-			if (isnan(t->val[ch][k]))
+			if (!(w > 0.0))
 				continue;
-			if (fp->objective == FIT_OBJ_WEIGHTED) {
-				double sd = t->sd[ch][k];
-				if (!(sd > 0.0))
-					continue;
-				w = 1.0 / sd;
-			}
 			fp->res_ch[fp->nres] = ch;
 			fp->res_k[fp->nres] = k;
 			fp->res_w[fp->nres++] = w;
@@ -211,10 +270,12 @@ fitprob_init(fitprob *fp, const model *m, const table *t, int constraint,
 	fp->m = m;
 	fp->t = t;
 	fp->constraint = constraint;
-	fp->objective = objective;
 	fp->channel = channel;
 	if (t == NULL || t->n == 0)
 		return bd_fail(err, BD_ERR_NODATA, "no data loaded");
+	if (objective == FIT_OBJ_AUTO)
+		objective = fitprob_objective_auto(t);
+	fp->objective = objective;
 	for (ch = 0; ch < CH_COUNT; ch++) {
 		fp->jstar[ch] = jstar ? jstar[ch] : 0.0;
 		fp->have[ch] = table_count(t, ch) > 0 &&
@@ -246,9 +307,10 @@ fitprob_init(fitprob *fp, const model *m, const table *t, int constraint,
 	fp->scratch_L = calloc((18 * (size_t)m->nconn + 1) *
 	    (size_t)fp->nthreads, sizeof(double));
 	fp->jac_full = calloc((size_t)(CH_COUNT * nf) * np, sizeof(double));
+	fp->wk = calloc((size_t)(CH_COUNT * nf), sizeof(double));
 	if (!fp->var || !fp->lo || !fp->hi || !fp->logscale || !fp->p0 ||
 	    !fp->mat_base || !fp->mat_L || !fp->ws || !fp->scratch_p ||
-	    !fp->scratch_out || !fp->scratch_L || !fp->jac_full) {
+	    !fp->scratch_out || !fp->scratch_L || !fp->jac_full || !fp->wk) {
 		fitprob_free(fp);
 		return bd_fail(err, BD_ERR_NOMEM, "out of memory");
 	}
@@ -306,6 +368,7 @@ fitprob_free(fitprob *fp)
 	free(fp->scratch_out);
 	free(fp->scratch_L);
 	free(fp->jac_full);
+	free(fp->wk);
 	memset(fp, 0, sizeof *fp);
 }
 
@@ -381,29 +444,29 @@ fitprob_expand(const fitprob *fp, const double *x, double *p)
 	expand_L(fp, x, p, L);
 }
 
-/* J per channel from the moduli in out (CH_COUNT * nf). */
+/* The paper's J per channel (eqs. 16-21) from the moduli in out
+ * (CH_COUNT * nf), and, when Jw is not NULL, the same sums with each
+ * error weighted as the objective weights it. */
 static void
-channel_errors(const fitprob *fp, const double *out, double *J)
+channel_errors(const fitprob *fp, const double *out, double *J, double *Jw)
 {
 	const table *t = fp->t;
 	int ch, k, nf = t->n;
 
 	for (ch = 0; ch < CH_COUNT; ch++) {
 		J[ch] = 0.0;
+		if (Jw != NULL)
+			Jw[ch] = 0.0;
 		if (!fp->have[ch])
 			continue;
 		for (k = 0; k < nf; k++) {
-			double y = t->val[ch][k], d;
+			double y = t->val[ch][k], d, w = fp->wk[ch * nf + k];
 			if (isnan(y))
 				continue;
 			d = out[ch * nf + k] - y;
-			if (fp->objective == FIT_OBJ_WEIGHTED) {
-				double sd = t->sd[ch][k];
-				if (!(sd > 0.0))
-					continue;
-				d /= sd;
-			}
 			J[ch] += d * d;
+			if (Jw != NULL)
+				Jw[ch] += w * w * d * d;
 		}
 	}
 }
@@ -416,14 +479,14 @@ fitprob_value(fitprob *fp, const double *x, int thread,
 	double *p = fp->scratch_p + (size_t)thread * (size_t)fp->m->np;
 	double *out = fp->scratch_out + (size_t)thread * CH_COUNT * nf;
 	double *L = fp->scratch_L + (size_t)thread * (18 * (size_t)fp->m->nconn + 1);
-	double J[CH_COUNT], value = 0.0;
+	double J[CH_COUNT], Jw[CH_COUNT], value = 0.0;
 	int ch, rc;
 
 	expand_L(fp, x, p, L);
 	rc = response_eval(fp->m, p, fp->t->freq, nf, out, fp->ws[thread]);
 	if (rc != BD_OK)
 		return HUGE_VAL;
-	channel_errors(fp, out, J);
+	channel_errors(fp, out, J, Jw);
 	for (ch = 0; ch < CH_COUNT; ch++) {
 		if (!fp->have[ch])
 			continue;
@@ -431,17 +494,15 @@ fitprob_value(fitprob *fp, const double *x, int thread,
 			double g = (J[ch] - fp->jstar[ch]) / fp->jstar[ch];
 			value += g * g;
 		} else
-			value += J[ch];
+			value += Jw[ch];
 	}
 	if (r != NULL) {
+		r->total = 0.0;
 		for (ch = 0; ch < CH_COUNT; ch++) {
 			r->have[ch] = fp->have[ch];
 			r->J[ch] = J[ch];
+			r->total += J[ch];
 		}
-		r->total = fp->objective == FIT_OBJ_GLOBAL ? 0.0 : value;
-		if (fp->objective == FIT_OBJ_GLOBAL)
-			for (ch = 0; ch < CH_COUNT; ch++)
-				r->total += J[ch];
 		r->global = objective_global(fp->have, J, fp->jstar);
 	}
 	return isfinite(value) ? value : HUGE_VAL;
@@ -515,7 +576,7 @@ fitprob_residuals(fitprob *fp, const double *x, double *res, double *jac)
 	if (fp->objective == FIT_OBJ_GLOBAL) {
 		double J[CH_COUNT];
 
-		channel_errors(fp, out, J);
+		channel_errors(fp, out, J, NULL);
 		for (i = 0; i < fp->nres; i++) {
 			ch = fp->res_ch[i];
 			res[i] = (J[ch] - fp->jstar[ch]) * fp->res_w[i];

@@ -17,8 +17,13 @@
  *
  * Objectives: FIT_OBJ_SUM is the plain sum of J_i (eqs. 16-21), with one
  * residual per measured value; FIT_OBJ_WEIGHTED weights each residual by
- * 1/sd; FIT_OBJ_GLOBAL is eq. 22, with one residual (J_i - J_i*)/J_i* per
+ * 1/sd; FIT_OBJ_NOISE weights it by 1/sd where the table has sd and by
+ * 1/sigma elsewhere, sigma the noise estimated from the measured values
+ * alone (noise.h), so that no channel dominates through its units;
+ * FIT_OBJ_GLOBAL is eq. 22, with one residual (J_i - J_i*)/J_i* per
  * channel; FIT_OBJ_CHANNEL is one channel's J_i alone (used to find J_i*).
+ * FIT_OBJ_AUTO, the default, is resolved by fitprob_objective_auto.
+ * Whatever the objective, the J_i reported are the paper's (unweighted).
  *
  * A fitprob keeps one response workspace per thread, so value() may be
  * called from several OpenMP threads at once with distinct thread
@@ -40,7 +45,12 @@ enum fit_constraint { FIT_FREE, FIT_SYMMETRIC, FIT_PSD };
 #define FITPROB_LK_MIN 1.0
 #define FITPROB_LC_MIN 0.316227766016838
 enum fit_objective { FIT_OBJ_SUM, FIT_OBJ_WEIGHTED, FIT_OBJ_GLOBAL,
-	FIT_OBJ_CHANNEL };
+	FIT_OBJ_NOISE, FIT_OBJ_AUTO, FIT_OBJ_CHANNEL };
+
+/* What FIT_OBJ_AUTO means for t: FIT_OBJ_NOISE when t has an sd column or
+ * holds both STHT (dimensionless) and APMS (kg), whose squared errors
+ * cannot be added as they are; else FIT_OBJ_SUM, the paper's J. */
+int fitprob_objective_auto(const table *t);
 
 /* How a variable maps onto the parameters. */
 typedef struct fitvar {
@@ -70,6 +80,10 @@ typedef struct fitprob {
 	int nres;		/* residuals */
 	int *res_ch, *res_k;	/* per residual: channel and row (sum/weighted) */
 	double *res_w;		/* per residual: weight */
+	double *wk;		/* CH_COUNT * nf: the weight of each measured
+				 * value in the objective, 0 where skipped */
+	double noise_c[CH_COUNT];	/* FIT_OBJ_NOISE: relative noise
+				 * estimated per channel, NAN where sd */
 	int nthreads;
 	response_ws **ws;	/* one per thread */
 	double *scratch_p;	/* per thread: np */
@@ -80,6 +94,7 @@ typedef struct fitprob {
 
 /* Sets up the problem for m's free parameters against t.  jstar is
  * needed for FIT_OBJ_GLOBAL (every channel present must have J_i* > 0).
+ * FIT_OBJ_AUTO is resolved here; fp->objective holds the result.
  * Returns BD_OK, BD_ERR_NODATA (no data for the objective), BD_ERR_INVAL
  * (nothing free; weighted without sd), BD_ERR_NOMEM.  m and t must
  * outlive the problem. */

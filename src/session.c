@@ -2,6 +2,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "fitprob.h"
 #include "session.h"
 
 volatile sig_atomic_t session_interrupted;
@@ -17,6 +18,7 @@ session_init(session *s)
 	s->nmodels = 1;
 	s->cur = 0;
 	s->seed = 1;
+	s->objective = FIT_OBJ_AUTO;
 	s->script = "<stdin>";
 	return BD_OK;
 }

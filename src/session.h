@@ -17,7 +17,8 @@ typedef struct session {
 	table *data;		/* measured data, or NULL */
 	double jstar[CH_COUNT];	/* J_i* for eq. 22; <= 0 unknown */
 	unsigned long seed;	/* default seed for ga/fit */
-	int objective;		/* enum fit_objective, for ga/refine/fit */
+	int objective;		/* enum fit_objective, for ga/refine/fit;
+				 * FIT_OBJ_AUTO by default */
 	int constraint;		/* enum fit_constraint */
 	int threads;		/* 0 = OpenMP default */
 	int interactive;	/* stdin and stdout are terminals (decided once) */

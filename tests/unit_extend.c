@@ -102,8 +102,8 @@ test_segment(void)
 	tap_ok(m.conn[6].from == 2 && m.conn[6].to == 5 && res.conn == 6 &&
 	    res.segment == 5, "new connection joins spine to the new segment");
 	tap_ok(lists(added, 7), "result lists the mass and six diagonals");
-	tap_ok(free_at("K7[y,y]", k, 0.0, HUGE_VAL),
-	    "K diagonal free at k, non-negative");
+	tap_ok(free_at("K7[y,y]", k, 0.0, MODEL_K_MAX),
+	    "K diagonal free at k, non-negative, within the default bound");
 	q = par("C7[z,z]");
 	tap_ok(q && q->value == c && !q->frozen, "C diagonal free at c");
 	q = par("K7[x,z]");

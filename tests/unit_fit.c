@@ -259,14 +259,14 @@ test_psd(void)
 
 static int ga_starts;
 
-/* Stops the run once the third GA start has begun. */
+/* Stops the run once two batches of starts are done. */
 static int
 stop_in_third_start(const fit_progress *p, void *ctx)
 {
 	(void)ctx;
-	if (strcmp(p->stage, "ga") == 0 && p->step == 1)
+	if (strcmp(p->stage, "starts") == 0)
 		ga_starts++;
-	return ga_starts >= 3;
+	return ga_starts >= 2;
 }
 
 static void

@@ -89,8 +89,12 @@ round_trip(void)
 	model_add_loss_factor(&m, 2, NULL);
 	m.force[m.nforce++] = 4;	/* backrest */
 	for (i = 0; i < m.np; i++)
-		if (m.par[i].kind == PAR_K || m.par[i].kind == PAR_C)
+		if (m.par[i].kind == PAR_K || m.par[i].kind == PAR_C) {
+			/* unbounded, so that negative diagonals may stand */
+			m.par[i].lo = -HUGE_VAL;
+			m.par[i].hi = HUGE_VAL;
 			m.par[i].value = (i % 3 - 1) * 1e4 / (i + 7.0);
+		}
 	m.par[m.conn[6].k + 8].frozen = 1;
 	m.par[m.conn[6].k + 8].lo = 0;
 	m.par[m.conn[2].eta].value = 0.125;

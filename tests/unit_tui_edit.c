@@ -67,6 +67,9 @@ main(void)
 	keys(&e, "lj");
 	keys(&e, "12.5e3\n");
 	i = model_param_find(&m, "K1[y,y]");
+	/* no bounds yet, so that the editor's bounds prompt starts empty */
+	m.par[i].lo = -HUGE_VAL;
+	m.par[i].hi = HUGE_VAL;
 	tap_ok(m.par[i].value == 12500.0 && e.mode == TUI_EDIT_BROWSE,
 	    "typing 12.5e3 Enter sets K1[y,y]");
 	tap_ok(strstr(e.status, "12.5k") != NULL, "status shows the value: %s",

@@ -1,0 +1,344 @@
+/* search.c - multi-start search (see search.h). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "search.h"
+#include "util.h"
+
+search_options
+search_default_options(void)
+{
+	search_options o;
+
+	o.starts = 4;
+	o.budget_s = 0.0;
+	o.threads = 0;
+	o.batch = 0;
+	o.final_iter = 1;
+	o.near_rel = 0.01;
+	return o;
+}
+
+uint64_t
+search_seed(uint64_t seed, int k)
+{
+	/* Knuth's multiplicative constant spreads consecutive starts. */
+	return seed + (uint64_t)k * 2654435761u;
+}
+
+int
+search_ga_starts(int k, model *m, int *ga, void *ctx)
+{
+	(void)k;
+	(void)m;
+	(void)ctx;
+	*ga = 1;
+	return 0;
+}
+
+int
+search_init(search *s, const model *base, const table *t,
+    const double *jstar, const fit_options *fo, const search_options *so,
+    search_start_fn fn, void *ctx, fit_progress_fn cb, void *cbctx,
+    volatile sig_atomic_t *stop)
+{
+	memset(s, 0, sizeof *s);
+	s->base = base;
+	s->t = t;
+	s->jstar = jstar;
+	s->fo = *fo;
+	s->ffo = *fo;
+	s->so = so ? *so : search_default_options();
+	s->fn = fn ? fn : search_ga_starts;
+	s->ctx = ctx;
+	s->cb = cb;
+	s->cbctx = cbctx;
+	s->stop = stop;
+	/* Each start is one thread's work: its GA and its refine run on
+	 * that thread alone. */
+	s->fo.ga.threads = 1;
+	s->fo.refine.threads = 1;
+	s->fo.refine.max_iter = fo->screen_iter < fo->refine.max_iter ?
+	    fo->screen_iter : fo->refine.max_iter;
+#ifdef _OPENMP
+	s->nthreads = s->so.threads > 0 ? s->so.threads : omp_get_max_threads();
+#else
+	s->nthreads = 1;
+#endif
+	if (s->so.batch <= 0)
+		s->so.batch = s->nthreads;
+	s->cap = 64;
+	s->res.value = malloc(sizeof *s->res.value * (size_t)s->cap);
+	s->best_model = malloc(sizeof *s->best_model);
+	s->res.best = -1;
+	s->res.best_value = HUGE_VAL;
+	s->t0 = util_now();
+	if (s->res.value == NULL || s->best_model == NULL) {
+		search_free(s);
+		return BD_ERR_NOMEM;
+	}
+	return BD_OK;
+}
+
+void
+search_free(search *s)
+{
+	free(s->res.value);
+	free(s->best_model);
+	s->res.value = NULL;
+	s->best_model = NULL;
+}
+
+void
+search_result_free(search_result *res)
+{
+	free(res->value);
+	res->value = NULL;
+}
+
+/* Whether another batch may be launched. */
+static int
+may_launch(const search *s)
+{
+	double el = util_now() - s->t0;
+
+	if (s->done || s->next >= SEARCH_MAX_STARTS)
+		return 0;
+	if (s->so.starts > 0 && s->next >= s->so.starts)
+		return 0;
+	/* With a budget, at least one start runs. */
+	if (s->so.budget_s > 0.0 && el >= s->so.budget_s && s->next > 0)
+		return 0;
+	return 1;
+}
+
+/* Progress of the starts as they run: the thread that runs the lowest
+ * start of a batch speaks for all, so that the front end sees one
+ * stream; every thread still obeys a stop request. */
+typedef struct relay {
+	search *s;
+	int k;
+	int speaker;
+} relay;
+
+static int
+relay_progress(const fit_progress *p, void *ctx)
+{
+	relay *r = ctx;
+	int stop = 0;
+
+	if (r->speaker && r->s->cb != NULL) {
+		fit_progress q = *p;
+
+		q.elapsed_s = util_now() - r->s->t0;
+#pragma omp critical(search_cb)
+		stop = r->s->cb(&q, r->s->cbctx);
+		if (stop)
+			r->s->halt = 1;
+	}
+	return stop || r->s->halt;
+}
+
+/* One start: its model, its optional GA, its local refine.  Fills *v
+ * with the objective reached and m with the model; returns 1 when the
+ * start function has no start k, else the status. */
+static int
+run_one(search *s, int k, int speaker, model *m, double *v, bd_error *err)
+{
+	fit_options o = s->fo;
+	fit_result r;
+	relay rl = { s, k, speaker };
+	int ga = 0, rc;
+
+	memcpy(m, s->base, sizeof *m);
+	*v = HUGE_VAL;
+	rc = s->fn(k, m, &ga, s->ctx);
+	if (rc != 0)
+		return rc;
+	o.ga.seed = search_seed(s->fo.ga.seed, k);
+	if (ga) {
+		rc = fit_ga(m, s->t, s->jstar, &o, relay_progress, &rl, s->stop,
+		    &r, err);
+		if (rc == BD_ERR_INTERRUPTED)
+			*v = r.final_value;
+		if (rc != BD_OK)
+			return rc;
+	}
+	rc = fit_refine(m, s->t, s->jstar, &o, relay_progress, &rl, s->stop,
+	    &r, err);
+	/* A start where the model cannot be evaluated is a lost start, not
+	 * a failed search. */
+	if (rc == BD_ERR_SINGULAR)
+		return BD_OK;
+	if (rc == BD_OK || rc == BD_ERR_INTERRUPTED)
+		*v = r.final_value;
+	return rc;
+}
+
+int
+search_iterate(search *s)
+{
+	model *ms;
+	double *vs;
+	int *rcs, n, i, rc = BD_OK;
+
+	if ((s->stop && *s->stop) || s->halt)
+		return BD_ERR_INTERRUPTED;
+	if (!may_launch(s))
+		return SEARCH_DONE;
+	n = s->so.batch;
+	if (s->so.starts > 0 && s->next + n > s->so.starts)
+		n = s->so.starts - s->next;
+	if (s->next + n > SEARCH_MAX_STARTS)
+		n = SEARCH_MAX_STARTS - s->next;
+	if (s->next + n > s->cap) {
+		int cap = 2 * (s->next + n);
+		double *nv = realloc(s->res.value, sizeof *nv * (size_t)cap);
+
+		if (nv == NULL)
+			return bd_fail(&s->err, BD_ERR_NOMEM, "out of memory");
+		s->res.value = nv;
+		s->cap = cap;
+	}
+	ms = malloc(sizeof *ms * (size_t)n);
+	vs = malloc(sizeof *vs * (size_t)n);
+	rcs = malloc(sizeof *rcs * (size_t)n);
+	if (ms == NULL || vs == NULL || rcs == NULL) {
+		free(ms);
+		free(vs);
+		free(rcs);
+		return bd_fail(&s->err, BD_ERR_NOMEM, "out of memory");
+	}
+#pragma omp parallel for schedule(dynamic, 1) num_threads(s->nthreads)
+	for (i = 0; i < n; i++) {
+		bd_error e;
+
+		rcs[i] = run_one(s, s->next + i, i == 0, &ms[i], &vs[i], &e);
+		if (rcs[i] < 0 && rcs[i] != BD_ERR_INTERRUPTED)
+#pragma omp critical(search_err)
+			s->err = e;
+	}
+	/* In index order, so that the result does not depend on which
+	 * thread ran what. */
+	for (i = 0; i < n; i++) {
+		if (rcs[i] == 1) {
+			s->done = 1;
+			break;
+		}
+		if (rcs[i] < 0 && rcs[i] != BD_ERR_INTERRUPTED) {
+			rc = rcs[i];
+			break;
+		}
+		s->res.value[s->res.nstarts++] = vs[i];
+		if (vs[i] < s->res.best_value) {
+			s->res.best_value = vs[i];
+			s->res.best = s->next + i;
+			memcpy(s->best_model, &ms[i], sizeof *s->best_model);
+		}
+		if (rcs[i] == BD_ERR_INTERRUPTED)
+			rc = BD_ERR_INTERRUPTED;
+	}
+	s->next += n;
+	free(ms);
+	free(vs);
+	free(rcs);
+	if (rc == BD_OK && s->cb != NULL) {
+		fit_progress p;
+
+		memset(&p, 0, sizeof p);
+		p.stage = "starts";
+		p.step = s->res.nstarts;
+		p.total = s->so.starts;
+		p.best = s->res.best_value;
+		p.elapsed_s = util_now() - s->t0;
+		if (s->cb(&p, s->cbctx))
+			rc = BD_ERR_INTERRUPTED;
+	}
+	if (rc == BD_OK && ((s->stop && *s->stop) || s->halt))
+		rc = BD_ERR_INTERRUPTED;
+	if (rc == BD_OK && !may_launch(s)) {
+		s->res.budget_hit = s->so.budget_s > 0.0 && !s->done &&
+		    (s->so.starts == 0 || s->next < s->so.starts) &&
+		    util_now() - s->t0 >= s->so.budget_s;
+		return SEARCH_DONE;
+	}
+	return rc;
+}
+
+int
+search_finish(search *s, model *out, search_result *res, bd_error *err)
+{
+	int rc = BD_OK, k;
+
+	if (s->res.best < 0) {
+		s->res.status = bd_fail(err, BD_ERR_SOLVER, "no start could be "
+		    "fitted");
+		*res = s->res;
+		s->res.value = NULL;
+		return res->status;
+	}
+	if (s->so.final_iter > 0 && !(s->stop && *s->stop)) {
+		rc = fit_refine(s->best_model, s->t, s->jstar, &s->ffo, s->cb,
+		    s->cbctx, s->stop, &s->res.final, err);
+		if (rc != BD_OK && rc != BD_ERR_INTERRUPTED) {
+			s->res.status = rc;
+			*res = s->res;
+			s->res.value = NULL;
+			return rc;
+		}
+		s->res.cap_hit = rc == BD_OK &&
+		    s->res.final.steps >= s->ffo.refine.max_iter;
+	} else {
+		/* The best start as it is: its numbers, without a refine. */
+		fit_options o = s->ffo;
+
+		o.refine.max_iter = 0;
+		fit_refine(s->best_model, s->t, s->jstar, &o, NULL, NULL, NULL,
+		    &s->res.final, err);
+		if (s->stop && *s->stop)
+			rc = BD_ERR_INTERRUPTED;
+	}
+	memcpy(out, s->best_model, sizeof *out);
+	s->res.near = 0;
+	for (k = 0; k < s->res.nstarts; k++)
+		s->res.near += s->res.value[k] <= s->res.final.final_value *
+		    (1.0 + s->so.near_rel) + 1e-300;
+	s->res.time_s = util_now() - s->t0;
+	s->res.status = rc;
+	*res = s->res;
+	s->res.value = NULL;
+	return rc;
+}
+
+int
+search_run(model *m, const table *t, const double *jstar,
+    const fit_options *fo, const search_options *so, search_start_fn fn,
+    void *ctx, fit_progress_fn cb, void *cbctx,
+    volatile sig_atomic_t *stop, search_result *res, bd_error *err)
+{
+	search s;
+	int rc;
+
+	memset(res, 0, sizeof *res);
+	if (search_init(&s, m, t, jstar, fo, so, fn, ctx, cb, cbctx, stop) !=
+	    BD_OK)
+		return res->status = bd_fail(err, BD_ERR_NOMEM, "out of memory");
+	while ((rc = search_iterate(&s)) == BD_OK)
+		;
+	if (rc < 0 && rc != BD_ERR_INTERRUPTED) {
+		if (err != NULL)
+			*err = s.err;
+		search_free(&s);
+		return res->status = rc;
+	}
+	rc = search_finish(&s, m, res, err);
+	if (rc == BD_OK && s.stop && *s.stop)
+		rc = BD_ERR_INTERRUPTED;
+	search_free(&s);
+	return res->status = rc;
+}

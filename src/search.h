@@ -1,0 +1,130 @@
+/* search.h - the multi-start search that serves fit, diagnose and the
+ * benchmarks.
+ *
+ * Moduli-only fits of these models have many local minima, so one long
+ * run loses to many short ones.  A search runs starts, each a local fit
+ * (optionally after a GA) from a model that a start function prepares,
+ * keeps every start's objective, and refines the best in full:
+ *
+ *   search_init(&s, base, t, jstar, &fit_opts, &search_opts, fn, ctx)
+ *   while (search_iterate(&s) == BD_OK) ...   one batch of starts
+ *   search_finish(&s, out_model, &res)        full refine of the best
+ *   search_free(&s)
+ *
+ * or search_run, which does all of it.  The starts of one batch run in
+ * parallel (OpenMP); each start is a pure function of its index (its own
+ * derived seed, its own copies), and ties are broken by the lower index,
+ * so the result does not depend on the number of threads.
+ *
+ * Budget.  With o->starts > 0 exactly that many starts run, except that
+ * o->budget_s > 0 stops launching new ones once that much wall time has
+ * passed (res->budget_hit says so).  With o->starts == 0 starts are
+ * launched until the budget is spent: an anytime search, whose result
+ * depends on the machine's speed.  Ctrl-C (*stop) ends the running
+ * starts at their best point and skips the full refine; the best start
+ * so far is kept. */
+#ifndef BIODYN_SEARCH_H
+#define BIODYN_SEARCH_H
+
+#include <signal.h>
+#include <stdint.h>
+
+#include "fit.h"
+
+#define SEARCH_MAX_STARTS 4096
+#define SEARCH_DONE 1		/* search_iterate: nothing more to run */
+
+/* Prepares start k in m, a copy of the base model made for it.  Sets
+ * *ga to 1 when the start should run the GA before its local fit.
+ * Returns 0 to run the start, 1 when the start function has no start k
+ * (the search then ends), or a negative status. */
+typedef int (*search_start_fn)(int k, model *m, int *ga, void *ctx);
+
+typedef struct search_options {
+	int starts;		/* starts to run; 0 = until the budget */
+	double budget_s;	/* wall seconds for launching starts; 0 none */
+	int threads;		/* parallel starts; 0 = OpenMP default */
+	int batch;		/* starts launched together; 0 = threads */
+	int final_iter;		/* full refine of the best; 0 skips it */
+	double near_rel;	/* a start is "near" the best within this: 0.01 */
+} search_options;
+
+search_options search_default_options(void);
+
+typedef struct search_result {
+	int status;
+	int nstarts;		/* starts that ran */
+	int best;		/* index of the best start, -1 if none */
+	double best_value;	/* its objective after the start's fit */
+	int near;		/* starts within near_rel of the final value */
+	int budget_hit;		/* the budget stopped the launching */
+	int cap_hit;		/* the full refine stopped at its cap */
+	double *value;		/* nstarts objectives (owned; search_free) */
+	fit_result final;	/* of the full refine, or of the best start */
+	double time_s;
+} search_result;
+
+typedef struct search {
+	const model *base;
+	const table *t;
+	const double *jstar;
+	fit_options fo;		/* per start: its ga, and refine.max_iter =
+				 * screen_iter */
+	fit_options ffo;	/* the full refine */
+	search_options so;
+	search_start_fn fn;
+	void *ctx;
+	fit_progress_fn cb;
+	void *cbctx;
+	volatile sig_atomic_t *stop;
+	int nthreads;
+	int next;		/* index of the next start */
+	int done;		/* the start function has no more */
+	volatile int halt;	/* the progress callback asked to stop */
+	int cap;		/* room in value[] and in the models */
+	model *best_model;
+	double t0;
+	search_result res;
+	bd_error err;
+} search;
+
+/* Sets up a search of base's free parameters against t under fo
+ * (objective, constraint, ga, refine options: fo->screen_iter is each
+ * start's local refine, fo->refine the full one).  fn prepares each
+ * start; NULL means search_ga_starts.  cb may be NULL; it is called from
+ * one thread at a time.  Returns BD_OK or BD_ERR_NOMEM. */
+int search_init(search *s, const model *base, const table *t,
+    const double *jstar, const fit_options *fo, const search_options *so,
+    search_start_fn fn, void *ctx, fit_progress_fn cb, void *cbctx,
+    volatile sig_atomic_t *stop);
+
+/* Runs one batch of starts.  Returns BD_OK while more may run, SEARCH_DONE
+ * when the count, the budget or the start function says stop,
+ * BD_ERR_INTERRUPTED after Ctrl-C, or an error status (s->err). */
+int search_iterate(search *s);
+
+/* Refines the best start in full (unless interrupted or final_iter is
+ * 0), stores it in out and fills res (which owns res->value until
+ * search_free).  Returns BD_OK, BD_ERR_INTERRUPTED (the best start kept)
+ * or an error with err filled; out is unchanged when no start ran. */
+int search_finish(search *s, model *out, search_result *res,
+    bd_error *err);
+
+void search_free(search *s);
+
+/* The whole search: init, iterate until done, finish.  res->value must
+ * be released with search_result_free. */
+int search_run(model *m, const table *t, const double *jstar,
+    const fit_options *fo, const search_options *so, search_start_fn fn,
+    void *ctx, fit_progress_fn cb, void *cbctx,
+    volatile sig_atomic_t *stop, search_result *res, bd_error *err);
+void search_result_free(search_result *res);
+
+/* The start function of `fit`: every start runs the GA from the model's
+ * current values; the GA's seed is derived from fo->ga.seed and k. */
+int search_ga_starts(int k, model *m, int *ga, void *ctx);
+
+/* The seed of start k: distinct and reproducible. */
+uint64_t search_seed(uint64_t seed, int k);
+
+#endif

@@ -1,0 +1,397 @@
+/* gen_cases.c - six-channel tables with a hidden effect, drawn from truths
+ * that biodyn's fits never start from, for the diagnose benchmark and
+ * tests/diagnose_cases.test.
+ *
+ * usage: gen_cases make DIR EFFECT SEED
+ *        gen_cases chi2 DIR PARAMS
+ *
+ * make: draws a passive diagonal truth for the paper's topology (every
+ * diagonal K and C log-uniform within +-40 % of a physiological set, far
+ * from the default start of 2e4 N/m and 200 N s/m; masses of eq. 24) and
+ * one hidden effect:
+ *   none
+ *   segment     2-8 kg on one of the five segments, z and xy resonances
+ *               drawn apart in 6-15 Hz, damping ratio 0.1-0.3
+ *   mass        every mass times 1.25-1.4
+ *   sensor      a resonance of 10-16 Hz (damping 0.05-0.2) on STHT x or y
+ *   hysteretic  loss factors of 0.15-0.35 on every connection
+ *   cushion     a cushion under the body, 6-12 Hz (damping ratio 0.3)
+ * It evaluates the six responses at 40 frequencies from 0.5 to 20 Hz and
+ * multiplies each by 1 + 0.03 N(0, 1).  Odd seeds write _sd columns (the
+ * true 3 %), even seeds none.
+ *
+ * Before it keeps an effect case it proves that the data can show the
+ * effect: the base is refined from the truth without the effect, the
+ * true extension is refined from the truth, both in noise units, and the
+ * case is kept only when the extension wins by delta AICc and delta BIC
+ * below -30.  Otherwise it draws again (the next sub-seed).  It writes
+ * DIR/data.txt, DIR/truth.model and DIR/case.txt, whose lines name the
+ * effect, its key values, the margins and chi2_base_truth, the chi2 in
+ * noise units the base reaches when refined from the truth.
+ *
+ * chi2: prints the chi2 in noise units (true sd) of the paper's model
+ * with the parameters in PARAMS against DIR's data. */
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "extend.h"
+#include "fit.h"
+#include "model.h"
+#include "modelfile.h"
+#include "params.h"
+#include "residual.h"
+#include "response.h"
+#include "table.h"
+
+#define NF 40
+#define NOISE 0.03
+#define MARGIN (-30.0)
+
+static uint64_t rng;
+
+static double
+uniform(void)
+{
+	rng = rng * 6364136223846793005ULL + 1442695040888963407ULL;
+	return ((double)(rng >> 11) + 0.5) / 9007199254740992.0;
+}
+
+static double
+between(double a, double b)
+{
+	return a + (b - a) * uniform();
+}
+
+static double
+gauss(void)
+{
+	return sqrt(-2.0 * log(uniform())) * cos(2.0 * M_PI * uniform());
+}
+
+/* A physiological diagonal set per connection (x, y, z): stiffer along
+ * z, softer towards the head, the backrest soft.  N/m and N s/m. */
+static const double k_set[6][3] = {
+	{ 5e4, 5e4, 1.5e5 }, { 3e4, 3e4, 8e4 }, { 4e4, 4e4, 1.2e5 },
+	{ 1.5e4, 1.5e4, 3e4 }, { 2e4, 2e4, 1e4 }, { 1e4, 1e4, 4e4 }
+};
+static const double c_set[6][3] = {
+	{ 800, 800, 1500 }, { 400, 400, 800 }, { 600, 600, 1200 },
+	{ 200, 200, 300 }, { 300, 300, 200 }, { 100, 100, 200 }
+};
+
+static void
+draw_base(model *m)
+{
+	int i, a;
+
+	model_paper15(m);
+	for (i = 0; i < m->nconn; i++)
+		for (a = 0; a < 3; a++) {
+			m->par[m->conn[i].k + 4 * a].value = k_set[i][a] *
+			    exp(between(log(0.6), log(1.4)));
+			m->par[m->conn[i].c + 4 * a].value = c_set[i][a] *
+			    exp(between(log(0.6), log(1.4)));
+		}
+}
+
+/* Frees the diagonal K and C of every connection of m (the base's
+ * parameters) and nothing else; returns how many. */
+static int
+free_diagonal(model *m)
+{
+	int i, n = 0;
+
+	for (i = 0; i < m->np; i++) {
+		model_param *p = &m->par[i];
+		int diag = (p->kind == PAR_K || p->kind == PAR_C) &&
+		    p->row == p->col;
+
+		p->frozen = !diag;
+		n += diag;
+	}
+	return n;
+}
+
+typedef struct effect {
+	char kind[16];
+	char attach[16];
+	double f_z, f_xy, mass, factor, zeta, eta;
+	int channel;
+	extend_result er;
+} effect;
+
+/* Applies e (drawn here) to m; returns BD_OK or a status. */
+static int
+apply(model *m, effect *e, bd_error *err)
+{
+	static const char *const segs[] = { "thigh", "pelvis", "spine",
+		"abdomen", "head" };
+	int rc = BD_OK, seg;
+
+	if (strcmp(e->kind, "none") == 0)
+		return BD_OK;
+	if (strcmp(e->kind, "segment") == 0) {
+		double kz, kx;
+
+		seg = (int)(uniform() * 5);
+		snprintf(e->attach, sizeof e->attach, "%s", segs[seg]);
+		e->mass = between(2.0, 8.0);
+		e->f_z = between(6.0, 15.0);
+		do
+			e->f_xy = between(6.0, 15.0);
+		while (fabs(e->f_xy - e->f_z) < 1.5);
+		e->zeta = between(0.1, 0.3);
+		kz = extend_segment_k(e->f_z, e->mass);
+		kx = extend_segment_k(e->f_xy, e->mass);
+		rc = extend_segment(m, seg, e->mass, kx, extend_segment_c(e->zeta,
+		    kx, e->mass), "hidden", &e->er, err);
+		if (rc == BD_OK) {
+			model_conn *cn = &m->conn[e->er.conn];
+
+			m->par[cn->k + 8].value = kz;
+			m->par[cn->c + 8].value = extend_segment_c(e->zeta, kz,
+			    e->mass);
+		}
+	} else if (strcmp(e->kind, "mass") == 0) {
+		e->factor = between(1.25, 1.4);
+		rc = extend_mass_scale(m, e->factor, &e->er, err);
+		e->mass = model_total_mass(m, NULL);
+	} else if (strcmp(e->kind, "sensor") == 0) {
+		e->channel = uniform() < 0.5 ? CH_STHT_X : CH_STHT_Y;
+		e->f_z = between(10.0, 16.0);
+		e->zeta = between(0.05, 0.2);
+		rc = extend_sensor(m, e->channel, e->f_z, e->zeta, &e->er, err);
+	} else if (strcmp(e->kind, "hysteretic") == 0) {
+		e->eta = between(0.15, 0.35);
+		rc = extend_hysteretic(m, NULL, 0, e->eta, &e->er, err);
+	} else if (strcmp(e->kind, "cushion") == 0) {
+		double mt = model_total_mass(m, NULL), k;
+
+		e->f_z = between(6.0, 12.0);
+		k = extend_segment_k(e->f_z, mt);
+		rc = extend_cushion(m, k, extend_segment_c(0.3, k, mt), &e->er,
+		    err);
+	} else
+		return bd_fail(err, BD_ERR_INVAL, "unknown effect %s", e->kind);
+	return rc;
+}
+
+/* Refines m's free parameters against t in noise units; fills the chi2,
+ * AICc and BIC (k = free + 1). */
+static int
+refit(model *m, const table *t, int extra, double *chi2, double *aicc,
+    double *bic)
+{
+	fit_options o = fit_default_options();
+	fit_result r;
+	bd_error err;
+	int rc;
+
+	o.objective = FIT_OBJ_WEIGHTED;
+	o.refine.max_iter = 3000;
+	o.refine.threads = 1;
+	rc = fit_refine(m, t, NULL, &o, NULL, NULL, NULL, &r, &err);
+	if (rc != BD_OK)
+		return rc;
+	*chi2 = r.final_value;
+	*aicc = residual_aicc(r.final_value, r.nres, r.nvar + 1 + extra);
+	*bic = residual_bic(r.final_value, r.nres, r.nvar + 1 + extra);
+	return BD_OK;
+}
+
+/* Evaluates m at f and fills t (values with noise, true sd). */
+static int
+fill(const model *m, const double *f, table *t)
+{
+	static double out[CH_COUNT * NF];
+	response_ws *ws = response_alloc(m, NF);
+	int ch, k, rc;
+
+	if (ws == NULL)
+		return BD_ERR_NOMEM;
+	rc = response_eval(m, NULL, f, NF, out, ws);
+	response_free(ws);
+	if (rc != BD_OK)
+		return rc;
+	for (ch = 0; ch < CH_COUNT; ch++)
+		for (k = 0; k < NF; k++) {
+			double y = out[ch * NF + k];
+
+			t->val[ch][k] = y * (1.0 + NOISE * gauss());
+			t->sd[ch][k] = NOISE * fabs(y);
+		}
+	return BD_OK;
+}
+
+static int
+make_case(const char *dir, const char *kind, unsigned long seed)
+{
+	static model base, truth, b0, x0;
+	table *t = table_alloc(NF), *w;
+	effect e;
+	bd_error err;
+	double f[NF], c0 = 0, a0 = 0, bb0 = 0, c1 = 0, a1 = 0, b1 = 0;
+	char path[4096];
+	FILE *fp;
+	int k, ch, tries, rc, i;
+
+	if (t == NULL)
+		return 1;
+	for (k = 0; k < NF; k++)
+		f[k] = t->freq[k] = 0.5 + (20.0 - 0.5) * k / (NF - 1);
+	for (ch = 0; ch < CH_COUNT; ch++)
+		table_add_column(t, ch, 1);
+	for (tries = 0; tries < 50; tries++) {
+		rng = (seed * 1000003ULL + (unsigned long)tries) *
+		    2654435761ULL + 12345;
+		for (i = 0; i < 4; i++)
+			uniform();
+		memset(&e, 0, sizeof e);
+		snprintf(e.kind, sizeof e.kind, "%s", kind);
+		e.channel = -1;
+		draw_base(&base);
+		memcpy(&truth, &base, sizeof truth);
+		if ((rc = apply(&truth, &e, &err)) != BD_OK) {
+			fprintf(stderr, "gen_cases: %s\n", err.msg);
+			return 1;
+		}
+		if (fill(&truth, f, t) != BD_OK)
+			continue;
+		/* the base refined from the truth without the effect */
+		memcpy(&b0, &base, sizeof b0);
+		free_diagonal(&b0);
+		if (refit(&b0, t, 0, &c0, &a0, &bb0) != BD_OK)
+			continue;
+		if (strcmp(kind, "none") == 0)
+			break;
+		/* the true extension refined from the truth */
+		memcpy(&x0, &truth, sizeof x0);
+		free_diagonal(&x0);
+		for (i = 0; i < e.er.npar; i++)
+			x0.par[e.er.par[i]].frozen = 0;
+		/* a mass scale is one fitted number, though not a
+		 * parameter */
+		if (refit(&x0, t, strcmp(kind, "mass") == 0, &c1, &a1,
+		    &b1) != BD_OK)
+			continue;
+		if (a1 - a0 < MARGIN && b1 - bb0 < MARGIN)
+			break;
+	}
+	if (tries == 50) {
+		fprintf(stderr, "gen_cases: no detectable %s case in 50 draws\n",
+		    kind);
+		return 1;
+	}
+	/* even seeds: the table without sd columns */
+	w = table_copy(t);
+	if (w == NULL)
+		return 1;
+	if (seed % 2 == 0)
+		for (ch = 0; ch < CH_COUNT; ch++) {
+			free(w->sd[ch]);
+			w->sd[ch] = NULL;
+		}
+	snprintf(path, sizeof path, "%s/data.txt", dir);
+	if (table_write(path, w, &err) != BD_OK) {
+		fprintf(stderr, "%s\n", err.msg);
+		return 1;
+	}
+	/* the true sd, for the chi2 of a fit */
+	snprintf(path, sizeof path, "%s/data_sd.txt", dir);
+	if (table_write(path, t, &err) != BD_OK) {
+		fprintf(stderr, "%s\n", err.msg);
+		return 1;
+	}
+	snprintf(path, sizeof path, "%s/truth.model", dir);
+	if (modelfile_write(&truth, path, &err) != BD_OK) {
+		fprintf(stderr, "%s\n", err.msg);
+		return 1;
+	}
+	snprintf(path, sizeof path, "%s/case.txt", dir);
+	fp = fopen(path, "w");
+	if (fp == NULL)
+		return 1;
+	fprintf(fp, "effect %s\nseed %lu\ndraws %d\nsd %s\n", kind, seed,
+	    tries + 1, seed % 2 ? "yes" : "no");
+	if (strcmp(kind, "segment") == 0)
+		fprintf(fp, "attach %s\nmass_kg %.4g\nfreq_z_hz %.4g\n"
+		    "freq_xy_hz %.4g\nzeta %.3g\n", e.attach, e.mass, e.f_z,
+		    e.f_xy, e.zeta);
+	else if (strcmp(kind, "mass") == 0)
+		fprintf(fp, "factor %.4g\nmass_kg %.4g\n", e.factor, e.mass);
+	else if (strcmp(kind, "sensor") == 0)
+		fprintf(fp, "channel %s\nfreq_hz %.4g\nzeta %.3g\n",
+		    channel_name(e.channel), e.f_z, e.zeta);
+	else if (strcmp(kind, "hysteretic") == 0)
+		fprintf(fp, "eta %.3g\n", e.eta);
+	else if (strcmp(kind, "cushion") == 0)
+		fprintf(fp, "freq_hz %.4g\n", e.f_z);
+	fprintf(fp, "chi2_base_truth %.6g\n", c0);
+	if (strcmp(kind, "none") != 0)
+		fprintf(fp, "chi2_ext_truth %.6g\nmargin_aicc %.2f\n"
+		    "margin_bic %.2f\n", c1, a1 - a0, b1 - bb0);
+	fclose(fp);
+	printf("%s seed %lu: chi2 base %.1f", kind, seed, c0);
+	if (strcmp(kind, "none") != 0)
+		printf(", extension %.1f, dAICc %.1f, dBIC %.1f", c1, a1 - a0,
+		    b1 - bb0);
+	printf("\n");
+	table_free(t);
+	table_free(w);
+	return 0;
+}
+
+static int
+chi2_of(const char *dir, const char *params)
+{
+	static model m;
+	static double out[CH_COUNT * NF];
+	table *t;
+	response_ws *ws;
+	bd_error err;
+	char path[4096];
+	double c2 = 0.0;
+	int ch, k;
+
+	snprintf(path, sizeof path, "%s/data_sd.txt", dir);
+	if (table_read(path, &t, &err) != BD_OK) {
+		fprintf(stderr, "%s\n", err.msg);
+		return 1;
+	}
+	model_paper15(&m);
+	if (params_read(&m, params, &err) != BD_OK) {
+		fprintf(stderr, "%s\n", err.msg);
+		return 1;
+	}
+	ws = response_alloc(&m, t->n);
+	if (ws == NULL || response_eval(&m, NULL, t->freq, t->n, out, ws) !=
+	    BD_OK) {
+		fprintf(stderr, "gen_cases: cannot evaluate %s\n", params);
+		return 1;
+	}
+	for (ch = 0; ch < CH_COUNT; ch++)
+		for (k = 0; k < t->n; k++) {
+			double z = (t->val[ch][k] - out[ch * t->n + k]) /
+			    t->sd[ch][k];
+			c2 += z * z;
+		}
+	printf("%.6g\n", c2);
+	response_free(ws);
+	table_free(t);
+	return 0;
+}
+
+int
+main(int argc, char **argv)
+{
+	if (argc == 5 && strcmp(argv[1], "make") == 0)
+		return make_case(argv[2], argv[3], strtoul(argv[4], NULL, 10));
+	if (argc == 4 && strcmp(argv[1], "chi2") == 0)
+		return chi2_of(argv[2], argv[3]);
+	fprintf(stderr, "usage: gen_cases make DIR EFFECT SEED\n"
+	    "       gen_cases chi2 DIR PARAMS\n");
+	return 2;
+}
