@@ -72,6 +72,7 @@ dist_biodyn_examples_DATA = \
 EXTRA_DIST = README.md .ci/run setup.sh
 EXTRA_DIST += \
 	bench/diagnose.sh \
+	bench/diagnose-cases.sh \
 	docs/diagnose-table1.bd \
 	docs/diagnose-table1.png \
 	docs/diagnose-table1-residuals.png
@@ -104,6 +105,7 @@ UNIT_TESTS = \
 	tests/unit_modelfile \
 	tests/unit_selector \
 	tests/unit_objective \
+	tests/unit_noise \
 	tests/unit_residual \
 	tests/unit_extend \
 	tests/ref_table2 \
@@ -162,6 +164,9 @@ nodist_EXTRA_tests_unit_modelfile_SOURCES = dummy.cxx
 tests_unit_selector_SOURCES = tests/unit_selector.c tests/tap.h
 tests_unit_selector_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_selector_SOURCES = dummy.cxx
+tests_unit_noise_SOURCES = tests/unit_noise.c tests/tap.h
+tests_unit_noise_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_noise_SOURCES = dummy.cxx
 tests_unit_objective_SOURCES = tests/unit_objective.c tests/tap.h
 tests_unit_objective_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_objective_SOURCES = dummy.cxx
@@ -198,7 +203,8 @@ SHELL_TESTS = \
 	tests/interrupt_pty.test \
 	tests/repl_bad.test \
 	tests/plot.test \
-	tests/diagnose.test
+	tests/diagnose.test \
+	tests/diagnose_cases.test
 TESTS = $(UNIT_TESTS) $(SHELL_TESTS)
 EXTRA_DIST += tests/setup $(SHELL_TESTS)
 EXTRA_DIST += tests/pty
@@ -235,6 +241,12 @@ bench: bench/bench_model$(EXEEXT) bench/bench_fit$(EXEEXT) biodyn$(EXEEXT) tests
 	    $(top_srcdir)/share/data/mandapuram2012_table1.txt \
 	    bench/fit_trace.txt $(PEER_BUDGET_S); \
 	fi
+# The user's diagnosis on 40 generated tables: the confusion matrix, the
+# rate of right verdicts and the time per case (about an hour).
+bench-diagnose: biodyn$(EXEEXT) tests/gen_cases$(EXEEXT)
+	$(SHELL) $(top_srcdir)/bench/diagnose-cases.sh ./biodyn$(EXEEXT) \
+		./tests/gen_cases$(EXEEXT)
+.PHONY: bench-diagnose
 # CPU seconds the peer may spend; keeps make bench to a few minutes.
 PEER_BUDGET_S = 90
 

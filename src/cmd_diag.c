@@ -38,14 +38,19 @@ print_residuals(const diag_report *r)
 
 		if (!r->ch[ch].have)
 			continue;
-		if (p->noise == RESIDUAL_NOISE_SD)
+		if (p->noise == RESIDUAL_NOISE_SD && !isnan(r->ch[ch].noise_c))
+			snprintf(lvl, sizeof lvl, "%.3g%%", 100 *
+			    r->ch[ch].noise_c);
+		else if (p->noise == RESIDUAL_NOISE_SD)
 			snprintf(lvl, sizeof lvl, "given");
 		else if (p->noise == RESIDUAL_NOISE_RELATIVE)
 			snprintf(lvl, sizeof lvl, "%.3g%%", 100 * p->noise_c);
 		else
 			snprintf(lvl, sizeof lvl, "%.3g", p->noise_c);
 		printf("  %-7s %-9s %8s %7.3g %7.2g %7.2f %s\n",
-		    channel_name(ch), residual_noise_name(p->noise), lvl,
+		    channel_name(ch), p->noise == RESIDUAL_NOISE_SD &&
+		    !isnan(r->ch[ch].noise_c) ? "data" :
+		    residual_noise_name(p->noise), lvl,
 		    p->chi2_n, p->runs_p, p->acf1,
 		    p->structured ? "structured" : "random");
 		for (i = 0; i < p->nfeature; i++)
@@ -107,6 +112,14 @@ print_candidates(const diag_report *r)
 	printf("base refitted in noise units: chi2 %.4g over %d values, "
 	    "k %d, AICc %.2f, BIC %.2f, held-out chi2 %.4g\n", r->base.rss,
 	    r->base.n, r->base.k, r->base.aicc, r->base.bic, r->base.cv_err);
+	printf("search: base %d starts (%d within 1%% of the best), "
+	    "candidates %d GA round%s%s", r->base_starts, r->base_near,
+	    r->rounds, r->rounds == 1 ? "" : "s", r->budget_hit ?
+	    ", budget spent" : "");
+	if (r->base_improved > 0)
+		printf("; %d candidate search%s bettered the base", 
+		    r->base_improved, r->base_improved == 1 ? "" : "es");
+	putchar('\n');
 	printf("%-28s %5s %9s %9s %8s  %s\n", "candidate", "k+", "dAICc",
 	    "dBIC", "cv_gain", "dchi2 per channel");
 	for (i = 0; i < r->ncand; i++) {
@@ -136,7 +149,8 @@ print_candidates(const diag_report *r)
 		for (j = 0; j < c->npar; j++)
 			printf("%s%s=%.4g", j ? " " : "", c->parname[j],
 			    c->parval[j]);
-		printf("  (%d starts)\n", c->starts);
+		printf("  (%d starts, %d within 1%%)\n", c->starts,
+		    c->near);
 	}
 }
 
@@ -189,10 +203,10 @@ print_verdict(const diag_report *r, const model *base)
 }
 
 enum { D_KINDS, D_ITER, D_START, D_BLOCKS, D_AICC, D_BIC, D_CV, D_THREADS,
-	D_N };
+	D_BUDGET, D_ROUNDS, D_BASE, D_SEED, D_N };
 static const char *const diag_keys[] = {
 	"kinds", "max_iter", "start_iter", "blocks", "aicc", "bic", "cv",
-	"threads", NULL
+	"threads", "budget", "rounds", "base_starts", "seed", NULL
 };
 
 static int
@@ -236,6 +250,7 @@ parse_diag_options(session *s, int argc, char **argv, diag_options *o)
 	*o = diag_default_options();
 	o->constraint = s->constraint;
 	o->threads = s->threads;
+	o->seed = s->seed;
 	if (cmd_parse_options(s, argc, argv, 1, diag_keys, v) != CMD_OK)
 		return CMD_FAIL;
 	if (v[D_KINDS] && parse_kinds(s, v[D_KINDS], &o->kinds) != CMD_OK)
@@ -266,6 +281,30 @@ parse_diag_options(session *s, int argc, char **argv, diag_options *o)
 		if (diag_number(s, "threads", v[D_THREADS], 0, 256, &d))
 			return CMD_FAIL;
 		o->threads = (int)d;
+	}
+	if (v[D_BUDGET] && diag_number(s, "budget", v[D_BUDGET], 0.1, 1e6,
+	    &o->budget_s))
+		return CMD_FAIL;
+	if (v[D_ROUNDS]) {
+		if (diag_number(s, "rounds", v[D_ROUNDS], 1, 10000, &d) ||
+		    d != floor(d))
+			return cmd_error(s, "rounds=%s: expected a whole number "
+			    "in [1, 10000]", v[D_ROUNDS]);
+		o->rounds = (int)d;
+	}
+	if (v[D_BASE]) {
+		if (diag_number(s, "base_starts", v[D_BASE], 1, 10000, &d) ||
+		    d != floor(d))
+			return cmd_error(s, "base_starts=%s: expected a whole "
+			    "number in [1, 10000]", v[D_BASE]);
+		o->base_starts = (int)d;
+	}
+	if (v[D_SEED]) {
+		if (diag_number(s, "seed", v[D_SEED], 0, 4294967295.0, &d) ||
+		    d != floor(d))
+			return cmd_error(s, "seed=%s: expected a whole number",
+			    v[D_SEED]);
+		o->seed = (unsigned long)d;
 	}
 	return CMD_OK;
 }
@@ -518,15 +557,22 @@ static const char *const extend_words[] = {
 };
 
 const cmd cmd_table_diag[] = {
-	{ "diagnose", "diagnose [kinds=K,K...] [max_iter=N] [start_iter=N] "
-	  "[blocks=N] [aicc=D] [bic=D] [cv=G] [threads=N]",
+	{ "diagnose", "diagnose [budget=S] [rounds=N] [kinds=K,K...] "
+	  "[base_starts=N] [max_iter=N] [start_iter=N] [blocks=N] [aicc=D] "
+	  "[bic=D] [cv=G] [seed=N] [threads=N]",
 	  "what the fit gets wrong, and which extension explains it",
-	  "Analyses the residuals of the current model per channel, checks\n"
-	  "poles, passivity, bounds and identifiability, then refits each\n"
-	  "candidate extension (warm-started, several starts) and the base\n"
-	  "in noise units.  A cause is named only when dAICc < aicc (-10),\n"
-	  "dBIC < bic (-10) and the gain on held-out frequency blocks\n"
-	  "exceeds cv (0.1).  The chosen model is kept as BASE+CAUSE.\n"
+	  "Analyses the residuals of the current model per channel (noise\n"
+	  "from _sd columns, else estimated from the measured values alone),\n"
+	  "checks poles, passivity, bounds and identifiability, then searches\n"
+	  "the base (base_starts=, default 8) and every candidate extension\n"
+	  "globally in noise units: from the base optimum with the extension\n"
+	  "switched off, from a grid over its frequency, mass or factor, and\n"
+	  "from GA starts in rounds while budget= lasts (seconds for the whole\n"
+	  "diagnosis, default 90; rounds=N runs exactly N rounds, for a result\n"
+	  "that does not depend on the machine's speed).  A cause is named\n"
+	  "only when dAICc < aicc (-10), dBIC < bic (-10) and the gain on\n"
+	  "held-out frequencies (every fifth, blocks= folds) exceeds cv (0.1).\n"
+	  "The chosen model is kept as BASE+CAUSE.\n"
 	  "Last line: verdict: CAUSE delta_aicc=D cv_gain=G ...",
 	  cmd_diagnose, NULL },
 	{ "extend", "extend KIND [ARGS...]",

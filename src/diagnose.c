@@ -12,6 +12,8 @@
 
 #include "diagnose.h"
 #include "fit.h"
+#include "noise.h"
+#include "search.h"
 #include "response.h"
 #include "util.h"
 
@@ -26,8 +28,14 @@ diag_default_options(void)
 	    KIND_BIT(EXT_SENSOR_RESONANCE) | KIND_BIT(EXT_HYSTERETIC_DAMPING) |
 	    KIND_BIT(EXT_SEAT_CUSHION) | KIND_BIT(EXT_AXIS_COUPLING);
 	o.constraint = FIT_FREE;
-	o.max_iter = 300;
-	o.start_iter = 60;
+	o.max_iter = 2000;
+	o.start_iter = 200;
+	o.base_starts = 8;
+	o.budget_s = 90.0;
+	o.search_share = 0.6;
+	o.min_rounds = 1;
+	o.rounds = 0;
+	o.seed = 1;
 	o.nblocks = 5;
 	o.aicc_max = -10.0;
 	o.bic_max = -10.0;
@@ -132,31 +140,6 @@ refit(model *m, const table *wt, int constraint, int max_iter,
 	return rc;
 }
 
-/* Refits only the parameters listed in par (the others held), then
- * restores m's freeze flags.  Returns the chi2 reached. */
-static double
-refit_only(model *m, const table *wt, int constraint, const int *par,
-    int npar, int max_iter, volatile sig_atomic_t *stop)
-{
-	unsigned char *was = malloc((size_t)m->np);
-	diag_fit df;
-	int i;
-
-	if (was == NULL)
-		return HUGE_VAL;
-	for (i = 0; i < m->np; i++) {
-		was[i] = (unsigned char)m->par[i].frozen;
-		m->par[i].frozen = 1;
-	}
-	for (i = 0; i < npar; i++)
-		m->par[par[i]].frozen = 0;
-	refit(m, wt, constraint, max_iter, stop, &df);
-	for (i = 0; i < m->np; i++)
-		m->par[i].frozen = was[i];
-	free(was);
-	return df.ok ? df.rss : HUGE_VAL;
-}
-
 /* Held-out squared error of the model fitted as m: for each frequency
  * block, refits a copy to the other blocks and sums its squared error in
  * noise units on the block.  The refit starts from m (fitted to all the
@@ -187,10 +170,12 @@ cv_one(const model *m, const table *wt, const int *block_of, int b,
 
 /* The weighted table ---------------------------------------------- */
 
-/* A copy of t whose sd columns hold the noise used: t's own sd where
- * present, else the estimate of the channel's residual analysis. */
+/* A copy of t whose sd columns hold the noise every fit here uses: t's
+ * own sd where present, else the noise estimated from the measured values
+ * alone (noise.h), so that a poor fit cannot inflate it.  Channels that
+ * the analysis could not use are emptied. */
 static table *
-noise_table(const table *t, const diag_report *rep)
+noise_table(const table *t, const diag_report *rep, const double *sigma)
 {
 	table *w = table_copy(t);
 	int ch, k;
@@ -211,7 +196,7 @@ noise_table(const table *t, const diag_report *rep)
 			return NULL;
 		}
 		for (k = 0; k < w->n; k++)
-			w->sd[ch][k] = rep->ch[ch].rep.sigma[k];
+			w->sd[ch][k] = sigma[ch * w->n + k];
 	}
 	return w;
 }
@@ -220,7 +205,7 @@ noise_table(const table *t, const diag_report *rep)
 
 static int
 analyse(const model *m, const table *t, const diag_options *o,
-    diag_report *rep, bd_error *err)
+    const double *sigma, diag_report *rep, bd_error *err)
 {
 	response_ws *ws = response_alloc(m, t->n);
 	double *out = malloc(sizeof *out * CH_COUNT * (size_t)t->n);
@@ -244,9 +229,10 @@ analyse(const model *m, const table *t, const diag_options *o,
 		if (table_count(t, ch) < 4)
 			continue;
 		if (residual_analyse(t->freq, t->val[ch], out + ch * t->n,
-		    t->sd[ch], t->n, NULL, &dc->rep, &e2) != BD_OK)
+		    sigma + ch * t->n, t->n, NULL, &dc->rep, &e2) != BD_OK)
 			continue;
 		dc->have = any = 1;
+		dc->noise_c = rep->noise_c[ch];
 		dc->have_lowfreq = residual_lowfreq_check(ch, t->freq,
 		    t->val[ch], out + ch * t->n, dc->rep.sigma, t->n,
 		    rep->total_mass, NULL, &dc->lf, &e2) == BD_OK;
@@ -290,59 +276,9 @@ done:
 	return rc;
 }
 
-/* Step 2: candidates and their starts ------------------------------ */
+/* Step 2: candidates ---------------------------------------------- */
 
-/* One start of one candidate: the extension and its initial values. */
-typedef struct start {
-	int kind;
-	int attach, axis, channel, conn;
-	int given;		/* built on the model as given, not the base
-				 * refitted: the refit may have bent the base
-				 * around the very effect sought */
-	double f_hz, x;		/* frequency; eta, zeta, factor or sign */
-	double chi2;		/* after the start's refit */
-	model *m;		/* the extended model after that refit */
-	int npar;
-	int par[64];		/* the new parameters */
-} start;
-
-typedef struct startlist {
-	int n, cap;
-	start *s;
-} startlist;
-
-static int
-push(startlist *l, start s)
-{
-	if (l->n == l->cap) {
-		int cap = l->cap ? 2 * l->cap : 64;
-		start *ns = realloc(l->s, sizeof *ns * (size_t)cap);
-
-		if (ns == NULL)
-			return BD_ERR_NOMEM;
-		l->s = ns;
-		l->cap = cap;
-	}
-	s.chi2 = HUGE_VAL;
-	s.m = NULL;
-	s.npar = 0;
-	l->s[l->n++] = s;
-	return BD_OK;
-}
-
-static start
-start_of(int kind)
-{
-	start s;
-
-	memset(&s, 0, sizeof s);
-	s.kind = kind;
-	s.attach = MODEL_SEAT;
-	s.axis = s.channel = s.conn = -1;
-	return s;
-}
-
-/* Feature frequencies per channel that guide the starts: the two largest
+/* Feature frequencies per channel that guide the grids: the two largest
  * of the model as given and of the base refitted. */
 #define FEAT_MAX 4
 typedef struct features {
@@ -383,30 +319,6 @@ refit_features(const model *m, const table *wt, features *ft)
 	free(out);
 }
 
-/* Frequencies to try on one axis: the residual features of its channels,
- * then a coarse grid over the data range. */
-static int
-axis_freqs(const features *ft, const table *t, int axis, double *f,
-    int max)
-{
-	static const double grid[] = { 2.0, 4.0, 7.0, 12.0 };
-	int n = 0, ch, i;
-
-	for (ch = axis; ch < CH_COUNT; ch += 3)
-		for (i = 0; i < ft->n[ch] && n < max; i++)
-			f[n++] = ft->f[ch][i];
-	for (i = 0; i < 4 && n < max; i++)
-		if (grid[i] >= t->freq[0] && grid[i] <= t->freq[t->n - 1])
-			f[n++] = grid[i];
-	return n;
-}
-
-static int
-axis_has_data(const diag_report *rep, int axis)
-{
-	return rep->ch[axis].have || rep->ch[3 + axis].have;
-}
-
 static int
 masses_free(const model *m)
 {
@@ -434,173 +346,99 @@ is_diagonal(const model *m)
 	return 1;
 }
 
-#define SEG_MASS0 3.0	/* kg, start of an added segment */
+#define SEG_MASS0 4.0	/* kg, start of an added segment */
 #define SEG_ZETA0 0.2
-#define SEG_SOFT_HZ 0.2	/* the other axes start this soft */
+#define SEG_OFF_HZ 0.2	/* the switched-off segment: this soft ... */
+#define SEG_OFF_MASS (EXTEND_MASS_LO * SEG_MASS0)	/* ... and this light */
+#define SENSOR_OFF_ZETA 0.7071	/* flattest: |H|^2 = 1 / (1 + r^4) */
 
-static const double mass_grid[] = { 0.6, 0.7, 0.8, 0.9, 1.1, 1.25, 1.4,
-	1.6, 1.8 };
-#define NMASS_GRID (int)(sizeof mass_grid / sizeof mass_grid[0])
+/* One candidate: an extension of one kind at one place, its starts and
+ * its search. */
+typedef struct cand {
+	int kind;
+	int attach, channel, conn;	/* where, by kind; -1 if none */
+	const model *base;		/* the base optimum it extends */
+	int ngrid;			/* fixed starts after the nested one */
+	double grid[16];		/* frequency, factor, eta or sign */
+	int order[16];			/* grid points, best fixed start first */
+	int ga_starts;			/* 0: no GA starts (axis coupling) */
+	model *seed;			/* best fixed start, for GA starts */
+	search s;
+	int live;			/* s is set up */
+	int fixed_done;			/* its fixed starts have run */
+	search_result res;
+	model *m;			/* the fitted model */
+	int npar;
+	int par[64];			/* its new parameters */
+} cand;
 
-/* Lists the starts of every kind asked for; records skipped kinds. */
+/* Builds the candidate's model from its base optimum into m: the
+ * extension switched off (x < 0: nested, so that the base is one of its
+ * points) or at grid value x.  Fills c->par once.  Returns BD_OK or the
+ * extension's status. */
 static int
-make_starts(const model *base, const table *t, const diag_report *rep,
-    const features *ft, const diag_options *o, startlist *l,
-    char skip[EXT_COUNT][128])
+build(cand *c, double x, model *m, bd_error *err)
 {
-	double f[16];
-	int a, i, nf, att, ch, rc = BD_OK;
-
-	if (o->kinds & KIND_BIT(EXT_MISSING_SEGMENT))
-		for (att = -1; att < base->nseg; att++)
-			for (a = 0; a < AX_COUNT; a++) {
-				if (!axis_has_data(rep, a))
-					continue;
-				nf = axis_freqs(ft, t, a, f, 16);
-				for (i = 0; i < nf && rc == BD_OK; i++) {
-					start s = start_of(EXT_MISSING_SEGMENT);
-
-					s.attach = att < 0 ? MODEL_SEAT : att;
-					s.axis = a;
-					s.f_hz = f[i];
-					rc = push(l, s);
-				}
-			}
-	if (o->kinds & KIND_BIT(EXT_MASS_MISMATCH)) {
-		if (masses_free(base))
-			snprintf(skip[EXT_MASS_MISMATCH], 128, "the base fits "
-			    "its masses already");
-		else if (!rep->ch[CH_APMS_X].have && !rep->ch[CH_APMS_Y].have &&
-		    !rep->ch[CH_APMS_Z].have)
-			/* STHT does not change when M, K and C scale
-			 * together, so without APMS a mass scale only
-			 * stands in for unconverged stiffnesses. */
-			snprintf(skip[EXT_MASS_MISMATCH], 128, "STHT alone "
-			    "cannot see a total-mass scale (no APMS data)");
-		else
-			for (i = 0; i < NMASS_GRID && rc == BD_OK; i++) {
-				start s = start_of(EXT_MASS_MISMATCH);
-
-				s.x = mass_grid[i];
-				rc = push(l, s);
-			}
-	}
-	if (o->kinds & KIND_BIT(EXT_SENSOR_RESONANCE))
-		for (ch = 0; ch < CH_COUNT; ch++) {
-			if (!rep->ch[ch].have || base->sensor[ch].f >= 0)
-				continue;
-			nf = 0;
-			for (i = 0; i < ft->n[ch]; i++)
-				f[nf++] = ft->f[ch][i];
-			f[nf++] = 6.0;
-			f[nf++] = 12.0;
-			f[nf++] = 20.0;
-			f[nf++] = 35.0;
-			for (i = 0; i < nf && rc == BD_OK; i++) {
-				start s = start_of(EXT_SENSOR_RESONANCE);
-
-				s.channel = ch;
-				s.f_hz = fmax(f[i], EXTEND_SENSOR_F_LO);
-				s.x = 0.15;
-				rc = push(l, s);
-			}
-		}
-	if (o->kinds & KIND_BIT(EXT_HYSTERETIC_DAMPING))
-		for (i = 0; i < 3 && rc == BD_OK; i++) {
-			start s = start_of(EXT_HYSTERETIC_DAMPING);
-
-			s.x = i == 0 ? 0.05 : i == 1 ? 0.2 : 0.5;
-			rc = push(l, s);
-		}
-	if (o->kinds & KIND_BIT(EXT_SEAT_CUSHION)) {
-		static const double fc[] = { 4.0, 8.0, 15.0, 30.0, 60.0 };
-
-		for (i = 0; i < 5 && rc == BD_OK; i++) {
-			start s = start_of(EXT_SEAT_CUSHION);
-
-			s.f_hz = fc[i];
-			rc = push(l, s);
-		}
-	}
-	if (o->kinds & KIND_BIT(EXT_AXIS_COUPLING)) {
-		if (!is_diagonal(base))
-			snprintf(skip[EXT_AXIS_COUPLING], 128, "the base has "
-			    "off-diagonal entries already");
-		else
-			for (i = 0; i < 2 * base->nconn && rc == BD_OK; i++) {
-				start s = start_of(EXT_AXIS_COUPLING);
-
-				s.conn = i / 2;
-				s.x = i % 2 ? -1.0 : 1.0;
-				rc = push(l, s);
-			}
-	}
-	return rc;
-}
-
-/* Builds the extended model of s from base into m, with its new
- * parameters in s->par.  Returns BD_OK or the extension's status. */
-static int
-build(const model *base, start *s, model *m, bd_error *err)
-{
+	const model *base = c->base;
 	extend_result er;
-	int rc, i, a;
+	int rc, i, a, off = x < 0.0;
 
 	memcpy(m, base, sizeof *m);
-	switch (s->kind) {
+	switch (c->kind) {
 	case EXT_MISSING_SEGMENT: {
-		double k = extend_segment_k(s->f_hz, SEG_MASS0);
-		double c = extend_segment_c(SEG_ZETA0, k, SEG_MASS0);
-		double ks = extend_segment_k(SEG_SOFT_HZ, SEG_MASS0);
-		double cs = extend_segment_c(SEG_ZETA0, ks, SEG_MASS0);
+		double mass = off ? SEG_OFF_MASS : SEG_MASS0;
+		double f = off ? SEG_OFF_HZ : x;
+		double k = extend_segment_k(f, mass);
 
-		rc = extend_segment(m, s->attach, SEG_MASS0, ks, cs, NULL, &er,
-		    err);
+		rc = extend_segment(m, c->attach, mass, k, extend_segment_c(
+		    SEG_ZETA0, k, mass), NULL, &er, err);
 		if (rc == BD_OK) {
-			model_conn *cn = &m->conn[er.conn];
+			/* its mass bounds are those of a 4 kg start */
+			model_param *mp = &m->par[m->seg[m->nseg - 1].mass];
 
-			m->par[cn->k + 4 * s->axis].value = k;
-			m->par[cn->c + 4 * s->axis].value = c;
+			mp->lo = EXTEND_MASS_LO * SEG_MASS0;
+			mp->hi = EXTEND_MASS_HI * SEG_MASS0;
 		}
 		break;
 	}
 	case EXT_MASS_MISMATCH:
-		rc = extend_mass_scale(m, s->x, &er, err);
+		rc = extend_mass_scale(m, off ? 1.0 : x, &er, err);
 		break;
 	case EXT_SENSOR_RESONANCE:
-		rc = extend_sensor(m, s->channel, s->f_hz, s->x, &er, err);
+		rc = extend_sensor(m, c->channel, off ? EXTEND_SENSOR_F_HI : x,
+		    off ? SENSOR_OFF_ZETA : 0.15, &er, err);
 		break;
 	case EXT_HYSTERETIC_DAMPING:
-		rc = extend_hysteretic(m, NULL, 0, s->x, &er, err);
+		rc = extend_hysteretic(m, NULL, 0, off ? 0.0 : x, &er, err);
 		break;
 	case EXT_SEAT_CUSHION: {
 		double mt = model_total_mass(base, NULL);
-		double k = extend_segment_k(s->f_hz, mt);
+		double k = extend_segment_k(off ? 60.0 : x, mt);
 
 		rc = extend_cushion(m, k, extend_segment_c(0.3, k, mt), &er,
 		    err);
 		break;
 	}
 	case EXT_AXIS_COUPLING:
-		rc = extend_coupling(m, &s->conn, 1, &er, err);
-		if (rc == BD_OK) {
-			const model_conn *cn = &m->conn[s->conn];
+		rc = extend_coupling(m, &c->conn, 1, &er, err);
+		if (rc == BD_OK && !off) {
+			const model_conn *cn = &m->conn[c->conn];
 
 			/* Coupling enters the moduli at second order, so a
 			 * start at zero has no gradient: start at 20 %. */
 			for (i = 0; i < 9; i++) {
-				int r = i / 3, c = i % 3;
+				int r = i / 3, col = i % 3;
 				double kk, cc;
 
-				if (r == c)
+				if (r == col)
 					continue;
 				a = r * 3 + r;
 				kk = sqrt(fabs(m->par[cn->k + a].value *
-				    m->par[cn->k + c * 3 + c].value));
+				    m->par[cn->k + col * 3 + col].value));
 				cc = sqrt(fabs(m->par[cn->c + a].value *
-				    m->par[cn->c + c * 3 + c].value));
-				m->par[cn->k + i].value = 0.2 * s->x * kk;
-				m->par[cn->c + i].value = 0.2 * s->x * cc;
+				    m->par[cn->c + col * 3 + col].value));
+				m->par[cn->k + i].value = 0.2 * x * kk;
+				m->par[cn->c + i].value = 0.2 * x * cc;
 			}
 		}
 		break;
@@ -609,147 +447,346 @@ build(const model *base, start *s, model *m, bd_error *err)
 	}
 	if (rc != BD_OK)
 		return rc;
-	s->npar = 0;
-	for (i = 0; i < er.npar && s->npar < 64; i++)
-		s->par[s->npar++] = er.par[i];
+	c->npar = 0;
+	for (i = 0; i < er.npar && c->npar < 64; i++)
+		c->par[c->npar++] = er.par[i];
 	return BD_OK;
 }
 
-/* Free parameters of the base that are not frozen in the extension. */
-static int
-base_free_list(const model *base, int *par, int max)
+/* Orders c's grid points by the objective their fixed starts reached
+ * (start k is grid point k - 1), best first; ties keep the grid order. */
+static void
+rank_grid(cand *c)
 {
-	int i, n = 0;
+	int i, j;
 
-	for (i = 0; i < base->np && n < max; i++)
-		if (!base->par[i].frozen)
-			par[n++] = i;
+	for (i = 0; i < c->ngrid; i++)
+		c->order[i] = i;
+	for (i = 1; i < c->ngrid; i++)
+		for (j = i; j > 0; j--) {
+			int a = c->order[j - 1], b = c->order[j], t;
+			double va = a + 1 < c->s.res.nstarts ?
+			    c->s.res.value[a + 1] : HUGE_VAL;
+			double vb = b + 1 < c->s.res.nstarts ?
+			    c->s.res.value[b + 1] : HUGE_VAL;
+
+			if (!(vb < va))
+				break;
+			t = c->order[j - 1];
+			c->order[j - 1] = c->order[j];
+			c->order[j] = t;
+		}
+}
+
+/* A mass scale is one number held fixed in each start; its best value
+ * lies between grid points.  Refits the fitted candidate m at factors
+ * around its own, fits a parabola in ln(factor) through the three best,
+ * refits at its vertex and keeps whatever is best. */
+static void
+mass_line_search(model *m, const table *wt, const diag_options *o,
+    volatile sig_atomic_t *stop)
+{
+	static const double step[] = { 0.94, 1.06 };
+	model *t = malloc(sizeof *t), *best = malloc(sizeof *best);
+	double x[3], y[3], d, v;
+	diag_fit df;
+	bd_error err;
+	int i;
+
+	if (t == NULL || best == NULL)
+		goto out;
+	memcpy(best, m, sizeof *best);
+	x[1] = 0.0;
+	y[1] = chi2_eval(m, wt, NULL, -1, NULL);
+	for (i = 0; i < 2; i++) {
+		memcpy(t, m, sizeof *t);
+		if (extend_mass_scale(t, step[i], NULL, &err) != BD_OK)
+			goto out;
+		refit(t, wt, o->constraint, o->start_iter, stop, &df);
+		x[2 * i] = log(step[i]);
+		y[2 * i] = df.ok ? df.rss : HUGE_VAL;
+		if (df.ok && df.rss < y[1] && df.rss < chi2_eval(best, wt, NULL,
+		    -1, NULL))
+			memcpy(best, t, sizeof *best);
+	}
+	d = (x[1] - x[0]) * (y[1] - y[2]) - (x[1] - x[2]) * (y[1] - y[0]);
+	if (isfinite(y[0]) && isfinite(y[2]) && d != 0.0) {
+		v = x[1] - 0.5 * ((x[1] - x[0]) * (x[1] - x[0]) * (y[1] - y[2]) -
+		    (x[1] - x[2]) * (x[1] - x[2]) * (y[1] - y[0])) / d;
+		v = fmin(fmax(v, 2.0 * x[0]), 2.0 * x[2]);
+		memcpy(t, m, sizeof *t);
+		if (extend_mass_scale(t, exp(v), NULL, &err) == BD_OK) {
+			refit(t, wt, o->constraint, o->max_iter, stop, &df);
+			if (df.ok && df.rss < chi2_eval(best, wt, NULL, -1, NULL))
+				memcpy(best, t, sizeof *best);
+		}
+	}
+	memcpy(m, best, sizeof *m);
+out:
+	free(t);
+	free(best);
+}
+
+/* Sets every free K and C entry of the base's part of m to the neutral
+ * start of a new model: what the base's own fit started from, before it
+ * could bend around the effect sought. */
+static void
+neutral_base(const model *base, model *m)
+{
+	int i;
+
+	for (i = 0; i < base->np; i++) {
+		model_param *p = &m->par[i];
+
+		if (p->frozen || (p->kind != PAR_K && p->kind != PAR_C))
+			continue;
+		p->value = p->row != p->col ? 0.0 : p->kind == PAR_K ?
+		    MODEL_START_K : MODEL_START_C;
+	}
+}
+
+/* The search's start function for a candidate: start 0 is the extension
+ * switched off on the base optimum (a nested candidate can then never end
+ * worse than the base); starts 1..ngrid its grid; later starts run the
+ * GA over the whole extended model, in turn from the best of those and
+ * fresh: the base's part neutral, the extension at the grid points in
+ * the order their fixed starts ranked them. */
+static int
+cand_start(int k, model *m, int *ga, void *ctx)
+{
+	cand *c = ctx;
+	bd_error err;
+	int j;
+
+	*ga = 0;
+	if (k == 0)
+		return build(c, -1.0, m, &err) == BD_OK ? 0 : BD_ERR_INVAL;
+	if (k <= c->ngrid)
+		return build(c, c->grid[k - 1], m, &err) == BD_OK ? 0 :
+		    BD_ERR_INVAL;
+	if (c->ga_starts == 0 || c->seed == NULL)
+		return 1;
+	*ga = 1;
+	j = k - c->ngrid - 1;
+	if (j % 2 == 0) {
+		memcpy(m, c->seed, sizeof *m);
+		return 0;
+	}
+	if (build(c, c->grid[c->order[(j / 2) % c->ngrid]], m, &err) !=
+	    BD_OK)
+		return BD_ERR_INVAL;
+	neutral_base(c->base, m);
+	return 0;
+}
+
+/* The base's start function: start 0 is the model as given, refined;
+ * the others run the GA from it. */
+static int
+base_start(int k, model *m, int *ga, void *ctx)
+{
+	(void)m;
+	(void)ctx;
+	*ga = k > 0;
+	return 0;
+}
+
+static int
+add_freq(double *g, int n, double f, const table *t)
+{
+	int i;
+
+	if (!(f >= t->freq[0] && f <= 1.2 * t->freq[t->n - 1]) || n >= 16)
+		return n;
+	for (i = 0; i < n; i++)
+		if (fabs(g[i] / f - 1.0) < 0.08)
+			return n;
+	g[n] = f;
+	return n + 1;
+}
+
+/* Lists the candidates of every kind asked for, with their grids. */
+static int
+make_cands(const model *base, const table *t, const diag_report *rep,
+    const features *ft, const diag_options *o, cand *cs, int max,
+    char skip[EXT_COUNT][128])
+{
+	static const double seg_f[] = { 5.0, 7.0, 9.5, 12.5, 16.0 };
+	static const double sens_f[] = { 6.0, 9.0, 12.0, 15.0, 19.0, 30.0 };
+	static const double cush_f[] = { 4.0, 6.0, 8.0, 11.0, 15.0, 30.0 };
+	static const double mass_f[] = { 0.6, 0.7, 0.8, 0.9, 1.1, 1.2, 1.3,
+		1.4, 1.5, 1.65, 1.8 };
+	int n = 0, att, ch, i, j, apms = 0;
+
+	for (ch = CH_APMS_X; ch < CH_COUNT; ch++)
+		apms |= rep->ch[ch].have;
+#define NEW(kd) (memset(&cs[n], 0, sizeof cs[n]), cs[n].kind = (kd), \
+	cs[n].attach = cs[n].channel = cs[n].conn = -1, cs[n].base = base, \
+	cs[n].ga_starts = 1, &cs[n])
+	if (o->kinds & KIND_BIT(EXT_MISSING_SEGMENT))
+		for (att = -1; att < base->nseg && n < max; att++) {
+			cand *c = NEW(EXT_MISSING_SEGMENT);
+
+			c->attach = att < 0 ? MODEL_SEAT : att;
+			for (ch = 0; ch < CH_COUNT; ch++)
+				for (i = 0; i < ft->n[ch]; i++)
+					c->ngrid = add_freq(c->grid, c->ngrid,
+					    ft->f[ch][i], t);
+			for (i = 0; i < 5; i++)
+				c->ngrid = add_freq(c->grid, c->ngrid, seg_f[i],
+				    t);
+			n++;
+		}
+	if ((o->kinds & KIND_BIT(EXT_MASS_MISMATCH)) && n < max) {
+		if (masses_free(base))
+			snprintf(skip[EXT_MASS_MISMATCH], 128, "the base fits "
+			    "its masses already");
+		else if (!apms)
+			/* STHT does not change when M, K and C scale
+			 * together, so without APMS a mass scale only
+			 * stands in for unconverged stiffnesses. */
+			snprintf(skip[EXT_MASS_MISMATCH], 128, "STHT alone "
+			    "cannot see a total-mass scale (no APMS data)");
+		else {
+			cand *c = NEW(EXT_MASS_MISMATCH);
+
+			for (i = 0; i < 11; i++)
+				c->grid[c->ngrid++] = mass_f[i];
+			n++;
+		}
+	}
+	if (o->kinds & KIND_BIT(EXT_SENSOR_RESONANCE))
+		for (ch = 0; ch < CH_COUNT && n < max; ch++) {
+			cand *c;
+
+			if (!rep->ch[ch].have || base->sensor[ch].f >= 0)
+				continue;
+			c = NEW(EXT_SENSOR_RESONANCE);
+			c->channel = ch;
+			for (i = 0; i < ft->n[ch]; i++)
+				c->ngrid = add_freq(c->grid, c->ngrid,
+				    fmax(ft->f[ch][i], EXTEND_SENSOR_F_LO), t);
+			for (i = 0; i < 6; i++)
+				c->ngrid = add_freq(c->grid, c->ngrid, sens_f[i],
+				    t);
+			n++;
+		}
+	if ((o->kinds & KIND_BIT(EXT_HYSTERETIC_DAMPING)) && n < max) {
+		cand *c = NEW(EXT_HYSTERETIC_DAMPING);
+
+		c->grid[0] = 0.1;
+		c->grid[1] = 0.25;
+		c->grid[2] = 0.5;
+		c->ngrid = 3;
+		n++;
+	}
+	if ((o->kinds & KIND_BIT(EXT_SEAT_CUSHION)) && n < max) {
+		cand *c = NEW(EXT_SEAT_CUSHION);
+
+		for (i = 0; i < 6; i++)
+			c->grid[c->ngrid++] = cush_f[i];
+		n++;
+	}
+	if (o->kinds & KIND_BIT(EXT_AXIS_COUPLING)) {
+		if (!is_diagonal(base))
+			snprintf(skip[EXT_AXIS_COUPLING], 128, "the base has "
+			    "off-diagonal entries already");
+		else
+			for (j = 0; j < base->nconn && n < max; j++) {
+				cand *c = NEW(EXT_AXIS_COUPLING);
+
+				/* 12 more entries on the full engine: the two
+				 * signs, refined, and no GA */
+				c->conn = j;
+				c->grid[0] = 1.0;
+				c->grid[1] = -1.0;
+				c->ngrid = 2;
+				c->ga_starts = 0;
+				n++;
+			}
+	}
+#undef NEW
 	return n;
 }
 
-/* Runs one start's refit: the new parameters alone, or for a mass scale
- * (no new parameter) the base's own free parameters at that scale. */
+/* Fills the fit numbers of one model in noise units against wt. */
 static void
-run_start(const model *base, const table *wt, const diag_options *o,
-    start *s, volatile sig_atomic_t *stop)
+score(model *m, const table *wt, int k, diag_fit *df)
 {
-	bd_error err;
-	model *m = malloc(sizeof *m);
+	int ch, j;
 
-	if (m == NULL)
-		return;
-	if (build(base, s, m, &err) != BD_OK) {
-		free(m);
-		return;
-	}
-	if (s->kind == EXT_MASS_MISMATCH) {
-		int *par = malloc(sizeof *par * MODEL_MAX_PARAM);
-		int n = par ? base_free_list(base, par, MODEL_MAX_PARAM) : 0;
-
-		s->chi2 = par ? refit_only(m, wt, o->constraint, par, n,
-		    o->start_iter, stop) : HUGE_VAL;
-		free(par);
-	} else
-		s->chi2 = refit_only(m, wt, o->constraint, s->par, s->npar,
-		    o->start_iter, stop);
-	s->m = m;
+	df->rss = chi2_eval(m, wt, NULL, -1, df->chi2);
+	df->n = 0;
+	for (ch = 0; ch < CH_COUNT; ch++)
+		for (j = 0; wt->val[ch] != NULL && j < wt->n; j++)
+			df->n += !isnan(wt->val[ch][j]) && wt->sd[ch][j] > 0.0;
+	df->k = k;
+	df->aicc = residual_aicc(df->rss, df->n, df->k);
+	df->bic = residual_bic(df->rss, df->n, df->k);
+	df->ok = isfinite(df->rss);
 }
 
-/* The mass factor at the minimum of a parabola in ln(factor) through the
- * best grid point and its neighbours. */
-static double
-mass_factor(const startlist *l, int best)
-{
-	int i, j = -1, k = -1;
-	double x0, x1, x2, y0, y1, y2, d;
-
-	for (i = 0; i < l->n; i++) {
-		if (l->s[i].kind != EXT_MASS_MISMATCH)
-			continue;
-		if (&l->s[i] == &l->s[best] || l->s[i].given != l->s[best].given)
-			continue;
-		if (l->s[i].x < l->s[best].x &&
-		    (j < 0 || l->s[i].x > l->s[j].x))
-			j = i;
-		if (l->s[i].x > l->s[best].x &&
-		    (k < 0 || l->s[i].x < l->s[k].x))
-			k = i;
-	}
-	if (j < 0 || k < 0 || !isfinite(l->s[j].chi2) ||
-	    !isfinite(l->s[k].chi2))
-		return l->s[best].x;
-	x0 = log(l->s[j].x), x1 = log(l->s[best].x), x2 = log(l->s[k].x);
-	y0 = l->s[j].chi2, y1 = l->s[best].chi2, y2 = l->s[k].chi2;
-	d = (x1 - x0) * (y1 - y2) - (x1 - x2) * (y1 - y0);
-	if (d == 0.0)
-		return l->s[best].x;
-	x1 = x1 - 0.5 * ((x1 - x0) * (x1 - x0) * (y1 - y2) -
-	    (x1 - x2) * (x1 - x2) * (y1 - y0)) / d;
-	return exp(fmin(fmax(x1, x0), x2));
-}
-
-/* Fills the parameters and findings of c from its fitted model. */
+/* Fills the parameters and findings of dc from its fitted model. */
 static void
-describe(const model *base, const start *s, diag_candidate *c)
+describe(const cand *c, diag_candidate *dc)
 {
-	const model *m = c->m;
+	const model *m = dc->m, *base = c->base;
 	char nm[48];
 	int i;
 
-	c->attach = MODEL_SEAT;
-	c->axis = -1;
-	c->channel = -1;
-	c->freq_hz = c->mass_kg = NAN;
-	for (i = 0; i < s->npar && c->npar < DIAG_MAX_EXTPAR; i++) {
-		snprintf(c->parname[c->npar], sizeof c->parname[0], "%s",
-		    model_param_name(m, s->par[i], nm, sizeof nm));
-		c->parval[c->npar++] = m->par[s->par[i]].value;
+	dc->attach = MODEL_SEAT;
+	dc->axis = -1;
+	dc->channel = -1;
+	dc->freq_hz = dc->mass_kg = NAN;
+	for (i = 0; i < c->npar && dc->npar < DIAG_MAX_EXTPAR; i++) {
+		snprintf(dc->parname[dc->npar], sizeof dc->parname[0], "%s",
+		    model_param_name(m, c->par[i], nm, sizeof nm));
+		dc->parval[dc->npar++] = m->par[c->par[i]].value;
 	}
-	switch (s->kind) {
+	switch (c->kind) {
 	case EXT_MISSING_SEGMENT: {
 		const model_conn *cn = &m->conn[m->nconn - 1];
 		double mass = m->par[m->seg[m->nseg - 1].mass].value;
 		double best = HUGE_VAL;
 		int a, ch;
 
-		c->attach = s->attach;
-		c->mass_kg = mass;
+		dc->attach = c->attach;
+		dc->mass_kg = mass;
 		for (a = 0; a < AX_COUNT; a++) {
 			double g = 0.0;
 
 			for (ch = a; ch < CH_COUNT; ch += 3)
-				g += c->dchi2[ch];
+				g += dc->dchi2[ch];
 			if (g < best) {
 				best = g;
-				c->axis = a;
+				dc->axis = a;
 			}
 		}
-		c->freq_hz = extend_segment_hz(m->par[cn->k + 4 * c->axis].value,
-		    mass);
-		snprintf(c->label, sizeof c->label, "missing-segment@%s",
-		    model_node_name(base, s->attach));
+		dc->freq_hz = extend_segment_hz(m->par[cn->k + 4 *
+		    dc->axis].value, mass);
+		snprintf(dc->label, sizeof dc->label, "missing-segment@%s",
+		    model_node_name(base, c->attach));
 		break;
 	}
 	case EXT_MASS_MISMATCH:
-		c->mass_kg = model_total_mass(m, NULL);
-		snprintf(c->label, sizeof c->label, "mass-mismatch");
-		snprintf(c->parname[0], sizeof c->parname[0], "mass_factor");
-		c->parval[0] = c->mass_kg / model_total_mass(base, NULL);
-		c->npar = 1;
+		dc->mass_kg = model_total_mass(m, NULL);
+		snprintf(dc->label, sizeof dc->label, "mass-mismatch");
+		snprintf(dc->parname[0], sizeof dc->parname[0], "mass_factor");
+		dc->parval[0] = dc->mass_kg / model_total_mass(base, NULL);
+		dc->npar = 1;
 		break;
 	case EXT_SENSOR_RESONANCE:
-		c->channel = s->channel;
-		c->freq_hz = m->par[m->sensor[s->channel].f].value;
-		snprintf(c->label, sizeof c->label, "sensor-resonance@%s",
-		    channel_name(s->channel));
+		dc->channel = c->channel;
+		dc->freq_hz = m->par[m->sensor[c->channel].f].value;
+		snprintf(dc->label, sizeof dc->label, "sensor-resonance@%s",
+		    channel_name(c->channel));
 		break;
 	case EXT_AXIS_COUPLING:
-		snprintf(c->label, sizeof c->label, "axis-coupling@%d",
-		    s->conn + 1);
+		snprintf(dc->label, sizeof dc->label, "axis-coupling@%d",
+		    c->conn + 1);
 		break;
 	default:
-		snprintf(c->label, sizeof c->label, "%s",
-		    extend_kind_name(s->kind));
+		snprintf(dc->label, sizeof dc->label, "%s",
+		    extend_kind_name(c->kind));
 		break;
 	}
 }
@@ -799,6 +836,46 @@ report_progress(diag_progress_fn cb, void *ctx, const char *stage, int done,
 	return cb != NULL && cb(stage, done, total, ctx);
 }
 
+/* Fit options of every refit here: noise units, one thread a start. */
+static fit_options
+diag_fit_options(const diag_options *o, int max_iter)
+{
+	fit_options fo = fit_default_options();
+
+	fo.objective = FIT_OBJ_WEIGHTED;
+	fo.constraint = o->constraint;
+	fo.screen_iter = o->start_iter;
+	fo.refine.max_iter = max_iter;
+	fo.refine.threads = 1;
+	fo.ga.seed = o->seed;
+	return fo;
+}
+
+static search_options
+diag_search_options(int nt, int final_iter)
+{
+	search_options so = search_default_options();
+
+	so.starts = SEARCH_MAX_STARTS;
+	so.threads = nt;
+	so.final_iter = final_iter;
+	return so;
+}
+
+/* Copies into base the values that the fitted candidate m found for the
+ * base's own free parameters (the extension switched off, the masses as
+ * in base), so that whatever a candidate's search found for the base's
+ * part serves the base too. */
+static void
+base_part(const model *m, model *base)
+{
+	int i;
+
+	for (i = 0; i < base->np; i++)
+		if (!base->par[i].frozen && base->par[i].kind != PAR_MASS)
+			base->par[i].value = m->par[i].value;
+}
+
 int
 diag_run(const model *m, const table *t, const diag_options *opt,
     diag_progress_fn cb, void *ctx, volatile sig_atomic_t *stop,
@@ -806,44 +883,66 @@ diag_run(const model *m, const table *t, const diag_options *opt,
 {
 	diag_options o = opt ? *opt : diag_default_options();
 	char skip[EXT_COUNT][128];
-	startlist l = { 0, 0, NULL };
+	cand *cs = NULL;
 	features ft;
 	table *wt = NULL;
-	int *block_of = NULL, kind, i, rc, nt, ncv, nt0;
-	double t0 = util_now(), *cv = NULL;
+	double *sigma = NULL, *cv = NULL, t0 = util_now();
+	int *block_of = NULL, i, ch, rc, nt, ncv, nc = 0, round, kind;
 	int interrupted = 0;
+	fit_options fo;
+	search_options so;
+	search_result br;
+	model *trial = NULL;
 
 	memset(rep, 0, sizeof *rep);
 	memset(skip, 0, sizeof skip);
+	memset(&br, 0, sizeof br);
 	if (t == NULL || t->n < 2 * o.nblocks)
 		return bd_fail(err, BD_ERR_NODATA, "diagnose: need data with "
 		    "at least %d frequencies", 2 * o.nblocks);
-	rc = analyse(m, t, &o, rep, err);
+	sigma = malloc(sizeof *sigma * CH_COUNT * (size_t)t->n);
+	if (sigma == NULL)
+		return bd_fail(err, BD_ERR_NOMEM, "out of memory");
+	noise_sigma(t, sigma, rep->noise_c);
+	rc = analyse(m, t, &o, sigma, rep, err);
 	if (rc != BD_OK)
 		goto fail;
-	wt = noise_table(t, rep);
+	wt = noise_table(t, rep, sigma);
 	block_of = malloc(sizeof *block_of * (size_t)t->n);
 	rep->base_model = malloc(sizeof *rep->base_model);
-	if (wt == NULL || block_of == NULL || rep->base_model == NULL) {
+	cs = calloc(DIAG_MAX_CAND, sizeof *cs);
+	trial = malloc(sizeof *trial);
+	if (wt == NULL || block_of == NULL || rep->base_model == NULL ||
+	    cs == NULL || trial == NULL) {
 		rc = bd_fail(err, BD_ERR_NOMEM, "out of memory");
 		goto fail;
 	}
-	residual_cv_blocks(t->n, o.nblocks, block_of);
+	residual_cv_interleaved(t->n, o.nblocks, block_of);
 #ifdef _OPENMP
 	nt = o.threads > 0 ? o.threads : omp_get_max_threads();
 #else
 	nt = 1;
 #endif
-	(void)nt;
 
-	/* The base, refitted in noise units like every candidate. */
-	report_progress(cb, ctx, "base", 0, 1);
+	/* 1. The base: its own multi-start search in noise units, from the
+	 * model as given and from GA starts. */
+	report_progress(cb, ctx, "base", 0, o.base_starts);
 	memcpy(rep->base_model, m, sizeof *m);
-	/* Every candidate starts from this point and gets start_iter +
-	 * max_iter more iterations; so that it cannot win by convergence
-	 * alone, the base gets several times that. */
-	refit(rep->base_model, wt, o.constraint, 4 * (o.max_iter +
-	    o.start_iter), stop, &rep->base);
+	fo = diag_fit_options(&o, o.max_iter);
+	so = diag_search_options(nt, o.max_iter);
+	so.starts = o.base_starts;
+	rc = search_run(rep->base_model, wt, NULL, &fo, &so, base_start, NULL,
+	    NULL, NULL, stop, &br, err);
+	if (rc != BD_OK && rc != BD_ERR_INTERRUPTED) {
+		rc = bd_fail(err, rc, "diagnose: the base model could not be "
+		    "refitted: %s", err->msg);
+		goto fail;
+	}
+	interrupted |= rc == BD_ERR_INTERRUPTED;
+	rep->base_starts = br.nstarts;
+	rep->base_near = br.near;
+	score(rep->base_model, wt, count_free(rep->base_model) + 1,
+	    &rep->base);
 	rep->nres = rep->base.n;
 	if (!rep->base.ok) {
 		rc = bd_fail(err, BD_ERR_SOLVER, "diagnose: the base model "
@@ -851,103 +950,150 @@ diag_run(const model *m, const table *t, const diag_options *opt,
 		goto fail;
 	}
 
-	/* Every start, refitting its new parameters alone. */
+	/* 2. The candidates, each with its own search from the base
+	 * optimum: the extension switched off, its grid, then GA starts in
+	 * rounds while the budget lasts. */
 	memset(&ft, 0, sizeof ft);
-	for (i = 0; i < CH_COUNT; i++)
-		if (rep->ch[i].have)
-			add_features(&ft, i, &rep->ch[i].rep);
+	for (ch = 0; ch < CH_COUNT; ch++)
+		if (rep->ch[ch].have)
+			add_features(&ft, ch, &rep->ch[ch].rep);
 	refit_features(rep->base_model, wt, &ft);
-	rc = make_starts(rep->base_model, t, rep, &ft, &o, &l, skip);
-	for (i = 0, nt0 = l.n; i < nt0 && rc == BD_OK; i++) {
-		start s = l.s[i];
-
-		s.given = 1;
-		rc = push(&l, s);
+	nc = make_cands(rep->base_model, t, rep, &ft, &o, cs, DIAG_MAX_CAND,
+	    skip);
+	fo = diag_fit_options(&o, o.max_iter);
+	for (i = 0; i < nc; i++) {
+		so = diag_search_options(nt, o.max_iter);
+		so.starts = cs[i].ngrid + 1;	/* the fixed starts first */
+		if (search_init(&cs[i].s, rep->base_model, wt, NULL, &fo, &so,
+		    cand_start, &cs[i], NULL, NULL, stop) != BD_OK) {
+			rc = bd_fail(err, BD_ERR_NOMEM, "out of memory");
+			goto fail;
+		}
+		cs[i].live = 1;
 	}
-	if (rc != BD_OK) {
-		rc = bd_fail(err, rc, "out of memory");
-		goto fail;
-	}
-	if (report_progress(cb, ctx, "starts", 0, l.n))
+	if (report_progress(cb, ctx, "candidates", 0, nc))
 		interrupted = 1;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
-	for (i = 0; i < l.n; i++)
-		if (!(stop && *stop))
-			run_start(l.s[i].given ? m : rep->base_model, wt, &o,
-			    &l.s[i], stop);
+	/* the fixed starts of every candidate */
+	for (i = 0; i < nc && !interrupted; i++) {
+		while ((rc = search_iterate(&cs[i].s)) == BD_OK)
+			;
+		if (rc == BD_ERR_INTERRUPTED)
+			interrupted = 1;
+		else if (rc < 0) {
+			*err = cs[i].s.err;
+			goto fail;
+		}
+		cs[i].fixed_done = 1;
+		rank_grid(&cs[i]);
+		if (cs[i].ga_starts)
+			cs[i].s.so.starts = SEARCH_MAX_STARTS;
+		if (cs[i].s.res.best >= 0) {
+			cs[i].seed = malloc(sizeof *cs[i].seed);
+			if (cs[i].seed != NULL)
+				memcpy(cs[i].seed, cs[i].s.best_model,
+				    sizeof *cs[i].seed);
+		}
+	}
+	/* GA rounds: one batch of GA starts for each candidate a round,
+	 * at least o.min_rounds, then while the search share of the
+	 * budget lasts (o.rounds > 0: exactly that many). */
+	for (round = 0; !interrupted; round++) {
+		double el = util_now() - t0;
+		int any = 0;
 
-	/* The best start of each kind becomes its candidate; a missing
-	 * segment gets one candidate per attachment point, so that its
-	 * location is decided by full refits too. */
-	for (kind = 0; kind < EXT_COUNT; kind++) {
-		int att, natt = kind == EXT_MISSING_SEGMENT ?
-		    rep->base_model->nseg + 1 : 1;
-
-		if (!(o.kinds & KIND_BIT(kind)))
-			continue;
-		for (att = 0; att < natt && rep->ncand < DIAG_MAX_CAND; att++) {
-			diag_candidate *c = &rep->cand[rep->ncand];
-			int b = -1, want = att == 0 ? MODEL_SEAT : att - 1;
-
-			for (i = 0; i < l.n; i++)
-				if (l.s[i].kind == kind && l.s[i].m != NULL &&
-				    (natt == 1 || l.s[i].attach == want) &&
-				    (b < 0 || l.s[i].chi2 < l.s[b].chi2))
-					b = i;
-			if (natt > 1 && b < 0)
+		if (o.rounds > 0 ? round >= o.rounds : round >= o.min_rounds &&
+		    el > o.search_share * o.budget_s)
+			break;
+		if (round >= 1000)
+			break;
+		if (report_progress(cb, ctx, "round", round + 1, nc))
+			interrupted = 1;
+		for (i = 0; i < nc && !interrupted; i++) {
+			if (cs[i].ga_starts == 0 || cs[i].seed == NULL)
 				continue;
-			rep->ncand++;
-			c->kind = kind;
-			c->start = b;
-			snprintf(c->label, sizeof c->label, "%s",
-			    extend_kind_name(kind));
-			memcpy(c->skip, skip[kind], sizeof c->skip);
-			if (b < 0) {
-				if (c->skip[0] == '\0')
-					snprintf(c->skip, sizeof c->skip,
-					    "no start could be fitted");
-				continue;
-			}
-			for (i = 0; i < l.n; i++)
-				c->starts += l.s[i].kind == kind &&
-				    (natt == 1 || l.s[i].attach == want);
-			c->m = malloc(sizeof *c->m);
-			if (c->m == NULL) {
-				rc = bd_fail(err, BD_ERR_NOMEM, "out of memory");
+			rc = search_iterate(&cs[i].s);
+			if (rc == BD_ERR_INTERRUPTED)
+				interrupted = 1;
+			else if (rc < 0) {
+				*err = cs[i].s.err;
 				goto fail;
 			}
-			if (kind == EXT_MASS_MISMATCH) {
-				start s = l.s[b];
-
-				s.x = mass_factor(&l, b);
-				build(s.given ? m : rep->base_model, &s, c->m,
-				    err);
-			} else
-				memcpy(c->m, l.s[b].m, sizeof *c->m);
+			any |= rc == BD_OK;
 		}
+		rep->rounds = round + 1;
+		if (!any)
+			break;
 	}
+	rep->budget_hit = o.rounds == 0 && util_now() - t0 > o.budget_s;
 
-	/* Full refits of the candidates. */
-	if (report_progress(cb, ctx, "refits", 0, rep->ncand))
+	/* 3. The full refit of each candidate's best start. */
+	if (report_progress(cb, ctx, "refits", 0, nc))
 		interrupted = 1;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
-	for (i = 0; i < rep->ncand; i++) {
-		diag_candidate *c = &rep->cand[i];
-
-		if (c->m == NULL || (stop && *stop))
+	for (i = 0; i < nc; i++) {
+		cs[i].m = malloc(sizeof *cs[i].m);
+		if (cs[i].m == NULL)
 			continue;
-		refit(c->m, wt, o.constraint, o.max_iter, stop, &c->fit);
-		if (c->kind == EXT_MASS_MISMATCH) {
-			/* The scale is one fitted number. */
-			c->fit.k += 1;
-			c->fit.aicc = residual_aicc(c->fit.rss, c->fit.n,
-			    c->fit.k);
-			c->fit.bic = residual_bic(c->fit.rss, c->fit.n,
-			    c->fit.k);
+		if (search_finish(&cs[i].s, cs[i].m, &cs[i].res, NULL) !=
+		    BD_OK && cs[i].res.best < 0) {
+			free(cs[i].m);
+			cs[i].m = NULL;
+		} else if (cs[i].kind == EXT_MASS_MISMATCH && !(stop && *stop))
+			mass_line_search(cs[i].m, wt, &o, stop);
+	}
+
+	/* 4. The base takes whatever a candidate's search found for the
+	 * base's own part: switched off and refined, a candidate that only
+	 * found a better base is no longer better than the base. */
+	for (i = 0; i < nc && !interrupted; i++) {
+		diag_fit df;
+
+		if (cs[i].m == NULL)
+			continue;
+		memcpy(trial, rep->base_model, sizeof *trial);
+		base_part(cs[i].m, trial);
+		refit(trial, wt, o.constraint, o.max_iter, stop, &df);
+		if (df.ok && df.rss < rep->base.rss * (1.0 - 1e-9)) {
+			memcpy(rep->base_model, trial, sizeof *trial);
+			score(rep->base_model, wt, rep->base.k, &rep->base);
+			rep->base_improved++;
 		}
 	}
 
-	/* Cross-validation of the base and every candidate, block by block. */
+	/* The report's candidates: cand i is cs[i]; the kinds skipped
+	 * follow. */
+	for (i = 0; i < nc; i++) {
+		diag_candidate *dc = &rep->cand[rep->ncand++];
+
+		dc->kind = cs[i].kind;
+		dc->starts = cs[i].res.nstarts;
+		dc->near = cs[i].res.near;
+		snprintf(dc->label, sizeof dc->label, "%s",
+		    extend_kind_name(cs[i].kind));
+		if (cs[i].m == NULL) {
+			snprintf(dc->skip, sizeof dc->skip,
+			    "no start could be fitted");
+			continue;
+		}
+		dc->m = cs[i].m;
+		cs[i].m = NULL;
+		/* the scale is one fitted number, not a parameter */
+		score(dc->m, wt, count_free(dc->m) + 1 +
+		    (dc->kind == EXT_MASS_MISMATCH), &dc->fit);
+	}
+	for (kind = 0; kind < EXT_COUNT; kind++)
+		if ((o.kinds & KIND_BIT(kind)) && skip[kind][0] != '\0' &&
+		    rep->ncand < DIAG_MAX_CAND) {
+			diag_candidate *dc = &rep->cand[rep->ncand++];
+
+			dc->kind = kind;
+			snprintf(dc->label, sizeof dc->label, "%s",
+			    extend_kind_name(kind));
+			memcpy(dc->skip, skip[kind], sizeof dc->skip);
+		}
+
+	/* 5. Cross-validation of the base and every candidate, block by
+	 * block. */
 	ncv = (rep->ncand + 1) * o.nblocks;
 	cv = malloc(sizeof *cv * (size_t)ncv);
 	if (cv == NULL) {
@@ -976,18 +1122,17 @@ diag_run(const model *m, const table *t, const diag_options *opt,
 			f->cv_err += cv[i * o.nblocks + b];
 	}
 	for (i = 0; i < rep->ncand; i++) {
-		diag_candidate *c = &rep->cand[i];
-		int ch;
+		diag_candidate *dc = &rep->cand[i];
 
-		if (!c->fit.ok)
+		if (i >= nc || dc->m == NULL || !dc->fit.ok)
 			continue;
-		c->daicc = c->fit.aicc - rep->base.aicc;
-		c->dbic = c->fit.bic - rep->base.bic;
-		c->cv_gain = isfinite(c->fit.cv_err) ? 1.0 - c->fit.cv_err /
+		dc->daicc = dc->fit.aicc - rep->base.aicc;
+		dc->dbic = dc->fit.bic - rep->base.bic;
+		dc->cv_gain = isfinite(dc->fit.cv_err) ? 1.0 - dc->fit.cv_err /
 		    rep->base.cv_err : -HUGE_VAL;
 		for (ch = 0; ch < CH_COUNT; ch++)
-			c->dchi2[ch] = c->fit.chi2[ch] - rep->base.chi2[ch];
-		describe(rep->base_model, &l.s[c->start], c);
+			dc->dchi2[ch] = dc->fit.chi2[ch] - rep->base.chi2[ch];
+		describe(&cs[i], dc);
 	}
 	decide(rep, &o);
 	rc = stop && *stop ? BD_ERR_INTERRUPTED : BD_OK;
@@ -1000,10 +1145,18 @@ diag_run(const model *m, const table *t, const diag_options *opt,
 fail:
 	diag_report_free(rep);
 done:
-	for (i = 0; i < l.n; i++)
-		free(l.s[i].m);
-	free(l.s);
+	for (i = 0; i < nc; i++) {
+		if (cs[i].live)
+			search_free(&cs[i].s);
+		search_result_free(&cs[i].res);
+		free(cs[i].seed);
+		free(cs[i].m);
+	}
+	search_result_free(&br);
+	free(cs);
+	free(trial);
 	free(cv);
+	free(sigma);
 	free(block_of);
 	table_free(wt);
 	return rc;

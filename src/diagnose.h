@@ -2,23 +2,30 @@
  *
  * diagnose_run takes a model fitted to a table and does three things:
  *
- * 1. Residual analysis per channel (residual.h): noise level, randomness,
- *    peaks and dips, trends, low-frequency asymptotes; and physical checks
- *    of the model (poles, passivity, parameters at bounds, unidentifiable
+ * 1. Residual analysis per channel (residual.h): randomness, peaks and
+ *    dips, trends, low-frequency asymptotes; and physical checks of the
+ *    model (poles, passivity, parameters at bounds, unidentifiable
  *    directions).
- * 2. For each candidate cause (extend.h) it builds the extended model and
- *    refits it, warm-started from the base, from several starts for the new
- *    parameters (a grid guided by the residual features).  The base is
- *    refitted the same way, so that both are compared on equal terms.
+ * 2. A global search of the base and of every candidate cause
+ *    (extend.h), each with the search of search.h: the base from the
+ *    model as given and from GA starts; each candidate from the base
+ *    optimum with its extension switched off (so that a nested candidate
+ *    cannot end worse than the base), from a grid over the extension's
+ *    own parameters (attachment, frequency, mass factor, loss factor),
+ *    and from GA starts over the whole extended model, in rounds while
+ *    the time budget lasts.  Whatever a candidate's search finds for the
+ *    base's own parameters is given back to the base.
  * 3. It compares each candidate with the base by delta AICc and delta BIC
  *    (k = free variables + 1, n = measured values, residuals in noise
- *    units) and by cross-validation on held-out frequency blocks, and
+ *    units) and by cross-validation on held-out frequencies (every fifth,
+ *    interleaved), and
  *    names a cause only when all three agree clearly.
  *
  * All fits minimise the squared residuals in noise units: the measured sd
- * where the table has it, else the noise residual_analyse estimates from
- * the starting residuals.  The numerical core never prints; the report is
- * a struct and progress goes through a callback. */
+ * where the table has it, else the noise estimated from the measured
+ * values alone (noise.h), which no poor fit can inflate.  The numerical
+ * core never prints; the report is a struct and progress goes through a
+ * callback. */
 #ifndef BIODYN_DIAGNOSE_H
 #define BIODYN_DIAGNOSE_H
 
@@ -30,15 +37,21 @@
 #include "residual.h"
 #include "table.h"
 
-#define DIAG_MAX_CAND 16	/* candidates kept in a report */
+#define DIAG_MAX_CAND 32	/* candidates kept in a report */
 #define DIAG_MAX_EXTPAR 24	/* extension parameters listed per candidate */
 #define DIAG_MAX_BOUND 16	/* parameters at bounds listed */
 
 typedef struct diag_options {
 	unsigned kinds;		/* bit (1u << kind) for each cause tried */
 	int constraint;		/* enum fit_constraint of the refits */
-	int max_iter;		/* Ceres iterations of a full refit: 300 */
-	int start_iter;		/* iterations of a start's refit: 60 */
+	int max_iter;		/* Ceres iterations of a full refit: 2000 */
+	int start_iter;		/* iterations of a start's refit: 200 */
+	int base_starts;	/* starts of the base's search: 8 */
+	double budget_s;	/* wall seconds for the whole diagnosis: 90 */
+	double search_share;	/* of it for the candidates' GA rounds: 0.6 */
+	int min_rounds;		/* GA rounds run whatever the budget: 1 */
+	int rounds;		/* exactly this many rounds; 0 = budget */
+	unsigned long seed;	/* of the GA starts: 1 */
 	int nblocks;		/* cross-validation blocks: 5 */
 	double aicc_max;	/* significant: delta AICc below this: -10 */
 	double bic_max;		/* ... and delta BIC below this: -10 */
@@ -55,6 +68,8 @@ typedef int (*diag_progress_fn)(const char *stage, int done, int total,
 
 typedef struct diag_channel {
 	int have;
+	double noise_c;		/* relative noise estimated from the data,
+				 * NAN where the table has sd */
 	residual_report rep;	/* of the model as given */
 	int have_lowfreq;
 	residual_lowfreq lf;
@@ -81,7 +96,7 @@ typedef struct diag_candidate {
 	double cv_gain;		/* 1 - cv_err / base cv_err; > 0 is better */
 	int significant;
 	int starts;		/* starts tried */
-	int start;		/* internal: the start it grew from */
+	int near;		/* of them, within 1 % of the best */
 	/* what the extension found */
 	int attach;		/* missing-segment: segment index or base node */
 	int axis;		/* its main axis (AX_*), -1 if none */
@@ -109,6 +124,12 @@ typedef struct diag_report {
 	/* the comparison */
 	diag_fit base;
 	model *base_model;	/* the base refitted (owned) */
+	double noise_c[CH_COUNT];	/* relative noise from the data */
+	int base_starts;	/* starts of the base's search */
+	int base_near;		/* of them, within 1 % of the best */
+	int base_improved;	/* times a candidate's search bettered it */
+	int rounds;		/* GA rounds the candidates got */
+	int budget_hit;		/* the time budget was spent */
 	int ncand;
 	diag_candidate cand[DIAG_MAX_CAND];
 	int verdict;		/* index into cand, or -1 for none */

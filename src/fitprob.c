@@ -501,6 +501,8 @@ fitprob_value(fitprob *fp, const double *x, int thread,
 		for (ch = 0; ch < CH_COUNT; ch++) {
 			r->have[ch] = fp->have[ch];
 			r->J[ch] = J[ch];
+			r->Jw[ch] = fp->objective == FIT_OBJ_GLOBAL ? J[ch] :
+			    Jw[ch];
 			r->total += J[ch];
 		}
 		r->global = objective_global(fp->have, J, fp->jstar);

@@ -43,7 +43,7 @@ sum_errors(const table *t, const double *out, objective_result *r)
 				d = v[k] - out[ch * t->n + k];
 				sum += d * d;
 			}
-		r->J[ch] = sum;
+		r->J[ch] = r->Jw[ch] = sum;
 		r->total += sum;
 	}
 }
@@ -60,7 +60,7 @@ objective_eval(const model *m, const double *p, const table *t,
 
 	for (ch = 0; ch < CH_COUNT; ch++) {
 		r->have[ch] = table_count(t, ch) > 0;
-		r->J[ch] = 0.0;
+		r->J[ch] = r->Jw[ch] = 0.0;
 		any |= r->have[ch];
 	}
 	r->total = 0.0;
@@ -79,7 +79,7 @@ objective_eval(const model *m, const double *p, const table *t,
 
 		for (ch = 0; ch < CH_COUNT; ch++)
 			if (r->have[ch])
-				r->J[ch] = bad;
+				r->J[ch] = r->Jw[ch] = bad;
 		r->total = bad;
 	}
 	free(out);

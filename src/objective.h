@@ -15,6 +15,9 @@
 typedef struct objective_result {
 	int have[CH_COUNT];	/* channel has data */
 	double J[CH_COUNT];	/* eqs. 16-21; 0 where !have */
+	double Jw[CH_COUNT];	/* each channel's share of the objective
+				 * minimised (weighted as it weighs); the
+				 * same as J for the plain sum */
 	double total;		/* plain sum of the J_i present */
 	double global;		/* eq. 22, NAN when the J_i* are unknown */
 } objective_result;

@@ -534,3 +534,15 @@ residual_cv_blocks(int n, int nblocks, int *block_of)
 		block_of[i] = (int)((long long)i * nblocks / n);
 	return BD_OK;
 }
+
+int
+residual_cv_interleaved(int n, int nfolds, int *fold_of)
+{
+	int i;
+
+	if (nfolds < 1 || nfolds > n || !fold_of)
+		return BD_ERR_INVAL;
+	for (i = 0; i < n; i++)
+		fold_of[i] = i % nfolds;
+	return BD_OK;
+}

@@ -160,6 +160,14 @@ double residual_bic(double rss, int n, int k);
  * Returns BD_OK, or BD_ERR_INVAL unless 1 <= nblocks <= n. */
 int residual_cv_blocks(int n, int nblocks, int *block_of);
 
+/* Splits indices 0..n-1 into nfolds interleaved folds: fold_of[i] =
+ * i mod nfolds, so that every fold spans the whole frequency range and a
+ * held-out point always has measured neighbours.  Contiguous blocks make
+ * cross-validation an extrapolation test, which a resonance near the end
+ * of a block fails whatever the model.  Returns BD_OK, or BD_ERR_INVAL
+ * unless 1 <= nfolds <= n. */
+int residual_cv_interleaved(int n, int nfolds, int *fold_of);
+
 /* Short name of a noise model: "sd", "relative", "constant". */
 const char *residual_noise_name(int noise);
 

@@ -41,12 +41,16 @@ search_ga_starts(int k, model *m, int *ga, void *ctx)
 	return 0;
 }
 
+static int decoupled(const model *m);
+
 int
 search_init(search *s, const model *base, const table *t,
     const double *jstar, const fit_options *fo, const search_options *so,
     search_start_fn fn, void *ctx, fit_progress_fn cb, void *cbctx,
     volatile sig_atomic_t *stop)
 {
+	int k;
+
 	memset(s, 0, sizeof *s);
 	s->base = base;
 	s->t = t;
@@ -78,7 +82,15 @@ search_init(search *s, const model *base, const table *t,
 	s->res.best = -1;
 	s->res.best_value = HUGE_VAL;
 	s->t0 = util_now();
-	if (s->res.value == NULL || s->best_model == NULL) {
+	s->decoupled = decoupled(base);
+	for (k = 0; k < AX_COUNT; k++) {
+		s->axis_best[k] = HUGE_VAL;
+		s->axis_from[k] = -1;
+	}
+	if (s->decoupled)
+		s->axis_model = malloc(sizeof *s->axis_model * AX_COUNT);
+	if (s->res.value == NULL || s->best_model == NULL ||
+	    (s->decoupled && s->axis_model == NULL)) {
 		search_free(s);
 		return BD_ERR_NOMEM;
 	}
@@ -90,8 +102,41 @@ search_free(search *s)
 {
 	free(s->res.value);
 	free(s->best_model);
+	free(s->axis_model);
 	s->res.value = NULL;
 	s->best_model = NULL;
+	s->axis_model = NULL;
+}
+
+/* 1 when every off-diagonal K and C entry of m is zero and frozen, so
+ * that x, y and z never couple. */
+static int
+decoupled(const model *m)
+{
+	int i;
+
+	for (i = 0; i < m->np; i++) {
+		const model_param *p = &m->par[i];
+
+		if ((p->kind == PAR_K || p->kind == PAR_C) && p->row != p->col &&
+		    (!p->frozen || p->value != 0.0))
+			return 0;
+	}
+	return 1;
+}
+
+/* Whether parameter i of m belongs to axis a alone: a diagonal K or C
+ * entry of that axis, or a sensor on one of that axis's channels. */
+static int
+axis_param(const model *m, int i, int a)
+{
+	const model_param *p = &m->par[i];
+
+	if (p->kind == PAR_K || p->kind == PAR_C)
+		return p->row == a && p->col == a;
+	if (p->kind == PAR_SENSOR_F || p->kind == PAR_SENSOR_ZETA)
+		return p->owner % AX_COUNT == a;
+	return 0;
 }
 
 void
@@ -148,7 +193,8 @@ relay_progress(const fit_progress *p, void *ctx)
  * with the objective reached and m with the model; returns 1 when the
  * start function has no start k, else the status. */
 static int
-run_one(search *s, int k, int speaker, model *m, double *v, bd_error *err)
+run_one(search *s, int k, int speaker, model *m, double *v, double *va,
+    bd_error *err)
 {
 	fit_options o = s->fo;
 	fit_result r;
@@ -175,8 +221,13 @@ run_one(search *s, int k, int speaker, model *m, double *v, bd_error *err)
 	 * a failed search. */
 	if (rc == BD_ERR_SINGULAR)
 		return BD_OK;
-	if (rc == BD_OK || rc == BD_ERR_INTERRUPTED)
+	if (rc == BD_OK || rc == BD_ERR_INTERRUPTED) {
+		int a;
+
 		*v = r.final_value;
+		for (a = 0; a < AX_COUNT; a++)
+			va[a] = r.r.Jw[a] + r.r.Jw[a + AX_COUNT];
+	}
 	return rc;
 }
 
@@ -184,8 +235,8 @@ int
 search_iterate(search *s)
 {
 	model *ms;
-	double *vs;
-	int *rcs, n, i, rc = BD_OK;
+	double *vs, *vas;
+	int *rcs, n, i, a, rc = BD_OK;
 
 	if ((s->stop && *s->stop) || s->halt)
 		return BD_ERR_INTERRUPTED;
@@ -207,10 +258,12 @@ search_iterate(search *s)
 	}
 	ms = malloc(sizeof *ms * (size_t)n);
 	vs = malloc(sizeof *vs * (size_t)n);
+	vas = malloc(sizeof *vas * AX_COUNT * (size_t)n);
 	rcs = malloc(sizeof *rcs * (size_t)n);
-	if (ms == NULL || vs == NULL || rcs == NULL) {
+	if (ms == NULL || vs == NULL || vas == NULL || rcs == NULL) {
 		free(ms);
 		free(vs);
+		free(vas);
 		free(rcs);
 		return bd_fail(&s->err, BD_ERR_NOMEM, "out of memory");
 	}
@@ -218,7 +271,8 @@ search_iterate(search *s)
 	for (i = 0; i < n; i++) {
 		bd_error e;
 
-		rcs[i] = run_one(s, s->next + i, i == 0, &ms[i], &vs[i], &e);
+		rcs[i] = run_one(s, s->next + i, i == 0, &ms[i], &vs[i],
+		    vas + AX_COUNT * i, &e);
 		if (rcs[i] < 0 && rcs[i] != BD_ERR_INTERRUPTED)
 #pragma omp critical(search_err)
 			s->err = e;
@@ -240,12 +294,24 @@ search_iterate(search *s)
 			s->res.best = s->next + i;
 			memcpy(s->best_model, &ms[i], sizeof *s->best_model);
 		}
+		/* a start function may couple what the base did not */
+		if (s->decoupled && !decoupled(&ms[i]))
+			s->decoupled = 0;
+		for (a = 0; s->decoupled && isfinite(vs[i]) && a < AX_COUNT;
+		    a++)
+			if (vas[AX_COUNT * i + a] < s->axis_best[a]) {
+				s->axis_best[a] = vas[AX_COUNT * i + a];
+				s->axis_from[a] = s->next + i;
+				memcpy(&s->axis_model[a], &ms[i],
+				    sizeof s->axis_model[a]);
+			}
 		if (rcs[i] == BD_ERR_INTERRUPTED)
 			rc = BD_ERR_INTERRUPTED;
 	}
 	s->next += n;
 	free(ms);
 	free(vs);
+	free(vas);
 	free(rcs);
 	if (rc == BD_OK && s->cb != NULL) {
 		fit_progress p;
@@ -270,10 +336,43 @@ search_iterate(search *s)
 	return rc;
 }
 
+/* The decoupled axes' combination (see search.h): each axis's entries
+ * from the start that fitted it best, refined like a start.  Replaces
+ * the best start when it is better. */
+static void
+recombine(search *s)
+{
+	model *m = malloc(sizeof *m);
+	fit_options o = s->fo;
+	fit_result r;
+	bd_error e;
+	int a, i;
+
+	if (m == NULL)
+		return;
+	memcpy(m, s->best_model, sizeof *m);
+	for (a = 0; a < AX_COUNT; a++)
+		for (i = 0; i < m->np; i++)
+			if (axis_param(m, i, a))
+				m->par[i].value = s->axis_model[a].par[i].value;
+	if (fit_refine(m, s->t, s->jstar, &o, NULL, NULL, s->stop, &r, &e) ==
+	    BD_OK && r.final_value < s->res.best_value) {
+		s->res.best_value = r.final_value;
+		memcpy(s->best_model, m, sizeof *m);
+		s->res.recombined = 1;
+	}
+	free(m);
+}
+
 int
 search_finish(search *s, model *out, search_result *res, bd_error *err)
 {
 	int rc = BD_OK, k;
+
+	if (s->decoupled && s->res.best >= 0 && !(s->stop && *s->stop) &&
+	    (s->axis_from[0] != s->res.best || s->axis_from[1] !=
+	    s->res.best || s->axis_from[2] != s->res.best))
+		recombine(s);
 
 	if (s->res.best < 0) {
 		s->res.status = bd_fail(err, BD_ERR_SOLVER, "no start could be "

@@ -22,7 +22,16 @@
  * launched until the budget is spent: an anytime search, whose result
  * depends on the machine's speed.  Ctrl-C (*stop) ends the running
  * starts at their best point and skips the full refine; the best start
- * so far is kept. */
+ * so far is kept.
+ *
+ * Decoupled axes.  When every off-diagonal K and C entry of the model is
+ * zero, x, y and z are three separate problems: the objective is a sum
+ * of per-axis parts, each depending on its own axis's entries (and on
+ * shared numbers such as masses and loss factors).  The search then
+ * keeps, besides the best start, the best start of each axis, and before
+ * the full refine tries their combination: each axis's entries from the
+ * start that fitted that axis best, the shared numbers from the best
+ * start, refined.  N starts so act like N^3 for the separate parts. */
 #ifndef BIODYN_SEARCH_H
 #define BIODYN_SEARCH_H
 
@@ -59,6 +68,7 @@ typedef struct search_result {
 	int near;		/* starts within near_rel of the final value */
 	int budget_hit;		/* the budget stopped the launching */
 	int cap_hit;		/* the full refine stopped at its cap */
+	int recombined;		/* the axes' combination beat the best */
 	double *value;		/* nstarts objectives (owned; search_free) */
 	fit_result final;	/* of the full refine, or of the best start */
 	double time_s;
@@ -83,6 +93,10 @@ typedef struct search {
 	volatile int halt;	/* the progress callback asked to stop */
 	int cap;		/* room in value[] and in the models */
 	model *best_model;
+	int decoupled;		/* the base's axes are separate problems */
+	double axis_best[AX_COUNT];	/* best per-axis objective ... */
+	int axis_from[AX_COUNT];	/* ... the start it came from ... */
+	model *axis_model;	/* ... and its model (AX_COUNT of them) */
 	double t0;
 	search_result res;
 	bd_error err;

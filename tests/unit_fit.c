@@ -10,6 +10,7 @@
 
 #include "fit.h"
 #include "poles.h"
+#include "search.h"
 #include "tap.h"
 
 #define NF 40
@@ -334,6 +335,111 @@ test_rank(void)
 	table_free(t);
 }
 
+/* fit_run's starts in parallel: the same seed gives the same result, bit
+ * for bit, with one thread and with two; the search counts its starts. */
+static void
+test_parallel_starts(void)
+{
+	static model a, b;
+	fit_options o = fit_default_options();
+	fit_result ra, rb;
+	search_result sa, sb;
+	bd_error err;
+	int i, same = 1;
+
+	model_paper15(&a);
+	for (i = 0; i < a.np; i++)
+		if (a.par[i].kind == PAR_K || a.par[i].kind == PAR_C)
+			a.par[i].frozen = a.par[i].row != a.par[i].col;
+	memcpy(&b, &a, sizeof b);
+	o.starts = 5;
+	o.screen_iter = 40;
+	o.refine.max_iter = 80;
+	o.ga.pop = 20;
+	o.ga.gens = 8;
+	o.threads = 1;
+	fit_run(&a, data, NULL, &o, NULL, NULL, NULL, &ra, &sa, &err);
+	o.threads = 2;
+	fit_run(&b, data, NULL, &o, NULL, NULL, NULL, &rb, &sb, &err);
+	for (i = 0; i < a.np; i++)
+		same &= a.par[i].value == b.par[i].value;
+	tap_ok(same && ra.final_value == rb.final_value, "fit_run: 1 and 2 "
+	    "threads give the same model (%.17g, %.17g)", ra.final_value,
+	    rb.final_value);
+	tap_ok(sa.nstarts == 5 && sb.nstarts == 5 && sa.best == sb.best,
+	    "fit_run: 5 starts ran, the same best (%d)", sa.best);
+	for (i = 0; i < 5; i++)
+		same &= sa.value[i] == sb.value[i];
+	tap_ok(same, "fit_run: every start's objective agrees");
+	tap_ok(sa.near >= 1 && sa.near <= 5, "fit_run: %d starts near the "
+	    "best", sa.near);
+	search_result_free(&sa);
+	search_result_free(&sb);
+}
+
+/* A budget alone launches starts until it is spent; a count with a
+ * budget stops early and says so. */
+static void
+test_budget(void)
+{
+	static model m;
+	fit_options o = fit_default_options();
+	fit_result r;
+	search_result sr;
+	bd_error err;
+
+	model_paper15(&m);
+	o.starts = 0;
+	o.budget_s = 0.5;
+	o.screen_iter = 20;
+	o.refine.max_iter = 20;
+	o.ga.pop = 10;
+	o.ga.gens = 3;
+	fit_run(&m, data, NULL, &o, NULL, NULL, NULL, &r, &sr, &err);
+	tap_ok(sr.nstarts >= 1 && isfinite(r.final_value), "budget alone: %d "
+	    "starts in 0.5 s", sr.nstarts);
+	search_result_free(&sr);
+	model_paper15(&m);
+	o.starts = 100000;
+	o.budget_s = 0.3;
+	fit_run(&m, data, NULL, &o, NULL, NULL, NULL, &r, &sr, &err);
+	tap_ok(sr.budget_hit && sr.nstarts < 100000, "a count under a budget "
+	    "stops at the budget (%d starts) and says so", sr.nstarts);
+	search_result_free(&sr);
+}
+
+/* In a diagonal model the axes are separate problems: the search's
+ * combination of the best start per axis is never worse than the best
+ * start, and on the truth's data reaches the truth from poor starts. */
+static void
+test_recombine(void)
+{
+	static model m;
+	fit_options o = fit_default_options();
+	fit_result r;
+	search_result sr;
+	bd_error err;
+	int i;
+
+	model_paper15(&m);
+	for (i = 0; i < m.np; i++)
+		if (m.par[i].kind == PAR_K || m.par[i].kind == PAR_C)
+			m.par[i].frozen = m.par[i].row != m.par[i].col;
+	o.starts = 6;
+	o.screen_iter = 30;
+	o.refine.max_iter = 0;
+	o.ga.pop = 12;
+	o.ga.gens = 4;
+	fit_run(&m, data, NULL, &o, NULL, NULL, NULL, &r, &sr, &err);
+	for (i = 0; i < sr.nstarts; i++)
+		if (sr.value[i] < r.final_value * (1.0 - 1e-12))
+			break;
+	tap_ok(i == sr.nstarts, "diagonal search: the result (%.6g) is no "
+	    "worse than any start (recombined %d)", r.final_value,
+	    sr.recombined);
+	search_result_free(&sr);
+}
+
 int
 main(void)
 {
@@ -348,6 +454,9 @@ main(void)
 	test_threads();
 	test_psd();
 	test_interrupted_run();
+	test_parallel_starts();
+	test_budget();
+	test_recombine();
 	test_rank();
 	table_free(data);
 	return tap_done();

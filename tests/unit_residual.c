@@ -335,6 +335,11 @@ test_criteria(void)
 	for (i = 0; i < 5; i++)
 		ok &= count[i] == 4 || count[i] == 5;
 	tap_ok(ok, "each index in one block; contiguous, in order, sizes 4-5");
+	tap_ok(residual_cv_interleaved(23, 5, blk) == BD_OK &&
+	    blk[0] == 0 && blk[4] == 4 && blk[5] == 0 && blk[22] == 2,
+	    "interleaved folds: every fifth point");
+	tap_ok(residual_cv_interleaved(3, 4, blk) == BD_ERR_INVAL,
+	    "interleaved: more folds than points refused");
 	tap_ok(residual_cv_blocks(3, 4, blk) == BD_ERR_INVAL &&
 	    residual_cv_blocks(3, 0, blk) == BD_ERR_INVAL,
 	    "more blocks than points refused");
