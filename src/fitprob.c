@@ -153,6 +153,11 @@ fitprob_objective_auto(const table *t)
 			continue;
 		*(ch < CH_APMS_X ? &stht : &apms) = 1;
 		sd |= t->sd[ch] != NULL;
+		/* a channel whose noise cannot be told (too few values, or
+		 * all of them zero) leaves the paper's sum */
+		if (t->sd[ch] == NULL &&
+		    isnan(noise_relative(t->freq, t->val[ch], t->n)))
+			return FIT_OBJ_SUM;
 	}
 	return sd || (stht && apms) ? FIT_OBJ_NOISE : FIT_OBJ_SUM;
 }

@@ -49,7 +49,8 @@ enum fit_objective { FIT_OBJ_SUM, FIT_OBJ_WEIGHTED, FIT_OBJ_GLOBAL,
 
 /* What FIT_OBJ_AUTO means for t: FIT_OBJ_NOISE when t has an sd column or
  * holds both STHT (dimensionless) and APMS (kg), whose squared errors
- * cannot be added as they are; else FIT_OBJ_SUM, the paper's J. */
+ * cannot be added as they are, and every channel without sd has a noise
+ * that can be estimated; else FIT_OBJ_SUM, the paper's J. */
 int fitprob_objective_auto(const table *t);
 
 /* How a variable maps onto the parameters. */
