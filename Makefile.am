@@ -73,6 +73,7 @@ EXTRA_DIST = README.md .ci/run setup.sh
 EXTRA_DIST += \
 	bench/diagnose.sh \
 	bench/diagnose-cases.sh \
+	bench/fit-starts.sh \
 	docs/diagnose-table1.bd \
 	docs/diagnose-table1.png \
 	docs/diagnose-table1-residuals.png
@@ -230,6 +231,8 @@ bench: bench/bench_model$(EXEEXT) bench/bench_fit$(EXEEXT) biodyn$(EXEEXT) tests
 	./bench/bench_fit$(EXEEXT) $(top_srcdir)/share bench/fit_trace.txt
 	$(SHELL) $(top_srcdir)/bench/diagnose.sh ./biodyn$(EXEEXT) \
 		./tests/gen_diag$(EXEEXT)
+	$(SHELL) $(top_srcdir)/bench/fit-starts.sh ./biodyn$(EXEEXT) \
+		$(top_srcdir)/share/data/mandapuram2012_table1.txt
 	@py=; for c in '$(PYTHON3)' /usr/bin/python3; do \
 	  if test -n "$$c" && "$$c" -c 'import numpy, scipy' 2>/dev/null; \
 	  then py=$$c; break; fi; \

@@ -4,7 +4,10 @@
 # per case.
 #
 # usage: diagnose-cases.sh BIODYN GEN_CASES [CASES] [DIAGNOSE_OPTIONS]
-#   CASES: space-separated KIND:SEED words (default: the 40 cases below);
+#   CASES: space-separated KIND:SEED words (default: the 40 cases below
+#   and three on the full-matrix base); KIND:SEED:full fits the base with
+#   every K and C entry free (no `set offdiag 0`, `freeze offdiag`),
+#   where a verdict must be right or none, never a wrong cause;
 #   DIAGNOSE_OPTIONS: words added to the diagnose command (e.g. budget=40).
 # Each case is made by gen_cases (a drawn passive diagonal truth, one
 # hidden effect proven detectable, 3 % noise) and diagnosed with the
@@ -29,6 +32,7 @@ if [ -z "$cases" ]; then
 	for s in 1 2 3 4 5 6 7 8 9 10 11 12; do cases="$cases none:$s segment:$s"; done
 	for s in 1 2 3 4 5 6; do cases="$cases mass:$s sensor:$s"; done
 	for s in 1 2; do cases="$cases hysteretic:$s cushion:$s"; done
+	cases="$cases none:1:full segment:2:full sensor:2:full"
 fi
 top=${KEEP_DIR:-$(mktemp -d "${TMPDIR:-/tmp}/biodyn-cases.XXXXXX")}
 [ -n "${KEEP_DIR:-}" ] || trap 'rm -rf "$top"' EXIT
@@ -38,13 +42,20 @@ results=$top/results.txt
 for c in $cases; do
 	kind=${c%%:*}
 	seed=${c#*:}
-	d=$top/$kind-$seed
+	base=diag
+	case $seed in *:full) seed=${seed%:full}; base=full ;; esac
+	d=$top/$kind-$seed-$base
 	mkdir -p "$d"
 	"$gen" make "$d" "$kind" "$seed" > "$d/gen.txt"
+	if [ "$base" = diag ]; then
+		diagonal='set offdiag 0
+freeze offdiag'
+	else
+		diagonal='# every K and C entry free'
+	fi
 	cat > "$d/run.bd" <<EOF
 load data $d/data.txt
-set offdiag 0
-freeze offdiag
+$diagonal
 fit seed=1
 save params $d/fit.params
 diagnose $dopts
@@ -53,7 +64,7 @@ EOF
 	"$biodyn" -q "$d/run.bd" > "$d/out.txt" 2> "$d/err.txt" || true
 	t1=$(date +%s.%N)
 	chi2=$("$gen" chi2 "$d" "$d/fit.params" 2>/dev/null || echo nan)
-	awk -v kind="$kind" -v seed="$seed" -v t0="$t0" -v t1="$t1" \
+	awk -v kind="$kind" -v seed="$seed" -v base="$base" -v t0="$t0" -v t1="$t1" \
 	    -v chi2="$chi2" '
 	function near(a, b, tol) {
 		if (a == "" || b == "" || !(a > 0) || !(b > 0)) return 0
@@ -89,12 +100,13 @@ EOF
 			    truth["freq_hz"], truth["channel"])
 		}
 		fitok = chi2 + 0 > 0 && chi2 <= 1.10 * truth["chi2_base_truth"]
-		printf "%s %s %s %d %.1f %.1f %s %s %d %s\n", kind, seed, named, ok,
-		    t1 - t0, dt, chi2, truth["chi2_base_truth"], fitok, key
+		printf "%s %s %s %d %.1f %.1f %s %s %d %s %s\n", kind, seed, named, ok,
+		    t1 - t0, dt, chi2, truth["chi2_base_truth"], fitok, base, key
 	}' "$d/case.txt" "$d/out.txt" >> "$results"
-	tail -n 1 "$results" | awk '{ printf "case %s:%s named %s right %d wall %.1f s diagnose %s s fit_chi2 %s truth_chi2 %s %s %s %s %s %s\n", $1, $2, $3, $4, $5, $6, $7, $8, $10, $11, $12, $13, $14 }'
+	tail -n 1 "$results" | awk '{ printf "case %s:%s%s named %s right %d wall %.1f s diagnose %s s fit_chi2 %s truth_chi2 %s %s %s %s %s %s\n", $1, $2, $10 == "full" ? ":full" : "", $3, $4, $5, $6, $7, $8, $11, $12, $13, $14, $15 }'
 done
 awk '
+$10 == "full" { nfull++; fright += $4; fwrong += $3 != "none" && !$4; next }
 { n[$1]++; conf[$1 "|" $3]++; names[$3] = 1; kinds[$1] = 1
   right[$1] += $4; wall += $5; if ($5 > maxw) maxw = $5; cases++
   if ($1 == "none") { nnull++; fa += $3 != "none"; fitn += $9 } else { neff++; reff += $4 } }
@@ -112,6 +124,7 @@ END {
 	if (neff) printf "diagnose_effect_right_rate %.3f fraction (%d/%d)\n", reff / neff, reff, neff
 	if (nnull) printf "diagnose_null_false_alarms %d cases (of %d)\n", fa, nnull
 	if (nnull) printf "fit_null_within_10pct_rate %.3f fraction (%d/%d)\n", fitn / nnull, fitn, nnull
+	if (nfull) printf "diagnose_full_base_right %d/%d cases, wrong causes %d\n", fright, nfull, fwrong
 	printf "diagnose_case_wall_mean %.1f s\n", wall / cases
 	printf "diagnose_case_wall_max %.1f s\n", maxw
 	printf "diagnose_cases %d cases, total %.0f s\n", cases, wall

@@ -557,9 +557,7 @@ static const char *const extend_words[] = {
 };
 
 const cmd cmd_table_diag[] = {
-	{ "diagnose", "diagnose [budget=S] [rounds=N] [kinds=K,K...] "
-	  "[base_starts=N] [max_iter=N] [start_iter=N] [blocks=N] [aicc=D] "
-	  "[bic=D] [cv=G] [seed=N] [threads=N]",
+	{ "diagnose", "diagnose [budget=S] [rounds=N] [k=v...]",
 	  "what the fit gets wrong, and which extension explains it",
 	  "Analyses the residuals of the current model per channel (noise\n"
 	  "from _sd columns, else estimated from the measured values alone),\n"
@@ -573,6 +571,8 @@ const cmd cmd_table_diag[] = {
 	  "only when dAICc < aicc (-10), dBIC < bic (-10) and the gain on\n"
 	  "held-out frequencies (every fifth, blocks= folds) exceeds cv (0.1).\n"
 	  "The chosen model is kept as BASE+CAUSE.\n"
+	  "Other options: kinds=K,K... base_starts=N max_iter=N start_iter=N\n"
+	  "blocks=N aicc=D bic=D cv=G seed=N threads=N.\n"
 	  "Last line: verdict: CAUSE delta_aicc=D cv_gain=G ...",
 	  cmd_diagnose, NULL },
 	{ "extend", "extend KIND [ARGS...]",

@@ -614,8 +614,8 @@ const cmd cmd_table_fit[] = {
 	  "loss_scale= ftol= gtol= ptol= (function, gradient and parameter\n"
 	  "tolerances).  Analytic derivatives; bounds and frozen entries are\n"
 	  "honoured.", cmd_refine, NULL },
-	{ "fit", "fit [k=v...]", "several ga starts, each refined; the best "
-	  "refined in full",
+	{ "fit", "fit [starts=N] [budget=S] [k=v...]", "parallel ga starts, "
+	  "each refined; the best refined in full",
 	  "Takes the options of ga and refine, and starts= (independent GA\n"
 	  "runs, default 32; they run in parallel, one a core, and the same\n"
 	  "seed gives the same result whatever the number of threads),\n"
