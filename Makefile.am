@@ -21,8 +21,10 @@ libbiodyn_a_SOURCES = \
 	src/params.c src/params.h \
 	src/selector.c src/selector.h \
 	src/objective.c src/objective.h \
+	src/noise.c src/noise.h \
 	src/fitprob.c src/fitprob.h \
 	src/fit.c src/fit.h \
+	src/search.c src/search.h \
 	src/cmd_fit.c \
 	src/ga.c src/ga.h \
 	src/refine_ceres.cc src/refine.h \
@@ -74,6 +76,8 @@ dist_biodyn_examples_DATA = \
 EXTRA_DIST = README.md .ci/run setup.sh
 EXTRA_DIST += \
 	bench/diagnose.sh \
+	bench/diagnose-cases.sh \
+	bench/fit-starts.sh \
 	docs/diagnose-table1.bd \
 	docs/diagnose-table1.png \
 	docs/diagnose-table1-residuals.png
@@ -106,6 +110,7 @@ UNIT_TESTS = \
 	tests/unit_modelfile \
 	tests/unit_selector \
 	tests/unit_objective \
+	tests/unit_noise \
 	tests/unit_residual \
 	tests/unit_extend \
 	tests/ref_table2 \
@@ -120,6 +125,12 @@ check_PROGRAMS += \
 tests_gen_diag_SOURCES = tests/gen_diag.c
 tests_gen_diag_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_gen_diag_SOURCES = dummy.cxx
+# Tables with hidden effects drawn from random truths, for
+# tests/diagnose_cases.test and make bench-diagnose.
+check_PROGRAMS += tests/gen_cases
+tests_gen_cases_SOURCES = tests/gen_cases.c
+tests_gen_cases_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_gen_cases_SOURCES = dummy.cxx
 UNIT_LDADD = $(CORE_LIBS)
 tests_unit_util_SOURCES = tests/unit_util.c tests/tap.h
 tests_unit_util_LDADD = $(UNIT_LDADD)
@@ -158,6 +169,9 @@ nodist_EXTRA_tests_unit_modelfile_SOURCES = dummy.cxx
 tests_unit_selector_SOURCES = tests/unit_selector.c tests/tap.h
 tests_unit_selector_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_selector_SOURCES = dummy.cxx
+tests_unit_noise_SOURCES = tests/unit_noise.c tests/tap.h
+tests_unit_noise_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_noise_SOURCES = dummy.cxx
 tests_unit_objective_SOURCES = tests/unit_objective.c tests/tap.h
 tests_unit_objective_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_objective_SOURCES = dummy.cxx
@@ -194,7 +208,8 @@ SHELL_TESTS = \
 	tests/interrupt_pty.test \
 	tests/repl_bad.test \
 	tests/plot.test \
-	tests/diagnose.test
+	tests/diagnose.test \
+	tests/diagnose_cases.test
 TESTS = $(UNIT_TESTS) $(SHELL_TESTS)
 EXTRA_DIST += tests/setup $(SHELL_TESTS)
 EXTRA_DIST += tests/pty
@@ -220,6 +235,8 @@ bench: bench/bench_model$(EXEEXT) bench/bench_fit$(EXEEXT) biodyn$(EXEEXT) tests
 	./bench/bench_fit$(EXEEXT) $(top_srcdir)/share bench/fit_trace.txt
 	$(SHELL) $(top_srcdir)/bench/diagnose.sh ./biodyn$(EXEEXT) \
 		./tests/gen_diag$(EXEEXT)
+	$(SHELL) $(top_srcdir)/bench/fit-starts.sh ./biodyn$(EXEEXT) \
+		$(top_srcdir)/share/data/mandapuram2012_table1.txt
 	@py=; for c in '$(PYTHON3)' /usr/bin/python3; do \
 	  if test -n "$$c" && "$$c" -c 'import numpy, scipy' 2>/dev/null; \
 	  then py=$$c; break; fi; \
@@ -231,6 +248,12 @@ bench: bench/bench_model$(EXEEXT) bench/bench_fit$(EXEEXT) biodyn$(EXEEXT) tests
 	    $(top_srcdir)/share/data/mandapuram2012_table1.txt \
 	    bench/fit_trace.txt $(PEER_BUDGET_S); \
 	fi
+# The user's diagnosis on 40 generated tables: the confusion matrix, the
+# rate of right verdicts and the time per case (about an hour).
+bench-diagnose: biodyn$(EXEEXT) tests/gen_cases$(EXEEXT)
+	$(SHELL) $(top_srcdir)/bench/diagnose-cases.sh ./biodyn$(EXEEXT) \
+		./tests/gen_cases$(EXEEXT)
+.PHONY: bench-diagnose
 # CPU seconds the peer may spend; keeps make bench to a few minutes.
 PEER_BUDGET_S = 90
 

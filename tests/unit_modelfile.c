@@ -97,8 +97,12 @@ round_trip(void)
 	m.force[m.nforce++] = 4;	/* backrest */
 	for (i = 0; i < m.np; i++)
 		if ((m.par[i].kind == PAR_K || m.par[i].kind == PAR_C) &&
-		    !model_param_absent(&m, i))
+		    !model_param_absent(&m, i)) {
+			/* unbounded, so that negative diagonals may stand */
+			m.par[i].lo = -HUGE_VAL;
+			m.par[i].hi = HUGE_VAL;
 			m.par[i].value = (i % 3 - 1) * 1e4 / (i + 7.0);
+		}
 	m.par[m.conn[6].k + 8].frozen = 1;
 	m.par[m.conn[6].k + 8].lo = 0;
 	m.par[m.conn[2].eta].value = 0.125;
