@@ -3,7 +3,13 @@
  * Prints `name value unit` lines: single-threaded response evaluations
  * and Jacobians (all rows, and the STHT rows alone) per second of thread
  * CPU time at the 40 frequencies of Table 1 (0.5 ... 20 Hz in steps of
- * 0.5), and the time of one evaluation. */
+ * 0.5), the time of one evaluation, and the same rates for a diagonal
+ * model (every off-diagonal K and C entry 0, as diagnose's base) with
+ * their ratios to the full model's.
+ *
+ * The machine may be shared: each rate is the median of ROUNDS short
+ * runs, the full and the diagonal model taking turns, so that a ratio
+ * compares runs made under the same load. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
@@ -12,6 +18,8 @@
 #include "response.h"
 
 #define NF 40
+#define ROUNDS 7
+#define ROUND_S 0.15
 
 static double
 now(void)
@@ -23,9 +31,10 @@ now(void)
 }
 
 /* Deterministic values: a stiff positive diagonal, small off-diagonal
- * entries of either sign, so the model is near a stable one. */
+ * entries of either sign (none when diag), so the model is near a
+ * stable one. */
 static void
-fill(const model *m, double *p)
+fill(const model *m, double *p, int diag)
 {
 	unsigned long s = 2012;
 	int i, j;
@@ -38,50 +47,77 @@ fill(const model *m, double *p)
 			s = s * 6364136223846793005UL + 1442695040888963407UL;
 			u = (s >> 11) * (1.0 / 9007199254740992.0);
 			p[m->conn[i].k + j] = j % 4 == 0 ? 2e4 + 6e4 * u :
-			    4e3 * (u - 0.5);
+			    diag ? 0.0 : 4e3 * (u - 0.5);
 			p[m->conn[i].c + j] = j % 4 == 0 ? 300 + 1200 * u :
-			    100 * (u - 0.5);
+			    diag ? 0.0 : 100 * (u - 0.5);
 		}
 }
 
-/* Runs an evaluation (jac 0), a Jacobian (1) or a Jacobian of the STHT
- * rows alone (2, what a fit to Table 1 asks for) until about a second of
- * CPU time has passed; returns calls per second. */
+enum { RUN_EVAL, RUN_JAC, RUN_JAC_STHT, RUN_KINDS };
+
+/* Runs an evaluation, a Jacobian or a Jacobian of the STHT rows alone
+ * (what a fit to Table 1 asks for) until secs of CPU time have passed;
+ * returns calls per second. */
 static double
-rate(int jac, const model *m, const double *p, const double *freq,
-    double *out, double *jm, response_ws *ws)
+rate(int kind, double secs, const model *m, const double *p,
+    const double *freq, double *out, double *jm, response_ws *ws)
 {
 	double t0 = now(), t;
-	long n = 0, batch = 64, i;
+	long n = 0, batch = 32, i;
 
 	do {
 		for (i = 0; i < batch; i++)
-			if (jac == 2)
+			if (kind == RUN_JAC_STHT)
 				response_jacobian_channels(m, p, freq, NF,
 				    1u << CH_STHT_X | 1u << CH_STHT_Y |
 				    1u << CH_STHT_Z, out, jm, ws);
-			else if (jac)
+			else if (kind == RUN_JAC)
 				response_jacobian(m, p, freq, NF, out, jm, ws);
 			else
 				response_eval(m, p, freq, NF, out, ws);
 		n += batch;
 		t = now() - t0;
-	} while (t < 1.0);
+	} while (t < secs);
 	return n / t;
+}
+
+static int
+cmp_double(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+
+	return (x > y) - (x < y);
+}
+
+static double
+median(double *x, int n)
+{
+	qsort(x, n, sizeof *x, cmp_double);
+	return n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
 }
 
 int
 main(int argc, char **argv)
 {
+	static const char *const name[RUN_KINDS] = {
+		"model_evals_per_s", "model_jacobians_per_s",
+		"model_jacobians_stht_per_s"
+	};
+	static const char *const unit[RUN_KINDS] = {
+		"evals/s", "jac/s", "jac/s"
+	};
 	static model m;
-	double p[MODEL_MAX_PARAM], freq[NF], out[CH_COUNT * NF], *jm, r;
+	static double p[2][MODEL_MAX_PARAM];
+	double freq[NF], out[CH_COUNT * NF], *jm;
+	double r[RUN_KINDS][2][ROUNDS], med[RUN_KINDS][2];
 	response_ws *ws;
-	int k;
+	int k, d, q;
 
 	(void)argc;
 	(void)argv;
 	model_paper15(&m);
-	fill(&m, p);
+	for (d = 0; d < 2; d++)
+		fill(&m, p[d], d);
 	for (k = 0; k < NF; k++)
 		freq[k] = 0.5 * (k + 1);
 	ws = response_alloc(&m, NF);
@@ -90,17 +126,34 @@ main(int argc, char **argv)
 		fprintf(stderr, "bench_model: out of memory\n");
 		return 1;
 	}
-	if (response_jacobian(&m, p, freq, NF, out, jm, ws) != BD_OK) {
-		fprintf(stderr, "bench_model: the benchmark model is singular\n");
-		return 1;
+	for (d = 0; d < 2; d++)
+		if (response_jacobian(&m, p[d], freq, NF, out, jm, ws) !=
+		    BD_OK) {
+			fprintf(stderr, "bench_model: the benchmark model is "
+			    "singular\n");
+			return 1;
+		}
+	for (q = 0; q < ROUNDS; q++)
+		for (k = 0; k < RUN_KINDS; k++)
+			for (d = 0; d < 2; d++)
+				r[k][d][q] = rate(k, ROUND_S, &m, p[d], freq,
+				    out, jm, ws);
+	for (k = 0; k < RUN_KINDS; k++)
+		for (d = 0; d < 2; d++)
+			med[k][d] = median(r[k][d], ROUNDS);
+	for (k = 0; k < RUN_KINDS; k++) {
+		printf("%s %.0f %s\n", name[k], med[k][0], unit[k]);
+		if (k == RUN_EVAL)
+			printf("eval_us %.2f us\n", 1e6 / med[k][0]);
 	}
-	r = rate(0, &m, p, freq, out, jm, ws);
-	printf("model_evals_per_s %.0f evals/s\n", r);
-	printf("eval_us %.2f us\n", 1e6 / r);
-	printf("model_jacobians_per_s %.0f jac/s\n",
-	    rate(1, &m, p, freq, out, jm, ws));
-	printf("model_jacobians_stht_per_s %.0f jac/s\n",
-	    rate(2, &m, p, freq, out, jm, ws));
+	for (k = 0; k < RUN_KINDS; k++)
+		printf("%s_diag %.0f %s\n", name[k], med[k][1], unit[k]);
+	printf("model_evals_diag_ratio %.2f x\n",
+	    med[RUN_EVAL][1] / med[RUN_EVAL][0]);
+	printf("model_jacobians_diag_ratio %.2f x\n",
+	    med[RUN_JAC][1] / med[RUN_JAC][0]);
+	printf("model_jacobians_stht_diag_ratio %.2f x\n",
+	    med[RUN_JAC_STHT][1] / med[RUN_JAC_STHT][0]);
 	free(jm);
 	response_free(ws);
 	return 0;
