@@ -11,7 +11,13 @@
  *               Z_i (P0 - P_to), Z_i = K_i (1 + i eta_i) + s C_i  (eqs. 13-15)
  *
  * A channel with a sensor resonance is multiplied by its modulus.  All
- * functions are re-entrant: each thread uses its own workspace. */
+ * functions are re-entrant: each thread uses its own workspace.
+ *
+ * When every off-diagonal K and C entry of every connection is 0 in the
+ * values given, x, y and z do not interact: the responses are then
+ * computed as three scalar problems on the segment tree, which is much
+ * cheaper and gives the same results.  The engines decide this from the
+ * values on each call; callers do nothing. */
 #ifndef BIODYN_RESPONSE_H
 #define BIODYN_RESPONSE_H
 
@@ -53,5 +59,24 @@ int response_jacobian_channels(const model *m, const double *p,
  * apms for F_a / (s^2 P0_a), without sensor resonances.  Either may be NULL. */
 int response_complex(const model *m, const double *p, const double *freq,
     int nf, double *stht, double *apms, response_ws *ws);
+
+/* Which engine serves the calls on a workspace.  RESPONSE_AUTO, the
+ * default, takes the decoupled-axes engine whenever the values allow it;
+ * RESPONSE_COUPLED always solves the coupled 3x3-block system (for tests
+ * and benchmarks that compare the two). */
+enum response_engine {
+	RESPONSE_AUTO,
+	RESPONSE_COUPLED,
+	/* what response_engine_used reports */
+	RESPONSE_AXES,		/* three scalar problems on a forest */
+	RESPONSE_TREE,		/* 3x3 block elimination on a forest */
+	RESPONSE_DENSE		/* dense LU: the segment graph has a cycle */
+};
+void response_set_engine(response_ws *ws, int engine);
+
+/* The engine that served the last successful argument check on ws
+ * (RESPONSE_AXES, RESPONSE_TREE or RESPONSE_DENSE), or RESPONSE_AUTO
+ * before any call. */
+int response_engine_used(const response_ws *ws);
 
 #endif

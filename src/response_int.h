@@ -1,0 +1,192 @@
+/* response_int.h - what the files of the response engine share: the
+ * workspace, the lane types and the entry points of each solver.  Not for
+ * use outside src/response*.c.
+ *
+ * Files:
+ *   response.c       public functions, workspace, arguments, the driver
+ *   response_topo.c  the segment graph: edges, forest, elimination order
+ *   response_full.c  the coupled engine: 3x3 blocks, outputs, adjoint
+ *                    right-hand sides, the Jacobian rows
+ *   response_tree.c  block elimination on a forest (lanes)
+ *   response_dense.c dense complex LU, for graphs with cycles
+ *   response_axes.c  the decoupled-axes engine: x, y and z as three
+ *                    scalar problems when K and C are all diagonal
+ *
+ * Every solver works on LANES frequencies at once, stored side by side
+ * ([entry][lane]) so that the innermost loops over lanes vectorise. */
+#ifndef BIODYN_RESPONSE_INT_H
+#define BIODYN_RESPONSE_INT_H
+
+#include <complex.h>
+#include <stddef.h>
+
+#include "response.h"
+
+/* The lane kernels are also built for AVX-512 and AVX2, chosen at run
+ * time, where the compiler and the loader support it: the default build
+ * stays portable.  -DBIODYN_NO_CLONES builds the plain version alone. */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
+    defined(__ELF__) && defined(__linux__) && !defined(BIODYN_NO_CLONES)
+#define LANE_CLONES __attribute__((target_clones("arch=x86-64-v4", \
+    "avx2", "default")))
+#else
+#define LANE_CLONES
+#endif
+/* Lane kernels are inlined into their callers, so each clone gets its
+ * own copy. */
+#ifdef __GNUC__
+#define LANE_INLINE static inline __attribute__((always_inline))
+#else
+#define LANE_INLINE static inline
+#endif
+
+#define CH_STHT_MASK (1u << CH_STHT_X | 1u << CH_STHT_Y | 1u << CH_STHT_Z)
+#define CH_APMS_MASK (1u << CH_APMS_X | 1u << CH_APMS_Y | 1u << CH_APMS_Z)
+#define CH_ALL_MASK (CH_STHT_MASK | CH_APMS_MASK)
+
+/* Frequencies per batch: one AVX-512 register of doubles. */
+#define LANES 8
+
+/* LANES frequencies of one 3x3 complex block, row-major. */
+typedef struct vblk {
+	double re[9][LANES], im[9][LANES];
+} vblk;
+
+/* One complex number per axis and lane. */
+typedef struct vc3 {
+	double re[3][LANES], im[3][LANES];
+} vc3;
+
+/* The decoupled-axes engine solves AXB batches at once: its elimination
+ * is a chain of complex divisions, and more frequencies side by side
+ * keep more of them in flight. */
+#define AXB 2
+#define AXL (AXB * LANES)
+typedef struct xc {
+	double re[3][AXL], im[3][AXL];
+} xc;
+
+/* Real parts summed over connections: K, eta K and C. */
+typedef struct rsum {
+	double k[9], ke[9], c[9];
+} rsum;
+
+/* AXL ones and zeros: the base node's motion and adjoint, as lanes. */
+extern const double lane_one[AXL], lane_zero[AXL];
+
+struct response_ws {
+	int cap_seg, cap_conn;
+	char *arena;		/* every array below lives in this block */
+	int engine;		/* enum response_engine: what may serve */
+	int used;		/* what served the last call */
+
+	/* topology (response_topo.c), rebuilt when the model's
+	 * connections or outputs change */
+	int topo_valid;
+	int nseg, nconn;
+	int *from, *to;		/* copy of the connections it was built for */
+	int nedge;
+	int *eu, *ev;		/* segments of each edge */
+	int *conn_edge;		/* edge of a connection, -1 from the base */
+	int tree;		/* the segment graph is a forest */
+	int *order;		/* elimination order, children first */
+	int *parent, *pedge;	/* tree parent and the edge to it, or -1 */
+	unsigned char *mark;	/* scratch, two a segment */
+	int head, nforce;	/* outputs it was built for */
+	int *force;
+	int *nfc;		/* times a connection is a force path */
+	unsigned char *need;	/* H_j is read by the outputs (tree only) */
+
+	/* per call */
+	double *pv;		/* the model's own values when p is NULL */
+	unsigned chmask;	/* channels whose Jacobian rows are wanted */
+	rsum *sd, *sez, *sb;	/* summed parts of D, the edges and B */
+	unsigned char *bnz;	/* sb[j] is not zero */
+
+	/* per batch, coupled engine */
+	vblk *vz;		/* Z_i of the connections the outputs read */
+	vblk *vez;		/* summed Z per edge */
+	vblk *vd, *vdinv, *vw;	/* diagonal blocks, inverses, D^-1 Z_e */
+	vblk *vh;		/* right-hand side B, then H_j */
+	unsigned char *hnz;	/* vh[j] is not known to be zero */
+	vblk *vlam;		/* adjoint blocks, two a segment */
+	unsigned char *lnz;	/* vlam[j] is not known to be zero */
+	double complex *da;	/* dense fallback: LU of A, one a lane */
+	double complex *db;	/* dense right-hand sides */
+	int *piv;		/* pivots, one set a lane */
+
+	/* per batch, decoupled engine: the same, one complex an axis */
+	xc *xd, *xdinv, *xw, *xh, *xez, *xz, *xlam;
+	double (*xs)[3][3];	/* summed K, eta K, C diagonals per segment */
+	double (*xe)[3][3];	/* ... per edge */
+	double (*xb)[3][3];	/* ... per right-hand side */
+};
+
+/* f += z (u - v) on every lane: the force a connection passes on when
+ * its ends move by u and v. */
+LANE_INLINE void
+lane_force(double *restrict fr, double *restrict fi, const double *zr,
+    const double *zi, const double *ur, const double *ui, const double *vr,
+    const double *vi)
+{
+	int l;
+
+	for (l = 0; l < LANES; l++) {
+		double dr = ur[l] - vr[l], di = ui[l] - vi[l];
+
+		fr[l] += zr[l] * dr - zi[l] * di;
+		fi[l] += zr[l] * di + zi[l] * dr;
+	}
+}
+
+/* response_topo.c */
+void topo_prepare(response_ws *ws, const model *m);
+
+/* Where a batch's results go: any pointer but freq may be NULL. */
+typedef struct batch_out {
+	const double *freq;
+	int nf;
+	double *out, *jac, *cs, *ca;
+} batch_out;
+
+/* What the engines share about a batch once its complex responses are
+ * known: angular frequencies, moduli, sensor gains and the adjoint
+ * weights conj(y) / |y| times the gain. */
+typedef struct batch_res {
+	double f[LANES], w[LANES], w2[LANES];	/* Hz, rad/s, (rad/s)^2 */
+	double o[CH_COUNT][LANES];	/* the moduli */
+	double dlf[CH_COUNT][LANES], dlz[CH_COUNT][LANES];	/* d ln gain */
+	vc3 wS, wF;		/* adjoint weights of STHT and APMS */
+} batch_res;
+
+/* response.c: shared by the engines */
+void batch_omega(const double *freq, int k0, int nl, double *w);
+unsigned batch_outputs(const model *m, const double *v, const batch_out *bo,
+    int k0, int nl, unsigned bad, const vc3 *ys, const vc3 *yf,
+    batch_res *br);
+void batch_rows(const model *m, double *jac, int ch, int k0, int nl, int nf,
+    double **row);
+void batch_sensor_rows(const model *m, const batch_res *br, int ch,
+    double *const *row, int nl);
+int batch_nan(const model *m, const batch_out *bo, int k0, int nl,
+    unsigned ok);
+
+/* response_full.c: the coupled engine on frequencies [0, nf) */
+int full_run(const model *m, const double *v, const batch_out *bo,
+    response_ws *ws);
+
+/* response_tree.c: on the lanes of the current batch */
+unsigned tree_solve(response_ws *ws, int full);
+void tree_solve_adjoint(response_ws *ws);
+
+/* response_dense.c: on lane l of the current batch */
+int dense_solve(const model *m, response_ws *ws, int l);
+void dense_solve_adjoint(response_ws *ws, int l);
+
+/* response_axes.c: whether the decoupled engine can serve v, and the
+ * engine itself */
+int axes_decoupled(const model *m, const double *v, const response_ws *ws);
+int axes_run(const model *m, const double *v, const batch_out *bo,
+    response_ws *ws);
+
+#endif
