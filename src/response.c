@@ -5,6 +5,7 @@
  * themselves are in response_full.c (with response_tree.c and
  * response_dense.c) and response_axes.c; response_int.h lists the
  * files. */
+#pragma GCC optimize ("fp-contract=fast")
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -233,43 +234,42 @@ batch_outputs(const model *m, const double *v, const batch_out *bo, int k0,
     int nl, unsigned bad, const vc3 *restrict ys, const vc3 *restrict yf,
     batch_res *restrict br)
 {
-	double g[CH_COUNT][LANES], r[CH_COUNT][LANES];
-	vc3 y[2] = { *ys, *yf };
+	const vc3 *y[2] = { ys, yf };
+	double g[CH_COUNT][LANES], r[CH_COUNT][LANES], fin[LANES], iw2[LANES];
 	unsigned ok = 0;
 	int a, ch, l, nf = bo->nf;
 
-	for (l = 0; l < LANES; l++) {
+	for (l = 0; l < LANES; l++)
 		br->f[l] = bo->freq[k0 + (l < nl ? l : nl - 1)];
+	for (l = 0; l < LANES; l++) {
 		br->w[l] = 2.0 * M_PI * br->f[l];
 		br->w2[l] = br->w[l] * br->w[l];
+		iw2[l] = 1.0 / br->w2[l];
 	}
 	for (ch = 0; ch < CH_COUNT; ch++)
 		sensor_gain(m, v, ch, br->f, g[ch], br->dlf[ch], br->dlz[ch]);
-	/* STHT is |y|, APMS |F| / w^2 (eqs. 10-15) */
+	/* STHT is |y|, APMS |F| / w^2 (eqs. 10-15); fin is 0 on the lanes
+	 * where every response is finite, NAN elsewhere */
+	for (l = 0; l < LANES; l++)
+		fin[l] = 0.0;
 	for (ch = 0; ch < CH_COUNT; ch++)
 		for (l = 0; l < LANES; l++) {
-			double yr = y[ch / 3].re[ch % 3][l];
-			double yi = y[ch / 3].im[ch % 3][l];
+			double yr = y[ch / 3]->re[ch % 3][l];
+			double yi = y[ch / 3]->im[ch % 3][l];
 
 			r[ch][l] = yr * yr + yi * yi;
+			fin[l] += (yr - yr) + (yi - yi);
 		}
 	lane_sqrt(r[0], CH_COUNT * LANES);
 	for (ch = 3; ch < CH_COUNT; ch++)
 		for (l = 0; l < LANES; l++)
-			g[ch][l] /= br->w2[l];
+			g[ch][l] *= iw2[l];
 	for (ch = 0; ch < CH_COUNT; ch++)
 		for (l = 0; l < LANES; l++)
 			br->o[ch][l] = r[ch][l] * g[ch][l];
-	for (l = 0; l < nl; l++) {
-		int fin = !(bad >> l & 1);
-
-		for (a = 0; a < 3; a++)
-			fin = fin && isfinite(ys->re[a][l]) &&
-			    isfinite(ys->im[a][l]) && isfinite(yf->re[a][l]) &&
-			    isfinite(yf->im[a][l]);
-		if (fin)
+	for (l = 0; l < nl; l++)
+		if (!(bad >> l & 1) && fin[l] == 0.0)
 			ok |= 1u << l;
-	}
 	for (l = 0; l < nl; l++) {
 		int k = k0 + l;
 
@@ -282,10 +282,9 @@ batch_outputs(const model *m, const double *v, const batch_out *bo, int k0,
 			}
 			if (bo->ca) {
 				/* F / s^2 = -F / w^2 */
-				bo->ca[(a * nf + k) * 2] = -yf->re[a][l] /
-				    br->w2[l];
-				bo->ca[(a * nf + k) * 2 + 1] = -yf->im[a][l] /
-				    br->w2[l];
+				bo->ca[(a * nf + k) * 2] = -yf->re[a][l] * iw2[l];
+				bo->ca[(a * nf + k) * 2 + 1] = -yf->im[a][l] *
+				    iw2[l];
 			}
 		}
 		if (bo->out)
@@ -299,10 +298,11 @@ batch_outputs(const model *m, const double *v, const batch_out *bo, int k0,
 		vc3 *wt = ch < 3 ? &br->wS : &br->wF;
 
 		for (l = 0; l < LANES; l++) {
-			double s = r[ch][l] > 0.0 ? g[ch][l] / r[ch][l] : 0.0;
+			double pos = r[ch][l] > 0.0;
+			double s = pos * g[ch][l] / (r[ch][l] + (1.0 - pos));
 
-			wt->re[ch % 3][l] = y[ch / 3].re[ch % 3][l] * s;
-			wt->im[ch % 3][l] = -y[ch / 3].im[ch % 3][l] * s;
+			wt->re[ch % 3][l] = y[ch / 3]->re[ch % 3][l] * s;
+			wt->im[ch % 3][l] = -y[ch / 3]->im[ch % 3][l] * s;
 		}
 	}
 	return ok;

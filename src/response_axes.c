@@ -19,6 +19,7 @@
  *
  * The engine works on AXL frequencies at once (response_int.h) and hands
  * the outputs to the shared code LANES at a time. */
+#pragma GCC optimize ("fp-contract=fast")
 #include <float.h>
 #include <math.h>
 #include <string.h>

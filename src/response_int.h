@@ -28,7 +28,7 @@
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
     defined(__ELF__) && defined(__linux__) && !defined(BIODYN_NO_CLONES)
 #define LANE_CLONES __attribute__((target_clones("arch=x86-64-v4", \
-    "avx2", "default")))
+    "arch=x86-64-v3", "default")))
 #else
 #define LANE_CLONES
 #endif

@@ -10,90 +10,108 @@
  * Complex arithmetic is written out on separate real and imaginary
  * parts: C99 complex multiplication calls a library routine for its
  * infinity rules, which is several times slower. */
+#pragma GCC optimize ("fp-contract=fast")
 #include <float.h>
 #include <math.h>
 #include <string.h>
 
 #include "response_int.h"
 
+/* The kernels loop over lanes outermost, with the 3x3 loops unrolled
+ * inside: the sums are then plain scalars, which the compiler keeps in
+ * registers whatever its vector width. */
+
 /* c = op(a) b, or c += sign op(a) b with acc, on every lane; op(a) =
- * a^T when ta.  Column by column, so c may be b; c must not be a. */
+ * a^T when ta.  c must be neither a nor b.  acc is constant here: see
+ * vblk_mul. */
 LANE_INLINE void
-vblk_mul(vblk *c, const vblk *restrict a, int ta, const vblk *b, int acc,
-    double sign)
+vblk_mul_k(vblk *restrict c, const vblk *restrict a, int ta,
+    const vblk *restrict b, int acc, double sign)
 {
 	int i, j, k, l;
 
+	for (l = 0; l < LANES; l++)
 #pragma GCC unroll 3
-	for (j = 0; j < 3; j++) {
-		double tr[3][LANES], ti[3][LANES];
+		for (i = 0; i < 3; i++)
+#pragma GCC unroll 3
+			for (j = 0; j < 3; j++) {
+				double sr = 0.0, si = 0.0;
+				double cr = c->re[3 * i + j][l];
+				double ci = c->im[3 * i + j][l];
 
 #pragma GCC unroll 3
-		for (i = 0; i < 3; i++) {
-			for (l = 0; l < LANES; l++)
-				tr[i][l] = ti[i][l] = 0.0;
-#pragma GCC unroll 3
-			for (k = 0; k < 3; k++) {
-				int ia = ta ? 3 * k + i : 3 * i + k;
-
-				for (l = 0; l < LANES; l++) {
-					double ar = a->re[ia][l];
-					double ai = a->im[ia][l];
+				for (k = 0; k < 3; k++) {
+					int ia = ta ? 3 * k + i : 3 * i + k;
+					double ar = a->re[ia][l], ai = a->im[ia][l];
 					double br = b->re[3 * k + j][l];
 					double bi = b->im[3 * k + j][l];
 
-					tr[i][l] += ar * br - ai * bi;
-					ti[i][l] += ar * bi + ai * br;
+					sr += ar * br - ai * bi;
+					si += ar * bi + ai * br;
 				}
+				c->re[3 * i + j][l] = (acc ? cr : 0.0) + sign * sr;
+				c->im[3 * i + j][l] = (acc ? ci : 0.0) + sign * si;
 			}
-		}
-#pragma GCC unroll 3
-		for (i = 0; i < 3; i++)
-			if (acc)
-				for (l = 0; l < LANES; l++) {
-					c->re[3 * i + j][l] += sign * tr[i][l];
-					c->im[3 * i + j][l] += sign * ti[i][l];
-				}
-			else
-				for (l = 0; l < LANES; l++) {
-					c->re[3 * i + j][l] = sign * tr[i][l];
-					c->im[3 * i + j][l] = sign * ti[i][l];
-				}
-	}
+}
+
+/* As vblk_mul_k; a test of acc outside the loops keeps them branch-free
+ * (which they must be to run on vectors) when acc is a variable. */
+LANE_INLINE void
+vblk_mul(vblk *restrict c, const vblk *restrict a, int ta,
+    const vblk *restrict b, int acc, double sign)
+{
+	if (acc)
+		vblk_mul_k(c, a, ta, b, 1, sign);
+	else
+		vblk_mul_k(c, a, ta, b, 0, sign);
+}
+
+/* b = op(a) b on every lane, through the scratch block t. */
+LANE_INLINE void
+vblk_lmul(vblk *restrict b, const vblk *restrict a, int ta,
+    vblk *restrict t)
+{
+	vblk_mul(t, a, ta, b, 0, 1.0);
+	memcpy(b, t, sizeof *b);
 }
 
 /* The diagonal of c (+)= a b on every lane; the rest of c is left as
- * it is.  c must not be a or b. */
+ * it is.  c must not be a or b.  acc is constant, as in vblk_mul_k. */
 LANE_INLINE void
-vblk_mul_diag(vblk *restrict c, const vblk *restrict a,
+vblk_mul_diag_k(vblk *restrict c, const vblk *restrict a,
     const vblk *restrict b, int acc)
 {
 	int i, k, l;
 
+	for (l = 0; l < LANES; l++)
 #pragma GCC unroll 3
-	for (i = 0; i < 3; i++) {
-		double sr[LANES], si[LANES];
+		for (i = 0; i < 3; i++) {
+			double sr = 0.0, si = 0.0;
+			double cr = c->re[4 * i][l], ci = c->im[4 * i][l];
 
-		for (l = 0; l < LANES; l++)
-			sr[l] = si[l] = 0.0;
 #pragma GCC unroll 3
-		for (k = 0; k < 3; k++)
-			for (l = 0; l < LANES; l++) {
+			for (k = 0; k < 3; k++) {
 				double ar = a->re[3 * i + k][l];
 				double ai = a->im[3 * i + k][l];
 				double br = b->re[3 * k + i][l];
 				double bi = b->im[3 * k + i][l];
 
-				sr[l] += ar * br - ai * bi;
-				si[l] += ar * bi + ai * br;
+				sr += ar * br - ai * bi;
+				si += ar * bi + ai * br;
 			}
-		for (l = 0; l < LANES; l++) {
-			if (!acc)
-				c->re[4 * i][l] = c->im[4 * i][l] = 0.0;
-			c->re[4 * i][l] += sr[l];
-			c->im[4 * i][l] += si[l];
+			c->re[4 * i][l] = (acc ? cr : 0.0) + sr;
+			c->im[4 * i][l] = (acc ? ci : 0.0) + si;
 		}
-	}
+}
+
+LANE_INLINE void
+vblk_mul_diag(vblk *restrict c, const vblk *restrict a,
+    const vblk *restrict b, int acc)
+{
+	if (acc)
+		vblk_mul_diag_k(c, a, b, 1);
+	else
+		vblk_mul_diag_k(c, a, b, 0);
 }
 
 /* x = a^-1 on every lane by the adjugate; returns a mask of the lanes
@@ -105,37 +123,33 @@ vblk_inv(vblk *restrict x, const vblk *restrict a)
 	unsigned bad = 0;
 	int i, j, l;
 
-	/* cofactor (i, j) goes to x[j][i] */
-#pragma GCC unroll 3
-	for (i = 0; i < 3; i++)
-#pragma GCC unroll 3
-		for (j = 0; j < 3; j++) {
-			int i1 = 3 * ((i + 1) % 3), i2 = 3 * ((i + 2) % 3);
-			int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+	for (l = 0; l < LANES; l++) {
+		double sr = 0.0, si = 0.0;
 
-			for (l = 0; l < LANES; l++) {
+		/* cofactor (i, j) goes to x[j][i] */
+#pragma GCC unroll 3
+		for (i = 0; i < 3; i++)
+#pragma GCC unroll 3
+			for (j = 0; j < 3; j++) {
+				int i1 = 3 * ((i + 1) % 3), i2 = 3 * ((i + 2) % 3);
+				int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
 				double pr = a->re[i1 + j1][l], pi = a->im[i1 + j1][l];
 				double qr = a->re[i2 + j2][l], qi = a->im[i2 + j2][l];
 				double ur = a->re[i1 + j2][l], ui = a->im[i1 + j2][l];
 				double vr = a->re[i2 + j1][l], vi = a->im[i2 + j1][l];
+				double cr = (pr * qr - pi * qi) - (ur * vr - ui * vi);
+				double ci = (pr * qi + pi * qr) - (ur * vi + ui * vr);
 
-				x->re[3 * j + i][l] = (pr * qr - pi * qi) -
-				    (ur * vr - ui * vi);
-				x->im[3 * j + i][l] = (pr * qi + pi * qr) -
-				    (ur * vi + ui * vr);
+				x->re[3 * j + i][l] = cr;
+				x->im[3 * j + i][l] = ci;
+				if (i == 0) {
+					sr += a->re[j][l] * cr - a->im[j][l] * ci;
+					si += a->re[j][l] * ci + a->im[j][l] * cr;
+				}
 			}
-		}
-	for (l = 0; l < LANES; l++)
-		dr[l] = di[l] = 0.0;
-#pragma GCC unroll 3
-	for (j = 0; j < 3; j++)
-		for (l = 0; l < LANES; l++) {
-			double ar = a->re[j][l], ai = a->im[j][l];
-			double cr = x->re[3 * j][l], ci = x->im[3 * j][l];
-
-			dr[l] += ar * cr - ai * ci;
-			di[l] += ar * ci + ai * cr;
-		}
+		dr[l] = sr;
+		di[l] = si;
+	}
 	/* 1 / det, scaled so that neither square overflows */
 	for (l = 0; l < LANES; l++) {
 		double sc = fabs(dr[l]) + fabs(di[l]), is, er, ei, t;
@@ -154,9 +168,9 @@ vblk_inv(vblk *restrict x, const vblk *restrict a)
 		if (!(sc > 0.0 && sc <= DBL_MAX))
 			bad |= 1u << l;
 	}
+	for (l = 0; l < LANES; l++)
 #pragma GCC unroll 9
-	for (j = 0; j < 9; j++)
-		for (l = 0; l < LANES; l++) {
+		for (j = 0; j < 9; j++) {
 			double pr = x->re[j][l], pi = x->im[j][l];
 
 			x->re[j][l] = pr * ir[l] - pi * ii[l];
@@ -175,6 +189,7 @@ tree_solve(response_ws *ws, int full)
 {
 	int q, n = ws->nseg;
 	unsigned bad = 0;
+	vblk t;
 
 	for (q = 0; q < n; q++) {
 		int c = ws->order[q], p = ws->parent[c];
@@ -182,7 +197,7 @@ tree_solve(response_ws *ws, int full)
 
 		bad |= vblk_inv(&ws->vdinv[c], &ws->vd[c]);
 		if (ws->hnz[c])
-			vblk_mul(&ws->vh[c], &ws->vdinv[c], 0, &ws->vh[c], 0, 1.0);
+			vblk_lmul(&ws->vh[c], &ws->vdinv[c], 0, &t);
 		if (p < 0)
 			continue;
 		ez = &ws->vez[ws->pedge[c]];
@@ -220,6 +235,7 @@ tree_solve_adjoint(response_ws *ws)
 {
 	int q, k, n = ws->nseg;
 	unsigned char *nz = ws->lnz;
+	vblk t;
 
 	for (q = 0; q < n; q++) {
 		int c = ws->order[q], p = ws->parent[c];
@@ -248,7 +264,7 @@ tree_solve_adjoint(response_ws *ws)
 				nz[2 * c + k] = 1;
 			}
 			if (nz[2 * c + k])
-				vblk_mul(lc, &ws->vdinv[c], 1, lc, 0, 1.0);
+				vblk_lmul(lc, &ws->vdinv[c], 1, &t);
 			else
 				memset(lc, 0, sizeof *lc);
 			nz[2 * c + k] = 1;
