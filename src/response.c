@@ -15,11 +15,9 @@
 
 #include "response_int.h"
 
-const double lane_one[AXL] = {
-	1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1
-};
-const double lane_zero[AXL];
-_Static_assert(AXL <= 32, "lane_one holds 16 lanes");
+const double lane_one[LANES] = { 1, 1, 1, 1, 1, 1, 1, 1 };
+const double lane_zero[LANES];
+_Static_assert(LANES == 8, "lane_one holds 8 lanes");
 
 /* ------------------------------------------------------------- workspace */
 
@@ -64,6 +62,7 @@ ws_layout(response_ws *ws, char *base)
 	CARVE(hnz, ns);
 	CARVE(vlam, 2 * ns);
 	CARVE(lnz, 2 * ns);
+	CARVE(jt, JT_CONN * nc + ns);
 	CARVE(da, (size_t)LANES * n3 * n3);
 	CARVE(db, (size_t)n3 * 6);
 	CARVE(piv, (size_t)LANES * n3);
@@ -239,8 +238,13 @@ batch_outputs(const model *m, const double *v, const batch_out *bo, int k0,
 	unsigned ok = 0;
 	int a, ch, l, nf = bo->nf;
 
-	for (l = 0; l < LANES; l++)
-		br->f[l] = bo->freq[k0 + (l < nl ? l : nl - 1)];
+	/* whole vectors where the batch is whole: a vector read of values
+	 * just stored one by one waits for the stores */
+	if (nl == LANES)
+		memcpy(br->f, bo->freq + k0, sizeof br->f);
+	else
+		for (l = 0; l < LANES; l++)
+			br->f[l] = bo->freq[k0 + (l < nl ? l : nl - 1)];
 	for (l = 0; l < LANES; l++) {
 		br->w[l] = 2.0 * M_PI * br->f[l];
 		br->w2[l] = br->w[l] * br->w[l];
@@ -270,7 +274,14 @@ batch_outputs(const model *m, const double *v, const batch_out *bo, int k0,
 	for (l = 0; l < nl; l++)
 		if (!(bad >> l & 1) && fin[l] == 0.0)
 			ok |= 1u << l;
-	for (l = 0; l < nl; l++) {
+	if (bo->out && ok == (1u << LANES) - 1)
+		for (ch = 0; ch < CH_COUNT; ch++)
+			memcpy(bo->out + ch * nf + k0, br->o[ch], sizeof br->o[ch]);
+	else if (bo->out)
+		for (l = 0; l < nl; l++)
+			for (ch = 0; ch < CH_COUNT && (ok >> l & 1); ch++)
+				bo->out[ch * nf + k0 + l] = br->o[ch][l];
+	for (l = 0; l < nl && (bo->cs || bo->ca); l++) {
 		int k = k0 + l;
 
 		if (!(ok >> l & 1))
@@ -287,9 +298,6 @@ batch_outputs(const model *m, const double *v, const batch_out *bo, int k0,
 				    iw2[l];
 			}
 		}
-		if (bo->out)
-			for (ch = 0; ch < CH_COUNT; ch++)
-				bo->out[ch * nf + k] = br->o[ch][l];
 	}
 	if (bo->jac == NULL)
 		return ok;

@@ -17,8 +17,9 @@
  *
  * A graph with a cycle is left to the coupled engine's dense solver.
  *
- * The engine works on AXL frequencies at once (response_int.h) and hands
- * the outputs to the shared code LANES at a time. */
+ * The engine works on up to AXL frequencies at once (response_int.h), in
+ * sub-batches of LANES, and hands each sub-batch to the shared code for
+ * its outputs. */
 #pragma GCC optimize ("fp-contract=fast")
 #include <float.h>
 #include <math.h>
@@ -26,7 +27,12 @@
 
 #include "response_int.h"
 
-#define AXN (3 * AXL)		/* the doubles of one part of an xc */
+/* One bit a frequency of a batch. */
+typedef unsigned long long axmask;
+_Static_assert(AXL <= 64, "axmask holds a batch");
+
+/* AXL zeros: no shift, as lanes. */
+static const double ax_zero[AXL];
 
 /* Whether v leaves the axes uncoupled: every off-diagonal K and C entry
  * is exactly 0, and the graph is a forest. */
@@ -85,122 +91,222 @@ axes_sum(const model *m, const double *v, response_ws *ws)
 
 /* ---------------------------------------------------------------- kernels */
 
+/* The kernels work element by element on the first nb sub-batches of
+ * their blocks. */
+
 /* z = K (1 + i eta) + i w C on every axis and frequency from the summed
- * parts s, less shift_l. */
+ * parts s, less shift. */
 LANE_INLINE void
 ax_fill(xc *restrict z, double (*s)[3], const double *restrict w,
-    const double *restrict shift)
+    const double *restrict shift, int nb)
 {
-	int a, l;
+	int b, a, l;
 
-	for (a = 0; a < 3; a++) {
-		double k = s[a][0], ke = s[a][1], c = s[a][2];
+	for (b = 0; b < nb; b++)
+		for (a = 0; a < 3; a++) {
+			double k = s[a][0], ke = s[a][1], c = s[a][2];
 
-		for (l = 0; l < AXL; l++) {
-			z->re[a][l] = k - shift[l];
-			z->im[a][l] = ke + w[l] * c;
+			for (l = 0; l < LANES; l++) {
+				z->b[b].re[a][l] = k - shift[b * LANES + l];
+				z->b[b].im[a][l] = ke + w[b * LANES + l] * c;
+			}
 		}
-	}
 }
 
-/* c = a b on every axis and frequency. */
+/* c = a b, or c += sign a b with acc (a constant here). */
 LANE_INLINE void
-ax_mul(xc *restrict c, const xc *restrict a, const xc *restrict b)
+ax_mul_k(xc *restrict c, const xc *restrict a, const xc *restrict b,
+    int acc, double sign, int nb)
 {
-	const double *ar = a->re[0], *ai = a->im[0];
-	const double *br = b->re[0], *bi = b->im[0];
-	double *cr = c->re[0], *ci = c->im[0];
-	int l;
+	int q, x, l;
 
-	for (l = 0; l < AXN; l++) {
-		cr[l] = ar[l] * br[l] - ai[l] * bi[l];
-		ci[l] = ar[l] * bi[l] + ai[l] * br[l];
-	}
+	for (q = 0; q < nb; q++)
+		for (x = 0; x < 3; x++)
+			for (l = 0; l < LANES; l++) {
+				double ar = a->b[q].re[x][l], ai = a->b[q].im[x][l];
+				double br = b->b[q].re[x][l], bi = b->b[q].im[x][l];
+				double cr = c->b[q].re[x][l], ci = c->b[q].im[x][l];
+
+				c->b[q].re[x][l] = (acc ? cr : 0.0) +
+				    sign * (ar * br - ai * bi);
+				c->b[q].im[x][l] = (acc ? ci : 0.0) +
+				    sign * (ar * bi + ai * br);
+			}
+}
+
+/* c = a b, or c += a b when acc; the test stays out of the loops. */
+LANE_INLINE void
+ax_mul(xc *restrict c, const xc *restrict a, const xc *restrict b,
+    int acc, int nb)
+{
+	if (acc)
+		ax_mul_k(c, a, b, 1, 1.0, nb);
+	else
+		ax_mul_k(c, a, b, 0, 1.0, nb);
+}
+
+/* c = sign a b, or c += sign a b when acc. */
+LANE_INLINE void
+ax_mul_s(xc *restrict c, const xc *restrict a, const xc *restrict b,
+    int acc, double sign, int nb)
+{
+	if (acc)
+		ax_mul_k(c, a, b, 1, sign, nb);
+	else
+		ax_mul_k(c, a, b, 0, sign, nb);
+}
+
+/* c = dinv (c + z p), or dinv z p without acc: one step of the way back
+ * of the adjoint.  acc is a constant here. */
+LANE_INLINE void
+ax_back_k(xc *restrict c, const xc *restrict dinv, const xc *restrict z,
+    const xc *restrict p, int acc, int nb)
+{
+	int q, x, l;
+
+	for (q = 0; q < nb; q++)
+		for (x = 0; x < 3; x++)
+			for (l = 0; l < LANES; l++) {
+				double zr = z->b[q].re[x][l], zi = z->b[q].im[x][l];
+				double pr = p->b[q].re[x][l], pi = p->b[q].im[x][l];
+				double ir = dinv->b[q].re[x][l];
+				double ii = dinv->b[q].im[x][l];
+				double cr = c->b[q].re[x][l], ci = c->b[q].im[x][l];
+				double tr = (acc ? cr : 0.0) + zr * pr - zi * pi;
+				double ti = (acc ? ci : 0.0) + zr * pi + zi * pr;
+
+				c->b[q].re[x][l] = ir * tr - ii * ti;
+				c->b[q].im[x][l] = ir * ti + ii * tr;
+			}
+}
+
+LANE_INLINE void
+ax_back(xc *restrict c, const xc *restrict dinv, const xc *restrict z,
+    const xc *restrict p, int acc, int nb)
+{
+	if (acc)
+		ax_back_k(c, dinv, z, p, 1, nb);
+	else
+		ax_back_k(c, dinv, z, p, 0, nb);
 }
 
 /* c *= a. */
 LANE_INLINE void
-ax_scale(xc *restrict c, const xc *restrict a)
+ax_scale(xc *restrict c, const xc *restrict a, int nb)
 {
-	const double *ar = a->re[0], *ai = a->im[0];
-	double *cr = c->re[0], *ci = c->im[0];
-	int l;
+	int q, x, l;
 
-	for (l = 0; l < AXN; l++) {
-		double r = ar[l] * cr[l] - ai[l] * ci[l];
+	for (q = 0; q < nb; q++)
+		for (x = 0; x < 3; x++)
+			for (l = 0; l < LANES; l++) {
+				double ar = a->b[q].re[x][l], ai = a->b[q].im[x][l];
+				double cr = c->b[q].re[x][l], ci = c->b[q].im[x][l];
 
-		ci[l] = ar[l] * ci[l] + ai[l] * cr[l];
-		cr[l] = r;
-	}
-}
-
-/* c += sign a b. */
-LANE_INLINE void
-ax_fma(xc *restrict c, const xc *restrict a, const xc *restrict b,
-    double sign)
-{
-	const double *ar = a->re[0], *ai = a->im[0];
-	const double *br = b->re[0], *bi = b->im[0];
-	double *cr = c->re[0], *ci = c->im[0];
-	int l;
-
-	for (l = 0; l < AXN; l++) {
-		cr[l] += sign * (ar[l] * br[l] - ai[l] * bi[l]);
-		ci[l] += sign * (ar[l] * bi[l] + ai[l] * br[l]);
-	}
-}
-
-/* c = a b, or c += a b when acc. */
-LANE_INLINE void
-ax_mul_acc(xc *restrict c, const xc *restrict a, const xc *restrict b,
-    int acc)
-{
-	if (acc)
-		ax_fma(c, a, b, 1.0);
-	else
-		ax_mul(c, a, b);
+				c->b[q].re[x][l] = ar * cr - ai * ci;
+				c->b[q].im[x][l] = ar * ci + ai * cr;
+			}
 }
 
 /* x = 1 / a on every axis and frequency; returns a mask of the
  * frequencies where some axis is zero or not finite (their x is
  * garbage).  One division: |a|^2 is far from overflow for any model of a
  * body, and the rare call where it is not takes the scaled way. */
-LANE_INLINE unsigned
-ax_inv(xc *restrict x, const xc *restrict a)
+LANE_INLINE axmask
+ax_inv(xc *restrict x, const xc *restrict a, int nb)
 {
-	const double *ar = a->re[0], *ai = a->im[0];
-	double *xr = x->re[0], *xi = x->im[0], q[AXN];
-	unsigned bad = 0;
-	int l, odd = 0;
+	double lo[LANES], hi[LANES];
+	axmask bad = 0;
+	int q, y, l, odd = 0;
 
-	for (l = 0; l < AXN; l++) {
-		q[l] = ar[l] * ar[l] + ai[l] * ai[l];
-		odd |= !((q[l] >= DBL_MIN) & (q[l] <= DBL_MAX));
-	}
-	if (!odd) {
-		for (l = 0; l < AXN; l++) {
-			double t = 1.0 / q[l];
+	for (l = 0; l < LANES; l++)
+		lo[l] = hi[l] = 1.0;
+	for (q = 0; q < nb; q++)
+		for (y = 0; y < 3; y++)
+			for (l = 0; l < LANES; l++) {
+				double ar = a->b[q].re[y][l], ai = a->b[q].im[y][l];
+				double n = ar * ar + ai * ai, t = 1.0 / n;
 
-			xr[l] = ar[l] * t;
-			xi[l] = -ai[l] * t;
-		}
+				/* NAN sticks in lo */
+				lo[l] = lo[l] < n ? lo[l] : n;
+				hi[l] = hi[l] > n ? hi[l] : n;
+				x->b[q].re[y][l] = ar * t;
+				x->b[q].im[y][l] = -ai * t;
+			}
+	for (l = 0; l < LANES; l++)
+		odd |= !(lo[l] >= DBL_MIN && hi[l] <= DBL_MAX);
+	if (!odd)
 		return 0;
-	}
-	for (l = 0; l < AXN; l++) {
-		double sc = fabs(ar[l]) + fabs(ai[l]), is, er, ei, t;
+	for (q = 0; q < nb; q++)
+		for (y = 0; y < 3; y++)
+			for (l = 0; l < LANES; l++) {
+				double ar = a->b[q].re[y][l], ai = a->b[q].im[y][l];
+				double sc = fabs(ar) + fabs(ai), is, er, ei, t;
 
-		if (!(sc > 0.0 && sc <= DBL_MAX)) {
-			bad |= 1u << l % AXL;
-			sc = 1.0;
-		}
-		is = 1.0 / sc;
-		er = ar[l] * is;
-		ei = ai[l] * is;
-		t = is / (er * er + ei * ei);
-		xr[l] = er * t;
-		xi[l] = -ei * t;
-	}
+				if (!(sc > 0.0 && sc <= DBL_MAX)) {
+					bad |= (axmask)1 << (q * LANES + l);
+					sc = 1.0;
+				}
+				is = 1.0 / sc;
+				er = ar * is;
+				ei = ai * is;
+				t = is / (er * er + ei * ei);
+				x->b[q].re[y][l] = er * t;
+				x->b[q].im[y][l] = -ei * t;
+			}
 	return bad;
+}
+
+/* One step of the elimination, at child c of p, with dinv = 1 / d_c
+ * known: h_c *= dinv (when hc), w = z dinv, d_p -= z w and h_p (+)= z h_c
+ * (when hc; += when hp).  hc and hp are constants here. */
+LANE_INLINE void
+ax_step_k(const xc *restrict dinv, xc *restrict h, xc *restrict w,
+    const xc *restrict z, xc *restrict dp, xc *restrict hp, int hc,
+    int hpz, int nb)
+{
+	int q, x, l;
+
+	for (q = 0; q < nb; q++)
+		for (x = 0; x < 3; x++)
+			for (l = 0; l < LANES; l++) {
+				double ir = dinv->b[q].re[x][l];
+				double ii = dinv->b[q].im[x][l];
+				double zr = z->b[q].re[x][l], zi = z->b[q].im[x][l];
+				double wr = zr * ir - zi * ii, wi = zr * ii + zi * ir;
+
+				w->b[q].re[x][l] = wr;
+				w->b[q].im[x][l] = wi;
+				dp->b[q].re[x][l] -= zr * wr - zi * wi;
+				dp->b[q].im[x][l] -= zr * wi + zi * wr;
+				if (hc) {
+					double h0 = h->b[q].re[x][l];
+					double h1 = h->b[q].im[x][l];
+					double hr = h0 * ir - h1 * ii;
+					double hi = h0 * ii + h1 * ir;
+					double pr = hp->b[q].re[x][l];
+					double pi = hp->b[q].im[x][l];
+
+					h->b[q].re[x][l] = hr;
+					h->b[q].im[x][l] = hi;
+					hp->b[q].re[x][l] = (hpz ? pr : 0.0) +
+					    zr * hr - zi * hi;
+					hp->b[q].im[x][l] = (hpz ? pi : 0.0) +
+					    zr * hi + zi * hr;
+				}
+			}
+}
+
+LANE_INLINE void
+ax_step(const xc *restrict dinv, xc *restrict h, xc *restrict w,
+    const xc *restrict z, xc *restrict dp, xc *restrict hp, int hc,
+    int hpz, int nb)
+{
+	if (!hc)
+		ax_step_k(dinv, h, w, z, dp, hp, 0, 0, nb);
+	else if (hpz)
+		ax_step_k(dinv, h, w, z, dp, hp, 1, 1, nb);
+	else
+		ax_step_k(dinv, h, w, z, dp, hp, 1, 0, nb);
 }
 
 /* ---------------------------------------------------------------- solver */
@@ -209,7 +315,7 @@ ax_inv(xc *restrict x, const xc *restrict a)
  * sides (in xh, where ws->hnz), the edges and z of the force
  * connections. */
 LANE_INLINE void
-axes_assemble(const model *m, const double *v, const double *w,
+axes_assemble(const model *m, const double *v, const double *w, int nb,
     response_ws *ws)
 {
 	double mw2[AXL], zs[3][3];
@@ -220,13 +326,13 @@ axes_assemble(const model *m, const double *v, const double *w,
 
 		for (l = 0; l < AXL; l++)
 			mw2[l] = mj * w[l] * w[l];
-		ax_fill(&ws->xd[j], ws->xs[j], w, mw2);
+		ax_fill(&ws->xd[j], ws->xs[j], w, mw2, nb);
 		ws->hnz[j] = ws->bnz[j];
 		if (ws->bnz[j])
-			ax_fill(&ws->xh[j], ws->xb[j], w, lane_zero);
+			ax_fill(&ws->xh[j], ws->xb[j], w, ax_zero, nb);
 	}
 	for (e = 0; e < ws->nedge; e++)
-		ax_fill(&ws->xez[e], ws->xe[e], w, lane_zero);
+		ax_fill(&ws->xez[e], ws->xe[e], w, ax_zero, nb);
 	for (i = 0; i < m->nconn; i++) {
 		const model_conn *c = &m->conn[i];
 		double eta = c->eta >= 0 ? v[c->eta] : 0.0;
@@ -238,41 +344,40 @@ axes_assemble(const model *m, const double *v, const double *w,
 			zs[a][1] = eta * zs[a][0];
 			zs[a][2] = v[c->c + 4 * a];
 		}
-		ax_fill(&ws->xz[i], zs, w, lane_zero);
+		ax_fill(&ws->xz[i], zs, w, ax_zero, nb);
 	}
 }
 
 /* The elimination of response_tree.c on scalars: leaf to root d_p -=
  * z_e^2 / d_c, r_p += z_e r_c / d_c; root to leaf h_c = r_c / d_c + w_c
- * h_p with w_c = z_e / d_c.  Returns the mask of singular frequencies. */
-LANE_INLINE unsigned
-axes_solve(response_ws *ws)
+ * h_p with w_c = z_e / d_c.  Without full, the way back skips the
+ * segments the outputs do not read.  Returns the mask of singular
+ * frequencies. */
+LANE_INLINE axmask
+axes_solve(response_ws *ws, int full, int nb)
 {
 	int q, n = ws->nseg;
-	unsigned bad = 0;
+	axmask bad = 0;
 
 	for (q = 0; q < n; q++) {
 		int c = ws->order[q], p = ws->parent[c];
-		const xc *ez;
 
-		bad |= ax_inv(&ws->xdinv[c], &ws->xd[c]);
-		if (ws->hnz[c])
-			ax_scale(&ws->xh[c], &ws->xdinv[c]);
-		if (p < 0)
+		bad |= ax_inv(&ws->xdinv[c], &ws->xd[c], nb);
+		if (p < 0) {
+			if (ws->hnz[c])
+				ax_scale(&ws->xh[c], &ws->xdinv[c], nb);
 			continue;
-		ez = &ws->xez[ws->pedge[c]];
-		ax_mul(&ws->xw[c], &ws->xdinv[c], ez);
-		ax_fma(&ws->xd[p], ez, &ws->xw[c], -1.0);
-		if (ws->hnz[c]) {
-			ax_mul_acc(&ws->xh[p], ez, &ws->xh[c], ws->hnz[p]);
-			ws->hnz[p] = 1;
 		}
+		ax_step(&ws->xdinv[c], &ws->xh[c], &ws->xw[c],
+		    &ws->xez[ws->pedge[c]], &ws->xd[p], &ws->xh[p], ws->hnz[c],
+		    ws->hnz[p], nb);
+		ws->hnz[p] |= ws->hnz[c];
 	}
 	for (q = n - 1; q >= 0; q--) {
 		int c = ws->order[q], p = ws->parent[c];
 
-		if (p >= 0)
-			ax_mul_acc(&ws->xh[c], &ws->xw[c], &ws->xh[p], ws->hnz[c]);
+		if (p >= 0 && (full || ws->need[c] || c == ws->head))
+			ax_mul(&ws->xh[c], &ws->xw[c], &ws->xh[p], ws->hnz[c], nb);
 		else if (!ws->hnz[c])
 			memset(&ws->xh[c], 0, sizeof ws->xh[c]);
 		ws->hnz[c] = 1;
@@ -280,87 +385,84 @@ axes_solve(response_ws *ws)
 	return bad;
 }
 
-/* P_node along axis a from frequency o on: the base moves as 1. */
+/* P_node along axis a in sub-batch b: the base moves as 1. */
 LANE_INLINE const double *
-xnode_re(const response_ws *ws, int node, int a, int o)
+xnode_re(const response_ws *ws, int node, int a, int b)
 {
-	return node < 0 ? lane_one : ws->xh[node].re[a] + o;
+	return node < 0 ? lane_one : ws->xh[node].b[b].re[a];
 }
 
 LANE_INLINE const double *
-xnode_im(const response_ws *ws, int node, int a, int o)
+xnode_im(const response_ws *ws, int node, int a, int b)
 {
-	return node < 0 ? lane_zero : ws->xh[node].im[a] + o;
+	return node < 0 ? lane_zero : ws->xh[node].b[b].im[a];
 }
 
-/* The LANES frequencies from o of the solved batch: ys[a] = h_head,a and
- * yf[a] = sum_f z_f,a (P_from,a - P_to,a). */
+/* yf[a] = sum_f z_f,a (P_from,a - P_to,a) in sub-batch b. */
 LANE_INLINE void
-axes_responses(const model *m, const response_ws *ws, int o, vc3 *ys,
-    vc3 *yf)
+axes_force(const model *m, const response_ws *ws, int b, vc3 *yf)
 {
-	double fr[3][LANES] = { { 0 } }, fi[3][LANES] = { { 0 } };
 	int a, q;
 
+	memset(yf, 0, sizeof *yf);
 	for (q = 0; q < m->nforce; q++) {
 		int i = m->force[q];
-		const xc *z = &ws->xz[i];
+		const vc3 *z = &ws->xz[i].b[b];
 
 		for (a = 0; a < 3; a++)
-			lane_force(fr[a], fi[a], z->re[a] + o, z->im[a] + o,
-			    xnode_re(ws, m->conn[i].from, a, o),
-			    xnode_im(ws, m->conn[i].from, a, o),
-			    xnode_re(ws, m->conn[i].to, a, o),
-			    xnode_im(ws, m->conn[i].to, a, o));
+			lane_force(yf->re[a], yf->im[a], z->re[a], z->im[a],
+			    xnode_re(ws, m->conn[i].from, a, b),
+			    xnode_im(ws, m->conn[i].from, a, b),
+			    xnode_re(ws, m->conn[i].to, a, b),
+			    xnode_im(ws, m->conn[i].to, a, b));
 	}
-	for (a = 0; a < 3; a++) {
-		memcpy(ys->re[a], ws->xh[m->head].re[a] + o, sizeof ys->re[a]);
-		memcpy(ys->im[a], ws->xh[m->head].im[a] + o, sizeof ys->im[a]);
-	}
-	memcpy(yf->re, fr, sizeof fr);
-	memcpy(yf->im, fi, sizeof fi);
 }
 
-/* The adjoint, from the weights of the batches in br: right-hand sides
- * wS at the head (xlam[2 j]) and +-z_f wF at the ends of the force
- * connections (xlam[2 j + 1]), then the elimination again, r_p += w_c r_c
- * leaf to root, lambda_c = (r_c + z_e lambda_p) / d_c root to leaf. */
+/* The adjoint, from the weights of the sub-batches in br: right-hand
+ * sides wS at the head (xlam[2 j]) and +-z_f wF at the ends of the force
+ * connections (xlam[2 j + 1]), then the elimination again, r_p += w_c
+ * r_c leaf to root, lambda_c = (r_c + z_e lambda_p) / d_c root to leaf.
+ * Blocks not yet written are known to be zero (ws->lnz) and are not
+ * read; only the kinds of the channels asked for are solved. */
 LANE_INLINE void
-axes_adjoint(const model *m, response_ws *ws, const batch_res *br)
+axes_adjoint(const model *m, response_ws *ws, const batch_res *br, int nb)
 {
-	int q, k, s, b, a, n = ws->nseg;
+	unsigned char *nz = ws->lnz;
+	int q, k, s, b, n = ws->nseg;
+	int want[2] = { (ws->chmask & CH_STHT_MASK) != 0,
+	    (ws->chmask & CH_APMS_MASK) != 0 };
 	xc *wf = &ws->xlam[2 * n];	/* the scratch block past the ends */
 
-	memset(ws->xlam, 0, 2 * (size_t)n * sizeof *ws->xlam);
-	for (b = 0; b < AXB; b++)
-		for (a = 0; a < 3; a++) {
-			memcpy(ws->xlam[2 * m->head].re[a] + b * LANES,
-			    br[b].wS.re[a], sizeof br[b].wS.re[a]);
-			memcpy(ws->xlam[2 * m->head].im[a] + b * LANES,
-			    br[b].wS.im[a], sizeof br[b].wS.im[a]);
-			memcpy(wf->re[a] + b * LANES, br[b].wF.re[a],
-			    sizeof br[b].wF.re[a]);
-			memcpy(wf->im[a] + b * LANES, br[b].wF.im[a],
-			    sizeof br[b].wF.im[a]);
-		}
-	for (q = 0; q < m->nforce; q++) {
+	memset(nz, 0, 2 * (size_t)n);
+	if (want[0]) {
+		for (b = 0; b < nb; b++)
+			ws->xlam[2 * m->head].b[b] = br[b].wS;
+		nz[2 * m->head] = 1;
+	}
+	for (b = 0; b < nb && want[1]; b++)
+		wf->b[b] = br[b].wF;
+	for (q = 0; q < m->nforce && want[1]; q++) {
 		int i = m->force[q];
 
 		for (s = 0; s < 2; s++) {
 			int end = s ? m->conn[i].to : m->conn[i].from;
 
-			if (end >= 0)
-				ax_fma(&ws->xlam[2 * end + 1], &ws->xz[i], wf,
-				    s ? -1.0 : 1.0);
+			if (end < 0)
+				continue;
+			ax_mul_s(&ws->xlam[2 * end + 1], &ws->xz[i], wf,
+			    nz[2 * end + 1], s ? -1.0 : 1.0, nb);
+			nz[2 * end + 1] = 1;
 		}
 	}
 	for (q = 0; q < n; q++) {
 		int c = ws->order[q], p = ws->parent[c];
 
-		if (p >= 0)
-			for (k = 0; k < 2; k++)
-				ax_fma(&ws->xlam[2 * p + k], &ws->xw[c],
-				    &ws->xlam[2 * c + k], 1.0);
+		for (k = 0; k < 2 && p >= 0; k++)
+			if (nz[2 * c + k]) {
+				ax_mul(&ws->xlam[2 * p + k], &ws->xw[c],
+				    &ws->xlam[2 * c + k], nz[2 * p + k], nb);
+				nz[2 * p + k] = 1;
+			}
 	}
 	for (q = n - 1; q >= 0; q--) {
 		int c = ws->order[q], p = ws->parent[c];
@@ -368,22 +470,30 @@ axes_adjoint(const model *m, response_ws *ws, const batch_res *br)
 		for (k = 0; k < 2; k++) {
 			xc *lc = &ws->xlam[2 * c + k];
 
+			if (!want[k])
+				continue;
 			if (p >= 0)
-				ax_fma(lc, &ws->xez[ws->pedge[c]],
-				    &ws->xlam[2 * p + k], 1.0);
-			ax_scale(lc, &ws->xdinv[c]);
+				ax_back(lc, &ws->xdinv[c], &ws->xez[ws->pedge[c]],
+				    &ws->xlam[2 * p + k], nz[2 * c + k], nb);
+			else if (nz[2 * c + k])
+				ax_scale(lc, &ws->xdinv[c], nb);
+			else
+				memset(lc, 0, sizeof *lc);
+			nz[2 * c + k] = 1;
 		}
 	}
 }
 
-/* The Jacobian rows of the nl frequencies from o of the solved batch
- * (k0 in the whole), as batch_jac_rows of response_full.c with the
- * entries that are zero here left at 0: for connection i and channel
- * axis a only K_i[a,a], C_i[a,a] and eta_i. */
+/* The Jacobian rows of the nl frequencies of sub-batch b (k0 in the
+ * whole), as batch_jac_rows of response_full.c with the entries that
+ * are zero here left at 0: for connection i and channel axis a only
+ * K_i[a,a], C_i[a,a] and eta_i.  The entries go through ws->jt (3 a
+ * connection, then the masses) as there. */
 LANE_INLINE void
 axes_jac_rows(const model *m, const double *v, const batch_res *br,
-    const response_ws *ws, int o, int k0, int nl, int nf, double *jac)
+    const response_ws *ws, int b, int k0, int nl, int nf, double *jac)
 {
+	double (*jt)[LANES] = ws->jt, (*jm)[LANES] = ws->jt + 3 * m->nconn;
 	int ch, i, j, l;
 
 	for (ch = 0; ch < CH_COUNT; ch++) {
@@ -392,22 +502,21 @@ axes_jac_rows(const model *m, const double *v, const batch_res *br,
 
 		if (!(ws->chmask >> ch & 1))
 			continue;
-		batch_rows(m, jac, ch, k0, nl, nf, row);
 		for (i = 0; i < m->nconn; i++) {
 			const model_conn *cn = &m->conn[i];
-			const double *ur = xnode_re(ws, cn->from, a, o);
-			const double *ui = xnode_im(ws, cn->from, a, o);
-			const double *vr = xnode_re(ws, cn->to, a, o);
-			const double *vi = xnode_im(ws, cn->to, a, o);
-			const double *tr = ws->xlam[2 * cn->to + q].re[a] + o;
-			const double *ti = ws->xlam[2 * cn->to + q].im[a] + o;
+			const double *ur = xnode_re(ws, cn->from, a, b);
+			const double *ui = xnode_im(ws, cn->from, a, b);
+			const double *vr = xnode_re(ws, cn->to, a, b);
+			const double *vi = xnode_im(ws, cn->to, a, b);
+			const double *tr = ws->xlam[2 * cn->to + q].b[b].re[a];
+			const double *ti = ws->xlam[2 * cn->to + q].b[b].im[a];
 			const double *fr = lane_zero, *fi = lane_zero;
-			double tk[LANES], tc[LANES], te[LANES], eta, kaa;
+			double t[3][LANES], eta, kaa;
 			int nfc = q == 1 ? ws->nfc[i] : 0;
 
 			if (cn->from >= 0) {
-				fr = ws->xlam[2 * cn->from + q].re[a] + o;
-				fi = ws->xlam[2 * cn->from + q].im[a] + o;
+				fr = ws->xlam[2 * cn->from + q].b[b].re[a];
+				fi = ws->xlam[2 * cn->from + q].b[b].im[a];
 			}
 			eta = cn->eta >= 0 ? v[cn->eta] : 0.0;
 			kaa = v[cn->k + 4 * a];
@@ -420,27 +529,38 @@ axes_jac_rows(const model *m, const double *v, const batch_res *br,
 				double gi = -(lr * pi + li * pr);
 
 				/* dZ/dK = 1 + i eta, dZ/dC = i w, dZ/deta = i K */
-				tk[l] = gr - eta * gi;
-				tc[l] = -br->w[l] * gi;
-				te[l] = -kaa * gi;
+				t[0][l] = gr - eta * gi;
+				t[1][l] = -br->w[l] * gi;
+				t[2][l] = -kaa * gi;
 			}
-			for (l = 0; l < nl; l++) {
-				row[l][cn->k + 4 * a] = tk[l];
-				row[l][cn->c + 4 * a] = tc[l];
-				if (cn->eta >= 0)
-					row[l][cn->eta] = te[l];
-			}
+			/* a local first: the compiler cannot tell that jt is
+			 * none of the inputs */
+			memcpy(jt[3 * i], t, sizeof t);
 		}
 		/* dA/dm_j = s^2 at j */
 		for (j = 0; j < m->nseg; j++) {
-			const double *lr = ws->xlam[2 * j + q].re[a] + o;
-			const double *li = ws->xlam[2 * j + q].im[a] + o;
-			const double *hr = ws->xh[j].re[a] + o;
-			const double *hi = ws->xh[j].im[a] + o;
+			const vc3 *lb = &ws->xlam[2 * j + q].b[b];
+			const vc3 *h = &ws->xh[j].b[b];
 
-			for (l = 0; l < nl; l++)
-				row[l][m->seg[j].mass] = br->w2[l] *
-				    (lr[l] * hr[l] - li[l] * hi[l]);
+			double t[LANES];
+
+			for (l = 0; l < LANES; l++)
+				t[l] = br->w2[l] * (lb->re[a][l] * h->re[a][l] -
+				    lb->im[a][l] * h->im[a][l]);
+			memcpy(jm[j], t, sizeof t);
+		}
+		batch_rows(m, jac, ch, k0, nl, nf, row);
+		for (l = 0; l < nl; l++) {
+			for (i = 0; i < m->nconn; i++) {
+				const model_conn *cn = &m->conn[i];
+
+				row[l][cn->k + 4 * a] = jt[3 * i][l];
+				row[l][cn->c + 4 * a] = jt[3 * i + 1][l];
+				if (cn->eta >= 0)
+					row[l][cn->eta] = jt[3 * i + 2][l];
+			}
+			for (j = 0; j < m->nseg; j++)
+				row[l][m->seg[j].mass] = jm[j][l];
 		}
 		batch_sensor_rows(m, br, ch, row, nl);
 	}
@@ -454,38 +574,37 @@ axes_batch(const model *m, const double *v, const batch_out *bo, int k0,
 {
 	double w[AXL];
 	batch_res br[AXB];
-	unsigned bad, ok[AXB], any = 0;
+	axmask bad;
+	unsigned ok[AXB], any = 0;
 	int b, l, n = bo->nf - k0 < AXL ? bo->nf - k0 : AXL;
-	int status = BD_OK;
+	int nb = (n + LANES - 1) / LANES, status = BD_OK;
 
-	for (l = 0; l < AXL; l++)
-		w[l] = 2.0 * M_PI * bo->freq[k0 + (l < n ? l : n - 1)];
-	axes_assemble(m, v, w, ws);
-	bad = axes_solve(ws);
-	for (b = 0; b < AXB; b++) {
-		int nl = n - b * LANES;
-		vc3 ys, yf;
+	if (n == AXL)
+		for (l = 0; l < AXL; l++)
+			w[l] = 2.0 * M_PI * bo->freq[k0 + l];
+	else
+		for (l = 0; l < AXL; l++)
+			w[l] = 2.0 * M_PI * bo->freq[k0 + (l < n ? l : n - 1)];
+	axes_assemble(m, v, w, nb, ws);
+	bad = axes_solve(ws, bo->jac != NULL, nb);
+	for (b = 0; b < nb; b++) {
+		int nl = n - b * LANES < LANES ? n - b * LANES : LANES;
+		vc3 yf;
 
-		ok[b] = 0;
-		if (nl <= 0) {
-			/* past the end: the adjoint still reads finite weights */
-			br[b] = br[0];
-			continue;
-		}
-		nl = nl < LANES ? nl : LANES;
-		axes_responses(m, ws, b * LANES, &ys, &yf);
+		axes_force(m, ws, b, &yf);
 		ok[b] = batch_outputs(m, v, bo, k0 + b * LANES, nl,
-		    bad >> (b * LANES) & ((1u << LANES) - 1), &ys, &yf, &br[b]);
+		    (unsigned)(bad >> (b * LANES)) & ((1u << LANES) - 1),
+		    &ws->xh[m->head].b[b], &yf, &br[b]);
 		any |= ok[b];
 	}
 	if (bo->jac != NULL && any) {
-		axes_adjoint(m, ws, br);
-		for (b = 0; b < AXB && b * LANES < n; b++)
-			axes_jac_rows(m, v, &br[b], ws, b * LANES,
-			    k0 + b * LANES, n - b * LANES < LANES ?
-			    n - b * LANES : LANES, bo->nf, bo->jac);
+		axes_adjoint(m, ws, br, nb);
+		for (b = 0; b < nb; b++)
+			axes_jac_rows(m, v, &br[b], ws, b, k0 + b * LANES,
+			    n - b * LANES < LANES ? n - b * LANES : LANES, bo->nf,
+			    bo->jac);
 	}
-	for (b = 0; b < AXB && b * LANES < n; b++)
+	for (b = 0; b < nb; b++)
 		if (batch_nan(m, bo, k0 + b * LANES, n - b * LANES < LANES ?
 		    n - b * LANES : LANES, ok[b]) != BD_OK)
 			status = BD_ERR_SINGULAR;

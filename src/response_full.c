@@ -217,12 +217,16 @@ batch_adjoint_rhs(const model *m, response_ws *ws, const vc3 *wS,
  * from H and lambda (the weights already folded into lambda).  For
  * connection i, d y / d Z_rc = -dlam_r dP_c (+ the direct term of a
  * force connection), dlam and dP taken from end to end with the base at
- * lambda = 0, P = e_a.  Each row is zeroed, then every entry of K, C, eta
- * and the masses is written, and the channel's sensor entries. */
+ * lambda = 0, P = e_a.  A channel's entries are computed first, lanes
+ * side by side in ws->jt (19 a connection: K, C, eta; then the masses),
+ * and then copied row by row: reading a lane of a vector just stored
+ * would wait for the store.  Each row is zeroed, then every entry of K,
+ * C, eta and the masses is written, and the channel's sensor entries. */
 LANE_INLINE void
 batch_jac_rows(const model *m, const double *v, const batch_res *br,
     const response_ws *ws, int k0, int nl, int nf, double *jac)
 {
+	double (*jt)[LANES] = ws->jt, (*jm)[LANES] = ws->jt + JT_CONN * m->nconn;
 	int ch, i, j, r, c, l;
 
 	for (ch = 0; ch < CH_COUNT; ch++) {
@@ -231,12 +235,10 @@ batch_jac_rows(const model *m, const double *v, const batch_res *br,
 
 		if (!(ws->chmask >> ch & 1))
 			continue;
-		batch_rows(m, jac, ch, k0, nl, nf, row);
 		for (i = 0; i < m->nconn; i++) {
 			const model_conn *cn = &m->conn[i];
 			double pr[3][LANES], pi[3][LANES], lr[3][LANES];
-			double li[3][LANES], deta[LANES], eta;
-			double tk[9][LANES], tc[9][LANES];
+			double li[3][LANES], t[JT_CONN][LANES], eta;
 			int nfc = q == 1 ? ws->nfc[i] : 0;
 
 			eta = cn->eta >= 0 ? v[cn->eta] : 0.0;
@@ -266,7 +268,7 @@ batch_jac_rows(const model *m, const double *v, const batch_res *br,
 				li[a][l] -= nfc * br->wF.im[a][l];
 			}
 			for (l = 0; l < LANES; l++)
-				deta[l] = 0.0;
+				t[18][l] = 0.0;
 			for (r = 0; r < 3; r++)
 				for (c = 0; c < 3; c++) {
 					double vk = v[cn->k + 3 * r + c];
@@ -279,35 +281,46 @@ batch_jac_rows(const model *m, const double *v, const batch_res *br,
 
 						/* dZ/dK = 1 + i eta, dZ/dC = i w,
 						 * dZ/deta = i K */
-						tk[3 * r + c][l] = gr - eta * gi;
-						tc[3 * r + c][l] = -br->w[l] * gi;
-						deta[l] -= vk * gi;
+						t[3 * r + c][l] = gr - eta * gi;
+						t[9 + 3 * r + c][l] = -br->w[l] * gi;
+						t[18][l] -= vk * gi;
 					}
 				}
-			for (l = 0; l < nl; l++) {
-				double *rk = row[l] + cn->k, *rc = row[l] + cn->c;
-
-				for (j = 0; j < 9; j++) {
-					rk[j] = tk[j][l];
-					rc[j] = tc[j][l];
-				}
-				if (cn->eta >= 0)
-					row[l][cn->eta] = deta[l];
-			}
+			/* a local first: the compiler cannot tell that jt is
+			 * none of the inputs */
+			memcpy(jt[JT_CONN * i], t, sizeof t);
 		}
 		/* dA/dm_j = s^2 I at (j, j) */
 		for (j = 0; j < m->nseg; j++) {
 			const vblk *lb = &ws->vlam[2 * j + q], *h = &ws->vh[j];
-			double sm[LANES] = { 0 };
 
-			for (r = 0; r < 3; r++)
-				for (l = 0; l < LANES; l++)
-					sm[l] += lb->re[3 * r + a][l] *
-					    h->re[3 * r + a][l] -
-					    lb->im[3 * r + a][l] *
-					    h->im[3 * r + a][l];
-			for (l = 0; l < nl; l++)
-				row[l][m->seg[j].mass] = br->w2[l] * sm[l];
+			double t[LANES];
+
+			for (l = 0; l < LANES; l++) {
+				double sm = 0.0;
+
+				for (r = 0; r < 3; r++)
+					sm += lb->re[3 * r + a][l] * h->re[3 * r + a][l] -
+					    lb->im[3 * r + a][l] * h->im[3 * r + a][l];
+				t[l] = br->w2[l] * sm;
+			}
+			memcpy(jm[j], t, sizeof t);
+		}
+		batch_rows(m, jac, ch, k0, nl, nf, row);
+		for (l = 0; l < nl; l++) {
+			for (i = 0; i < m->nconn; i++) {
+				const model_conn *cn = &m->conn[i];
+				double (*t)[LANES] = jt + JT_CONN * i;
+
+				for (j = 0; j < 9; j++) {
+					row[l][cn->k + j] = t[j][l];
+					row[l][cn->c + j] = t[9 + j][l];
+				}
+				if (cn->eta >= 0)
+					row[l][cn->eta] = t[18][l];
+			}
+			for (j = 0; j < m->nseg; j++)
+				row[l][m->seg[j].mass] = jm[j][l];
 		}
 		batch_sensor_rows(m, br, ch, row, nl);
 	}

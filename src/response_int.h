@@ -47,6 +47,9 @@
 /* Frequencies per batch: one AVX-512 register of doubles. */
 #define LANES 8
 
+/* Jacobian entries of one connection in the coupled engine: K, C, eta. */
+#define JT_CONN 19
+
 /* LANES frequencies of one 3x3 complex block, row-major. */
 typedef struct vblk {
 	double re[9][LANES], im[9][LANES];
@@ -57,13 +60,16 @@ typedef struct vc3 {
 	double re[3][LANES], im[3][LANES];
 } vc3;
 
-/* The decoupled-axes engine solves AXB batches at once: its elimination
- * is a chain of complex divisions, and more frequencies side by side
- * keep more of them in flight. */
-#define AXB 2
+/* The decoupled-axes engine solves up to AXB batches at once: its
+ * elimination is a chain of complex divisions, and more frequencies side
+ * by side keep more of them in flight.  Five take Table 1's 40
+ * frequencies in one go and still fit the level-1 cache of a 5-segment
+ * model.  xc holds one complex number per axis and frequency of those
+ * batches. */
+#define AXB 5
 #define AXL (AXB * LANES)
 typedef struct xc {
-	double re[3][AXL], im[3][AXL];
+	vc3 b[AXB];
 } xc;
 
 /* Real parts summed over connections: K, eta K and C. */
@@ -71,8 +77,8 @@ typedef struct rsum {
 	double k[9], ke[9], c[9];
 } rsum;
 
-/* AXL ones and zeros: the base node's motion and adjoint, as lanes. */
-extern const double lane_one[AXL], lane_zero[AXL];
+/* The base node's motion and adjoint, as lanes. */
+extern const double lane_one[LANES], lane_zero[LANES];
 
 struct response_ws {
 	int cap_seg, cap_conn;
@@ -111,6 +117,7 @@ struct response_ws {
 	unsigned char *hnz;	/* vh[j] is not known to be zero */
 	vblk *vlam;		/* adjoint blocks, two a segment */
 	unsigned char *lnz;	/* vlam[j] is not known to be zero */
+	double (*jt)[LANES];	/* a channel's Jacobian entries, by lanes */
 	double complex *da;	/* dense fallback: LU of A, one a lane */
 	double complex *db;	/* dense right-hand sides */
 	int *piv;		/* pivots, one set a lane */
