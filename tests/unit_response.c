@@ -1,5 +1,6 @@
 /* unit_response.c - frequency responses against closed forms and an
- * independent dense solver, derivatives against finite differences. */
+ * independent dense solver, derivatives against finite differences; the
+ * decoupled-axes engine against the coupled one on diagonal models. */
 #include <complex.h>
 #include <math.h>
 #include <stdlib.h>
@@ -435,6 +436,9 @@ add_parallel(model *m)
 	m->force[m->nforce++] = 4;
 }
 
+/* All K and C zero and a massless head: its block is zero.  The values
+ * are diagonal, so the decoupled engine meets it first; the coupled one
+ * must fail alike. */
 static void
 test_singular(void)
 {
@@ -442,31 +446,373 @@ test_singular(void)
 	double p[MODEL_MAX_PARAM], out[CH_COUNT * NF];
 	double *jac;
 	response_ws *ws;
-	int st, i, allnan = 1;
+	int st, i, e, allnan;
 
 	model_paper15(&m);
 	ws = response_alloc(&m, NF);
-	/* all K and C zero, and a massless head: its block is zero */
 	model_get_values(&m, p);
 	for (i = 0; i < m.np; i++)
 		if (m.par[i].kind == PAR_K || m.par[i].kind == PAR_C)
 			p[i] = 0.0;
 	p[m.seg[4].mass] = 0.0;
-	st = response_eval(&m, p, freqs, NF, out, ws);
-	for (i = 0; i < CH_COUNT * NF; i++)
-		if (!isnan(out[i]))
-			allnan = 0;
-	tap_ok(st == BD_ERR_SINGULAR && allnan,
-	    "singular system: BD_ERR_SINGULAR and NAN outputs");
 	jac = malloc(sizeof *jac * CH_COUNT * NF * m.np);
-	st = response_jacobian(&m, p, freqs, NF, out, jac, ws);
-	tap_ok(st == BD_ERR_SINGULAR && isnan(jac[0]),
-	    "singular system: Jacobian also BD_ERR_SINGULAR");
+	for (e = 0; e < 2; e++) {
+		const char *what = e ? "coupled" : "decoupled";
+
+		response_set_engine(ws, e ? RESPONSE_COUPLED : RESPONSE_AUTO);
+		st = response_eval(&m, p, freqs, NF, out, ws);
+		for (i = 0, allnan = 1; i < CH_COUNT * NF; i++)
+			allnan = allnan && isnan(out[i]);
+		tap_ok(st == BD_ERR_SINGULAR && allnan &&
+		    response_engine_used(ws) == (e ? RESPONSE_TREE :
+		    RESPONSE_AXES), "singular system, %s engine: "
+		    "BD_ERR_SINGULAR and NAN outputs", what);
+		st = response_jacobian(&m, p, freqs, NF, out, jac, ws);
+		tap_ok(st == BD_ERR_SINGULAR && isnan(jac[0]),
+		    "singular system, %s engine: Jacobian also "
+		    "BD_ERR_SINGULAR", what);
+	}
 	free(jac);
 	m.head = -1;
 	tap_ok(response_eval(&m, NULL, freqs, NF, out, ws) == BD_ERR_INVAL,
 	    "no head segment: BD_ERR_INVAL");
 	response_free(ws);
+}
+
+/* ------------------------------------------------ decoupled-axes engine */
+
+/* Frequencies for comparing the two engines: more than one batch of the
+ * decoupled engine, and a part-filled last one. */
+#define NFA 53
+static double freqs_a[NFA];
+
+/* Zeroes every off-diagonal K and C entry of p. */
+static void
+diagonalise(const model *m, double *p)
+{
+	int i, j;
+
+	for (i = 0; i < m->nconn; i++)
+		for (j = 0; j < 9; j++)
+			if (j % 4 != 0)
+				p[m->conn[i].k + j] = p[m->conn[i].c + j] = 0.0;
+}
+
+/* The largest difference of a Jacobian from the reference b, relative
+ * to the largest entry of each column: an entry much smaller than that
+ * is the difference of larger terms and carries their rounding. */
+static double
+jac_diff(const double *a, const double *b, int nrow, int np)
+{
+	double worst = 0.0;
+	int r, i;
+
+	for (i = 0; i < np; i++) {
+		double big = 0.0;
+
+		for (r = 0; r < nrow; r++)
+			big = fmax(big, fabs(b[(size_t)r * np + i]));
+		for (r = 0; r < nrow; r++) {
+			double x = a[(size_t)r * np + i], y = b[(size_t)r * np + i];
+			double d = fabs(x - y) / big;
+
+			if (x == y)
+				continue;
+			worst = fmax(worst, isfinite(d) ? d : HUGE_VAL);
+		}
+	}
+	return worst;
+}
+
+/* Runs out, the complex responses and the Jacobian through the engine
+ * asked for; returns the engine that served, or -1 on failure. */
+static int
+run_engine(const model *m, const double *p, int engine, double *out,
+    double *cs, double *ca, double *jac, response_ws *ws)
+{
+	double out2[CH_COUNT * NFA];
+	int used;
+
+	response_set_engine(ws, engine);
+	if (response_jacobian(m, p, freqs_a, NFA, out, jac, ws) != BD_OK)
+		return -1;
+	used = response_engine_used(ws);
+	if (response_complex(m, p, freqs_a, NFA, cs, ca, ws) != BD_OK ||
+	    response_engine_used(ws) != used ||
+	    response_eval(m, p, freqs_a, NFA, out2, ws) != BD_OK ||
+	    response_engine_used(ws) != used ||
+	    memcmp(out, out2, sizeof out2) != 0)
+		return -1;
+	return used;
+}
+
+/* The decoupled engine against the coupled one on random diagonal
+ * values of the model change() builds: moduli, complex responses and
+ * every Jacobian entry to 1e-12, and the independent reference and
+ * central differences as for the coupled engine. */
+static void
+check_axes(void (*change)(model *), const char *what)
+{
+	static model m;
+	double p[MODEL_MAX_PARAM], out[2][CH_COUNT * NFA];
+	double cs[2][3 * NFA * 2], ca[2][3 * NFA * 2], *jac[2];
+	double eo = 0.0, ec = 0.0, ej, worst, err;
+	response_ws *ws;
+	int k, e, used[2], wp, ok;
+	char name[64];
+
+	paper_extended(&m);
+	change(&m);
+	ws = response_alloc(&m, NFA);
+	randomise(&m, p);
+	diagonalise(&m, p);
+	for (e = 0; e < 2; e++) {
+		jac[e] = malloc(sizeof *jac[e] * CH_COUNT * NFA * m.np);
+		used[e] = run_engine(&m, p, e ? RESPONSE_COUPLED : RESPONSE_AUTO,
+		    out[e], cs[e], ca[e], jac[e], ws);
+	}
+	tap_ok(used[0] == RESPONSE_AXES && used[1] == RESPONSE_TREE,
+	    "%s, diagonal: the decoupled engine serves, the coupled one "
+	    "when asked (%d, %d)", what, used[0], used[1]);
+	for (k = 0; k < CH_COUNT * NFA; k++)
+		eo = fmax(eo, fabs(out[0][k] - out[1][k]) / fabs(out[1][k]));
+	for (k = 0; k < 3 * NFA; k++) {
+		double complex s0 = cs[0][2 * k] + I * cs[0][2 * k + 1];
+		double complex s1 = cs[1][2 * k] + I * cs[1][2 * k + 1];
+		double complex a0 = ca[0][2 * k] + I * ca[0][2 * k + 1];
+		double complex a1 = ca[1][2 * k] + I * ca[1][2 * k + 1];
+
+		ec = fmax(ec, fmax(cabs(s0 - s1) / cabs(s1),
+		    cabs(a0 - a1) / cabs(a1)));
+	}
+	ej = jac_diff(jac[0], jac[1], CH_COUNT * NFA, m.np);
+	tap_ok(eo <= 1e-12 && ec <= 1e-12 && ej <= 1e-12, "%s, diagonal: "
+	    "decoupled = coupled to 1e-12 (moduli %.2g, complex %.2g, "
+	    "Jacobian %.2g)", what, eo, ec, ej);
+	response_set_engine(ws, RESPONSE_AUTO);
+	err = compare_reference(&m, p, ws);
+	tap_ok(err < 1e-9, "%s, diagonal: matches the reference (rel %g)",
+	    what, err);
+	ok = check_jacobian(&m, p, ws, &wp, &worst);
+	tap_ok(ok, "%s, diagonal: Jacobian vs central differences; worst "
+	    "%.3g of tol at %s", what, worst,
+	    model_param_name(&m, wp, name, sizeof name));
+	free(jac[0]);
+	free(jac[1]);
+	response_free(ws);
+}
+
+static void
+keep_paper(model *m)
+{
+	(void)m;
+}
+
+/* Two more segments: one hung on the spine, one on the backrest alone;
+ * the backrest connection is a second force path. */
+static void
+add_segments(model *m)
+{
+	int s = model_add_segment(m, "arms", 4.0, NULL);
+	int t = model_add_segment(m, "pad", 2.5, NULL);
+
+	model_add_connection(m, 2, s, NULL);
+	model_add_connection(m, MODEL_BACKREST, t, NULL);
+	m->force[m->nforce++] = 4;
+	model_add_loss_factor(m, m->nconn - 2, NULL);
+}
+
+/* A cushion between the seat and the thigh: the measured force passes
+ * from the seat to the cushion, and the thigh hangs on the cushion. */
+static void
+add_cushion(model *m)
+{
+	int s = model_add_segment(m, "cushion", 1.0, NULL);
+
+	m->conn[0].from = s;
+	model_add_connection(m, MODEL_SEAT, s, NULL);
+	m->force[0] = m->nconn - 1;
+}
+
+/* The claim behind the decoupled Jacobian: at a diagonal point an
+ * off-diagonal entry moves no modulus at first order, so its derivative
+ * is 0.  (One entry alone moves none at all: K[x,y] drives y from x, but
+ * the base then moves x or y alone and nothing drives the other back.
+ * A pair K[x,y], K[y,x] acts through their product.)  Checked on the
+ * moduli themselves, and on the coupled engine's Jacobian there. */
+static void
+test_offdiag_second_order(void)
+{
+	static model m;
+	double p[MODEL_MAX_PARAM], f0[CH_COUNT * NF], fp[CH_COUNT * NF];
+	double fm[CH_COUNT * NF], f2[CH_COUNT * NF], *jac;
+	double d1max = 0.0, d2max = 0.0, rmin = HUGE_VAL, rmax = 0.0;
+	double jmax = 0.0, jdiag = 0.0, h = 200.0;
+	response_ws *ws;
+	int i, j, k, r, c, n2 = 0;
+
+	paper_extended(&m);
+	ws = response_alloc(&m, NF);
+	randomise(&m, p);
+	diagonalise(&m, p);
+	jac = malloc(sizeof *jac * CH_COUNT * NF * m.np);
+	response_set_engine(ws, RESPONSE_COUPLED);
+	response_jacobian(&m, p, freqs, NF, f0, jac, ws);
+	for (r = 0; r < CH_COUNT * NF; r++)
+		for (i = 0; i < m.nconn; i++)
+			for (j = 0; j < 9; j++) {
+				double ak = fabs(jac[(size_t)r * m.np + m.conn[i].k + j]);
+				double ac = fabs(jac[(size_t)r * m.np + m.conn[i].c + j]);
+
+				if (j % 4 == 0)
+					jdiag = fmax(jdiag, ak * 1e4);
+				else
+					jmax = fmax(jmax, fmax(ak * 1e4, ac * 1e2));
+			}
+	tap_ok(jdiag > 0.0 && jmax <= 1e-12 * jdiag, "diagonal point: the "
+	    "coupled engine's off-diagonal Jacobian columns are 0 (%.2g of "
+	    "the diagonal's)", jdiag > 0.0 ? jmax / jdiag : 0.0);
+	response_set_engine(ws, RESPONSE_AUTO);
+	for (i = 0; i < m.nconn; i++)
+		for (j = 0; j < 9; j++) {
+			int q = m.conn[i].k + j;
+
+			if (j % 4 == 0)
+				continue;
+			p[q] = h;
+			response_eval(&m, p, freqs, NF, fp, ws);
+			p[q] = -h;
+			response_eval(&m, p, freqs, NF, fm, ws);
+			p[q] = 0.0;
+			/* first-order part of one entry, against the change
+			 * a diagonal entry of typical size makes */
+			for (k = 0; k < CH_COUNT * NF; k++)
+				d1max = fmax(d1max, fabs(fp[k] - fm[k]) /
+				    (2 * h) * 1e4 / f0[k]);
+		}
+	for (i = 0; i < m.nconn; i++)
+		for (r = 0; r < 3; r++)
+			for (c = r + 1; c < 3; c++) {
+				int q1 = m.conn[i].k + 3 * r + c;
+				int q2 = m.conn[i].k + 3 * c + r;
+
+				p[q1] = p[q2] = h;
+				response_eval(&m, p, freqs, NF, fp, ws);
+				p[q1] = p[q2] = -h;
+				response_eval(&m, p, freqs, NF, fm, ws);
+				p[q1] = p[q2] = 2 * h;
+				response_eval(&m, p, freqs, NF, f2, ws);
+				p[q1] = p[q2] = 0.0;
+				for (k = 0; k < CH_COUNT * NF; k++) {
+					double d = fp[k] - f0[k];
+
+					d2max = fmax(d2max, fabs(fp[k] - fm[k]) /
+					    (2 * h) * 1e4 / f0[k]);
+					if (fabs(d) > 1e-9 * f0[k]) {
+						rmin = fmin(rmin, (f2[k] - f0[k]) / d);
+						rmax = fmax(rmax, (f2[k] - f0[k]) / d);
+						n2++;
+					}
+				}
+			}
+	tap_ok(d1max < 1e-9 && d2max < 1e-6, "diagonal point: central "
+	    "differences in off-diagonal K entries vanish (one %.2g, pairs "
+	    "%.2g)", d1max, d2max);
+	tap_ok(n2 > 0 && rmin > 3.9 && rmax < 4.1, "diagonal point: pairs of "
+	    "off-diagonal K entries act at second order, (f(2h) - f(0)) / "
+	    "(f(h) - f(0)) in [%.4f, %.4f] over %d outputs", rmin, rmax, n2);
+	free(jac);
+	response_free(ws);
+}
+
+/* Where the decoupled engine cannot serve, the coupled one does. */
+static void
+test_axes_fallback(void)
+{
+	static model m;
+	double p[MODEL_MAX_PARAM], out[CH_COUNT * NF], err;
+	response_ws *ws;
+
+	paper_extended(&m);
+	add_cycle(&m);
+	ws = response_alloc(&m, NF);
+	randomise(&m, p);
+	diagonalise(&m, p);
+	response_eval(&m, p, freqs, NF, out, ws);
+	err = compare_reference(&m, p, ws);
+	tap_ok(response_engine_used(ws) == RESPONSE_DENSE && err < 1e-9,
+	    "diagonal values on a cycle: the dense solver serves (rel %g)",
+	    err);
+	response_free(ws);
+	paper_extended(&m);
+	ws = response_alloc(&m, NF);
+	randomise(&m, p);
+	diagonalise(&m, p);
+	p[m.conn[3].c + 5] = 1e-300;
+	response_eval(&m, p, freqs, NF, out, ws);
+	tap_ok(response_engine_used(ws) == RESPONSE_TREE,
+	    "one off-diagonal entry not 0: the coupled engine serves");
+	p[m.conn[3].c + 5] = 0.0;
+	response_eval(&m, p, freqs, NF, out, ws);
+	tap_ok(response_engine_used(ws) == RESPONSE_AXES,
+	    "back to 0: the decoupled engine serves");
+	response_free(ws);
+}
+
+/* response_jacobian_channels on the decoupled engine: the rows asked for
+ * equal response_jacobian's, the others are left alone. */
+static void
+test_axes_channels(void)
+{
+	static model m;
+	double p[MODEL_MAX_PARAM], out[CH_COUNT * NF], out2[CH_COUNT * NF];
+	double *ref, *jac;
+	unsigned mask = 1u << CH_STHT_Y | 1u << CH_APMS_Z;
+	size_t n, i;
+	response_ws *ws;
+	int same = 1, kept = 1;
+
+	paper_extended(&m);
+	ws = response_alloc(&m, NF);
+	randomise(&m, p);
+	diagonalise(&m, p);
+	n = (size_t)CH_COUNT * NF * m.np;
+	ref = malloc(n * sizeof *ref);
+	jac = malloc(n * sizeof *jac);
+	for (i = 0; i < n; i++)
+		jac[i] = 12345.0;
+	response_jacobian(&m, p, freqs, NF, out, ref, ws);
+	response_jacobian_channels(&m, p, freqs, NF, mask, out2, jac, ws);
+	for (i = 0; i < n; i++) {
+		int ch = (int)(i / ((size_t)NF * m.np));
+
+		if (mask >> ch & 1)
+			same = same && jac[i] == ref[i];
+		else
+			kept = kept && jac[i] == 12345.0;
+	}
+	tap_ok(response_engine_used(ws) == RESPONSE_AXES && same && kept &&
+	    memcmp(out, out2, sizeof out) == 0, "decoupled engine: rows of "
+	    "the channels asked for as response_jacobian's, the rest kept");
+	free(ref);
+	free(jac);
+	response_free(ws);
+}
+
+static void
+test_axes(void)
+{
+	int k;
+
+	for (k = 0; k < NFA; k++)
+		freqs_a[k] = 0.4 + 0.37 * k;
+	check_axes(keep_paper, "15-DoF with loss factors and sensors");
+	check_axes(add_segments, "two added segments, two force paths");
+	check_axes(add_cushion, "a cushion under the thigh");
+	check_axes(add_parallel, "parallel connections, two force paths");
+	test_offdiag_second_order();
+	test_axes_fallback();
+	test_axes_channels();
 }
 
 int
@@ -478,5 +824,6 @@ main(void)
 	check_graph(add_cycle, "cycle thigh->spine (dense path)");
 	check_graph(add_parallel, "parallel connections, two force paths");
 	test_singular();
+	test_axes();
 	return tap_done();
 }
