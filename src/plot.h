@@ -99,13 +99,12 @@ const char *plot_gnuplot_program(void);
 
 /* Draws fig into outfile, whose extension picks the format: .png
  * (pngcairo), .pdf (pdfcairo) or .svg.  The file appears only when
- * gnuplot succeeded; before that gnuplot writes to a temporary file in the
- * same directory, removed on failure.  An outfile that exists and is not
- * a regular file (a device, a pipe, a symbolic link) is written in place
- * after gnuplot succeeded, as atomic_open does: the link stays and its
- * target gets the figure; the temporary file is then in $TMPDIR (default
- * /tmp).  With o->keep, FIGURE.gp and
- * FIGURE.dat are written the same way.  o may be NULL for the defaults.
+ * gnuplot succeeded; before that gnuplot draws into a temporary file,
+ * written by util.h's write path: beside the target (a symbolic link is
+ * followed and stays), removed on failure; a device or a pipe is written
+ * in place after gnuplot succeeded, from a temporary file in $TMPDIR
+ * (default /tmp).  With o->keep, FIGURE.gp and FIGURE.dat are written the
+ * same way and renamed with the figure.  o may be NULL for the defaults.
  * Returns BD_OK; BD_ERR_INVAL for a bad figure, string or extension;
  * BD_ERR_UNSUPPORTED when gnuplot is missing or lacks the cairo
  * terminals; BD_ERR_IO when a file cannot be written or gnuplot fails,

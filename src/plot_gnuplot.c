@@ -740,17 +740,6 @@ script_text(const script_ctx *c, size_t *len)
 	return buf;
 }
 
-/* Gives fd the mode a newly created file would get (0666 less the
- * umask), since mkstemp makes it 0600. */
-static void
-default_mode(int fd)
-{
-	mode_t mask = umask(0);
-
-	umask(mask);
-	fchmod(fd, 0666 & ~mask);
-}
-
 /* Shortens gnuplot's output to its first few lines of substance (no
  * blank lines, no caret lines), joined by " | ", into out. */
 static void
@@ -973,19 +962,8 @@ run_gnuplot(const char *script, size_t len, const char *outfile,
 	return rc;
 }
 
-/* Writes one keep file (the script or the data) atomically, left
- * uncommitted in *af.  Returns BD_OK, or an error with *af released. */
-static int
-keep_open(atomic_file *af, const char *path, bd_error *err)
-{
-	int rc = atomic_open(af, path, err);
-
-	if (rc == BD_OK)
-		default_mode(fileno(af->fp));
-	return rc;
-}
-
-/* Prepares FIGURE.gp and FIGURE.dat for outfile (not yet committed). */
+/* Prepares FIGURE.dat and FIGURE.gp for outfile (not yet committed).
+ * Returns BD_OK, or an error with neither left open. */
 static int
 keep_write(atomic_file *gp, atomic_file *dat, const script_ctx *c,
     const char *outfile, bd_error *err)
@@ -1004,11 +982,11 @@ keep_write(atomic_file *gp, atomic_file *dat, const script_ctx *c,
 	}
 	snprintf(gpname, base + 4, "%.*s.gp", (int)base, outfile);
 	snprintf(datname, base + 5, "%.*s.dat", (int)base, outfile);
-	rc = keep_open(gp, gpname, err);
+	rc = atomic_open(dat, datname, err);
 	if (rc == BD_OK) {
-		rc = keep_open(dat, datname, err);
+		rc = atomic_open(gp, gpname, err);
 		if (rc != BD_OK)
-			atomic_abort(gp);
+			atomic_abort(dat);
 	}
 	if (rc == BD_OK) {
 		/* The script runs in its own directory: plain names. */
@@ -1029,88 +1007,6 @@ keep_write(atomic_file *gp, atomic_file *dat, const script_ctx *c,
 	return rc;
 }
 
-/* Whether outfile exists and is not a regular file (a device, a pipe, a
- * symbolic link): such a target is written in place, as atomic_open does
- * (util.h), never renamed over. */
-static int
-in_place(const char *outfile)
-{
-	struct stat st;
-
-	return lstat(outfile, &st) == 0 && !S_ISREG(st.st_mode);
-}
-
-/* Creates the temporary file gnuplot draws into, with the extension of
- * the format: beside outfile, so that rename() stays atomic, or in
- * $TMPDIR (default /tmp) when outfile is written in place.  Stores the
- * malloc'd name in *tmp; returns BD_OK or fills err. */
-static int
-make_tmp(const char *outfile, int direct, const char *ext, char **tmp,
-    bd_error *err)
-{
-	const char *dir = getenv("TMPDIR");
-	size_t n;
-	int fd, e;
-
-	if (dir == NULL || *dir == '\0')
-		dir = "/tmp";
-	n = strlen(direct ? dir : outfile) + strlen(ext) + 24;
-	if ((*tmp = malloc(n)) == NULL)
-		return bd_fail(err, BD_ERR_NOMEM, "plot: out of memory");
-	if (direct)
-		snprintf(*tmp, n, "%s/biodyn-plotXXXXXX%s", dir, ext);
-	else
-		snprintf(*tmp, n, "%s.tmpXXXXXX%s", outfile, ext);
-	if ((fd = mkstemps(*tmp, (int)strlen(ext))) < 0) {
-		e = errno;
-		free(*tmp);
-		*tmp = NULL;
-		return bd_fail(err, BD_ERR_IO, "%s: cannot create a temporary "
-		    "file: %s", outfile, strerror(e));
-	}
-	default_mode(fd);
-	close(fd);
-	if (check_text(*tmp, "temporary file name", err) != BD_OK) {
-		unlink(*tmp);
-		free(*tmp);
-		*tmp = NULL;
-		return BD_ERR_INVAL;
-	}
-	return BD_OK;
-}
-
-/* Copies the figure gnuplot drew in tmp into outfile, written in place
- * (see in_place).  Returns BD_OK or BD_ERR_IO with the path in err. */
-static int
-copy_into(const char *tmp, const char *outfile, bd_error *err)
-{
-	atomic_file out;
-	FILE *in;
-	char buf[65536];
-	size_t k;
-	int rc, e;
-
-	if ((in = fopen(tmp, "rb")) == NULL)
-		return bd_fail(err, BD_ERR_IO, "%s: cannot read: %s", tmp,
-		    strerror(errno));
-	if ((rc = atomic_open(&out, outfile, err)) != BD_OK) {
-		fclose(in);
-		return rc;
-	}
-	while ((k = fread(buf, 1, sizeof buf, in)) > 0)
-		if (fwrite(buf, 1, k, out.fp) != k)
-			break;
-	if (ferror(in)) {
-		e = errno;
-		fclose(in);
-		atomic_abort(&out);
-		return bd_fail(err, BD_ERR_IO, "%s: cannot read: %s", tmp,
-		    strerror(e));
-	}
-	fclose(in);
-	return atomic_commit(&out, err);
-}
-
 int
 plot_render(const plot_figure *fig, const plot_options *opt,
     const char *outfile, bd_error *err)
@@ -1118,11 +1014,13 @@ plot_render(const plot_figure *fig, const plot_options *opt,
 	plot_options defaults = plot_default_options();
 	const plot_options *o = opt != NULL ? opt : &defaults;
 	script_ctx c;
-	atomic_file gp = { 0 }, dat = { 0 };
+	/* FIGURE.dat, FIGURE.gp (with keep) and the figure, committed
+	 * together in that order. */
+	atomic_file af[3];
 	struct stat st;
-	char *tmp = NULL, *script = NULL;
+	char *script = NULL;
 	size_t len;
-	int direct, rc;
+	int nf = 0, rc, i;
 
 	if (outfile == NULL || *outfile == '\0')
 		return bd_fail(err, BD_ERR_INVAL, "plot: no output file");
@@ -1138,16 +1036,19 @@ plot_render(const plot_figure *fig, const plot_options *opt,
 	    err)) != BD_OK)
 		return rc;
 
-	/* gnuplot writes a temporary file under a name with the same
-	 * extension; the target gets it only on success. */
-	direct = in_place(outfile);
-	if ((rc = make_tmp(outfile, direct, fmt_ext[c.fmt], &tmp, err)) !=
-	    BD_OK)
-		return rc;
-	c.output = tmp;
-
-	if (o->keep && (rc = keep_write(&gp, &dat, &c, outfile, err)) !=
-	    BD_OK)
+	if (o->keep) {
+		if ((rc = keep_write(&af[0], &af[1], &c, outfile, err)) !=
+		    BD_OK)
+			return rc;
+		nf = 2;
+	}
+	/* gnuplot draws into a temporary file with the extension of the
+	 * format; the target gets it only on success (util.h). */
+	if ((rc = atomic_open_flags(&af[nf], outfile, ATOMIC_EXTERNAL,
+	    fmt_ext[c.fmt], err)) != BD_OK)
+		goto fail;
+	c.output = af[nf++].tmp;
+	if ((rc = check_text(c.output, "temporary file name", err)) != BD_OK)
 		goto fail;
 	if ((script = script_text(&c, &len)) == NULL) {
 		rc = bd_fail(err, BD_ERR_NOMEM, "plot: out of memory");
@@ -1155,41 +1056,17 @@ plot_render(const plot_figure *fig, const plot_options *opt,
 	}
 	if ((rc = run_gnuplot(script, len, outfile, err)) != BD_OK)
 		goto fail;
-	if (stat(tmp, &st) != 0 || st.st_size == 0) {
+	if (stat(c.output, &st) != 0 || st.st_size == 0) {
 		rc = bd_fail(err, BD_ERR_IO, "%s: gnuplot wrote nothing",
 		    outfile);
 		goto fail;
 	}
-	if (o->keep) {
-		rc = atomic_commit(&dat, err);
-		if (rc != BD_OK) {
-			atomic_abort(&gp);
-			goto fail_nokeep;
-		}
-		if ((rc = atomic_commit(&gp, err)) != BD_OK)
-			goto fail_nokeep;
-	}
-	if (direct) {
-		if ((rc = copy_into(tmp, outfile, err)) != BD_OK)
-			goto fail_nokeep;
-		unlink(tmp);
-	} else if (rename(tmp, outfile) != 0) {
-		rc = bd_fail(err, BD_ERR_IO, "%s: cannot write: %s", outfile,
-		    strerror(errno));
-		goto fail_nokeep;
-	}
 	free(script);
-	free(tmp);
-	return BD_OK;
+	return atomic_commit_all(af, nf, err);
 
 fail:
-	if (o->keep && gp.tmp != NULL) {
-		atomic_abort(&gp);
-		atomic_abort(&dat);
-	}
-fail_nokeep:
-	unlink(tmp);
+	for (i = 0; i < nf; i++)
+		atomic_abort(&af[i]);
 	free(script);
-	free(tmp);
 	return rc;
 }
