@@ -48,10 +48,25 @@ on_sigint(int sig)
 	session_interrupted = 1;
 }
 
+/* Signals that end biodyn and can be caught. */
+static const int fatal[] = { SIGTERM, SIGHUP, SIGPIPE, SIGQUIT, SIGALRM,
+	SIGUSR1, SIGUSR2, SIGXCPU, SIGVTALRM, SIGPROF };
+
+/* Removes the temporary files of writes in progress, then lets the signal
+ * end biodyn as it would have (SA_RESETHAND restored the default; the
+ * signal is delivered again when the handler returns). */
+static void
+on_fatal(int sig)
+{
+	atomic_cleanup();
+	raise(sig);
+}
+
 void
 frontend_signals(session *s)
 {
 	struct sigaction sa;
+	size_t i;
 
 	(void)s;
 	clock_gettime(CLOCK_MONOTONIC, &started);
@@ -63,8 +78,21 @@ frontend_signals(session *s)
 	 * EINTR, so Ctrl-C ends a script that waits for input, and the
 	 * REPL's readline sees the signal at once. */
 	sigaction(SIGINT, &sa, NULL);
-	/* Writing to a closed pipe ends quietly (biodyn < s | head). */
-	signal(SIGPIPE, SIG_DFL);
+	signal(SIGXFSZ, SIG_IGN);
+	/* Writing to a closed pipe still ends quietly (biodyn < s | head):
+	 * the handler cleans up and the signal ends biodyn. */
+	for (i = 0; i < sizeof fatal / sizeof fatal[0]; i++) {
+		struct sigaction old;
+
+		if (sigaction(fatal[i], NULL, &old) == 0 &&
+		    old.sa_handler == SIG_IGN)
+			continue;
+		memset(&sa, 0, sizeof sa);
+		sa.sa_handler = on_fatal;
+		sigfillset(&sa.sa_mask);
+		sa.sa_flags = SA_RESETHAND;
+		sigaction(fatal[i], &sa, NULL);
+	}
 }
 
 /* After a command: a SIGINT its long run stopped on is used up, and so
@@ -103,35 +131,79 @@ finish(char *line, char *cmdline, int status)
 	return status;
 }
 
+/* Runs one command line and decides what comes next: returns 0 to go
+ * on, 1 after a failure (the caller stops unless keep_going), or
+ * FRONTEND_INTERRUPTED for a SIGINT that no long run used (reported). */
+static int
+run_one(session *s, const char *cmdline, long line)
+{
+	int rc;
+
+	s->line = line;
+	s->interrupt_used = 0;
+	rc = cmd_run_line(s, cmdline);
+	if (sigint_pending(s))
+		return stop_interrupted(s, line);
+	return rc != CMD_OK;
+}
+
+int
+frontend_lines(session *s, char **lines, int n)
+{
+	int i, rc, status = 0;
+
+	for (i = 0; i < n && !s->quit; i++) {
+		if ((rc = run_one(s, lines[i], i + 1)) == FRONTEND_INTERRUPTED)
+			return rc;
+		if (rc != 0) {
+			status = 1;
+			if (!s->keep_going && !s->interactive)
+				break;
+		}
+	}
+	return status;
+}
+
 int
 frontend_batch(session *s, FILE *fp)
 {
 	char *line = NULL, *cmdline = NULL;
-	size_t cap = 0, len = 0;
-	ssize_t n;
+	size_t cap = 0, len = 0, n = 0;
 	long lineno = 0, start = 0;
 	int status = 0, cont = 0, rc;
 
 	for (;;) {
 		size_t ln;
 		char *grown;
+		bd_error err;
 
-		errno = 0;
-		if ((n = getline(&line, &cap, fp)) < 0) {
-			if (errno != EINTR)
-				break;
-			/* A SIGINT during a blocking read of the script. */
+		if ((rc = util_readline(fp, &line, &cap, &n)) ==
+		    BD_ERR_INTERRUPTED) {
+			/* A SIGINT during a blocking read of the script; the
+			 * part of the line read so far is kept in n. */
 			if (sigint_pending(s))
 				return finish(line, cmdline,
 				    stop_interrupted(s, lineno));
-			clearerr(fp);
 			continue;
+		}
+		if (rc == 0)
+			break;
+		if (rc < 0) {
+			/* A read error or a lack of memory is not the end
+			 * of the script (W1). */
+			util_read_fail(&err, rc, s->script, lineno + 1);
+			fflush(stdout);
+			fprintf(stderr, "%s\n", err.msg);
+			status = 1;
+			break;
 		}
 		if (sigint_pending(s))
 			return finish(line, cmdline,
 			    stop_interrupted(s, lineno));
 		lineno++;
-		if (memchr(line, '\0', (size_t)n) != NULL) {
+		ln = n;
+		n = 0;
+		if (memchr(line, '\0', ln) != NULL) {
 			s->line = lineno;
 			cmd_error(s, "binary data in script");
 			status = 1;
@@ -139,8 +211,8 @@ frontend_batch(session *s, FILE *fp)
 				break;
 			continue;
 		}
-		util_chomp(line);
-		ln = strlen(line);
+		if (ln > 0 && line[ln - 1] == '\r')
+			line[--ln] = '\0';
 		if (!cont) {
 			start = lineno;
 			len = 0;
@@ -161,12 +233,9 @@ frontend_batch(session *s, FILE *fp)
 		cmdline[len++] = cont ? ' ' : '\0';
 		if (cont)
 			continue;
-		s->line = start;
-		s->interrupt_used = 0;
-		rc = cmd_run_line(s, cmdline);
-		if (sigint_pending(s))
-			return finish(line, cmdline, stop_interrupted(s, start));
-		if (rc != CMD_OK) {
+		if ((rc = run_one(s, cmdline, start)) == FRONTEND_INTERRUPTED)
+			return finish(line, cmdline, rc);
+		if (rc != 0) {
 			status = 1;
 			if (!s->keep_going)
 				break;

@@ -17,10 +17,22 @@
  * FRONTEND_INTERRUPTED after such a SIGINT, 1 otherwise. */
 int frontend_batch(session *s, FILE *fp);
 
+/* Runs the n commands of lines (the -e options) as frontend_batch runs
+ * a script, with the same SIGINT rule; messages say "-e:N:".  Returns
+ * as frontend_batch does. */
+int frontend_lines(session *s, char **lines, int n);
+
 /* The interactive loop (readline when built with it).  Returns 0. */
 int frontend_repl(session *s);
 
-/* Installs the SIGINT and SIGPIPE handling (once, at start-up). */
+/* Installs the signal handling, once, at start-up: SIGINT sets
+ * session_interrupted; SIGXFSZ is ignored, so that a file size limit
+ * fails the write (EFBIG) and the error path removes the temporary file;
+ * every other signal that ends biodyn and can be caught (SIGTERM, SIGHUP,
+ * SIGPIPE, SIGQUIT, SIGALRM, SIGUSR1, SIGUSR2, SIGXCPU, SIGVTALRM,
+ * SIGPROF) first removes the temporary files of writes in progress
+ * (atomic_cleanup) and then ends biodyn by that signal.  A signal ignored
+ * at start-up stays ignored. */
 void frontend_signals(session *s);
 
 #endif

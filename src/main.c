@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "config.h"
@@ -54,7 +55,7 @@ main(int argc, char **argv)
 	};
 	session s;
 	char **pre = NULL;
-	int npre = 0, opt, status = 0, i;
+	int npre = 0, opt, status = 0;
 	FILE *fp = stdin;
 
 	if (session_init(&s) != BD_OK) {
@@ -93,7 +94,15 @@ main(int argc, char **argv)
 		goto done;
 	}
 	if (optind < argc && strcmp(argv[optind], "-") != 0) {
+		struct stat st;
+
 		fp = fopen(argv[optind], "r");
+		if (fp != NULL && fstat(fileno(fp), &st) == 0 &&
+		    S_ISDIR(st.st_mode)) {
+			fclose(fp);
+			fp = NULL;
+			errno = EISDIR;
+		}
 		if (fp == NULL) {
 			perror(argv[optind]);
 			fp = stdin;
@@ -105,15 +114,9 @@ main(int argc, char **argv)
 	/* Batch or interactive: decided once, here. */
 	s.interactive = fp == stdin && isatty(0) && isatty(1);
 	frontend_signals(&s);
-	for (i = 0; i < npre && !s.quit; i++) {
-		s.script = "-e";
-		s.line = i + 1;
-		if (cmd_run_line(&s, pre[i]) != CMD_OK) {
-			status = 1;
-			if (!s.keep_going && !s.interactive)
-				break;
-		}
-	}
+	s.script = "-e";
+	if ((status = frontend_lines(&s, pre, npre)) == FRONTEND_INTERRUPTED)
+		goto done;
 	if (fp != stdin)
 		s.script = argv[optind];
 	else

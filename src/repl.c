@@ -62,14 +62,17 @@ history_read_file(const char *path, int *n)
 {
 	char **v, *line = NULL;
 	size_t cap = 0;
+	long lineno = 0;
+	bd_error err;
 	FILE *fp;
 
 	*n = 0;
 	v = calloc(HISTORY_MAX, sizeof *v);
 	if (v == NULL || (fp = fopen(path, "r")) == NULL)
 		return v;
-	while (getline(&line, &cap, fp) >= 0) {
-		util_chomp(line);
+	/* Up to the first line that cannot be read (util.h's cap on the
+	 * length): history is a convenience, never worth a hang. */
+	while (util_getline(fp, path, &line, &cap, &lineno, &err) == 1) {
 		if (*line == '\0')
 			continue;
 		if (*n == HISTORY_MAX) {

@@ -2,9 +2,11 @@
  *
  * The reader is strict: anything it cannot read with certainty is refused
  * with "FILE:LINE:COLUMN: message", the column being the 1-based field
- * number.  Lines are read with getline, so no line is too long; arrays grow
+ * number.  Lines are read with util_readline, up to UTIL_LINE_MAX bytes,
+ * and a read error is never taken for the end of the file; arrays grow
  * geometrically, so a million rows load in linear time. */
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -324,28 +326,23 @@ split_fields(reader *r)
 static int
 next_line(reader *r)
 {
-	ssize_t len;
+	size_t len;
 	int st;
 
 	for (;;) {
-		errno = 0;
-		len = getline(&r->line, &r->cap, r->fp);
-		if (len < 0) {
-			if (ferror(r->fp))
-				return bd_fail(r->err, BD_ERR_IO,
-				    "%s:%ld: read error: %s", r->path,
-				    r->lineno + 1, strerror(errno));
+		len = 0;
+		st = util_readline(r->fp, &r->line, &r->cap, &len);
+		if (st == 0)
 			return 0;
-		}
+		if (st < 0)
+			return util_read_fail(r->err, st, r->path, r->lineno + 1);
 		r->lineno++;
 		if (r->lineno == 1 && len >= 3 &&
 		    memcmp(r->line, "\xef\xbb\xbf", 3) == 0) {
-			memmove(r->line, r->line + 3, (size_t)len - 2);
+			memmove(r->line, r->line + 3, len - 2);
 			len -= 3;
 		}
-		if (len > 0 && r->line[len - 1] == '\n')
-			len--;
-		if ((st = check_bytes(r, (size_t)len)) != BD_OK)
+		if ((st = check_bytes(r, len)) != BD_OK)
 			return st;
 		if (r->col == NULL)
 			r->commas = strchr(r->line, ',') != NULL;
@@ -555,6 +552,19 @@ read_row(reader *r)
 				    "a standard deviation cannot be negative");
 			t->sd[c->ch][row] = v;
 		}
+	}
+	/* The weight of a measured value is 1/sd: a zero or subnormal sd
+	 * would make it infinite, and the weighted objective would drop the
+	 * row without a word (W4).  Beside a missing value it weighs
+	 * nothing. */
+	for (j = 1; j < r->ncol; j++) {
+		const column *c = &r->col[j];
+
+		if (c->kind == COL_SD && !isnan(t->val[c->ch][row]) &&
+		    !isnan(t->sd[c->ch][row]) && !(t->sd[c->ch][row] >= DBL_MIN))
+			return field_fail(r, BD_ERR_RANGE, j, "a standard "
+			    "deviation must be positive (it weighs the value "
+			    "by 1/sd)");
 	}
 	t->n++;
 	return BD_OK;
