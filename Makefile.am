@@ -108,7 +108,8 @@ UNIT_TESTS = \
 	tests/unit_fit \
 	tests/unit_tui_edit \
 	tests/unit_tui_view \
-	tests/unit_tui_monitor
+	tests/unit_tui_monitor \
+	tests/unit_faults
 check_PROGRAMS = $(UNIT_TESTS)
 # Writes data with a hidden effect for tests/diagnose.test.
 check_PROGRAMS += \
@@ -175,6 +176,10 @@ nodist_EXTRA_tests_unit_tui_edit_SOURCES = dummy.cxx
 tests_unit_tui_view_SOURCES = tests/unit_tui_view.c tests/tap.h
 tests_unit_tui_view_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_tui_view_SOURCES = dummy.cxx
+# Defines write, fsync, rename, link and malloc itself (fault injection).
+tests_unit_faults_SOURCES = tests/unit_faults.c tests/tap.h tests/testdir.h
+tests_unit_faults_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_faults_SOURCES = dummy.cxx
 tests_unit_tui_monitor_SOURCES = tests/unit_tui_monitor.c tests/tap.h
 tests_unit_tui_monitor_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_tui_monitor_SOURCES = dummy.cxx

@@ -170,8 +170,35 @@ topology_line(model *m, int nw, char **w, int *named, bd_error *err)
 	return set_force(m, nw, w, err);
 }
 
-/* What a complete model needs: a segment, a head, and force connections
- * (all connections from the seat when the file has no force line). */
+/* Whether the seat or the backrest moves segment seg, through any chain
+ * of connections. */
+static int
+reached_from_base(const model *m, int seg)
+{
+	unsigned char in[MODEL_MAX_SEG] = { 0 };
+	int i, grew = 1;
+
+	while (grew) {
+		grew = 0;
+		for (i = 0; i < m->nconn; i++) {
+			const model_conn *c = &m->conn[i];
+			int a = c->from < 0 || in[c->from], b = in[c->to];
+
+			if (a && !b) {
+				in[c->to] = 1;
+				grew = 1;
+			} else if (b && c->from >= 0 && !in[c->from]) {
+				in[c->from] = 1;
+				grew = 1;
+			}
+		}
+	}
+	return in[seg];
+}
+
+/* What a complete model needs: a segment, a head that the base moves, and
+ * force connections (all connections from the seat when the file has no
+ * force line). */
 static int
 finish(model *m, bd_error *err)
 {
@@ -182,6 +209,7 @@ finish(model *m, bd_error *err)
 	if (m->head < 0)
 		return bd_fail(err, BD_ERR_INVAL, "no head line (which "
 		    "segment does STHT measure?)");
+
 	if (m->nforce == 0) {
 		for (i = 0; i < m->nconn; i++)
 			if (m->conn[i].from == MODEL_SEAT)
@@ -190,6 +218,11 @@ finish(model *m, bd_error *err)
 			return bd_fail(err, BD_ERR_INVAL, "no connection from "
 			    "the seat: give a force line");
 	}
+	/* Its STHT would be 0 at every frequency (W7). */
+	if (!reached_from_base(m, m->head))
+		return bd_fail(err, BD_ERR_INVAL, "head: segment '%s' is not "
+		    "connected to the seat or the backrest, through any "
+		    "connection", m->seg[m->head].name);
 	return BD_OK;
 }
 
@@ -308,46 +341,54 @@ write_segment(const model *m, int node, unsigned char *done, FILE *fp)
  * reading the file back builds the parameters in the same order.  A
  * segment added after a connection that now reaches it (a seat cushion)
  * is written just before that connection instead. */
-int
-modelfile_write(const model *m, const char *path, bd_error *err)
+void
+modelfile_print(const model *m, FILE *fp)
 {
-	atomic_file af;
 	unsigned char done[MODEL_MAX_SEG] = { 0 };
 	char a[32], b[32];
-	int i, st;
+	int i;
 
-	if ((st = atomic_open(&af, path, err)) != BD_OK)
-		return st;
-	fprintf(af.fp, "# biodyn model\nname %s\n", m->name);
+	fprintf(fp, "# biodyn model\nname %s\n", m->name);
 	for (i = 0; i < m->np; i++) {
 		const model_param *p = &m->par[i];
 		const model_conn *c = &m->conn[p->owner];
 
 		if (p->kind == PAR_MASS)
-			write_segment(m, p->owner, done, af.fp);
+			write_segment(m, p->owner, done, fp);
 		else if (p->kind == PAR_K && i == c->k) {
-			write_segment(m, c->from, done, af.fp);
-			write_segment(m, c->to, done, af.fp);
-			fprintf(af.fp, "connection %s %s\t# %d\n",
+			write_segment(m, c->from, done, fp);
+			write_segment(m, c->to, done, fp);
+			fprintf(fp, "connection %s %s\t# %d\n",
 			    model_node_name(m, c->from),
 			    model_node_name(m, c->to), p->owner + 1);
 		} else if (p->kind == PAR_ETA)
-			fprintf(af.fp, "loss %d\n", p->owner + 1);
+			fprintf(fp, "loss %d\n", p->owner + 1);
 		else if (p->kind == PAR_SENSOR_F)
-			fprintf(af.fp, "sensor %s %s %s\n",
+			fprintf(fp, "sensor %s %s %s\n",
 			    channel_name(p->owner),
 			    util_format_exact(a, sizeof a, p->value),
 			    util_format_exact(b, sizeof b,
 			    m->par[m->sensor[p->owner].zeta].value));
 	}
 	if (m->head >= 0)
-		fprintf(af.fp, "head %s\n", model_node_name(m, m->head));
+		fprintf(fp, "head %s\n", model_node_name(m, m->head));
 	if (m->nforce > 0) {
-		fputs("force", af.fp);
+		fputs("force", fp);
 		for (i = 0; i < m->nforce; i++)
-			fprintf(af.fp, " %d", m->force[i] + 1);
-		fputc('\n', af.fp);
+			fprintf(fp, " %d", m->force[i] + 1);
+		fputc('\n', fp);
 	}
-	params_print(m, af.fp);
+	params_print(m, fp);
+}
+
+int
+modelfile_write(const model *m, const char *path, bd_error *err)
+{
+	atomic_file af;
+	int st;
+
+	if ((st = atomic_open(&af, path, err)) != BD_OK)
+		return st;
+	modelfile_print(m, af.fp);
 	return atomic_commit(&af, err);
 }

@@ -15,11 +15,17 @@
 #ifndef BIODYN_MODELFILE_H
 #define BIODYN_MODELFILE_H
 
+#include <stdio.h>
+
 #include "model.h"
 
 /* Reads a model file into *m (replacing it only on success).  Errors say
  * "FILE:LINE: message". */
 int modelfile_read(model *m, const char *path, bd_error *err);
+
+/* Writes m, topology and every parameter, to fp (the text of a model
+ * file). */
+void modelfile_print(const model *m, FILE *fp);
 
 /* Writes m, topology and every parameter, atomically. */
 int modelfile_write(const model *m, const char *path, bd_error *err);
