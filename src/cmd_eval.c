@@ -48,6 +48,16 @@ cmd_eval(session *s, int argc, char **argv)
 	printf("J total %.10g\n", r.total);
 	if (!isnan(r.global))
 		printf("J global %.10g\n", r.global);
+	/* An infinite J (an overflow, a singular system, a subnormal J_i*)
+	 * is no result: the command fails, after showing which J (W5). */
+	for (ch = 0; ch < CH_COUNT; ch++)
+		if (r.have[ch] && !isfinite(r.J[ch]))
+			return cmd_error(s, "eval: J %s is %g: no finite "
+			    "objective", channel_name(ch), r.J[ch]);
+	if (!isfinite(r.total) || (!isnan(r.global) && !isfinite(r.global)))
+		return cmd_error(s, "eval: J %s is %g: no finite objective",
+		    isfinite(r.total) ? "global" : "total",
+		    isfinite(r.total) ? r.global : r.total);
 	return CMD_OK;
 }
 

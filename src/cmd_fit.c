@@ -7,6 +7,7 @@
 
 #include "cmd.h"
 #include "fit.h"
+#include "params.h"
 #include "poles.h"
 #include "tui_monitor.h"
 #include "util.h"
@@ -215,13 +216,26 @@ parse_fit_options(session *s, int argc, char **argv, fit_options *o)
 
 /* Reporting ---------------------------------------------------------- */
 
-/* Prints the J lines of r and the physical verdict of m. */
-static void
+/* Prints the J lines of r and the physical verdict of m.  A result that
+ * is no usable model (no finite objective, W3; a value m cannot hold,
+ * such as a mass at 0) is an error instead: m gets back the values of
+ * before (model_get_values) and CMD_FAIL is returned. */
+static int
 print_result(session *s, const char *what, const fit_result *res,
-    const model *m)
+    model *m, const double *before)
 {
-	poles_report *pr = malloc(sizeof *pr);
-	int ch;
+	poles_report *pr;
+	bd_error err;
+	int ch, finite = isfinite(res->final_value) && isfinite(res->r.total) &&
+	    (isnan(res->r.global) || isfinite(res->r.global));
+
+	if (!finite || params_check_model(m, &err) != BD_OK) {
+		model_set_values(m, before);
+		return cmd_error(s, "%s: %s; the parameters are as before", what,
+		    finite ? err.msg : "no finite objective (every model "
+		    "tried gives an infinite J)");
+	}
+	pr = malloc(sizeof *pr);
 
 	printf("%s: %s after %d %s, %.1f s; objective %.6g -> %.6g\n", what,
 	    res->message, res->steps, strcmp(what, "ga") == 0 ?
@@ -246,6 +260,7 @@ print_result(session *s, const char *what, const fit_result *res,
 			    "solver's resolution (see 'poles')", pr->nmarginal);
 	}
 	free(pr);
+	return CMD_OK;
 }
 
 /* Makes sure J_i* exist when the objective needs them. */
@@ -288,7 +303,8 @@ run_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 	fit_result res;
 	progress_ctx pc = { s, NULL, NULL, 0, 0.0 };
 	bd_error err;
-	int rc = BD_OK;
+	double before[MODEL_MAX_PARAM];
+	int rc = BD_OK, shown;
 
 	if (s->data == NULL)
 		return cmd_error(s, "no data loaded (use 'load data FILE')");
@@ -296,6 +312,7 @@ run_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 		return CMD_FAIL;
 	if (ensure_jstar(s, &o, &pc) != CMD_OK)
 		return CMD_FAIL;
+	model_get_values(S_MODEL(s), before);
 	if (do_ga && do_refine) {
 		double *sv = calloc((size_t)o.starts, sizeof *sv);
 		int k;
@@ -313,27 +330,29 @@ run_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 				    "refine iterations\n", k + 1, sv[k],
 				    o.screen_iter);
 		free(sv);
-		print_result(s, "fit", &res, S_MODEL(s));
+		shown = print_result(s, "fit", &res, S_MODEL(s), before);
 	} else if (do_ga) {
 		rc = fit_ga(S_MODEL(s), s->data, s->jstar, &o, on_progress, &pc,
 		    &session_interrupted, &res, &err);
 		progress_done(&pc);
 		if (rc != BD_OK && rc != BD_ERR_INTERRUPTED)
 			return cmd_error(s, "%s", err.msg);
-		print_result(s, "ga", &res, S_MODEL(s));
+		shown = print_result(s, "ga", &res, S_MODEL(s), before);
 	} else {
 		rc = fit_refine(S_MODEL(s), s->data, s->jstar, &o, on_progress,
 		    &pc, &session_interrupted, &res, &err);
 		progress_done(&pc);
 		if (rc != BD_OK && rc != BD_ERR_INTERRUPTED)
 			return cmd_error(s, "%s", err.msg);
-		print_result(s, "refine", &res, S_MODEL(s));
+		shown = print_result(s, "refine", &res, S_MODEL(s), before);
 	}
 	if (rc == BD_ERR_INTERRUPTED) {
 		session_use_interrupt(s);
-		cmd_warn(s, "interrupted; the best parameters found are kept");
+		if (shown == CMD_OK)
+			cmd_warn(s, "interrupted; the best parameters found "
+			    "are kept");
 	}
-	return CMD_OK;
+	return shown;
 }
 
 static int

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "cmd.h"
+#include "params.h"
 #include "selector.h"
 #include "util.h"
 
@@ -51,7 +52,7 @@ cmd_set(session *s, int argc, char **argv)
 {
 	model *m = S_MODEL(s);
 	unsigned char mask[MODEL_MAX_PARAM];
-	char name[64];
+	bd_error err;
 	double v;
 	int i;
 
@@ -62,19 +63,10 @@ cmd_set(session *s, int argc, char **argv)
 	if (cmd_select(s, argc - 2, argv + 1, mask) < 0)
 		return CMD_FAIL;
 	/* Check everything before changing anything. */
-	for (i = 0; i < m->np; i++) {
-		if (!mask[i])
-			continue;
-		model_param_name(m, i, name, sizeof name);
-		if (v < m->par[i].lo || v > m->par[i].hi)
-			return cmd_error(s, "%s: %g is outside its bounds "
-			    "[%g, %g]", name, v, m->par[i].lo, m->par[i].hi);
-		if (m->par[i].kind == PAR_MASS && !(v > 0.0))
-			return cmd_error(s, "%s: a mass must be positive", name);
-		if ((m->par[i].kind == PAR_SENSOR_F ||
-		    m->par[i].kind == PAR_SENSOR_ZETA) && !(v > 0.0))
-			return cmd_error(s, "%s: must be positive", name);
-	}
+	for (i = 0; i < m->np; i++)
+		if (mask[i] && params_check(m, i, v, m->par[i].lo,
+		    m->par[i].hi, &err) != BD_OK)
+			return cmd_error(s, "%s", err.msg);
 	for (i = 0; i < m->np; i++)
 		if (mask[i])
 			m->par[i].value = v;
@@ -119,6 +111,7 @@ cmd_bound(session *s, int argc, char **argv)
 {
 	model *m = S_MODEL(s);
 	unsigned char mask[MODEL_MAX_PARAM];
+	bd_error err;
 	double lo, hi;
 	int i, moved = 0;
 
@@ -131,16 +124,15 @@ cmd_bound(session *s, int argc, char **argv)
 		return cmd_error(s, "MIN %g is larger than MAX %g", lo, hi);
 	if (cmd_select(s, argc - 3, argv + 1, mask) < 0)
 		return CMD_FAIL;
+	/* The values as the new bounds leave them must be ones the
+	 * parameters can hold (W2: bound masses -100 100 let a fit end at a
+	 * negative mass). */
 	for (i = 0; i < m->np; i++) {
-		if (!mask[i])
-			continue;
-		if ((m->par[i].kind == PAR_MASS || m->par[i].kind == PAR_ETA ||
-		    m->par[i].kind == PAR_SENSOR_F ||
-		    m->par[i].kind == PAR_SENSOR_ZETA) && hi <= 0.0) {
-			char name[64];
-			return cmd_error(s, "%s: must stay positive",
-			    model_param_name(m, i, name, sizeof name));
-		}
+		double v = m->par[i].value;
+
+		if (mask[i] && params_check(m, i, v < lo ? lo : v > hi ? hi : v,
+		    lo, hi, &err) != BD_OK)
+			return cmd_error(s, "%s", err.msg);
 	}
 	for (i = 0; i < m->np; i++) {
 		model_param *p = &m->par[i];

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "extend.h"
+#include "params.h"
 
 static const struct {
 	const char *name;
@@ -106,13 +107,19 @@ cmp_int(const void *a, const void *b)
 	return (x > y) - (x < y);
 }
 
-/* On status BD_OK, sorts and deduplicates the parameter list, copies the
- * draft to m and res; always frees the draft.  Returns status. */
+/* On status BD_OK, checks every value of the draft (params_check), sorts
+ * and deduplicates the parameter list, copies the draft to m and res;
+ * always frees the draft.  Returns status, or the check's error. */
 static int
-draft_end(draft *d, int status, model *m, extend_result *res)
+draft_end(draft *d, int status, model *m, extend_result *res,
+    bd_error *err)
 {
 	int i, n = 0;
 
+	/* What an extension makes must be a model the rest of biodyn can
+	 * hold and save (extend mass-mismatch 1e308 made every mass inf). */
+	if (status == BD_OK)
+		status = params_check_model(&d->m, err);
 	if (status == BD_OK) {
 		qsort(d->r.par, d->r.npar, sizeof *d->r.par, cmp_int);
 		for (i = 0; i < d->r.npar; i++)
@@ -205,7 +212,7 @@ extend_segment(model *m, int attach, double mass, double k, double c,
 		return BD_ERR_NOMEM;
 	s = model_add_segment(&d->m, name, mass, err);
 	if (s < 0)
-		return draft_end(d, s, m, res);
+		return draft_end(d, s, m, res, err);
 	d->r.segment = s;
 	i = d->m.seg[s].mass;
 	d->m.par[i].lo = EXTEND_MASS_LO * mass;
@@ -214,10 +221,10 @@ extend_segment(model *m, int attach, double mass, double k, double c,
 	note(d, i);
 	st = add_isotropic(d, attach, s, k, c, err);
 	if (st < 0)
-		return draft_end(d, st, m, res);
+		return draft_end(d, st, m, res, err);
 	if (attach == MODEL_SEAT)
 		d->m.force[d->m.nforce++] = st;
-	return draft_end(d, BD_OK, m, res);
+	return draft_end(d, BD_OK, m, res, err);
 }
 
 int
@@ -240,7 +247,7 @@ extend_mass_scale(model *m, double factor, extend_result *res,
 		if (isfinite(q->hi))
 			q->hi *= factor;
 	}
-	return draft_end(d, BD_OK, m, res);
+	return draft_end(d, BD_OK, m, res, err);
 }
 
 int
@@ -261,7 +268,7 @@ extend_free_masses(model *m, extend_result *res, bd_error *err)
 		q->hi = EXTEND_MASS_HI * q->value;
 		note(d, p);
 	}
-	return draft_end(d, BD_OK, m, res);
+	return draft_end(d, BD_OK, m, res, err);
 }
 
 int
@@ -283,7 +290,7 @@ extend_sensor(model *m, int ch, double f_hz, double zeta,
 		return BD_ERR_NOMEM;
 	st = model_add_sensor(&d->m, ch, f_hz, zeta, err);
 	if (st != BD_OK)
-		return draft_end(d, st, m, res);
+		return draft_end(d, st, m, res, err);
 	pf = &d->m.par[d->m.sensor[ch].f];
 	pz = &d->m.par[d->m.sensor[ch].zeta];
 	pf->lo = EXTEND_SENSOR_F_LO;
@@ -292,7 +299,7 @@ extend_sensor(model *m, int ch, double f_hz, double zeta,
 	pz->hi = EXTEND_SENSOR_ZETA_HI;
 	note(d, d->m.sensor[ch].f);
 	note(d, d->m.sensor[ch].zeta);
-	return draft_end(d, BD_OK, m, res);
+	return draft_end(d, BD_OK, m, res, err);
 }
 
 /* Checks a list of connection indices (NULL: all of them) and returns how
@@ -331,7 +338,7 @@ extend_hysteretic(model *m, const int *conns, int nconn, double eta0,
 		int c = conns ? conns[i] : i, p;
 		st = model_add_loss_factor(&d->m, c, err);
 		if (st != BD_OK)
-			return draft_end(d, st, m, res);
+			return draft_end(d, st, m, res, err);
 		p = d->m.conn[c].eta;
 		d->m.par[p].value = eta0;
 		d->m.par[p].lo = 0.0;
@@ -339,7 +346,7 @@ extend_hysteretic(model *m, const int *conns, int nconn, double eta0,
 		d->m.par[p].frozen = 0;
 		note(d, p);
 	}
-	return draft_end(d, BD_OK, m, res);
+	return draft_end(d, BD_OK, m, res, err);
 }
 
 int
@@ -361,12 +368,12 @@ extend_cushion(model *m, double k, double c, extend_result *res,
 		return BD_ERR_NOMEM;
 	s = model_add_segment(&d->m, "cushion", EXTEND_CUSHION_MASS, err);
 	if (s < 0)
-		return draft_end(d, s, m, res);
+		return draft_end(d, s, m, res, err);
 	d->r.segment = s;
 	d->m.par[d->m.seg[s].mass].frozen = 1;
 	nc = add_isotropic(d, MODEL_SEAT, s, k, c, err);
 	if (nc < 0)
-		return draft_end(d, nc, m, res);
+		return draft_end(d, nc, m, res, err);
 	/* the seat-pan force paths now start at the cushion; the new
 	 * connection carries the seat force in their place */
 	for (i = 0; i < d->m.nforce; i++) {
@@ -381,7 +388,7 @@ extend_cushion(model *m, double k, double c, extend_result *res,
 		placed = 1;
 	}
 	d->m.nforce = nf;
-	return draft_end(d, BD_OK, m, res);
+	return draft_end(d, BD_OK, m, res, err);
 }
 
 int
@@ -408,5 +415,5 @@ extend_coupling(model *m, const int *conns, int nconn, extend_result *res,
 				note(d, p);
 			}
 	}
-	return draft_end(d, BD_OK, m, res);
+	return draft_end(d, BD_OK, m, res, err);
 }

@@ -1,4 +1,5 @@
 /* model.c - model topology and the flat parameter array. */
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -345,4 +346,36 @@ model_total_mass(const model *m, const double *p)
 	for (i = 0; i < m->nseg; i++)
 		sum += p ? p[m->seg[i].mass] : m->par[m->seg[i].mass].value;
 	return sum;
+}
+
+int
+model_value_ok(int kind, double value)
+{
+	if (!isfinite(value))
+		return 0;
+	switch (kind) {
+	case PAR_MASS:
+	case PAR_SENSOR_F:
+	case PAR_SENSOR_ZETA:
+		return value >= DBL_MIN;	/* positive, not subnormal */
+	case PAR_ETA:
+		return value >= 0.0;
+	}
+	return 1;
+}
+
+const char *
+model_value_rule(int kind)
+{
+	switch (kind) {
+	case PAR_MASS:
+		return "a mass must be positive and finite";
+	case PAR_SENSOR_F:
+		return "a sensor frequency must be positive and finite";
+	case PAR_SENSOR_ZETA:
+		return "a damping ratio must be positive and finite";
+	case PAR_ETA:
+		return "a loss factor must be finite and not negative";
+	}
+	return "a value must be finite";
 }

@@ -131,6 +131,14 @@ char *model_param_name(const model *m, int i, char *buf, size_t size);
 /* Index of the parameter with this exact name, or -1. */
 int model_param_find(const model *m, const char *name);
 
+/* Whether a parameter of this kind (enum param_kind) can hold value:
+ * every value finite; masses, sensor frequencies and damping ratios
+ * positive (and not subnormal); loss factors not negative.  The same
+ * rule for every way a value comes in (params_check). */
+int model_value_ok(int kind, double value);
+/* That rule in words: "a mass must be positive and finite". */
+const char *model_value_rule(int kind);
+
 /* Copies the values of all parameters into p (m->np doubles) or back. */
 void model_get_values(const model *m, double *p);
 void model_set_values(model *m, const double *p);

@@ -47,6 +47,52 @@ parse_bound(const char *s, double *v)
 	return util_parse_double(s, v);
 }
 
+/* Whether the kind's values must be positive (or, for loss factors, not
+ * negative): then no bound may lie below zero. */
+static int
+positive_kind(int kind)
+{
+	return kind == PAR_MASS || kind == PAR_SENSOR_F ||
+	    kind == PAR_SENSOR_ZETA || kind == PAR_ETA;
+}
+
+int
+params_check(const model *m, int i, double value, double lo, double hi,
+    bd_error *err)
+{
+	const model_param *p = &m->par[i];
+	char name[64];
+
+	model_param_name(m, i, name, sizeof name);
+	if (!model_value_ok(p->kind, value))
+		return bd_fail(err, BD_ERR_RANGE, "%s: %g is not a value it can "
+		    "hold: %s", name, value, model_value_rule(p->kind));
+	if (isnan(lo) || isnan(hi) || lo > hi)
+		return bd_fail(err, BD_ERR_RANGE, "%s: bounds [%g, %g] are not "
+		    "a range", name, lo, hi);
+	if (positive_kind(p->kind) && (lo < 0.0 ||
+	    (p->kind != PAR_ETA && !(hi > 0.0))))
+		return bd_fail(err, BD_ERR_RANGE, "%s: bounds [%g, %g] reach "
+		    "values it cannot hold: %s", name, lo, hi,
+		    model_value_rule(p->kind));
+	if (value < lo || value > hi)
+		return bd_fail(err, BD_ERR_RANGE, "%s: %g is outside its bounds "
+		    "[%g, %g]", name, value, lo, hi);
+	return BD_OK;
+}
+
+int
+params_check_model(const model *m, bd_error *err)
+{
+	int i, st;
+
+	for (i = 0; i < m->np; i++)
+		if ((st = params_check(m, i, m->par[i].value, m->par[i].lo,
+		    m->par[i].hi, err)) != BD_OK)
+			return st;
+	return BD_OK;
+}
+
 /* The line NAME VALUE [free|frozen] [MIN MAX] sets the value, and the flag
  * and bounds when given; what the line does not say is kept. */
 int
@@ -100,10 +146,8 @@ params_apply_words(model *m, int nw, char **w, bd_error *err)
 			    "%s: MIN %s is above MAX %s", w[0], w[k],
 			    w[k + 1]);
 	}
-	if (value < lo || value > hi)
-		return bd_fail(err, BD_ERR_RANGE,
-		    "%s: value %s outside its bounds [%g, %g]", w[0], w[1], lo,
-		    hi);
+	if ((st = params_check(m, i, value, lo, hi, err)) != BD_OK)
+		return st;
 	p->value = value;
 	p->frozen = frozen;
 	p->lo = lo;

@@ -10,6 +10,20 @@
 
 #include "model.h"
 
+/* The one check of a value every way in uses (set, bound, load params,
+ * model files, extensions, fits): whether parameter i of m may hold value
+ * with bounds [lo, hi].  The value must obey model_value_ok; the bounds
+ * must be a range, and for a kind whose values are positive (masses,
+ * sensor frequencies and damping ratios, loss factors) reach no negative
+ * value (0 is allowed as a bound, for the files written so far); the value
+ * must lie within them.  Returns BD_OK or BD_ERR_RANGE with
+ * "NAME: message" in err. */
+int params_check(const model *m, int i, double value, double lo, double hi,
+    bd_error *err);
+
+/* params_check of every parameter of m as it stands. */
+int params_check_model(const model *m, bd_error *err);
+
 /* Applies one parameter line (already split into words) to m.  Returns
  * BD_OK or a negative status with a message (without file and line). */
 int params_apply_words(model *m, int nw, char **w, bd_error *err);

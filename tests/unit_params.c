@@ -56,7 +56,7 @@ round_trip(void)
 	m.par[m.conn[2].k + 4].lo = -1e6;
 	m.par[m.conn[2].k + 4].hi = 1e6;
 	m.par[m.conn[2].k + 4].value = 0.1;
-	m.par[m.seg[0].mass].lo = -HUGE_VAL;	/* a cleared mass bound */
+	m.par[m.seg[0].mass].lo = 0.5;	/* a raised mass bound */
 	m.par[m.seg[1].mass].hi = 50.0;
 
 	model_paper15(&r);
@@ -132,8 +132,18 @@ refusals(void)
 	    "MIN 5 is above MAX 2");
 	refuse("value outside bounds", "K1[x,x] 10 0 5\n", BD_ERR_RANGE, 1,
 	    "outside its bounds");
-	refuse("value outside kept bounds", "m.head -1\n", BD_ERR_RANGE, 1,
-	    "outside its bounds");
+	refuse("value outside the bounds of its line", "m.head 1 frozen 2 "
+	    "inf\n", BD_ERR_RANGE, 1, "outside its bounds");
+	refuse("a negative mass", "m.head -1\n", BD_ERR_RANGE, 1,
+	    "m.head: -1 is not a value it can hold: a mass must be positive");
+	refuse("a zero mass", "m.head 0\n", BD_ERR_RANGE, 1,
+	    "m.head: 0 is not a value it can hold: a mass must be positive");
+	refuse("a subnormal mass", "m.head 1e-320\n", BD_ERR_RANGE, 1,
+	    "a mass must be positive");
+	refuse("a mass bound below 0", "m.head 5 frozen -100 100\n",
+	    BD_ERR_RANGE, 1, "reach values it cannot hold");
+	refuse("a negative loss factor", "eta1 -0.5\n", BD_ERR_RANGE, 1,
+	    "a loss factor must be finite and not negative");
 	refuse("one bound", "K1[x,x] 1 frozen 0\n", BD_ERR_PARSE, 1,
 	    "needs a second bound");
 	refuse("duplicate", "K2[x,z] 1\n\nK1[x,x] 3\nK2[x,z] 2\n",
