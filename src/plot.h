@@ -13,6 +13,8 @@
 #ifndef BIODYN_PLOT_H
 #define BIODYN_PLOT_H
 
+#include <stdio.h>
+
 #include "status.h"
 
 /* How a series is drawn. */
@@ -96,6 +98,11 @@ plot_options plot_default_options(void);
 /* The gnuplot program to run: $BIODYN_GNUPLOT when set and not empty,
  * else "gnuplot" (looked up on PATH).  The string is not to be freed. */
 const char *plot_gnuplot_program(void);
+
+/* Writes s to f as a gnuplot string expression that gnuplot takes
+ * literally (single-quoted parts; no `command`, no @macro, no escapes).
+ * s must hold no newline. */
+void plot_quote(FILE *f, const char *s);
 
 /* Draws fig into outfile, whose extension picks the format: .png
  * (pngcairo), .pdf (pdfcairo) or .svg.  The file appears only when

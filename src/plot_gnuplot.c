@@ -136,6 +136,12 @@ put_quoted(FILE *f, const char *s)
 	put_quoted_after(f, "", s);
 }
 
+void
+plot_quote(FILE *f, const char *s)
+{
+	put_quoted_after(f, "", s);
+}
+
 /* Writes a file name as a quoted string that gnuplot opens as a plain
  * file: a relative name gets "./" in front. */
 static void

@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "plot.h"
 #include "tui_view.h"
 
 int
@@ -15,15 +16,7 @@ tui_view_quote(FILE *fp, const char *s)
 {
 	if (strpbrk(s, "\r\n") != NULL)
 		return BD_ERR_INVAL;
-	/* In double quotes gnuplot reads backslash escapes; a backquote
-	 * would run a shell command only outside strings. */
-	fputc('"', fp);
-	for (; *s; s++) {
-		if (*s == '"' || *s == '\\')
-			fputc('\\', fp);
-		fputc(*s, fp);
-	}
-	fputc('"', fp);
+	plot_quote(fp, s);
 	return BD_OK;
 }
 

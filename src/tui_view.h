@@ -24,8 +24,11 @@ typedef struct tui_view_panel {
 int tui_view_plot(const char *program, const tui_view_panel *p, int np,
     int cols, int lines, bd_error *err);
 
-/* Appends s to fp as a double-quoted gnuplot string.  Returns BD_OK, or
- * BD_ERR_INVAL when s holds a newline. */
+/* Appends s to fp as a gnuplot string expression that gnuplot takes
+ * literally: single-quoted parts, where gnuplot substitutes nothing.  In
+ * double quotes gnuplot 5.4 runs `command` and reads escapes, so those
+ * are never used.  Returns BD_OK, or BD_ERR_INVAL when s holds a
+ * newline or a carriage return. */
 int tui_view_quote(FILE *fp, const char *s);
 
 #endif

@@ -116,6 +116,17 @@ main(void)
 	tap_ok(lines_with(out, "+-----", 2) == 2, "two panels side by side");
 	free(out);
 
+	/* gnuplot 5.4 runs `...` even inside double quotes. */
+	unlink("/tmp/biodyn-view-bq");
+	p[1].title = "it's `touch /tmp/biodyn-view-bq` ''x' @y";
+	rc = plot_to(path, prog, p, 2, &err);
+	out = slurp(path);
+	tap_ok(rc == BD_OK && access("/tmp/biodyn-view-bq", F_OK) != 0 &&
+	    strstr(out, "it's `touch /tmp/biodyn-view-bq` ''x' @y") != NULL,
+	    "a backquote in a title runs nothing and shows as typed");
+	unlink("/tmp/biodyn-view-bq");
+	free(out);
+
 	p[1].title = "two\nlines";
 	rc = plot_to(path, prog, p, 2, &err);
 	tap_ok(rc == BD_ERR_INVAL, "a newline in a title is refused");
