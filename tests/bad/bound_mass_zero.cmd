@@ -1,0 +1,1 @@
+bound m.head 0 0

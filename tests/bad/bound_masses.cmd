@@ -1,0 +1,1 @@
+bound masses -100 100

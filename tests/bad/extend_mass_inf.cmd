@@ -1,0 +1,1 @@
+extend mass-mismatch 1e308

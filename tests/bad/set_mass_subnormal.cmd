@@ -1,0 +1,1 @@
+set m.head 1e-320
