@@ -306,7 +306,8 @@ EXTRA_DIST += \
 SHELL_TESTS += \
 	tests/signals.test \
 	tests/writes.test \
-	tests/numeric.test
+	tests/numeric.test \
+	tests/limits.test
 
 # ---------------------------------------------------------------- sanitizers
 # The whole suite again in an ASan + UBSan build.  The source tree is
