@@ -487,10 +487,13 @@ const cmd cmd_table_io[] = {
 	  cmd_load, load_words },
 	{ "save", "save params|model|session FILE", "write the parameters, "
 	  "the model, or a script that replays the session",
-	  "Every file is written to a temporary file and renamed.  save session\n"
-	  "writes FILE, a biodyn script, and FILE.NAME.model for each model;\n"
-	  "running the script restores the models, parameters, flags, bounds,\n"
-	  "data, J_i*, objective, constraint, seed and current model.",
+	  "Every file is written to a temporary file, synced and renamed: a\n"
+	  "failed save leaves the old file as it was.  save session writes\n"
+	  "FILE.NAME.GEN.model for each model (GEN grows with each save), then\n"
+	  "FILE, a biodyn script, and removes the old model files; running the\n"
+	  "script restores the models, parameters, flags, bounds, data, J_i*,\n"
+	  "objective, constraint, seed and current model.  See FILES in\n"
+	  "biodyn(1).",
 	  cmd_save, save_words },
 	{ "import", "import table2 FILE", "read K and C in the paper's "
 	  "Table 2 layout", "Rows k_{ij} VALUE c_{ij} VALUE; i is the "
