@@ -226,12 +226,12 @@ resolve(atomic_file *af, struct stat *old, bd_error *err)
 	if ((af->target = realpath(path, NULL)) == NULL)
 		return bd_fail(err, errno == ENOMEM ? BD_ERR_NOMEM : BD_ERR_IO,
 		    "%s: cannot resolve: %s", path, strerror(errno));
-	if (access(af->target, W_OK) != 0)
-		return bd_fail(err, BD_ERR_IO, "%s: cannot write: %s", path,
-		    strerror(errno));
 	if ((old->st_mode & 0222) == 0)
 		return bd_fail(err, BD_ERR_IO, "%s: read-only (mode %04o): not "
 		    "replaced", path, (unsigned)(old->st_mode & 07777));
+	if (access(af->target, W_OK) != 0)
+		return bd_fail(err, BD_ERR_IO, "%s: cannot write: %s", path,
+		    strerror(errno));
 	if (old->st_nlink > 1)
 		return bd_fail(err, BD_ERR_IO, "%s: has %lu hard links; "
 		    "replacing it would split them (write to another name)",
