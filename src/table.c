@@ -224,7 +224,7 @@ field_number_at(const char *line, size_t off, int commas)
 }
 
 /* Refuses NUL bytes, control characters and bytes that are not UTF-8 in
- * the current line (len bytes as getline read them). */
+ * the current line (len bytes as util_readline read them). */
 static int
 check_bytes(reader *r, size_t len)
 {

@@ -477,12 +477,11 @@ finish(atomic_file *af, bd_error *err)
 	if (af->flags & ATOMIC_NEW) {
 		if (link(af->tmp, af->target) != 0) {
 			e = errno;
+			/* A file system without hard links: a rename, while
+			 * the name is still free. */
 			if ((e == EPERM || e == ENOSYS || e == EOPNOTSUPP) &&
-			    access(af->target, F_OK) != 0 &&
-			    rename(af->tmp, af->target) == 0)
-				e = 0;
-			else if (e == 0)
-				e = errno;
+			    access(af->target, F_OK) != 0)
+				e = rename(af->tmp, af->target) == 0 ? 0 : errno;
 			if (e != 0)
 				return bd_fail(err, BD_ERR_IO, "%s: cannot "
 				    "create: %s", af->path, strerror(e));

@@ -59,5 +59,67 @@ main(void)
 	tap_ok(atomic_open(&af, "/nonexistent-dir/x", &err) == BD_ERR_IO &&
 	    strstr(err.msg, "/nonexistent-dir/x") != NULL,
 	    "unwritable directory is an error naming the path");
+
+	/* The read path: lines without their end, the last one without a
+	 * newline, NUL bytes counted, and a cap that is an error. */
+	{
+		static const char text[] = "a\r\n\nb\0c\nlast";
+		char *ln = NULL, *q = NULL, *big;
+		size_t cap = 0, len;
+		int st;
+
+		fp = fmemopen((void *)text, sizeof text - 1, "r");
+		len = 0;
+		st = util_readline(fp, &ln, &cap, &len);
+		tap_ok(st == 1 && len == 2 && strcmp(ln, "a\r") == 0,
+		    "readline: a line without its newline");
+		len = 0;
+		st = util_readline(fp, &ln, &cap, &len);
+		tap_ok(st == 1 && len == 0 && *ln == '\0', "readline: an empty line");
+		len = 0;
+		st = util_readline(fp, &ln, &cap, &len);
+		tap_ok(st == 1 && len == 3 && memcmp(ln, "b\0c", 3) == 0,
+		    "readline: a NUL byte is counted, not taken for the end");
+		len = 0;
+		st = util_readline(fp, &ln, &cap, &len);
+		tap_ok(st == 1 && strcmp(ln, "last") == 0,
+		    "readline: a last line without a newline");
+		len = 0;
+		tap_ok(util_readline(fp, &ln, &cap, &len) == 0 && len == 0,
+		    "readline: then the end");
+		fclose(fp);
+		n = UTIL_LINE_MAX + 10;
+		big = malloc((size_t)n + 1);
+		memset(big, 'x', (size_t)n);
+		big[UTIL_LINE_MAX] = '\n';
+		fp = fmemopen(big, (size_t)n, "r");
+		len = 0;
+		st = util_readline(fp, &ln, &cap, &len);
+		tap_ok(st == 1 && len == (size_t)UTIL_LINE_MAX,
+		    "readline: a line of UTIL_LINE_MAX bytes is read");
+		fclose(fp);
+		big[UTIL_LINE_MAX] = 'x';
+		fp = fmemopen(big, (size_t)n, "r");
+		len = 0;
+		st = util_readline(fp, &ln, &cap, &len);
+		tap_ok(st == BD_ERR_RANGE && cap <= (size_t)UTIL_LINE_MAX + 2,
+		    "readline: one byte more is an error, and the buffer stops "
+		    "growing");
+		tap_ok(util_read_fail(&err, st, "f.txt", 1) == BD_ERR_RANGE &&
+		    strstr(err.msg, "f.txt:1: line longer than") != NULL,
+		    "readline: the message names file and line: %s", err.msg);
+		fclose(fp);
+		free(big);
+		free(ln);
+
+		st = util_script_quote("/a b/\"x\"\\y", &q);
+		tap_ok(st == BD_OK && strcmp(q, "\"/a b/\\\"x\\\"\\\\y\"") == 0,
+		    "script_quote escapes \" and \\: %s", q);
+		free(q);
+		tap_ok(util_script_quote("a\nb", &q) == BD_ERR_INVAL,
+		    "script_quote refuses a newline");
+		tap_ok(util_script_quote("a\tb", &q) == BD_ERR_INVAL,
+		    "script_quote refuses a tab");
+	}
 	return tap_done();
 }
