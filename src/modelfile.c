@@ -115,6 +115,10 @@ topology_line(model *m, int nw, char **w, int *named, bd_error *err)
 		if ((st = nargs(nw, w, 2, 2, "NAME MASS", err)) != BD_OK ||
 		    (st = parse_number("mass", w[2], &a, err)) != BD_OK)
 			return st;
+		/* The rule of params_check, a subnormal mass included. */
+		if (!model_value_ok(PAR_MASS, a))
+			return bd_fail(err, BD_ERR_RANGE, "segment '%s': mass "
+			    "must be positive and finite", w[1]);
 		st = model_add_segment(m, w[1], a, err);
 		return st < 0 ? st : BD_OK;
 	}
@@ -150,6 +154,11 @@ topology_line(model *m, int nw, char **w, int *named, bd_error *err)
 		    (st = parse_number("damping ratio", w[3], &b, err)) !=
 		    BD_OK)
 			return st;
+		if (!model_value_ok(PAR_SENSOR_F, a) ||
+		    !model_value_ok(PAR_SENSOR_ZETA, b))
+			return bd_fail(err, BD_ERR_RANGE, "sensor %s: %s",
+			    w[1], model_value_rule(model_value_ok(PAR_SENSOR_F,
+			    a) ? PAR_SENSOR_ZETA : PAR_SENSOR_F));
 		return model_add_sensor(m, ch, a, b, err);
 	}
 	if (strcmp(w[0], "head") == 0) {
