@@ -53,7 +53,8 @@ static int
 positive_kind(int kind)
 {
 	return kind == PAR_MASS || kind == PAR_SENSOR_F ||
-	    kind == PAR_SENSOR_ZETA || kind == PAR_ETA;
+	    kind == PAR_SENSOR_ZETA || kind == PAR_ETA ||
+	    kind == PAR_SEAT_MASS;
 }
 
 int
@@ -71,7 +72,8 @@ params_check(const model *m, int i, double value, double lo, double hi,
 		return bd_fail(err, BD_ERR_RANGE, "%s: bounds [%g, %g] are not "
 		    "a range", name, lo, hi);
 	if (positive_kind(p->kind) && (lo < 0.0 ||
-	    (p->kind != PAR_ETA && !(hi > 0.0))))
+	    (p->kind != PAR_ETA && p->kind != PAR_SEAT_MASS &&
+	    !(hi > 0.0))))
 		return bd_fail(err, BD_ERR_RANGE, "%s: bounds [%g, %g] reach "
 		    "values it cannot hold: %s", name, lo, hi,
 		    model_value_rule(p->kind));
