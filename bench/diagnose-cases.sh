@@ -24,6 +24,15 @@
 # Prints one line a case, then `name value unit` lines, and with
 # KEEP_DIR=DIR keeps every case's files there.
 set -eu
+# --summary FILE: the tables of a results file of an earlier run (its
+# results.txt), for example of a run cut short.
+if [ "${1:-}" = --summary ]; then
+	results=$2
+	summary_only=1
+else
+	summary_only=0
+fi
+[ "$summary_only" = 1 ] || {
 biodyn=$1
 gen=$2
 cases=${3:-}
@@ -105,6 +114,7 @@ EOF
 	}' "$d/case.txt" "$d/out.txt" >> "$results"
 	tail -n 1 "$results" | awk '{ printf "case %s:%s%s named %s right %d wall %.1f s diagnose %s s fit_chi2 %s truth_chi2 %s %s %s %s %s %s\n", $1, $2, $10 == "full" ? ":full" : "", $3, $4, $5, $6, $7, $8, $11, $12, $13, $14, $15 }'
 done
+}
 awk '
 $10 == "full" { nfull++; fright += $4; fwrong += $3 != "none" && !$4; next }
 { n[$1]++; conf[$1 "|" $3]++; names[$3] = 1; kinds[$1] = 1

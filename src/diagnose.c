@@ -366,6 +366,7 @@ typedef struct cand {
 	search s;
 	int live;			/* s is set up */
 	int fixed_done;			/* its fixed starts have run */
+	int dropped;			/* no more GA rounds (focus) */
 	search_result res;
 	model *m;			/* the fitted model */
 	int npar;
@@ -451,6 +452,33 @@ build(cand *c, double x, model *m, bd_error *err)
 	for (i = 0; i < er.npar && c->npar < 64; i++)
 		c->par[c->npar++] = er.par[i];
 	return BD_OK;
+}
+
+/* Keeps GA rounds for the keep candidates whose best so far, with 2 per
+ * added parameter (as AIC counts), is lowest; drops the others.  Ties go
+ * to the earlier candidate. */
+#define DIAG_FOCUS 4
+#define DIAG_FOCUS_AFTER 4
+static void
+focus(cand *cs, int nc, int keep)
+{
+	int i, j;
+
+	for (i = 0; i < nc; i++) {
+		double vi = cs[i].s.res.best_value + 2.0 * cs[i].npar;
+		int better = 0;
+
+		if (cs[i].ga_starts == 0 || cs[i].seed == NULL)
+			continue;
+		for (j = 0; j < nc; j++) {
+			double vj = cs[j].s.res.best_value + 2.0 * cs[j].npar;
+
+			if (j != i && cs[j].ga_starts && cs[j].seed != NULL &&
+			    (vj < vi || (vj == vi && j < i)))
+				better++;
+		}
+		cs[i].dropped = better >= keep;
+	}
 }
 
 /* Orders c's grid points by the objective their fixed starts reached
@@ -548,9 +576,9 @@ neutral_base(const model *base, model *m)
 /* The search's start function for a candidate: start 0 is the extension
  * switched off on the base optimum (a nested candidate can then never end
  * worse than the base); starts 1..ngrid its grid; later starts run the
- * GA over the whole extended model, in turn from the best of those and
- * fresh: the base's part neutral, the extension at the grid points in
- * the order their fixed starts ranked them. */
+ * GA over the whole extended model: one in four from the best of those,
+ * the others fresh (the base's part neutral, the extension at the grid
+ * points in the order their fixed starts ranked them). */
 static int
 cand_start(int k, model *m, int *ga, void *ctx)
 {
@@ -568,11 +596,13 @@ cand_start(int k, model *m, int *ga, void *ctx)
 		return 1;
 	*ga = 1;
 	j = k - c->ngrid - 1;
-	if (j % 2 == 0) {
+	/* Fresh starts find what the base absorbed, which starts near the
+	 * base optimum rarely leave: three of every four are fresh. */
+	if (j % 4 == 3) {
 		memcpy(m, c->seed, sizeof *m);
 		return 0;
 	}
-	if (build(c, c->grid[c->order[(j / 2) % c->ngrid]], m, &err) !=
+	if (build(c, c->grid[c->order[(j - j / 4) % c->ngrid]], m, &err) !=
 	    BD_OK)
 		return BD_ERR_INVAL;
 	neutral_base(c->base, m);
@@ -996,10 +1026,16 @@ diag_run(const model *m, const table *t, const diag_options *opt,
 	}
 	/* GA rounds: one batch of GA starts for each candidate a round,
 	 * at least o.min_rounds, then while the search share of the
-	 * budget lasts (o.rounds > 0: exactly that many). */
+	 * budget lasts (o.rounds > 0: exactly that many).  After the
+	 * first DIAG_FOCUS_AFTER rounds only the DIAG_FOCUS most promising candidates
+	 * go on: the verdict is decided among them, and a poor candidate
+	 * made good would have shown by then. */
 	for (round = 0; !interrupted; round++) {
 		double el = util_now() - t0;
 		int any = 0;
+
+		if (round >= DIAG_FOCUS_AFTER)
+			focus(cs, nc, DIAG_FOCUS);
 
 		if (o.rounds > 0 ? round >= o.rounds : round >= o.min_rounds &&
 		    el > o.search_share * o.budget_s)
@@ -1009,7 +1045,8 @@ diag_run(const model *m, const table *t, const diag_options *opt,
 		if (report_progress(cb, ctx, "round", round + 1, nc))
 			interrupted = 1;
 		for (i = 0; i < nc && !interrupted; i++) {
-			if (cs[i].ga_starts == 0 || cs[i].seed == NULL)
+			if (cs[i].ga_starts == 0 || cs[i].seed == NULL ||
+			    cs[i].dropped)
 				continue;
 			rc = search_iterate(&cs[i].s);
 			if (rc == BD_ERR_INTERRUPTED)
