@@ -81,6 +81,10 @@ EXTRA_DIST += \
 	bench/diagnose-cases.sh \
 	bench/fit-starts.sh \
 	docs/diagnose-table1.bd \
+	docs/diagnose-segment.bd \
+	docs/diagnose-segment.txt \
+	docs/diagnose-segment-residuals.png \
+	docs/diagnose-segment-compare.png \
 	docs/diagnose-table1.png \
 	docs/diagnose-table1-residuals.png
 
