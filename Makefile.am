@@ -36,6 +36,7 @@ libbiodyn_a_SOURCES = \
 	src/cmd_plot.c \
 	src/plot.h \
 	src/plot_gnuplot.c \
+	src/plot_layout.c src/plot_layout.h \
 	src/frontend.c src/frontend.h src/repl.c \
 	src/tui_fmt.c src/tui_fmt.h \
 	src/tui_edit.c src/tui_edit.h \
@@ -190,9 +191,10 @@ SHELL_TESTS = \
 	tests/interrupt_pty.test \
 	tests/repl_bad.test \
 	tests/plot.test \
+	tests/figures.test \
 	tests/diagnose.test
 TESTS = $(UNIT_TESTS) $(SHELL_TESTS)
-EXTRA_DIST += tests/setup $(SHELL_TESTS)
+EXTRA_DIST += tests/setup $(SHELL_TESTS) tests/svgtext.py
 EXTRA_DIST += tests/pty
 
 # ---------------------------------------------------------------- bench

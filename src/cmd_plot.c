@@ -20,6 +20,10 @@
 
 enum fig_kind { FIG_ONE, FIG_ALL, FIG_RESIDUALS, FIG_COMPARE };
 
+/* yrange=: the default keeps the measured points in view and cuts the
+ * model's spikes (plot.h); A:B is the caller's; auto holds everything. */
+enum yrange_mode { YR_DATA, YR_GIVEN, YR_ALL };
+
 /* Frequencies used when there is no data: the span of the paper's
  * Table 1. */
 #define FREQ_LO 0.5
@@ -34,6 +38,10 @@ typedef struct plot_request {
 	int model[SESSION_MAX_MODELS];	/* session indices */
 	int nmodel;
 	int xlog, ylog;
+	int has_xrange;		/* xrange=A:B */
+	double xmin, xmax;
+	int yrange;		/* enum yrange_mode */
+	double ymin, ymax;
 	int npts;		/* points of each model curve */
 	const char *title;	/* figure title, or NULL */
 	const char *out;	/* output file, or NULL for the default */
@@ -64,11 +72,30 @@ static const char *const kind_upper[2] = { "STHT", "APMS" };
 /* Options ------------------------------------------------------------ */
 
 enum { O_SIZE, O_FONT, O_LOG, O_POINTS, O_TITLE, O_CHANNEL, O_MODEL,
-	O_DPI, O_NOPT };
+	O_DPI, O_XRANGE, O_YRANGE, O_NOPT };
 static const char *const option_keys[] = {
 	"size", "font", "log", "points", "title", "channel", "model", "dpi",
-	NULL
+	"xrange", "yrange", NULL
 };
+
+/* Parses "A:B" (two numbers, A < B) of option key into *lo, *hi. */
+static int
+parse_range(session *s, const char *key, const char *v, double *lo,
+    double *hi)
+{
+	const char *colon = strchr(v, ':');
+	char a[64];
+	size_t n = colon != NULL ? (size_t)(colon - v) : 0;
+
+	if (colon == NULL || n == 0 || n >= sizeof a ||
+	    (memcpy(a, v, n), a[n] = '\0', util_parse_double(a, lo)) != BD_OK ||
+	    util_parse_double(colon + 1, hi) != BD_OK || !isfinite(*lo) ||
+	    !isfinite(*hi) || !(*lo < *hi))
+		return cmd_error(s, "%s=%s: expected A:B with A < B (e.g. "
+		    "%s=%s)%s", key, v, key, key[0] == 'x' ? "0.5:20" : "0:3",
+		    key[0] == 'y' ? ", or auto" : "");
+	return CMD_OK;
+}
 
 /* Parses "WxH" with an optional unit suffix (px, in, cm) into r->o.
  * Pixels are for PNG; inches or centimetres for every format (a PNG
@@ -178,6 +205,27 @@ apply_options(session *s, const char **v, plot_request *r, char *unit)
 		r->o.dpi = d;
 	}
 	r->title = v[O_TITLE];
+	if (v[O_XRANGE] != NULL) {
+		if (parse_range(s, "xrange", v[O_XRANGE], &r->xmin, &r->xmax) !=
+		    CMD_OK)
+			return CMD_FAIL;
+		if (r->xmin < 0 || (r->xlog && r->xmin <= 0))
+			return cmd_error(s, "xrange=%s: frequencies are %s",
+			    v[O_XRANGE], r->xlog ? "positive on a log axis" :
+			    "not negative");
+		r->has_xrange = 1;
+	}
+	if (v[O_YRANGE] != NULL && strcmp(v[O_YRANGE], "auto") == 0)
+		r->yrange = YR_ALL;
+	else if (v[O_YRANGE] != NULL) {
+		if (parse_range(s, "yrange", v[O_YRANGE], &r->ymin, &r->ymax) !=
+		    CMD_OK)
+			return CMD_FAIL;
+		if (r->ylog && r->ymin <= 0)
+			return cmd_error(s, "yrange=%s: a log axis needs A > 0",
+			    v[O_YRANGE]);
+		r->yrange = YR_GIVEN;
+	}
 	if (v[O_CHANNEL] != NULL) {
 		if (r->kind == FIG_ONE || r->kind == FIG_ALL)
 			return cmd_error(s, "channel= is for 'plot compare' and "
@@ -289,7 +337,7 @@ parse_request(session *s, int argc, char **argv, plot_request *r)
 	const char *v[O_NOPT] = { NULL };
 	char **opt;
 	char unit = 'p';
-	int i, nopt = 0, rc;
+	int i, nopt = 0, rc, notitle = 0;
 
 	memset(r, 0, sizeof *r);
 	r->ch = -1;
@@ -314,6 +362,8 @@ parse_request(session *s, int argc, char **argv, plot_request *r)
 				r->out = argv[++i];
 		} else if (strcmp(argv[i], "keep") == 0) {
 			r->o.keep = 1;
+		} else if (strcmp(argv[i], "title=") == 0) {
+			notitle = 1;	/* no title, not even the model's name */
 		} else if (strchr(argv[i], '=') != NULL) {
 			opt[nopt++] = argv[i];
 		} else {
@@ -326,6 +376,8 @@ parse_request(session *s, int argc, char **argv, plot_request *r)
 	free(opt);
 	if (rc == CMD_OK)
 		rc = apply_options(s, v, r, &unit);
+	if (notitle)
+		r->title = "";
 	if (rc == CMD_OK && unit == 'p' && r->o.width > 0 &&
 	    !is_png_name(r->out))
 		rc = cmd_error(s, "size in pixels is for PNG; give inches or "
@@ -344,11 +396,14 @@ parse_request(session *s, int argc, char **argv, plot_request *r)
 
 /* Building the figure ------------------------------------------------ */
 
-/* Frequency span of the figure: the data's, or the paper's. */
+/* Frequency span of the figure: xrange=, the data's, or the paper's. */
 static void
-freq_span(const session *s, double *lo, double *hi)
+freq_span(const session *s, const plot_request *r, double *lo, double *hi)
 {
-	if (s->data != NULL && s->data->n > 0) {
+	if (r->has_xrange) {
+		*lo = r->xmin;
+		*hi = r->xmax;
+	} else if (s->data != NULL && s->data->n > 0) {
 		*lo = s->data->freq[0];
 		*hi = s->data->freq[s->data->n - 1];
 	} else {
@@ -360,8 +415,9 @@ freq_span(const session *s, double *lo, double *hi)
 }
 
 /* Fills fs->grid with r->npts frequencies: log spaced over [lo, hi] on a
- * log axis; on a linear axis evenly spaced up to hi from near zero, so
- * that the curve starts at the left edge of an axis drawn from 0. */
+ * log axis; on a linear axis evenly spaced over xrange=, or without it up
+ * to hi from near zero, so that the curve starts at the left edge of an
+ * axis drawn from 0. */
 static void
 make_grid(const plot_request *r, double lo, double hi, double *grid)
 {
@@ -370,6 +426,8 @@ make_grid(const plot_request *r, double lo, double hi, double *grid)
 	for (k = 0; k < n; k++)
 		if (r->xlog)
 			grid[k] = lo * pow(hi / lo, (double)k / (n - 1));
+		else if (r->has_xrange)
+			grid[k] = lo + (hi - lo) * k / (n - 1);
 		else
 			grid[k] = hi * (k + 1) / n;
 	if (r->xlog)
@@ -432,8 +490,12 @@ panel_frame(const plot_request *r, figure_store *fs, plot_panel *p, int ch,
 	p->xlog = r->xlog;
 	p->ylog = r->ylog;
 	p->has_xrange = 1;
-	p->xmin = r->xlog ? lo : 0;
+	p->xmin = r->xlog || r->has_xrange ? lo : 0;
 	p->xmax = hi;
+	p->has_yrange = r->yrange == YR_GIVEN;
+	p->ymin = r->ymin;
+	p->ymax = r->ymax;
+	p->yfit_all = r->yrange == YR_ALL;
 	p->key = PLOT_KEY_TOP_RIGHT;
 	if (titled) {
 		int n = snprintf(fs->ptitle[ch], sizeof fs->ptitle[ch],
@@ -542,9 +604,11 @@ build_figure(session *s, const plot_request *r, figure_store *fs,
 	double lo, hi;
 	int ch, np = 0, present[CH_COUNT];
 
-	freq_span(s, &lo, &hi);
+	freq_span(s, r, &lo, &hi);
 	memset(fig, 0, sizeof *fig);
-	fig->title = r->title;
+	/* With several models in the session, say which one this is. */
+	fig->title = r->title != NULL ? r->title : s->nmodels > 1 &&
+	    r->kind != FIG_COMPARE ? s->models[r->model[0]]->name : NULL;
 	fig->panels = fs->panel;
 	if (r->kind == FIG_RESIDUALS) {
 		if (s->data == NULL)
@@ -667,6 +731,7 @@ cmd_plot(session *s, int argc, char **argv)
 	plot_request *r = malloc(sizeof *r);
 	figure_store *fs = calloc(1, sizeof *fs);
 	plot_figure fig;
+	plot_info info;
 	bd_error err;
 	char defname[64];
 	const char *out;
@@ -680,7 +745,7 @@ cmd_plot(session *s, int argc, char **argv)
 	}
 	if (parse_request(s, argc, argv, r) != CMD_OK)
 		goto done;
-	freq_span(s, &lo, &hi);
+	freq_span(s, r, &lo, &hi);
 	if ((fs->grid = malloc((size_t)r->npts * sizeof *fs->grid)) == NULL) {
 		rc = cmd_error(s, "out of memory");
 		goto done;
@@ -696,11 +761,20 @@ cmd_plot(session *s, int argc, char **argv)
 	out = r->out != NULL ? r->out : defname;
 	grid_size(&fig, out, &r->o);
 	existed = stat(out, &st) == 0;
-	if (plot_render(&fig, &r->o, out, &err) != BD_OK) {
+	if (plot_render_info(&fig, &r->o, out, &info, &err) != BD_OK) {
 		rc = cmd_error(s, "plot: %s", err.msg);
 		goto done;
 	}
 	say_written(s, r, out, existed);
+	if (info.fontsize < r->o.fontsize * 0.999)
+		cmd_warn(s, "the labels did not fit at %g pt and are drawn at "
+		    "%.2g pt (give a larger size= or a smaller font=)",
+		    r->o.fontsize, info.fontsize);
+	if (info.offscale > 0 && s->interactive)
+		printf("plot: %d model spike%s beyond the measured range cut "
+		    "and marked 'off scale' (yrange=auto shows %s)\n",
+		    info.offscale, info.offscale > 1 ? "s" : "",
+		    info.offscale > 1 ? "them" : "it");
 	rc = CMD_OK;
 done:
 	free(r);
@@ -720,7 +794,11 @@ const cmd cmd_table_plot[] = {
 	  "keep: also FILE.gp and FILE.dat, to restyle it with gnuplot.\n"
 	  "Options: size=WxH (pixels for PNG; 3.5x2.6in or 9x6cm for any)\n"
 	  "font=\"Name,9\" log=x|y|xy|none points=N (curve points, 400)\n"
-	  "dpi=N (PNG, 300) title=TEXT model=NAME channel=CHANNEL (compare,\n"
-	  "residuals).", cmd_plot, kind_words },
+	  "dpi=N (PNG, 300) title=TEXT (default: the model's name when the\n"
+	  "session has several; title= for none) model=NAME channel=CHANNEL (compare,\n"
+	  "residuals) xrange=A:B (Hz) yrange=A:B|auto.\n"
+	  "The y range keeps the measured points in view: a model spike\n"
+	  "beyond their spread is cut and marked 'off scale'; yrange=auto\n"
+	  "shows everything.", cmd_plot, kind_words },
 	{ NULL }
 };

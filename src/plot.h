@@ -55,6 +55,12 @@ typedef struct plot_panel {
 	int xlog, ylog;		/* non-zero for a logarithmic axis */
 	int has_xrange, has_yrange;	/* non-zero: use the limits below */
 	double xmin, xmax, ymin, ymax;
+	/* Without has_yrange the y range keeps the measured points (every
+	 * series but PLOT_LINES) in view and cuts model curves that go
+	 * further than the points' spread beyond them, marking each cut
+	 * spike "off scale"; without measured points the curves' own 5-95 %
+	 * spread serves.  yfit_all non-zero: the range holds everything. */
+	int yfit_all;
 	enum plot_key key;
 	const plot_series *series;
 	int nseries;
@@ -72,7 +78,11 @@ typedef struct plot_figure {
  * centimetres (unit) for PDF and SVG; 0 picks a size for the layout: one
  * journal column (3.5 x 2.6 in, or 1050 x 780 px) for a single panel and
  * a full page width (7 in) for a grid.  An SVG is written with 72 units an
- * inch, so its text keeps the same size against the figure as in the PDF.
+ * inch, so its text keeps the same size against the figure as in the PDF,
+ * and states its width and height in cm or inches, so that every viewer
+ * draws it at the size asked for.  Margins, ticks and legends come from
+ * plot_layout.h: every text is placed at screen coordinates from the real
+ * label widths, so the three formats look alike.
  * fontsize is in points at the printed size; a PNG is drawn as if printed
  * at dpi pixels an inch, so the same options give the same look in every
  * format.  linewidth scales every line.  keep, when non-zero, also writes
@@ -113,5 +123,16 @@ const char *plot_gnuplot_program(void);
  * prints.  Strings are drawn literally (no enhanced-text markup). */
 int plot_render(const plot_figure *fig, const plot_options *o,
     const char *outfile, bd_error *err);
+
+/* What plot_render_info found while drawing. */
+typedef struct plot_info {
+	double fontsize;	/* points used: o's, or less when the labels
+				 * did not fit at that size (down to half) */
+	int offscale;		/* model spikes cut at the y range and marked */
+} plot_info;
+
+/* plot_render, filling *info (when not NULL) on success. */
+int plot_render_info(const plot_figure *fig, const plot_options *o,
+    const char *outfile, plot_info *info, bd_error *err);
 
 #endif

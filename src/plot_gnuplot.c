@@ -23,6 +23,7 @@
 #include <unistd.h>
 
 #include "plot.h"
+#include "plot_layout.h"
 #include "util.h"
 
 extern char **environ;
@@ -165,19 +166,6 @@ format_of(const char *path, enum fmt *fmt, bd_error *err)
 	    "(use .png, .pdf or .svg)", path, dot);
 }
 
-/* Points of s that can be drawn: finite, and positive on a log axis. */
-static int
-usable_points(const plot_series *s, int xlog, int ylog)
-{
-	int i, n = 0;
-
-	for (i = 0; i < s->n; i++)
-		if (isfinite(s->x[i]) && isfinite(s->y[i]) &&
-		    (!xlog || s->x[i] > 0) && (!ylog || s->y[i] > 0))
-			n++;
-	return n;
-}
-
 /* Checks an axis range given by the caller. */
 static int
 check_range(int has, int log, double lo, double hi, int panel,
@@ -317,57 +305,68 @@ typedef struct script_ctx {
 	long px, py;		/* PNG size, pixels */
 	const char *output;	/* file gnuplot writes */
 	const char *datafile;	/* NULL: inline data blocks */
+	const plot_layout *layout;
 } script_ctx;
 
-/* Writes one series' points, one "x y [err]" line each. */
+/* Writes one block's points, one "x y [err]" line each. */
 static void
-put_points(FILE *f, const plot_series *s)
+put_points(FILE *f, const plot_drawn *d)
 {
 	int i;
 
-	for (i = 0; i < s->n; i++) {
-		if (isfinite(s->x[i]) && isfinite(s->y[i]))
-			fprintf(f, "%.10g\t%.10g", s->x[i], s->y[i]);
+	for (i = 0; i < d->n; i++) {
+		if (isfinite(d->x[i]) && isfinite(d->y[i]))
+			fprintf(f, "%.10g\t%.10g", d->x[i], d->y[i]);
 		else
-			fprintf(f, "%.10g\tNaN", s->x[i]);
-		if (s->style == PLOT_ERRORBARS)
-			fprintf(f, isfinite(s->err[i]) ? "\t%.10g" : "\tNaN",
-			    s->err[i]);
+			fprintf(f, "%.10g\tNaN", d->x[i]);
+		if (d->err != NULL)
+			fprintf(f, isfinite(d->err[i]) ? "\t%.10g" : "\tNaN",
+			    d->err[i]);
 		fputc('\n', f);
 	}
 }
 
-/* Writes the data of every drawn series, either as inline data blocks
- * ($p<panel>s<series>) or as the blocks of a data file, separated by two
- * blank lines, in the order plot_series appear (gnuplot's "index"). */
+/* Writes the data of every drawn block, either as inline data blocks
+ * ($p<panel>d<block>) or as the blocks of a data file, separated by two
+ * blank lines, in the order the plot commands use them (gnuplot's
+ * "index"). */
 static void
-put_data(FILE *f, const plot_figure *fig, int inline_blocks)
+put_data(FILE *f, const script_ctx *c, int inline_blocks)
 {
+	const plot_layout *l = c->layout;
 	int i, j, k = 0;
 
-	for (i = 0; i < fig->npanels; i++) {
-		const plot_panel *p = &fig->panels[i];
+	for (i = 0; i < l->npanels; i++)
+		for (j = 0; j < l->panel[i].ndrawn; j++) {
+			const plot_drawn *d = &l->panel[i].drawn[j];
+			const char *t = c->fig->panels[i].series[d->series].title;
 
-		for (j = 0; j < p->nseries; j++) {
-			const plot_series *s = &p->series[j];
-
-			if (usable_points(s, p->xlog, p->ylog) == 0)
-				continue;
 			if (inline_blocks) {
-				fprintf(f, "$p%ds%d << EOD\n", i, j);
-				put_points(f, s);
+				fprintf(f, "$p%dd%d << EOD\n", i, j);
+				put_points(f, d);
 				fputs("EOD\n", f);
 			} else {
 				fprintf(f, "%s# index %d: panel %d, series %d"
-				    " '%s': x y%s\n", k ? "\n\n" : "", k,
-				    i + 1, j + 1, s->title ? s->title : "",
-				    s->style == PLOT_ERRORBARS ? " sd" : "");
-				put_points(f, s);
+				    " '%s'%s: x y%s\n", k ? "\n\n" : "", k,
+				    i + 1, d->series + 1, t ? t : "",
+				    d->markers ? ", off-scale marks" :
+				    d->style == PLOT_LINES ? ", cut to the y range" :
+				    "", d->err != NULL ? " sd" : "");
+				put_points(f, d);
 			}
 			k++;
 		}
-	}
 }
+
+/* Markers shrink with the text when the layout had to shrink it. */
+static double
+point_scale(const script_ctx *c)
+{
+	return c->layout->pt / c->o->fontsize;
+}
+
+/* Size of the off-scale triangles. */
+#define OFFSCALE_PS 0.7
 
 /* Writes the terminal and the figure-wide look. */
 static void
@@ -393,10 +392,12 @@ put_setup(FILE *f, const script_ctx *c)
 		    "font ", c->win, c->hin, o->linewidth);
 		break;
 	case FMT_SVG:
-		/* 72 units an inch: text in points keeps its size. */
+		/* 72 units an inch: text in points keeps its size, and a
+		 * line of width 1 is 0.5 pt as in the PDF.  The
+		 * width and height get their units after gnuplot ran. */
 		fprintf(f, "set terminal svg size %ld,%ld fixed noenhanced "
 		    "background '#ffffff' linewidth %.4g dashlength 1 font ",
-		    lround(c->win * 72), lround(c->hin * 72), o->linewidth);
+		    lround(c->win * 72), lround(c->hin * 72), 0.5 * o->linewidth);
 		break;
 	}
 	fprintf(f, "'%s,%.3g'\n", o->font, o->fontsize);	/* no ' in it */
@@ -404,304 +405,147 @@ put_setup(FILE *f, const script_ctx *c)
 	put_path(f, c->output);
 	fputc('\n', f);
 
-	fputs("set border 3 back lw 1 lc rgb '#000000'\n"
+	fputs("# Text and legends are placed at screen coordinates by biodyn,\n"
+	    "# from the widths of the labels.\n"
+	    "set border 3 back lw 1 lc rgb '#000000'\n"
 	    "set tics nomirror out scale 0.5 textcolor rgb '#000000'\n"
 	    "set style line 100 lc rgb '#d9d9d9' lw 1 dt 1\n"
 	    "set grid back ls 100\n"
 	    "set bars small\n"
-	    "set samples 500\n", f);
+	    "unset key\nunset title\nunset xlabel\nunset ylabel\n", f);
 	for (i = 0; i < NMODEL_STYLES; i++)
 		fprintf(f, "set style line %d lc rgb '%s' lw 2 dt %d\n",
-		    i + 1, model_colour[i], i + 1);
+		    PLOT_LS_MODEL(i), model_colour[i], i + 1);
 	for (i = 0; i < NMEASURED_STYLES; i++)
 		fprintf(f, "set style line %d lc rgb '#000000' lw 0.8 pt %d "
-		    "ps 0.75\n", 11 + i, measured_pt[i]);
-	fputs("set style line 21 lc rgb '#555555' lw 1.5\n", f);
+		    "ps %.3g\n", PLOT_LS_MEASURED(i), measured_pt[i],
+		    0.75 * point_scale(c));
+	fprintf(f, "set style line %d lc rgb '#555555' lw 1.5\n",
+	    PLOT_LS_IMPULSE);
+	fputs("set multiplot\n", f);
 }
 
-/* Margins of every panel, in inches, in units of the font's size, so
- * that the plot areas of a grid line up. */
-typedef struct margins {
-	double left, right, bottom, top;	/* around each plot area */
-	double ftop;		/* more at the top for the figure title */
-	double plot_h;		/* height of one plot area */
-} margins;
-
-static margins
-layout_margins(const script_ctx *c)
-{
-	const plot_figure *fig = c->fig;
-	double h = c->o->fontsize / 72.0;	/* a line of text, inches */
-	margins m = { 6.0 * h, 1.5 * h, 3.8 * h, 0.8 * h, 0, 0 };
-	int i;
-
-	for (i = 0; i < fig->npanels; i++)
-		if (fig->panels[i].title != NULL && *fig->panels[i].title) {
-			m.top += 1.9 * h;
-			break;
-		}
-	if (fig->title != NULL && *fig->title)
-		m.ftop = 1.8 * h;
-	m.plot_h = (c->hin - m.ftop - fig->rows * (m.top + m.bottom)) /
-	    fig->rows;
-	return m;
-}
-
-/* Writes the multiplot layout. */
+/* Writes the tick marks of one axis; their labels are texts. */
 static void
-put_layout(FILE *f, const script_ctx *c)
+put_ticks(FILE *f, const char *a, const plot_axis *ax)
 {
-	margins m = layout_margins(c);
+	int k;
 
-	fprintf(f, "set multiplot layout %d,%d rowsfirst", c->fig->rows,
-	    c->fig->cols);
-	if (m.ftop > 0) {
-		fputs(" title ", f);
-		put_quoted(f, c->fig->title);
-		fprintf(f, " font ',%.3g'", c->o->fontsize + 1);
-	}
-	fprintf(f, " margins %.4f,%.4f,%.4f,%.4f spacing %.4f,%.4f\n",
-	    m.left / c->win, 1 - m.right / c->win, m.bottom / c->hin,
-	    1 - (m.top + m.ftop) / c->hin, (m.left + m.right) / c->win,
-	    (m.bottom + m.top) / c->hin);
+	fprintf(f, "set %stics (", a);
+	for (k = 0; k < ax->nticks; k++)
+		fprintf(f, "%s'' %.10g%s", k ? ", " : "", ax->tick[k].v,
+		    ax->tick[k].major ? "" : " 1");
+	fprintf(f, ")\nunset m%stics\n", a);
 }
 
-/* Writes tics at 1, 2 and 5 times the powers of ten over [lo, hi] with
- * minor tics between, for a log axis. */
+/* Writes one axis: scale, range and ticks. */
 static void
-put_log_tics(FILE *f, const char *axis, double lo, double hi)
+put_axis(FILE *f, const char *a, const plot_axis *ax)
 {
-	static const int major[] = { 1, 2, 5 };
-	int k, m, k0, k1, first = 1;
-
-	k0 = lo > 0 ? (int)floor(log10(lo)) : 0;
-	k1 = hi > 0 ? (int)ceil(log10(hi)) : 0;
-	if (!(lo > 0) || !(hi > lo) || k1 - k0 > 6) {
-		/* no usable span, or too many decades for 1-2-5 labels */
-		fprintf(f, "set %stics autofreq\nset m%stics 10\n", axis,
-		    axis);
-		return;
-	}
-	fprintf(f, "set %stics (", axis);
-	for (k = k0; k <= k1; k++)
-		for (m = 1; m <= 9; m++) {
-			double v = m * pow(10, k);
-			int is_major = m == major[0] || m == major[1] ||
-			    m == major[2];
-
-			if (v < lo * 0.999 || v > hi * 1.001)
-				continue;
-			if (is_major)
-				fprintf(f, "%s'%g' %g", first ? "" : ", ", v, v);
-			else
-				fprintf(f, "%s'' %g 1", first ? "" : ", ", v);
-			first = 0;
-		}
-	fprintf(f, ")\nset m%stics default\n", axis);
+	fprintf(f, "%s logscale %s\n", ax->log ? "set" : "unset", a);
+	fprintf(f, "set %srange [%.10g:%.10g]\n", a, ax->lo, ax->hi);
+	put_ticks(f, a, ax);
 }
 
-/* The smallest tic step of 1, 2 or 5 times a power of ten that puts at
- * most six intervals over span; gnuplot's own choice, and even five tics
- * of a fine step, crowd the small panels of a grid. */
-static double
-nice_step(double span)
-{
-	static const double mult[] = { 1, 2, 5, 10 };
-	double p = pow(10, floor(log10(span / 6)));
-	int i;
-
-	for (i = 0; i < 3; i++)
-		if (span / (mult[i] * p) <= 6)
-			break;
-	return mult[i] * p;
-}
-
-/* The span of the usable data of panel p on one axis (0 for x, 1 for
- * y).  Returns 0 when there is none. */
-static int
-data_span(const plot_panel *p, int axis, double *lo, double *hi)
-{
-	int i, j, any = 0;
-
-	for (j = 0; j < p->nseries; j++) {
-		const plot_series *s = &p->series[j];
-
-		for (i = 0; i < s->n; i++) {
-			double x = s->x[i], y = s->y[i];
-			double v = axis ? y : x;
-
-			if (!isfinite(x) || !isfinite(y) ||
-			    (p->xlog && x <= 0) || (p->ylog && y <= 0))
-				continue;
-			if (!any || v < *lo)
-				*lo = v;
-			if (!any || v > *hi)
-				*hi = v;
-			any = 1;
-		}
-	}
-	return any;
-}
-
-/* Writes the settings of one axis of panel p. */
+/* Writes text t as label number n, at screen coordinates. */
 static void
-put_axis(FILE *f, const plot_panel *p, int axis, int empty)
+put_text(FILE *f, const script_ctx *c, int n, const plot_text *t)
 {
-	const char *a = axis ? "y" : "x";
-	int log = axis ? p->ylog : p->xlog;
-	int has = axis ? p->has_yrange : p->has_xrange;
-	double lo = axis ? p->ymin : p->xmin, hi = axis ? p->ymax : p->xmax;
-	const char *label = axis ? p->ylabel : p->xlabel;
+	static const char *const just[] = { "left", "center", "right" };
 
-	if (label != NULL && *label) {
-		fprintf(f, "set %slabel ", a);
-		put_quoted(f, label);
-		fputc('\n', f);
-	} else {
-		fprintf(f, "unset %slabel\n", a);
-	}
-	fprintf(f, "%s logscale %s\n", log ? "set" : "unset", a);
-	if (!has && empty) {	/* nothing to scale to: an empty frame */
-		lo = log ? 1 : 0;
-		hi = log ? 10 : 1;
-		has = 1;
-	} else if (!has && !data_span(p, axis, &lo, &hi)) {
-		lo = hi = 0;
-	} else if (!has && log && !axis && hi > lo) {
-		has = 1;	/* frequency: fit the data, not whole decades */
-	}
-	if (has)
-		fprintf(f, "set %srange [%.10g:%.10g]\n", a, lo, hi);
-	else
-		fprintf(f, "set autoscale %s%s\n", a, log ? "fix" : "");
-	if (log)
-		put_log_tics(f, a, lo, hi);
-	else if (hi > lo)
-		fprintf(f, "set %stics %.6g\nunset m%stics\n", a,
-		    nice_step(hi - lo), a);
-	else
-		fprintf(f, "set %stics autofreq\nunset m%stics\n", a, a);
+	fprintf(f, "set label %d ", n);
+	put_quoted(f, t->s);
+	fprintf(f, " at screen %.5f, screen %.5f %s%s front font ',%.3g'%s\n",
+	    t->x / c->win, t->y / c->hin, just[t->just],
+	    t->rotate ? " rotate by 90" : "", t->pt,
+	    t->grey ? " textcolor rgb '#444444'" : "");
 }
 
-/* Writes the "plot" command of panel i, or an empty frame when no series
- * has data. */
+/* Writes a legend sample: a line, a marker (with a bar for error bars),
+ * or an off-scale triangle. */
+static void
+put_mark(FILE *f, const script_ctx *c, int *nlabel, int *narrow,
+    const plot_mark *m)
+{
+	double xm = (m->x0 + m->x1) / 2 / c->win, y = m->y / c->hin;
+	double bar = 0.35 * m->pt / 72.0 / c->hin;
+
+	switch (m->kind) {
+	case SAMPLE_LINE:
+		fprintf(f, "set arrow %d from screen %.5f, screen %.5f to "
+		    "screen %.5f, screen %.5f nohead ls %d front\n",
+		    ++*narrow, m->x0 / c->win, y, m->x1 / c->win, y, m->style);
+		break;
+	case SAMPLE_ERRORBAR:
+		fprintf(f, "set arrow %d from screen %.5f, screen %.5f to "
+		    "screen %.5f, screen %.5f nohead ls %d front\n",
+		    ++*narrow, xm, y - bar, xm, y + bar, m->style);
+		/* FALLTHROUGH */
+	case SAMPLE_POINT:
+		fprintf(f, "set label %d '' at screen %.5f, screen %.5f point "
+		    "ls %d front\n", ++*nlabel, xm, y, m->style);
+		break;
+	case SAMPLE_OFFSCALE:
+		fprintf(f, "set label %d '' at screen %.5f, screen %.5f point "
+		    "ls %d pt 9 ps %.3g front\n", ++*nlabel, xm, y, m->style,
+		    OFFSCALE_PS * point_scale(c));
+		break;
+	}
+}
+
+/* Writes panel i: its plot area, axes, texts, legend and plot command, or
+ * an empty frame when nothing is drawn. */
 static void
 put_panel(FILE *f, const script_ctx *c, int i, int *block)
 {
-	static const char *const key_pos[] = {
-		"top right", "top left", "bottom right", "bottom left"
-	};
-	const plot_panel *p = &c->fig->panels[i];
-	int j, nmodel = 0, nmeasured = 0, drawn = 0, impulses = 0;
-	int titled = 0, noted = p->note != NULL && *p->note;
-	int keyed;
+	const plot_panel_layout *pl = &c->layout->panel[i];
+	int j, nlabel = 0, narrow = 0;
 
-	for (j = 0; j < p->nseries; j++)
-		if (usable_points(&p->series[j], p->xlog, p->ylog) > 0) {
-			drawn++;
-			if (p->series[j].title != NULL && *p->series[j].title)
-				titled++;
-			if (p->series[j].style == PLOT_IMPULSES)
-				impulses = 1;
-		}
 	fprintf(f, "\n# panel %d\n", i + 1);
-	if (p->title != NULL && *p->title) {
-		fputs("set title ", f);
-		put_quoted(f, p->title);
-		fputc('\n', f);
-	} else {
-		fputs("unset title\n", f);
-	}
-	put_axis(f, p, 0, drawn == 0);
-	put_axis(f, p, 1, drawn == 0);
-	fputs("set offsets 0, 0, 0, 0\n", f);
-	keyed = p->key != PLOT_KEY_NONE && titled > 0;
-	if (!keyed)
-		fputs("unset key\n", f);
-	else
-		fprintf(f, "set key %s nobox noopaque samplen 2.5 spacing 1 width -2 "
-		    "reverse Left font ',%.3g'\n", key_pos[p->key],
-		    c->o->fontsize - 1);
-	if (keyed || noted) {
-		/* Head room for the legend and the note, so that they do
-		 * not sit on the data when the range is the caller's to
-		 * scale. */
-		if (!p->has_yrange && drawn > 0) {
-			margins m = layout_margins(c);
-			double room = ((keyed ? titled : 0) + noted + 0.8) *
-			    c->o->fontsize / 72.0 / m.plot_h;
-
-			if (room > 0.5)
-				room = 0.5;
-			int top = !keyed || p->key <= PLOT_KEY_TOP_LEFT;
-
-			fprintf(f, "set offsets 0, 0, %s%.3f, %s%.3f\n",
-			    top ? "graph " : "", top ? room : 0,
-			    top ? "" : "graph ", top ? 0 : room);
-		}
-	}
-	fputs("unset label\n", f);
-	if (noted) {
-		/* Under the legend's entries, on the legend's side; at the
-		 * top right without a legend. */
-		int left = keyed && (p->key == PLOT_KEY_TOP_LEFT ||
-		    p->key == PLOT_KEY_BOTTOM_LEFT);
-		int bottom = keyed && p->key >= PLOT_KEY_BOTTOM_RIGHT;
-
-		fputs("set label 1 ", f);
-		put_quoted(f, p->note);
-		fprintf(f, " at graph %d,%d %s offset character %d,%.2f front "
-		    "font ',%.3g' textcolor rgb '#444444'\n", left ? 0 : 1,
-		    bottom ? 0 : 1, left ? "left" : "right", left ? 1 : -1,
-		    bottom ? 0.8 : -((keyed ? titled : 0) + 0.7) *
-		    (c->o->fontsize - 1) / c->o->fontsize,
-		    c->o->fontsize - 1);
-	}
-	if (impulses)
-		fputs("set xzeroaxis lt -1 lw 0.8\n", f);
-	else
-		fputs("unset xzeroaxis\n", f);
-	if (drawn == 0) {
+	fprintf(f, "set lmargin at screen %.5f\nset rmargin at screen %.5f\n"
+	    "set bmargin at screen %.5f\nset tmargin at screen %.5f\n",
+	    pl->x0 / c->win, pl->x1 / c->win, pl->y0 / c->hin,
+	    pl->y1 / c->hin);
+	put_axis(f, "x", &pl->axis[0]);
+	put_axis(f, "y", &pl->axis[1]);
+	fputs("unset label\nunset arrow\n", f);
+	if (i == 0)
+		for (j = 0; j < c->layout->ntext; j++)
+			put_text(f, c, ++nlabel, &c->layout->text[j]);
+	for (j = 0; j < pl->ntext; j++)
+		put_text(f, c, ++nlabel, &pl->text[j]);
+	for (j = 0; j < pl->nmark; j++)
+		put_mark(f, c, &nlabel, &narrow, &pl->mark[j]);
+	fprintf(f, "%s xzeroaxis%s\n", pl->impulses ? "set" : "unset",
+	    pl->impulses ? " lt -1 lw 0.8" : "");
+	if (pl->ndrawn == 0) {
 		fputs("plot NaN notitle\n", f);
 		return;
 	}
 	fputs("plot ", f);
-	for (j = 0; j < p->nseries; j++) {
-		const plot_series *s = &p->series[j];
+	for (j = 0; j < pl->ndrawn; j++) {
+		const plot_drawn *d = &pl->drawn[j];
 
-		if (usable_points(s, p->xlog, p->ylog) == 0)
-			continue;
 		if (c->datafile == NULL)
-			fprintf(f, "$p%ds%d", i, j);
+			fprintf(f, "$p%dd%d", i, j);
 		else {
 			put_path(f, c->datafile);
 			fprintf(f, " index %d", *block);
 		}
 		(*block)++;
-		switch (s->style) {
-		case PLOT_LINES:
-			fprintf(f, " using 1:2 with lines ls %d",
-			    1 + nmodel++ % NMODEL_STYLES);
-			break;
-		case PLOT_POINTS:
-			fprintf(f, " using 1:2 with points ls %d",
-			    11 + nmeasured++ % NMEASURED_STYLES);
-			break;
-		case PLOT_ERRORBARS:
-			fprintf(f, " using 1:2:3 with yerrorbars ls %d",
-			    11 + nmeasured++ % NMEASURED_STYLES);
-			break;
-		case PLOT_IMPULSES:
-			fputs(" using 1:2 with impulses ls 21", f);
-			break;
-		}
-		if (s->title != NULL && *s->title) {
-			fputs(" title ", f);
-			put_quoted(f, s->title);
-		} else {
-			fputs(" notitle", f);
-		}
-		fputs(--drawn > 0 ? ", \\\n    " : "\n", f);
+		if (d->markers)
+			fprintf(f, " using 1:2 with points ls %d pt 9 ps %.3g",
+			    d->ls, OFFSCALE_PS * point_scale(c));
+		else if (d->style == PLOT_LINES)
+			fprintf(f, " using 1:2 with lines ls %d", d->ls);
+		else if (d->style == PLOT_POINTS)
+			fprintf(f, " using 1:2 with points ls %d", d->ls);
+		else if (d->style == PLOT_ERRORBARS)
+			fprintf(f, " using 1:2:3 with yerrorbars ls %d", d->ls);
+		else
+			fprintf(f, " using 1:2 with impulses ls %d", d->ls);
+		fputs(" notitle", f);
+		fputs(j + 1 < pl->ndrawn ? ", \\\n    " : "\n", f);
 	}
 }
 
@@ -712,9 +556,8 @@ put_script(FILE *f, const script_ctx *c)
 	int i, block = 0;
 
 	if (c->datafile == NULL)
-		put_data(f, c->fig, 1);
+		put_data(f, c, 1);
 	put_setup(f, c);
-	put_layout(f, c);
 	for (i = 0; i < c->fig->npanels; i++)
 		put_panel(f, c, i, &block);
 	fputs("\nunset multiplot\nset output\n", f);
@@ -1022,11 +865,67 @@ keep_write(atomic_file *gp, atomic_file *dat, const script_ctx *c,
 		fprintf(dat->fp, "# biodyn figure data for %s\n# one block "
 		    "a series, blocks apart by two blank lines (gnuplot "
 		    "index)\n", k.output);
-		put_data(dat->fp, c->fig, 0);
+		put_data(dat->fp, c, 0);
 	}
 	free(gpname);
 	free(datname);
 	return rc;
+}
+
+/* Gives the SVG gnuplot wrote in path its printed size: gnuplot writes
+ * width and height without units, which 96-dpi tools read as pixels, so
+ * a figure of 72 units an inch came out three quarters of its size.  The
+ * size becomes the one asked for, in cm or inches, over the same
+ * viewBox.  Returns BD_OK or BD_ERR_IO naming outfile. */
+static int
+svg_set_size(const char *path, const script_ctx *c, const char *outfile,
+    bd_error *err)
+{
+	FILE *f = fopen(path, "rb");
+	char *buf = NULL, *w, *h, *end, size[96];
+	long n;
+	int rc = BD_OK;
+
+	if (f == NULL)
+		return bd_fail(err, BD_ERR_IO, "%s: cannot read gnuplot's SVG: "
+		    "%s", outfile, strerror(errno));
+	if (fseek(f, 0, SEEK_END) != 0 || (n = ftell(f)) < 0 ||
+	    fseek(f, 0, SEEK_SET) != 0 || (buf = malloc((size_t)n + 1)) ==
+	    NULL || fread(buf, 1, (size_t)n, f) != (size_t)n) {
+		fclose(f);
+		free(buf);
+		return bd_fail(err, BD_ERR_IO, "%s: cannot read gnuplot's SVG",
+		    outfile);
+	}
+	fclose(f);
+	buf[n] = '\0';
+	w = strstr(buf, "<svg");
+	w = w != NULL ? strstr(w, " width=\"") : NULL;
+	h = w != NULL ? strstr(w, " height=\"") : NULL;
+	end = h != NULL ? strchr(h + 9, '"') : NULL;
+	if (end == NULL) {
+		free(buf);
+		return bd_fail(err, BD_ERR_IO, "%s: gnuplot's SVG has no size",
+		    outfile);
+	}
+	if (c->o->unit == PLOT_CM && c->o->width > 0)
+		snprintf(size, sizeof size, " width=\"%.6gcm\" height=\"%.6gcm\"",
+		    c->o->width, c->o->height);
+	else
+		snprintf(size, sizeof size, " width=\"%.6gin\" height=\"%.6gin\"",
+		    c->win, c->hin);
+	if ((f = fopen(path, "wb")) == NULL ||
+	    fwrite(buf, 1, (size_t)(w - buf), f) != (size_t)(w - buf) ||
+	    fputs(size, f) < 0 ||
+	    fwrite(end + 1, 1, strlen(end + 1), f) != strlen(end + 1))
+		rc = BD_ERR_IO;
+	if (f != NULL && fclose(f) != 0)
+		rc = BD_ERR_IO;
+	free(buf);
+	if (rc != BD_OK)
+		return bd_fail(err, rc, "%s: cannot write: %s", outfile,
+		    strerror(errno));
+	return BD_OK;
 }
 
 /* Whether outfile exists and is not a regular file (a device, a pipe, a
@@ -1038,6 +937,29 @@ in_place(const char *outfile)
 	struct stat st;
 
 	return lstat(outfile, &st) == 0 && !S_ISREG(st.st_mode);
+}
+
+/* Reports why no file can be made beside outfile (or in tmpdir when not
+ * NULL): a missing folder, a file where a folder should be, or the
+ * system's reason. */
+static int
+folder_error(const char *outfile, const char *tmpdir, int e, bd_error *err)
+{
+	const char *slash = strrchr(outfile, '/');
+	int n = slash == NULL ? 1 : slash == outfile ? 1 : (int)(slash - outfile);
+	const char *dir = tmpdir != NULL ? tmpdir : slash == NULL ? "." :
+	    outfile;
+
+	if (tmpdir != NULL)
+		n = (int)strlen(tmpdir);
+	if (e == ENOENT)
+		return bd_fail(err, BD_ERR_IO, "%s: the folder '%.*s' does not "
+		    "exist", outfile, n, dir);
+	if (e == ENOTDIR)
+		return bd_fail(err, BD_ERR_IO, "%s: '%.*s' is not a folder",
+		    outfile, n, dir);
+	return bd_fail(err, BD_ERR_IO, "%s: cannot create a file in the "
+	    "folder '%.*s': %s", outfile, n, dir, strerror(e));
 }
 
 /* Creates the temporary file gnuplot draws into, with the extension of
@@ -1065,8 +987,7 @@ make_tmp(const char *outfile, int direct, const char *ext, char **tmp,
 		e = errno;
 		free(*tmp);
 		*tmp = NULL;
-		return bd_fail(err, BD_ERR_IO, "%s: cannot create a temporary "
-		    "file: %s", outfile, strerror(e));
+		return folder_error(outfile, direct ? dir : NULL, e, err);
 	}
 	default_mode(fd);
 	close(fd);
@@ -1115,9 +1036,17 @@ int
 plot_render(const plot_figure *fig, const plot_options *opt,
     const char *outfile, bd_error *err)
 {
+	return plot_render_info(fig, opt, outfile, NULL, err);
+}
+
+int
+plot_render_info(const plot_figure *fig, const plot_options *opt,
+    const char *outfile, plot_info *info, bd_error *err)
+{
 	plot_options defaults = plot_default_options();
 	const plot_options *o = opt != NULL ? opt : &defaults;
 	script_ctx c;
+	plot_layout layout;
 	atomic_file gp = { 0 }, dat = { 0 };
 	struct stat st;
 	char *tmp = NULL, *script = NULL;
@@ -1137,6 +1066,16 @@ plot_render(const plot_figure *fig, const plot_options *opt,
 	    (rc = figure_size(fig, o, c.fmt, &c.win, &c.hin, &c.px, &c.py,
 	    err)) != BD_OK)
 		return rc;
+	if (c.fmt == FMT_PNG) {	/* the layout of the pixels drawn */
+		c.win = c.px / o->dpi;
+		c.hin = c.py / o->dpi;
+	}
+	if ((rc = plot_layout_make(fig, o, c.win, c.hin, &layout, err)) !=
+	    BD_OK) {
+		plot_layout_free(&layout);
+		return rc;
+	}
+	c.layout = &layout;
 
 	/* gnuplot writes a temporary file under a name with the same
 	 * extension; the target gets it only on success. */
@@ -1160,6 +1099,9 @@ plot_render(const plot_figure *fig, const plot_options *opt,
 		    outfile);
 		goto fail;
 	}
+	if (c.fmt == FMT_SVG && (rc = svg_set_size(tmp, &c, outfile, err)) !=
+	    BD_OK)
+		goto fail;
 	if (o->keep) {
 		rc = atomic_commit(&dat, err);
 		if (rc != BD_OK) {
@@ -1178,8 +1120,17 @@ plot_render(const plot_figure *fig, const plot_options *opt,
 		    strerror(errno));
 		goto fail_nokeep;
 	}
+	if (info != NULL) {
+		int i;
+
+		info->fontsize = layout.pt;
+		info->offscale = 0;
+		for (i = 0; i < layout.npanels; i++)
+			info->offscale += layout.panel[i].nclipped;
+	}
 	free(script);
 	free(tmp);
+	plot_layout_free(&layout);
 	return BD_OK;
 
 fail:
@@ -1191,5 +1142,6 @@ fail_nokeep:
 	unlink(tmp);
 	free(script);
 	free(tmp);
+	plot_layout_free(&layout);
 	return rc;
 }

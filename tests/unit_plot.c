@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "plot.h"
+#include "plot_layout.h"
 #include "tap.h"
 
 #define NOT_FOUND "gnuplot not found (install the Debian package " \
@@ -291,6 +292,8 @@ rendering(void)
 	tap_ok(rc == BD_OK && file_has(in_dir("fig.svg"), "<svg") &&
 	    file_has(in_dir("fig.svg"), "viewBox=\"0 0 340 227\""),
 	    "SVG 12 x 8 cm is 340 x 227 units of 1/72 in");
+	tap_ok(file_has(in_dir("fig.svg"), "width=\"12cm\" height=\"8cm\""),
+	    "... and says 12 x 8 cm, so 96-dpi tools draw it that size");
 
 	o = plot_default_options();
 	rc = plot_render(&fig, &o, in_dir("col.png"), &err);
@@ -400,6 +403,157 @@ grid(void)
 	    "more panels than the grid holds is refused");
 }
 
+/* Whether boxes a and b overlap by more than a hair (tol inches). */
+static int
+boxes_overlap(plot_box a, plot_box b, double tol)
+{
+	return a.x0 < b.x1 - tol && b.x0 < a.x1 - tol && a.y0 < b.y1 - tol &&
+	    b.y0 < a.y1 - tol;
+}
+
+/* Checks every text box of l: inside the canvas and none on another.
+ * Returns the number of faults, printing them as TAP comments. */
+static int
+layout_faults(const plot_layout *l)
+{
+	const plot_text *t[512];
+	plot_box b[512];
+	int n = 0, i, j, bad = 0;
+
+	for (j = 0; j < l->ntext && n < 512; j++)
+		t[n++] = &l->text[j];
+	for (i = 0; i < l->npanels; i++)
+		for (j = 0; j < l->panel[i].ntext && n < 512; j++)
+			t[n++] = &l->panel[i].text[j];
+	for (i = 0; i < n; i++) {
+		b[i] = plot_text_box(t[i]);
+		if (b[i].x0 < -1e-9 || b[i].y0 < -1e-9 ||
+		    b[i].x1 > l->win + 1e-9 || b[i].y1 > l->hin + 1e-9) {
+			printf("# '%s' reaches outside the canvas\n", t[i]->s);
+			bad++;
+		}
+	}
+	for (i = 0; i < n; i++)
+		for (j = i + 1; j < n; j++)
+			if (boxes_overlap(b[i], b[j], 1e-4)) {
+				printf("# '%s' overlaps '%s'\n", t[i]->s,
+				    t[j]->s);
+				bad++;
+			}
+	return bad;
+}
+
+/* The layout on its own: margins from the tick labels, no text on
+ * another, legends inside their frame, spikes cut and marked. */
+static void
+layout(void)
+{
+	plot_options o = plot_default_options();
+	static double spike[200], wide[200];
+	plot_series sr[6][4];
+	plot_panel p[6];
+	plot_figure g = { "A figure", 2, 3, p, 6 };
+	plot_layout l;
+	bd_error err = { "" };
+	double x0_wide = 0, top, peak = 0;
+	int i, j, rc, marks = 0;
+
+	for (i = 0; i < 200; i++) {
+		spike[i] = model[i] * (fabs(fm[i] - 10) < 0.06 ? 40 : 1);
+		wide[i] = 2e5 * model[i];
+		if (spike[i] > peak)
+			peak = spike[i];
+	}
+	for (i = 0; i < 6; i++) {
+		p[i] = panel;
+		p[i].title = i < 3 ? "STHT x (J = 0.0123)" : "APMS z";
+		p[i].ylabel = i < 3 ? "STHT (-)" : "Apparent mass (kg)";
+		p[i].series = sr[i];
+		sr[i][0] = series[0];
+		sr[i][1] = (plot_series){ "a_rather_long_model_name (J = 0.0123)",
+		    PLOT_LINES, 200, fm, spike, NULL };
+		sr[i][2] = (plot_series){ "another-long.model+name (J = 12.3)",
+		    PLOT_LINES, 200, fm, model, NULL };
+		p[i].nseries = 3;
+	}
+	/* APMS: no data, wide values, a note. */
+	for (i = 3; i < 6; i++) {
+		sr[i][0] = (plot_series){ "Model", PLOT_LINES, 200, fm, wide,
+		    NULL };
+		p[i].nseries = 1;
+		p[i].note = "no measured data";
+	}
+	rc = plot_layout_make(&g, &o, 7, 4.6, &l, &err);
+	tap_ok(rc == BD_OK, "a 2 x 3 layout: %s", rc ? err.msg : "");
+	tap_ok(rc == BD_OK && layout_faults(&l) == 0,
+	    "no text reaches outside the canvas or sits on another");
+	if (rc == BD_OK) {
+		for (i = 0; i < 6; i++)
+			for (j = 0; j < l.panel[i].ntext; j++) {
+				const plot_text *t = &l.panel[i].text[j];
+				plot_box b = plot_text_box(t);
+
+				if (strstr(t->s, "model") != NULL ||
+				    strstr(t->s, "no measured") != NULL)
+					marks += b.x0 >= l.panel[i].x0 &&
+					    b.x1 <= l.panel[i].x1 &&
+					    b.y0 >= l.panel[i].y0 &&
+					    b.y1 <= l.panel[i].y1;
+			}
+		tap_ok(marks == 3 * 2 + 3, "every legend entry and note lies "
+		    "inside its frame (%d of 9)", marks);
+		x0_wide = l.panel[3].x0;
+		tap_ok(l.panel[3].x0 == l.panel[0].x0 &&
+		    l.panel[4].x0 == l.panel[1].x0,
+		    "plot areas of a column line up");
+		tap_ok(x0_wide > 6 * 0.636 * 9 / 72.0,
+		    "the left margin holds six-digit tick labels (%.2f in)",
+		    x0_wide);
+		top = l.panel[0].axis[1].hi;
+		tap_ok(top < 10 && top >= 1.75,
+		    "a spike of 40x is cut: y range of STHT ends at %g", top);
+		for (i = 0, marks = 0; i < l.panel[0].ndrawn; i++)
+			if (l.panel[0].drawn[i].markers)
+				marks += l.panel[0].drawn[i].n;
+		tap_ok(marks == 1, "... and marked once off scale (%d)", marks);
+		tap_ok(l.panel[0].nclipped == 1 && l.pt == o.fontsize,
+		    "... counted, at the font size asked for");
+	}
+	plot_layout_free(&l);
+
+	/* The same figure with everything in range. */
+	for (i = 0; i < 6; i++)
+		p[i].yfit_all = 1;
+	rc = plot_layout_make(&g, &o, 7, 4.6, &l, &err);
+	tap_ok(rc == BD_OK && l.panel[0].axis[1].hi >= peak &&
+	    l.panel[0].nclipped == 0, "yfit_all: the spike (%.3g) is in "
+	    "range", peak);
+	plot_layout_free(&l);
+
+	/* Without the wide labels the left margin is narrower. */
+	for (i = 0; i < 6; i++) {
+		p[i].yfit_all = 0;
+		if (i >= 3)
+			sr[i][0].y = model;
+	}
+	rc = plot_layout_make(&g, &o, 7, 4.6, &l, &err);
+	tap_ok(rc == BD_OK && l.panel[3].x0 < x0_wide - 3 * 0.636 * 9 / 72.0,
+	    "narrow tick labels give a narrower margin (%.2f < %.2f in)",
+	    rc == BD_OK ? l.panel[3].x0 : 0, x0_wide);
+	plot_layout_free(&l);
+
+	/* A small canvas: smaller text, still apart; a tiny one: refused. */
+	rc = plot_layout_make(&g, &o, 4, 3, &l, &err);
+	tap_ok(rc == BD_OK && l.pt < o.fontsize && layout_faults(&l) == 0,
+	    "4 x 3 in: text shrunk to %.2g pt, still apart",
+	    rc == BD_OK ? l.pt : 0);
+	plot_layout_free(&l);
+	rc = plot_layout_make(&g, &o, 1.5, 1, &l, &err);
+	tap_ok(rc == BD_ERR_INVAL && strstr(err.msg, "too small"),
+	    "1.5 x 1 in for six panels is refused: %s", err.msg);
+	plot_layout_free(&l);
+}
+
 int
 main(void)
 {
@@ -411,6 +565,7 @@ main(void)
 		return 1;
 	refusals();
 	failures();
+	layout();
 	if (have_gnuplot()) {
 		rendering();
 		grid();
