@@ -33,6 +33,7 @@ libbiodyn_a_SOURCES = \
 	src/session.c src/session.h \
 	src/cmd.h src/commands.c \
 	src/cmd_core.c src/cmd_io.c src/cmd_params.c src/cmd_eval.c \
+	src/export.c src/export.h \
 	src/cmd_plot.c \
 	src/plot.h \
 	src/plot_gnuplot.c \
@@ -192,6 +193,7 @@ SHELL_TESTS = \
 	tests/repl_bad.test \
 	tests/plot.test \
 	tests/figures.test \
+	tests/exports.test \
 	tests/diagnose.test
 TESTS = $(UNIT_TESTS) $(SHELL_TESTS)
 EXTRA_DIST += tests/setup $(SHELL_TESTS) tests/svgtext.py

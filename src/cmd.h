@@ -59,6 +59,40 @@ void cmd_warn(session *s, const char *fmt, ...)
 int cmd_parse_options(session *s, int argc, char **argv, int first,
     const char *const *keys, const char **vals);
 
+/* Takes a trailing "to FILE" off the words of a command: sets *to to
+ * FILE (or NULL when there is none) and shortens *argc by two.  Reports
+ * a "to" without a FILE and returns CMD_FAIL. */
+int cmd_take_to(session *s, int *argc, char **argv, const char **to);
+
+/* The unit of a parameter or fit variable, from its name: "N/m" for K
+ * entries, "N s/m" for C, "kg" for masses, "Hz" for a sensor's
+ * frequency, "-" for loss factors and damping ratios, and the square
+ * roots of the first two for the entries of L in K = L L^T. */
+const char *cmd_unit_of(const char *name);
+
+/* Tables for R and pandas that report and compare write with "to FILE"
+ * (cmd_eval.c; export.h has the format). */
+struct fit_uncertainty;
+struct objective_result;
+struct export_table;
+struct table;
+/* report to FILE: quantity, unit, value, std_error: the fit's summary
+ * (residuals, free variables, rank, condition, rss, aicc, bic), then one
+ * row a variable (std_error empty where the data cannot determine it).
+ * Prints "report: wrote FILE".  Returns CMD_OK or reports. */
+int cmd_write_report(session *s, const struct fit_uncertainty *u,
+    const char *path);
+/* compare to FILE: opens the table and writes its header (model, J of
+ * each measured channel of t, rss, aicc, bic, free). */
+int cmd_compare_open(session *s, struct export_table *x, const char *path);
+/* One model's row; r NULL for a model that cannot be evaluated (empty
+ * numbers). */
+void cmd_compare_row(struct export_table *x, const struct table *t,
+    const char *name, const struct objective_result *r, double rss,
+    double aicc, double bic, int nfree);
+/* Commits the table and prints "compare: wrote FILE". */
+int cmd_compare_commit(session *s, struct export_table *x, const char *path);
+
 /* Resolves selector words into mask (m->np entries) for the current
  * model.  Reports the selector's error and returns -1, or returns the
  * number selected. */
@@ -75,9 +109,9 @@ extern const char *const cmd_constraint_names[];
 
 /* The per-module tables. */
 extern const cmd cmd_table_core[];	/* help, quit, show, models, use */
-extern const cmd cmd_table_io[];	/* load, save, import, export */
+extern const cmd cmd_table_io[];	/* load, save, import */
 extern const cmd cmd_table_params[];	/* set, freeze, thaw, bound */
-extern const cmd cmd_table_eval[];	/* eval, poles */
+extern const cmd cmd_table_eval[];	/* eval, poles, export */
 extern const cmd cmd_table_fit[];	/* ga, refine, fit, objective, ... */
 extern const cmd cmd_table_plot[];	/* plot */
 extern const cmd cmd_table_diag[];	/* diagnose, extend, compare */

@@ -7,6 +7,7 @@
 
 #include "cmd.h"
 #include "diagnose.h"
+#include "export.h"
 #include "fit.h"
 #include "objective.h"
 #include "util.h"
@@ -460,8 +461,9 @@ cmd_extend(session *s, int argc, char **argv)
 
 /* compare ------------------------------------------------------------- */
 
+/* Prints the compare row of m, or adds it to x when x is not NULL. */
 static int
-compare_one(session *s, const model *m)
+compare_one(session *s, const model *m, export_table *x)
 {
 	response_ws *ws = response_alloc(m, s->data->n);
 	objective_result r;
@@ -471,7 +473,11 @@ compare_one(session *s, const model *m)
 		return cmd_error(s, "out of memory");
 	if (objective_eval(m, NULL, s->data, s->jstar, &r, ws) != BD_OK) {
 		response_free(ws);
-		printf("%-28s cannot be evaluated (singular)\n", m->name);
+		if (x != NULL)
+			cmd_compare_row(x, s->data, m->name, NULL, 0, 0, 0, 0);
+		else
+			printf("%-28s cannot be evaluated (singular)\n",
+			    m->name);
 		return CMD_OK;
 	}
 	response_free(ws);
@@ -479,6 +485,12 @@ compare_one(session *s, const model *m)
 		n += table_count(s->data, ch);
 	for (i = 0; i < m->np; i++)
 		k += !m->par[i].frozen;
+	if (x != NULL) {
+		cmd_compare_row(x, s->data, m->name, &r, r.total,
+		    residual_aicc(r.total, n, k), residual_bic(r.total, n, k),
+		    k - 1);
+		return CMD_OK;
+	}
 	printf("%-24s", m->name);
 	for (ch = 0; ch < CH_COUNT; ch++)
 		if (r.have[ch])
@@ -491,14 +503,26 @@ compare_one(session *s, const model *m)
 static int
 cmd_compare(session *s, int argc, char **argv)
 {
+	export_table x;
+	const char *to;
 	int i, ch;
 
+	if (cmd_take_to(s, &argc, argv, &to) != CMD_OK)
+		return CMD_FAIL;
 	if (s->data == NULL)
 		return cmd_error(s, "no data loaded (use 'load data FILE')");
 	for (i = 1; i < argc; i++)
 		if (session_find_model(s, argv[i]) < 0)
 			return cmd_error(s, "no model '%s' (see 'models')",
 			    argv[i]);
+	if (to != NULL) {	/* a table instead (cmd_eval.c) */
+		if (cmd_compare_open(s, &x, to) != CMD_OK)
+			return CMD_FAIL;
+		for (i = 0; i < (argc == 1 ? s->nmodels : argc - 1); i++)
+			compare_one(s, s->models[argc == 1 ? i :
+			    session_find_model(s, argv[i + 1])], &x);
+		return cmd_compare_commit(s, &x, to);
+	}
 	printf("%-24s", "model");
 	for (ch = 0; ch < CH_COUNT; ch++)
 		if (table_count(s->data, ch) > 0)
@@ -506,9 +530,9 @@ cmd_compare(session *s, int argc, char **argv)
 	printf(" %10s %10s %10s %5s\n", "RSS", "AICc", "BIC", "free");
 	if (argc == 1)
 		for (i = 0; i < s->nmodels; i++)
-			compare_one(s, s->models[i]);
+			compare_one(s, s->models[i], NULL);
 	for (i = 1; i < argc; i++)
-		compare_one(s, s->models[session_find_model(s, argv[i])]);
+		compare_one(s, s->models[session_find_model(s, argv[i])], NULL);
 	return CMD_OK;
 }
 
@@ -539,10 +563,11 @@ const cmd cmd_table_diag[] = {
 	  "extend axis-coupling [CONN...]\n"
 	  "The new model becomes current.",
 	  cmd_extend, extend_words },
-	{ "compare", "compare [MODEL...]",
+	{ "compare", "compare [MODEL...] [to FILE]",
 	  "J per channel, RSS, AICc, BIC and free parameters of models",
 	  "Without names, every model of the session.  RSS is the plain sum\n"
-	  "of J_i (eqs. 16-21); AICc and BIC use k = free + 1.",
+	  "of J_i (eqs. 16-21); AICc and BIC use k = free + 1.  to FILE\n"
+	  "writes the same as a table (.csv commas, else tabs).",
 	  cmd_compare, NULL },
 	{ NULL }
 };

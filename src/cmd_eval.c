@@ -1,12 +1,16 @@
-/* cmd_eval.c - eval and poles: how good and how physical a model is. */
+/* cmd_eval.c - eval, poles and export: how good and how physical a model
+ * is, on screen and as tables for R and pandas (export.h). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cmd.h"
+#include "export.h"
+#include "fit.h"
 #include "objective.h"
 #include "poles.h"
+#include "response.h"
 
 /* Evaluates the current model against the data into r.  Reports errors
  * and returns CMD_FAIL; a singular system is reported as a warning. */
@@ -51,14 +55,57 @@ cmd_eval(session *s, int argc, char **argv)
 	return CMD_OK;
 }
 
+/* The damping ratio of eigenvalue re + i im; 0 (not -0) on the axis. */
+static double
+zeta_of(double re, double im)
+{
+	double w = hypot(re, im);
+
+	return w > 0 ? 0.0 - re / w : 0.0;
+}
+
+/* Writes every eigenvalue of r as a row of path: re, im (rad/s), freq_hz,
+ * zeta and stability.  Prints "poles: wrote FILE". */
+static int
+write_poles(session *s, const poles_report *r, const char *path)
+{
+	static const char *const head[] = { "re_rad_s", "im_rad_s", "freq_hz",
+	    "zeta", "stability" };
+	export_table t;
+	bd_error err;
+	int i;
+
+	if (export_open(&t, path, &err) != BD_OK)
+		return cmd_error(s, "%s", err.msg);
+	export_header(&t, head, 5);
+	for (i = 0; i < r->n; i++) {
+		double re = r->re[i], im = r->im[i];
+
+		export_num(&t, re);
+		export_num(&t, im);
+		export_num(&t, fabs(im) / (2 * M_PI));
+		export_num(&t, zeta_of(re, im));
+		export_text(&t, re > 0.0 ? "unstable" : re == 0.0 ? "marginal" :
+		    "stable");
+		export_end_row(&t);
+	}
+	if (export_commit(&t, &err) != BD_OK)
+		return cmd_error(s, "%s", err.msg);
+	printf("poles: wrote %s (%d eigenvalues)\n", path, r->n);
+	return CMD_OK;
+}
+
 static int
 cmd_poles(session *s, int argc, char **argv)
 {
 	const model *m = S_MODEL(s);
 	poles_report *r;
 	bd_error err;
+	const char *to = NULL;
 	int i, all = 0;
 
+	if (cmd_take_to(s, &argc, argv, &to) != CMD_OK)
+		return CMD_FAIL;
 	if (argc > 2 || (argc == 2 && strcmp(argv[1], "all") != 0))
 		return cmd_usage(s, cmd_find("poles"));
 	all = argc == 2;
@@ -69,18 +116,24 @@ cmd_poles(session *s, int argc, char **argv)
 		free(r);
 		return cmd_error(s, "%s", err.msg);
 	}
+	if (to != NULL) {
+		int rc = write_poles(s, r, to);
+
+		if (rc == CMD_OK)
+			printf("passive: %s\nstable: %s\n", r->passive ? "yes" :
+			    "no", r->stable ? "yes" : "no");
+		free(r);
+		return rc;
+	}
 	printf("%-24s %10s %8s\n", "eigenvalue (rad/s)", "f (Hz)", "zeta");
 	for (i = 0; i < r->n; i++) {
 		double re = r->re[i], im = r->im[i];
-		double w = hypot(re, im);
 
-		/* Conjugate pairs: show the one with im > 0 unless asked.
-		 * zeta is 0.0 - re / w so that a pole on the axis shows 0,
-		 * not -0. */
+		/* Conjugate pairs: show the one with im > 0 unless asked. */
 		if (!all && im < 0.0)
 			continue;
 		printf("%11.4g %+11.4gi %10.4g %8.3g%s\n", re, im,
-		    fabs(im) / (2 * M_PI), w > 0 ? 0.0 - re / w : 0.0,
+		    fabs(im) / (2 * M_PI), zeta_of(re, im),
 		    re > 0.0 ? "  unstable" : re == 0.0 ? "  marginal" : "");
 	}
 	for (i = 0; i < m->nconn; i++)
@@ -108,18 +161,314 @@ cmd_poles(session *s, int argc, char **argv)
 	return CMD_OK;
 }
 
-static const char *const poles_words[] = { "all", NULL };
+/* export ---------------------------------------------------------- */
+
+/* Frequencies used when there is no data: the span of the paper's
+ * Table 1, as in plot. */
+#define EXPORT_LO 0.5
+#define EXPORT_HI 20.0
+
+/* The rows of an export: the data's frequencies and, with grid > 0,
+ * grid frequencies evenly spaced over the data's span (0.5-20 Hz without
+ * data), merged in order.  Stores in *row the data row of each frequency
+ * or -1.  Returns the malloc'd frequencies and their count in *n, or
+ * NULL when out of memory. */
+static double *
+export_freqs(const table *t, long grid, int **row, int *n)
+{
+	int nd = t != NULL ? t->n : 0, i = 0, k = 0;
+	double lo = nd > 0 ? t->freq[0] : EXPORT_LO;
+	double hi = nd > 0 ? t->freq[nd - 1] : EXPORT_HI;
+	double *f = malloc(((size_t)nd + (size_t)grid + 1) * sizeof *f);
+	long g = 0;
+
+	*row = malloc(((size_t)nd + (size_t)grid + 1) * sizeof **row);
+	if (f == NULL || *row == NULL) {
+		free(f);
+		free(*row);
+		return NULL;
+	}
+	while (i < nd || g < grid) {
+		double fg = g < grid ? (grid > 1 ? lo + (hi - lo) * g /
+		    (grid - 1) : lo) : INFINITY;
+
+		if (i < nd && t->freq[i] <= fg) {
+			if (fabs(t->freq[i] - fg) <= 1e-12 * fg)
+				g++;	/* the same frequency once */
+			f[k] = t->freq[i];
+			(*row)[k++] = i++;
+		} else {
+			f[k] = fg;
+			(*row)[k++] = -1;
+			g++;
+		}
+	}
+	*n = k;
+	return f;
+}
+
+/* What an export writes. */
+typedef struct export_req {
+	const char *path;
+	long grid;		/* grid=N, 0 for none */
+	int measured, residuals;
+} export_req;
+
+/* Writes the export of r: model responses at f (out, CH_COUNT x n),
+ * and the measured values and residuals of the data rows. */
+static int
+write_export(session *s, const export_req *r, const double *f,
+    const int *row, int n, const double *out)
+{
+	const table *t = s->data;
+	char names[3 * CH_COUNT + 1][32];
+	const char *head[3 * CH_COUNT + 1];
+	export_table x;
+	bd_error err;
+	int ch, k, nh = 0;
+
+	snprintf(names[nh++], sizeof names[0], "freq_hz");
+	for (ch = 0; ch < CH_COUNT; ch++)
+		snprintf(names[nh++], sizeof names[0], "%s", channel_name(ch));
+	for (ch = 0; ch < CH_COUNT && t != NULL; ch++) {
+		if (table_count(t, ch) == 0)
+			continue;
+		if (r->measured) {
+			snprintf(names[nh++], sizeof names[0], "%s_measured",
+			    channel_name(ch));
+			if (t->sd[ch] != NULL)
+				snprintf(names[nh++], sizeof names[0],
+				    "%s_measured_sd", channel_name(ch));
+		}
+		if (r->residuals)
+			snprintf(names[nh++], sizeof names[0], "%s_residual",
+			    channel_name(ch));
+	}
+	for (k = 0; k < nh; k++)
+		head[k] = names[k];
+	if (export_open(&x, r->path, &err) != BD_OK)
+		return cmd_error(s, "%s", err.msg);
+	export_header(&x, head, nh);
+	for (k = 0; k < n; k++) {
+		int i = row[k];
+
+		export_num(&x, f[k]);
+		for (ch = 0; ch < CH_COUNT; ch++)
+			export_num(&x, out[(size_t)ch * n + k]);
+		for (ch = 0; ch < CH_COUNT && t != NULL; ch++) {
+			if (table_count(t, ch) == 0)
+				continue;
+			if (r->measured) {
+				export_num(&x, i >= 0 ? t->val[ch][i] : NAN);
+				if (t->sd[ch] != NULL)
+					export_num(&x, i >= 0 ? t->sd[ch][i] :
+					    NAN);
+			}
+			if (r->residuals)
+				export_num(&x, i >= 0 ? t->val[ch][i] -
+				    out[(size_t)ch * n + k] : NAN);
+		}
+		export_end_row(&x);
+	}
+	if (export_commit(&x, &err) != BD_OK)
+		return cmd_error(s, "%s", err.msg);
+	return CMD_OK;
+}
+
+/* Reads the words after "export model FILE". */
+static int
+parse_export(session *s, int argc, char **argv, export_req *r)
+{
+	int i;
+
+	memset(r, 0, sizeof *r);
+	if (argc < 3 || strcmp(argv[1], "model") != 0)
+		return cmd_usage(s, cmd_find("export"));
+	r->path = argv[2];
+	for (i = 3; i < argc; i++) {
+		if (strcmp(argv[i], "measured") == 0)
+			r->measured = 1;
+		else if (strcmp(argv[i], "residuals") == 0)
+			r->residuals = 1;
+		else if (strncmp(argv[i], "grid=", 5) == 0) {
+			if (util_parse_long(argv[i] + 5, 2, 1000000, &r->grid) !=
+			    BD_OK)
+				return cmd_error(s, "%s: expected grid=N, a whole "
+				    "number of frequencies in [2, 1000000]",
+				    argv[i]);
+		} else
+			return cmd_error(s, "export model: unexpected word '%s' "
+			    "(expected grid=N, measured or residuals)",
+			    argv[i]);
+	}
+	if (s->data == NULL && (r->measured || r->residuals))
+		return cmd_error(s, "export model: %s needs data (use 'load "
+		    "data FILE')", r->measured ? "measured" : "residuals");
+	if (s->data == NULL && r->grid == 0)
+		return cmd_error(s, "export model: no data loaded (the model is "
+		    "written at the data's frequencies; give grid=N for N "
+		    "frequencies from 0.5 to 20 Hz)");
+	return CMD_OK;
+}
+
+static int
+cmd_export(session *s, int argc, char **argv)
+{
+	const model *m = S_MODEL(s);
+	export_req r;
+	response_ws *ws = NULL;
+	double *f, *out = NULL;
+	int *row = NULL, n = 0, rc;
+
+	if (parse_export(s, argc, argv, &r) != CMD_OK)
+		return CMD_FAIL;
+	f = export_freqs(s->data, r.grid, &row, &n);
+	if (f != NULL) {
+		ws = response_alloc(m, n);
+		out = malloc(sizeof *out * CH_COUNT * (size_t)n);
+	}
+	if (f == NULL || ws == NULL || out == NULL) {
+		rc = cmd_error(s, "out of memory");
+		goto done;
+	}
+	rc = response_eval(m, NULL, f, n, out, ws);
+	if (rc == BD_ERR_SINGULAR)
+		cmd_warn(s, "the system is singular at some frequencies; those "
+		    "values are empty");
+	if (rc == BD_OK || rc == BD_ERR_SINGULAR)
+		rc = write_export(s, &r, f, row, n, out);
+	else
+		rc = cmd_error(s, "export model: %s", bd_strerror(rc));
+done:
+	response_free(ws);
+	free(out);
+	free(f);
+	free(row);
+	return rc;
+}
+
+/* report and compare to FILE --------------------------------------- */
+
+int
+cmd_write_report(session *s, const fit_uncertainty *u, const char *path)
+{
+	static const char *const head[] = { "quantity", "unit", "value",
+	    "std_error" };
+	static const char *const what[] = { "residuals", "free_variables",
+	    "rank", "condition", "rss", "aicc", "bic" };
+	double v[7];
+	export_table t;
+	bd_error err;
+	int i;
+
+	v[0] = u->nres;
+	v[1] = u->n;
+	v[2] = u->rank;
+	v[3] = u->cond;
+	v[4] = u->rss;
+	v[5] = u->aicc;
+	v[6] = u->bic;
+	if (export_open(&t, path, &err) != BD_OK)
+		return cmd_error(s, "%s", err.msg);
+	export_header(&t, head, 4);
+	for (i = 0; i < 7; i++) {
+		export_text(&t, what[i]);
+		export_text(&t, "-");
+		export_num(&t, v[i]);
+		export_text(&t, NULL);
+		export_end_row(&t);
+	}
+	for (i = 0; i < u->n; i++) {
+		export_text(&t, u->name[i]);
+		export_text(&t, cmd_unit_of(u->name[i]));
+		export_num(&t, u->value[i]);
+		export_num(&t, u->se[i]);
+		export_end_row(&t);
+	}
+	if (export_commit(&t, &err) != BD_OK)
+		return cmd_error(s, "%s", err.msg);
+	printf("report: wrote %s (%d variables)\n", path, u->n);
+	return CMD_OK;
+}
+
+int
+cmd_compare_open(session *s, export_table *x, const char *path)
+{
+	bd_error err;
+	int ch;
+
+	if (export_open(x, path, &err) != BD_OK)
+		return cmd_error(s, "%s", err.msg);
+	export_text(x, "model");
+	for (ch = 0; ch < CH_COUNT; ch++)
+		if (table_count(s->data, ch) > 0)
+			export_text(x, channel_name(ch));
+	export_text(x, "rss");
+	export_text(x, "aicc");
+	export_text(x, "bic");
+	export_text(x, "free");
+	export_end_row(x);
+	return CMD_OK;
+}
+
+void
+cmd_compare_row(export_table *x, const table *t, const char *name,
+    const objective_result *r, double rss, double aicc, double bic,
+    int nfree)
+{
+	int ch;
+
+	export_text(x, name);
+	for (ch = 0; ch < CH_COUNT; ch++)
+		if (table_count(t, ch) > 0)
+			export_num(x, r != NULL && r->have[ch] ? r->J[ch] : NAN);
+	export_num(x, r != NULL ? rss : NAN);
+	export_num(x, r != NULL ? aicc : NAN);
+	export_num(x, r != NULL ? bic : NAN);
+	if (r != NULL)
+		export_num(x, nfree);
+	else
+		export_text(x, NULL);
+	export_end_row(x);
+}
+
+int
+cmd_compare_commit(session *s, export_table *x, const char *path)
+{
+	bd_error err;
+
+	if (export_commit(x, &err) != BD_OK)
+		return cmd_error(s, "%s", err.msg);
+	printf("compare: wrote %s\n", path);
+	return CMD_OK;
+}
+
+static const char *const poles_words[] = { "all", "to", NULL };
+static const char *const export_words[] = { "model", NULL };
 
 const cmd cmd_table_eval[] = {
 	{ "eval", "eval", "errors J_i of the current model against the data",
 	  "Prints 'J CHANNEL VALUE' for each measured channel (eqs. 16-21),\n"
 	  "'J total VALUE' (their sum) and, when the J_i* are known,\n"
 	  "'J global VALUE' (eq. 22).", cmd_eval, NULL },
-	{ "poles", "poles [all]", "eigenvalues of the state matrix, stability, "
+	{ "poles", "poles [all] [to FILE]", "eigenvalues of the state matrix, stability, "
 	  "passivity",
 	  "Lists one eigenvalue of each conjugate pair (all: both) with its\n"
 	  "frequency and damping ratio, flags each K and C that is asymmetric\n"
 	  "or not positive semidefinite, and ends with 'passive: yes|no' and\n"
-	  "'stable: yes|no'.", cmd_poles, poles_words },
+	  "'stable: yes|no'.  to FILE writes every eigenvalue as a table\n"
+	  "(re_rad_s, im_rad_s, freq_hz, zeta, stability; .csv commas, else\n"
+	  "tabs) and prints the passive and stable lines.", cmd_poles,
+	  poles_words },
+	{ "export", "export model FILE [grid=N] [measured] [residuals]",
+	  "write the model's responses as a table for R, pandas or 'load data'",
+	  "Columns freq_hz and the six responses of the current model at the\n"
+	  "data's frequencies.  grid=N adds N frequencies evenly spaced over\n"
+	  "the data's span (0.5-20 Hz without data).  measured adds each\n"
+	  "measured channel (CHANNEL_measured, and _measured_sd), residuals\n"
+	  "measured minus model (CHANNEL_residual).  A .csv file gets commas,\n"
+	  "any other name tabs; a missing value is an empty field.  Without\n"
+	  "measured and residuals the file is a data table biodyn can load.",
+	  cmd_export, export_words },
 	{ NULL }
 };

@@ -455,8 +455,11 @@ cmd_report(session *s, int argc, char **argv)
 {
 	fit_uncertainty u;
 	bd_error err;
+	const char *to;
 	int i, j, e, shown = 0;
 
+	if (cmd_take_to(s, &argc, argv, &to) != CMD_OK)
+		return CMD_FAIL;
 	if (argc != 1)
 		return cmd_usage(s, cmd_find("report"));
 	if (s->data == NULL)
@@ -464,17 +467,23 @@ cmd_report(session *s, int argc, char **argv)
 	if (fit_uncertainty_compute(S_MODEL(s), s->data, s->constraint, &u,
 	    &err) != BD_OK)
 		return cmd_error(s, "%s", err.msg);
+	if (to != NULL) {	/* a table instead (cmd_eval.c) */
+		i = cmd_write_report(s, &u, to);
+		fit_uncertainty_free(&u);
+		return i;
+	}
 	printf("residuals %d, free variables %d, rank %d, condition %.3g\n",
 	    u.nres, u.n, u.rank, u.cond);
 	printf("rss %.10g\naicc %.10g\nbic %.10g\n", u.rss, u.aicc, u.bic);
-	printf("%-22s %14s %12s\n", "variable", "value", "std error");
+	printf("%-22s %-11s %14s %12s\n", "variable", "unit", "value",
+	    "std error");
 	for (i = 0; i < u.n; i++) {
 		if (isnan(u.se[i]))
-			printf("%-22s %14.6g %12s\n", u.name[i], u.value[i],
-			    "unidentified");
+			printf("%-22s %-11s %14.6g %12s\n", u.name[i],
+			    cmd_unit_of(u.name[i]), u.value[i], "unidentified");
 		else
-			printf("%-22s %14.6g %12.4g\n", u.name[i], u.value[i],
-			    u.se[i]);
+			printf("%-22s %-11s %14.6g %12.4g\n", u.name[i],
+			    cmd_unit_of(u.name[i]), u.value[i], u.se[i]);
 	}
 	/* The strongest correlations among identifiable variables. */
 	for (i = 0; i < u.n; i++)
@@ -550,11 +559,13 @@ const cmd cmd_table_fit[] = {
 	  "runs, default 4) and screen_iter= (refine iterations for each\n"
 	  "start, default 1500).  Reports J per channel and whether the result\n"
 	  "is stable and passive; warns when it is not.", cmd_fitc, NULL },
-	{ "report", "report", "standard errors, correlations, "
+	{ "report", "report [to FILE]", "standard errors, correlations, "
 	  "identifiability, RSS, AICc, BIC",
 	  "Standard errors come from the Jacobian at the current parameters\n"
 	  "(variables scaled by their magnitude).  Directions the data cannot\n"
 	  "determine are named with the entries they combine and the one to\n"
-	  "freeze; their entries get no standard error.", cmd_report, NULL },
+	  "freeze; their entries get no standard error.  to FILE writes a\n"
+	  "table instead: quantity, unit, value, std_error (.csv commas,\n"
+	  "else tabs).", cmd_report, NULL },
 	{ NULL }
 };

@@ -1,4 +1,5 @@
-/* cmd_io.c - load, save, import, export: files in and out. */
+/* cmd_io.c - load, save, import: files in and out (export is in
+ * cmd_eval.c). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -15,7 +16,6 @@ static const char *const load_words[] = { "data", "params", "model", NULL };
 static const char *const save_words[] = { "params", "model", "session",
 	NULL };
 static const char *const import_words[] = { "table2", NULL };
-static const char *const export_words[] = { "model", NULL };
 
 static void
 describe_table(const table *t, char *buf, size_t size)
@@ -204,54 +204,6 @@ cmd_import(session *s, int argc, char **argv)
 	return CMD_OK;
 }
 
-static int
-cmd_export(session *s, int argc, char **argv)
-{
-	const model *m = S_MODEL(s);
-	response_ws *ws;
-	table *t;
-	double *out;
-	bd_error err;
-	int ch, k, rc;
-
-	if (argc != 3 || strcmp(argv[1], "model") != 0)
-		return cmd_usage(s, cmd_find("export"));
-	if (s->data == NULL)
-		return cmd_error(s, "export model: no data loaded (the model is "
-		    "written at the data's frequencies)");
-	t = table_alloc(s->data->n);
-	ws = response_alloc(m, s->data->n);
-	out = malloc(sizeof *out * CH_COUNT * (size_t)s->data->n);
-	if (t == NULL || ws == NULL || out == NULL) {
-		table_free(t);
-		response_free(ws);
-		free(out);
-		return cmd_error(s, "out of memory");
-	}
-	memcpy(t->freq, s->data->freq, sizeof *t->freq * (size_t)t->n);
-	rc = response_eval(m, NULL, t->freq, t->n, out, ws);
-	if (rc == BD_OK || rc == BD_ERR_SINGULAR) {
-		for (ch = 0; ch < CH_COUNT && rc != BD_ERR_NOMEM; ch++)
-			if (table_add_column(t, ch, 0) != BD_OK)
-				rc = BD_ERR_NOMEM;
-			else
-				for (k = 0; k < t->n; k++)
-					t->val[ch][k] = out[ch * t->n + k];
-	}
-	if (rc == BD_ERR_SINGULAR)
-		cmd_warn(s, "the system is singular at some frequencies; "
-		    "those rows are nan");
-	if (rc == BD_OK || rc == BD_ERR_SINGULAR)
-		rc = table_write(argv[2], t, &err) == BD_OK ? CMD_OK :
-		    cmd_error(s, "%s", err.msg);
-	else
-		rc = cmd_error(s, "export model: %s", bd_strerror(rc));
-	table_free(t);
-	response_free(ws);
-	free(out);
-	return rc;
-}
-
 const cmd cmd_table_io[] = {
 	{ "load", "load data|params|model FILE", "read a data table, "
 	  "parameters or a model",
@@ -270,7 +222,5 @@ const cmd cmd_table_io[] = {
 	  "Table 2 layout", "Rows k_{ij} VALUE c_{ij} VALUE; i is the "
 	  "connection, j = 1..9 row-major\nover the paper's (x, z, y) order.",
 	  cmd_import, import_words },
-	{ "export", "export model FILE", "write the model's responses at the "
-	  "data frequencies", NULL, cmd_export, export_words },
 	{ NULL }
 };

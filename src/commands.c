@@ -221,3 +221,42 @@ cmd_run_line(session *s, const char *line)
 	free(buf);
 	return rc;
 }
+
+int
+cmd_take_to(session *s, int *argc, char **argv, const char **to)
+{
+	int i;
+
+	*to = NULL;
+	for (i = 1; i < *argc; i++)
+		if (strcmp(argv[i], "to") == 0) {
+			if (i != *argc - 2)
+				return cmd_error(s, "%s: 'to' takes one FILE, at "
+				    "the end", argv[0]);
+			*to = argv[i + 1];
+			*argc -= 2;
+			return CMD_OK;
+		}
+	return CMD_OK;
+}
+
+const char *
+cmd_unit_of(const char *name)
+{
+	size_t n = strlen(name);
+
+	if (strncmp(name, "L(K", 3) == 0)
+		return "sqrt(N/m)";
+	if (strncmp(name, "L(C", 3) == 0)
+		return "sqrt(N s/m)";
+	if (name[0] == 'K' && name[1] >= '0' && name[1] <= '9')
+		return "N/m";
+	if (name[0] == 'C' && name[1] >= '0' && name[1] <= '9')
+		return "N s/m";
+	if (strncmp(name, "m.", 2) == 0)
+		return "kg";
+	if (strncmp(name, "sensor.", 7) == 0 && n > 2 &&
+	    strcmp(name + n - 2, ".f") == 0)
+		return "Hz";
+	return "-";
+}
