@@ -34,6 +34,7 @@ libbiodyn_a_SOURCES = \
 	src/cmd.h src/commands.c \
 	src/cmd_core.c src/cmd_io.c src/cmd_params.c src/cmd_eval.c \
 	src/export.c src/export.h \
+	src/undo.c src/undo.h \
 	src/cmd_plot.c \
 	src/plot.h \
 	src/plot_gnuplot.c \
@@ -194,6 +195,8 @@ SHELL_TESTS = \
 	tests/plot.test \
 	tests/figures.test \
 	tests/exports.test \
+	tests/undo.test \
+	tests/safety_pty.test \
 	tests/diagnose.test
 TESTS = $(UNIT_TESTS) $(SHELL_TESTS)
 EXTRA_DIST += tests/setup $(SHELL_TESTS) tests/svgtext.py

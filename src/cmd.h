@@ -59,6 +59,15 @@ void cmd_warn(session *s, const char *fmt, ...)
 int cmd_parse_options(session *s, int argc, char **argv, int first,
     const char *const *keys, const char **vals);
 
+/* How deep the running command is: 1 for a command of the session or
+ * its script, more for one that another command runs (source). */
+int cmd_nesting(void);
+
+/* Asks a yes/no question at the terminal (repl.c).  Returns 1 for yes,
+ * 0 for no (and at once, without asking, in batch mode), -1 when the
+ * input ends. */
+int cmd_confirm(session *s, const char *question);
+
 /* Takes a trailing "to FILE" off the words of a command: sets *to to
  * FILE (or NULL when there is none) and shortens *argc by two.  Reports
  * a "to" without a FILE and returns CMD_FAIL. */

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "cmd.h"
+#include "undo.h"
 
 static int
 cmd_help(session *s, int argc, char **argv)
@@ -260,5 +261,12 @@ const cmd cmd_table_core[] = {
 	  NULL, cmd_use, NULL },
 	{ "clone", "clone NAME", "copy the current model under a new name "
 	  "and make it current", NULL, cmd_clone, NULL },
+	{ "undo", "undo", "put the models back as they were before the last "
+	  "command that changed them",
+	  "fit, refine, ga, set, freeze, thaw, bound, load, import, edit,\n"
+	  "clone, extend, use and source each leave a snapshot of every\n"
+	  "model as it was before them; undo puts the newest back, and again\n"
+	  "goes further back (up to 32).  The data, settings and files are\n"
+	  "not touched.", cmd_undo, NULL },
 	{ NULL }
 };

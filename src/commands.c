@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "cmd.h"
+#include "undo.h"
 
 /* Every table of commands, in the order `help` lists them. */
 static const cmd *const tables[] = {
@@ -153,6 +154,10 @@ cmd_parse_options(session *s, int argc, char **argv, int first,
 
 #define MAX_WORDS 256
 
+/* Commands running: 1 inside a command typed or read from the script,
+ * more inside one that runs others (source). */
+static int depth;
+
 /* Splits line into words in buf.  Double quotes group words; a backslash
  * inside quotes escapes the next character.  Returns the word count, or
  * -1 (unterminated quote) or -2 (too many words). */
@@ -217,9 +222,26 @@ cmd_run_line(session *s, const char *line)
 		free(buf);
 		return rc;
 	}
-	rc = c->fn(s, n, words);
+	depth++;
+	if (depth == 1) {
+		undo_snap snap;
+
+		rc = CMD_OK;
+		if (undo_before(s, &snap, n, words))
+			rc = c->fn(s, n, words);
+		undo_after(s, &snap, n, words, rc);
+	} else {
+		rc = c->fn(s, n, words);
+	}
+	depth--;
 	free(buf);
 	return rc;
+}
+
+int
+cmd_nesting(void)
+{
+	return depth;
 }
 
 int

@@ -16,6 +16,7 @@
 
 #include "cmd.h"
 #include "frontend.h"
+#include "undo.h"
 #include "util.h"
 
 #define HISTORY_MAX 1000
@@ -405,10 +406,44 @@ line_read(const char *prompt)
 }
 
 int
+cmd_confirm(session *s, const char *question)
+{
+	char *line;
+	int yes;
+
+	if (!s->interactive)
+		return 0;
+	if ((line = line_read(question)) == NULL) {
+		putchar('\n');
+		return -1;
+	}
+	yes = line[strspn(line, " \t")] == 'y' ||
+	    line[strspn(line, " \t")] == 'Y';
+	free(line);
+	return yes;
+}
+
+/* At Ctrl-D: with models whose changes are not saved, asks once whether
+ * to leave.  Returns whether to leave. */
+static int
+leave_at_eof(session *s)
+{
+	char names[256], q[400];
+	int n = undo_modified(s, names, sizeof names);
+
+	if (n == 0)
+		return 1;
+	putchar('\n');
+	snprintf(q, sizeof q, "%s %s changes not saved ('save session FILE' "
+	    "keeps them). Quit anyway? [y/N] ", names, n == 1 ? "has" : "have");
+	return cmd_confirm(s, q) != 0;
+}
+
+int
 frontend_repl(session *s)
 {
 	char *line, *path;
-	int added = 0;
+	int added = 0, asked = 0;
 	HIST_ENTRY *last;
 
 	repl_session = s;
@@ -416,7 +451,13 @@ frontend_repl(session *s)
 	path = history_path();
 	history_load(path);
 	printf("biodyn: type 'help' for commands, Ctrl-D to quit.\n");
-	while (!s->quit && (line = line_read("biodyn> ")) != NULL) {
+	while (!s->quit) {
+		if ((line = line_read("biodyn> ")) == NULL) {
+			if (asked || leave_at_eof(s))
+				break;
+			asked = 1;	/* once: Ctrl-D again leaves */
+			continue;
+		}
 		last = history_length > 0 ? history_get(history_base +
 		    history_length - 1) : NULL;
 		if (*line && (last == NULL || strcmp(last->line, line) != 0)) {

@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "session.h"
+#include "undo.h"
 
 volatile sig_atomic_t session_interrupted;
 
@@ -29,6 +30,7 @@ session_free(session *s)
 	for (i = 0; i < s->nmodels; i++)
 		free(s->models[i]);
 	table_free(s->data);
+	undo_free(s);
 	memset(s, 0, sizeof *s);
 }
 

@@ -27,6 +27,7 @@ typedef struct session {
 	long line;		/* line of the command being run */
 	int quit;		/* set by the quit command */
 	int interrupt_used;	/* the command's long run stopped on SIGINT */
+	struct undo_state *undo;	/* undo.c: snapshots, modified models */
 } session;
 
 /* The model commands work on. */
