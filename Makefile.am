@@ -196,6 +196,7 @@ SHELL_TESTS = \
 	tests/figures.test \
 	tests/exports.test \
 	tests/undo.test \
+	tests/session.test \
 	tests/safety_pty.test \
 	tests/diagnose.test
 TESTS = $(UNIT_TESTS) $(SHELL_TESTS)

@@ -59,6 +59,11 @@ void cmd_warn(session *s, const char *fmt, ...)
 int cmd_parse_options(session *s, int argc, char **argv, int first,
     const char *const *keys, const char **vals);
 
+/* Runs the commands of the script at path in s, as batch mode does
+ * (cmd_core.c).  Returns CMD_OK, or CMD_FAIL after the error that
+ * stopped it. */
+int cmd_source(session *s, const char *path);
+
 /* How deep the running command is: 1 for a command of the session or
  * its script, more for one that another command runs (source). */
 int cmd_nesting(void);

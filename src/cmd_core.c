@@ -1,10 +1,12 @@
-/* cmd_core.c - help, quit, show, models, use, clone. */
+/* cmd_core.c - help, quit, show, models, use, clone, undo, source. */
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cmd.h"
+#include "frontend.h"
 #include "undo.h"
 
 static int
@@ -35,6 +37,41 @@ cmd_quit(session *s, int argc, char **argv)
 		return cmd_usage(s, cmd_find("quit"));
 	s->quit = 1;
 	return CMD_OK;
+}
+
+int
+cmd_source(session *s, const char *path)
+{
+	const char *script = s->script;
+	long line = s->line;
+	FILE *fp;
+	int rc;
+
+	if (cmd_nesting() > 8)
+		return cmd_error(s, "source: %s: scripts nested too deep", path);
+	if ((fp = fopen(path, "r")) == NULL)
+		return cmd_error(s, "source: %s: %s", path, strerror(errno));
+	s->script = path;
+	rc = frontend_batch(s, fp);
+	fclose(fp);
+	s->script = script;
+	s->line = line;
+	s->quit = 0;	/* quit ends the script, not the session */
+	if (rc == FRONTEND_INTERRUPTED)
+		return cmd_error(s, "source: %s: interrupted", path);
+	if (rc != 0)
+		return cmd_error(s, "source: %s: %s", path, s->keep_going ?
+		    "a command failed (see above)" : "stopped at the error "
+		    "above");
+	return CMD_OK;
+}
+
+static int
+cmd_sourcef(session *s, int argc, char **argv)
+{
+	if (argc != 2)
+		return cmd_usage(s, cmd_find("source"));
+	return cmd_source(s, argv[1]);
 }
 
 static void
@@ -268,5 +305,13 @@ const cmd cmd_table_core[] = {
 	  "model as it was before them; undo puts the newest back, and again\n"
 	  "goes further back (up to 32).  The data, settings and files are\n"
 	  "not touched.", cmd_undo, NULL },
+	{ "source", "source FILE", "run the commands of a script in this "
+	  "session (load session FILE is the same)",
+	  "The lines run as in batch mode: an error names FILE:LINE and\n"
+	  "stops the script (not the session) unless biodyn runs with\n"
+	  "--keep-going; quit ends the script.  A script from 'save session'\n"
+	  "brings back its models, parameters, data and settings; a model\n"
+	  "with changes not saved is kept under a new name.  undo takes back\n"
+	  "the whole script.", cmd_sourcef, NULL },
 	{ NULL }
 };

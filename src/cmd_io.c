@@ -12,7 +12,8 @@
 #include "table.h"
 #include "util.h"
 
-static const char *const load_words[] = { "data", "params", "model", NULL };
+static const char *const load_words[] = { "data", "params", "model",
+	"session", NULL };
 static const char *const save_words[] = { "params", "model", "session",
 	NULL };
 static const char *const import_words[] = { "table2", NULL };
@@ -96,7 +97,10 @@ cmd_load(session *s, int argc, char **argv)
 			return cmd_error(s, "%s", err.msg);
 		return CMD_OK;
 	}
-	return cmd_error(s, "load: '%s' is not data, params or model", argv[1]);
+	if (strcmp(argv[1], "session") == 0)
+		return cmd_source(s, argv[2]);	/* cmd_core.c */
+	return cmd_error(s, "load: '%s' is not data, params, model or session",
+	    argv[1]);
 }
 
 /* Writes a script that replays the session: each model to a file beside
@@ -205,11 +209,12 @@ cmd_import(session *s, int argc, char **argv)
 }
 
 const cmd cmd_table_io[] = {
-	{ "load", "load data|params|model FILE", "read a data table, "
-	  "parameters or a model",
+	{ "load", "load data|params|model|session FILE", "read a data table, "
+	  "parameters, a model, or a saved session",
 	  "load data replaces the measured data (and forgets the J_i*);\n"
 	  "load params sets the listed entries of the current model, all or\n"
-	  "nothing; load model reads a model file and makes it current.",
+	  "nothing; load model reads a model file and makes it current;\n"
+	  "load session runs a script from 'save session' (as source does).",
 	  cmd_load, load_words },
 	{ "save", "save params|model|session FILE", "write the parameters, "
 	  "the model, or a script that replays the session",

@@ -7,6 +7,10 @@
 #include "cmd.h"
 #include "undo.h"
 
+/* Commands running: 1 inside a command typed or read from the script,
+ * more inside one that runs others (source). */
+static int depth;
+
 /* Every table of commands, in the order `help` lists them. */
 static const cmd *const tables[] = {
 	cmd_table_core, cmd_table_io, cmd_table_params, cmd_table_eval,
@@ -61,7 +65,8 @@ static void
 vreport(session *s, const char *kind, const char *fmt, va_list ap)
 {
 	fflush(stdout);
-	if (s->interactive)
+	/* At the terminal, but not for the lines of a sourced script. */
+	if (s->interactive && depth <= 1)
 		fprintf(stderr, "%s: ", kind);
 	else
 		fprintf(stderr, "%s:%ld: %s%s", s->script ? s->script : "<stdin>",
@@ -154,10 +159,6 @@ cmd_parse_options(session *s, int argc, char **argv, int first,
 
 #define MAX_WORDS 256
 
-/* Commands running: 1 inside a command typed or read from the script,
- * more inside one that runs others (source). */
-static int depth;
-
 /* Splits line into words in buf.  Double quotes group words; a backslash
  * inside quotes escapes the next character.  Returns the word count, or
  * -1 (unterminated quote) or -2 (too many words). */
@@ -196,45 +197,40 @@ split_words(char *buf, char **words)
 	}
 }
 
+/* Runs the command of words w[0..n-1], with the undo hooks around it. */
+static int
+run_words(session *s, int n, char **words)
+{
+	const cmd *c = cmd_find(words[0]);
+	undo_snap snap;
+	int rc = CMD_OK;
+
+	if (c == NULL)
+		return cmd_error(s, "unknown command '%s' (try 'help')",
+		    words[0]);
+	if (undo_before(s, &snap, n, words))
+		rc = c->fn(s, n, words);
+	undo_after(s, &snap, n, words, rc);
+	return rc;
+}
+
 int
 cmd_run_line(session *s, const char *line)
 {
 	char *buf, *words[MAX_WORDS];
-	const cmd *c;
 	int n, rc;
 
+	depth++;
 	buf = strdup(line);
 	if (buf == NULL)
-		return cmd_error(s, "out of memory");
-	n = split_words(buf, words);
-	if (n == 0) {
-		free(buf);
-		return CMD_OK;
-	}
-	if (n < 0) {
-		free(buf);
-		return cmd_error(s, n == -1 ? "unterminated quote" :
+		rc = cmd_error(s, "out of memory");
+	else if ((n = split_words(buf, words)) < 0)
+		rc = cmd_error(s, n == -1 ? "unterminated quote" :
 		    "too many words on one line");
-	}
-	c = cmd_find(words[0]);
-	if (c == NULL) {
-		rc = cmd_error(s, "unknown command '%s' (try 'help')", words[0]);
-		free(buf);
-		return rc;
-	}
-	depth++;
-	if (depth == 1) {
-		undo_snap snap;
-
-		rc = CMD_OK;
-		if (undo_before(s, &snap, n, words))
-			rc = c->fn(s, n, words);
-		undo_after(s, &snap, n, words, rc);
-	} else {
-		rc = c->fn(s, n, words);
-	}
-	depth--;
+	else
+		rc = n == 0 ? CMD_OK : run_words(s, n, words);
 	free(buf);
+	depth--;
 	return rc;
 }
 

@@ -179,6 +179,7 @@ undo_before(session *s, undo_snap *snap, int n, char **w)
 	if (n == 3 && strcmp(w[0], "load") == 0 && strcmp(w[1], "model") == 0 &&
 	    !guard_load_model(s, w[2])) {
 		snap_free(snap);
+		snap->skipped = 1;
 		return 0;
 	}
 	return 1;
@@ -279,6 +280,8 @@ undo_after(session *s, undo_snap *snap, int n, char **w, int rc)
 	struct undo_state *u = state(s);
 	int i, changed;
 
+	if (snap->skipped)
+		return;
 	if (strcmp(w[0], "undo") == 0 || snap->models == NULL) {
 		if (strcmp(w[0], "undo") != 0)
 			track(s, snap, n, w, rc);
@@ -292,7 +295,8 @@ undo_after(session *s, undo_snap *snap, int n, char **w, int rc)
 	if (changed && rc == CMD_OK && (strcmp(w[0], "fit") == 0 ||
 	    strcmp(w[0], "refine") == 0 || strcmp(w[0], "ga") == 0))
 		print_moved(s, snap);
-	if (!changed || u == NULL) {
+	/* The commands of a sourced script are undone with it. */
+	if (!changed || u == NULL || cmd_nesting() > 1) {
 		snap_free(snap);
 		return;
 	}

@@ -2,7 +2,9 @@
  * entries a fit moved, and unsaved changes.
  *
  * The dispatcher (commands.c) calls undo_before and undo_after around
- * every command of the outermost level.  A command that changes any
+ * every command; only those of the outermost level (not the lines of a
+ * sourced script, which count with it) leave snapshots.  A command that
+ * changes any
  * model (fit, refine, ga, set, freeze, bound, load, import, edit, clone,
  * extend, use ...) leaves a snapshot of every model as they were before
  * it; `undo` puts the newest back, and repeating it goes further back.
@@ -23,6 +25,7 @@ typedef struct undo_snap {
 	int nmodels, cur;
 	model *models;		/* nmodels copies, or NULL when out of memory */
 	char what[96];		/* the command line, for messages */
+	int skipped;		/* undo_before said not to run the command */
 } undo_snap;
 
 /* Takes the snapshot before running the command of words w[0..n-1].
