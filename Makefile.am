@@ -35,6 +35,7 @@ libbiodyn_a_SOURCES = \
 	src/cmd_core.c src/cmd_io.c src/cmd_params.c src/cmd_eval.c \
 	src/export.c src/export.h \
 	src/undo.c src/undo.h \
+	src/rules.c src/rules.h \
 	src/cmd_plot.c \
 	src/plot.h \
 	src/plot_gnuplot.c \
@@ -197,6 +198,7 @@ SHELL_TESTS = \
 	tests/exports.test \
 	tests/undo.test \
 	tests/session.test \
+	tests/rules.test \
 	tests/safety_pty.test \
 	tests/diagnose.test
 TESTS = $(UNIT_TESTS) $(SHELL_TESTS)

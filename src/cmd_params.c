@@ -5,6 +5,8 @@
 #include <string.h>
 
 #include "cmd.h"
+#include "fitprob.h"
+#include "rules.h"
 #include "selector.h"
 #include "util.h"
 
@@ -51,9 +53,9 @@ cmd_set(session *s, int argc, char **argv)
 {
 	model *m = S_MODEL(s);
 	unsigned char mask[MODEL_MAX_PARAM];
-	char name[64];
+	bd_error err;
 	double v;
-	int i;
+	int i, j, mirrored = 0, symmetric = s->constraint != FIT_FREE;
 
 	if (argc < 3)
 		return cmd_usage(s, cmd_find("set"));
@@ -61,23 +63,22 @@ cmd_set(session *s, int argc, char **argv)
 		return CMD_FAIL;
 	if (cmd_select(s, argc - 2, argv + 1, mask) < 0)
 		return CMD_FAIL;
-	/* Check everything before changing anything. */
-	for (i = 0; i < m->np; i++) {
-		if (!mask[i])
-			continue;
-		model_param_name(m, i, name, sizeof name);
-		if (v < m->par[i].lo || v > m->par[i].hi)
-			return cmd_error(s, "%s: %g is outside its bounds "
-			    "[%g, %g]", name, v, m->par[i].lo, m->par[i].hi);
-		if (m->par[i].kind == PAR_MASS && !(v > 0.0))
-			return cmd_error(s, "%s: a mass must be positive", name);
-		if ((m->par[i].kind == PAR_SENSOR_F ||
-		    m->par[i].kind == PAR_SENSOR_ZETA) && !(v > 0.0))
-			return cmd_error(s, "%s: must be positive", name);
-	}
+	/* Check everything before changing anything (rules.h: the editor
+	 * follows the same rules). */
 	for (i = 0; i < m->np; i++)
-		if (mask[i])
-			m->par[i].value = v;
+		if (mask[i] && rules_check(m, i, v, symmetric, &err) != BD_OK)
+			return cmd_error(s, "%s", err.msg);
+	for (i = 0; i < m->np; i++)
+		if (mask[i]) {
+			j = rules_mirror(m, i, symmetric);
+			if (j >= 0 && !mask[j])
+				mirrored++;
+			rules_set(m, i, v, symmetric, &err);
+		}
+	if (mirrored > 0 && s->interactive)
+		printf("set %d mirrored %s too (constrain %s keeps K and C "
+		    "symmetric)\n", mirrored, mirrored == 1 ? "entry" :
+		    "entries", cmd_constraint_names[s->constraint]);
 	return CMD_OK;
 }
 
@@ -165,7 +166,9 @@ const cmd cmd_table_params[] = {
 	  "Selectors: one entry K2[x,z] C4[y,y] m.pelvis eta3; a matrix K3;\n"
 	  "wildcards K*[x,z] C2[*,y] m.*; groups K C diag offdiag all masses\n"
 	  "free frozen.  Several words select their union.  A value outside\n"
-	  "an entry's bounds is refused.", cmd_set, NULL },
+	  "an entry's bounds is refused.  Under constrain symmetric or psd an\n"
+	  "off-diagonal entry of K or C sets its mirror K[c,r] too.  The\n"
+	  "editor follows the same rules.", cmd_set, NULL },
 	{ "freeze", "freeze SEL...", "exclude entries from fitting", NULL,
 	  cmd_freeze, NULL },
 	{ "thaw", "thaw SEL...", "include entries in fitting again", NULL,

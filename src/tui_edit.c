@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "objective.h"
+#include "rules.h"
 #include "tui_edit.h"
 #include "tui_fmt.h"
 #include "util.h"
@@ -115,6 +116,7 @@ push_undo(tui_edit *e, int i)
 	}
 	e->undo[e->nundo].param = i;
 	e->undo[e->nundo].before = e->m->par[i];
+	e->undo[e->nundo].with_next = 0;
 	e->nundo++;
 	e->changed = 1;
 	return 1;
@@ -157,27 +159,38 @@ page(tui_edit *e, int dir)
 		e->conn = e->m->nconn - 1;
 }
 
+/* Takes the typed value: a refused one (rules.h) leaves the input open
+ * with the reason, as a bad number does. */
 static void
 accept_value(tui_edit *e)
 {
-	int i = tui_edit_param(e);
-	model_param *p = &e->m->par[i];
-	char name[64], num[32];
+	int i = tui_edit_param(e), j = rules_mirror(e->m, i, e->symmetric);
+	char name[64], mirror[64], num[32];
+	bd_error err;
 	double v;
 
 	if (util_parse_double(e->input, &v) != BD_OK) {
 		say(e, "bad number '%s'", e->input);
 		return;
 	}
+	if (rules_check(e->m, i, v, e->symmetric, &err) != BD_OK) {
+		say(e, "%s", err.msg);
+		return;
+	}
+	if (j >= 0 && !push_undo(e, j))
+		return;
+	if (j >= 0)
+		e->undo[e->nundo - 1].with_next = 1;
 	if (!push_undo(e, i))
 		return;
-	p->value = v;
+	rules_set(e->m, i, v, e->symmetric, &err);
 	e->mode = TUI_EDIT_BROWSE;
 	model_param_name(e->m, i, name, sizeof name);
 	say(e, "%s = %s", name, tui_eng(v, num, sizeof num));
-	if (v < p->lo || v > p->hi)
-		strncat(e->status, " (outside its bounds)",
-		    sizeof e->status - strlen(e->status) - 1);
+	if (j >= 0)
+		snprintf(e->status + strlen(e->status), sizeof e->status -
+		    strlen(e->status), ", and %s (symmetric)",
+		    model_param_name(e->m, j, mirror, sizeof mirror));
 }
 
 static void
@@ -207,14 +220,25 @@ accept_bounds(tui_edit *e)
 		return;
 	}
 	free(copy);
+	model_param_name(e->m, i, name, sizeof name);
+	/* As the bound command does. */
+	if ((p->kind == PAR_MASS || p->kind == PAR_ETA ||
+	    p->kind == PAR_SENSOR_F || p->kind == PAR_SENSOR_ZETA) && hi <= 0) {
+		say(e, "%s: must stay positive", name);
+		return;
+	}
 	if (!push_undo(e, i))
 		return;
 	p->lo = lo;
 	p->hi = hi;
 	e->mode = TUI_EDIT_BROWSE;
-	model_param_name(e->m, i, name, sizeof name);
 	say(e, "%s: %s", name, isinf(lo) && isinf(hi) ? "no bounds" :
 	    "bounds set");
+	if (p->value < lo || p->value > hi) {
+		p->value = p->value < lo ? lo : hi;
+		strncat(e->status, "; the value moved into them",
+		    sizeof e->status - strlen(e->status) - 1);
+	}
 }
 
 static void
@@ -285,9 +309,11 @@ browse_key(tui_edit *e, int key)
 			say(e, "nothing to undo");
 			break;
 		}
-		e->nundo--;
-		i = e->undo[e->nundo].param;
-		e->m->par[i] = e->undo[e->nundo].before;
+		do {	/* a change and the mirror that moved with it */
+			e->nundo--;
+			i = e->undo[e->nundo].param;
+			e->m->par[i] = e->undo[e->nundo].before;
+		} while (e->nundo > 0 && e->undo[e->nundo - 1].with_next);
 		e->changed = 1;
 		say(e, "undid the change to %s",
 		    model_param_name(e->m, i, name, sizeof name));

@@ -4,7 +4,9 @@
  * The cursor is (conn, col, row) with col 0-2 in K and 3-5 in C.  Keys
  * come in as plain ints (characters, or the TK_ codes below), so the
  * same machine runs under ncurses and in the unit tests.  Every change
- * is applied to the model at once and pushed on an undo stack. */
+ * is applied to the model at once and pushed on an undo stack.  A value
+ * obeys the rules of the set command (rules.h): within its bounds, and
+ * under a symmetric constraint the mirrored entry moves with it. */
 #ifndef BIODYN_TUI_EDIT_H
 #define BIODYN_TUI_EDIT_H
 
@@ -29,6 +31,7 @@ enum tui_edit_mode {
 typedef struct tui_edit_change {
 	int param;		/* index in the model */
 	model_param before;	/* the whole entry before the change */
+	int with_next;		/* undone together with the change after it */
 } tui_edit_change;
 
 typedef struct tui_edit {
@@ -43,6 +46,8 @@ typedef struct tui_edit {
 	int nundo, capundo;
 	int changed;		/* set on every change; the screen clears it */
 	int quit;
+	int symmetric;		/* K[r,c] moves K[c,r] (constrain symmetric or
+				 * psd); values follow rules.h as set does */
 } tui_edit;
 
 /* Starts an editor on m (which must have at least one connection) with

@@ -6,6 +6,7 @@
 
 #include <curses.h>
 
+#include "fitprob.h"
 #include "tui_edit.h"
 #include "tui_fmt.h"
 #include "tui_screen.h"
@@ -147,6 +148,7 @@ tui_edit_run(session *s, bd_error *err)
 	rc = tui_edit_init(&e, S_MODEL(s));
 	if (rc != BD_OK)
 		return bd_fail(err, rc, "the model has no connections");
+	e.symmetric = s->constraint != FIT_FREE;	/* as set does */
 	if (s->data != NULL &&
 	    (ws = response_alloc(S_MODEL(s), s->data->n)) == NULL) {
 		tui_edit_free(&e);

@@ -131,6 +131,51 @@ main(void)
 	keys(&e, "u");
 	tap_ok(strstr(e.status, "nothing to undo") != NULL, "empty undo says so");
 
+	/* The rules of set (rules.h): bounds, and the mirror under a
+	 * symmetric constraint. */
+	m.par[i].lo = 0;
+	m.par[i].hi = 1e5;
+	keys(&e, "\025" "2e5\n");
+	tap_ok(m.par[i].value == orig.par[i].value && e.mode == TUI_EDIT_VALUE &&
+	    strstr(e.status, "outside its bounds") != NULL,
+	    "a value outside the bounds is refused, as set does: %s", e.status);
+	tui_edit_key(&e, TK_ESC);
+	m.par[i].lo = -HUGE_VAL;
+	m.par[i].hi = HUGE_VAL;
+	{
+		int xz = model_param_find(&m, "K1[x,z]");
+		int zx = model_param_find(&m, "K1[z,x]");
+		int n0 = e.nundo;
+
+		keys(&e, "kl");	/* K1[x,z] */
+		tap_ok(strcmp(cursor_name(&e), "K1[x,z]") == 0, "on K1[x,z]");
+		keys(&e, "500\n");
+		tap_ok(m.par[xz].value == 500 && m.par[zx].value ==
+		    orig.par[zx].value, "without a constraint K1[z,x] stays");
+		e.symmetric = 1;
+		keys(&e, "\n\025" "700\n");
+		tap_ok(m.par[xz].value == 700 && m.par[zx].value == 700 &&
+		    strstr(e.status, "K1[z,x]") != NULL,
+		    "under a symmetric constraint K1[z,x] moves too: %s",
+		    e.status);
+		keys(&e, "u");
+		tap_ok(m.par[xz].value == 500 && m.par[zx].value ==
+		    orig.par[zx].value, "u undoes the pair at once");
+		m.par[zx].lo = 0;
+		m.par[zx].hi = 600;
+		keys(&e, "\n\025" "700\n");
+		tap_ok(m.par[xz].value == 500 && e.mode == TUI_EDIT_VALUE &&
+		    strstr(e.status, "mirror") != NULL,
+		    "the mirror's bounds count too: %s", e.status);
+		tui_edit_key(&e, TK_ESC);
+		m.par[zx].lo = -HUGE_VAL;
+		m.par[zx].hi = HUGE_VAL;
+		while (e.nundo > n0)
+			keys(&e, "u");
+		e.symmetric = 0;
+		keys(&e, "hj");
+	}
+
 	/* Pages. */
 	e.per_page = 2;
 	tui_edit_key(&e, TK_PGDN);
