@@ -199,6 +199,7 @@ SHELL_TESTS = \
 	tests/undo.test \
 	tests/session.test \
 	tests/rules.test \
+	tests/monitor_pty.test \
 	tests/safety_pty.test \
 	tests/diagnose.test
 TESTS = $(UNIT_TESTS) $(SHELL_TESTS)

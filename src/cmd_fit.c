@@ -38,6 +38,7 @@ typedef struct progress_ctx {
 	const char *stage;	/* the monitor's stage */
 	long last_step;
 	double t0;		/* batch: when the command started */
+	monitor_plan plan;	/* ga, refine, fit: one monitor for the run */
 } progress_ctx;
 
 /* Feeds the run monitor (tui_monitor.h).  At a terminal each stage (a GA
@@ -50,9 +51,11 @@ on_progress(const fit_progress *p, void *ctx)
 	monitor_state st;
 	int ch;
 
-	if (!pc->s->interactive) {
+	if (!pc->s->interactive || pc->plan.starts > 0) {
+		/* One monitor for the run; it follows the stages. */
 		if (pc->mon == NULL) {
 			pc->mon = tui_monitor_open(pc->s, "run", 0);
+			tui_monitor_set_plan(pc->mon, &pc->plan);
 			pc->t0 = util_now();
 		}
 	} else if (pc->mon == NULL || p->stage != pc->stage ||
@@ -66,8 +69,11 @@ on_progress(const fit_progress *p, void *ctx)
 	st.step = p->step;
 	st.best = p->best;
 	st.elapsed = p->elapsed_s;
-	if (!pc->s->interactive)
+	if (!pc->s->interactive || pc->plan.starts > 0) {
 		st.elapsed = util_now() - pc->t0;
+		st.stage = p->stage;
+		st.total = p->total;
+	}
 	for (ch = 0; ch < CH_COUNT && p->have_J; ch++) {
 		st.have[ch] = p->J.have[ch];
 		st.J[ch] = p->J.J[ch];
@@ -286,7 +292,7 @@ run_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 {
 	fit_options o;
 	fit_result res;
-	progress_ctx pc = { s, NULL, NULL, 0, 0.0 };
+	progress_ctx pc = { s, NULL, NULL, 0, 0.0, { NULL, 0, 0, 0, 0 } };
 	bd_error err;
 	int rc = BD_OK;
 
@@ -296,6 +302,9 @@ run_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 		return CMD_FAIL;
 	if (ensure_jstar(s, &o, &pc) != CMD_OK)
 		return CMD_FAIL;
+	pc.plan = tui_monitor_plan_of(argv[0], do_ga && do_refine ? o.starts :
+	    1, do_ga ? o.ga.gens : 0, !do_refine ? 0 : do_ga ? o.screen_iter :
+	    o.refine.max_iter, do_ga && do_refine ? o.refine.max_iter : 0);
 	if (do_ga && do_refine) {
 		double *sv = calloc((size_t)o.starts, sizeof *sv);
 		int k;
@@ -399,7 +408,7 @@ cmd_jstar(session *s, int argc, char **argv)
 	}
 	if (strcmp(argv[1], "compute") == 0) {
 		fit_options o;
-		progress_ctx pc = { s, NULL, NULL, 0, 0.0 };
+		progress_ctx pc = { s, NULL, NULL, 0, 0.0, { NULL, 0, 0, 0, 0 } };
 		double js[CH_COUNT];
 		bd_error err;
 		int rc;

@@ -21,13 +21,23 @@ struct tui_monitor {
 	char what[32];
 	long total;
 	int next_quarter;	/* batch: next milestone, 0..4 */
-	double last_print;	/* batch, unknown total: time of last line */
+	double last_print;	/* batch, unknown total: elapsed at the last
+				 * line */
 	double last_draw;	/* screen: time of the last redraw */
 	monitor_state last;
 	int have_last;
 	long tstep[TRACE_MAX];	/* the trace: (step, best) */
 	double tbest[TRACE_MAX];
 	int ntrace, stride, skipped;
+	/* A run of several stages (monitor_plan). */
+	monitor_plan plan;
+	int nstage;		/* stages begun */
+	char stage[32];		/* the current one */
+	long stage_total, stage_step;
+	double stage_t0;	/* elapsed when it began */
+	double spent[2];	/* seconds in finished ga [0], refine [1] */
+	long steps[2];		/* their steps */
+	long offset;		/* steps of earlier stages, for the trace */
 };
 
 tui_monitor *
@@ -42,14 +52,139 @@ tui_monitor_open(session *s, const char *what, long total_steps)
 	mon->total = total_steps;
 	mon->quiet = s->quiet;
 	mon->stride = 1;
-	mon->last_print = util_now();
 	if (s->interactive && tui_screen_open(&err) == BD_OK)
 		mon->screen = 1;
 	return mon;
 }
 
+monitor_plan
+tui_monitor_plan_of(const char *what, int starts, long ga_steps,
+    long screen_steps, long final_steps)
+{
+	monitor_plan p;
+
+	p.what = what;
+	p.starts = starts > 0 ? starts : 1;
+	p.ga_steps = ga_steps;
+	p.screen_steps = final_steps > 0 && screen_steps > final_steps ?
+	    final_steps : screen_steps;
+	p.final_steps = final_steps;
+	return p;
+}
+
+void
+tui_monitor_set_plan(tui_monitor *mon, const monitor_plan *plan)
+{
+	if (mon == NULL || plan == NULL)
+		return;
+	mon->plan = *plan;
+	mon->plan.what = NULL;
+	if (plan->what != NULL)
+		snprintf(mon->what, sizeof mon->what, "%s", plan->what);
+}
+
+/* 0 for a GA stage, 1 for a refinement (and anything else). */
+static int
+stage_kind(const char *stage)
+{
+	return strcmp(stage, "ga") == 0 ? 0 : 1;
+}
+
+/* Follows the stages: a new name, or a step that goes back, begins one.
+ * The finished stage's time and steps give the pace of its kind. */
+static void
+stage_follow(tui_monitor *mon, const monitor_state *st)
+{
+	if (st->stage == NULL)
+		return;
+	if (mon->nstage == 0 || strcmp(st->stage, mon->stage) != 0 ||
+	    st->step < mon->stage_step) {
+		if (mon->nstage > 0) {
+			int k = stage_kind(mon->stage);
+
+			mon->spent[k] += mon->last.elapsed - mon->stage_t0;
+			mon->steps[k] += mon->stage_step;
+			mon->offset += mon->stage_step;
+		}
+		mon->nstage++;
+		snprintf(mon->stage, sizeof mon->stage, "%s", st->stage);
+		mon->stage_t0 = mon->have_last ? mon->last.elapsed : 0;
+	}
+	mon->stage_total = st->total;
+	mon->stage_step = st->step;
+}
+
+/* Seconds a step of kind k takes, from the finished stages and the
+ * current one; NAN when unknown. */
+static double
+pace(const tui_monitor *mon, const monitor_state *st, int k)
+{
+	double t = mon->spent[k];
+	long n = mon->steps[k];
+
+	if (mon->nstage > 0 && stage_kind(mon->stage) == k) {
+		t += st->elapsed - mon->stage_t0;
+		n += st->step;
+	}
+	return n > 0 ? t / n : NAN;
+}
+
+/* Where a planned run is: the start (1-based) of the current stage, or
+ * 0 in the final refinement. */
+static int
+current_start(const tui_monitor *mon)
+{
+	const monitor_plan *p = &mon->plan;
+	int per = (p->ga_steps > 0) + (p->screen_steps > 0);
+
+	if (per == 0 || mon->nstage == 0)
+		return 1;
+	if (mon->nstage > p->starts * per)
+		return 0;
+	return (mon->nstage - 1) / per + 1;
+}
+
+/* Seconds left of a planned run: the rest of the starts in *starts, the
+ * final refinement at most in *final (NAN where the pace is unknown).
+ * Sets *partial when a stage of unknown pace is left out of *starts. */
+static void
+plan_left(const tui_monitor *mon, const monitor_state *st, double *starts,
+    double *final, int *partial)
+{
+	const monitor_plan *p = &mon->plan;
+	int per = (p->ga_steps > 0) + (p->screen_steps > 0), k, i;
+	int done = mon->nstage;	/* stages begun, the current one too */
+	double g = pace(mon, st, 0), r = pace(mon, st, 1), left = 0;
+
+	*partial = isnan(g) || isnan(r);
+	if (isnan(g) && isnan(r)) {
+		*starts = *final = NAN;
+		return;
+	}
+	g = isnan(g) ? 0 : g;
+	r = isnan(r) ? 0 : r;
+	*starts = 0;
+	*final = p->final_steps > 0 && *partial == 0 ? p->final_steps * r :
+	    p->final_steps > 0 ? NAN : 0;
+	if (mon->nstage > p->starts * per) {	/* in the final refinement */
+		*final = (p->final_steps - st->step) * r;
+		*partial = 0;
+		return;
+	}
+	k = mon->nstage > 0 ? stage_kind(mon->stage) : 0;
+	if (mon->nstage > 0 && mon->stage_total > st->step)
+		left += (mon->stage_total - st->step) * (k ? r : g);
+	for (i = done; i < p->starts * per; i++) {
+		int gk = per == 2 ? i % 2 : p->ga_steps > 0 ? 0 : 1;
+
+		left += gk ? p->screen_steps * r : p->ga_steps * g;
+	}
+	*starts = left;
+}
+
 /* Keeps (step, best) on the trace; when full, keeps every other point
- * and takes new ones half as often. */
+ * and takes new ones half as often.  The steps of a run of several
+ * stages run on from stage to stage. */
 static void
 trace_add(tui_monitor *mon, const monitor_state *st)
 {
@@ -67,9 +202,17 @@ trace_add(tui_monitor *mon, const monitor_state *st)
 		mon->ntrace = TRACE_MAX / 2;
 		mon->stride *= 2;
 	}
-	mon->tstep[mon->ntrace] = st->step;
+	mon->tstep[mon->ntrace] = mon->offset + st->step;
 	mon->tbest[mon->ntrace] = st->best;
 	mon->ntrace++;
+}
+
+/* The best objective in plain digits ("0.114089", not "114m"). */
+static char *
+fmt_best(double v, char *buf, size_t size)
+{
+	snprintf(buf, size, "%.6g", v);
+	return buf;
 }
 
 static void
@@ -95,17 +238,74 @@ time_left(const tui_monitor *mon, const monitor_state *st)
 	return st->elapsed * (double)(mon->total - st->step) / st->step;
 }
 
+/* Where a planned run is: "start 2 of 4, ga step 50/100" or "final
+ * refinement, step 300/20000". */
+static void
+fmt_where(const tui_monitor *mon, const monitor_state *st, char *buf,
+    size_t size)
+{
+	int k = current_start(mon);
+	size_t n;
+
+	if (k == 0)
+		n = (size_t)snprintf(buf, size, "final refinement, step %ld",
+		    st->step);
+	else if (mon->plan.starts > 1)
+		n = (size_t)snprintf(buf, size, "start %d of %d, %s step %ld", k,
+		    mon->plan.starts, mon->nstage > 0 ? mon->stage : "ga",
+		    st->step);
+	else
+		n = (size_t)snprintf(buf, size, "%s step %ld", mon->nstage > 0 ?
+		    mon->stage : "", st->step);
+	if (mon->stage_total > 0 && n < size)
+		snprintf(buf + n, size - n, "/%ld", mon->stage_total);
+}
+
+/* The time left of a planned run: "~30s + final refinement <= 2m", or
+ * "~30s", or "?". */
+static void
+fmt_plan_left(const tui_monitor *mon, const monitor_state *st, char *buf,
+    size_t size)
+{
+	double starts, final;
+	char a[16], b[16];
+	int partial;
+
+	plan_left(mon, st, &starts, &final, &partial);
+	fmt_time(starts, a, sizeof a);
+	fmt_time(final, b, sizeof b);
+	/* Before a stage of each kind has run, the GA's (or refine's) pace
+	 * alone gives a lower bound. */
+	if (isnan(starts))
+		snprintf(buf, size, "?");
+	else if (current_start(mon) == 0)
+		snprintf(buf, size, "<= %s", b);
+	else if (mon->plan.final_steps > 0)
+		snprintf(buf, size, "%s%s + final refinement <= %s", partial ?
+		    ">= " : "~", a, b);
+	else
+		snprintf(buf, size, "%s%s", partial ? ">= " : "~", a);
+}
+
 static void
 print_line(tui_monitor *mon, const monitor_state *st, const char *when)
 {
-	char best[32], el[16], left[16];
+	char best[32], el[16], left[64], where[96];
 
 	fmt_time(st->elapsed, el, sizeof el);
+	if (mon->plan.starts > 0) {
+		fmt_where(mon, st, where, sizeof where);
+		fmt_plan_left(mon, st, left, sizeof left);
+		fprintf(stderr, "%s: %s%s%s best %s elapsed %s left %s\n",
+		    mon->what, when, *when ? " " : "", where,
+		    fmt_best(st->best, best, sizeof best), el, left);
+		return;
+	}
 	fmt_time(time_left(mon, st), left, sizeof left);
 	fprintf(stderr, "%s: %s step %ld", mon->what, when, st->step);
 	if (mon->total > 0)
 		fprintf(stderr, "/%ld", mon->total);
-	fprintf(stderr, " best %s elapsed %s", tui_eng(st->best, best,
+	fprintf(stderr, " best %s elapsed %s", fmt_best(st->best, best,
 	    sizeof best), el);
 	if (mon->total > 0)
 		fprintf(stderr, " left %s", left);
@@ -130,8 +330,8 @@ batch_update(tui_monitor *mon, const monitor_state *st)
 		    mon->total);
 		mon->next_quarter++;
 		print_line(mon, st, when);
-	} else if (util_now() - mon->last_print >= 10.0 || !mon->have_last) {
-		mon->last_print = util_now();
+	} else if (st->elapsed - mon->last_print >= 10.0 || !mon->have_last) {
+		mon->last_print = st->elapsed;
 		print_line(mon, st, "");
 	}
 }
@@ -190,27 +390,35 @@ screen_draw(const tui_monitor *mon, const monitor_state *st)
 	tui_screen_check_size();
 	erase();
 	fmt_time(st->elapsed, el, sizeof el);
-	fmt_time(time_left(mon, st), left, sizeof left);
 	attron(A_BOLD);
 	mvprintw(0, 0, "%s", mon->what);
 	attroff(A_BOLD);
-	printw("  step %ld", st->step);
-	if (mon->total > 0)
-		printw("/%ld (%ld%%)", mon->total, st->step * 100 / mon->total);
-	printw("  elapsed %s  left %s", el, left);
+	if (mon->plan.starts > 0) {
+		char where[96], pl[64];
+
+		fmt_where(mon, st, where, sizeof where);
+		fmt_plan_left(mon, st, pl, sizeof pl);
+		printw("  %s  elapsed %s  left %s", where, el, pl);
+	} else {
+		fmt_time(time_left(mon, st), left, sizeof left);
+		printw("  step %ld", st->step);
+		if (mon->total > 0)
+			printw("/%ld (%ld%%)", mon->total,
+			    st->step * 100 / mon->total);
+		printw("  elapsed %s  left %s", el, left);
+	}
 	mvprintw(1, 0, "best %s   (Ctrl-C stops and keeps the best)",
-	    tui_eng(st->best, b, sizeof b));
+	    fmt_best(st->best, b, sizeof b));
 	for (ch = 0; ch < CH_COUNT; ch++)
 		if (st->have[ch] && isfinite(st->J[ch]))
 			sum += st->J[ch];
-	w = COLS - 24;
+	w = COLS - 23;
 	for (ch = 0; ch < CH_COUNT; ch++) {
 		int n, k;
 
 		if (!st->have[ch])
 			continue;
-		mvprintw(row, 0, "J%d %-7s %9s ", channel_paper_j(ch),
-		    channel_name(ch), tui_eng(st->J[ch], b, sizeof b));
+		mvprintw(row, 0, "J %-7s %12.6g ", channel_name(ch), st->J[ch]);
 		/* the channel's share of the sum */
 		n = sum > 0 && isfinite(st->J[ch]) ?
 		    (int)(st->J[ch] / sum * w + 0.5) : 0;
@@ -229,6 +437,7 @@ tui_monitor_update(tui_monitor *mon, const monitor_state *st)
 
 	if (mon == NULL)
 		return;
+	stage_follow(mon, st);
 	trace_add(mon, st);
 	if (mon->screen) {
 		t = util_now();

@@ -60,6 +60,64 @@ count_lines(const char *s)
 	return n;
 }
 
+/* A fit of 3 starts (GA 10 generations, refine 10 iterations each) and a
+ * final refinement of up to 20: 1 s a generation, 0.5 s an iteration.
+ * Returns what the batch monitor printed. */
+static char *
+run_plan(void)
+{
+	static char buf[8192];
+	monitor_plan plan = tui_monitor_plan_of("fit", 3, 10, 10, 20);
+	session s;
+	tui_monitor *mon;
+	monitor_state st;
+	double t = 0;
+	int fd, saved, k, i;
+	ssize_t n;
+
+	memset(&s, 0, sizeof s);
+	fflush(stderr);
+	saved = dup(2);
+	fd = open(path, O_RDWR | O_TRUNC);
+	dup2(fd, 2);
+	mon = tui_monitor_open(&s, "run", 0);
+	tui_monitor_set_plan(mon, &plan);
+	memset(&st, 0, sizeof st);
+	st.best = 10;
+	for (k = 0; k < 3; k++) {
+		for (i = 0; i <= 10; i++, t += 1) {	/* ga */
+			st.stage = "ga";
+			st.total = 10;
+			st.step = i;
+			st.elapsed = t;
+			tui_monitor_update(mon, &st);
+		}
+		for (i = 0; i <= 10; i++, t += 0.5) {	/* refine */
+			st.stage = "refine";
+			st.total = 10;
+			st.step = i;
+			st.best = 1.0 / (k + 2);
+			st.elapsed = t;
+			tui_monitor_update(mon, &st);
+		}
+	}
+	for (i = 0; i <= 8; i++, t += 0.5) {
+		st.step = i;
+		st.total = 20;
+		st.elapsed = t;
+		tui_monitor_update(mon, &st);
+	}
+	tui_monitor_close(mon, NULL);
+	fflush(stderr);
+	dup2(saved, 2);
+	close(saved);
+	lseek(fd, 0, SEEK_SET);
+	n = read(fd, buf, sizeof buf - 1);
+	buf[n > 0 ? n : 0] = '\0';
+	close(fd);
+	return buf;
+}
+
 int
 main(void)
 {
@@ -72,9 +130,10 @@ main(void)
 	    "final line (%d lines)", count_lines(out));
 	tap_ok(strstr(out, "ga:   0% step 0/100") != NULL, "0 %% line");
 	/* step 50: best 1/51 = 0.0196, 5 s spent, 5 s left at that pace */
-	tap_ok(strstr(out, "ga:  50% step 50/100 best 19.6m elapsed 5s "
-	    "left 5s\n") != NULL, "50 %% line: step, best, elapsed, left");
-	tap_ok(strstr(out, "ga: done step 100/100 best 9.90m") != NULL,
+	tap_ok(strstr(out, "ga:  50% step 50/100 best 0.0196078 elapsed 5s "
+	    "left 5s\n") != NULL, "50 %% line: step, best in plain digits, "
+	    "elapsed, left");
+	tap_ok(strstr(out, "ga: done step 100/100 best 0.00990099") != NULL,
 	    "done line with the last best");
 	tap_ok(strstr(out, "ga: finished\n") != NULL, "final line");
 	if (!tap_ok(strstr(out, "ga:  75%") != NULL, "75 %% line"))
@@ -90,7 +149,39 @@ main(void)
 	out = run(0, 0, 50);
 	tap_ok(count_lines(out) == 3 && strstr(out, "left") == NULL,
 	    "unknown total: a first line, done, final; no time left");
-	tap_ok(strstr(out, "step 50 best 19.6m") != NULL, "done names the step");
+	tap_ok(strstr(out, "step 50 best 0.0196078") != NULL,
+	    "done names the step");
+	/* A planned fit: where it is and the time left over the whole
+	 * run.  A line comes every 10 s of the run.  At 20.5 s the run is in
+	 * start 2's GA at step 4: 6 generations (6 s) and 10 iterations
+	 * (5 s) of start 2 and all of start 3 (15 s) are left, 26 s, with
+	 * at most 20 iterations (10 s) of final refinement after them. */
+	out = run_plan();
+	tap_ok(strstr(out, "fit: start 1 of 3, ga step 0/10 best 10 elapsed "
+	    "0s left ?\n") != NULL, "the first line: start 1 of 3, time left "
+	    "unknown yet");
+	tap_ok(strstr(out, "fit: start 1 of 3, ga step 10/10 best 10 elapsed "
+	    "10s left >= 20s + final refinement <= ?\n") != NULL,
+	    "before a refinement has run, the GA's pace gives a lower bound");
+	{
+		const char *l = strstr(out, "fit: start 2 of 3, ga step 4/10 "
+		    "best 0.5 elapsed 20s left ~");
+		int left = 0, final = 0, ok;
+
+		ok = l != NULL && sscanf(strchr(l, '~'), "~%ds + final "
+		    "refinement <= %ds", &left, &final) == 2;
+		tap_ok(ok && left >= 24 && left <= 31 && final >= 9 &&
+		    final <= 13,
+		    "start 2 of 3, its stage and step, and the time left over "
+		    "the whole run: ~%ds (26 s) + <= %ds (10 s)", left, final);
+	}
+	tap_ok(strstr(out, "fit: start 3 of 3, ga step") != NULL,
+	    "start 3 of 3");
+	tap_ok(strstr(out, "fit: done final refinement, step 8/20 best "
+	    "0.25 elapsed 54s left <= ") != NULL,
+	    "the final refinement and what it may still take");
+	if (tap_failed > 0)
+		printf("# %s", out);
 	unlink(path);
 	return tap_done();
 }
