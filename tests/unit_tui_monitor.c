@@ -10,25 +10,48 @@
 
 static char path[] = "/tmp/biodyn-mon.XXXXXX";
 
+/* Sends stderr to the file at path until capture_end, which returns
+ * what was written there. */
+static int capture_fd, capture_saved;
+
+static void
+capture_begin(void)
+{
+	fflush(stderr);
+	capture_saved = dup(2);
+	capture_fd = open(path, O_RDWR | O_TRUNC);
+	dup2(capture_fd, 2);
+}
+
+static char *
+capture_end(void)
+{
+	static char buf[8192];
+	ssize_t n;
+
+	fflush(stderr);
+	dup2(capture_saved, 2);
+	close(capture_saved);
+	lseek(capture_fd, 0, SEEK_SET);
+	n = read(capture_fd, buf, sizeof buf - 1);
+	buf[n > 0 ? n : 0] = '\0';
+	close(capture_fd);
+	return buf;
+}
+
 /* Runs a monitor over steps 0..total with best = 1 / (1 + step) and
  * 0.1 s a step, stderr sent to the file; returns what was printed. */
 static char *
 run(int quiet, long total, long steps)
 {
-	static char buf[4096];
 	session s;
 	tui_monitor *mon;
 	monitor_state st;
-	int fd, saved;
 	long i;
-	ssize_t n;
 
 	memset(&s, 0, sizeof s);
 	s.quiet = quiet;
-	fflush(stderr);
-	saved = dup(2);
-	fd = open(path, O_RDWR | O_TRUNC);
-	dup2(fd, 2);
+	capture_begin();
 	mon = tui_monitor_open(&s, "ga", total);
 	memset(&st, 0, sizeof st);
 	st.have[CH_STHT_Z] = 1;
@@ -40,14 +63,7 @@ run(int quiet, long total, long steps)
 		tui_monitor_update(mon, &st);
 	}
 	tui_monitor_close(mon, "ga: finished");
-	fflush(stderr);
-	dup2(saved, 2);
-	close(saved);
-	lseek(fd, 0, SEEK_SET);
-	n = read(fd, buf, sizeof buf - 1);
-	buf[n > 0 ? n : 0] = '\0';
-	close(fd);
-	return buf;
+	return capture_end();
 }
 
 static int
@@ -66,20 +82,15 @@ count_lines(const char *s)
 static char *
 run_plan(void)
 {
-	static char buf[8192];
 	monitor_plan plan = tui_monitor_plan_of("fit", 3, 10, 10, 20);
 	session s;
 	tui_monitor *mon;
 	monitor_state st;
 	double t = 0;
-	int fd, saved, k, i;
-	ssize_t n;
+	int k, i;
 
 	memset(&s, 0, sizeof s);
-	fflush(stderr);
-	saved = dup(2);
-	fd = open(path, O_RDWR | O_TRUNC);
-	dup2(fd, 2);
+	capture_begin();
 	mon = tui_monitor_open(&s, "run", 0);
 	tui_monitor_set_plan(mon, &plan);
 	memset(&st, 0, sizeof st);
@@ -108,14 +119,7 @@ run_plan(void)
 		tui_monitor_update(mon, &st);
 	}
 	tui_monitor_close(mon, NULL);
-	fflush(stderr);
-	dup2(saved, 2);
-	close(saved);
-	lseek(fd, 0, SEEK_SET);
-	n = read(fd, buf, sizeof buf - 1);
-	buf[n > 0 ? n : 0] = '\0';
-	close(fd);
-	return buf;
+	return capture_end();
 }
 
 int
