@@ -9,6 +9,8 @@
 
 static SCREEN *screen;
 
+#define REDRAW_KEY 12	/* Ctrl-L */
+
 int
 tui_screen_open(bd_error *err)
 {
@@ -56,6 +58,10 @@ tui_screen_check_size(void)
 	if (!is_term_resized(ws.ws_row, ws.ws_col))
 		return 0;
 	resize_term(ws.ws_row, ws.ws_col);
+	/* The terminal has cut or moved what it showed; ncurses' picture
+	 * of it is wrong, so the next refresh paints every cell, not only
+	 * the changes (which drew stale signs and digits). */
+	clearok(curscr, TRUE);
 	return 1;
 }
 
@@ -69,6 +75,10 @@ tui_screen_getch(void)
 			return KEY_RESIZE;
 		timeout(250);
 		ch = getch();
+		if (ch == REDRAW_KEY) {	/* Ctrl-L: paint the screen again */
+			clearok(curscr, TRUE);
+			return KEY_RESIZE;
+		}
 		if (ch != ERR || session_interrupted)
 			return ch;
 	}

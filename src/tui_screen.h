@@ -16,10 +16,12 @@ int tui_screen_open(bd_error *err);
 void tui_screen_close(void);
 
 /* Waits for a key and returns it (ncurses codes), KEY_RESIZE after the
- * terminal changed size, or ERR when interrupted (Ctrl-C). */
+ * terminal changed size or for Ctrl-L (the next refresh then paints the
+ * whole screen), or ERR when interrupted (Ctrl-C). */
 int tui_screen_getch(void);
 
-/* Resizes the screen to the terminal; returns 1 when the size changed. */
+/* Resizes the screen to the terminal; returns 1 when the size changed,
+ * and the next refresh then paints the whole screen. */
 int tui_screen_check_size(void);
 
 /* Runs the matrix editor on the current model until the user quits.
