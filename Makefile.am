@@ -200,6 +200,8 @@ SHELL_TESTS = \
 	tests/session.test \
 	tests/rules.test \
 	tests/monitor_pty.test \
+	tests/messages.test \
+	tests/complete_pty.test \
 	tests/safety_pty.test \
 	tests/diagnose.test
 TESTS = $(UNIT_TESTS) $(SHELL_TESTS)

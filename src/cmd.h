@@ -18,14 +18,24 @@ typedef struct cmd {
 	const char *more;	/* longer text for `help NAME`, or NULL */
 	int (*fn)(session *s, int argc, char **argv);
 	const char *const *subwords;	/* first-argument words, or NULL */
+	/* For completion and "did you mean": the keys of its key=value
+	 * options (as cmd_parse_options takes them), and other words it
+	 * takes after the first ("to", "keep"); NULL for none. */
+	const char *const *options;
+	const char *const *words;
 } cmd;
 
 /* Command results: CMD_OK, or CMD_FAIL after the command has reported
  * its error with cmd_error(). */
 enum { CMD_OK = 0, CMD_FAIL = 1 };
 
-/* Finds a command by exact name, NULL if none. */
+/* Finds a command by exact name, NULL if none.  "exit" and "q" find
+ * quit. */
 const cmd *cmd_find(const char *name);
+
+/* The word of list (NULL-terminated) nearest to w within edit distance
+ * 2, or NULL: for "did you mean". */
+const char *cmd_nearest(const char *w, const char *const *list);
 
 /* Iterates over every command: call with *pos = 0, then repeatedly;
  * returns NULL at the end. */
@@ -116,6 +126,9 @@ int cmd_select(session *s, int nw, char **w, unsigned char *mask);
  * replacing a model of that name.  Returns its index, or reports the
  * error and returns -1. */
 int cmd_keep_model(session *s, const model *m, const char *name);
+
+/* { "to", NULL }: the words of a command that writes "to FILE". */
+extern const char *const cmd_to_word[];
 
 /* Words of the objective and constrain commands, by enum value. */
 extern const char *const cmd_objective_names[];

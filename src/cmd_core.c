@@ -192,8 +192,9 @@ show_selected(session *s, int nw, char **w)
 
 		if (!mask[i])
 			continue;
-		printf("%-20s %13.6g %s", model_param_name(m, i, name,
-		    sizeof name), p->value, p->frozen ? "frozen" : "free");
+		printf("%-20s %13.6g%s %s", model_param_name(m, i, name,
+		    sizeof name), p->value, p->kind == PAR_MASS ? " kg" : "",
+		    p->frozen ? "frozen" : "free");
 		show_bounds(p);
 		printf("\n");
 	}
@@ -283,28 +284,28 @@ cmd_clone(session *s, int argc, char **argv)
 
 const cmd cmd_table_core[] = {
 	{ "help", "help [COMMAND]", "list the commands, or explain one",
-	  NULL, cmd_help, NULL },
-	{ "quit", "quit", "end the session (Ctrl-D does the same)",
-	  NULL, cmd_quit, NULL },
+	  NULL, cmd_help, NULL, NULL, NULL },
+	{ "quit", "quit", "end the session (Ctrl-D, exit and q do the same)",
+	  NULL, cmd_quit, NULL, NULL, NULL },
 	{ "show", "show [model|params|data|SEL...]", "show the model, its "
 	  "matrices, the data, or selected entries",
 	  "show params prints each K and C as a 3x3 grid, frozen entries\n"
 	  "marked '*'.  show free, show frozen and show SEL... list what a\n"
 	  "selector picks, with values, flags and bounds.",
-	  cmd_show, show_words },
+	  cmd_show, show_words, NULL, NULL },
 	{ "models", "models", "list the models of the session ('*' current)",
-	  NULL, cmd_models, NULL },
+	  NULL, cmd_models, NULL, NULL, NULL },
 	{ "use", "use NAME", "make another model of the session current",
-	  NULL, cmd_use, NULL },
+	  NULL, cmd_use, NULL, NULL, NULL },
 	{ "clone", "clone NAME", "copy the current model under a new name "
-	  "and make it current", NULL, cmd_clone, NULL },
+	  "and make it current", NULL, cmd_clone, NULL, NULL, NULL },
 	{ "undo", "undo", "put the models back as they were before the last "
 	  "command that changed them",
 	  "fit, refine, ga, set, freeze, thaw, bound, load, import, edit,\n"
 	  "clone, extend, use and source each leave a snapshot of every\n"
 	  "model as it was before them; undo puts the newest back, and again\n"
 	  "goes further back (up to 32).  The data, settings and files are\n"
-	  "not touched.", cmd_undo, NULL },
+	  "not touched.", cmd_undo, NULL, NULL, NULL },
 	{ "source", "source FILE", "run the commands of a script in this "
 	  "session (load session FILE is the same)",
 	  "The lines run as in batch mode: an error names FILE:LINE and\n"
@@ -312,6 +313,6 @@ const cmd cmd_table_core[] = {
 	  "--keep-going; quit ends the script.  A script from 'save session'\n"
 	  "brings back its models, parameters, data and settings; a model\n"
 	  "with changes not saved is kept under a new name.  undo takes back\n"
-	  "the whole script.", cmd_sourcef, NULL },
+	  "the whole script.", cmd_sourcef, NULL, NULL, NULL },
 	{ NULL }
 };

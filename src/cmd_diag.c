@@ -552,7 +552,7 @@ const cmd cmd_table_diag[] = {
 	  "dBIC < bic (-10) and the gain on held-out frequency blocks\n"
 	  "exceeds cv (0.1).  The chosen model is kept as BASE+CAUSE.\n"
 	  "Last line: verdict: CAUSE delta_aicc=D cv_gain=G ...",
-	  cmd_diagnose, NULL },
+	  cmd_diagnose, NULL, diag_keys, NULL },
 	{ "extend", "extend KIND [ARGS...]",
 	  "extend the current model into a new model BASE+KIND",
 	  "extend missing-segment ATTACH MASS F_HZ [ZETA]\n"
@@ -562,12 +562,12 @@ const cmd cmd_table_diag[] = {
 	  "extend seat-cushion K C\n"
 	  "extend axis-coupling [CONN...]\n"
 	  "The new model becomes current.",
-	  cmd_extend, extend_words },
+	  cmd_extend, extend_words, NULL, NULL },
 	{ "compare", "compare [MODEL...] [to FILE]",
 	  "J per channel, RSS, AICc, BIC and free parameters of models",
 	  "Without names, every model of the session.  RSS is the plain sum\n"
 	  "of J_i (eqs. 16-21); AICc and BIC use k = free + 1.  to FILE\n"
 	  "writes the same as a table (.csv commas, else tabs).",
-	  cmd_compare, NULL },
+	  cmd_compare, NULL, NULL, cmd_to_word },
 	{ NULL }
 };

@@ -445,12 +445,14 @@ cmd_compare_commit(session *s, export_table *x, const char *path)
 
 static const char *const poles_words[] = { "all", "to", NULL };
 static const char *const export_words[] = { "model", NULL };
+static const char *const export_keys[] = { "grid", NULL };
+static const char *const export_flags[] = { "measured", "residuals", NULL };
 
 const cmd cmd_table_eval[] = {
 	{ "eval", "eval", "errors J_i of the current model against the data",
 	  "Prints 'J CHANNEL VALUE' for each measured channel (eqs. 16-21),\n"
 	  "'J total VALUE' (their sum) and, when the J_i* are known,\n"
-	  "'J global VALUE' (eq. 22).", cmd_eval, NULL },
+	  "'J global VALUE' (eq. 22).", cmd_eval, NULL, NULL, NULL },
 	{ "poles", "poles [all] [to FILE]", "eigenvalues of the state matrix, stability, "
 	  "passivity",
 	  "Lists one eigenvalue of each conjugate pair (all: both) with its\n"
@@ -459,7 +461,7 @@ const cmd cmd_table_eval[] = {
 	  "'stable: yes|no'.  to FILE writes every eigenvalue as a table\n"
 	  "(re_rad_s, im_rad_s, freq_hz, zeta, stability; .csv commas, else\n"
 	  "tabs) and prints the passive and stable lines.", cmd_poles,
-	  poles_words },
+	  poles_words, NULL, NULL },
 	{ "export", "export model FILE [grid=N] [measured] [residuals]",
 	  "write the model's responses as a table for R, pandas or 'load data'",
 	  "Columns freq_hz and the six responses of the current model at the\n"
@@ -469,6 +471,6 @@ const cmd cmd_table_eval[] = {
 	  "measured minus model (CHANNEL_residual).  A .csv file gets commas,\n"
 	  "any other name tabs; a missing value is an empty field.  Without\n"
 	  "measured and residuals the file is a data table biodyn can load.",
-	  cmd_export, export_words },
+	  cmd_export, export_words, export_keys, export_flags },
 	{ NULL }
 };

@@ -145,6 +145,9 @@ parse_fit_options(session *s, int argc, char **argv, fit_options *o)
 		case O_SEED:
 			if (num_opt(s, "seed", v[i], 0, 4294967295.0, &d))
 				return CMD_FAIL;
+			if (d != floor(d))
+				return cmd_error(s, "seed=%s: expected a whole "
+				    "number", v[i]);
 			o->ga.seed = (uint64_t)d;
 			break;
 		case O_THREADS:
@@ -541,33 +544,36 @@ const cmd cmd_table_fit[] = {
 	  "weighted: squared errors weighted by 1/sd^2 (needs _sd columns).\n"
 	  "global: eq. 22, sum ((J_i - J_i*)/J_i*)^2; fit computes the J_i*\n"
 	  "(one fit per channel) when they are missing.",
-	  cmd_objective, cmd_objective_names },
+	  cmd_objective, cmd_objective_names, NULL, NULL },
 	{ "constrain", "constrain [none|symmetric|psd]", "show or choose "
 	  "a physical constraint for fitting",
 	  "symmetric ties K[r,c] = K[c,r] and C likewise (the r < c entry\n"
 	  "carries the pair).  psd writes each K and C as L L^T, so every fit\n"
-	  "is passive and stable.", cmd_constrain, cmd_constraint_names },
+	  "is passive and stable.", cmd_constrain, cmd_constraint_names,
+	  NULL, NULL },
 	{ "jstar", "jstar [compute [k=v...]|CHANNEL VALUE]", "show, compute "
-	  "or set the J_i* of eq. 22", NULL, cmd_jstar, jstar_words },
+	  "or set the J_i* of eq. 22", NULL, cmd_jstar, jstar_words,
+	  option_keys, NULL },
 	{ "seed", "seed [N]", "show or set the default seed of ga and fit",
-	  NULL, cmd_seed, NULL },
+	  NULL, cmd_seed, NULL, NULL, NULL },
 	{ "ga", "ga [k=v...]", "genetic algorithm on the free entries",
 	  "Options: pop= gens= seed= threads= time= (seconds) target=\n"
 	  "pc= (crossover rate) pm= (mutation rate) elite=.  The same seed\n"
 	  "gives the same result whatever the thread count.  Ctrl-C stops\n"
-	  "and keeps the best individual.", cmd_ga, NULL },
+	  "and keeps the best individual.", cmd_ga, NULL, option_keys, NULL },
 	{ "refine", "refine [k=v...]", "Ceres least squares from the current "
 	  "parameters",
 	  "Options: max_iter= refine_time= (seconds) loss=none|huber|cauchy\n"
 	  "loss_scale= ftol= gtol= ptol= (function, gradient and parameter\n"
 	  "tolerances).  Analytic derivatives; bounds and frozen entries are\n"
-	  "honoured.", cmd_refine, NULL },
+	  "honoured.", cmd_refine, NULL, option_keys, NULL },
 	{ "fit", "fit [k=v...]", "several ga starts, each refined; the best "
 	  "refined in full",
 	  "Takes the options of ga and refine, and starts= (independent GA\n"
 	  "runs, default 4) and screen_iter= (refine iterations for each\n"
 	  "start, default 1500).  Reports J per channel and whether the result\n"
-	  "is stable and passive; warns when it is not.", cmd_fitc, NULL },
+	  "is stable and passive; warns when it is not.", cmd_fitc, NULL,
+	  option_keys, NULL },
 	{ "report", "report [to FILE]", "standard errors, correlations, "
 	  "identifiability, RSS, AICc, BIC",
 	  "Standard errors come from the Jacobian at the current parameters\n"
@@ -575,6 +581,6 @@ const cmd cmd_table_fit[] = {
 	  "determine are named with the entries they combine and the one to\n"
 	  "freeze; their entries get no standard error.  to FILE writes a\n"
 	  "table instead: quantity, unit, value, std_error (.csv commas,\n"
-	  "else tabs).", cmd_report, NULL },
+	  "else tabs).", cmd_report, NULL, NULL, cmd_to_word },
 	{ NULL }
 };

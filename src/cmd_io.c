@@ -215,17 +215,17 @@ const cmd cmd_table_io[] = {
 	  "load params sets the listed entries of the current model, all or\n"
 	  "nothing; load model reads a model file and makes it current;\n"
 	  "load session runs a script from 'save session' (as source does).",
-	  cmd_load, load_words },
+	  cmd_load, load_words, NULL, NULL },
 	{ "save", "save params|model|session FILE", "write the parameters, "
 	  "the model, or a script that replays the session",
 	  "Every file is written to a temporary file and renamed.  save session\n"
 	  "writes FILE, a biodyn script, and FILE.NAME.model for each model;\n"
 	  "running the script restores the models, parameters, flags, bounds,\n"
 	  "data, J_i*, objective, constraint, seed and current model.",
-	  cmd_save, save_words },
+	  cmd_save, save_words, NULL, NULL },
 	{ "import", "import table2 FILE", "read K and C in the paper's "
 	  "Table 2 layout", "Rows k_{ij} VALUE c_{ij} VALUE; i is the "
 	  "connection, j = 1..9 row-major\nover the paper's (x, z, y) order.",
-	  cmd_import, import_words },
+	  cmd_import, import_words, NULL, NULL },
 	{ NULL }
 };

@@ -69,6 +69,9 @@ static const char *const kind_words[] = { "stht", "apms", "all",
 static const char *const ylabel_of[2] = { "STHT (-)", "Apparent mass (kg)" };
 static const char *const kind_upper[2] = { "STHT", "APMS" };
 
+/* Words after the figure, besides key=value. */
+static const char *const plot_words[] = { "to", "keep", NULL };
+
 /* Options ------------------------------------------------------------ */
 
 enum { O_SIZE, O_FONT, O_LOG, O_POINTS, O_TITLE, O_CHANNEL, O_MODEL,
@@ -799,6 +802,7 @@ const cmd cmd_table_plot[] = {
 	  "residuals) xrange=A:B (Hz) yrange=A:B|auto.\n"
 	  "The y range keeps the measured points in view: a model spike\n"
 	  "beyond their spread is cut and marked 'off scale'; yrange=auto\n"
-	  "shows everything.", cmd_plot, kind_words },
+	  "shows everything.", cmd_plot, kind_words, option_keys,
+	  plot_words },
 	{ NULL }
 };

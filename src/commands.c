@@ -49,16 +49,78 @@ cmd_print_table(FILE *fp)
 	}
 }
 
+const char *const cmd_to_word[] = { "to", NULL };
+
 const cmd *
 cmd_find(const char *name)
 {
 	const cmd *c;
 	int pos = 0;
 
+	if (strcmp(name, "exit") == 0 || strcmp(name, "q") == 0)
+		name = "quit";
 	while ((c = cmd_next(&pos)) != NULL)
 		if (strcmp(c->name, name) == 0)
 			return c;
 	return NULL;
+}
+
+/* The edit distance of a and b (insertions, deletions, substitutions,
+ * and swaps of neighbours), or 3 when it is more than 2. */
+static int
+distance(const char *a, const char *b)
+{
+	int la = (int)strlen(a), lb = (int)strlen(b), i, j;
+	int d[34][34];
+
+	if (la > 32 || lb > 32 || abs(la - lb) > 2)
+		return 3;
+	for (i = 0; i <= la; i++)
+		d[i][0] = i;
+	for (j = 0; j <= lb; j++)
+		d[0][j] = j;
+	for (i = 1; i <= la; i++)
+		for (j = 1; j <= lb; j++) {
+			int v = d[i - 1][j - 1] + (a[i - 1] != b[j - 1]);
+
+			if (d[i - 1][j] + 1 < v)
+				v = d[i - 1][j] + 1;
+			if (d[i][j - 1] + 1 < v)
+				v = d[i][j - 1] + 1;
+			if (i > 1 && j > 1 && a[i - 1] == b[j - 2] &&
+			    a[i - 2] == b[j - 1] && d[i - 2][j - 2] + 1 < v)
+				v = d[i - 2][j - 2] + 1;
+			d[i][j] = v;
+		}
+	return d[la][lb] > 2 ? 3 : d[la][lb];
+}
+
+const char *
+cmd_nearest(const char *w, const char *const *list)
+{
+	const char *best = NULL;
+	int bd = 3, k;
+
+	for (; list != NULL && *list != NULL; list++)
+		if ((k = distance(w, *list)) < bd && k > 0) {
+			bd = k;
+			best = *list;
+		}
+	return best;
+}
+
+/* The nearest command name to w, or NULL. */
+static const char *
+nearest_command(const char *w)
+{
+	const char *names[128];
+	const cmd *c;
+	int pos = 0, n = 0;
+
+	while ((c = cmd_next(&pos)) != NULL && n < 127)
+		names[n++] = c->name;
+	names[n] = NULL;
+	return cmd_nearest(w, names);
 }
 
 static void
@@ -149,6 +211,16 @@ cmd_parse_options(session *s, int argc, char **argv, int first,
 				strncat(known, keys[j], sizeof known -
 				    strlen(known) - 1);
 			}
+			{
+				char key[64];
+				const char *near;
+
+				snprintf(key, sizeof key, "%.*s", (int)n, argv[i]);
+				if ((near = cmd_nearest(key, keys)) != NULL)
+					return cmd_error(s, "unknown option '%s' "
+					    "(did you mean '%s='? known: %s)", key,
+					    near, known);
+			}
 			return cmd_error(s, "unknown option '%.*s' (known: %s)",
 			    (int)n, argv[i], known);
 		}
@@ -205,9 +277,15 @@ run_words(session *s, int n, char **words)
 	undo_snap snap;
 	int rc = CMD_OK;
 
-	if (c == NULL)
+	if (c == NULL) {
+		const char *near = nearest_command(words[0]);
+
+		if (near != NULL)
+			return cmd_error(s, "unknown command '%s' (did you mean "
+			    "'%s'? try 'help')", words[0], near);
 		return cmd_error(s, "unknown command '%s' (try 'help')",
 		    words[0]);
+	}
 	if (undo_before(s, &snap, n, words))
 		rc = c->fn(s, n, words);
 	undo_after(s, &snap, n, words, rc);

@@ -29,6 +29,14 @@ unknown_name(const model *m, char *name, bd_error *err)
 	if (st > 0)
 		return bd_fail(err, BD_ERR_PARSE, "'%s' selects %d parameters; "
 		    "a parameter line names one, like K2[x,z]", name, st);
+	/* The first words of a model file's topology lines. */
+	if (strcmp(name, "name") == 0 || strcmp(name, "segment") == 0 ||
+	    strcmp(name, "connection") == 0 || strcmp(name, "head") == 0 ||
+	    strcmp(name, "force") == 0 || strcmp(name, "loss") == 0 ||
+	    strcmp(name, "sensor") == 0)
+		return bd_fail(err, BD_ERR_PARSE, "'%s' is a line of a model "
+		    "file, not of a parameter file (use 'load model FILE')",
+		    name);
 	return bd_fail(err, BD_ERR_PARSE, "unknown parameter '%s'", name);
 }
 

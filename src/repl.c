@@ -146,31 +146,15 @@ history_save(const char *path, int added)
 
 /* --------------------------------------------------------- completion */
 
-/* Option keys of commands that take key=value words.  cmd.h has no field
- * for them, so they live here. */
-static const char *const opt_ga[] = { "pop=", "gens=", "seed=", "threads=",
-	"time=", "target=", "pc=", "pm=", "elite=", NULL };
-static const char *const opt_refine[] = { "max_iter=", "time=", "loss=",
-	NULL };
-static const char *const opt_fit[] = { "pop=", "gens=", "seed=",
-	"threads=", "time=", "target=", "pc=", "pm=", "elite=", "max_iter=",
-	"loss=", NULL };
-static const char *const opt_plot[] = { "to=", "size=", "font=", "log=",
-	"keep", NULL };
-static const struct {
-	const char *cmd;
-	const char *const *keys;
-} cmd_options[] = {
-	{ "ga", opt_ga }, { "refine", opt_refine }, { "fit", opt_fit },
-	{ "plot", opt_plot }
-};
-
 static const char *const sel_groups[] = { "K", "C", "diag", "offdiag",
 	"all", "masses", "free", "frozen", NULL };
 
 /* Commands whose words are selectors. */
 static const char *const sel_cmds[] = { "set", "freeze", "thaw", "bound",
 	"show", NULL };
+
+/* Commands whose words name models of the session. */
+static const char *const model_cmds[] = { "use", "compare", NULL };
 
 static int
 in_list(const char *const *list, const char *w)
@@ -222,6 +206,60 @@ cand_add_list(const char *text, const char *const *list)
 {
 	for (; list != NULL && *list != NULL; list++)
 		cand_add(text, *list);
+}
+
+/* The key=value options of c, offered as "key=". */
+static void
+cand_add_options(const char *text, const cmd *c)
+{
+	const char *const *k;
+	char buf[64];
+
+	for (k = c->options; k != NULL && *k != NULL; k++) {
+		snprintf(buf, sizeof buf, "%s=", *k);
+		cand_add(text, buf);
+	}
+}
+
+/* The names of the session's models. */
+static void
+cand_add_models(const char *text)
+{
+	int i;
+
+	for (i = 0; i < repl_session->nmodels; i++)
+		cand_add(text, repl_session->models[i]->name);
+}
+
+static void
+cand_add_channels(const char *text)
+{
+	int ch;
+
+	for (ch = 0; ch < CH_COUNT; ch++)
+		cand_add(text, channel_name(ch));
+}
+
+/* Values of an option after "key=": models, channels and the words some
+ * options take. */
+static void
+cand_add_values(const char *text, const char *key)
+{
+	static const char *const logs[] = { "x", "y", "xy", "none", NULL };
+	static const char *const losses[] = { "none", "huber", "cauchy",
+	    NULL };
+	static const char *const yranges[] = { "auto", NULL };
+
+	if (strcmp(key, "model=") == 0)
+		cand_add_models(text);
+	else if (strcmp(key, "channel=") == 0)
+		cand_add_channels(text);
+	else if (strcmp(key, "log=") == 0)
+		cand_add_list(text, logs);
+	else if (strcmp(key, "loss=") == 0)
+		cand_add_list(text, losses);
+	else if (strcmp(key, "yrange=") == 0)
+		cand_add_list(text, yranges);
 }
 
 /* Parameter names of the current model.  Entries of a matrix are offered
@@ -294,8 +332,10 @@ wants_file(int nw, char **w, const char *text, int after_eq)
 	if (strchr(text, '/') != NULL || text[0] == '~' || text[0] == '.')
 		return 1;
 	if (after_eq)
-		return nw > 0 && strcmp(w[nw - 1], "to=") == 0;
+		return 0;
 	if (nw >= 2 && strcmp(w[nw - 1], "to") == 0)
+		return 1;
+	if (nw == 1 && strcmp(w[0], "source") == 0)
 		return 1;
 	if (nw == 2 && (strcmp(w[0], "load") == 0 || strcmp(w[0], "save") == 0))
 		return 1;
@@ -306,21 +346,23 @@ wants_file(int nw, char **w, const char *text, int after_eq)
 	    strcmp(w[1], "model") == 0;
 }
 
-/* readline's completion hook: commands, sub-words, key= options,
- * parameter names and selector groups, file names. */
+/* readline's completion hook: commands, sub-words, the key= options and
+ * words of each command (from the command table), values of some
+ * options, parameter names and selector groups, model and channel
+ * names, file names. */
 static char **
 complete(const char *text, int start, int end)
 {
 	char *w[64];
 	const cmd *c;
-	int nw, i, pos = 0, after_eq;
+	int nw, pos = 0, after_eq;
 	char **r = NULL;
 
 	(void)end;
 	rl_attempted_completion_over = 1;
 	rl_completion_suppress_append = 0;
 	after_eq = start > 0 && rl_line_buffer[start - 1] == '=';
-	/* "to=FILE": the break at '=' leaves "to=" as the last word. */
+	/* "key=VALUE": the break at '=' leaves "key=" as the last word. */
 	nw = words_before(rl_line_buffer, start, w, 64);
 	if (after_eq && nw > 0) {
 		char *eq = strrchr(w[nw - 1], '=');
@@ -333,25 +375,32 @@ complete(const char *text, int start, int end)
 		r = rl_completion_matches(text, rl_filename_completion_function);
 		goto out;
 	}
-	if (after_eq)
-		goto out;
-	if (nw == 0) {
+	if (after_eq) {
+		if (nw > 0)
+			cand_add_values(text, w[nw - 1]);
+	} else if (nw == 0) {
 		while ((c = cmd_next(&pos)) != NULL)
 			cand_add(text, c->name);
-	} else {
-		c = cmd_find(w[0]);
-		if (c != NULL && nw == 1 && c->subwords != NULL)
+	} else if ((c = cmd_find(w[0])) != NULL) {
+		if (nw == 1 && c->subwords != NULL)
 			cand_add_list(text, c->subwords);
-		for (i = 0; i < (int)(sizeof cmd_options /
-		    sizeof cmd_options[0]); i++)
-			if (strcmp(cmd_options[i].cmd, w[0]) == 0 &&
-			    (nw > 1 || c == NULL || c->subwords == NULL))
-				cand_add_list(text, cmd_options[i].keys);
+		if (nw > 1 || c->subwords == NULL) {
+			cand_add_options(text, c);
+			cand_add_list(text, c->words);
+		}
 		if (in_list(sel_cmds, w[0]))
 			cand_add_params(text);
+		else if (in_list(model_cmds, w[0]) || (nw >= 2 &&
+		    strcmp(w[0], "plot") == 0 && strcmp(w[1], "compare") == 0))
+			cand_add_models(text);
 		else if (strcmp(w[0], "help") == 0 && nw == 1)
 			while ((c = cmd_next(&pos)) != NULL)
 				cand_add(text, c->name);
+		if (strcmp(w[0], "plot") == 0 && nw == 1)
+			cand_add_channels(text);	/* plot stht_x */
+		if (strcmp(w[0], "extend") == 0 && nw == 2 &&
+		    strcmp(w[1], "sensor-resonance") == 0)
+			cand_add_channels(text);
 	}
 	if (cand.n == 1 && cand.v[0][strlen(cand.v[0]) - 1] == '=')
 		rl_completion_suppress_append = 1;
