@@ -36,6 +36,7 @@ libbiodyn_a_SOURCES = \
 	src/export.c src/export.h \
 	src/undo.c src/undo.h \
 	src/rules.c src/rules.h \
+	src/results.c src/results.h \
 	src/cmd_plot.c \
 	src/plot.h \
 	src/plot_gnuplot.c \
@@ -70,7 +71,10 @@ dist_biodyn_models_DATA = share/models/paper15.model
 biodyn_examplesdir = $(pkgdatadir)/examples
 dist_biodyn_examples_DATA = \
 	share/examples/quickstart.bd \
-	share/examples/paper-figures.bd
+	share/examples/paper-figures.bd \
+	share/examples/fit-subject.bd \
+	share/examples/population.sh \
+	share/examples/slurm-array.sh
 EXTRA_DIST = README.md .ci/run setup.sh
 EXTRA_DIST += \
 	bench/diagnose.sh \
@@ -202,6 +206,7 @@ SHELL_TESTS = \
 	tests/monitor_pty.test \
 	tests/messages.test \
 	tests/complete_pty.test \
+	tests/population.test \
 	tests/safety_pty.test \
 	tests/diagnose.test
 TESTS = $(UNIT_TESTS) $(SHELL_TESTS)

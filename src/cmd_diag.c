@@ -310,6 +310,8 @@ cmd_diagnose(session *s, int argc, char **argv)
 			    "'use %s', 'compare')\n", name, name);
 	}
 	printf("diagnose took %.1f s\n", r->time_s);
+	snprintf(s->verdict, sizeof s->verdict, "%s", r->verdict >= 0 ?
+	    extend_kind_name(r->cand[r->verdict].kind) : "none");
 	print_verdict(r, r->base_model);
 	diag_report_free(r);
 	free(r);

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "cmd.h"
+#include "results.h"
 #include "undo.h"
 
 /* Commands running: 1 inside a command typed or read from the script,
@@ -289,6 +290,7 @@ run_words(session *s, int n, char **words)
 	if (undo_before(s, &snap, n, words))
 		rc = c->fn(s, n, words);
 	undo_after(s, &snap, n, words, rc);
+	results_after(s, n, words, rc);
 	return rc;
 }
 

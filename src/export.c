@@ -23,6 +23,14 @@ export_open(export_table *t, const char *path, bd_error *err)
 	return atomic_open(&t->af, path, err);
 }
 
+void
+export_open_stream(export_table *t, FILE *fp, char sep)
+{
+	memset(t, 0, sizeof *t);
+	t->af.fp = fp;
+	t->sep = sep;
+}
+
 /* Starts the next field of the row. */
 static void
 next_field(export_table *t)

@@ -12,6 +12,8 @@
 #ifndef BIODYN_EXPORT_H
 #define BIODYN_EXPORT_H
 
+#include <stdio.h>
+
 #include "status.h"
 #include "util.h"
 
@@ -26,6 +28,10 @@ char export_separator(const char *path);
 
 /* Opens path for a table.  Returns BD_OK or fills err (naming path). */
 int export_open(export_table *t, const char *path, bd_error *err);
+
+/* Sets t up to write rows to fp (which the caller closes) with sep;
+ * export_commit and export_abort are not for such a table. */
+void export_open_stream(export_table *t, FILE *fp, char sep);
 
 /* Appends a text field (NULL or "" for an empty one) to the row. */
 void export_text(export_table *t, const char *s);

@@ -26,6 +26,8 @@ usage(FILE *fp)
 "                     (the exit status is still non-zero)\n"
 "  -q, --quiet        no progress lines from long runs\n"
 "  -e, --execute CMD  run CMD before the script (may be repeated)\n"
+"  -r, --results FILE append a row to FILE after each fit, refine, ga and\n"
+"                     diagnose (safe for many biodyn runs at once)\n"
 "  -h, --help         show this help and exit\n"
 "  -V, --version      show the version and exit\n"
 "\n"
@@ -48,6 +50,7 @@ main(int argc, char **argv)
 		{ "keep-going", no_argument, NULL, 'k' },
 		{ "quiet", no_argument, NULL, 'q' },
 		{ "execute", required_argument, NULL, 'e' },
+		{ "results", required_argument, NULL, 'r' },
 		{ "help", no_argument, NULL, 'h' },
 		{ "version", no_argument, NULL, 'V' },
 		{ NULL, 0, NULL, 0 }
@@ -62,7 +65,8 @@ main(int argc, char **argv)
 		return 1;
 	}
 	pre = calloc((size_t)argc, sizeof *pre);
-	while ((opt = getopt_long(argc, argv, "kqe:hV", longopts, NULL)) != -1) {
+	while ((opt = getopt_long(argc, argv, "kqe:r:hV", longopts, NULL)) !=
+	    -1) {
 		switch (opt) {
 		case 'k':
 			s.keep_going = 1;
@@ -73,6 +77,9 @@ main(int argc, char **argv)
 		case 'e':
 			if (pre != NULL)
 				pre[npre++] = optarg;
+			break;
+		case 'r':
+			s.results = optarg;	/* results.h */
 			break;
 		case 'h':
 			usage(stdout);

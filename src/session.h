@@ -28,6 +28,8 @@ typedef struct session {
 	int quit;		/* set by the quit command */
 	int interrupt_used;	/* the command's long run stopped on SIGINT */
 	struct undo_state *undo;	/* undo.c: snapshots, modified models */
+	const char *results;	/* --results FILE, or NULL (results.h) */
+	char verdict[32];	/* the cause the last diagnose named, or "none" */
 } session;
 
 /* The model commands work on. */

@@ -1,0 +1,40 @@
+#!/bin/sh
+# population.sh - fits every table of a folder with biodyn, two (or -j N)
+# at a time, with GNU parallel (Debian package parallel); every fit and
+# diagnosis adds a row to one results table.
+#
+# usage: share/examples/population.sh [-j N] TABLES_DIR [RESULTS.tsv]
+#   e.g. share/examples/population.sh -j 4 tables results.tsv
+# Tables are the folder's *.txt, *.tsv and *.csv files.  Each gets a log,
+# RESULTS.logs/NAME.log.  BIODYN names the program (default: biodyn on
+# PATH) and SCRIPT the script run on each table (default: fit-subject.bd
+# beside this file).
+set -eu
+: "${BIODYN:=biodyn}"
+: "${SCRIPT:=$(dirname "$0")/fit-subject.bd}"
+export BIODYN SCRIPT
+if [ "${1:-}" = "--one" ]; then
+	# One table (parallel runs this): quote its name for biodyn.
+	table=$2
+	results=$3
+	name=$(basename "$table")
+	q=$(printf '%s' "$table" | sed 's/[\\"]/\\&/g')
+	exec "$BIODYN" -q --keep-going --results "$results" \
+	    -e "load data \"$q\"" "$SCRIPT" > "$results.logs/${name%.*}.log" 2>&1
+fi
+jobs=2
+if [ "${1:-}" = "-j" ]; then
+	jobs=$2
+	shift 2
+fi
+dir=${1:?usage: population.sh [-j N] TABLES_DIR [RESULTS.tsv]}
+results=${2:-results.tsv}
+command -v parallel > /dev/null 2>&1 || {
+	echo "population.sh: GNU parallel is missing (apt-get install parallel)" >&2
+	exit 2
+}
+mkdir -p "$results.logs"
+# One biodyn a table; --results appends safely from every process.
+find "$dir" -maxdepth 1 -type f \( -name '*.txt' -o -name '*.tsv' -o \
+    -name '*.csv' \) | sort |
+	parallel -j "$jobs" --halt never "$0" --one {} "$results"

@@ -1,0 +1,26 @@
+#!/bin/sh
+# slurm-array.sh - fits every table of a folder as a Slurm job array, one
+# table a task; every fit and diagnosis adds a row to one results table.
+#
+# Submit from the folder that holds tables/ (N tables):
+#   sbatch --array=1-N share/examples/slurm-array.sh
+# or with another folder and table:
+#   TABLES=subjects RESULTS=study.tsv sbatch --array=1-N slurm-array.sh
+# --results appends with O_APPEND under a lock, so the tasks can share
+# the file on one file system.
+#SBATCH --job-name=biodyn-fit
+#SBATCH --cpus-per-task=2
+#SBATCH --time=00:30:00
+#SBATCH --output=biodyn-%A_%a.log
+set -eu
+: "${TABLES:=tables}"
+: "${RESULTS:=results.tsv}"
+: "${SCRIPT:=share/examples/fit-subject.bd}"
+: "${SLURM_ARRAY_TASK_ID:?run this with sbatch --array=1-N}"
+# The task's table: the N-th in sorted order.
+table=$(find "$TABLES" -maxdepth 1 -type f \( -name '*.txt' -o \
+    -name '*.tsv' -o -name '*.csv' \) | sort | sed -n "${SLURM_ARRAY_TASK_ID}p")
+[ -n "$table" ] || { echo "no table number $SLURM_ARRAY_TASK_ID in $TABLES" >&2; exit 1; }
+export OMP_NUM_THREADS=${SLURM_CPUS_PER_TASK:-1}
+exec biodyn -q --keep-going --results "$RESULTS" \
+    -e "load data \"$table\"" "$SCRIPT"
