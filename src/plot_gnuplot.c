@@ -358,11 +358,13 @@ put_data(FILE *f, const script_ctx *c, int inline_blocks)
 		}
 }
 
-/* Markers shrink with the text when the layout had to shrink it. */
+/* Markers shrink with the text when the layout had to shrink it.  The
+ * SVG terminal draws a point of size 1 about a third larger than
+ * pdfcairo and has no pointscale, so its sizes are cut to match. */
 static double
 point_scale(const script_ctx *c)
 {
-	return c->layout->pt / c->o->fontsize;
+	return c->layout->pt / c->o->fontsize * (c->fmt == FMT_SVG ? 0.75 : 1);
 }
 
 /* Size of the off-scale triangles. */
@@ -433,8 +435,8 @@ put_ticks(FILE *f, const char *a, const plot_axis *ax)
 
 	fprintf(f, "set %stics (", a);
 	for (k = 0; k < ax->nticks; k++)
-		fprintf(f, "%s'' %.10g%s", k ? ", " : "", ax->tick[k].v,
-		    ax->tick[k].major ? "" : " 1");
+		fprintf(f, "%s'' %.10g%s", k ? ", " : "", ax->tick[k].v + 0.0,
+		    ax->tick[k].major ? "" : " 1");	/* + 0.0: no -0 */
 	fprintf(f, ")\nunset m%stics\n", a);
 }
 
