@@ -37,9 +37,14 @@ libbiodyn_a_SOURCES = \
 	src/session.c src/session.h \
 	src/cmd.h src/commands.c \
 	src/cmd_core.c src/cmd_io.c src/cmd_params.c src/cmd_eval.c \
+	src/export.c src/export.h \
+	src/undo.c src/undo.h \
+	src/rules.c src/rules.h \
+	src/results.c src/results.h \
 	src/cmd_plot.c \
 	src/plot.h \
 	src/plot_gnuplot.c \
+	src/plot_layout.c src/plot_layout.h \
 	src/frontend.c src/frontend.h src/repl.c \
 	src/tui_fmt.c src/tui_fmt.h \
 	src/tui_edit.c src/tui_edit.h \
@@ -74,7 +79,10 @@ dist_biodyn_models_DATA = share/models/paper15.model \
 biodyn_examplesdir = $(pkgdatadir)/examples
 dist_biodyn_examples_DATA = \
 	share/examples/quickstart.bd \
-	share/examples/paper-figures.bd
+	share/examples/paper-figures.bd \
+	share/examples/fit-subject.bd \
+	share/examples/population.sh \
+	share/examples/slurm-array.sh
 EXTRA_DIST = README.md .ci/run setup.sh
 EXTRA_DIST += \
 	bench/diagnose.sh \
@@ -219,10 +227,20 @@ SHELL_TESTS = \
 	tests/interrupt_pty.test \
 	tests/repl_bad.test \
 	tests/plot.test \
+	tests/figures.test \
+	tests/exports.test \
+	tests/undo.test \
+	tests/session.test \
+	tests/rules.test \
+	tests/monitor_pty.test \
+	tests/messages.test \
+	tests/complete_pty.test \
+	tests/population.test \
+	tests/safety_pty.test \
 	tests/diagnose.test \
 	tests/diagnose_cases.test
 TESTS = $(UNIT_TESTS) $(SHELL_TESTS)
-EXTRA_DIST += tests/setup $(SHELL_TESTS)
+EXTRA_DIST += tests/setup $(SHELL_TESTS) tests/svgtext.py
 EXTRA_DIST += tests/pty
 
 # ---------------------------------------------------------------- bench

@@ -18,14 +18,24 @@ typedef struct cmd {
 	const char *more;	/* longer text for `help NAME`, or NULL */
 	int (*fn)(session *s, int argc, char **argv);
 	const char *const *subwords;	/* first-argument words, or NULL */
+	/* For completion and "did you mean": the keys of its key=value
+	 * options (as cmd_parse_options takes them), and other words it
+	 * takes after the first ("to", "keep"); NULL for none. */
+	const char *const *options;
+	const char *const *words;
 } cmd;
 
 /* Command results: CMD_OK, or CMD_FAIL after the command has reported
  * its error with cmd_error(). */
 enum { CMD_OK = 0, CMD_FAIL = 1 };
 
-/* Finds a command by exact name, NULL if none. */
+/* Finds a command by exact name, NULL if none.  "exit" and "q" find
+ * quit. */
 const cmd *cmd_find(const char *name);
+
+/* The word of list (NULL-terminated) nearest to w within edit distance
+ * 2, or NULL: for "did you mean". */
+const char *cmd_nearest(const char *w, const char *const *list);
 
 /* Iterates over every command: call with *pos = 0, then repeatedly;
  * returns NULL at the end. */
@@ -59,6 +69,54 @@ void cmd_warn(session *s, const char *fmt, ...)
 int cmd_parse_options(session *s, int argc, char **argv, int first,
     const char *const *keys, const char **vals);
 
+/* Runs the commands of the script at path in s, as batch mode does
+ * (cmd_core.c).  Returns CMD_OK, or CMD_FAIL after the error that
+ * stopped it. */
+int cmd_source(session *s, const char *path);
+
+/* How deep the running command is: 1 for a command of the session or
+ * its script, more for one that another command runs (source). */
+int cmd_nesting(void);
+
+/* Asks a yes/no question at the terminal (repl.c).  Returns 1 for yes,
+ * 0 for no (and at once, without asking, in batch mode), -1 when the
+ * input ends. */
+int cmd_confirm(session *s, const char *question);
+
+/* Takes a trailing "to FILE" off the words of a command: sets *to to
+ * FILE (or NULL when there is none) and shortens *argc by two.  Reports
+ * a "to" without a FILE and returns CMD_FAIL. */
+int cmd_take_to(session *s, int *argc, char **argv, const char **to);
+
+/* The unit of a parameter or fit variable, from its name: "N/m" for K
+ * entries, "N s/m" for C, "kg" for masses, "Hz" for a sensor's
+ * frequency, "-" for loss factors and damping ratios, and the square
+ * roots of the first two for the entries of L in K = L L^T. */
+const char *cmd_unit_of(const char *name);
+
+/* Tables for R and pandas that report and compare write with "to FILE"
+ * (cmd_eval.c; export.h has the format). */
+struct fit_uncertainty;
+struct objective_result;
+struct export_table;
+struct table;
+/* report to FILE: quantity, unit, value, std_error: the fit's summary
+ * (residuals, free variables, rank, condition, rss, aicc, bic), then one
+ * row a variable (std_error empty where the data cannot determine it).
+ * Prints "report: wrote FILE".  Returns CMD_OK or reports. */
+int cmd_write_report(session *s, const struct fit_uncertainty *u,
+    const char *path);
+/* compare to FILE: opens the table and writes its header (model, J of
+ * each measured channel of t, rss, aicc, bic, free). */
+int cmd_compare_open(session *s, struct export_table *x, const char *path);
+/* One model's row; r NULL for a model that cannot be evaluated (empty
+ * numbers). */
+void cmd_compare_row(struct export_table *x, const struct table *t,
+    const char *name, const struct objective_result *r, double rss,
+    double aicc, double bic, int nfree);
+/* Commits the table and prints "compare: wrote FILE". */
+int cmd_compare_commit(session *s, struct export_table *x, const char *path);
+
 /* Resolves selector words into mask (m->np entries) for the current
  * model.  Reports the selector's error and returns -1, or returns the
  * number selected. */
@@ -75,6 +133,8 @@ int cmd_keep_model(session *s, const model *m, const char *name);
  * there are none. */
 struct poles_report;
 void cmd_print_unconstrained(const model *m, const struct poles_report *r);
+/* { "to", NULL }: the words of a command that writes "to FILE". */
+extern const char *const cmd_to_word[];
 
 /* Words of the objective and constrain commands, by enum value. */
 extern const char *const cmd_objective_names[];
@@ -82,9 +142,9 @@ extern const char *const cmd_constraint_names[];
 
 /* The per-module tables. */
 extern const cmd cmd_table_core[];	/* help, quit, show, models, use */
-extern const cmd cmd_table_io[];	/* load, save, import, export */
+extern const cmd cmd_table_io[];	/* load, save, import */
 extern const cmd cmd_table_params[];	/* set, freeze, thaw, bound */
-extern const cmd cmd_table_eval[];	/* eval, poles */
+extern const cmd cmd_table_eval[];	/* eval, poles, export */
 extern const cmd cmd_table_fit[];	/* ga, refine, fit, objective, ... */
 extern const cmd cmd_table_plot[];	/* plot */
 extern const cmd cmd_table_diag[];	/* diagnose, extend, compare */

@@ -7,6 +7,7 @@
 
 #include "cmd.h"
 #include "diagnose.h"
+#include "export.h"
 #include "fit.h"
 #include "objective.h"
 #include "util.h"
@@ -348,6 +349,8 @@ cmd_diagnose(session *s, int argc, char **argv)
 			    "'use %s', 'compare')\n", name, name);
 	}
 	printf("diagnose took %.1f s\n", r->time_s);
+	snprintf(s->verdict, sizeof s->verdict, "%s", r->verdict >= 0 ?
+	    extend_kind_name(r->cand[r->verdict].kind) : "none");
 	print_verdict(r, r->base_model);
 	diag_report_free(r);
 	free(r);
@@ -499,8 +502,9 @@ cmd_extend(session *s, int argc, char **argv)
 
 /* compare ------------------------------------------------------------- */
 
+/* Prints the compare row of m, or adds it to x when x is not NULL. */
 static int
-compare_one(session *s, const model *m)
+compare_one(session *s, const model *m, export_table *x)
 {
 	response_ws *ws = response_alloc(m, s->data->n);
 	objective_result r;
@@ -510,7 +514,11 @@ compare_one(session *s, const model *m)
 		return cmd_error(s, "out of memory");
 	if (objective_eval(m, NULL, s->data, s->jstar, &r, ws) != BD_OK) {
 		response_free(ws);
-		printf("%-28s cannot be evaluated (singular)\n", m->name);
+		if (x != NULL)
+			cmd_compare_row(x, s->data, m->name, NULL, 0, 0, 0, 0);
+		else
+			printf("%-28s cannot be evaluated (singular)\n",
+			    m->name);
 		return CMD_OK;
 	}
 	response_free(ws);
@@ -518,6 +526,12 @@ compare_one(session *s, const model *m)
 		n += table_count(s->data, ch);
 	for (i = 0; i < m->np; i++)
 		k += !m->par[i].frozen;
+	if (x != NULL) {
+		cmd_compare_row(x, s->data, m->name, &r, r.total,
+		    residual_aicc(r.total, n, k), residual_bic(r.total, n, k),
+		    k - 1);
+		return CMD_OK;
+	}
 	printf("%-24s", m->name);
 	for (ch = 0; ch < CH_COUNT; ch++)
 		if (r.have[ch])
@@ -530,14 +544,26 @@ compare_one(session *s, const model *m)
 static int
 cmd_compare(session *s, int argc, char **argv)
 {
+	export_table x;
+	const char *to;
 	int i, ch;
 
+	if (cmd_take_to(s, &argc, argv, &to) != CMD_OK)
+		return CMD_FAIL;
 	if (s->data == NULL)
 		return cmd_error(s, "no data loaded (use 'load data FILE')");
 	for (i = 1; i < argc; i++)
 		if (session_find_model(s, argv[i]) < 0)
 			return cmd_error(s, "no model '%s' (see 'models')",
 			    argv[i]);
+	if (to != NULL) {	/* a table instead (cmd_eval.c) */
+		if (cmd_compare_open(s, &x, to) != CMD_OK)
+			return CMD_FAIL;
+		for (i = 0; i < (argc == 1 ? s->nmodels : argc - 1); i++)
+			compare_one(s, s->models[argc == 1 ? i :
+			    session_find_model(s, argv[i + 1])], &x);
+		return cmd_compare_commit(s, &x, to);
+	}
 	printf("%-24s", "model");
 	for (ch = 0; ch < CH_COUNT; ch++)
 		if (table_count(s->data, ch) > 0)
@@ -545,9 +571,9 @@ cmd_compare(session *s, int argc, char **argv)
 	printf(" %10s %10s %10s %5s\n", "RSS", "AICc", "BIC", "free");
 	if (argc == 1)
 		for (i = 0; i < s->nmodels; i++)
-			compare_one(s, s->models[i]);
+			compare_one(s, s->models[i], NULL);
 	for (i = 1; i < argc; i++)
-		compare_one(s, s->models[session_find_model(s, argv[i])]);
+		compare_one(s, s->models[session_find_model(s, argv[i])], NULL);
 	return CMD_OK;
 }
 
@@ -574,7 +600,7 @@ const cmd cmd_table_diag[] = {
 	  "Other options: kinds=K,K... base_starts=N max_iter=N start_iter=N\n"
 	  "blocks=N aicc=D bic=D cv=G seed=N threads=N.\n"
 	  "Last line: verdict: CAUSE delta_aicc=D cv_gain=G ...",
-	  cmd_diagnose, NULL },
+	  cmd_diagnose, NULL, diag_keys, NULL },
 	{ "extend", "extend KIND [ARGS...]",
 	  "extend the current model into a new model BASE+KIND",
 	  "extend missing-segment ATTACH MASS F_HZ [ZETA]\n"
@@ -584,11 +610,12 @@ const cmd cmd_table_diag[] = {
 	  "extend seat-cushion K C\n"
 	  "extend axis-coupling [CONN...]\n"
 	  "The new model becomes current.",
-	  cmd_extend, extend_words },
-	{ "compare", "compare [MODEL...]",
+	  cmd_extend, extend_words, NULL, NULL },
+	{ "compare", "compare [MODEL...] [to FILE]",
 	  "J per channel, RSS, AICc, BIC and free parameters of models",
 	  "Without names, every model of the session.  RSS is the plain sum\n"
-	  "of J_i (eqs. 16-21); AICc and BIC use k = free + 1.",
-	  cmd_compare, NULL },
+	  "of J_i (eqs. 16-21); AICc and BIC use k = free + 1.  to FILE\n"
+	  "writes the same as a table (.csv commas, else tabs).",
+	  cmd_compare, NULL, NULL, cmd_to_word },
 	{ NULL }
 };

@@ -1,4 +1,5 @@
-/* cmd_io.c - load, save, import, export: files in and out. */
+/* cmd_io.c - load, save, import: files in and out (export is in
+ * cmd_eval.c). */
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
@@ -16,11 +17,11 @@
 #include "table.h"
 #include "util.h"
 
-static const char *const load_words[] = { "data", "params", "model", NULL };
+static const char *const load_words[] = { "data", "params", "model",
+	"session", NULL };
 static const char *const save_words[] = { "params", "model", "session",
 	NULL };
 static const char *const import_words[] = { "table2", NULL };
-static const char *const export_words[] = { "model", NULL };
 
 static void
 describe_table(const table *t, char *buf, size_t size)
@@ -101,7 +102,10 @@ cmd_load(session *s, int argc, char **argv)
 			return cmd_error(s, "%s", err.msg);
 		return CMD_OK;
 	}
-	return cmd_error(s, "load: '%s' is not data, params or model", argv[1]);
+	if (strcmp(argv[1], "session") == 0)
+		return cmd_source(s, argv[2]);	/* cmd_core.c */
+	return cmd_error(s, "load: '%s' is not data, params, model or session",
+	    argv[1]);
 }
 
 /* ---------------------------------------------------------------- sessions
@@ -441,57 +445,9 @@ cmd_import(session *s, int argc, char **argv)
 	return CMD_OK;
 }
 
-static int
-cmd_export(session *s, int argc, char **argv)
-{
-	const model *m = S_MODEL(s);
-	response_ws *ws;
-	table *t;
-	double *out;
-	bd_error err;
-	int ch, k, rc;
-
-	if (argc != 3 || strcmp(argv[1], "model") != 0)
-		return cmd_usage(s, cmd_find("export"));
-	if (s->data == NULL)
-		return cmd_error(s, "export model: no data loaded (the model is "
-		    "written at the data's frequencies)");
-	t = table_alloc(s->data->n);
-	ws = response_alloc(m, s->data->n);
-	out = malloc(sizeof *out * CH_COUNT * (size_t)s->data->n);
-	if (t == NULL || ws == NULL || out == NULL) {
-		table_free(t);
-		response_free(ws);
-		free(out);
-		return cmd_error(s, "out of memory");
-	}
-	memcpy(t->freq, s->data->freq, sizeof *t->freq * (size_t)t->n);
-	rc = response_eval(m, NULL, t->freq, t->n, out, ws);
-	if (rc == BD_OK || rc == BD_ERR_SINGULAR) {
-		for (ch = 0; ch < CH_COUNT && rc != BD_ERR_NOMEM; ch++)
-			if (table_add_column(t, ch, 0) != BD_OK)
-				rc = BD_ERR_NOMEM;
-			else
-				for (k = 0; k < t->n; k++)
-					t->val[ch][k] = out[ch * t->n + k];
-	}
-	if (rc == BD_ERR_SINGULAR)
-		cmd_warn(s, "the system is singular at some frequencies; "
-		    "those rows are nan");
-	if (rc == BD_OK || rc == BD_ERR_SINGULAR)
-		rc = table_write(argv[2], t, &err) == BD_OK ? CMD_OK :
-		    cmd_error(s, "%s", err.msg);
-	else
-		rc = cmd_error(s, "export model: %s", bd_strerror(rc));
-	table_free(t);
-	response_free(ws);
-	free(out);
-	return rc;
-}
-
 const cmd cmd_table_io[] = {
-	{ "load", "load data|params|model FILE", "read a data table, "
-	  "parameters or a model",
+	{ "load", "load data|params|model|session FILE", "read a data table, "
+	  "parameters, a model, or a saved session",
 	  "load data replaces the measured data (and forgets the J_i*);\n"
 	  "load params sets the listed entries of the current model, all or\n"
 	  "nothing; load model reads a model file and makes it current.\n"
@@ -499,8 +455,9 @@ const cmd cmd_table_io[] = {
 	  "the axes it acts along, like z; its other entries do not exist),\n"
 	  "seatmass M (m.seat: a mass fixed to the seat, added to the APMS),\n"
 	  "head, force, loss, sensor and parameter lines.  Published models,\n"
-	  "each with its citation, ship in share/models (see its README).",
-	  cmd_load, load_words },
+	  "each with its citation, ship in share/models (see its README).\n"
+	  "load session runs a script from 'save session' (as source does).",
+	  cmd_load, load_words, NULL, NULL },
 	{ "save", "save params|model|session FILE", "write the parameters, "
 	  "the model, or a script that replays the session",
 	  "Every file is written to a temporary file, synced and renamed: a\n"
@@ -510,12 +467,10 @@ const cmd cmd_table_io[] = {
 	  "script restores the models, parameters, flags, bounds, data, J_i*,\n"
 	  "objective, constraint, seed and current model.  See FILES in\n"
 	  "biodyn(1).",
-	  cmd_save, save_words },
+	  cmd_save, save_words, NULL, NULL },
 	{ "import", "import table2 FILE", "read K and C in the paper's "
 	  "Table 2 layout", "Rows k_{ij} VALUE c_{ij} VALUE; i is the "
 	  "connection, j = 1..9 row-major\nover the paper's (x, z, y) order.",
-	  cmd_import, import_words },
-	{ "export", "export model FILE", "write the model's responses at the "
-	  "data frequencies", NULL, cmd_export, export_words },
+	  cmd_import, import_words, NULL, NULL },
 	{ NULL }
 };
