@@ -14,6 +14,7 @@
 #include "export.h"
 #include "objective.h"
 #include "poles.h"
+#include "fitprob.h"
 #include "results.h"
 
 const char *const results_columns[] = {
@@ -89,7 +90,10 @@ make_row(session *s, int n, char **w, char sep, int head, size_t *len)
 	export_text(&t, s->data->path);
 	export_text(&t, m->name);
 	export_text(&t, seed);
-	export_text(&t, cmd_objective_names[s->objective]);
+	/* the objective minimised: auto as resolved for these data */
+	export_text(&t, cmd_objective_names[s->objective == FIT_OBJ_AUTO &&
+	    s->data != NULL ? fitprob_objective_auto(s->data) :
+	    s->objective]);
 	export_text(&t, cmd_constraint_names[s->constraint]);
 	for (ch = 0; ch < CH_COUNT; ch++)
 		export_num(&t, have_j && r.have[ch] ? r.J[ch] : NAN);

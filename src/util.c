@@ -177,6 +177,25 @@ standard_stream(const struct stat *st)
 	return -1;
 }
 
+/* The error of a file that cannot be made in the folder of path: a
+ * missing folder and a file where a folder should be are named so. */
+static int
+folder_fail(const char *path, int e, bd_error *err)
+{
+	const char *slash = strrchr(path, '/');
+	int n = slash == NULL ? 1 : slash == path ? 1 : (int)(slash - path);
+	const char *dir = slash == NULL ? "." : path;
+
+	if (e == ENOENT)
+		return bd_fail(err, BD_ERR_IO, "%s: the folder '%.*s' does not "
+		    "exist", path, n, dir);
+	if (e == ENOTDIR)
+		return bd_fail(err, BD_ERR_IO, "%s: '%.*s' is not a folder",
+		    path, n, dir);
+	return bd_fail(err, BD_ERR_IO, "%s: cannot create a temporary file "
+	    "beside it: %s", path, strerror(e));
+}
+
 /* Finds what af->path names: sets af->target, af->in_place and
  * af->stream_fd, and *old (st_nlink 0 for a new file).  Checks that the
  * file may be replaced. */
@@ -190,6 +209,8 @@ resolve(atomic_file *af, struct stat *old, bd_error *err)
 	memset(old, 0, sizeof *old);
 	if (stat(path, old) != 0) {
 		e = errno;
+		if (e == ENOTDIR)
+			return folder_fail(path, e, err);
 		if (e != ENOENT)
 			return bd_fail(err, BD_ERR_IO, "%s: cannot write: %s",
 			    path, strerror(e));
@@ -269,8 +290,9 @@ make_tmp(atomic_file *af, const struct stat *old, const char *ext,
 		e = errno;
 		free(af->tmp);
 		af->tmp = NULL;
-		return bd_fail(err, BD_ERR_IO, "%s: cannot create a temporary "
-		    "file beside it: %s", af->path, strerror(e));
+		return af->in_place ? bd_fail(err, BD_ERR_IO, "%s: cannot "
+		    "create a temporary file in %s: %s", af->path, dir,
+		    strerror(e)) : folder_fail(af->path, e, err);
 	}
 	if ((af->slot = live_add(af->tmp)) < 0)
 		return bd_fail(err, BD_ERR_IO, "%s: too many files open for "
