@@ -317,18 +317,16 @@ batch_outputs(const model *m, const double *v, const batch_out *bo, int k0,
 }
 
 /* Points row[l] at the Jacobian row of channel ch at frequency k0 + l,
- * l < nl, and zeroes it: the engines then write the entries that are
- * not zero. */
+ * l < nl.  run() has zeroed the rows: the engines write the entries
+ * that are not zero. */
 void
 batch_rows(const model *m, double *jac, int ch, int k0, int nl, int nf,
     double **row)
 {
 	int l;
 
-	for (l = 0; l < nl; l++) {
+	for (l = 0; l < nl; l++)
 		row[l] = jac + (size_t)(ch * nf + k0 + l) * m->np;
-		memset(row[l], 0, m->np * sizeof *row[l]);
-	}
 }
 
 /* The sensor entries of channel ch's rows: d out / d fs = out d ln g /
@@ -417,7 +415,7 @@ run(const model *m, const double *p, const double *freq, int nf,
 {
 	batch_out bo = { freq, nf, out, jac, cs, ca };
 	const double *v;
-	int st;
+	int st, ch;
 
 	st = check_args(m, freq, nf, ws);
 	if (st != BD_OK)
@@ -429,6 +427,12 @@ run(const model *m, const double *p, const double *freq, int nf,
 		v = p;
 	topo_prepare(ws, m);
 	ws->chmask = chmask;
+	/* a channel's rows are one block: one memset is much cheaper than
+	 * one a row */
+	for (ch = 0; ch < CH_COUNT && jac != NULL; ch++)
+		if (chmask >> ch & 1)
+			memset(jac + (size_t)ch * nf * m->np, 0,
+			    (size_t)nf * m->np * sizeof *jac);
 	if (ws->engine == RESPONSE_AUTO && axes_decoupled(m, v, ws))
 		return axes_run(m, v, &bo, ws);
 	return full_run(m, v, &bo, ws);

@@ -309,6 +309,22 @@ ax_step(const xc *restrict dinv, xc *restrict h, xc *restrict w,
 		ax_step_k(dinv, h, w, z, dp, hp, 1, 0, nb);
 }
 
+/* dst[l * stride] = src[l] for l < nl: one entry of nl consecutive
+ * Jacobian rows. */
+LANE_INLINE void
+lane_column(double *restrict dst, int stride, const double *restrict src,
+    int nl)
+{
+	int l;
+
+	if (nl == LANES)
+		for (l = 0; l < LANES; l++)
+			dst[(size_t)l * stride] = src[l];
+	else
+		for (l = 0; l < nl; l++)
+			dst[(size_t)l * stride] = src[l];
+}
+
 /* ---------------------------------------------------------------- solver */
 
 /* Fills, on every axis and frequency, the diagonals d_j, the right-hand
@@ -550,18 +566,19 @@ axes_jac_rows(const model *m, const double *v, const batch_res *br,
 			memcpy(jm[j], t, sizeof t);
 		}
 		batch_rows(m, jac, ch, k0, nl, nf, row);
-		for (l = 0; l < nl; l++) {
-			for (i = 0; i < m->nconn; i++) {
-				const model_conn *cn = &m->conn[i];
+		/* an entry at a time down the rows: few entries a row */
+		for (i = 0; i < m->nconn; i++) {
+			const model_conn *cn = &m->conn[i];
 
-				row[l][cn->k + 4 * a] = jt[3 * i][l];
-				row[l][cn->c + 4 * a] = jt[3 * i + 1][l];
-				if (cn->eta >= 0)
-					row[l][cn->eta] = jt[3 * i + 2][l];
-			}
-			for (j = 0; j < m->nseg; j++)
-				row[l][m->seg[j].mass] = jm[j][l];
+			lane_column(row[0] + cn->k + 4 * a, m->np, jt[3 * i], nl);
+			lane_column(row[0] + cn->c + 4 * a, m->np, jt[3 * i + 1],
+			    nl);
+			if (cn->eta >= 0)
+				lane_column(row[0] + cn->eta, m->np, jt[3 * i + 2],
+				    nl);
 		}
+		for (j = 0; j < m->nseg; j++)
+			lane_column(row[0] + m->seg[j].mass, m->np, jm[j], nl);
 		batch_sensor_rows(m, br, ch, row, nl);
 	}
 }

@@ -213,6 +213,47 @@ batch_adjoint_rhs(const model *m, response_ws *ws, const vc3 *wS,
 	}
 }
 
+/* The JT_CONN Jacobian entries of one connection on every lane, into t
+ * (see batch_jac_rows): from P_from - P_to (u - v, component r in u[r])
+ * and lambda_from - lambda_to (ar - tr), less fa[r] wF, with vk the
+ * connection's K, eta its loss factor and w the angular frequencies.
+ * t is restrict: nothing else the loop reads is in it, which lets the
+ * loop run on vectors without a test. */
+LANE_INLINE void
+conn_entries(double (*restrict t)[LANES], const double *const *ur,
+    const double *const *ui, const double *const *vr, const double *const *vi,
+    const double *const *ar, const double *const *ai, const double *const *tr,
+    const double *const *ti, const double *fa, const double *vk, double eta,
+    const double *w, const double *wfr, const double *wfi)
+{
+	int r, c, l;
+
+	for (l = 0; l < LANES; l++) {
+		double pr[3], pi[3], lr[3], li[3], deta = 0.0;
+
+#pragma GCC unroll 3
+		for (r = 0; r < 3; r++) {
+			pr[r] = ur[r][l] - vr[r][l];
+			pi[r] = ui[r][l] - vi[r][l];
+			lr[r] = ar[r][l] - tr[r][l] - fa[r] * wfr[l];
+			li[r] = ai[r][l] - ti[r][l] - fa[r] * wfi[l];
+		}
+#pragma GCC unroll 3
+		for (r = 0; r < 3; r++)
+#pragma GCC unroll 3
+			for (c = 0; c < 3; c++) {
+				double gr = -(lr[r] * pr[c] - li[r] * pi[c]);
+				double gi = -(lr[r] * pi[c] + li[r] * pr[c]);
+
+				/* dZ/dK = 1 + i eta, dZ/dC = i w, dZ/deta = i K */
+				t[3 * r + c][l] = gr - eta * gi;
+				t[9 + 3 * r + c][l] = -w[l] * gi;
+				deta -= vk[3 * r + c] * gi;
+			}
+		t[18][l] = deta;
+	}
+}
+
 /* The Jacobian rows of the nl lanes of the batch at frequency k0 of nf,
  * from H and lambda (the weights already folded into lambda).  For
  * connection i, d y / d Z_rc = -dlam_r dP_c (+ the direct term of a
@@ -227,7 +268,7 @@ batch_jac_rows(const model *m, const double *v, const batch_res *br,
     const response_ws *ws, int k0, int nl, int nf, double *jac)
 {
 	double (*jt)[LANES] = ws->jt, (*jm)[LANES] = ws->jt + JT_CONN * m->nconn;
-	int ch, i, j, r, c, l;
+	int ch, i, j, r, l;
 
 	for (ch = 0; ch < CH_COUNT; ch++) {
 		int a = ch % 3, q = ch / 3;
@@ -237,63 +278,34 @@ batch_jac_rows(const model *m, const double *v, const batch_res *br,
 			continue;
 		for (i = 0; i < m->nconn; i++) {
 			const model_conn *cn = &m->conn[i];
-			double pr[3][LANES], pi[3][LANES], lr[3][LANES];
-			double li[3][LANES], t[JT_CONN][LANES], eta;
+			const double *ur[3], *ui[3], *vr[3], *vi[3];
+			const double *ar[3], *ai[3], *tr[3], *ti[3];
+			double vk[9], fa[3], eta;
 			int nfc = q == 1 ? ws->nfc[i] : 0;
 
 			eta = cn->eta >= 0 ? v[cn->eta] : 0.0;
+			for (j = 0; j < 9; j++)
+				vk[j] = v[cn->k + j];
 			for (r = 0; r < 3; r++) {
-				const double *ur = vnode_re(ws, cn->from, r, a);
-				const double *ui = vnode_im(ws, cn->from, r, a);
-				const double *vr = vnode_re(ws, cn->to, r, a);
-				const double *vi = vnode_im(ws, cn->to, r, a);
-				const vblk *lt = &ws->vlam[2 * cn->to + q];
-				const double *ar = lane_zero, *ai = lane_zero;
-
+				ur[r] = vnode_re(ws, cn->from, r, a);
+				ui[r] = vnode_im(ws, cn->from, r, a);
+				vr[r] = vnode_re(ws, cn->to, r, a);
+				vi[r] = vnode_im(ws, cn->to, r, a);
+				tr[r] = ws->vlam[2 * cn->to + q].re[3 * r + a];
+				ti[r] = ws->vlam[2 * cn->to + q].im[3 * r + a];
+				fa[r] = r == a ? nfc : 0.0;
+				ar[r] = ai[r] = lane_zero;
 				if (cn->from >= 0) {
-					ar = ws->vlam[2 * cn->from + q].re[3 * r + a];
-					ai = ws->vlam[2 * cn->from + q].im[3 * r + a];
-				}
-				for (l = 0; l < LANES; l++) {
-					pr[r][l] = ur[l] - vr[l];
-					pi[r][l] = ui[l] - vi[l];
-					lr[r][l] = ar[l] - lt->re[3 * r + a][l];
-					li[r][l] = ai[l] - lt->im[3 * r + a][l];
+					ar[r] = ws->vlam[2 * cn->from + q].re[3 * r + a];
+					ai[r] = ws->vlam[2 * cn->from + q].im[3 * r + a];
 				}
 			}
-			/* a force connection's direct term wF dF/dZ folds
-			 * into row a of dlam */
-			for (l = 0; l < LANES && nfc; l++) {
-				lr[a][l] -= nfc * br->wF.re[a][l];
-				li[a][l] -= nfc * br->wF.im[a][l];
-			}
-			for (l = 0; l < LANES; l++)
-				t[18][l] = 0.0;
-			for (r = 0; r < 3; r++)
-				for (c = 0; c < 3; c++) {
-					double vk = v[cn->k + 3 * r + c];
-
-					for (l = 0; l < LANES; l++) {
-						double gr = -(lr[r][l] * pr[c][l] -
-						    li[r][l] * pi[c][l]);
-						double gi = -(lr[r][l] * pi[c][l] +
-						    li[r][l] * pr[c][l]);
-
-						/* dZ/dK = 1 + i eta, dZ/dC = i w,
-						 * dZ/deta = i K */
-						t[3 * r + c][l] = gr - eta * gi;
-						t[9 + 3 * r + c][l] = -br->w[l] * gi;
-						t[18][l] -= vk * gi;
-					}
-				}
-			/* a local first: the compiler cannot tell that jt is
-			 * none of the inputs */
-			memcpy(jt[JT_CONN * i], t, sizeof t);
+			conn_entries(jt + JT_CONN * i, ur, ui, vr, vi, ar, ai, tr,
+			    ti, fa, vk, eta, br->w, br->wF.re[a], br->wF.im[a]);
 		}
 		/* dA/dm_j = s^2 I at (j, j) */
 		for (j = 0; j < m->nseg; j++) {
 			const vblk *lb = &ws->vlam[2 * j + q], *h = &ws->vh[j];
-
 			double t[LANES];
 
 			for (l = 0; l < LANES; l++) {
