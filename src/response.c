@@ -5,7 +5,6 @@
  * themselves are in response_full.c (with response_tree.c and
  * response_dense.c) and response_axes.c; response_int.h lists the
  * files. */
-#pragma GCC optimize ("fp-contract=fast")
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

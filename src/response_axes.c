@@ -20,7 +20,6 @@
  * The engine works on up to AXL frequencies at once (response_int.h), in
  * sub-batches of LANES, and hands each sub-batch to the shared code for
  * its outputs. */
-#pragma GCC optimize ("fp-contract=fast")
 #include <float.h>
 #include <math.h>
 #include <string.h>

@@ -14,7 +14,6 @@
  * cycle, to the dense one (response_dense.c), and turns H into the
  * outputs.  Derivatives use the adjoint A^T lambda = c, solved with the
  * same factorisation, and one routine for the Jacobian rows. */
-#pragma GCC optimize ("fp-contract=fast")
 #include <math.h>
 #include <string.h>
 

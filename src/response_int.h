@@ -22,9 +22,10 @@
 
 #include "response.h"
 
-/* The lane kernels are also built for AVX-512 and AVX2, chosen at run
- * time, where the compiler and the loader support it: the default build
- * stays portable.  -DBIODYN_NO_CLONES builds the plain version alone. */
+/* The lane kernels are also built for x86-64-v4 (AVX-512) and x86-64-v3
+ * (AVX2, FMA), chosen at run time, where the compiler and the loader
+ * support it: the default build stays portable.  -DBIODYN_NO_CLONES
+ * builds the plain version alone. */
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
     defined(__ELF__) && defined(__linux__) && !defined(BIODYN_NO_CLONES)
 #define LANE_CLONES __attribute__((target_clones("arch=x86-64-v4", \
@@ -38,6 +39,14 @@
 #define LANE_INLINE static inline __attribute__((always_inline))
 #else
 #define LANE_INLINE static inline
+#endif
+
+/* a b + c may be one instruction (FMA): faster, and no less exact.  In
+ * ISO C mode GCC keeps them apart unless told. */
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC optimize ("fp-contract=fast")
+#else
+#pragma STDC FP_CONTRACT ON
 #endif
 
 #define CH_STHT_MASK (1u << CH_STHT_X | 1u << CH_STHT_Y | 1u << CH_STHT_Z)
@@ -60,9 +69,9 @@ typedef struct vc3 {
 	double re[3][LANES], im[3][LANES];
 } vc3;
 
-/* The decoupled-axes engine solves up to AXB batches at once: its
- * elimination is a chain of complex divisions, and more frequencies side
- * by side keep more of them in flight.  Five take Table 1's 40
+/* The decoupled-axes engine has little work a segment, so it solves up
+ * to AXB batches at once: its loops over segments and what it does once
+ * a batch then serve more frequencies.  Five take Table 1's 40
  * frequencies in one go and still fit the level-1 cache of a 5-segment
  * model.  xc holds one complex number per axis and frequency of those
  * batches. */

@@ -10,7 +10,6 @@
  * Complex arithmetic is written out on separate real and imaginary
  * parts: C99 complex multiplication calls a library routine for its
  * infinity rules, which is several times slower. */
-#pragma GCC optimize ("fp-contract=fast")
 #include <float.h>
 #include <math.h>
 #include <string.h>
@@ -154,7 +153,7 @@ vblk_inv(vblk *restrict x, const vblk *restrict a)
 	for (l = 0; l < LANES; l++) {
 		double sc = fabs(dr[l]) + fabs(di[l]), is, er, ei, t;
 
-		sc = (sc > 0.0) & (sc <= DBL_MAX) ? sc : 1.0;
+		sc = ((sc > 0.0) & (sc <= DBL_MAX)) ? sc : 1.0;
 		is = 1.0 / sc;
 		er = dr[l] * is;
 		ei = di[l] * is;
