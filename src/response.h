@@ -15,9 +15,10 @@
  *
  * When every off-diagonal K and C entry of every connection is 0 in the
  * values given, x, y and z do not interact: the responses are then
- * computed as three scalar problems on the segment tree, which is much
- * cheaper and gives the same results.  The engines decide this from the
- * values on each call; callers do nothing. */
+ * computed as three scalar problems on the segment tree, which is several
+ * times cheaper and gives the same results (and the same derivatives:
+ * those with respect to off-diagonal entries are exactly 0 there).  This
+ * is decided from the values on each call; callers do nothing. */
 #ifndef BIODYN_RESPONSE_H
 #define BIODYN_RESPONSE_H
 
@@ -74,9 +75,9 @@ enum response_engine {
 };
 void response_set_engine(response_ws *ws, int engine);
 
-/* The engine that served the last successful argument check on ws
+/* The engine that served the last call on ws whose arguments were valid
  * (RESPONSE_AXES, RESPONSE_TREE or RESPONSE_DENSE), or RESPONSE_AUTO
- * before any call. */
+ * before any such call. */
 int response_engine_used(const response_ws *ws);
 
 #endif

@@ -8,12 +8,14 @@
  * of 15 coupled ones), solved by the same elimination as
  * response_tree.c with complex numbers in place of 3x3 blocks.
  *
- * The Jacobian is exact at such a point: an off-diagonal entry couples
- * two axes, so it enters every modulus at second order and its first
- * derivative is zero; the derivative of an axis-a output with respect to
- * a diagonal entry of another axis is zero as well.  Those entries of the
- * rows are written as 0; the rest follow from the scalar adjoint.  The
- * scalar A is symmetric, so the adjoint reuses the factors as they are.
+ * The Jacobian is exact at such a point.  An off-diagonal entry K[r,c]
+ * lets axis c drive axis r; an axis-a modulus changes only when a is
+ * also driven back (K[c,r] too), so off-diagonal entries act through
+ * products, at second order, and their first derivatives are 0.  An
+ * axis-a output does not depend on the diagonal entries of the other
+ * axes at all.  Those entries of the rows are written as 0; the rest
+ * follow from the scalar adjoint.  The scalar A is symmetric, so the
+ * adjoint reuses the factors as they are.
  *
  * A graph with a cycle is left to the coupled engine's dense solver.
  *
@@ -133,20 +135,10 @@ ax_mul_k(xc *restrict c, const xc *restrict a, const xc *restrict b,
 			}
 }
 
-/* c = a b, or c += a b when acc; the test stays out of the loops. */
+/* c = sign a b, or c += sign a b when acc; the test stays out of the
+ * loops. */
 LANE_INLINE void
 ax_mul(xc *restrict c, const xc *restrict a, const xc *restrict b,
-    int acc, int nb)
-{
-	if (acc)
-		ax_mul_k(c, a, b, 1, 1.0, nb);
-	else
-		ax_mul_k(c, a, b, 0, 1.0, nb);
-}
-
-/* c = sign a b, or c += sign a b when acc. */
-LANE_INLINE void
-ax_mul_s(xc *restrict c, const xc *restrict a, const xc *restrict b,
     int acc, double sign, int nb)
 {
 	if (acc)
@@ -392,7 +384,8 @@ axes_solve(response_ws *ws, int full, int nb)
 		int c = ws->order[q], p = ws->parent[c];
 
 		if (p >= 0 && (full || ws->need[c] || c == ws->head))
-			ax_mul(&ws->xh[c], &ws->xw[c], &ws->xh[p], ws->hnz[c], nb);
+			ax_mul(&ws->xh[c], &ws->xw[c], &ws->xh[p], ws->hnz[c],
+			    1.0, nb);
 		else if (!ws->hnz[c])
 			memset(&ws->xh[c], 0, sizeof ws->xh[c]);
 		ws->hnz[c] = 1;
@@ -464,7 +457,7 @@ axes_adjoint(const model *m, response_ws *ws, const batch_res *br, int nb)
 
 			if (end < 0)
 				continue;
-			ax_mul_s(&ws->xlam[2 * end + 1], &ws->xz[i], wf,
+			ax_mul(&ws->xlam[2 * end + 1], &ws->xz[i], wf,
 			    nz[2 * end + 1], s ? -1.0 : 1.0, nb);
 			nz[2 * end + 1] = 1;
 		}
@@ -475,7 +468,7 @@ axes_adjoint(const model *m, response_ws *ws, const batch_res *br, int nb)
 		for (k = 0; k < 2 && p >= 0; k++)
 			if (nz[2 * c + k]) {
 				ax_mul(&ws->xlam[2 * p + k], &ws->xw[c],
-				    &ws->xlam[2 * c + k], nz[2 * p + k], nb);
+				    &ws->xlam[2 * c + k], nz[2 * p + k], 1.0, nb);
 				nz[2 * p + k] = 1;
 			}
 	}
