@@ -187,26 +187,17 @@ lane_sqrt(double *x, int n)
 }
 #endif
 
-/* Sensor resonance gain 1 / |1 - r^2 + 2 i zeta r|, r = f / fs, of channel
- * ch on every lane (1 when it has none), and the derivatives of its
+/* Sensor resonance gain 1 / |1 - r^2 + 2 i zeta r|, r = f / fs, of
+ * channel ch (which has one) on every lane, and the derivatives of its
  * logarithm with respect to fs and zeta. */
 LANE_INLINE void
 sensor_gain(const model *m, const double *v, int ch,
     const double *restrict f, double *restrict g, double *restrict dlf,
     double *restrict dlz)
 {
-	double fs, z;
+	double fs = v[m->sensor[ch].f], z = v[m->sensor[ch].zeta];
 	int l;
 
-	if (m->sensor[ch].f < 0) {
-		for (l = 0; l < LANES; l++) {
-			g[l] = 1.0;
-			dlf[l] = dlz[l] = 0.0;
-		}
-		return;
-	}
-	fs = v[m->sensor[ch].f];
-	z = v[m->sensor[ch].zeta];
 	for (l = 0; l < LANES; l++) {
 		double r = f[l] / fs, u = 1.0 - r * r;
 		double q = u * u + 4.0 * z * z * r * r;
@@ -221,6 +212,17 @@ sensor_gain(const model *m, const double *v, int ch,
 		g[l] = 1.0 / g[l];
 }
 
+/* c = a b on every lane. */
+LANE_INLINE void
+lane_mul(double *restrict c, const double *restrict a,
+    const double *restrict b)
+{
+	int l;
+
+	for (l = 0; l < LANES; l++)
+		c[l] = a[l] * b[l];
+}
+
 /* From the complex responses ys (STHT) and yf (seat force F) of the nl
  * frequencies from k0: fills br (with the adjoint weights conj(y) / |y|
  * times the gain when bo asks for a Jacobian) and stores the outputs
@@ -233,6 +235,7 @@ batch_outputs(const model *m, const double *v, const batch_out *bo, int k0,
     batch_res *restrict br)
 {
 	const vc3 *y[2] = { ys, yf };
+	const double *gp[CH_COUNT];
 	double g[CH_COUNT][LANES], r[CH_COUNT][LANES], fin[LANES], iw2[LANES];
 	unsigned ok = 0;
 	int a, ch, l, nf = bo->nf;
@@ -249,8 +252,17 @@ batch_outputs(const model *m, const double *v, const batch_out *bo, int k0,
 		br->w2[l] = br->w[l] * br->w[l];
 		iw2[l] = 1.0 / br->w2[l];
 	}
-	for (ch = 0; ch < CH_COUNT; ch++)
+	/* the gain of each channel: its sensor's, over w^2 for APMS */
+	for (ch = 0; ch < CH_COUNT; ch++) {
+		if (m->sensor[ch].f < 0) {
+			gp[ch] = ch < 3 ? lane_one : iw2;
+			continue;
+		}
 		sensor_gain(m, v, ch, br->f, g[ch], br->dlf[ch], br->dlz[ch]);
+		for (l = 0; l < LANES && ch >= 3; l++)
+			g[ch][l] *= iw2[l];
+		gp[ch] = g[ch];
+	}
 	/* STHT is |y|, APMS |F| / w^2 (eqs. 10-15); fin is 0 on the lanes
 	 * where every response is finite, NAN elsewhere */
 	for (l = 0; l < LANES; l++)
@@ -264,12 +276,8 @@ batch_outputs(const model *m, const double *v, const batch_out *bo, int k0,
 			fin[l] += (yr - yr) + (yi - yi);
 		}
 	lane_sqrt(r[0], CH_COUNT * LANES);
-	for (ch = 3; ch < CH_COUNT; ch++)
-		for (l = 0; l < LANES; l++)
-			g[ch][l] *= iw2[l];
 	for (ch = 0; ch < CH_COUNT; ch++)
-		for (l = 0; l < LANES; l++)
-			br->o[ch][l] = r[ch][l] * g[ch][l];
+		lane_mul(br->o[ch], r[ch], gp[ch]);
 	for (l = 0; l < nl; l++)
 		if (!(bad >> l & 1) && fin[l] == 0.0)
 			ok |= 1u << l;
@@ -306,7 +314,7 @@ batch_outputs(const model *m, const double *v, const batch_out *bo, int k0,
 
 		for (l = 0; l < LANES; l++) {
 			double pos = r[ch][l] > 0.0;
-			double s = pos * g[ch][l] / (r[ch][l] + (1.0 - pos));
+			double s = pos * gp[ch][l] / (r[ch][l] + (1.0 - pos));
 
 			wt->re[ch % 3][l] = y[ch / 3]->re[ch % 3][l] * s;
 			wt->im[ch % 3][l] = -y[ch / 3]->im[ch % 3][l] * s;

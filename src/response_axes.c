@@ -46,10 +46,12 @@ axes_decoupled(const model *m, const double *v, const response_ws *ws)
 		return 0;
 	for (i = 0; i < m->nconn; i++) {
 		const double *k = v + m->conn[i].k, *c = v + m->conn[i].c;
+		int off = 0;
 
 		for (j = 0; j < 9; j++)
-			if (j % 4 != 0 && (k[j] != 0.0 || c[j] != 0.0))
-				return 0;
+			off |= (j % 4 != 0) & ((k[j] != 0.0) | (c[j] != 0.0));
+		if (off)
+			return 0;
 	}
 	return 1;
 }

@@ -171,7 +171,8 @@ typedef struct batch_out {
 typedef struct batch_res {
 	double f[LANES], w[LANES], w2[LANES];	/* Hz, rad/s, (rad/s)^2 */
 	double o[CH_COUNT][LANES];	/* the moduli */
-	double dlf[CH_COUNT][LANES], dlz[CH_COUNT][LANES];	/* d ln gain */
+	/* d ln gain / d fs, / d zeta, of the channels with a sensor */
+	double dlf[CH_COUNT][LANES], dlz[CH_COUNT][LANES];
 	vc3 wS, wF;		/* adjoint weights of STHT and APMS */
 } batch_res;
 
