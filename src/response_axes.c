@@ -8,19 +8,20 @@
  * of 15 coupled ones), solved by the same elimination as
  * response_tree.c with complex numbers in place of 3x3 blocks.
  *
- * The Jacobian is exact at such a point: an off-diagonal entry couples
- * two axes, so it enters every modulus at second order and its first
- * derivative is zero; the derivative of an axis-a output with respect to
- * a diagonal entry of another axis is zero as well.  Those entries of the
- * rows are written as 0; the rest follow from the scalar adjoint.  The
- * scalar A is symmetric, so the adjoint reuses the factors as they are.
+ * The Jacobian is exact at such a point.  An off-diagonal entry K[r,c]
+ * lets axis c drive axis r; an axis-a modulus changes only when a is
+ * also driven back (K[c,r] too), so off-diagonal entries act through
+ * products, at second order, and their first derivatives are 0.  An
+ * axis-a output does not depend on the diagonal entries of the other
+ * axes at all.  Those entries of the rows are written as 0; the rest
+ * follow from the scalar adjoint.  The scalar A is symmetric, so the
+ * adjoint reuses the factors as they are.
  *
  * A graph with a cycle is left to the coupled engine's dense solver.
  *
  * The engine works on up to AXL frequencies at once (response_int.h), in
  * sub-batches of LANES, and hands each sub-batch to the shared code for
  * its outputs. */
-#pragma GCC optimize ("fp-contract=fast")
 #include <float.h>
 #include <math.h>
 #include <string.h>
@@ -45,10 +46,12 @@ axes_decoupled(const model *m, const double *v, const response_ws *ws)
 		return 0;
 	for (i = 0; i < m->nconn; i++) {
 		const double *k = v + m->conn[i].k, *c = v + m->conn[i].c;
+		int off = 0;
 
 		for (j = 0; j < 9; j++)
-			if (j % 4 != 0 && (k[j] != 0.0 || c[j] != 0.0))
-				return 0;
+			off |= (j % 4 != 0) & ((k[j] != 0.0) | (c[j] != 0.0));
+		if (off)
+			return 0;
 	}
 	return 1;
 }
@@ -134,20 +137,10 @@ ax_mul_k(xc *restrict c, const xc *restrict a, const xc *restrict b,
 			}
 }
 
-/* c = a b, or c += a b when acc; the test stays out of the loops. */
+/* c = sign a b, or c += sign a b when acc; the test stays out of the
+ * loops. */
 LANE_INLINE void
 ax_mul(xc *restrict c, const xc *restrict a, const xc *restrict b,
-    int acc, int nb)
-{
-	if (acc)
-		ax_mul_k(c, a, b, 1, 1.0, nb);
-	else
-		ax_mul_k(c, a, b, 0, 1.0, nb);
-}
-
-/* c = sign a b, or c += sign a b when acc. */
-LANE_INLINE void
-ax_mul_s(xc *restrict c, const xc *restrict a, const xc *restrict b,
     int acc, double sign, int nb)
 {
 	if (acc)
@@ -309,6 +302,22 @@ ax_step(const xc *restrict dinv, xc *restrict h, xc *restrict w,
 		ax_step_k(dinv, h, w, z, dp, hp, 1, 0, nb);
 }
 
+/* dst[l * stride] = src[l] for l < nl: one entry of nl consecutive
+ * Jacobian rows. */
+LANE_INLINE void
+lane_column(double *restrict dst, int stride, const double *restrict src,
+    int nl)
+{
+	int l;
+
+	if (nl == LANES)
+		for (l = 0; l < LANES; l++)
+			dst[(size_t)l * stride] = src[l];
+	else
+		for (l = 0; l < nl; l++)
+			dst[(size_t)l * stride] = src[l];
+}
+
 /* ---------------------------------------------------------------- solver */
 
 /* Fills, on every axis and frequency, the diagonals d_j, the right-hand
@@ -377,7 +386,8 @@ axes_solve(response_ws *ws, int full, int nb)
 		int c = ws->order[q], p = ws->parent[c];
 
 		if (p >= 0 && (full || ws->need[c] || c == ws->head))
-			ax_mul(&ws->xh[c], &ws->xw[c], &ws->xh[p], ws->hnz[c], nb);
+			ax_mul(&ws->xh[c], &ws->xw[c], &ws->xh[p], ws->hnz[c],
+			    1.0, nb);
 		else if (!ws->hnz[c])
 			memset(&ws->xh[c], 0, sizeof ws->xh[c]);
 		ws->hnz[c] = 1;
@@ -449,7 +459,7 @@ axes_adjoint(const model *m, response_ws *ws, const batch_res *br, int nb)
 
 			if (end < 0)
 				continue;
-			ax_mul_s(&ws->xlam[2 * end + 1], &ws->xz[i], wf,
+			ax_mul(&ws->xlam[2 * end + 1], &ws->xz[i], wf,
 			    nz[2 * end + 1], s ? -1.0 : 1.0, nb);
 			nz[2 * end + 1] = 1;
 		}
@@ -460,7 +470,7 @@ axes_adjoint(const model *m, response_ws *ws, const batch_res *br, int nb)
 		for (k = 0; k < 2 && p >= 0; k++)
 			if (nz[2 * c + k]) {
 				ax_mul(&ws->xlam[2 * p + k], &ws->xw[c],
-				    &ws->xlam[2 * c + k], nz[2 * p + k], nb);
+				    &ws->xlam[2 * c + k], nz[2 * p + k], 1.0, nb);
 				nz[2 * p + k] = 1;
 			}
 	}
@@ -550,18 +560,19 @@ axes_jac_rows(const model *m, const double *v, const batch_res *br,
 			memcpy(jm[j], t, sizeof t);
 		}
 		batch_rows(m, jac, ch, k0, nl, nf, row);
-		for (l = 0; l < nl; l++) {
-			for (i = 0; i < m->nconn; i++) {
-				const model_conn *cn = &m->conn[i];
+		/* an entry at a time down the rows: few entries a row */
+		for (i = 0; i < m->nconn; i++) {
+			const model_conn *cn = &m->conn[i];
 
-				row[l][cn->k + 4 * a] = jt[3 * i][l];
-				row[l][cn->c + 4 * a] = jt[3 * i + 1][l];
-				if (cn->eta >= 0)
-					row[l][cn->eta] = jt[3 * i + 2][l];
-			}
-			for (j = 0; j < m->nseg; j++)
-				row[l][m->seg[j].mass] = jm[j][l];
+			lane_column(row[0] + cn->k + 4 * a, m->np, jt[3 * i], nl);
+			lane_column(row[0] + cn->c + 4 * a, m->np, jt[3 * i + 1],
+			    nl);
+			if (cn->eta >= 0)
+				lane_column(row[0] + cn->eta, m->np, jt[3 * i + 2],
+				    nl);
 		}
+		for (j = 0; j < m->nseg; j++)
+			lane_column(row[0] + m->seg[j].mass, m->np, jm[j], nl);
 		batch_sensor_rows(m, br, ch, row, nl);
 	}
 }
