@@ -17,6 +17,7 @@ libbiodyn_a_SOURCES = \
 	src/modelfile.c src/modelfile.h \
 	src/response.c src/response.h \
 	src/poles.c src/poles.h \
+	src/response_check.c src/response_check.h \
 	src/table.c src/table.h \
 	src/params.c src/params.h \
 	src/selector.c src/selector.h \
@@ -97,6 +98,7 @@ UNIT_TESTS = \
 	tests/unit_response \
 	tests/unit_jacmask \
 	tests/unit_poles \
+	tests/unit_response_check \
 	tests/unit_table \
 	tests/unit_params \
 	tests/unit_modelfile \
@@ -135,6 +137,9 @@ nodist_EXTRA_tests_unit_refine_SOURCES = dummy.cxx
 tests_unit_response_SOURCES = tests/unit_response.c tests/tap.h
 tests_unit_response_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_response_SOURCES = dummy.cxx
+tests_unit_response_check_SOURCES = tests/unit_response_check.c tests/tap.h
+tests_unit_response_check_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_response_check_SOURCES = dummy.cxx
 tests_unit_jacmask_SOURCES = tests/unit_jacmask.c tests/tap.h
 tests_unit_jacmask_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_jacmask_SOURCES = dummy.cxx

@@ -69,6 +69,12 @@ int cmd_select(session *s, int nw, char **w, unsigned char *mask);
  * error and returns -1. */
 int cmd_keep_model(session *s, const model *m, const char *name);
 
+/* Warns when the response of m at the data's frequencies is not
+ * reproduced to RESPONSE_CHECK_RTOL by a long-double solve
+ * (response_check.h), naming the worst frequency.  Returns 1 when it
+ * warned, 0 otherwise (also without data). */
+int cmd_check_accuracy(session *s, const model *m);
+
 /* Words of the objective and constrain commands, by enum value. */
 extern const char *const cmd_objective_names[];
 extern const char *const cmd_constraint_names[];
