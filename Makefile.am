@@ -108,6 +108,7 @@ UNIT_TESTS = \
 	tests/unit_extend \
 	tests/ref_table2 \
 	tests/unit_fit \
+	tests/unit_psd \
 	tests/unit_tui_edit \
 	tests/unit_tui_view \
 	tests/unit_tui_monitor
@@ -165,6 +166,9 @@ nodist_EXTRA_tests_unit_objective_SOURCES = dummy.cxx
 tests_unit_residual_SOURCES = tests/unit_residual.c tests/tap.h
 tests_unit_residual_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_residual_SOURCES = dummy.cxx
+tests_unit_psd_SOURCES = tests/unit_psd.c tests/tap.h tests/testdir.h
+tests_unit_psd_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_psd_SOURCES = dummy.cxx
 tests_unit_extend_SOURCES = tests/unit_extend.c tests/tap.h
 tests_unit_extend_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_extend_SOURCES = dummy.cxx

@@ -15,7 +15,7 @@ const char *const cmd_objective_names[] = {
 	"sum", "weighted", "global", NULL
 };
 const char *const cmd_constraint_names[] = {
-	"none", "symmetric", "psd", NULL
+	"none", "symmetric", "psd", "stable", NULL
 };
 static const char *const loss_names[] = { "none", "huber", "cauchy", NULL };
 
@@ -119,6 +119,7 @@ parse_fit_options(session *s, int argc, char **argv, fit_options *o)
 	int i;
 
 	*o = fit_constraint_options(s->constraint);
+	o->margin = s->margin;
 	o->objective = s->objective;
 	o->ga.seed = s->seed;
 	o->ga.threads = s->threads;
@@ -234,8 +235,16 @@ print_result(session *s, const char *what, const fit_result *res,
 	if (!isnan(res->r.global))
 		printf("J global %.10g\n", res->r.global);
 	if (pr != NULL && poles_compute(m, NULL, pr, NULL) == BD_OK) {
+		poles_summary ps;
+
+		poles_summarise(pr, &ps);
 		printf("model: %s, %s\n", pr->stable ? "stable" : "UNSTABLE",
 		    pr->passive ? "passive" : "not passive");
+		printf("class: %s; smallest damping ratio %.3g at %.3g Hz; "
+		    "slowest mode %s %.3g 1/s (time constant %.3g s) at "
+		    "%.3g Hz\n", poles_class_names[ps.cls], ps.zeta_min,
+		    ps.zeta_min_hz, ps.slow_re > 0.0 ? "grows at" : "decays at",
+		    fabs(ps.slow_re), 1.0 / fabs(ps.slow_re), ps.slow_hz);
 		if (!pr->stable && pr->nunstable > 0)
 			cmd_warn(s, "the fitted model is unstable (%d unstable "
 			    "eigenvalues): moduli alone cannot tell; try "
@@ -246,6 +255,7 @@ print_result(session *s, const char *what, const fit_result *res,
 			    "solver's resolution (see 'poles')", pr->nmarginal);
 	}
 	free(pr);
+	cmd_check_accuracy(s, m);
 }
 
 /* Makes sure J_i* exist when the objective needs them. */
@@ -372,15 +382,28 @@ cmd_objective(session *s, int argc, char **argv)
 static int
 cmd_constrain(session *s, int argc, char **argv)
 {
+	static const char *const keys[] = { "margin", NULL };
+	const char *v[1] = { NULL };
+	double zeta = 0.0;
 	int i;
 
 	if (argc == 1) {
-		printf("constrain %s\n", cmd_constraint_names[s->constraint]);
+		if (s->margin > 0.0)
+			printf("constrain %s margin=%g\n",
+			    cmd_constraint_names[s->constraint], s->margin);
+		else
+			printf("constrain %s\n",
+			    cmd_constraint_names[s->constraint]);
 		return CMD_OK;
 	}
-	if (argc != 2 || (i = word_index(cmd_constraint_names, argv[1])) < 0)
+	if (argc > 3 || (i = word_index(cmd_constraint_names, argv[1])) < 0)
 		return cmd_usage(s, cmd_find("constrain"));
+	if (cmd_parse_options(s, argc, argv, 2, keys, v) != CMD_OK)
+		return CMD_FAIL;
+	if (v[0] != NULL && num_opt(s, "margin", v[0], 0, 1, &zeta) != CMD_OK)
+		return CMD_FAIL;
 	s->constraint = i;
+	s->margin = zeta;
 	return CMD_OK;
 }
 
@@ -524,11 +547,17 @@ const cmd cmd_table_fit[] = {
 	  "global: eq. 22, sum ((J_i - J_i*)/J_i*)^2; fit computes the J_i*\n"
 	  "(one fit per channel) when they are missing.",
 	  cmd_objective, cmd_objective_names },
-	{ "constrain", "constrain [none|symmetric|psd]", "show or choose "
-	  "a physical constraint for fitting",
+	{ "constrain", "constrain [none|symmetric|psd|stable] [margin=ZETA]",
+	  "show or choose a physical constraint for fitting",
 	  "symmetric ties K[r,c] = K[c,r] and C likewise (the r < c entry\n"
 	  "carries the pair).  psd writes each K and C as L L^T, so every fit\n"
-	  "is passive and stable.", cmd_constrain, cmd_constraint_names },
+	  "is passive and stable; L is searched within a box that keeps each\n"
+	  "diagonal entry of K and C within its upper bound (1e8 N/m and\n"
+	  "1e6 N s/m where it has none).  stable keeps the full, non-symmetric\n"
+	  "K and C and adds a penalty on every mode whose damping ratio is\n"
+	  "below ZETA (default 0.001).  margin=ZETA asks the same of psd\n"
+	  "fits (and none or symmetric ones): the smallest damping ratio of\n"
+	  "any mode at least ZETA.", cmd_constrain, cmd_constraint_names },
 	{ "jstar", "jstar [compute [k=v...]|CHANNEL VALUE]", "show, compute "
 	  "or set the J_i* of eq. 22", NULL, cmd_jstar, jstar_words },
 	{ "seed", "seed [N]", "show or set the default seed of ga and fit",

@@ -159,9 +159,14 @@ save_session(session *s, const char *path)
 		if (s->jstar[ch] > 0.0)
 			fprintf(af.fp, "jstar %s %.17g\n", channel_name(ch),
 			    s->jstar[ch]);
-	fprintf(af.fp, "objective %s\nconstrain %s\nseed %lu\nuse %s\n",
-	    cmd_objective_names[s->objective],
-	    cmd_constraint_names[s->constraint], s->seed, S_MODEL(s)->name);
+	fprintf(af.fp, "objective %s\n", cmd_objective_names[s->objective]);
+	if (s->margin > 0.0)
+		fprintf(af.fp, "constrain %s margin=%.17g\n",
+		    cmd_constraint_names[s->constraint], s->margin);
+	else
+		fprintf(af.fp, "constrain %s\n",
+		    cmd_constraint_names[s->constraint]);
+	fprintf(af.fp, "seed %lu\nuse %s\n", s->seed, S_MODEL(s)->name);
 	free(dir);
 	free(abs_dir);
 	free(mpath);

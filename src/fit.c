@@ -18,6 +18,7 @@ fit_default_options(void)
 	fit_options o;
 
 	o.constraint = FIT_FREE;
+	o.margin = 0.0;
 	o.objective = FIT_OBJ_SUM;
 	o.channel = 0;
 	o.ga = ga_default_options();
@@ -61,6 +62,7 @@ start_problem(fitprob *fp, model *m, const table *t, const double *jstar,
 	    jstar, err);
 	if (rc != BD_OK)
 		return res->status = rc;
+	fitprob_set_margin(fp, o->margin);
 	res->nvar = fp->n;
 	res->nres = fp->nres;
 	return BD_OK;

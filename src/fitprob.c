@@ -8,6 +8,7 @@
 #endif
 
 #include "fitprob.h"
+#include "poles.h"
 
 static int
 is_matrix_kind(int kind)
@@ -69,6 +70,68 @@ start_cholesky(const double *K, double *L)
 	L[0] = L[4] = L[8] = sqrt(tr / 3.0);
 }
 
+/* The bound on every entry of row a of L for the matrix at base (t: 0 K,
+ * 1 C): sqrt(hi / (a + 1)), with hi the upper bound of its diagonal entry
+ * a or the cap of fitprob.h, so that K_aa = sum_b L_ab^2 <= hi. */
+static double
+l_bound(const model *m, int base, int t, int a)
+{
+	double hi = m->par[base + 4 * a].hi, cap = t == 0 ? FITPROB_K_MAX :
+	    FITPROB_C_MAX, floor = t == 0 ? FITPROB_LK_MIN : FITPROB_LC_MIN;
+
+	if (!(hi < HUGE_VAL))
+		hi = cap;
+	hi = sqrt(hi / (a + 1));
+	return hi > floor ? hi : floor;
+}
+
+static void expand_L(const fitprob *fp, const double *x, double *p,
+    double *L);
+static double chain(const fitprob *fp, const double *jrow, const double *L,
+    int v);
+
+/* Keeps K - L L^T of the start in mat_E where it is round-off (within
+ * 1e-12 of the matrix's largest entry), so that the start's variables
+ * reproduce its K exactly: at x0, fl(L L^T) + fl(K - fl(L L^T)) = K,
+ * the difference being exact between numbers this close (Sterbenz).
+ * Elsewhere (a start that is not positive definite, or clipped into the
+ * box) the correction is zero and the start moves to L L^T. */
+static void
+roundoff_correction(fitprob *fp)
+{
+	double *x, *p, *L;
+	int mat, j;
+
+	if (fp->nmat == 0)
+		return;
+	x = malloc(sizeof *x * (size_t)(fp->n + 1));
+	p = malloc(sizeof *p * (size_t)fp->m->np);
+	L = malloc(sizeof *L * 9 * (size_t)fp->nmat);
+	if (x != NULL && p != NULL && L != NULL) {
+		fitprob_start(fp, x);
+		expand_L(fp, x, p, L);
+		for (mat = 0; mat < fp->nmat; mat++) {
+			const double *k0 = fp->p0 + fp->mat_base[mat];
+			const double *k1 = p + fp->mat_base[mat];
+			double *e = fp->mat_E + 9 * mat, mx = 0.0;
+			int ok = 1;
+
+			for (j = 0; j < 9; j++)
+				if (fabs(k0[j]) > mx)
+					mx = fabs(k0[j]);
+			for (j = 0; j < 9; j++) {
+				e[j] = k0[j] - k1[j];
+				ok &= fabs(e[j]) <= 1e-12 * mx;
+			}
+			if (!ok)
+				memset(e, 0, 9 * sizeof *e);
+		}
+	}
+	free(x);
+	free(p);
+	free(L);
+}
+
 static int
 add_var(fitprob *fp, fitvar v, double lo, double hi, int logscale)
 {
@@ -119,26 +182,23 @@ setup_vars(fitprob *fp)
 			for (a = 0; a < 3; a++)
 				for (b = 0; b <= a; b++) {
 					fitvar v = { 2, -1, -1, mat, a, b };
+					double up = l_bound(m, base, t, a);
+
 					if (m->par[base + 3 * a + b].frozen &&
 					    m->par[base + 3 * b + a].frozen)
 						continue;
 					/* A positive diagonal keeps L L^T
 					 * positive definite, hence every mode
 					 * damped and the model stable.  The
-					 * diagonal is searched as log L_aa,
-					 * the rest as L_ab / L_bb: both are
-					 * scale-free, so the GA's linear box
-					 * (x0 -/+ 1) is sensible. */
-					if (a == b)
-						add_var(fp, v, log(t == 0 ?
-						    FITPROB_LK_MIN :
-						    FITPROB_LC_MIN), HUGE_VAL, 0);
-					else
-						add_var(fp, v, -HUGE_VAL,
-						    HUGE_VAL, 0);
+					 * GA searches the entries on its
+					 * signed log scale, as it does K. */
+					add_var(fp, v, a == b ? (t == 0 ?
+					    FITPROB_LK_MIN : FITPROB_LC_MIN) :
+					    -up, up, 1);
 				}
 		}
 	}
+	roundoff_correction(fp);
 	return BD_OK;
 }
 
@@ -239,6 +299,7 @@ fitprob_init(fitprob *fp, const model *m, const table *t, int constraint,
 	fp->p0 = calloc(np, sizeof *fp->p0);
 	fp->mat_base = calloc(2 * (size_t)m->nconn + 1, sizeof *fp->mat_base);
 	fp->mat_L = calloc(18 * (size_t)m->nconn + 1, sizeof *fp->mat_L);
+	fp->mat_E = calloc(18 * (size_t)m->nconn + 1, sizeof *fp->mat_E);
 	fp->ws = calloc((size_t)fp->nthreads, sizeof *fp->ws);
 	fp->scratch_p = calloc(np * (size_t)fp->nthreads, sizeof(double));
 	fp->scratch_out = calloc((size_t)(CH_COUNT * nf * fp->nthreads),
@@ -247,7 +308,7 @@ fitprob_init(fitprob *fp, const model *m, const table *t, int constraint,
 	    (size_t)fp->nthreads, sizeof(double));
 	fp->jac_full = calloc((size_t)(CH_COUNT * nf) * np, sizeof(double));
 	if (!fp->var || !fp->lo || !fp->hi || !fp->logscale || !fp->p0 ||
-	    !fp->mat_base || !fp->mat_L || !fp->ws || !fp->scratch_p ||
+	    !fp->mat_base || !fp->mat_L || !fp->mat_E || !fp->ws || !fp->scratch_p ||
 	    !fp->scratch_out || !fp->scratch_L || !fp->jac_full) {
 		fitprob_free(fp);
 		return bd_fail(err, BD_ERR_NOMEM, "out of memory");
@@ -280,7 +341,82 @@ fitprob_init(fitprob *fp, const model *m, const table *t, int constraint,
 		fitprob_free(fp);
 		return rc;
 	}
+	fp->ndata = fp->nres;
+	fitprob_set_margin(fp, 0.0);
 	return BD_OK;
+}
+
+void
+fitprob_set_margin(fitprob *fp, double zeta)
+{
+	if (fp->constraint == FIT_STABLE && !(zeta > 0.0))
+		zeta = FITPROB_STABLE_ZETA;
+	fp->margin = zeta > 0.0 ? zeta : 0.0;
+	fp->nstab = fp->margin > 0.0 ? 6 * fp->m->nseg : 0;
+	fp->nres = fp->ndata + fp->nstab;
+}
+
+/* The stability penalty at the parameters p: its residuals into r
+ * (nstab), and, when jac is not NULL, their rows over the variables
+ * (nstab x n) through the mapping of each variable (L is expand_L's).
+ * Returns the sum of squares, or HUGE_VAL when the eigenvalues cannot be
+ * computed. */
+static double
+stability_penalty(const fitprob *fp, const double *p, const double *L,
+    double *r, double *jac)
+{
+	const int np = fp->m->np, ne = fp->nstab;
+	double re[POLES_MAX], im[POLES_MAX], gap[POLES_MAX], ssq = 0.0;
+	double *dre = NULL, *dim = NULL;
+	int order[POLES_MAX], j, k, v, rc;
+
+	if (jac != NULL) {
+		dre = malloc(sizeof *dre * 2 * (size_t)ne * (size_t)np);
+		if (dre == NULL)
+			return HUGE_VAL;
+		dim = dre + (size_t)ne * np;
+	}
+	rc = poles_sensitivity(fp->m, p, re, im, dre, dim);
+	/* Residual j is the j-th largest: the order of LAPACK's eigenvalues
+	 * may change from one point to the next, the sorted values are
+	 * continuous. */
+	for (k = 0; rc == BD_OK && k < ne; k++) {
+		gap[k] = re[k] + fp->margin * hypot(re[k], im[k]) +
+		    FITPROB_STABLE_RATE;
+		order[k] = k;
+	}
+	for (k = 1; rc == BD_OK && k < ne; k++) {
+		int j = k, t = order[k];
+
+		for (; j > 0 && gap[order[j - 1]] < gap[t]; j--)
+			order[j] = order[j - 1];
+		order[j] = t;
+	}
+	for (j = 0; rc == BD_OK && j < ne; j++) {
+		int k = order[j];
+		double w = hypot(re[k], im[k]), g = gap[k], rk = 0.0;
+		if (g > 0.0)
+			rk = FITPROB_STABLE_W * g;
+		if (r != NULL)
+			r[j] = rk;
+		ssq += rk * rk;
+		if (jac == NULL)
+			continue;
+		for (v = 0; v < fp->n; v++) {
+			double dr = 0.0;
+
+			if (g > 0.0) {
+				double drv = chain(fp, dre + (size_t)k * np, L, v);
+				double div = chain(fp, dim + (size_t)k * np, L, v);
+
+				dr = drv + (w > 0.0 ? fp->margin * (re[k] * drv +
+				    im[k] * div) / w : 0.0);
+			}
+			jac[(size_t)j * fp->n + v] = FITPROB_STABLE_W * dr;
+		}
+	}
+	free(dre);
+	return rc == BD_OK && isfinite(ssq) ? ssq : HUGE_VAL;
 }
 
 void
@@ -299,6 +435,7 @@ fitprob_free(fitprob *fp)
 	free(fp->p0);
 	free(fp->mat_base);
 	free(fp->mat_L);
+	free(fp->mat_E);
 	free(fp->res_ch);
 	free(fp->res_k);
 	free(fp->res_w);
@@ -320,8 +457,7 @@ fitprob_start(const fitprob *fp, double *x)
 		if (v->kind == 2) {
 			const double *l = fp->mat_L + 9 * v->mat;
 
-			x[i] = v->a == v->b ? log(l[4 * v->a]) :
-			    l[3 * v->a + v->b] / l[4 * v->b];
+			x[i] = l[3 * v->a + v->b];
 		}
 		else
 			x[i] = fp->p0[v->p];
@@ -348,19 +484,11 @@ expand_L(const fitprob *fp, const double *x, double *p, double *L)
 			p[v->p] = x[i];
 		else if (v->kind == 1)
 			p[v->p] = p[v->q] = x[i];
-		else if (v->a == v->b)
-			L[9 * v->mat + 4 * v->a] = exp(x[i]);
-	}
-	/* an off-diagonal variable is L_ab / L_bb */
-	for (i = 0; i < fp->n; i++) {
-		const fitvar *v = &fp->var[i];
-
-		if (v->kind == 2 && v->a != v->b)
-			L[9 * v->mat + 3 * v->a + v->b] = x[i] *
-			    L[9 * v->mat + 4 * v->b];
+		else
+			L[9 * v->mat + 3 * v->a + v->b] = x[i];
 	}
 	for (mat = 0; mat < fp->nmat; mat++) {
-		const double *l = L + 9 * mat;
+		const double *l = L + 9 * mat, *e = fp->mat_E + 9 * mat;
 		double *K = p + fp->mat_base[mat];
 
 		for (r = 0; r < 3; r++)
@@ -368,7 +496,7 @@ expand_L(const fitprob *fp, const double *x, double *p, double *L)
 				double sum = 0.0;
 				for (k = 0; k <= (r < c ? r : c); k++)
 					sum += l[3 * r + k] * l[3 * c + k];
-				K[3 * r + c] = sum;
+				K[3 * r + c] = sum + e[3 * r + c];
 			}
 	}
 }
@@ -444,6 +572,8 @@ fitprob_value(fitprob *fp, const double *x, int thread,
 				r->total += J[ch];
 		r->global = objective_global(fp->have, J, fp->jstar);
 	}
+	if (fp->nstab > 0)
+		value += stability_penalty(fp, p, L, NULL, NULL);
 	return isfinite(value) ? value : HUGE_VAL;
 }
 
@@ -463,35 +593,17 @@ dk_dl(const fitprob *fp, const double *jrow, const double *L, int mat,
 	return d;
 }
 
-/* d(row of the full Jacobian)/d x_v under the variable's mapping: a
- * diagonal variable is log L_bb and also scales the off-diagonal
- * variables L_ab = x L_bb of its column. */
+/* d(row of the full Jacobian)/d x_v under the variable's mapping. */
 static double
 chain(const fitprob *fp, const double *jrow, const double *L, int v)
 {
 	const fitvar *fv = &fp->var[v];
-	const double *l;
-	int a, b, w;
-	double d;
 
 	if (fv->kind == 0)
 		return jrow[fv->p];
 	if (fv->kind == 1)
 		return jrow[fv->p] + jrow[fv->q];
-	l = L + 9 * fv->mat;
-	a = fv->a;
-	b = fv->b;
-	if (a != b)
-		return dk_dl(fp, jrow, L, fv->mat, a, b) * l[4 * b];
-	d = dk_dl(fp, jrow, L, fv->mat, b, b) * l[4 * b];
-	for (w = 0; w < fp->n; w++) {
-		const fitvar *o = &fp->var[w];
-		if (o->kind == 2 && o->mat == fv->mat && o->b == b &&
-		    o->a != b)
-			d += dk_dl(fp, jrow, L, o->mat, o->a, b) *
-			    l[3 * o->a + b];
-	}
-	return d;
+	return dk_dl(fp, jrow, L, fv->mat, fv->a, fv->b);
 }
 
 int
@@ -516,7 +628,7 @@ fitprob_residuals(fitprob *fp, const double *x, double *res, double *jac)
 		double J[CH_COUNT];
 
 		channel_errors(fp, out, J);
-		for (i = 0; i < fp->nres; i++) {
+		for (i = 0; i < fp->ndata; i++) {
 			ch = fp->res_ch[i];
 			res[i] = (J[ch] - fp->jstar[ch]) * fp->res_w[i];
 			if (jac == NULL)
@@ -536,7 +648,7 @@ fitprob_residuals(fitprob *fp, const double *x, double *res, double *jac)
 			}
 		}
 	} else
-		for (i = 0; i < fp->nres; i++) {
+		for (i = 0; i < fp->ndata; i++) {
 			int row = fp->res_ch[i] * nf + fp->res_k[i];
 			double y = t->val[fp->res_ch[i]][fp->res_k[i]];
 
@@ -548,6 +660,9 @@ fitprob_residuals(fitprob *fp, const double *x, double *res, double *jac)
 				    chain(fp, fp->jac_full + (size_t)row * np,
 				    L, v);
 		}
+	if (fp->nstab > 0 && !isfinite(stability_penalty(fp, p, L,
+	    res + fp->ndata, jac ? jac + (size_t)fp->ndata * fp->n : NULL)))
+		return -1;
 	for (i = 0; i < fp->nres; i++)
 		if (!isfinite(res[i]))
 			return -1;

@@ -11,9 +11,33 @@
  *                  fit is passive and, with positive masses, stable.  An
  *                  L entry is free when the K (or C) entries it touches
  *                  are; frozen off-diagonal entries stay zero.  The
- *                  variables are log L_aa for the diagonal and
- *                  L_ab / L_bb below it, so that they do not depend on
- *                  the matrix's scale.
+ *                  variables are the entries of L themselves, within a
+ *                  box that keeps every diagonal entry of K within its
+ *                  upper bound (FITPROB_K_MAX, FITPROB_C_MAX when it has
+ *                  none): |L_ab| <= sqrt(hi_aa / (a + 1)), so that
+ *                  K_aa = sum_b L_ab^2 <= hi_aa and |K_ab| <= sqrt(K_aa
+ *                  K_bb).  Beyond such bounds the response solve loses
+ *                  its digits (response_check.h).  Re-entry is exact: the
+ *                  round-off between a model's K and L L^T of its
+ *                  Cholesky factor is kept as a constant correction, so
+ *                  the variables of a model reproduce its K bit for bit
+ *                  and a refinement of 0 iterations changes nothing.
+ *
+ *   FIT_STABLE     the variables of FIT_FREE, and a penalty that keeps the
+ *                  model stable (below).
+ *
+ * Stability penalty.  Under FIT_STABLE, or under any constraint with a
+ * margin > 0 (fitprob_set_margin), every eigenvalue lambda_k of the state
+ * matrix (poles.h) adds a residual
+ *   FITPROB_STABLE_W * max(0, re lambda_k + zeta |lambda_k| + sigma),
+ * zero while the mode's damping ratio -re / |lambda| is at least zeta
+ * and it decays at least at sigma = FITPROB_STABLE_RATE; zeta is the
+ * margin (FITPROB_STABLE_ZETA by default under FIT_STABLE).  The
+ * penalty is soft: a fit pays for a small violation with J, which
+ * sigma absorbs.
+ * Its derivatives come from the eigenvectors (poles_sensitivity).  The
+ * penalty is part of the objective value and of the residuals, not of
+ * the J_i reported.
  *
  * Objectives: FIT_OBJ_SUM is the plain sum of J_i (eqs. 16-21), with one
  * residual per measured value; FIT_OBJ_WEIGHTED weights each residual by
@@ -31,7 +55,7 @@
 #include "response.h"
 #include "table.h"
 
-enum fit_constraint { FIT_FREE, FIT_SYMMETRIC, FIT_PSD };
+enum fit_constraint { FIT_FREE, FIT_SYMMETRIC, FIT_PSD, FIT_STABLE };
 
 /* Under FIT_PSD the diagonal of L is kept at or above these (sqrt of
  * 1 N/m for K, of 0.1 N s/m for C): physically negligible, but L stays
@@ -39,6 +63,17 @@ enum fit_constraint { FIT_FREE, FIT_SYMMETRIC, FIT_PSD };
  * damped. */
 #define FITPROB_LK_MIN 1.0
 #define FITPROB_LC_MIN 0.316227766016838
+/* Physiological caps on a diagonal K (N/m) and C (N s/m) entry under
+ * FIT_PSD when the entry itself has no finite upper bound. */
+#define FITPROB_K_MAX 1e8
+#define FITPROB_C_MAX 1e6
+/* The stability penalty's weight (s), its decay rate sigma (1/s) and
+ * FIT_STABLE's default margin: an excess of 0.01 1/s costs 0.09, the J
+ * of a fair fit of Table 1, and a fit stops well short of that, so
+ * every mode keeps decaying (a time constant of at most some 100 s). */
+#define FITPROB_STABLE_W 30.0
+#define FITPROB_STABLE_RATE 0.01
+#define FITPROB_STABLE_ZETA 1e-3
 enum fit_objective { FIT_OBJ_SUM, FIT_OBJ_WEIGHTED, FIT_OBJ_GLOBAL,
 	FIT_OBJ_CHANNEL };
 
@@ -48,7 +83,7 @@ typedef struct fitvar {
 	int p, q;	/* plain: p; pair: p (r<c) and q (c<r) */
 	int mat;	/* L entry: which PSD matrix (index into mat_base) */
 	int a, b;	/* L entry: row a >= column b; the variable is
-			 * log L_aa when a == b, else L_ab / L_bb */
+			 * L_ab */
 } fitvar;
 
 typedef struct fitprob {
@@ -67,7 +102,12 @@ typedef struct fitprob {
 	int nmat;		/* FIT_PSD: matrices written as L L^T */
 	int *mat_base;		/* their [x,x] parameter index */
 	double *mat_L;		/* their starting L, 9 each, row-major */
-	int nres;		/* residuals */
+	double *mat_E;		/* K - L L^T at the start when that is
+				   round-off, else 0; 9 each */
+	int nres;		/* residuals: ndata, then nstab */
+	int ndata;		/* residuals of the data */
+	int nstab;		/* stability penalty residuals, 0 if none */
+	double margin;		/* the penalty's zeta */
 	int *res_ch, *res_k;	/* per residual: channel and row (sum/weighted) */
 	double *res_w;		/* per residual: weight */
 	int nthreads;
@@ -87,6 +127,10 @@ int fitprob_init(fitprob *fp, const model *m, const table *t,
     int constraint, int objective, int channel, const double *jstar,
     bd_error *err);
 void fitprob_free(fitprob *fp);
+
+/* Sets the stability margin zeta of the penalty (0: none, except under
+ * FIT_STABLE, which keeps FITPROB_STABLE_ZETA) and the residual count. */
+void fitprob_set_margin(fitprob *fp, double zeta);
 
 /* The variables that represent m's current values (n doubles).  Under
  * FIT_PSD a matrix that is not positive definite is replaced by the

@@ -16,6 +16,7 @@
  * 3x3 matrix is symmetric when |K - K^T| <= 1e-9 max|K| entrywise, and
  * positive semidefinite when the eigenvalues of (K + K^T) / 2 are all
  * >= -1e-9 max|K|. */
+#include <complex.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -129,41 +130,14 @@ check_matrix(const double *k, int *sym, int *psd)
 	*psd = info == 0 && w[0] >= -POLES_RTOL * mx;
 }
 
-int
-poles_compute(const model *m, const double *p, poles_report *r,
-    bd_error *err)
+/* Fills a (column-major, n = 6 nseg, zeroed by the caller) with the
+ * state matrix [0 I; -M^-1 K, -M^-1 C] of m at p.  Returns 0 when an
+ * entry is not finite, else 1.  The masses must be positive. */
+static int
+state_matrix(const model *m, const double *p, double *a)
 {
-	double *v = NULL, *a = NULL, *wr, *wi, *work, wq, mx;
-	int n3, n, i, j, rr, cc, lwork, info, st = BD_OK;
-	eig *e = NULL;
+	int n3 = 3 * m->nseg, n = 2 * n3, i, j, rr, cc;
 
-	memset(r, 0, sizeof *r);
-	if (m->nseg < 1)
-		return bd_fail(err, BD_ERR_INVAL, "the model has no segments");
-	if (p == NULL) {
-		v = malloc(MODEL_MAX_PARAM * sizeof *v);
-		if (v == NULL)
-			return bd_fail(err, BD_ERR_NOMEM, "out of memory");
-		model_get_values(m, v);
-		p = v;
-	}
-	for (j = 0; j < m->nseg; j++)
-		if (!(p[m->seg[j].mass] > 0.0) || !isfinite(p[m->seg[j].mass])) {
-			st = bd_fail(err, BD_ERR_SINGULAR,
-			    "segment '%s' has mass %g: the mass matrix is "
-			    "singular", m->seg[j].name, p[m->seg[j].mass]);
-			goto out;
-		}
-	n3 = 3 * m->nseg;
-	n = 2 * n3;
-	a = calloc((size_t)n * n + 2 * n, sizeof *a);
-	e = malloc(n * sizeof *e);
-	if (a == NULL || e == NULL) {
-		st = bd_fail(err, BD_ERR_NOMEM, "out of memory");
-		goto out;
-	}
-	wr = a + (size_t)n * n;
-	wi = wr + n;
 	/* column-major: a[row + col * n]; top right is I */
 	for (i = 0; i < n3; i++)
 		a[i + (size_t)(n3 + i) * n] = 1.0;
@@ -200,11 +174,51 @@ poles_compute(const model *m, const double *p, poles_report *r,
 			a[n3 + i + (size_t)j * n] /= mi;
 	}
 	for (i = 0; i < n * n; i++)
-		if (!isfinite(a[i])) {
-			st = bd_fail(err, BD_ERR_SOLVER,
-			    "the state matrix has non-finite entries");
+		if (!isfinite(a[i]))
+			return 0;
+	return 1;
+}
+
+int
+poles_compute(const model *m, const double *p, poles_report *r,
+    bd_error *err)
+{
+	double *v = NULL, *a = NULL, *wr, *wi, *work, wq, mx;
+	int n3, n, i, j, lwork, info, st = BD_OK;
+	eig *e = NULL;
+
+	memset(r, 0, sizeof *r);
+	if (m->nseg < 1)
+		return bd_fail(err, BD_ERR_INVAL, "the model has no segments");
+	if (p == NULL) {
+		v = malloc(MODEL_MAX_PARAM * sizeof *v);
+		if (v == NULL)
+			return bd_fail(err, BD_ERR_NOMEM, "out of memory");
+		model_get_values(m, v);
+		p = v;
+	}
+	for (j = 0; j < m->nseg; j++)
+		if (!(p[m->seg[j].mass] > 0.0) || !isfinite(p[m->seg[j].mass])) {
+			st = bd_fail(err, BD_ERR_SINGULAR,
+			    "segment '%s' has mass %g: the mass matrix is "
+			    "singular", m->seg[j].name, p[m->seg[j].mass]);
 			goto out;
 		}
+	n3 = 3 * m->nseg;
+	n = 2 * n3;
+	a = calloc((size_t)n * n + 2 * n, sizeof *a);
+	e = malloc(n * sizeof *e);
+	if (a == NULL || e == NULL) {
+		st = bd_fail(err, BD_ERR_NOMEM, "out of memory");
+		goto out;
+	}
+	wr = a + (size_t)n * n;
+	wi = wr + n;
+	if (!state_matrix(m, p, a)) {
+		st = bd_fail(err, BD_ERR_SOLVER,
+		    "the state matrix has non-finite entries");
+		goto out;
+	}
 	lwork = -1;
 	dgeev_("N", "N", &n, a, &n, wr, wi, NULL, &n, NULL, &n, &wq, &lwork,
 	    &info);
@@ -254,5 +268,159 @@ out:
 	free(v);
 	free(a);
 	free(e);
+	return st;
+}
+
+const char *const poles_class_names[] = {
+	"passive", "stable, not passive", "unstable"
+};
+
+void
+poles_summarise(const poles_report *r, poles_summary *s)
+{
+	int i;
+
+	s->cls = !r->stable ? POLES_UNSTABLE : r->passive ? POLES_PASSIVE :
+	    POLES_STABLE;
+	s->zeta_min = HUGE_VAL;
+	s->zeta_min_hz = s->slow_hz = 0.0;
+	s->slow_re = -HUGE_VAL;
+	for (i = 0; i < r->n; i++) {
+		double w = hypot(r->re[i], r->im[i]);
+		double z = w > 0.0 ? 0.0 - r->re[i] / w : 0.0;
+
+		if (z < s->zeta_min) {
+			s->zeta_min = z;
+			s->zeta_min_hz = fabs(r->im[i]) / (2.0 * M_PI);
+		}
+		if (r->re[i] > s->slow_re) {
+			s->slow_re = r->re[i];
+			s->slow_hz = fabs(r->im[i]) / (2.0 * M_PI);
+		}
+	}
+}
+
+/* d lambda / d (entry row, col of the assembled K, or of C when
+ * damping) for the eigenvalue with right vector v and left vector u
+ * (n entries each, as pairs re, im), divided by u^H v (den). */
+static double complex
+entry_sens(const model *m, const double *p, const double complex *u,
+    const double complex *v, double complex den, int row, int col,
+    int damping)
+{
+	int n3 = 3 * m->nseg;
+
+	/* dA / dK_tot[row, col] = -e_{n3+row} e_col^T / m_row */
+	return -conj(u[n3 + row]) * v[col + (damping ? n3 : 0)] /
+	    (p[m->seg[row / 3].mass] * den);
+}
+
+int
+poles_sensitivity(const model *m, const double *p, double *re, double *im,
+    double *dre, double *dim)
+{
+	int n3 = 3 * m->nseg, n = 2 * n3, i, j, k, lwork, info, st = BD_OK;
+	double *a, *wr, *wi, *vl, *vr, *work, wq;
+	double complex *u, *v;
+
+	for (j = 0; j < m->nseg; j++)
+		if (!(p[m->seg[j].mass] > 0.0) || !isfinite(p[m->seg[j].mass]))
+			return BD_ERR_SINGULAR;
+	a = calloc((size_t)n * n * 3 + 2 * n, sizeof *a);
+	u = malloc(sizeof *u * 2 * (size_t)n);
+	if (a == NULL || u == NULL) {
+		free(a);
+		free(u);
+		return BD_ERR_NOMEM;
+	}
+	v = u + n;
+	vl = a + (size_t)n * n;
+	vr = vl + (size_t)n * n;
+	wr = vr + (size_t)n * n;
+	wi = wr + n;
+	if (!state_matrix(m, p, a)) {
+		st = BD_ERR_SOLVER;
+		goto out;
+	}
+	lwork = -1;
+	dgeev_(dre ? "V" : "N", dre ? "V" : "N", &n, a, &n, wr, wi, vl, &n, vr,
+	    &n, &wq, &lwork, &info);
+	lwork = info == 0 && wq > 4.0 * n ? (int)wq : 4 * n;
+	work = malloc(sizeof *work * (size_t)lwork);
+	if (work == NULL) {
+		st = BD_ERR_NOMEM;
+		goto out;
+	}
+	dgeev_(dre ? "V" : "N", dre ? "V" : "N", &n, a, &n, wr, wi, vl, &n, vr,
+	    &n, work, &lwork, &info);
+	free(work);
+	if (info != 0) {
+		st = BD_ERR_SOLVER;
+		goto out;
+	}
+	for (k = 0; k < n; k++) {
+		re[k] = wr[k];
+		im[k] = wi[k];
+	}
+	for (k = 0; dre != NULL && k < n; k++) {
+		double complex den = 0.0;
+		/* LAPACK stores a pair as columns k (real) and k+1
+		 * (imaginary part) for the eigenvalue with wi > 0; its
+		 * conjugate takes the conjugate vectors. */
+		int c0 = k, pair = wi[k] != 0.0, sign = 1;
+
+		if (pair && wi[k] < 0.0) {
+			c0 = k - 1;
+			sign = -1;
+		}
+		for (i = 0; i < n; i++) {
+			double vli = pair ? vl[i + (size_t)(c0 + 1) * n] : 0.0;
+			double vri = pair ? vr[i + (size_t)(c0 + 1) * n] : 0.0;
+
+			u[i] = CMPLX(vl[i + (size_t)c0 * n], sign * vli);
+			v[i] = CMPLX(vr[i + (size_t)c0 * n], sign * vri);
+			den += conj(u[i]) * v[i];
+		}
+		if (cabs(den) == 0.0) {
+			st = BD_ERR_SOLVER;	/* a defective eigenvalue */
+			goto out;
+		}
+		for (j = 0; j < m->np; j++) {
+			dre[(size_t)k * m->np + j] = 0.0;
+			dim[(size_t)k * m->np + j] = 0.0;
+		}
+		for (i = 0; i < m->nconn; i++) {
+			const model_conn *c = &m->conn[i];
+			int fa = c->from, b = c->to, half, r, q;
+
+			for (half = 0; half < 2; half++)
+				for (r = 0; r < 3; r++)
+					for (q = 0; q < 3; q++) {
+						double complex d = entry_sens(m, p,
+						    u, v, den, 3 * b + r,
+						    3 * b + q, half);
+						int pi = (half ? c->c : c->k) +
+						    3 * r + q;
+
+						if (fa >= 0)
+							d += entry_sens(m, p, u,
+							    v, den, 3 * fa + r,
+							    3 * fa + q, half) -
+							    entry_sens(m, p, u,
+							    v, den, 3 * fa + r,
+							    3 * b + q, half) -
+							    entry_sens(m, p, u,
+							    v, den, 3 * b + r,
+							    3 * fa + q, half);
+						dre[(size_t)k * m->np + pi] =
+						    creal(d);
+						dim[(size_t)k * m->np + pi] =
+						    cimag(d);
+					}
+		}
+	}
+out:
+	free(a);
+	free(u);
 	return st;
 }

@@ -31,9 +31,43 @@ typedef struct poles_report {
 	int passive;			/* every K and C symmetric and PSD */
 } poles_report;
 
+/* Which kind of model a report describes. */
+enum poles_class {
+	POLES_PASSIVE,		/* every K and C symmetric PSD, and stable */
+	POLES_STABLE,		/* stable, but some K or C is not passive */
+	POLES_UNSTABLE		/* not shown stable */
+};
+
+/* The modes that matter for a verdict.  The damping ratio of an
+ * eigenvalue lambda is -re / |lambda|; its frequency |im| / (2 pi). */
+typedef struct poles_summary {
+	int cls;		/* enum poles_class */
+	double zeta_min;	/* smallest damping ratio over all modes */
+	double zeta_min_hz;	/* frequency of that mode */
+	double slow_re;		/* largest real part (1/s): the slowest decay,
+				   or the fastest growth when positive */
+	double slow_hz;		/* frequency of that mode */
+} poles_summary;
+
+/* Fills s from r (a report of poles_compute with r->n > 0). */
+void poles_summarise(const poles_report *r, poles_summary *s);
+extern const char *const poles_class_names[];	/* by enum poles_class */
+
 /* Computes the report for m with values p (or the model's if NULL).
  * Returns BD_OK, BD_ERR_SINGULAR (a zero mass) or BD_ERR_SOLVER. */
 int poles_compute(const model *m, const double *p, poles_report *r,
     bd_error *err);
+
+/* The eigenvalues of the state matrix of m at p (6 nseg of them, in
+ * LAPACK's order, not sorted) into re and im, and, when dre is not NULL,
+ * their derivatives with respect to every parameter:
+ * dre[k * m->np + j] = d re(lambda_k) / d p_j (dim likewise), nonzero
+ * for the K and C entries only, from the left and right eigenvectors
+ * (d lambda = u^H dA v / u^H v).  re and im hold POLES_MAX values, dre
+ * and dim POLES_MAX * m->np.  Returns BD_OK, BD_ERR_SINGULAR (a mass not
+ * positive), BD_ERR_SOLVER (non-finite entries, dgeev failed, or a
+ * defective eigenvalue) or BD_ERR_NOMEM. */
+int poles_sensitivity(const model *m, const double *p, double *re,
+    double *im, double *dre, double *dim);
 
 #endif

@@ -19,6 +19,7 @@ typedef struct session {
 	unsigned long seed;	/* default seed for ga/fit */
 	int objective;		/* enum fit_objective, for ga/refine/fit */
 	int constraint;		/* enum fit_constraint */
+	double margin;		/* smallest damping ratio asked of fits, 0 none */
 	int threads;		/* 0 = OpenMP default */
 	int interactive;	/* stdin and stdout are terminals (decided once) */
 	int quiet;		/* --quiet: no progress lines */
