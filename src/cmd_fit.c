@@ -551,13 +551,12 @@ const cmd cmd_table_fit[] = {
 	  "show or choose a physical constraint for fitting",
 	  "symmetric ties K[r,c] = K[c,r] and C likewise (the r < c entry\n"
 	  "carries the pair).  psd writes each K and C as L L^T, so every fit\n"
-	  "is passive and stable; L is searched within a box that keeps each\n"
-	  "diagonal entry of K and C within its upper bound (1e8 N/m and\n"
-	  "1e6 N s/m where it has none).  stable keeps the full, non-symmetric\n"
-	  "K and C and adds a penalty on every mode whose damping ratio is\n"
-	  "below ZETA (default 0.001).  margin=ZETA asks the same of psd\n"
-	  "fits (and none or symmetric ones): the smallest damping ratio of\n"
-	  "any mode at least ZETA.", cmd_constrain, cmd_constraint_names },
+	  "is passive and stable; a penalty keeps each diagonal entry of K and\n"
+	  "C below its upper bound (1e8 N/m and 1e6 N s/m where it has none).\n"
+	  "stable keeps the full, non-symmetric K and C and adds a penalty on\n"
+	  "every mode that decays slower than 0.01 1/s or whose damping ratio\n"
+	  "is below ZETA (default 0.001).  margin=ZETA asks the same smallest\n"
+	  "damping ratio of psd, symmetric or unconstrained fits.", cmd_constrain, cmd_constraint_names },
 	{ "jstar", "jstar [compute [k=v...]|CHANNEL VALUE]", "show, compute "
 	  "or set the J_i* of eq. 22", NULL, cmd_jstar, jstar_words },
 	{ "seed", "seed [N]", "show or set the default seed of ga and fit",

@@ -35,7 +35,11 @@ fit_default_options(void)
 /* Passive fits of Table 1 end in one of many local minima, and which one
  * depends mostly on the GA start: 40 starts screened for 300 iterations
  * reach J of 3.5-6.9 over seeds 1-7 (4 starts of 1500: 5.5-10.5), and 80
- * starts found nothing better than 40. */
+ * starts found nothing better than 40.  The GA's box under FIT_PSD is
+ * the soft, lightly damped region (fitprob_search_box), sampled whole
+ * from the first generation on (init_local 0): seeds 1 and 2 end at 3.08
+ * and 3.79, against 5.78 and 3.47 with half the first generation near
+ * the default start, 5.34 and 4.21 with the box alone. */
 fit_options
 fit_constraint_options(int constraint)
 {
@@ -45,6 +49,7 @@ fit_constraint_options(int constraint)
 	if (constraint == FIT_PSD) {
 		o.starts = 40;
 		o.screen_iter = 300;
+		o.ga.init_local = 0.0;
 	}
 	return o;
 }
@@ -129,17 +134,19 @@ fit_ga(model *m, const table *t, const double *jstar, const fit_options *o,
 {
 	fitprob fp;
 	ga_workspace *w;
-	double *x;
+	double *x, *box;
 	int *scale, i, rc;
 	relay rl;
 
 	rc = start_problem(&fp, m, t, jstar, o, res, err);
 	if (rc != BD_OK)
 		return rc;
+	box = malloc(sizeof *box * 2 * (size_t)fp.n);
 	x = malloc(sizeof *x * (size_t)fp.n);
 	scale = malloc(sizeof *scale * (size_t)fp.n);
 	w = ga_alloc(fp.n, &o->ga);
-	if (x == NULL || scale == NULL || w == NULL) {
+	if (x == NULL || scale == NULL || w == NULL || box == NULL) {
+		free(box);
 		free(x);
 		free(scale);
 		ga_free(w);
@@ -159,7 +166,8 @@ fit_ga(model *m, const table *t, const double *jstar, const fit_options *o,
 	rl.fp = &fp;
 	rl.ga = w;
 	rl.x = x;	/* ga_init copies x0, so x is free during the run */
-	rc = ga_init(w, x, fp.lo, fp.hi, scale, ga_cost, &fp);
+	fitprob_search_box(&fp, box, box + fp.n);
+	rc = ga_init(w, x, box, box + fp.n, scale, ga_cost, &fp);
 	if (rc == BD_OK)
 		rc = ga_run(w, ga_relay, &rl, stop);
 	if (rc == BD_OK || rc == BD_ERR_INTERRUPTED) {
@@ -183,6 +191,7 @@ fit_ga(model *m, const table *t, const double *jstar, const fit_options *o,
 		bd_fail(err, rc, "ga: %s", bd_strerror(rc));
 	res->time_s = util_now() - rl.t0;
 	ga_free(w);
+	free(box);
 	free(x);
 	free(scale);
 	fitprob_free(&fp);

@@ -70,25 +70,22 @@ start_cholesky(const double *K, double *L)
 	L[0] = L[4] = L[8] = sqrt(tr / 3.0);
 }
 
-/* The bound on every entry of row a of L for the matrix at base (t: 0 K,
- * 1 C): sqrt(hi / (a + 1)), with hi the upper bound of its diagonal entry
- * a or the cap of fitprob.h, so that K_aa = sum_b L_ab^2 <= hi. */
+/* The upper bound of diagonal entry a of the matrix at base (t: 0 K,
+ * 1 C): its own bound, or the cap of fitprob.h when it has none. */
 static double
-l_bound(const model *m, int base, int t, int a)
+diag_cap(const model *m, int base, int t, int a)
 {
-	double hi = m->par[base + 4 * a].hi, cap = t == 0 ? FITPROB_K_MAX :
-	    FITPROB_C_MAX, floor = t == 0 ? FITPROB_LK_MIN : FITPROB_LC_MIN;
+	double hi = m->par[base + 4 * a].hi;
 
-	if (!(hi < HUGE_VAL))
-		hi = cap;
-	hi = sqrt(hi / (a + 1));
-	return hi > floor ? hi : floor;
+	return hi < HUGE_VAL ? hi : t == 0 ? FITPROB_K_MAX : FITPROB_C_MAX;
 }
 
 static void expand_L(const fitprob *fp, const double *x, double *p,
     double *L);
 static double chain(const fitprob *fp, const double *jrow, const double *L,
     int v);
+static double cap_penalty(const fitprob *fp, const double *p,
+    const double *L, double *r, double *jac, double *row);
 
 /* Keeps K - L L^T of the start in mat_E where it is round-off (within
  * 1e-12 of the matrix's largest entry), so that the start's variables
@@ -182,7 +179,6 @@ setup_vars(fitprob *fp)
 			for (a = 0; a < 3; a++)
 				for (b = 0; b <= a; b++) {
 					fitvar v = { 2, -1, -1, mat, a, b };
-					double up = l_bound(m, base, t, a);
 
 					if (m->par[base + 3 * a + b].frozen &&
 					    m->par[base + 3 * b + a].frozen)
@@ -190,12 +186,23 @@ setup_vars(fitprob *fp)
 					/* A positive diagonal keeps L L^T
 					 * positive definite, hence every mode
 					 * damped and the model stable.  The
-					 * GA searches the entries on its
-					 * signed log scale, as it does K. */
-					add_var(fp, v, a == b ? (t == 0 ?
-					    FITPROB_LK_MIN : FITPROB_LC_MIN) :
-					    -up, up, 1);
+					 * diagonal is searched as log L_aa,
+					 * the rest as L_ab / L_bb: both are
+					 * scale-free, so the GA's linear box
+					 * (x0 -/+ |x0|, and -/+ 1) is
+					 * sensible.  The caps on K_aa are a
+					 * penalty, not bounds of these. */
+					if (a == b)
+						add_var(fp, v, log(t == 0 ?
+						    FITPROB_LK_MIN :
+						    FITPROB_LC_MIN), HUGE_VAL, 0);
+					else
+						add_var(fp, v, -HUGE_VAL,
+						    HUGE_VAL, 0);
 				}
+			for (a = 0; a < 3; a++)
+				fp->mat_cap[3 * mat + a] = diag_cap(m, base, t,
+				    a);
 		}
 	}
 	roundoff_correction(fp);
@@ -300,6 +307,7 @@ fitprob_init(fitprob *fp, const model *m, const table *t, int constraint,
 	fp->mat_base = calloc(2 * (size_t)m->nconn + 1, sizeof *fp->mat_base);
 	fp->mat_L = calloc(18 * (size_t)m->nconn + 1, sizeof *fp->mat_L);
 	fp->mat_E = calloc(18 * (size_t)m->nconn + 1, sizeof *fp->mat_E);
+	fp->mat_cap = calloc(6 * (size_t)m->nconn + 1, sizeof *fp->mat_cap);
 	fp->ws = calloc((size_t)fp->nthreads, sizeof *fp->ws);
 	fp->scratch_p = calloc(np * (size_t)fp->nthreads, sizeof(double));
 	fp->scratch_out = calloc((size_t)(CH_COUNT * nf * fp->nthreads),
@@ -308,7 +316,7 @@ fitprob_init(fitprob *fp, const model *m, const table *t, int constraint,
 	    (size_t)fp->nthreads, sizeof(double));
 	fp->jac_full = calloc((size_t)(CH_COUNT * nf) * np, sizeof(double));
 	if (!fp->var || !fp->lo || !fp->hi || !fp->logscale || !fp->p0 ||
-	    !fp->mat_base || !fp->mat_L || !fp->mat_E || !fp->ws || !fp->scratch_p ||
+	    !fp->mat_base || !fp->mat_L || !fp->mat_E || !fp->mat_cap || !fp->ws || !fp->scratch_p ||
 	    !fp->scratch_out || !fp->scratch_L || !fp->jac_full) {
 		fitprob_free(fp);
 		return bd_fail(err, BD_ERR_NOMEM, "out of memory");
@@ -342,6 +350,7 @@ fitprob_init(fitprob *fp, const model *m, const table *t, int constraint,
 		return rc;
 	}
 	fp->ndata = fp->nres;
+	fp->ncap = 3 * fp->nmat;
 	fitprob_set_margin(fp, 0.0);
 	return BD_OK;
 }
@@ -353,7 +362,7 @@ fitprob_set_margin(fitprob *fp, double zeta)
 		zeta = FITPROB_STABLE_ZETA;
 	fp->margin = zeta > 0.0 ? zeta : 0.0;
 	fp->nstab = fp->margin > 0.0 ? 6 * fp->m->nseg : 0;
-	fp->nres = fp->ndata + fp->nstab;
+	fp->nres = fp->ndata + fp->ncap + fp->nstab;
 }
 
 /* The stability penalty at the parameters p: its residuals into r
@@ -419,6 +428,39 @@ stability_penalty(const fitprob *fp, const double *p, const double *L,
 	return rc == BD_OK && isfinite(ssq) ? ssq : HUGE_VAL;
 }
 
+/* The caps on the diagonal of every matrix under FIT_PSD: residuals
+ * FITPROB_CAP_W * max(0, K_aa / cap - 1) into r (ncap) and, when jac is
+ * not NULL, their rows over the variables.  Returns their sum of
+ * squares. */
+static double
+cap_penalty(const fitprob *fp, const double *p, const double *L, double *r,
+    double *jac, double *row)
+{
+	double ssq = 0.0;
+	int mat, a, v;
+
+	for (mat = 0; mat < fp->nmat; mat++)
+		for (a = 0; a < 3; a++) {
+			int i = 3 * mat + a, q = fp->mat_base[mat] + 4 * a;
+			double cap = fp->mat_cap[i], g = p[q] / cap - 1.0;
+			double ri = g > 0.0 ? FITPROB_CAP_W * g : 0.0;
+
+			ssq += ri * ri;
+			if (r != NULL)
+				r[i] = ri;
+			if (jac == NULL)
+				continue;
+			/* row: d K_aa / d p, a unit vector */
+			row[q] = 1.0;
+			for (v = 0; v < fp->n; v++)
+				jac[(size_t)i * fp->n + v] = g > 0.0 ?
+				    FITPROB_CAP_W / cap * chain(fp, row, L, v) :
+				    0.0;
+			row[q] = 0.0;
+		}
+	return ssq;
+}
+
 void
 fitprob_free(fitprob *fp)
 {
@@ -436,6 +478,7 @@ fitprob_free(fitprob *fp)
 	free(fp->mat_base);
 	free(fp->mat_L);
 	free(fp->mat_E);
+	free(fp->mat_cap);
 	free(fp->res_ch);
 	free(fp->res_k);
 	free(fp->res_w);
@@ -444,6 +487,29 @@ fitprob_free(fitprob *fp)
 	free(fp->scratch_L);
 	free(fp->jac_full);
 	memset(fp, 0, sizeof *fp);
+}
+
+void
+fitprob_search_box(const fitprob *fp, double *lo, double *hi)
+{
+	int i;
+
+	for (i = 0; i < fp->n; i++) {
+		const fitvar *v = &fp->var[i];
+
+		lo[i] = fp->lo[i];
+		hi[i] = fp->hi[i];
+		if (v->kind != 2)
+			continue;
+		if (v->a != v->b) {
+			lo[i] = -1.0;
+			hi[i] = 1.0;
+		} else
+			hi[i] = 0.5 * log(fp->m->par[fp->mat_base[v->mat]].kind ==
+			    PAR_K ? FITPROB_SEARCH_K : FITPROB_SEARCH_C);
+		if (hi[i] < lo[i])
+			hi[i] = lo[i];
+	}
 }
 
 void
@@ -457,7 +523,8 @@ fitprob_start(const fitprob *fp, double *x)
 		if (v->kind == 2) {
 			const double *l = fp->mat_L + 9 * v->mat;
 
-			x[i] = l[3 * v->a + v->b];
+			x[i] = v->a == v->b ? log(l[4 * v->a]) :
+			    l[3 * v->a + v->b] / l[4 * v->b];
 		}
 		else
 			x[i] = fp->p0[v->p];
@@ -484,8 +551,16 @@ expand_L(const fitprob *fp, const double *x, double *p, double *L)
 			p[v->p] = x[i];
 		else if (v->kind == 1)
 			p[v->p] = p[v->q] = x[i];
-		else
-			L[9 * v->mat + 3 * v->a + v->b] = x[i];
+		else if (v->a == v->b)
+			L[9 * v->mat + 4 * v->a] = exp(x[i]);
+	}
+	/* an off-diagonal variable is L_ab / L_bb */
+	for (i = 0; i < fp->n; i++) {
+		const fitvar *v = &fp->var[i];
+
+		if (v->kind == 2 && v->a != v->b)
+			L[9 * v->mat + 3 * v->a + v->b] = x[i] *
+			    L[9 * v->mat + 4 * v->b];
 	}
 	for (mat = 0; mat < fp->nmat; mat++) {
 		const double *l = L + 9 * mat, *e = fp->mat_E + 9 * mat;
@@ -572,6 +647,8 @@ fitprob_value(fitprob *fp, const double *x, int thread,
 				r->total += J[ch];
 		r->global = objective_global(fp->have, J, fp->jstar);
 	}
+	if (fp->ncap > 0)
+		value += cap_penalty(fp, p, L, NULL, NULL, NULL);
 	if (fp->nstab > 0)
 		value += stability_penalty(fp, p, L, NULL, NULL);
 	return isfinite(value) ? value : HUGE_VAL;
@@ -593,17 +670,35 @@ dk_dl(const fitprob *fp, const double *jrow, const double *L, int mat,
 	return d;
 }
 
-/* d(row of the full Jacobian)/d x_v under the variable's mapping. */
+/* d(row of the full Jacobian)/d x_v under the variable's mapping: a
+ * diagonal variable is log L_bb and also scales the off-diagonal
+ * variables L_ab = x L_bb of its column. */
 static double
 chain(const fitprob *fp, const double *jrow, const double *L, int v)
 {
 	const fitvar *fv = &fp->var[v];
+	const double *l;
+	int a, b, w;
+	double d;
 
 	if (fv->kind == 0)
 		return jrow[fv->p];
 	if (fv->kind == 1)
 		return jrow[fv->p] + jrow[fv->q];
-	return dk_dl(fp, jrow, L, fv->mat, fv->a, fv->b);
+	l = L + 9 * fv->mat;
+	a = fv->a;
+	b = fv->b;
+	if (a != b)
+		return dk_dl(fp, jrow, L, fv->mat, a, b) * l[4 * b];
+	d = dk_dl(fp, jrow, L, fv->mat, b, b) * l[4 * b];
+	for (w = 0; w < fp->n; w++) {
+		const fitvar *o = &fp->var[w];
+		if (o->kind == 2 && o->mat == fv->mat && o->b == b &&
+		    o->a != b)
+			d += dk_dl(fp, jrow, L, o->mat, o->a, b) *
+			    l[3 * o->a + b];
+	}
+	return d;
 }
 
 int
@@ -660,8 +755,19 @@ fitprob_residuals(fitprob *fp, const double *x, double *res, double *jac)
 				    chain(fp, fp->jac_full + (size_t)row * np,
 				    L, v);
 		}
+	if (fp->ncap > 0) {
+		/* a zero row over the parameters, for cap_penalty */
+		double *row = jac ? calloc((size_t)np, sizeof *row) : NULL;
+
+		if (jac != NULL && row == NULL)
+			return -1;
+		cap_penalty(fp, p, L, res + fp->ndata, jac ? jac +
+		    (size_t)fp->ndata * fp->n : NULL, row);
+		free(row);
+	}
 	if (fp->nstab > 0 && !isfinite(stability_penalty(fp, p, L,
-	    res + fp->ndata, jac ? jac + (size_t)fp->ndata * fp->n : NULL)))
+	    res + fp->ndata + fp->ncap, jac ? jac + (size_t)(fp->ndata +
+	    fp->ncap) * fp->n : NULL)))
 		return -1;
 	for (i = 0; i < fp->nres; i++)
 		if (!isfinite(res[i]))

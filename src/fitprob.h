@@ -11,13 +11,15 @@
  *                  fit is passive and, with positive masses, stable.  An
  *                  L entry is free when the K (or C) entries it touches
  *                  are; frozen off-diagonal entries stay zero.  The
- *                  variables are the entries of L themselves, within a
- *                  box that keeps every diagonal entry of K within its
- *                  upper bound (FITPROB_K_MAX, FITPROB_C_MAX when it has
- *                  none): |L_ab| <= sqrt(hi_aa / (a + 1)), so that
- *                  K_aa = sum_b L_ab^2 <= hi_aa and |K_ab| <= sqrt(K_aa
- *                  K_bb).  Beyond such bounds the response solve loses
- *                  its digits (response_check.h).  Re-entry is exact: the
+ *                  variables are log L_aa for the diagonal and
+ *                  L_ab / L_bb below it, so that they do not depend on
+ *                  the matrix's scale.  Each diagonal entry of K and C
+ *                  is kept below its upper bound (FITPROB_K_MAX,
+ *                  FITPROB_C_MAX when it has none) by a penalty residual
+ *                  FITPROB_CAP_W * max(0, K_aa / cap - 1), so that
+ *                  |K_ab| <= sqrt(K_aa K_bb) stays below it too: beyond
+ *                  such stiffnesses the response solve loses its digits
+ *                  (response_check.h).  Re-entry is exact: the
  *                  round-off between a model's K and L L^T of its
  *                  Cholesky factor is kept as a constant correction, so
  *                  the variables of a model reproduce its K bit for bit
@@ -67,6 +69,15 @@ enum fit_constraint { FIT_FREE, FIT_SYMMETRIC, FIT_PSD, FIT_STABLE };
  * FIT_PSD when the entry itself has no finite upper bound. */
 #define FITPROB_K_MAX 1e8
 #define FITPROB_C_MAX 1e6
+/* The GA's box under FIT_PSD (fitprob_search_box): a mode of a 5-20 kg
+ * segment between 0.5 and 20 Hz needs some 50 to 3e5 N/m.  Over seed 1
+ * of Table 1 this box ends at J 2.5 where the box around the default
+ * start (K up to 4e8, C up to 4e4) ends at 5.8. */
+#define FITPROB_SEARCH_K 2.5e5
+#define FITPROB_SEARCH_C 400.0
+/* Weight of that penalty: 10 % above the cap costs 1, some ten times
+ * the J of a fair fit of Table 1. */
+#define FITPROB_CAP_W 10.0
 /* The stability penalty's weight (s), its decay rate sigma (1/s) and
  * FIT_STABLE's default margin: an excess of 0.01 1/s costs 0.09, the J
  * of a fair fit of Table 1, and a fit stops well short of that, so
@@ -83,7 +94,7 @@ typedef struct fitvar {
 	int p, q;	/* plain: p; pair: p (r<c) and q (c<r) */
 	int mat;	/* L entry: which PSD matrix (index into mat_base) */
 	int a, b;	/* L entry: row a >= column b; the variable is
-			 * L_ab */
+			 * log L_aa when a == b, else L_ab / L_bb */
 } fitvar;
 
 typedef struct fitprob {
@@ -104,8 +115,10 @@ typedef struct fitprob {
 	double *mat_L;		/* their starting L, 9 each, row-major */
 	double *mat_E;		/* K - L L^T at the start when that is
 				   round-off, else 0; 9 each */
-	int nres;		/* residuals: ndata, then nstab */
+	double *mat_cap;	/* caps of their diagonal entries, 3 each */
+	int nres;		/* residuals: ndata, ncap, then nstab */
 	int ndata;		/* residuals of the data */
+	int ncap;		/* FIT_PSD: caps on the diagonals, 3 nmat */
 	int nstab;		/* stability penalty residuals, 0 if none */
 	double margin;		/* the penalty's zeta */
 	int *res_ch, *res_k;	/* per residual: channel and row (sum/weighted) */
@@ -131,6 +144,13 @@ void fitprob_free(fitprob *fp);
 /* Sets the stability margin zeta of the penalty (0: none, except under
  * FIT_STABLE, which keeps FITPROB_STABLE_ZETA) and the residual count. */
 void fitprob_set_margin(fitprob *fp, double zeta);
+
+/* The box the GA searches (n values each): the variables' bounds, and
+ * under FIT_PSD the region where the modes of a seated body in the
+ * measured band lie: diagonal entries of K up to FITPROB_SEARCH_K, of C
+ * up to FITPROB_SEARCH_C (lightly damped), |L_ab / L_bb| <= 1.  The
+ * refinement after it keeps the full bounds. */
+void fitprob_search_box(const fitprob *fp, double *lo, double *hi);
 
 /* The variables that represent m's current values (n doubles).  Under
  * FIT_PSD a matrix that is not positive definite is replaced by the

@@ -1,4 +1,4 @@
-/* unit_psd.c - physical constraints: the L box of constrain psd, exact
+/* unit_psd.c - physical constraints: the caps of constrain psd, exact
  * re-entry of a passive model, eigenvalue derivatives, the stability
  * penalty of constrain stable, and the mode summary of a fit's report. */
 #include <math.h>
@@ -52,15 +52,16 @@ thaw_matrices(model *m)
 			m->par[i].frozen = 0;
 }
 
-/* Every point of the L box gives diagonal K and C entries within their
- * upper bounds (the caps of fitprob.h, or a bound of the user's). */
+/* Under constrain psd a diagonal entry of K or C above its cap (the
+ * caps of fitprob.h, or a bound of the user's) costs a penalty with the
+ * Jacobian of central differences, and one within costs nothing. */
 static void
-test_box(void)
+test_caps(void)
 {
 	static model m;
 	fitprob fp;
-	double *x, *p, worst = 0.0;
-	int i, j, corner, ok;
+	double *x, *r, *r2, *jac, worst = 0.0, v0, v1, pen = 0.0;
+	int i, j, k = -1, ok;
 
 	model_paper15(&m);
 	thaw_matrices(&m);
@@ -68,28 +69,51 @@ test_box(void)
 	ok = fitprob_init(&fp, &m, data, FIT_PSD, FIT_OBJ_SUM, 0, NULL,
 	    NULL) == BD_OK;
 	x = malloc(sizeof *x * (size_t)fp.n);
-	p = malloc(sizeof *p * (size_t)m.np);
-	for (corner = 0; ok && corner < 64; corner++) {
-		for (i = 0; i < fp.n; i++)
-			x[i] = (corner + i) % 3 == 0 ? fp.lo[i] : fp.hi[i];
-		fitprob_expand(&fp, x, p);
-		for (i = 0; i < m.np; i++) {
-			const model_param *q = &m.par[i];
-			double hi = q->hi < HUGE_VAL ? q->hi : q->kind == PAR_K ?
-			    FITPROB_K_MAX : FITPROB_C_MAX;
+	r = malloc(sizeof *r * (size_t)fp.nres);
+	r2 = malloc(sizeof *r2 * (size_t)fp.nres);
+	jac = malloc(sizeof *jac * (size_t)fp.nres * fp.n);
+	fitprob_start(&fp, x);
+	v0 = fitprob_value(&fp, x, 0, NULL);
+	fitprob_residuals(&fp, x, r, NULL);
+	for (i = fp.ndata; i < fp.ndata + fp.ncap; i++)
+		pen += r[i] * r[i];
+	tap_ok(ok && fp.ncap == 36 && pen == 0.0, "constrain psd: 36 caps, "
+	    "none active at the default start");
+	/* K4[y,y] = L_yx^2 + L_yy^2: push L_yy to 1.5 times its cap */
+	for (i = 0; i < fp.n; i++) {
+		char name[64];
 
-			if ((q->kind == PAR_K || q->kind == PAR_C) &&
-			    q->row == q->col && p[i] / hi > worst)
-				worst = p[i] / hi;
-		}
-		for (j = 0; j < fp.n; j++)
-			ok &= isfinite(fp.lo[j]) && isfinite(fp.hi[j]);
+		if (strcmp(fitprob_var_name(&fp, i, name, sizeof name),
+		    "L(K4)[y,y]") == 0)
+			k = i;
 	}
-	tap_ok(ok && worst <= 1.0 + 1e-12 && worst > 0.99, "constrain psd: "
-	    "the corners of the L box reach but never pass the bounds on "
-	    "the diagonal of K and C (largest K_aa / hi %.15g)", worst);
+	x[k] = 0.5 * log(1.5 * 2e5);
+	v1 = fitprob_value(&fp, x, 0, NULL);
+	fitprob_residuals(&fp, x, r, jac);
+	tap_ok(k >= 0 && v1 > v0 + 0.9 * 25.0, "K4[y,y] 50 %% above a bound "
+	    "of 2e5 costs (10 * 0.5)^2 (objective %.4g -> %.4g)", v0, v1);
+	for (j = 0; j < fp.n; j++) {
+		double keep = x[j], h = 1e-6;
+
+		x[j] = keep + h;
+		fitprob_residuals(&fp, x, r2, NULL);
+		x[j] = keep - h;
+		fitprob_residuals(&fp, x, r, NULL);
+		x[j] = keep;
+		for (i = fp.ndata; i < fp.ndata + fp.ncap; i++) {
+			double fd = (r2[i] - r[i]) / (2 * h);
+			double e = fabs(fd - jac[(size_t)i * fp.n + j]) /
+			    (fabs(fd) + 1e-6);
+			if (e > worst)
+				worst = e;
+		}
+	}
+	tap_ok(worst < 1e-6, "the caps' Jacobian matches central differences "
+	    "(worst rel err %.2g)", worst);
 	free(x);
-	free(p);
+	free(r);
+	free(r2);
+	free(jac);
 	fitprob_free(&fp);
 }
 
@@ -360,9 +384,10 @@ test_summary(void)
 int
 main(void)
 {
+	(void)testdir_put;	/* testdir.h's writer is not needed here */
 	testdir_make();
 	make_data();
-	test_box();
+	test_caps();
 	test_reentry();
 	test_sensitivity();
 	test_penalty_jacobian();
