@@ -199,7 +199,8 @@ SHELL_TESTS = \
 	tests/interrupt_pty.test \
 	tests/repl_bad.test \
 	tests/plot.test \
-	tests/diagnose.test
+	tests/diagnose.test \
+	tests/psd.test
 TESTS = $(UNIT_TESTS) $(SHELL_TESTS)
 EXTRA_DIST += tests/setup $(SHELL_TESTS)
 EXTRA_DIST += tests/pty
@@ -216,6 +217,7 @@ bench_bench_fit_LDADD = $(CORE_LIBS)
 nodist_EXTRA_bench_bench_fit_SOURCES = dummy.cxx
 EXTRA_DIST += \
 	bench/README \
+	bench/constrained.sh \
 	bench/peer_scipy.py
 CLEANFILES = $(EXTRA_PROGRAMS) bench/fit_trace.txt
 
@@ -225,6 +227,8 @@ bench: bench/bench_model$(EXEEXT) bench/bench_fit$(EXEEXT) biodyn$(EXEEXT) tests
 	./bench/bench_fit$(EXEEXT) $(top_srcdir)/share bench/fit_trace.txt
 	$(SHELL) $(top_srcdir)/bench/diagnose.sh ./biodyn$(EXEEXT) \
 		./tests/gen_diag$(EXEEXT)
+	$(SHELL) $(top_srcdir)/bench/constrained.sh ./biodyn$(EXEEXT) \
+		$(top_srcdir)/share
 	@py=; for c in '$(PYTHON3)' /usr/bin/python3; do \
 	  if test -n "$$c" && "$$c" -c 'import numpy, scipy' 2>/dev/null; \
 	  then py=$$c; break; fi; \
