@@ -556,7 +556,8 @@ const cmd cmd_table_fit[] = {
 	  "stable keeps the full, non-symmetric K and C and adds a penalty on\n"
 	  "every mode that decays slower than 0.01 1/s or whose damping ratio\n"
 	  "is below ZETA (default 0.001).  margin=ZETA asks the same smallest\n"
-	  "damping ratio of psd, symmetric or unconstrained fits.", cmd_constrain, cmd_constraint_names },
+	  "damping ratio of psd, symmetric or unconstrained fits.",
+	  cmd_constrain, cmd_constraint_names },
 	{ "jstar", "jstar [compute [k=v...]|CHANNEL VALUE]", "show, compute "
 	  "or set the J_i* of eq. 22", NULL, cmd_jstar, jstar_words },
 	{ "seed", "seed [N]", "show or set the default seed of ga and fit",

@@ -91,8 +91,9 @@ static double cap_penalty(const fitprob *fp, const double *p,
  * 1e-12 of the matrix's largest entry), so that the start's variables
  * reproduce its K exactly: at x0, fl(L L^T) + fl(K - fl(L L^T)) = K,
  * the difference being exact between numbers this close (Sterbenz).
- * Elsewhere (a start that is not positive definite, or clipped into the
- * box) the correction is zero and the start moves to L L^T. */
+ * Elsewhere (a start that is not positive definite, or one whose L has a
+ * diagonal entry below the floor) the correction is zero and the start
+ * moves to L L^T. */
 static void
 roundoff_correction(fitprob *fp)
 {
@@ -316,8 +317,9 @@ fitprob_init(fitprob *fp, const model *m, const table *t, int constraint,
 	    (size_t)fp->nthreads, sizeof(double));
 	fp->jac_full = calloc((size_t)(CH_COUNT * nf) * np, sizeof(double));
 	if (!fp->var || !fp->lo || !fp->hi || !fp->logscale || !fp->p0 ||
-	    !fp->mat_base || !fp->mat_L || !fp->mat_E || !fp->mat_cap || !fp->ws || !fp->scratch_p ||
-	    !fp->scratch_out || !fp->scratch_L || !fp->jac_full) {
+	    !fp->mat_base || !fp->mat_L || !fp->mat_E || !fp->mat_cap ||
+	    !fp->ws || !fp->scratch_p || !fp->scratch_out || !fp->scratch_L ||
+	    !fp->jac_full) {
 		fitprob_free(fp);
 		return bd_fail(err, BD_ERR_NOMEM, "out of memory");
 	}
