@@ -19,6 +19,7 @@ libbiodyn_a_SOURCES = \
 	src/response_topo.c src/response_full.c src/response_tree.c \
 	src/response_dense.c src/response_axes.c \
 	src/poles.c src/poles.h \
+	src/response_check.c src/response_check.h \
 	src/table.c src/table.h \
 	src/params.c src/params.h \
 	src/selector.c src/selector.h \
@@ -119,6 +120,7 @@ UNIT_TESTS = \
 	tests/unit_response \
 	tests/unit_jacmask \
 	tests/unit_poles \
+	tests/unit_response_check \
 	tests/unit_table \
 	tests/unit_params \
 	tests/unit_modelfile \
@@ -129,6 +131,7 @@ UNIT_TESTS = \
 	tests/unit_extend \
 	tests/ref_table2 \
 	tests/unit_fit \
+	tests/unit_psd \
 	tests/unit_tui_edit \
 	tests/unit_tui_view \
 	tests/unit_tui_monitor \
@@ -165,6 +168,9 @@ nodist_EXTRA_tests_unit_refine_SOURCES = dummy.cxx
 tests_unit_response_SOURCES = tests/unit_response.c tests/tap.h
 tests_unit_response_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_response_SOURCES = dummy.cxx
+tests_unit_response_check_SOURCES = tests/unit_response_check.c tests/tap.h
+tests_unit_response_check_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_response_check_SOURCES = dummy.cxx
 tests_unit_jacmask_SOURCES = tests/unit_jacmask.c tests/tap.h
 tests_unit_jacmask_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_jacmask_SOURCES = dummy.cxx
@@ -193,6 +199,9 @@ nodist_EXTRA_tests_unit_objective_SOURCES = dummy.cxx
 tests_unit_residual_SOURCES = tests/unit_residual.c tests/tap.h
 tests_unit_residual_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_residual_SOURCES = dummy.cxx
+tests_unit_psd_SOURCES = tests/unit_psd.c tests/tap.h tests/testdir.h
+tests_unit_psd_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_psd_SOURCES = dummy.cxx
 tests_unit_extend_SOURCES = tests/unit_extend.c tests/tap.h
 tests_unit_extend_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_extend_SOURCES = dummy.cxx
@@ -238,7 +247,8 @@ SHELL_TESTS = \
 	tests/population.test \
 	tests/safety_pty.test \
 	tests/diagnose.test \
-	tests/diagnose_cases.test
+	tests/diagnose_cases.test \
+	tests/psd.test
 TESTS = $(UNIT_TESTS) $(SHELL_TESTS)
 EXTRA_DIST += tests/setup $(SHELL_TESTS) tests/svgtext.py
 EXTRA_DIST += tests/pty
@@ -255,6 +265,7 @@ bench_bench_fit_LDADD = $(CORE_LIBS)
 nodist_EXTRA_bench_bench_fit_SOURCES = dummy.cxx
 EXTRA_DIST += \
 	bench/README \
+	bench/constrained.sh \
 	bench/peer_scipy.py
 CLEANFILES = $(EXTRA_PROGRAMS) bench/fit_trace.txt
 
@@ -266,6 +277,8 @@ bench: bench/bench_model$(EXEEXT) bench/bench_fit$(EXEEXT) biodyn$(EXEEXT) tests
 		./tests/gen_diag$(EXEEXT)
 	$(SHELL) $(top_srcdir)/bench/fit-starts.sh ./biodyn$(EXEEXT) \
 		$(top_srcdir)/share/data/mandapuram2012_table1.txt
+	$(SHELL) $(top_srcdir)/bench/constrained.sh ./biodyn$(EXEEXT) \
+		$(top_srcdir)/share
 	@py=; for c in '$(PYTHON3)' /usr/bin/python3; do \
 	  if test -n "$$c" && "$$c" -c 'import numpy, scipy' 2>/dev/null; \
 	  then py=$$c; break; fi; \

@@ -98,7 +98,8 @@ cmd_set(session *s, int argc, char **argv)
 	unsigned char mask[MODEL_MAX_PARAM];
 	bd_error err;
 	double v;
-	int i, j, mirrored = 0, symmetric = s->constraint != FIT_FREE;
+	int i, j, mirrored = 0, symmetric = s->constraint == FIT_SYMMETRIC ||
+	    s->constraint == FIT_PSD;
 
 	if (argc < 3)
 		return cmd_usage(s, cmd_find("set"));

@@ -9,6 +9,7 @@
 
 #include "fitprob.h"
 #include "noise.h"
+#include "poles.h"
 
 static int
 is_matrix_kind(int kind)
@@ -70,6 +71,66 @@ start_cholesky(const double *K, double *L)
 	L[0] = L[4] = L[8] = sqrt(tr / 3.0);
 }
 
+/* The upper bound of diagonal entry a of the matrix at base (t: 0 K,
+ * 1 C): its own bound, or the cap of fitprob.h when it has none. */
+static double
+diag_cap(const model *m, int base, int t, int a)
+{
+	double hi = m->par[base + 4 * a].hi;
+
+	return hi < HUGE_VAL ? hi : t == 0 ? FITPROB_K_MAX : FITPROB_C_MAX;
+}
+
+static void expand_L(const fitprob *fp, const double *x, double *p,
+    double *L);
+static double chain(const fitprob *fp, const double *jrow, const double *L,
+    int v);
+static double cap_penalty(const fitprob *fp, const double *p,
+    const double *L, double *r, double *jac, double *row);
+
+/* Keeps K - L L^T of the start in mat_E where it is round-off (within
+ * 1e-12 of the matrix's largest entry), so that the start's variables
+ * reproduce its K exactly: at x0, fl(L L^T) + fl(K - fl(L L^T)) = K,
+ * the difference being exact between numbers this close (Sterbenz).
+ * Elsewhere (a start that is not positive definite, or one whose L has a
+ * diagonal entry below the floor) the correction is zero and the start
+ * moves to L L^T. */
+static void
+roundoff_correction(fitprob *fp)
+{
+	double *x, *p, *L;
+	int mat, j;
+
+	if (fp->nmat == 0)
+		return;
+	x = malloc(sizeof *x * (size_t)(fp->n + 1));
+	p = malloc(sizeof *p * (size_t)fp->m->np);
+	L = malloc(sizeof *L * 9 * (size_t)fp->nmat);
+	if (x != NULL && p != NULL && L != NULL) {
+		fitprob_start(fp, x);
+		expand_L(fp, x, p, L);
+		for (mat = 0; mat < fp->nmat; mat++) {
+			const double *k0 = fp->p0 + fp->mat_base[mat];
+			const double *k1 = p + fp->mat_base[mat];
+			double *e = fp->mat_E + 9 * mat, mx = 0.0;
+			int ok = 1;
+
+			for (j = 0; j < 9; j++)
+				if (fabs(k0[j]) > mx)
+					mx = fabs(k0[j]);
+			for (j = 0; j < 9; j++) {
+				e[j] = k0[j] - k1[j];
+				ok &= fabs(e[j]) <= 1e-12 * mx;
+			}
+			if (!ok)
+				memset(e, 0, 9 * sizeof *e);
+		}
+	}
+	free(x);
+	free(p);
+	free(L);
+}
+
 static int
 add_var(fitprob *fp, fitvar v, double lo, double hi, int logscale)
 {
@@ -120,6 +181,7 @@ setup_vars(fitprob *fp)
 			for (a = 0; a < 3; a++)
 				for (b = 0; b <= a; b++) {
 					fitvar v = { 2, -1, -1, mat, a, b };
+
 					if (m->par[base + 3 * a + b].frozen &&
 					    m->par[base + 3 * b + a].frozen)
 						continue;
@@ -129,7 +191,9 @@ setup_vars(fitprob *fp)
 					 * diagonal is searched as log L_aa,
 					 * the rest as L_ab / L_bb: both are
 					 * scale-free, so the GA's linear box
-					 * (x0 -/+ 1) is sensible. */
+					 * (x0 -/+ |x0|, and -/+ 1) is
+					 * sensible.  The caps on K_aa are a
+					 * penalty, not bounds of these. */
 					if (a == b)
 						add_var(fp, v, log(t == 0 ?
 						    FITPROB_LK_MIN :
@@ -138,8 +202,12 @@ setup_vars(fitprob *fp)
 						add_var(fp, v, -HUGE_VAL,
 						    HUGE_VAL, 0);
 				}
+			for (a = 0; a < 3; a++)
+				fp->mat_cap[3 * mat + a] = diag_cap(m, base, t,
+				    a);
 		}
 	}
+	roundoff_correction(fp);
 	return BD_OK;
 }
 
@@ -305,6 +373,8 @@ fitprob_init(fitprob *fp, const model *m, const table *t, int constraint,
 	fp->p0 = calloc(np, sizeof *fp->p0);
 	fp->mat_base = calloc(2 * (size_t)m->nconn + 1, sizeof *fp->mat_base);
 	fp->mat_L = calloc(18 * (size_t)m->nconn + 1, sizeof *fp->mat_L);
+	fp->mat_E = calloc(18 * (size_t)m->nconn + 1, sizeof *fp->mat_E);
+	fp->mat_cap = calloc(6 * (size_t)m->nconn + 1, sizeof *fp->mat_cap);
 	fp->ws = calloc((size_t)fp->nthreads, sizeof *fp->ws);
 	fp->scratch_p = calloc(np * (size_t)fp->nthreads, sizeof(double));
 	fp->scratch_out = calloc((size_t)(CH_COUNT * nf * fp->nthreads),
@@ -314,8 +384,9 @@ fitprob_init(fitprob *fp, const model *m, const table *t, int constraint,
 	fp->jac_full = calloc((size_t)(CH_COUNT * nf) * np, sizeof(double));
 	fp->wk = calloc((size_t)(CH_COUNT * nf), sizeof(double));
 	if (!fp->var || !fp->lo || !fp->hi || !fp->logscale || !fp->p0 ||
-	    !fp->mat_base || !fp->mat_L || !fp->ws || !fp->scratch_p ||
-	    !fp->scratch_out || !fp->scratch_L || !fp->jac_full || !fp->wk) {
+	    !fp->mat_base || !fp->mat_L || !fp->mat_E || !fp->mat_cap ||
+	    !fp->ws || !fp->scratch_p || !fp->scratch_out || !fp->scratch_L ||
+	    !fp->jac_full || !fp->wk) {
 		fitprob_free(fp);
 		return bd_fail(err, BD_ERR_NOMEM, "out of memory");
 	}
@@ -347,7 +418,116 @@ fitprob_init(fitprob *fp, const model *m, const table *t, int constraint,
 		fitprob_free(fp);
 		return rc;
 	}
+	fp->ndata = fp->nres;
+	fp->ncap = 3 * fp->nmat;
+	fitprob_set_margin(fp, 0.0);
 	return BD_OK;
+}
+
+void
+fitprob_set_margin(fitprob *fp, double zeta)
+{
+	if (fp->constraint == FIT_STABLE && !(zeta > 0.0))
+		zeta = FITPROB_STABLE_ZETA;
+	fp->margin = zeta > 0.0 ? zeta : 0.0;
+	fp->nstab = fp->margin > 0.0 ? 6 * fp->m->nseg : 0;
+	fp->nres = fp->ndata + fp->ncap + fp->nstab;
+}
+
+/* The stability penalty at the parameters p: its residuals into r
+ * (nstab), and, when jac is not NULL, their rows over the variables
+ * (nstab x n) through the mapping of each variable (L is expand_L's).
+ * Returns the sum of squares, or HUGE_VAL when the eigenvalues cannot be
+ * computed. */
+static double
+stability_penalty(const fitprob *fp, const double *p, const double *L,
+    double *r, double *jac)
+{
+	const int np = fp->m->np, ne = fp->nstab;
+	double re[POLES_MAX], im[POLES_MAX], gap[POLES_MAX], ssq = 0.0;
+	double *dre = NULL, *dim = NULL;
+	int order[POLES_MAX], j, k, v, rc;
+
+	if (jac != NULL) {
+		dre = malloc(sizeof *dre * 2 * (size_t)ne * (size_t)np);
+		if (dre == NULL)
+			return HUGE_VAL;
+		dim = dre + (size_t)ne * np;
+	}
+	rc = poles_sensitivity(fp->m, p, re, im, dre, dim);
+	/* Residual j is the j-th largest: the order of LAPACK's eigenvalues
+	 * may change from one point to the next, the sorted values are
+	 * continuous. */
+	for (k = 0; rc == BD_OK && k < ne; k++) {
+		gap[k] = re[k] + fp->margin * hypot(re[k], im[k]) +
+		    FITPROB_STABLE_RATE;
+		order[k] = k;
+	}
+	for (k = 1; rc == BD_OK && k < ne; k++) {
+		int j = k, t = order[k];
+
+		for (; j > 0 && gap[order[j - 1]] < gap[t]; j--)
+			order[j] = order[j - 1];
+		order[j] = t;
+	}
+	for (j = 0; rc == BD_OK && j < ne; j++) {
+		int k = order[j];
+		double w = hypot(re[k], im[k]), g = gap[k], rk = 0.0;
+		if (g > 0.0)
+			rk = FITPROB_STABLE_W * g;
+		if (r != NULL)
+			r[j] = rk;
+		ssq += rk * rk;
+		if (jac == NULL)
+			continue;
+		for (v = 0; v < fp->n; v++) {
+			double dr = 0.0;
+
+			if (g > 0.0) {
+				double drv = chain(fp, dre + (size_t)k * np, L, v);
+				double div = chain(fp, dim + (size_t)k * np, L, v);
+
+				dr = drv + (w > 0.0 ? fp->margin * (re[k] * drv +
+				    im[k] * div) / w : 0.0);
+			}
+			jac[(size_t)j * fp->n + v] = FITPROB_STABLE_W * dr;
+		}
+	}
+	free(dre);
+	return rc == BD_OK && isfinite(ssq) ? ssq : HUGE_VAL;
+}
+
+/* The caps on the diagonal of every matrix under FIT_PSD: residuals
+ * FITPROB_CAP_W * max(0, K_aa / cap - 1) into r (ncap) and, when jac is
+ * not NULL, their rows over the variables.  Returns their sum of
+ * squares. */
+static double
+cap_penalty(const fitprob *fp, const double *p, const double *L, double *r,
+    double *jac, double *row)
+{
+	double ssq = 0.0;
+	int mat, a, v;
+
+	for (mat = 0; mat < fp->nmat; mat++)
+		for (a = 0; a < 3; a++) {
+			int i = 3 * mat + a, q = fp->mat_base[mat] + 4 * a;
+			double cap = fp->mat_cap[i], g = p[q] / cap - 1.0;
+			double ri = g > 0.0 ? FITPROB_CAP_W * g : 0.0;
+
+			ssq += ri * ri;
+			if (r != NULL)
+				r[i] = ri;
+			if (jac == NULL)
+				continue;
+			/* row: d K_aa / d p, a unit vector */
+			row[q] = 1.0;
+			for (v = 0; v < fp->n; v++)
+				jac[(size_t)i * fp->n + v] = g > 0.0 ?
+				    FITPROB_CAP_W / cap * chain(fp, row, L, v) :
+				    0.0;
+			row[q] = 0.0;
+		}
+	return ssq;
 }
 
 void
@@ -366,6 +546,8 @@ fitprob_free(fitprob *fp)
 	free(fp->p0);
 	free(fp->mat_base);
 	free(fp->mat_L);
+	free(fp->mat_E);
+	free(fp->mat_cap);
 	free(fp->res_ch);
 	free(fp->res_k);
 	free(fp->res_w);
@@ -375,6 +557,29 @@ fitprob_free(fitprob *fp)
 	free(fp->jac_full);
 	free(fp->wk);
 	memset(fp, 0, sizeof *fp);
+}
+
+void
+fitprob_search_box(const fitprob *fp, double *lo, double *hi)
+{
+	int i;
+
+	for (i = 0; i < fp->n; i++) {
+		const fitvar *v = &fp->var[i];
+
+		lo[i] = fp->lo[i];
+		hi[i] = fp->hi[i];
+		if (v->kind != 2)
+			continue;
+		if (v->a != v->b) {
+			lo[i] = -1.0;
+			hi[i] = 1.0;
+		} else
+			hi[i] = 0.5 * log(fp->m->par[fp->mat_base[v->mat]].kind ==
+			    PAR_K ? FITPROB_SEARCH_K : FITPROB_SEARCH_C);
+		if (hi[i] < lo[i])
+			hi[i] = lo[i];
+	}
 }
 
 void
@@ -428,7 +633,7 @@ expand_L(const fitprob *fp, const double *x, double *p, double *L)
 			    L[9 * v->mat + 4 * v->b];
 	}
 	for (mat = 0; mat < fp->nmat; mat++) {
-		const double *l = L + 9 * mat;
+		const double *l = L + 9 * mat, *e = fp->mat_E + 9 * mat;
 		double *K = p + fp->mat_base[mat];
 
 		for (r = 0; r < 3; r++)
@@ -436,7 +641,7 @@ expand_L(const fitprob *fp, const double *x, double *p, double *L)
 				double sum = 0.0;
 				for (k = 0; k <= (r < c ? r : c); k++)
 					sum += l[3 * r + k] * l[3 * c + k];
-				K[3 * r + c] = sum;
+				K[3 * r + c] = sum + e[3 * r + c];
 			}
 	}
 }
@@ -512,6 +717,10 @@ fitprob_value(fitprob *fp, const double *x, int thread,
 		}
 		r->global = objective_global(fp->have, J, fp->jstar);
 	}
+	if (fp->ncap > 0)
+		value += cap_penalty(fp, p, L, NULL, NULL, NULL);
+	if (fp->nstab > 0)
+		value += stability_penalty(fp, p, L, NULL, NULL);
 	return isfinite(value) ? value : HUGE_VAL;
 }
 
@@ -584,7 +793,7 @@ fitprob_residuals(fitprob *fp, const double *x, double *res, double *jac)
 		double J[CH_COUNT];
 
 		channel_errors(fp, out, J, NULL);
-		for (i = 0; i < fp->nres; i++) {
+		for (i = 0; i < fp->ndata; i++) {
 			ch = fp->res_ch[i];
 			res[i] = (J[ch] - fp->jstar[ch]) * fp->res_w[i];
 			if (jac == NULL)
@@ -604,7 +813,7 @@ fitprob_residuals(fitprob *fp, const double *x, double *res, double *jac)
 			}
 		}
 	} else
-		for (i = 0; i < fp->nres; i++) {
+		for (i = 0; i < fp->ndata; i++) {
 			int row = fp->res_ch[i] * nf + fp->res_k[i];
 			double y = t->val[fp->res_ch[i]][fp->res_k[i]];
 
@@ -616,6 +825,20 @@ fitprob_residuals(fitprob *fp, const double *x, double *res, double *jac)
 				    chain(fp, fp->jac_full + (size_t)row * np,
 				    L, v);
 		}
+	if (fp->ncap > 0) {
+		/* a zero row over the parameters, for cap_penalty */
+		double *row = jac ? calloc((size_t)np, sizeof *row) : NULL;
+
+		if (jac != NULL && row == NULL)
+			return -1;
+		cap_penalty(fp, p, L, res + fp->ndata, jac ? jac +
+		    (size_t)fp->ndata * fp->n : NULL, row);
+		free(row);
+	}
+	if (fp->nstab > 0 && !isfinite(stability_penalty(fp, p, L,
+	    res + fp->ndata + fp->ncap, jac ? jac + (size_t)(fp->ndata +
+	    fp->ncap) * fp->n : NULL)))
+		return -1;
 	for (i = 0; i < fp->nres; i++)
 		if (!isfinite(res[i]))
 			return -1;

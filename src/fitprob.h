@@ -13,7 +13,33 @@
  *                  are; frozen off-diagonal entries stay zero.  The
  *                  variables are log L_aa for the diagonal and
  *                  L_ab / L_bb below it, so that they do not depend on
- *                  the matrix's scale.
+ *                  the matrix's scale.  Each diagonal entry of K and C
+ *                  is kept below its upper bound (FITPROB_K_MAX,
+ *                  FITPROB_C_MAX when it has none) by a penalty residual
+ *                  FITPROB_CAP_W * max(0, K_aa / cap - 1), so that
+ *                  |K_ab| <= sqrt(K_aa K_bb) stays below it too: beyond
+ *                  such stiffnesses the response solve loses its digits
+ *                  (response_check.h).  Re-entry is exact: the
+ *                  round-off between a model's K and L L^T of its
+ *                  Cholesky factor is kept as a constant correction, so
+ *                  the variables of a model reproduce its K bit for bit
+ *                  and a refinement of 0 iterations changes nothing.
+ *
+ *   FIT_STABLE     the variables of FIT_FREE, and a penalty that keeps the
+ *                  model stable (below).
+ *
+ * Stability penalty.  Under FIT_STABLE, or under any constraint with a
+ * margin > 0 (fitprob_set_margin), every eigenvalue lambda_k of the state
+ * matrix (poles.h) adds a residual
+ *   FITPROB_STABLE_W * max(0, re lambda_k + zeta |lambda_k| + sigma),
+ * zero while the mode's damping ratio -re / |lambda| is at least zeta
+ * and it decays at least at sigma = FITPROB_STABLE_RATE; zeta is the
+ * margin (FITPROB_STABLE_ZETA by default under FIT_STABLE).  The
+ * penalty is soft: a fit pays for a small violation with J, which
+ * sigma absorbs.
+ * Its derivatives come from the eigenvectors (poles_sensitivity).  The
+ * penalty is part of the objective value and of the residuals, not of
+ * the J_i reported.
  *
  * Objectives: FIT_OBJ_SUM is the plain sum of J_i (eqs. 16-21), with one
  * residual per measured value; FIT_OBJ_WEIGHTED weights each residual by
@@ -36,7 +62,7 @@
 #include "response.h"
 #include "table.h"
 
-enum fit_constraint { FIT_FREE, FIT_SYMMETRIC, FIT_PSD };
+enum fit_constraint { FIT_FREE, FIT_SYMMETRIC, FIT_PSD, FIT_STABLE };
 
 /* Under FIT_PSD the diagonal of L is kept at or above these (sqrt of
  * 1 N/m for K, of 0.1 N s/m for C): physically negligible, but L stays
@@ -44,6 +70,26 @@ enum fit_constraint { FIT_FREE, FIT_SYMMETRIC, FIT_PSD };
  * damped. */
 #define FITPROB_LK_MIN 1.0
 #define FITPROB_LC_MIN 0.316227766016838
+/* Physiological caps on a diagonal K (N/m) and C (N s/m) entry under
+ * FIT_PSD when the entry itself has no finite upper bound. */
+#define FITPROB_K_MAX 1e8
+#define FITPROB_C_MAX 1e6
+/* The GA's box under FIT_PSD (fitprob_search_box): a mode of a 5-20 kg
+ * segment between 0.5 and 20 Hz needs some 50 to 3e5 N/m.  Over seed 1
+ * of Table 1 this box ends at J 2.5 where the box around the default
+ * start (K up to 4e8, C up to 4e4) ends at 5.8. */
+#define FITPROB_SEARCH_K 2.5e5
+#define FITPROB_SEARCH_C 400.0
+/* Weight of that penalty: 10 % above the cap costs 1, some ten times
+ * the J of a fair fit of Table 1. */
+#define FITPROB_CAP_W 10.0
+/* The stability penalty's weight (s), its decay rate sigma (1/s) and
+ * FIT_STABLE's default margin: an excess of 0.01 1/s costs 0.09, the J
+ * of a fair fit of Table 1, and a fit stops well short of that, so
+ * every mode keeps decaying (a time constant of at most some 100 s). */
+#define FITPROB_STABLE_W 30.0
+#define FITPROB_STABLE_RATE 0.01
+#define FITPROB_STABLE_ZETA 1e-3
 enum fit_objective { FIT_OBJ_SUM, FIT_OBJ_WEIGHTED, FIT_OBJ_GLOBAL,
 	FIT_OBJ_NOISE, FIT_OBJ_AUTO, FIT_OBJ_CHANNEL };
 
@@ -78,7 +124,14 @@ typedef struct fitprob {
 	int nmat;		/* FIT_PSD: matrices written as L L^T */
 	int *mat_base;		/* their [x,x] parameter index */
 	double *mat_L;		/* their starting L, 9 each, row-major */
-	int nres;		/* residuals */
+	double *mat_E;		/* K - L L^T at the start when that is
+				   round-off, else 0; 9 each */
+	double *mat_cap;	/* caps of their diagonal entries, 3 each */
+	int nres;		/* residuals: ndata, ncap, then nstab */
+	int ndata;		/* residuals of the data */
+	int ncap;		/* FIT_PSD: caps on the diagonals, 3 nmat */
+	int nstab;		/* stability penalty residuals, 0 if none */
+	double margin;		/* the penalty's zeta */
 	int *res_ch, *res_k;	/* per residual: channel and row (sum/weighted) */
 	double *res_w;		/* per residual: weight */
 	double *wk;		/* CH_COUNT * nf: the weight of each measured
@@ -103,6 +156,17 @@ int fitprob_init(fitprob *fp, const model *m, const table *t,
     int constraint, int objective, int channel, const double *jstar,
     bd_error *err);
 void fitprob_free(fitprob *fp);
+
+/* Sets the stability margin zeta of the penalty (0: none, except under
+ * FIT_STABLE, which keeps FITPROB_STABLE_ZETA) and the residual count. */
+void fitprob_set_margin(fitprob *fp, double zeta);
+
+/* The box the GA searches (n values each): the variables' bounds, and
+ * under FIT_PSD the region where the modes of a seated body in the
+ * measured band lie: diagonal entries of K up to FITPROB_SEARCH_K, of C
+ * up to FITPROB_SEARCH_C (lightly damped), |L_ab / L_bb| <= 1.  The
+ * refinement after it keeps the full bounds. */
+void fitprob_search_box(const fitprob *fp, double *lo, double *hi);
 
 /* The variables that represent m's current values (n doubles).  Under
  * FIT_PSD a matrix that is not positive definite is replaced by the
