@@ -136,6 +136,12 @@ void cmd_print_unconstrained(const model *m, const struct poles_report *r);
 /* { "to", NULL }: the words of a command that writes "to FILE". */
 extern const char *const cmd_to_word[];
 
+/* Warns when the response of m at the data's frequencies is not
+ * reproduced to RESPONSE_CHECK_RTOL by a long-double solve
+ * (response_check.h), naming the worst frequency.  Returns 1 when it
+ * warned, 0 otherwise (also without data). */
+int cmd_check_accuracy(session *s, const model *m);
+
 /* Words of the objective and constrain commands, by enum value. */
 extern const char *const cmd_objective_names[];
 extern const char *const cmd_constraint_names[];

@@ -292,9 +292,14 @@ put_settings(session *s, FILE *fp)
 		if (s->jstar[ch] > 0.0)
 			fprintf(fp, "jstar %s %.17g\n", channel_name(ch),
 			    s->jstar[ch]);
-	fprintf(fp, "objective %s\nconstrain %s\nseed %lu\nuse %s\n",
-	    cmd_objective_names[s->objective],
-	    cmd_constraint_names[s->constraint], s->seed, S_MODEL(s)->name);
+	fprintf(fp, "objective %s\n", cmd_objective_names[s->objective]);
+	if (s->margin > 0.0)
+		fprintf(fp, "constrain %s margin=%.17g\n",
+		    cmd_constraint_names[s->constraint], s->margin);
+	else
+		fprintf(fp, "constrain %s\n",
+		    cmd_constraint_names[s->constraint]);
+	fprintf(fp, "seed %lu\nuse %s\n", s->seed, S_MODEL(s)->name);
 	return rc;
 }
 

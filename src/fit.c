@@ -19,6 +19,7 @@ fit_default_options(void)
 	fit_options o;
 
 	o.constraint = FIT_FREE;
+	o.margin = 0.0;
 	o.objective = FIT_OBJ_SUM;
 	o.channel = 0;
 	o.ga = ga_default_options();
@@ -37,7 +38,11 @@ fit_default_options(void)
 /* Passive fits of Table 1 end in one of many local minima, and which one
  * depends mostly on the GA start: 40 starts screened for 300 iterations
  * reach J of 3.5-6.9 over seeds 1-7 (4 starts of 1500: 5.5-10.5), and 80
- * starts found nothing better than 40. */
+ * starts found nothing better than 40.  The GA's box under FIT_PSD is
+ * the soft, lightly damped region (fitprob_search_box), sampled whole
+ * from the first generation on (init_local 0): seeds 1 and 2 end at 3.08
+ * and 3.79, against 5.78 and 3.47 with half the first generation near
+ * the default start, 5.34 and 4.21 with the box alone. */
 fit_options
 fit_constraint_options(int constraint)
 {
@@ -47,6 +52,7 @@ fit_constraint_options(int constraint)
 	if (constraint == FIT_PSD) {
 		o.starts = 40;
 		o.screen_iter = 300;
+		o.ga.init_local = 0.0;
 	}
 	return o;
 }
@@ -64,6 +70,7 @@ start_problem(fitprob *fp, model *m, const table *t, const double *jstar,
 	    jstar, err);
 	if (rc != BD_OK)
 		return res->status = rc;
+	fitprob_set_margin(fp, o->margin);
 	res->nvar = fp->n;
 	res->nres = fp->nres;
 	res->objective = fp->objective;
@@ -111,7 +118,39 @@ ga_relay(const ga_progress *p, void *ctx)
 	return r->cb(&fpg, r->ctx);
 }
 
-/* Fills res's closing fields from the model at x. */
+/* Under FIT_PSD the caps on the diagonal are a soft penalty, so a fit
+ * may end a little above a bound.  Brings every such entry back onto its
+ * bound by scaling its row and column (D K D with D diagonal and
+ * positive keeps K positive semidefinite).  Returns 1 when it changed p. */
+static int
+clamp_psd(const fitprob *fp, double *p)
+{
+	int mat, a, r, c, changed = 0;
+
+	for (mat = 0; mat < fp->nmat; mat++) {
+		int base = fp->mat_base[mat];
+		double d[3];
+
+		for (a = 0; a < 3; a++) {
+			double hi = fp->m->par[base + 4 * a].hi;
+
+			d[a] = p[base + 4 * a] > hi && hi > 0.0 ?
+			    sqrt(hi / p[base + 4 * a]) : 1.0;
+			changed |= d[a] != 1.0;
+		}
+		for (r = 0; r < 3; r++)
+			for (c = 0; c < 3; c++)
+				p[base + 3 * r + c] *= d[r] * d[c];
+		for (a = 0; a < 3; a++)	/* exactly on the bound */
+			if (d[a] != 1.0)
+				p[base + 4 * a] = fp->m->par[base + 4 * a].hi;
+	}
+	return changed;
+}
+
+/* Fills res's closing fields from the model at x.  Under FIT_PSD an
+ * entry the soft caps let past its bound is brought back onto it first,
+ * and the J_i are those of the model kept. */
 static void
 finish(fitprob *fp, model *m, const double *x, fit_result *res)
 {
@@ -120,7 +159,16 @@ finish(fitprob *fp, model *m, const double *x, fit_result *res)
 	res->final_value = fitprob_value(fp, x, 0, &res->r);
 	if (p != NULL) {
 		fitprob_expand(fp, x, p);
-		model_set_values(m, p);
+		if (fp->constraint == FIT_PSD && clamp_psd(fp, p)) {
+			response_ws *ws = response_alloc(m, fp->t->n);
+
+			model_set_values(m, p);
+			if (ws != NULL)
+				objective_eval(m, NULL, fp->t, fp->jstar,
+				    &res->r, ws);
+			response_free(ws);
+		} else
+			model_set_values(m, p);
 		free(p);
 	}
 }
@@ -132,17 +180,19 @@ fit_ga(model *m, const table *t, const double *jstar, const fit_options *o,
 {
 	fitprob fp;
 	ga_workspace *w;
-	double *x;
+	double *x, *box;
 	int *scale, i, rc;
 	relay rl;
 
 	rc = start_problem(&fp, m, t, jstar, o, res, err);
 	if (rc != BD_OK)
 		return rc;
+	box = malloc(sizeof *box * 2 * (size_t)fp.n);
 	x = malloc(sizeof *x * (size_t)fp.n);
 	scale = malloc(sizeof *scale * (size_t)fp.n);
 	w = ga_alloc(fp.n, &o->ga);
-	if (x == NULL || scale == NULL || w == NULL) {
+	if (x == NULL || scale == NULL || w == NULL || box == NULL) {
+		free(box);
 		free(x);
 		free(scale);
 		ga_free(w);
@@ -162,7 +212,8 @@ fit_ga(model *m, const table *t, const double *jstar, const fit_options *o,
 	rl.fp = &fp;
 	rl.ga = w;
 	rl.x = x;	/* ga_init copies x0, so x is free during the run */
-	rc = ga_init(w, x, fp.lo, fp.hi, scale, ga_cost, &fp);
+	fitprob_search_box(&fp, box, box + fp.n);
+	rc = ga_init(w, x, box, box + fp.n, scale, ga_cost, &fp);
 	if (rc == BD_OK)
 		rc = ga_run(w, ga_relay, &rl, stop);
 	if (rc == BD_OK || rc == BD_ERR_INTERRUPTED) {
@@ -186,6 +237,7 @@ fit_ga(model *m, const table *t, const double *jstar, const fit_options *o,
 		bd_fail(err, rc, "ga: %s", bd_strerror(rc));
 	res->time_s = util_now() - rl.t0;
 	ga_free(w);
+	free(box);
 	free(x);
 	free(scale);
 	fitprob_free(&fp);

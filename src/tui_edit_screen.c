@@ -148,7 +148,9 @@ tui_edit_run(session *s, bd_error *err)
 	rc = tui_edit_init(&e, S_MODEL(s));
 	if (rc != BD_OK)
 		return bd_fail(err, rc, "the model has no connections");
-	e.symmetric = s->constraint != FIT_FREE;	/* as set does */
+	/* as set does: constrain stable keeps K and C full */
+	e.symmetric = s->constraint == FIT_SYMMETRIC ||
+	    s->constraint == FIT_PSD;
 	if (s->data != NULL &&
 	    (ws = response_alloc(S_MODEL(s), s->data->n)) == NULL) {
 		tui_edit_free(&e);
