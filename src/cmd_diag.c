@@ -34,7 +34,7 @@ print_residuals(const diag_report *r)
 	    "level", "chi2/n", "runs_p", "acf1", "verdict");
 	for (ch = 0; ch < CH_COUNT; ch++) {
 		const residual_report *p = &r->ch[ch].rep;
-		char lvl[32];
+		char lvl[32], runs[16];
 
 		if (!r->ch[ch].have)
 			continue;
@@ -47,11 +47,16 @@ print_residuals(const diag_report *r)
 			snprintf(lvl, sizeof lvl, "%.3g%%", 100 * p->noise_c);
 		else
 			snprintf(lvl, sizeof lvl, "%.3g", p->noise_c);
-		printf("  %-7s %-9s %8s %7.3g %7.2g %7.2f %s\n",
+		/* a runs test needs residuals of both signs */
+		if (isnan(p->runs_p))
+			snprintf(runs, sizeof runs, "-");
+		else
+			snprintf(runs, sizeof runs, "%.2g", p->runs_p);
+		printf("  %-7s %-9s %8s %7.3g %7s %7.2f %s\n",
 		    channel_name(ch), p->noise == RESIDUAL_NOISE_SD &&
 		    !isnan(r->ch[ch].noise_c) ? "data" :
 		    residual_noise_name(p->noise), lvl,
-		    p->chi2_n, p->runs_p, p->acf1,
+		    p->chi2_n, runs, p->acf1,
 		    p->structured ? "structured" : "random");
 		for (i = 0; i < p->nfeature; i++)
 			printf("    %s at %.3g Hz, width %.3g Hz%s, %+.1f noise "
@@ -86,7 +91,12 @@ print_checks(const diag_report *r, const model *m)
 	int i;
 
 	printf("physical checks:\n");
-	if (r->have_poles)
+	if (r->have_poles && !r->poles.stable && r->poles.nunstable == 0)
+		printf("  poles: not shown stable (%d on the imaginary axis "
+		    "within the solver's resolution), %s\n",
+		    r->poles.nmarginal, r->poles.passive ? "passive" :
+		    "not passive");
+	else if (r->have_poles)
 		printf("  poles: %s (%d unstable), %s\n", r->poles.stable ?
 		    "stable" : "UNSTABLE", r->poles.nunstable,
 		    r->poles.passive ? "passive" : "not passive");
