@@ -1,10 +1,13 @@
-/* cmd_core.c - help, quit, show, models, use, clone. */
+/* cmd_core.c - help, quit, show, models, use, clone, undo, source. */
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cmd.h"
+#include "frontend.h"
+#include "undo.h"
 
 static int
 cmd_help(session *s, int argc, char **argv)
@@ -34,6 +37,41 @@ cmd_quit(session *s, int argc, char **argv)
 		return cmd_usage(s, cmd_find("quit"));
 	s->quit = 1;
 	return CMD_OK;
+}
+
+int
+cmd_source(session *s, const char *path)
+{
+	const char *script = s->script;
+	long line = s->line;
+	FILE *fp;
+	int rc;
+
+	if (cmd_nesting() > 8)
+		return cmd_error(s, "source: %s: scripts nested too deep", path);
+	if ((fp = fopen(path, "r")) == NULL)
+		return cmd_error(s, "source: %s: %s", path, strerror(errno));
+	s->script = path;
+	rc = frontend_batch(s, fp);
+	fclose(fp);
+	s->script = script;
+	s->line = line;
+	s->quit = 0;	/* quit ends the script, not the session */
+	if (rc == FRONTEND_INTERRUPTED)
+		return cmd_error(s, "source: %s: interrupted", path);
+	if (rc != 0)
+		return cmd_error(s, "source: %s: %s", path, s->keep_going ?
+		    "a command failed (see above)" : "stopped at the error "
+		    "above");
+	return CMD_OK;
+}
+
+static int
+cmd_sourcef(session *s, int argc, char **argv)
+{
+	if (argc != 2)
+		return cmd_usage(s, cmd_find("source"));
+	return cmd_source(s, argv[1]);
 }
 
 static void
@@ -181,8 +219,9 @@ show_selected(session *s, int nw, char **w)
 
 		if (!mask[i])
 			continue;
-		printf("%-20s %13.6g %s", model_param_name(m, i, name,
-		    sizeof name), p->value, p->frozen ? "frozen" : "free");
+		printf("%-20s %13.6g%s %s", model_param_name(m, i, name,
+		    sizeof name), p->value, p->kind == PAR_MASS ? " kg" : "",
+		    p->frozen ? "frozen" : "free");
 		show_bounds(p);
 		printf("\n");
 	}
@@ -272,20 +311,35 @@ cmd_clone(session *s, int argc, char **argv)
 
 const cmd cmd_table_core[] = {
 	{ "help", "help [COMMAND]", "list the commands, or explain one",
-	  NULL, cmd_help, NULL },
-	{ "quit", "quit", "end the session (Ctrl-D does the same)",
-	  NULL, cmd_quit, NULL },
+	  NULL, cmd_help, NULL, NULL, NULL },
+	{ "quit", "quit", "end the session (Ctrl-D, exit and q do the same)",
+	  NULL, cmd_quit, NULL, NULL, NULL },
 	{ "show", "show [model|params|data|SEL...]", "show the model, its "
 	  "matrices, the data, or selected entries",
 	  "show params prints each K and C as a 3x3 grid, frozen entries\n"
 	  "marked '*'.  show free, show frozen and show SEL... list what a\n"
 	  "selector picks, with values, flags and bounds.",
-	  cmd_show, show_words },
+	  cmd_show, show_words, NULL, NULL },
 	{ "models", "models", "list the models of the session ('*' current)",
-	  NULL, cmd_models, NULL },
+	  NULL, cmd_models, NULL, NULL, NULL },
 	{ "use", "use NAME", "make another model of the session current",
-	  NULL, cmd_use, NULL },
+	  NULL, cmd_use, NULL, NULL, NULL },
 	{ "clone", "clone NAME", "copy the current model under a new name "
-	  "and make it current", NULL, cmd_clone, NULL },
+	  "and make it current", NULL, cmd_clone, NULL, NULL, NULL },
+	{ "undo", "undo", "put the models back as they were before the last "
+	  "command that changed them",
+	  "fit, refine, ga, set, freeze, thaw, bound, load, import, edit,\n"
+	  "clone, extend, use and source each leave a snapshot of every\n"
+	  "model as it was before them; undo puts the newest back, and again\n"
+	  "goes further back (up to 32).  The data, settings and files are\n"
+	  "not touched.", cmd_undo, NULL, NULL, NULL },
+	{ "source", "source FILE", "run the commands of a script in this "
+	  "session (load session FILE is the same)",
+	  "The lines run as in batch mode: an error names FILE:LINE and\n"
+	  "stops the script (not the session) unless biodyn runs with\n"
+	  "--keep-going; quit ends the script.  A script from 'save session'\n"
+	  "brings back its models, parameters, data and settings; a model\n"
+	  "with changes not saved is kept under a new name.  undo takes back\n"
+	  "the whole script.", cmd_sourcef, NULL, NULL, NULL },
 	{ NULL }
 };

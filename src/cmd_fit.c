@@ -41,6 +41,7 @@ typedef struct progress_ctx {
 	const char *stage;	/* the monitor's stage */
 	long last_step;
 	double t0;		/* batch: when the command started */
+	monitor_plan plan;	/* ga, refine, fit: one monitor for the run */
 } progress_ctx;
 
 /* Feeds the run monitor (tui_monitor.h).  At a terminal each stage (a GA
@@ -53,9 +54,11 @@ on_progress(const fit_progress *p, void *ctx)
 	monitor_state st;
 	int ch;
 
-	if (!pc->s->interactive) {
+	if (!pc->s->interactive || pc->plan.starts > 0) {
+		/* One monitor for the run; it follows the stages. */
 		if (pc->mon == NULL) {
 			pc->mon = tui_monitor_open(pc->s, "run", 0);
+			tui_monitor_set_plan(pc->mon, &pc->plan);
 			pc->t0 = util_now();
 		}
 	} else if (pc->mon == NULL || p->stage != pc->stage ||
@@ -69,8 +72,11 @@ on_progress(const fit_progress *p, void *ctx)
 	st.step = p->step;
 	st.best = p->best;
 	st.elapsed = p->elapsed_s;
-	if (!pc->s->interactive)
+	if (!pc->s->interactive || pc->plan.starts > 0) {
 		st.elapsed = util_now() - pc->t0;
+		st.stage = p->stage;
+		st.total = p->total;
+	}
 	for (ch = 0; ch < CH_COUNT && p->have_J; ch++) {
 		st.have[ch] = p->J.have[ch];
 		st.J[ch] = p->J.J[ch];
@@ -142,6 +148,9 @@ parse_fit_options(session *s, int argc, char **argv, fit_options *o)
 		case O_SEED:
 			if (num_opt(s, "seed", v[i], 0, 4294967295.0, &d))
 				return CMD_FAIL;
+			if (d != floor(d))
+				return cmd_error(s, "seed=%s: expected a whole "
+				    "number", v[i]);
 			o->ga.seed = (uint64_t)d;
 			break;
 		case O_THREADS:
@@ -365,7 +374,7 @@ run_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 {
 	fit_options o;
 	fit_result res;
-	progress_ctx pc = { s, NULL, NULL, 0, 0.0 };
+	progress_ctx pc = { s, NULL, NULL, 0, 0.0, { NULL, 0, 0, 0, 0 } };
 	bd_error err;
 	double before[MODEL_MAX_PARAM];
 	int rc = BD_OK, shown;
@@ -377,6 +386,9 @@ run_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 	if (ensure_jstar(s, &o, &pc) != CMD_OK)
 		return CMD_FAIL;
 	model_get_values(S_MODEL(s), before);
+	pc.plan = tui_monitor_plan_of(argv[0], do_ga && do_refine ? o.starts :
+	    1, do_ga ? o.ga.gens : 0, !do_refine ? 0 : do_ga ? o.screen_iter :
+	    o.refine.max_iter, do_ga && do_refine ? o.refine.max_iter : 0);
 	if (do_ga && do_refine) {
 		search_result sr;
 
@@ -483,7 +495,7 @@ cmd_jstar(session *s, int argc, char **argv)
 	}
 	if (strcmp(argv[1], "compute") == 0) {
 		fit_options o;
-		progress_ctx pc = { s, NULL, NULL, 0, 0.0 };
+		progress_ctx pc = { s, NULL, NULL, 0, 0.0, { NULL, 0, 0, 0, 0 } };
 		double js[CH_COUNT];
 		bd_error err;
 		int rc;
@@ -539,8 +551,11 @@ cmd_report(session *s, int argc, char **argv)
 {
 	fit_uncertainty u;
 	bd_error err;
+	const char *to;
 	int i, j, e, shown = 0;
 
+	if (cmd_take_to(s, &argc, argv, &to) != CMD_OK)
+		return CMD_FAIL;
 	if (argc != 1)
 		return cmd_usage(s, cmd_find("report"));
 	if (s->data == NULL)
@@ -548,17 +563,23 @@ cmd_report(session *s, int argc, char **argv)
 	if (fit_uncertainty_compute(S_MODEL(s), s->data, s->constraint, &u,
 	    &err) != BD_OK)
 		return cmd_error(s, "%s", err.msg);
+	if (to != NULL) {	/* a table instead (cmd_eval.c) */
+		i = cmd_write_report(s, &u, to);
+		fit_uncertainty_free(&u);
+		return i;
+	}
 	printf("residuals %d, free variables %d, rank %d, condition %.3g\n",
 	    u.nres, u.n, u.rank, u.cond);
 	printf("rss %.10g\naicc %.10g\nbic %.10g\n", u.rss, u.aicc, u.bic);
-	printf("%-22s %14s %12s\n", "variable", "value", "std error");
+	printf("%-22s %-11s %14s %12s\n", "variable", "unit", "value",
+	    "std error");
 	for (i = 0; i < u.n; i++) {
 		if (isnan(u.se[i]))
-			printf("%-22s %14.6g %12s\n", u.name[i], u.value[i],
-			    "unidentified");
+			printf("%-22s %-11s %14.6g %12s\n", u.name[i],
+			    cmd_unit_of(u.name[i]), u.value[i], "unidentified");
 		else
-			printf("%-22s %14.6g %12.4g\n", u.name[i], u.value[i],
-			    u.se[i]);
+			printf("%-22s %-11s %14.6g %12.4g\n", u.name[i],
+			    cmd_unit_of(u.name[i]), u.value[i], u.se[i]);
 	}
 	/* The strongest correlations among identifiable variables. */
 	for (i = 0; i < u.n; i++)
@@ -613,27 +634,29 @@ const cmd cmd_table_fit[] = {
 	  "global: eq. 22, sum ((J_i - J_i*)/J_i*)^2; fit computes the J_i*\n"
 	  "(one fit per channel) when they are missing.\n"
 	  "The J_i printed are always the paper's, unweighted.",
-	  cmd_objective, cmd_objective_names },
+	  cmd_objective, cmd_objective_names, NULL, NULL },
 	{ "constrain", "constrain [none|symmetric|psd]", "show or choose "
 	  "a physical constraint for fitting",
 	  "symmetric ties K[r,c] = K[c,r] and C likewise (the r < c entry\n"
 	  "carries the pair).  psd writes each K and C as L L^T, so every fit\n"
-	  "is passive and stable.", cmd_constrain, cmd_constraint_names },
+	  "is passive and stable.", cmd_constrain, cmd_constraint_names,
+	  NULL, NULL },
 	{ "jstar", "jstar [compute [k=v...]|CHANNEL VALUE]", "show, compute "
-	  "or set the J_i* of eq. 22", NULL, cmd_jstar, jstar_words },
+	  "or set the J_i* of eq. 22", NULL, cmd_jstar, jstar_words,
+	  option_keys, NULL },
 	{ "seed", "seed [N]", "show or set the default seed of ga and fit",
-	  NULL, cmd_seed, NULL },
+	  NULL, cmd_seed, NULL, NULL, NULL },
 	{ "ga", "ga [k=v...]", "genetic algorithm on the free entries",
 	  "Options: pop= gens= seed= threads= time= (seconds) target=\n"
 	  "pc= (crossover rate) pm= (mutation rate) elite=.  The same seed\n"
 	  "gives the same result whatever the thread count.  Ctrl-C stops\n"
-	  "and keeps the best individual.", cmd_ga, NULL },
+	  "and keeps the best individual.", cmd_ga, NULL, option_keys, NULL },
 	{ "refine", "refine [k=v...]", "Ceres least squares from the current "
 	  "parameters",
 	  "Options: max_iter= refine_time= (seconds) loss=none|huber|cauchy\n"
 	  "loss_scale= ftol= gtol= ptol= (function, gradient and parameter\n"
 	  "tolerances).  Analytic derivatives; bounds and frozen entries are\n"
-	  "honoured.", cmd_refine, NULL },
+	  "honoured.", cmd_refine, NULL, option_keys, NULL },
 	{ "fit", "fit [starts=N] [budget=S] [k=v...]", "parallel ga starts, "
 	  "each refined; the best refined in full",
 	  "Takes the options of ga and refine, and starts= (independent GA\n"
@@ -646,12 +669,14 @@ const cmd cmd_table_fit[] = {
 	  "Reports how many starts ran and how many came within 1 % of the\n"
 	  "best, J per channel and whether the result is stable and passive;\n"
 	  "warns when it is not, and when the budget or the cap cut it.",
-	  cmd_fitc, NULL },
-	{ "report", "report", "standard errors, correlations, "
+	  cmd_fitc, NULL, option_keys, NULL },
+	{ "report", "report [to FILE]", "standard errors, correlations, "
 	  "identifiability, RSS, AICc, BIC",
 	  "Standard errors come from the Jacobian at the current parameters\n"
 	  "(variables scaled by their magnitude).  Directions the data cannot\n"
 	  "determine are named with the entries they combine and the one to\n"
-	  "freeze; their entries get no standard error.", cmd_report, NULL },
+	  "freeze; their entries get no standard error.  to FILE writes a\n"
+	  "table instead: quantity, unit, value, std_error (.csv commas,\n"
+	  "else tabs).", cmd_report, NULL, NULL, cmd_to_word },
 	{ NULL }
 };

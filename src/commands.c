@@ -5,6 +5,12 @@
 #include <string.h>
 
 #include "cmd.h"
+#include "results.h"
+#include "undo.h"
+
+/* Commands running: 1 inside a command typed or read from the script,
+ * more inside one that runs others (source). */
+static int depth;
 
 /* Every table of commands, in the order `help` lists them. */
 static const cmd *const tables[] = {
@@ -44,23 +50,86 @@ cmd_print_table(FILE *fp)
 	}
 }
 
+const char *const cmd_to_word[] = { "to", NULL };
+
 const cmd *
 cmd_find(const char *name)
 {
 	const cmd *c;
 	int pos = 0;
 
+	if (strcmp(name, "exit") == 0 || strcmp(name, "q") == 0)
+		name = "quit";
 	while ((c = cmd_next(&pos)) != NULL)
 		if (strcmp(c->name, name) == 0)
 			return c;
 	return NULL;
 }
 
+/* The edit distance of a and b (insertions, deletions, substitutions,
+ * and swaps of neighbours), or 3 when it is more than 2. */
+static int
+distance(const char *a, const char *b)
+{
+	int la = (int)strlen(a), lb = (int)strlen(b), i, j;
+	int d[34][34];
+
+	if (la > 32 || lb > 32 || abs(la - lb) > 2)
+		return 3;
+	for (i = 0; i <= la; i++)
+		d[i][0] = i;
+	for (j = 0; j <= lb; j++)
+		d[0][j] = j;
+	for (i = 1; i <= la; i++)
+		for (j = 1; j <= lb; j++) {
+			int v = d[i - 1][j - 1] + (a[i - 1] != b[j - 1]);
+
+			if (d[i - 1][j] + 1 < v)
+				v = d[i - 1][j] + 1;
+			if (d[i][j - 1] + 1 < v)
+				v = d[i][j - 1] + 1;
+			if (i > 1 && j > 1 && a[i - 1] == b[j - 2] &&
+			    a[i - 2] == b[j - 1] && d[i - 2][j - 2] + 1 < v)
+				v = d[i - 2][j - 2] + 1;
+			d[i][j] = v;
+		}
+	return d[la][lb] > 2 ? 3 : d[la][lb];
+}
+
+const char *
+cmd_nearest(const char *w, const char *const *list)
+{
+	const char *best = NULL;
+	int bd = 3, k;
+
+	for (; list != NULL && *list != NULL; list++)
+		if ((k = distance(w, *list)) < bd && k > 0) {
+			bd = k;
+			best = *list;
+		}
+	return best;
+}
+
+/* The nearest command name to w, or NULL. */
+static const char *
+nearest_command(const char *w)
+{
+	const char *names[128];
+	const cmd *c;
+	int pos = 0, n = 0;
+
+	while ((c = cmd_next(&pos)) != NULL && n < 127)
+		names[n++] = c->name;
+	names[n] = NULL;
+	return cmd_nearest(w, names);
+}
+
 static void
 vreport(session *s, const char *kind, const char *fmt, va_list ap)
 {
 	fflush(stdout);
-	if (s->interactive)
+	/* At the terminal, but not for the lines of a sourced script. */
+	if (s->interactive && depth <= 1)
 		fprintf(stderr, "%s: ", kind);
 	else
 		fprintf(stderr, "%s:%ld: %s%s", s->script ? s->script : "<stdin>",
@@ -143,6 +212,16 @@ cmd_parse_options(session *s, int argc, char **argv, int first,
 				strncat(known, keys[j], sizeof known -
 				    strlen(known) - 1);
 			}
+			{
+				char key[64];
+				const char *near;
+
+				snprintf(key, sizeof key, "%.*s", (int)n, argv[i]);
+				if ((near = cmd_nearest(key, keys)) != NULL)
+					return cmd_error(s, "unknown option '%s' "
+					    "(did you mean '%s='? known: %s)", key,
+					    near, known);
+			}
 			return cmd_error(s, "unknown option '%.*s' (known: %s)",
 			    (int)n, argv[i], known);
 		}
@@ -191,33 +270,91 @@ split_words(char *buf, char **words)
 	}
 }
 
+/* Runs the command of words w[0..n-1], with the undo hooks around it. */
+static int
+run_words(session *s, int n, char **words)
+{
+	const cmd *c = cmd_find(words[0]);
+	undo_snap snap;
+	int rc = CMD_OK;
+
+	if (c == NULL) {
+		const char *near = nearest_command(words[0]);
+
+		if (near != NULL)
+			return cmd_error(s, "unknown command '%s' (did you mean "
+			    "'%s'? try 'help')", words[0], near);
+		return cmd_error(s, "unknown command '%s' (try 'help')",
+		    words[0]);
+	}
+	if (undo_before(s, &snap, n, words))
+		rc = c->fn(s, n, words);
+	undo_after(s, &snap, n, words, rc);
+	results_after(s, n, words, rc);
+	return rc;
+}
+
 int
 cmd_run_line(session *s, const char *line)
 {
 	char *buf, *words[MAX_WORDS];
-	const cmd *c;
 	int n, rc;
 
+	depth++;
 	buf = strdup(line);
 	if (buf == NULL)
-		return cmd_error(s, "out of memory");
-	n = split_words(buf, words);
-	if (n == 0) {
-		free(buf);
-		return CMD_OK;
-	}
-	if (n < 0) {
-		free(buf);
-		return cmd_error(s, n == -1 ? "unterminated quote" :
+		rc = cmd_error(s, "out of memory");
+	else if ((n = split_words(buf, words)) < 0)
+		rc = cmd_error(s, n == -1 ? "unterminated quote" :
 		    "too many words on one line");
-	}
-	c = cmd_find(words[0]);
-	if (c == NULL) {
-		rc = cmd_error(s, "unknown command '%s' (try 'help')", words[0]);
-		free(buf);
-		return rc;
-	}
-	rc = c->fn(s, n, words);
+	else
+		rc = n == 0 ? CMD_OK : run_words(s, n, words);
 	free(buf);
+	depth--;
 	return rc;
+}
+
+int
+cmd_nesting(void)
+{
+	return depth;
+}
+
+int
+cmd_take_to(session *s, int *argc, char **argv, const char **to)
+{
+	int i;
+
+	*to = NULL;
+	for (i = 1; i < *argc; i++)
+		if (strcmp(argv[i], "to") == 0) {
+			if (i != *argc - 2)
+				return cmd_error(s, "%s: 'to' takes one FILE, at "
+				    "the end", argv[0]);
+			*to = argv[i + 1];
+			*argc -= 2;
+			return CMD_OK;
+		}
+	return CMD_OK;
+}
+
+const char *
+cmd_unit_of(const char *name)
+{
+	size_t n = strlen(name);
+
+	if (strncmp(name, "L(K", 3) == 0)
+		return "sqrt(N/m)";
+	if (strncmp(name, "L(C", 3) == 0)
+		return "sqrt(N s/m)";
+	if (name[0] == 'K' && name[1] >= '0' && name[1] <= '9')
+		return "N/m";
+	if (name[0] == 'C' && name[1] >= '0' && name[1] <= '9')
+		return "N s/m";
+	if (strncmp(name, "m.", 2) == 0)
+		return "kg";
+	if (strncmp(name, "sensor.", 7) == 0 && n > 2 &&
+	    strcmp(name + n - 2, ".f") == 0)
+		return "Hz";
+	return "-";
 }
