@@ -200,7 +200,10 @@ trace_add(tui_monitor *mon, const monitor_state *st)
 			mon->tbest[i] = mon->tbest[2 * i + 1];
 		}
 		mon->ntrace = TRACE_MAX / 2;
-		mon->stride *= 2;
+		/* improvements pass the stride, so a long run can fill the
+		 * trace again and again: the stride stops growing */
+		if (mon->stride < (1 << 20))
+			mon->stride *= 2;
 	}
 	mon->tstep[mon->ntrace] = mon->offset + st->step;
 	mon->tbest[mon->ntrace] = st->best;
