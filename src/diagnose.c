@@ -330,22 +330,6 @@ masses_free(const model *m)
 	return 0;
 }
 
-/* 1 when every off-diagonal K and C entry is frozen at zero. */
-static int
-is_diagonal(const model *m)
-{
-	int i;
-
-	for (i = 0; i < m->np; i++) {
-		const model_param *p = &m->par[i];
-
-		if ((p->kind == PAR_K || p->kind == PAR_C) && p->row != p->col &&
-		    (!p->frozen || p->value != 0.0))
-			return 0;
-	}
-	return 1;
-}
-
 #define SEG_MASS0 4.0	/* kg, start of an added segment */
 #define SEG_ZETA0 0.2
 #define SEG_OFF_HZ 0.2	/* the switched-off segment: this soft ... */
@@ -717,7 +701,7 @@ make_cands(const model *base, const table *t, const diag_report *rep,
 		n++;
 	}
 	if (o->kinds & KIND_BIT(EXT_AXIS_COUPLING)) {
-		if (!is_diagonal(base))
+		if (!model_is_diagonal(base))
 			snprintf(skip[EXT_AXIS_COUPLING], 128, "the base has "
 			    "off-diagonal entries already");
 		else

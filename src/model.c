@@ -462,3 +462,18 @@ model_value_rule(int kind)
 	}
 	return "a value must be finite";
 }
+
+int
+model_is_diagonal(const model *m)
+{
+	int i;
+
+	for (i = 0; i < m->np; i++) {
+		const model_param *p = &m->par[i];
+
+		if ((p->kind == PAR_K || p->kind == PAR_C) && p->row != p->col &&
+		    (!p->frozen || p->value != 0.0))
+			return 0;
+	}
+	return 1;
+}

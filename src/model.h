@@ -177,6 +177,10 @@ const char *model_value_rule(int kind);
 void model_get_values(const model *m, double *p);
 void model_set_values(model *m, const double *p);
 
+/* 1 when every off-diagonal K and C entry of m is zero and frozen, so
+ * that x, y and z never couple, whatever a fit does. */
+int model_is_diagonal(const model *m);
+
 /* Sum of the segment masses and the seat mass (the mass the seat carries),
  * with values from p (or the model if NULL). */
 double model_total_mass(const model *m, const double *p);

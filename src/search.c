@@ -41,8 +41,6 @@ search_ga_starts(int k, model *m, int *ga, void *ctx)
 	return 0;
 }
 
-static int decoupled(const model *m);
-
 int
 search_init(search *s, const model *base, const table *t,
     const double *jstar, const fit_options *fo, const search_options *so,
@@ -82,7 +80,7 @@ search_init(search *s, const model *base, const table *t,
 	s->res.best = -1;
 	s->res.best_value = HUGE_VAL;
 	s->t0 = util_now();
-	s->decoupled = decoupled(base);
+	s->decoupled = model_is_diagonal(base);
 	for (k = 0; k < AX_COUNT; k++) {
 		s->axis_best[k] = HUGE_VAL;
 		s->axis_from[k] = -1;
@@ -106,23 +104,6 @@ search_free(search *s)
 	s->res.value = NULL;
 	s->best_model = NULL;
 	s->axis_model = NULL;
-}
-
-/* 1 when every off-diagonal K and C entry of m is zero and frozen, so
- * that x, y and z never couple. */
-static int
-decoupled(const model *m)
-{
-	int i;
-
-	for (i = 0; i < m->np; i++) {
-		const model_param *p = &m->par[i];
-
-		if ((p->kind == PAR_K || p->kind == PAR_C) && p->row != p->col &&
-		    (!p->frozen || p->value != 0.0))
-			return 0;
-	}
-	return 1;
 }
 
 /* Whether parameter i of m belongs to axis a alone: a diagonal K or C
@@ -295,7 +276,7 @@ search_iterate(search *s)
 			memcpy(s->best_model, &ms[i], sizeof *s->best_model);
 		}
 		/* a start function may couple what the base did not */
-		if (s->decoupled && !decoupled(&ms[i]))
+		if (s->decoupled && !model_is_diagonal(&ms[i]))
 			s->decoupled = 0;
 		for (a = 0; s->decoupled && isfinite(vs[i]) && a < AX_COUNT;
 		    a++)
