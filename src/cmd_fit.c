@@ -220,6 +220,9 @@ parse_fit_options(session *s, int argc, char **argv, fit_options *o)
 			break;
 		}
 	}
+	if (v[O_BUDGET] != NULL)
+		fit_scale_final(o, o->budget_s, v[O_MAXITER] != NULL,
+		    v[O_RTIME] != NULL);
 	if (o->ga.elite >= o->ga.pop)
 		return cmd_error(s, "elite=%d must be smaller than pop=%d",
 		    o->ga.elite, o->ga.pop);
@@ -424,8 +427,12 @@ print_starts(session *s, const fit_options *o, const search_result *sr,
 	if (sr->nstarts <= 8)
 		for (k = 0; k < sr->nstarts; k++)
 			print_start(o, sr, k);
-	printf("starts: %d run, %d within 1%% of the best (start %d)\n",
+	printf("starts: %d run, %d within 1%% of the best (start %d)",
 	    sr->nstarts, sr->near, sr->best + 1);
+	if (o->refine.max_iter > 0 && sr->status == BD_OK)
+		printf("; its full refine: %d of at most %d iterations",
+		    res->steps, o->refine.max_iter);
+	printf("\n");
 	if (sr->budget_hit && o->starts > 0)
 		cmd_warn(s, "the budget of %g s stopped the fit after %d of %d "
 		    "starts; the result depends on the machine's speed "
@@ -829,9 +836,12 @@ const cmd cmd_table_fit[] = {
 	  "screen_iter= (refine iterations for each start, default 1500) and\n"
 	  "budget= (seconds: with starts=, a cap on launching them, default\n"
 	  "60; alone, an anytime fit that launches starts until the time is\n"
-	  "spent).  Then the best start is refined in full (max_iter=).\n"
-	  "Reports how many starts ran and how many came within 1 % of the\n"
-	  "best, J per channel and whether the result is stable and passive;\n"
+	  "spent).  Then the best start is refined in full (max_iter=,\n"
+	  "default 20000; a budget of S seconds raises it to 1000 S and the\n"
+	  "refine's time limit to S).  Reports how many starts ran, how many\n"
+	  "came within 1 % of the best and how many of its cap the full\n"
+	  "refine used, J per channel and whether the result is stable and\n"
+	  "passive;\n"
 	  "warns when it is not, and when the budget or the cap cut it.\n"
 	  "Ctrl-C keeps the best start so far; the warning names each start\n"
 	  "it cut (start k of N, in its ga or its refine), gives the J kept\n"

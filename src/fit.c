@@ -35,6 +35,23 @@ fit_default_options(void)
 	return o;
 }
 
+/* A full refine on the 15-DoF model runs about 2000 iterations a
+ * second on one core (Table 1, all 108 entries free, bounds off: 20000
+ * iterations in 10 s, and still not converged at J 0.083; 200000 reached
+ * 0.0093).  So a budget of S seconds buys the full refine 1000 S
+ * iterations, about S / 2 seconds, on top of the S spent on starts. */
+void
+fit_scale_final(fit_options *o, double budget_s, int keep_iter,
+    int keep_time)
+{
+	double it = FIT_FINAL_ITER_PER_S * budget_s;
+
+	if (!keep_iter && it > o->refine.max_iter)
+		o->refine.max_iter = it < 1e7 ? (int)it : 10000000;
+	if (!keep_time && budget_s > o->refine.time_limit_s)
+		o->refine.time_limit_s = budget_s;
+}
+
 /* Passive fits of Table 1 end in one of many local minima, and which one
  * depends mostly on the GA start: 40 starts screened for 300 iterations
  * reach J of 3.5-6.9 over seeds 1-7 (4 starts of 1500: 5.5-10.5), and 80

@@ -36,6 +36,17 @@ typedef struct fit_options {
 #define FIT_DEFAULT_STARTS 32
 #define FIT_DEFAULT_BUDGET_S 60.0
 
+/* The full refine of an anytime fit may run this many iterations per
+ * second of budget, and as many seconds as the budget (at least the
+ * defaults): about half the budget again on the 15-DoF model (fit.c). */
+#define FIT_FINAL_ITER_PER_S 1000
+
+/* Grows o's full refine with a budget of budget_s seconds: max_iter to
+ * FIT_FINAL_ITER_PER_S per second of it, unless keep_iter, and the time
+ * limit to budget_s, unless keep_time; neither ever shrinks. */
+void fit_scale_final(fit_options *o, double budget_s, int keep_iter,
+    int keep_time);
+
 /* Defaults: no constraint, the plain sum objective (the session
  * chooses auto), GA and Ceres
  * defaults tuned for the 15-DoF model (see fit.c). */

@@ -625,6 +625,32 @@ test_recombine(void)
 	search_result_free(&sr);
 }
 
+/* fit_scale_final: the full refine grows with a budget, never shrinks,
+ * and leaves what the user set. */
+static void
+test_scale_final(void)
+{
+	fit_options o = fit_default_options();
+	int it0 = o.refine.max_iter;
+	double t0 = o.refine.time_limit_s;
+
+	fit_scale_final(&o, 1.0, 0, 0);
+	tap_ok(o.refine.max_iter == it0 && o.refine.time_limit_s == t0,
+	    "a short budget keeps the full refine's cap (%d, %g s)",
+	    o.refine.max_iter, o.refine.time_limit_s);
+	fit_scale_final(&o, 120.0, 0, 0);
+	tap_ok(o.refine.max_iter == 120 * FIT_FINAL_ITER_PER_S &&
+	    o.refine.time_limit_s == 120.0, "budget 120 s: cap %d, %g s",
+	    o.refine.max_iter, o.refine.time_limit_s);
+	o = fit_default_options();
+	o.refine.max_iter = 300;
+	o.refine.time_limit_s = 5.0;
+	fit_scale_final(&o, 120.0, 1, 1);
+	tap_ok(o.refine.max_iter == 300 && o.refine.time_limit_s == 5.0,
+	    "max_iter= and refine_time= given: kept (%d, %g s)",
+	    o.refine.max_iter, o.refine.time_limit_s);
+}
+
 int
 main(void)
 {
@@ -644,6 +670,7 @@ main(void)
 	test_cut_starts();
 	test_parallel_starts();
 	test_budget();
+	test_scale_final();
 	test_recombine();
 	test_rank();
 	table_free(data);
