@@ -344,6 +344,13 @@ cmd_diagnose(session *s, int argc, char **argv)
 			    "'use %s', 'compare')\n", name, name);
 	}
 	printf("diagnose took %.1f s\n", r->time_s);
+	printf("diagnose: %d GA round%s, to %.1f s; the refits and the "
+	    "cross-validation took %.1f s", r->rounds, r->rounds == 1 ? "" :
+	    "s", r->rounds_end_s, r->tail_s);
+	if (r->tail_cut > 0)
+		printf(" (the budget cut %d of their refits short; budget= "
+		    "gives more time)", r->tail_cut);
+	printf("\n");
 	snprintf(s->verdict, sizeof s->verdict, "%s", r->verdict >= 0 ?
 	    extend_kind_name(r->cand[r->verdict].kind) : "none");
 	print_verdict(r, r->base_model);
@@ -587,8 +594,10 @@ const cmd cmd_table_diag[] = {
 	  "globally in noise units: from the base optimum with the extension\n"
 	  "switched off, from a grid over its frequency, mass or factor, and\n"
 	  "from GA starts in rounds while budget= lasts (seconds for the whole\n"
-	  "diagnosis, default 90; rounds=N runs exactly N rounds, for a result\n"
-	  "that does not depend on the machine's speed).  A cause is named\n"
+	  "diagnosis, default 90, within which the last refits are cut short\n"
+	  "where they must be; rounds=N runs exactly N rounds and cuts\n"
+	  "nothing, for a result that does not depend on the machine's\n"
+	  "speed).  A cause is named\n"
 	  "only when dAICc < aicc (-10), dBIC < bic (-10) and the gain on\n"
 	  "held-out frequencies (every fifth, blocks= folds) exceeds cv (0.1).\n"
 	  "The chosen model is kept as BASE+CAUSE.\n"

@@ -108,8 +108,8 @@ count_free(const model *m)
  * measured values.  A model with nothing free is evaluated as it is.
  * Returns BD_OK or the refine status. */
 static int
-refit(model *m, const table *wt, int constraint, int max_iter,
-    volatile sig_atomic_t *stop, diag_fit *df)
+refit_within(model *m, const table *wt, int constraint, int max_iter,
+    double time_s, volatile sig_atomic_t *stop, diag_fit *df)
 {
 	fit_options fo = fit_default_options();
 	fit_result res;
@@ -120,9 +120,13 @@ refit(model *m, const table *wt, int constraint, int max_iter,
 	fo.constraint = constraint;
 	fo.refine.max_iter = max_iter;
 	fo.refine.threads = 1;
+	if (time_s > 0.0)
+		fo.refine.time_limit_s = time_s;
+	df->cut = 0;
 	if (max_iter > 0 && count_free(m) > 0) {
 		rc = fit_refine(m, wt, NULL, &fo, NULL, NULL, stop, &res, &err);
 		nvar = res.nvar;
+		df->cut = rc == BD_OK && time_s > 0.0 && res.time_s >= time_s;
 		if (rc == BD_ERR_INTERRUPTED)
 			rc = BD_OK;
 	}
@@ -140,13 +144,37 @@ refit(model *m, const table *wt, int constraint, int max_iter,
 	return rc;
 }
 
-/* Held-out squared error of the model fitted as m: for each frequency
- * block, refits a copy to the other blocks and sums its squared error in
- * noise units on the block.  The refit starts from m (fitted to all the
- * data), which leaks a little; the block itself pulls nothing. */
+static int
+refit(model *m, const table *wt, int constraint, int max_iter,
+    volatile sig_atomic_t *stop, diag_fit *df)
+{
+	return refit_within(m, wt, constraint, max_iter, 0.0, stop, df);
+}
+
+/* The time the next refit of a diagnosis may take, when units refits in
+ * a row (or nt at a time) are left before the deadline and each took
+ * avg seconds so far: what the others leave at that rate, and at least
+ * an equal share of what remains (never below DIAG_TAIL_MIN_S).  0 (no
+ * limit) without a deadline. */
+#define DIAG_TAIL_MIN_S 0.05
+static double
+tail_limit(double deadline, int units, double avg)
+{
+	double rem;
+
+	if (!(deadline > 0.0))
+		return 0.0;
+	rem = deadline - util_now();
+	if (units < 1)
+		units = 1;
+	return fmax(DIAG_TAIL_MIN_S, fmax(rem / units, rem - avg *
+	    (units - 1)));
+}
+
 static double
 cv_one(const model *m, const table *wt, const int *block_of, int b,
-    int constraint, int max_iter, volatile sig_atomic_t *stop)
+    int constraint, int max_iter, double time_s, int *cut,
+    volatile sig_atomic_t *stop)
 {
 	table *tr = table_copy(wt);
 	model *c = malloc(sizeof *c);
@@ -160,8 +188,10 @@ cv_one(const model *m, const table *wt, const int *block_of, int b,
 				if (block_of[k] == b)
 					tr->val[ch][k] = NAN;
 		memcpy(c, m, sizeof *c);
-		if (refit(c, tr, constraint, max_iter, stop, &df) == BD_OK)
+		if (refit_within(c, tr, constraint, max_iter, time_s, stop,
+		    &df) == BD_OK)
 			e = chi2_eval(c, wt, block_of, b, NULL);
+		*cut = df.cut;
 	}
 	table_free(tr);
 	free(c);
@@ -950,7 +980,8 @@ diag_run(const model *m, const table *t, const diag_options *opt,
 	table *wt = NULL;
 	double *sigma = NULL, *cv = NULL, t0 = util_now();
 	int *block_of = NULL, i, ch, rc, nt, ncv, nc = 0, round, kind;
-	int interrupted = 0;
+	int interrupted = 0, u3, u5;
+	double deadline, tlim;
 	fit_options fo;
 	search_options so;
 	search_result br;
@@ -1094,6 +1125,17 @@ diag_run(const model *m, const table *t, const diag_options *opt,
 			break;
 	}
 	rep->budget_hit = o.rounds == 0 && util_now() - t0 > o.budget_s;
+	rep->rounds_end_s = util_now() - t0;
+
+	/* Steps 3 to 5 refit each candidate (nt at a time), give the base
+	 * its share of each (one at a time) and cross-validate (nt at a
+	 * time).  Under a budget (o.rounds == 0) the refits of steps 4
+	 * and 5 may each take what the rest leave at the rate seen so far
+	 * (tail_limit): on a diagonal base that never binds, on all 108
+	 * entries it keeps the diagnosis within its budget. */
+	deadline = o.rounds == 0 ? t0 + o.budget_s : 0.0;
+	u3 = (nc + nt - 1) / nt;
+	u5 = ((nc + 1) * o.nblocks + nt - 1) / nt;
 
 	/* 3. The full refit of each candidate's best start. */
 	if (report_progress(cb, ctx, "refits", 0, nc))
@@ -1125,7 +1167,10 @@ diag_run(const model *m, const table *t, const diag_options *opt,
 			continue;
 		memcpy(trial, rep->base_model, sizeof *trial);
 		base_part(cs[i].m, trial);
-		refit(trial, wt, o.constraint, o.max_iter, stop, &df);
+		refit_within(trial, wt, o.constraint, o.max_iter,
+		    tail_limit(deadline, nc - i + u5, (util_now() - t0 -
+		    rep->rounds_end_s) / (u3 + i)), stop, &df);
+		rep->tail_cut += df.cut;
 		if (df.ok && df.rss < rep->base.rss * (1.0 - 1e-9)) {
 			memcpy(rep->base_model, trial, sizeof *trial);
 			score(rep->base_model, wt, rep->base.k, &rep->base);
@@ -1175,16 +1220,22 @@ diag_run(const model *m, const table *t, const diag_options *opt,
 	}
 	if (report_progress(cb, ctx, "cross-validation", 0, ncv))
 		interrupted = 1;
+	tlim = tail_limit(deadline, (ncv + nt - 1) / nt, (util_now() - t0 -
+	    rep->rounds_end_s) / (u3 + nc));
 #pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
 	for (i = 0; i < ncv; i++) {
-		int j = i / o.nblocks, b = i % o.nblocks;
+		int j = i / o.nblocks, b = i % o.nblocks, cut = 0;
 		const model *mm = j == 0 ? rep->base_model : rep->cand[j - 1].m;
 		int ok = j == 0 || rep->cand[j - 1].fit.ok;
 
 		cv[i] = HUGE_VAL;
 		if (mm != NULL && ok && !(stop && *stop))
 			cv[i] = cv_one(mm, wt, block_of, b, o.constraint,
-			    o.max_iter, stop);
+			    o.max_iter, tlim, &cut, stop);
+		if (cut) {
+#pragma omp atomic
+			rep->tail_cut++;
+		}
 	}
 	for (i = 0; i <= rep->ncand; i++) {
 		diag_fit *f = i == 0 ? &rep->base : &rep->cand[i - 1].fit;
@@ -1208,6 +1259,7 @@ diag_run(const model *m, const table *t, const diag_options *opt,
 		describe(&cs[i], dc);
 	}
 	decide(rep, &o);
+	rep->tail_s = util_now() - t0 - rep->rounds_end_s;
 	rc = stop && *stop ? BD_ERR_INTERRUPTED : BD_OK;
 	if (interrupted)
 		rc = BD_ERR_INTERRUPTED;

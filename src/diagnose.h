@@ -84,6 +84,7 @@ typedef struct diag_fit {
 	double chi2[CH_COUNT];	/* the same per channel */
 	double aicc, bic;
 	double cv_err;		/* held-out squared error, summed */
+	int cut;		/* the refit stopped at its time limit */
 } diag_fit;
 
 typedef struct diag_candidate {
@@ -129,6 +130,10 @@ typedef struct diag_report {
 	int base_near;		/* of them, within 1 % of the best */
 	int base_improved;	/* times a candidate's search bettered it */
 	int rounds;		/* GA rounds the candidates got */
+	double rounds_end_s;	/* when they ended, from the start */
+	double tail_s;		/* what the refits and the cross-validation
+				 * after them took */
+	int tail_cut;		/* of those refits, cut by the budget */
 	int budget_hit;		/* the time budget was spent */
 	int ncand;
 	diag_candidate cand[DIAG_MAX_CAND];
