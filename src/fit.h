@@ -32,7 +32,10 @@ typedef struct fit_options {
 } fit_options;
 
 /* fit's defaults: this many starts, launched for at most this many
- * seconds (see fit.c for the measurements behind them). */
+ * seconds.  On six-channel data with a diagonal base 8 starts find what
+ * 64 find; on Table 1's 108 entries each doubling can still help (J
+ * 0.498, 0.355, 0.355, 0.327, 0.223 for 8 to 128 starts), so the count
+ * keeps such a fit to seconds and budget= buys more (bench/README). */
 #define FIT_DEFAULT_STARTS 32
 #define FIT_DEFAULT_BUDGET_S 60.0
 
