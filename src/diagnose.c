@@ -54,32 +54,74 @@ diag_model_name(const char *base, int kind, char *buf, size_t size)
 
 /* Fitting in noise units ------------------------------------------- */
 
-/* Squared residuals in noise units of m against wt, per channel, over the
- * rows whose block is b (all rows when b < 0).  Returns their sum, or
- * HUGE_VAL when the model cannot be evaluated. */
+/* The weight of the phase at row k of channel ch of wt, as a weighted
+ * fit has it (fitprob.h): 1 / its sd in radians, else the measured
+ * modulus over its sd (the modulus noise read as noise on H); 0 where
+ * there is no phase. */
+static double
+phase_weight(const table *wt, int ch, int k)
+{
+	double y, sd;
+
+	if (wt->ph[ch] == NULL || wt->val[ch] == NULL ||
+	    isnan(wt->ph[ch][k]) || isnan(y = wt->val[ch][k]))
+		return 0.0;
+	sd = wt->ph_sd[ch] != NULL ? wt->ph_sd[ch][k] : NAN;
+	if (sd > 0.0)
+		return 180.0 / (M_PI * sd);
+	return wt->sd[ch] != NULL && wt->sd[ch][k] > 0.0 ? y / wt->sd[ch][k] :
+	    0.0;
+}
+
+/* The measured values a fit to wt weighs: moduli and phases. */
+static int
+count_values(const table *wt)
+{
+	int ch, k, n = 0;
+
+	for (ch = 0; ch < CH_COUNT; ch++)
+		for (k = 0; wt->val[ch] != NULL && k < wt->n; k++)
+			n += (!isnan(wt->val[ch][k]) && wt->sd[ch][k] > 0.0) +
+			    (phase_weight(wt, ch, k) > 0.0);
+	return n;
+}
+
+/* Squared residuals in noise units of m against wt, per channel (its
+ * modulus and, where wt has them, its phases, as the fits weigh them),
+ * over the rows whose block is b (all rows when b < 0).  Returns their
+ * sum, or HUGE_VAL when the model cannot be evaluated. */
 static double
 chi2_eval(const model *m, const table *wt, const int *block_of, int b,
     double *chi2)
 {
-	response_ws *ws = response_alloc(m, wt->n);
-	double *out = malloc(sizeof *out * CH_COUNT * (size_t)wt->n);
+	const int nf = wt->n, phase = table_has_phase(wt);
+	response_ws *ws = response_alloc(m, nf);
+	double *out = malloc(sizeof *out * 2 * CH_COUNT * (size_t)nf);
+	double *ph = out != NULL ? out + CH_COUNT * nf : NULL;
 	double sum = HUGE_VAL;
 	int ch, k;
 
-	if (ws != NULL && out != NULL &&
-	    response_eval(m, NULL, wt->freq, wt->n, out, ws) == BD_OK) {
+	if (ws != NULL && out != NULL && (phase ?
+	    response_phase(m, NULL, wt->freq, nf, out, ph, ws) :
+	    response_eval(m, NULL, wt->freq, nf, out, ws)) == BD_OK) {
 		sum = 0.0;
 		for (ch = 0; ch < CH_COUNT; ch++) {
 			double c2 = 0.0;
 
-			for (k = 0; wt->val[ch] != NULL && k < wt->n; k++) {
+			for (k = 0; wt->val[ch] != NULL && k < nf; k++) {
 				double y = wt->val[ch][k], sd = wt->sd[ch][k];
-				double z = (y - out[ch * wt->n + k]) / sd;
+				double z = (y - out[ch * nf + k]) / sd, w;
 
 				if (isnan(y) || !(sd > 0.0) ||
 				    (b >= 0 && block_of[k] != b))
 					continue;
 				c2 += z * z;
+				if (phase && (w = phase_weight(wt, ch, k)) >
+				    0.0) {
+					z = w * util_wrap_angle(ph[ch * nf + k] -
+					    wt->ph[ch][k] * (M_PI / 180.0));
+					c2 += z * z;
+				}
 			}
 			if (chi2 != NULL)
 				chi2[ch] = c2;
@@ -114,7 +156,7 @@ refit_within(model *m, const table *wt, int constraint, int max_iter,
 	fit_options fo = fit_default_options();
 	fit_result res;
 	bd_error err;
-	int rc = BD_OK, ch, k, nvar = 0;
+	int rc = BD_OK, nvar = 0;
 
 	fo.objective = FIT_OBJ_WEIGHTED;
 	fo.constraint = constraint;
@@ -131,10 +173,7 @@ refit_within(model *m, const table *wt, int constraint, int max_iter,
 			rc = BD_OK;
 	}
 	df->rss = chi2_eval(m, wt, NULL, -1, df->chi2);
-	df->n = 0;
-	for (ch = 0; ch < CH_COUNT; ch++)
-		for (k = 0; wt->val[ch] != NULL && k < wt->n; k++)
-			df->n += !isnan(wt->val[ch][k]) && wt->sd[ch][k] > 0.0;
+	df->n = count_values(wt);
 	if (nvar == 0)
 		nvar = count_free(m);
 	df->k = nvar + 1;
@@ -771,13 +810,8 @@ make_cands(const model *base, const table *t, const diag_report *rep,
 static void
 score(model *m, const table *wt, int k, diag_fit *df)
 {
-	int ch, j;
-
 	df->rss = chi2_eval(m, wt, NULL, -1, df->chi2);
-	df->n = 0;
-	for (ch = 0; ch < CH_COUNT; ch++)
-		for (j = 0; wt->val[ch] != NULL && j < wt->n; j++)
-			df->n += !isnan(wt->val[ch][j]) && wt->sd[ch][j] > 0.0;
+	df->n = count_values(wt);
 	df->k = k;
 	df->aicc = residual_aicc(df->rss, df->n, df->k);
 	df->bic = residual_bic(df->rss, df->n, df->k);
