@@ -81,6 +81,8 @@ on_progress(const fit_progress *p, void *ctx)
 	for (ch = 0; ch < CH_COUNT && p->have_J; ch++) {
 		st.have[ch] = p->J.have[ch];
 		st.J[ch] = p->J.J[ch];
+		st.have_ph[ch] = p->J.have_ph[ch];
+		st.Jph[ch] = p->J.Jph[ch];
 	}
 	tui_monitor_update(pc->mon, &st);
 	return session_interrupted;

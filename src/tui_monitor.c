@@ -388,7 +388,7 @@ screen_draw(const tui_monitor *mon, const monitor_state *st)
 {
 	char b[32], el[16], left[16];
 	double sum = 0;
-	int ch, row = 3, w;
+	int ch, row = 3, w, nw = 7;
 
 	tui_screen_check_size();
 	erase();
@@ -415,19 +415,31 @@ screen_draw(const tui_monitor *mon, const monitor_state *st)
 	for (ch = 0; ch < CH_COUNT; ch++)
 		if (st->have[ch] && isfinite(st->J[ch]))
 			sum += st->J[ch];
-	w = COLS - 23;
+	for (ch = 0; ch < CH_COUNT; ch++)
+		nw = st->have_ph[ch] ? 13 : nw;
+	w = COLS - 16 - nw;
 	for (ch = 0; ch < CH_COUNT; ch++) {
 		int n, k;
 
 		if (!st->have[ch])
 			continue;
-		mvprintw(row, 0, "J %-7s %12.6g ", channel_name(ch), st->J[ch]);
+		mvprintw(row, 0, "J %-*s %12.6g ", nw, channel_name(ch),
+		    st->J[ch]);
 		/* the channel's share of the sum */
 		n = sum > 0 && isfinite(st->J[ch]) ?
 		    (int)(st->J[ch] / sum * w + 0.5) : 0;
 		for (k = 0; k < n && k < w; k++)
 			addch(ACS_CKBOARD);
 		row++;
+	}
+	/* the phase errors (rad^2, another unit: no share of the sum) */
+	for (ch = 0; ch < CH_COUNT; ch++) {
+		char name[24];
+
+		if (!st->have_ph[ch])
+			continue;
+		snprintf(name, sizeof name, "%s_phase", channel_name(ch));
+		mvprintw(row++, 0, "J %-*s %12.6g ", nw, name, st->Jph[ch]);
 	}
 	draw_trace(mon, row + 1, 0, LINES - row - 1, COLS);
 	refresh();

@@ -18,6 +18,8 @@ typedef struct monitor_state {
 	double best;		/* best objective so far */
 	double J[CH_COUNT];	/* its J_i (eqs. 16-21) */
 	int have[CH_COUNT];	/* channel has data */
+	double Jph[CH_COUNT];	/* its phase errors, rad^2 */
+	int have_ph[CH_COUNT];	/* channel has phase data */
 	double elapsed;		/* seconds since the start (of the run) */
 	const char *stage;	/* "ga", "refine" ...; NULL: one stage */
 	long total;		/* the stage's planned steps, with stage */
