@@ -55,22 +55,16 @@ diag_model_name(const char *base, int kind, char *buf, size_t size)
 /* Fitting in noise units ------------------------------------------- */
 
 /* The weight of the phase at row k of channel ch of wt, as a weighted
- * fit has it (fitprob.h): 1 / its sd in radians, else the measured
- * modulus over its sd (the modulus noise read as noise on H); 0 where
- * there is no phase. */
+ * fit has it (fitprob_phase_weight); 0 where there is no phase. */
 static double
 phase_weight(const table *wt, int ch, int k)
 {
-	double y, sd;
-
-	if (wt->ph[ch] == NULL || wt->val[ch] == NULL ||
-	    isnan(wt->ph[ch][k]) || isnan(y = wt->val[ch][k]))
+	if (wt->ph[ch] == NULL || wt->val[ch] == NULL)
 		return 0.0;
-	sd = wt->ph_sd[ch] != NULL ? wt->ph_sd[ch][k] : NAN;
-	if (sd > 0.0)
-		return 180.0 / (M_PI * sd);
-	return wt->sd[ch] != NULL && wt->sd[ch][k] > 0.0 ? y / wt->sd[ch][k] :
-	    0.0;
+	return fitprob_phase_weight(wt->val[ch][k], wt->ph[ch][k],
+	    wt->ph_sd[ch] != NULL ? wt->ph_sd[ch][k] : NAN,
+	    wt->sd[ch] != NULL && wt->sd[ch][k] > 0.0 ? 1.0 / wt->sd[ch][k] :
+	    0.0, FIT_OBJ_WEIGHTED);
 }
 
 /* The measured values a fit to wt weighs: moduli and phases. */
@@ -210,6 +204,11 @@ tail_limit(double deadline, int units, double avg)
 	    (units - 1)));
 }
 
+/* Held-out squared error of the model fitted as m: for each frequency
+ * block, refits a copy to the other blocks and sums its squared error in
+ * noise units on the block.  The refit starts from m (fitted to all the
+ * data), which leaks a little; the block itself pulls nothing.  time_s
+ * limits the refit (0: none); *cut says whether it stopped there. */
 static double
 cv_one(const model *m, const table *wt, const int *block_of, int b,
     int constraint, int max_iter, double time_s, int *cut,

@@ -250,6 +250,17 @@ fitprob_weighted_check(const table *t, bd_error *err)
 	    "deviations: the data have no %s column%s", cols, n > 1 ? "s" : "");
 }
 
+double
+fitprob_phase_weight(double y, double ph, double ph_sd, double wy,
+    int objective)
+{
+	if (isnan(ph) || isnan(y))
+		return 0.0;
+	if (ph_sd > 0.0 && objective != FIT_OBJ_SUM)
+		return 180.0 / (M_PI * ph_sd);
+	return y * wy;
+}
+
 /* Fills fp->wk, the weight of each measured value. */
 static int
 setup_weights(fitprob *fp, bd_error *err)
@@ -302,15 +313,10 @@ setup_weights(fitprob *fp, bd_error *err)
 	 * weight */
 	for (ch = 0; ch < CH_COUNT; ch++)
 		for (k = 0; fp->have_ph[ch] && k < nf; k++) {
-			double y = t->val[ch][k], w = 0.0;
-			double sd = t->ph_sd[ch] ? t->ph_sd[ch][k] : NAN;
+			double w = fitprob_phase_weight(t->val[ch][k],
+			    t->ph[ch][k], t->ph_sd[ch] ? t->ph_sd[ch][k] : NAN,
+			    fp->wk[ch * nf + k], fp->objective);
 
-			if (isnan(t->ph[ch][k]) || isnan(y))
-				w = 0.0;
-			else if (sd > 0.0 && fp->objective != FIT_OBJ_SUM)
-				w = 180.0 / (M_PI * sd);
-			else
-				w = y * fp->wk[ch * nf + k];
 			fp->wk[(CH_COUNT + ch) * nf + k] = w;
 			fp->ph_meas[ch * nf + k] = w > 0.0 ? util_wrap_angle(
 			    t->ph[ch][k] * (M_PI / 180.0)) : NAN;

@@ -121,6 +121,14 @@ int fitprob_objective_auto(const table *t);
  * for data loaded after it. */
 int fitprob_weighted_check(const table *t, bd_error *err);
 
+/* The weight of a measured phase ph (degrees) beside its modulus y, whose
+ * own weight is wy, under objective: 1 / ph_sd in radians where the
+ * phase has an sd (ph_sd > 0) and the objective is not the plain sum,
+ * else y wy (the modulus noise read as noise on H); 0 when ph or y is
+ * NaN. */
+double fitprob_phase_weight(double y, double ph, double ph_sd, double wy,
+    int objective);
+
 /* How a variable maps onto the parameters. */
 typedef struct fitvar {
 	int kind;	/* 0 plain, 1 symmetric pair, 2 L entry */
