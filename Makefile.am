@@ -254,7 +254,8 @@ SHELL_TESTS = \
 	tests/safety_pty.test \
 	tests/diagnose.test \
 	tests/diagnose_cases.test \
-	tests/psd.test
+	tests/psd.test \
+	tests/peaks.test
 TESTS = $(UNIT_TESTS) $(SHELL_TESTS)
 EXTRA_DIST += tests/setup $(SHELL_TESTS) tests/svgtext.py
 EXTRA_DIST += tests/pty

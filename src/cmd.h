@@ -157,6 +157,9 @@ extern const char *const cmd_to_word[];
  * (response_check.h), naming the worst frequency.  Returns 1 when it
  * warned, 0 otherwise (also without data). */
 int cmd_check_accuracy(session *s, const model *m);
+/* Warns when the model peaks between the data's measured frequencies
+ * (response_peaks_check); returns 1 when it warned. */
+int cmd_check_peaks(session *s, const model *m);
 
 /* Words of the objective and constrain commands, by enum value. */
 extern const char *const cmd_objective_names[];

@@ -67,6 +67,47 @@ cmd_check_accuracy(session *s, const model *m)
 	return 1;
 }
 
+int
+cmd_check_peaks(session *s, const model *m)
+{
+	const table *t = s->data;
+	response_peaks pk;
+	unsigned char *has;
+	unsigned mask = 0;
+	char zeta[64] = "";
+	int ch, k, rc;
+
+	if (t == NULL || t->n < 2)
+		return 0;
+	has = malloc((size_t)CH_COUNT * t->n);
+	if (has == NULL)
+		return 0;
+	for (ch = 0; ch < CH_COUNT; ch++) {
+		if (table_count(t, ch) > 0)
+			mask |= 1u << ch;
+		for (k = 0; k < t->n; k++)
+			has[ch * t->n + k] = table_count(t, ch) > 0 &&
+			    !isnan(t->val[ch][k]);
+	}
+	rc = response_peaks_check(m, NULL, t->freq, t->n, mask, has, &pk);
+	free(has);
+	if (rc != BD_OK || pk.npeak == 0)
+		return 0;
+	if (!isnan(pk.zeta))
+		snprintf(zeta, sizeof zeta, " (a mode of damping ratio %.2g "
+		    "there)", pk.zeta);
+	cmd_warn(s, "the model peaks between the measured frequencies: "
+	    "%s reaches %.3g at %.4g Hz%s, %.3g times the larger of its "
+	    "values at the measured %g and %g Hz; %d such peak%s over the "
+	    "channels.  J, "
+	    "taken at the measured frequencies alone, does not see them, "
+	    "and the data cannot confirm them (see 'poles'; 'constrain psd "
+	    "margin=ZETA' or 'constrain stable margin=ZETA' keeps every "
+	    "mode damped)", channel_name(pk.ch), pk.value, pk.freq, zeta,
+	    pk.ratio, pk.lo, pk.hi, pk.npeak, pk.npeak == 1 ? "" : "s");
+	return 1;
+}
+
 /* eval check: J of the long-double reference solve, and how far the
  * engine's moduli are from it. */
 static int
@@ -145,8 +186,10 @@ cmd_eval(session *s, int argc, char **argv)
 		return cmd_usage(s, cmd_find("eval"));
 	if (cmd_objective(s, &r) != CMD_OK)
 		return CMD_FAIL;
-	if (!check)
+	if (!check) {
 		cmd_check_accuracy(s, S_MODEL(s));
+		cmd_check_peaks(s, S_MODEL(s));
+	}
 	cmd_print_J(&r);
 	/* An infinite J (an overflow, a singular system, a subnormal J_i*)
 	 * is no result: the command fails, after showing which J (W5). */
@@ -641,16 +684,20 @@ static const char *const export_flags[] = { "measured", "residuals",
 	"phase", NULL };
 
 const cmd cmd_table_eval[] = {
-	{ "eval", "eval [check]", "errors J_i of the current model against "
-	  "the data",
+	{ "eval", "eval [check]", "errors J_i against the data; warns of "
+	  "lost digits and of peaks between the measured frequencies",
 	  "Prints 'J CHANNEL VALUE' for each measured channel (eqs. 16-21),\n"
 	  "'J CHANNEL_phase VALUE' for each with phase columns (squared phase\n"
 	  "errors in rad^2, each wrapped to (-pi, pi]), 'J total VALUE' (the\n"
 	  "sum of the J_i) and, when the J_i* are known, 'J global VALUE'\n"
 	  "(eq. 22).  Warns when a dense long-double solve\n"
 	  "of the same equations disagrees with the response by more than\n"
-	  "1e-6 relative (the solve has lost its digits).  check: also prints\n"
-	  "'reference J ...' from that solve and the worst difference.",
+	  "1e-6 relative (the solve has lost its digits), and when the model\n"
+	  "peaks between the measured frequencies (above twice its value at\n"
+	  "the measured frequency either side: a mode narrower than the\n"
+	  "data's spacing, which J cannot see).  fit, refine and ga warn the\n"
+	  "same after their result.  check: also prints 'reference J ...'\n"
+	  "from that solve and the worst difference.",
 	  cmd_eval, eval_words, NULL, NULL },
 	{ "poles", "poles [all] [to FILE]", "eigenvalues of the state matrix: "
 	  "fn, zeta, fd; stability, passivity",

@@ -324,6 +324,7 @@ print_result(session *s, const char *what, const fit_result *res,
 	}
 	free(pr);
 	cmd_check_accuracy(s, m);
+	cmd_check_peaks(s, m);
 	return CMD_OK;
 }
 

@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "plot_layout.h"
+#include "util.h"
 
 /* Advance widths of DejaVu Sans, ' ' to '~', in 1/1000 em (read from
  * DejaVuSans.ttf). */
@@ -301,14 +302,6 @@ y_span(const plot_panel *p, int measured, double xlo, double xhi,
 	return any;
 }
 
-static int
-cmp_double(const void *a, const void *b)
-{
-	double x = *(const double *)a, y = *(const double *)b;
-
-	return x < y ? -1 : x > y;
-}
-
 /* The 5 % and 95 % quantiles of the model curves of p (drawn scale) at x
  * within [xlo, xhi].  Returns 0 when there is no point, -1 when out of
  * memory. */
@@ -338,7 +331,7 @@ curve_quantiles(const plot_panel *p, double xlo, double xhi, double *q05,
 				v[n++] = tr(s->y[i], p->ylog);
 	}
 	if (n > 0) {
-		qsort(v, (size_t)n, sizeof *v, cmp_double);
+		qsort(v, (size_t)n, sizeof *v, util_cmp_double);
 		*q05 = v[(int)floor(0.05 * (n - 1))];
 		*q95 = v[(int)ceil(0.95 * (n - 1))];
 	}

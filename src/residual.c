@@ -6,6 +6,7 @@
 
 #include "model.h"
 #include "residual.h"
+#include "util.h"
 
 /* median |X| / MEDIAN_ABS_NORMAL estimates the sd of a normal X */
 #define MEDIAN_ABS_NORMAL 0.6744897501960817
@@ -39,14 +40,6 @@ residual_noise_name(int noise)
 	return "?";
 }
 
-static int
-cmp_double(const void *a, const void *b)
-{
-	double x = *(const double *)a, y = *(const double *)b;
-
-	return (x > y) - (x < y);
-}
-
 /* Median of |x[0..n-1]|, using tmp (n doubles) as scratch; n >= 1. */
 static double
 median_abs(const double *x, int n, double *tmp)
@@ -55,7 +48,7 @@ median_abs(const double *x, int n, double *tmp)
 
 	for (i = 0; i < n; i++)
 		tmp[i] = fabs(x[i]);
-	qsort(tmp, n, sizeof *tmp, cmp_double);
+	qsort(tmp, n, sizeof *tmp, util_cmp_double);
 	return n % 2 ? tmp[n / 2] : 0.5 * (tmp[n / 2 - 1] + tmp[n / 2]);
 }
 

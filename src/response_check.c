@@ -14,7 +14,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "poles.h"
 #include "response_check.h"
+#include "util.h"
 
 typedef struct lcx {
 	long double re, im;
@@ -278,5 +280,130 @@ response_check(const model *m, const double *p, const double *freq, int nf,
 		acc->nbad += bad;
 	}
 	free(eng);
+	return rc;
+}
+
+/* The points where response_peaks_check evaluates the model: every
+ * measured frequency, RESPONSE_PEAK_SUB inside each interval, and the
+ * damped frequencies of the modes in (freq[0], freq[nf - 1]). */
+static int
+peak_points(const double *freq, int nf, const poles_report *pr, int npr,
+    double *pt)
+{
+	int k, j, n = 0;
+
+	for (k = 0; k < nf; k++) {
+		pt[n++] = freq[k];
+		if (k + 1 == nf)
+			break;
+		for (j = 1; j <= RESPONSE_PEAK_SUB; j++)
+			pt[n++] = freq[k] + (freq[k + 1] - freq[k]) * j /
+			    (RESPONSE_PEAK_SUB + 1.0);
+	}
+	for (j = 0; j < npr; j++) {
+		double fd = pr->im[j] / (2.0 * M_PI);
+
+		if (pr->im[j] > 0.0 && fd > freq[0] && fd < freq[nf - 1])
+			pt[n++] = fd;
+	}
+	return n;
+}
+
+/* The damping ratio of the mode whose damped frequency is nearest f. */
+static double
+nearest_zeta(const poles_report *pr, int npr, double f)
+{
+	double best = HUGE_VAL, zeta = NAN;
+	int j;
+
+	for (j = 0; j < npr; j++) {
+		double fd = pr->im[j] / (2.0 * M_PI);
+		double mag = hypot(pr->re[j], pr->im[j]);
+
+		if (pr->im[j] > 0.0 && fabs(fd - f) < best && mag > 0.0) {
+			best = fabs(fd - f);
+			zeta = -pr->re[j] / mag;
+		}
+	}
+	return zeta;
+}
+
+int
+response_peaks_check(const model *m, const double *p, const double *freq,
+    int nf, unsigned channels, const unsigned char *has,
+    response_peaks *pk)
+{
+	poles_report *pr = malloc(sizeof *pr);
+	double *pt = NULL, *out = NULL;
+	response_ws *ws = NULL;
+	int npr = 0, npt, rc = BD_ERR_NOMEM, ch, k;
+
+	memset(pk, 0, sizeof *pk);
+	pk->zeta = NAN;
+	if (nf < 2) {
+		free(pr);
+		return BD_OK;
+	}
+	if (pr != NULL && poles_compute(m, p, pr, NULL) == BD_OK)
+		npr = pr->n;
+	pt = malloc(sizeof *pt * ((size_t)nf * (RESPONSE_PEAK_SUB + 1) +
+	    POLES_MAX));
+	if (pr == NULL || pt == NULL)
+		goto out;
+	npt = peak_points(freq, nf, pr, npr, pt);
+	qsort(pt, (size_t)npt, sizeof *pt, util_cmp_double);
+	out = malloc(sizeof *out * (size_t)CH_COUNT * npt);
+	ws = response_alloc(m, npt);
+	if (out == NULL || ws == NULL)
+		goto out;
+	rc = response_eval(m, p, pt, npt, out, ws);
+	if (rc != BD_OK)
+		goto out;
+	for (ch = 0; ch < CH_COUNT; ch++) {
+		const double *y = out + (size_t)ch * npt;
+		int prev = -1, i = 0;
+
+		if (!(channels & 1u << ch))
+			continue;
+		for (k = 0; k < nf; k++) {
+			int at, top = -1;
+			double ends;
+
+			if (has != NULL && !has[ch * nf + k])
+				continue;
+			while (pt[i] < freq[k])
+				i++;
+			at = i;
+			if (prev >= 0) {
+				int j;
+
+				ends = fmax(y[prev], y[at]);
+				for (j = prev + 1; j < at; j++)
+					if (top < 0 || y[j] > y[top])
+						top = j;
+				if (top >= 0 && ends > 0.0 &&
+				    y[top] > RESPONSE_PEAK_RATIO * ends)
+					pk->npeak++;
+				if (top >= 0 && ends > 0.0 &&
+				    y[top] / ends > pk->ratio) {
+					pk->ratio = y[top] / ends;
+					pk->freq = pt[top];
+					pk->value = y[top];
+					pk->end_value = ends;
+					pk->lo = pt[prev];
+					pk->hi = pt[at];
+					pk->ch = ch;
+				}
+			}
+			prev = at;
+		}
+	}
+	if (pk->ratio > 0.0 && npr > 0)
+		pk->zeta = nearest_zeta(pr, npr, pk->freq);
+out:
+	response_free(ws);
+	free(out);
+	free(pt);
+	free(pr);
 	return rc;
 }

@@ -43,4 +43,39 @@ typedef struct response_accuracy {
 int response_check(const model *m, const double *p, const double *freq,
     int nf, unsigned channels, response_ws *ws, response_accuracy *acc);
 
+/* Peaks between the measured frequencies.  J is taken at the measured
+ * frequencies alone.  A mode whose half-power band (about 2 zeta fn
+ * wide) is narrower than the spacing of the data can put a spike
+ * between two of them that J never sees, and a fit can pass such a
+ * spike's flank through a single measured value.  This check samples
+ * the model inside every interval between neighbouring measured
+ * frequencies of a channel (RESPONSE_PEAK_SUB points, and the damped
+ * frequency of every mode that falls inside), and counts the intervals
+ * where the model rises above RESPONSE_PEAK_RATIO times the larger of
+ * its values at the interval's two ends. */
+#define RESPONSE_PEAK_RATIO 2.0
+#define RESPONSE_PEAK_SUB 16
+
+typedef struct response_peaks {
+	int npeak;		/* intervals, over the channels, above the
+				   ratio */
+	double ratio;		/* the largest ratio found (0: no interval) */
+	double freq;		/* Hz, where the model peaks for it */
+	double value;		/* the model's modulus there */
+	double end_value;	/* the larger modulus at the two ends */
+	double lo, hi;		/* the measured frequencies either side */
+	int ch;			/* channel */
+	double zeta;		/* damping ratio of the mode nearest freq
+				   (NAN when the poles are not known) */
+} response_peaks;
+
+/* Checks m with values p (NULL: the model's own) between the nf
+ * measured frequencies freq (ascending) of the channels whose bit is
+ * set in channels; has[ch * nf + k] says whether channel ch was
+ * measured at freq[k] (NULL: everywhere).  Returns BD_OK with pk
+ * filled, BD_ERR_NOMEM, or the status of a solve that failed. */
+int response_peaks_check(const model *m, const double *p, const double *freq,
+    int nf, unsigned channels, const unsigned char *has,
+    response_peaks *pk);
+
 #endif

@@ -746,3 +746,11 @@ util_format_exact(char *buf, size_t size, double v)
 	snprintf(buf, size, "%.17g", v);
 	return buf;
 }
+
+int
+util_cmp_double(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+
+	return (x > y) - (x < y);
+}

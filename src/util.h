@@ -148,6 +148,9 @@ util_wrap_near(double x)
 	return x > M_PI ? x - tau : x <= -M_PI ? x + tau : x;
 }
 
+/* qsort's comparison of two doubles, ascending (NANs unordered). */
+int util_cmp_double(const void *a, const void *b);
+
 /* Removes a trailing "\n" or "\r\n" in place. */
 void util_chomp(char *s);
 

@@ -1,11 +1,13 @@
 /* unit_response_check.c - the long-double reference solve against a closed
- * form and against the response engine, and the accuracy check. */
+ * form and against the response engine, the accuracy check, and the
+ * check for peaks between the measured frequencies. */
 #include <complex.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "model.h"
+#include "poles.h"
 #include "response.h"
 #include "response_check.h"
 #include "tap.h"
@@ -145,11 +147,92 @@ test_singular(void)
 	    "reported (status %d), its entries are NAN", rc);
 }
 
+/* The paper's model with every damper along x nearly gone (0.5 N s/m):
+ * lightly damped modes along x; the least damped one's damped frequency
+ * in fd and its damping ratio in zeta. */
+static void
+peaky_model(model *m, double *fd, double *zeta)
+{
+	poles_report pr;
+	int j;
+
+	model_paper15(m);
+	for (j = 0; j < m->np; j++)
+		if (m->par[j].kind == PAR_C && m->par[j].row == 0 &&
+		    m->par[j].col == 0)
+			m->par[j].value = 0.5;
+	*fd = *zeta = NAN;
+	if (poles_compute(m, NULL, &pr, NULL) != BD_OK)
+		return;
+	for (j = 0; j < pr.n; j++) {
+		double z = -pr.re[j] / hypot(pr.re[j], pr.im[j]);
+
+		if (pr.im[j] > 0.0 && (isnan(*zeta) || z < *zeta)) {
+			*zeta = z;
+			*fd = pr.im[j] / (2.0 * M_PI);
+		}
+	}
+}
+
+/* The default model is smooth between the measured frequencies.  A
+ * lightly damped mode halfway between two of them, 0.5 Hz apart, peaks
+ * there far above both: the check names the channel, the interval, the
+ * peak and the mode.  The same mode on a grid that resolves it (0.002
+ * Hz apart) is no peak between samples, and where the channel was not
+ * measured at the interval's ends the interval is the wider one around
+ * them. */
+static void
+test_peaks(void)
+{
+	static model m;
+	double f[5], fine[201], fd, zeta;
+	unsigned char has[CH_COUNT * 5];
+	response_peaks pk;
+	int k, rc;
+
+	model_paper15(&m);
+	for (k = 0; k < 40; k++)
+		fine[k] = 0.5 * (k + 1);
+	rc = response_peaks_check(&m, NULL, fine, 40, 0x3f, NULL, &pk);
+	tap_ok(rc == BD_OK && pk.npeak == 0 && pk.ratio > 0.0 &&
+	    pk.ratio < 1.5, "the default model has no peak between 0.5 Hz "
+	    "steps (largest ratio %.3g)", pk.ratio);
+	peaky_model(&m, &fd, &zeta);
+	tap_ok(zeta > 0.0 && zeta < 1e-3 && fd > 1.5 && fd < 19.0,
+	    "dampers of 0.5 N s/m along x: a mode at %.4g Hz, damping "
+	    "ratio %.2g", fd, zeta);
+	for (k = 0; k < 5; k++)
+		f[k] = fd + 0.5 * (k - 2) - 0.25;
+	rc = response_peaks_check(&m, NULL, f, 5, 1u << CH_STHT_X, NULL, &pk);
+	tap_ok(rc == BD_OK && pk.npeak == 1 && pk.ch == CH_STHT_X &&
+	    pk.ratio > 10.0 && fabs(pk.freq - fd) < 1e-9 * fd &&
+	    pk.lo == f[2] && pk.hi == f[3] && fabs(pk.value - pk.ratio *
+	    pk.end_value) < 1e-12 * pk.value && fabs(pk.zeta - zeta) < 1e-9,
+	    "that mode halfway between two measured frequencies: %d peak, STHT x %.3g at %.4g "
+	    "Hz between %.4g and %.4g, %.3g times the larger end, damping "
+	    "ratio %.2g", pk.npeak, pk.value, pk.freq, pk.lo, pk.hi, pk.ratio,
+	    pk.zeta);
+	memset(has, 1, sizeof has);
+	has[CH_STHT_X * 5 + 2] = has[CH_STHT_X * 5 + 3] = 0;
+	rc = response_peaks_check(&m, NULL, f, 5, 1u << CH_STHT_X, has, &pk);
+	tap_ok(rc == BD_OK && pk.npeak == 1 && pk.lo == f[1] &&
+	    pk.hi == f[4], "with STHT x not measured at %.4g and %.4g Hz the "
+	    "peak lies between %.4g and %.4g", f[2], f[3], pk.lo, pk.hi);
+	for (k = 0; k < 201; k++)
+		fine[k] = fd + 0.002 * (k - 100) + 0.001;
+	rc = response_peaks_check(&m, NULL, fine, 201, 1u << CH_STHT_X, NULL,
+	    &pk);
+	tap_ok(rc == BD_OK && pk.npeak == 0, "on a grid 0.002 Hz apart the "
+	    "same mode is measured, not hidden (largest ratio %.3g)",
+	    pk.ratio);
+}
+
 int
 main(void)
 {
 	test_chain_closed_form();
 	test_paper_model();
 	test_singular();
+	test_peaks();
 	return tap_done();
 }
