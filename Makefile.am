@@ -255,7 +255,8 @@ SHELL_TESTS = \
 	tests/diagnose.test \
 	tests/diagnose_cases.test \
 	tests/psd.test \
-	tests/peaks.test
+	tests/peaks.test \
+	tests/resolved.test
 TESTS = $(UNIT_TESTS) $(SHELL_TESTS)
 EXTRA_DIST += tests/setup $(SHELL_TESTS) tests/svgtext.py
 EXTRA_DIST += tests/pty

@@ -101,9 +101,10 @@ cmd_check_peaks(session *s, const model *m)
 	    "values at the measured %g and %g Hz; %d such peak%s over the "
 	    "channels.  J, "
 	    "taken at the measured frequencies alone, does not see them, "
-	    "and the data cannot confirm them (see 'poles'; 'constrain psd "
-	    "margin=ZETA' or 'constrain stable margin=ZETA' keeps every "
-	    "mode damped)", channel_name(pk.ch), pk.value, pk.freq, zeta,
+	    "and the data cannot confirm them (see 'poles'; a fit under "
+	    "'constrain none resolved', or psd or stable with resolved, "
+	    "keeps every mode as wide as the data's spacing)",
+	    channel_name(pk.ch), pk.value, pk.freq, zeta,
 	    pk.ratio, pk.lo, pk.hi, pk.npeak, pk.npeak == 1 ? "" : "s");
 	return 1;
 }

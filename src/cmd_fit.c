@@ -119,6 +119,7 @@ parse_fit_options(session *s, int argc, char **argv, fit_options *o)
 
 	*o = fit_constraint_options(s->constraint);
 	o->margin = s->margin;
+	o->resolved = s->resolved;
 	o->objective = s->objective;
 	o->ga.seed = s->seed;
 	o->ga.threads = o->threads = s->threads;
@@ -588,31 +589,46 @@ cmd_objective(session *s, int argc, char **argv)
 }
 
 static const char *const constrain_keys[] = { "margin", NULL };
+static const char *const constrain_words[] = { "resolved", NULL };
 
 static int
 cmd_constrain(session *s, int argc, char **argv)
 {
 	const char *v[1] = { NULL };
+	char *opt[2];
 	double zeta = 0.0;
-	int i;
+	int i, j, nopt = 0, resolved = 0;
 
 	if (argc == 1) {
+		printf("constrain %s", cmd_constraint_names[s->constraint]);
 		if (s->margin > 0.0)
-			printf("constrain %s margin=%g\n",
-			    cmd_constraint_names[s->constraint], s->margin);
-		else
-			printf("constrain %s\n",
-			    cmd_constraint_names[s->constraint]);
+			printf(" margin=%g", s->margin);
+		printf("%s\n", s->resolved ? " resolved" : "");
 		return CMD_OK;
 	}
-	if (argc > 3 || (i = word_index(cmd_constraint_names, argv[1])) < 0)
+	if (argc > 4 || (i = word_index(cmd_constraint_names, argv[1])) < 0)
 		return cmd_usage(s, cmd_find("constrain"));
-	if (cmd_parse_options(s, argc, argv, 2, constrain_keys, v) != CMD_OK)
-		return CMD_FAIL;
+	for (j = 2; j < argc; j++) {
+		if (strcmp(argv[j], "resolved") == 0 && !resolved)
+			resolved = 1;
+		else if (strchr(argv[j], '=') != NULL && nopt == 0)
+			opt[nopt++] = argv[j];
+		else
+			return cmd_usage(s, cmd_find("constrain"));
+	}
+	/* the options after a placeholder for the command's name */
+	{
+		char *ov[2] = { argv[0], nopt ? opt[0] : NULL };
+
+		if (cmd_parse_options(s, 1 + nopt, ov, 1, constrain_keys, v) !=
+		    CMD_OK)
+			return CMD_FAIL;
+	}
 	if (v[0] != NULL && cmd_opt_number(s, "margin", v[0], 0, 1, &zeta) != CMD_OK)
 		return CMD_FAIL;
 	s->constraint = i;
 	s->margin = zeta;
+	s->resolved = resolved;
 	return CMD_OK;
 }
 
@@ -804,7 +820,8 @@ const cmd cmd_table_fit[] = {
 	  "The J_i printed are always the paper's, unweighted; the phase\n"
 	  "errors are printed apart (J CHANNEL_phase).",
 	  cmd_objective, cmd_objective_names, NULL, NULL },
-	{ "constrain", "constrain [none|symmetric|psd|stable] [margin=ZETA]",
+	{ "constrain", "constrain [none|symmetric|psd|stable] [margin=ZETA] "
+	  "[resolved]",
 	  "show or choose a physical constraint for fitting",
 	  "symmetric ties K[r,c] = K[c,r] and C likewise (the r < c entry\n"
 	  "carries the pair).  psd writes each K and C as L L^T, so every fit\n"
@@ -813,8 +830,15 @@ const cmd cmd_table_fit[] = {
 	  "stable keeps the full, non-symmetric K and C and adds a penalty on\n"
 	  "every mode that decays slower than 0.01 1/s or whose damping ratio\n"
 	  "is below ZETA (default 0.001).  margin=ZETA asks the same smallest\n"
-	  "damping ratio of psd, symmetric or unconstrained fits.",
-	  cmd_constrain, cmd_constraint_names, constrain_keys, NULL },
+	  "damping ratio of psd, symmetric or unconstrained fits.  resolved\n"
+	  "also asks every mode whose frequency lies among the measured ones\n"
+	  "to decay at least at pi times their spacing there: its half-power\n"
+	  "band is then as wide as that spacing, so no mode fits between two\n"
+	  "measured frequencies where the data cannot see it (eval warns of\n"
+	  "such peaks).  With margin= or resolved every mode must also decay\n"
+	  "at 0.01 1/s, so the fit is stable.",
+	  cmd_constrain, cmd_constraint_names, constrain_keys,
+	  constrain_words },
 	{ "jstar", "jstar [compute [k=v...]|CHANNEL VALUE]", "show, compute "
 	  "or set the J_i* of eq. 22", NULL, cmd_jstar, jstar_words,
 	  option_keys, NULL },

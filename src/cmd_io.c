@@ -306,12 +306,10 @@ put_settings(session *s, FILE *fp)
 	if (!early)
 		fprintf(fp, "objective %s\n",
 		    cmd_objective_names[s->objective]);
+	fprintf(fp, "constrain %s", cmd_constraint_names[s->constraint]);
 	if (s->margin > 0.0)
-		fprintf(fp, "constrain %s margin=%.17g\n",
-		    cmd_constraint_names[s->constraint], s->margin);
-	else
-		fprintf(fp, "constrain %s\n",
-		    cmd_constraint_names[s->constraint]);
+		fprintf(fp, " margin=%.17g", s->margin);
+	fprintf(fp, "%s\n", s->resolved ? " resolved" : "");
 	fprintf(fp, "seed %lu\nuse %s\n", s->seed, S_MODEL(s)->name);
 	return rc;
 }

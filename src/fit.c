@@ -87,7 +87,7 @@ start_problem(fitprob *fp, model *m, const table *t, const double *jstar,
 	    jstar, err);
 	if (rc != BD_OK)
 		return res->status = rc;
-	fitprob_set_margin(fp, o->margin);
+	fitprob_set_margin(fp, o->margin, o->resolved);
 	res->nvar = fp->n;
 	res->nres = fp->nres;
 	res->objective = fp->objective;

@@ -19,6 +19,8 @@ typedef struct fit_options {
 	int constraint;		/* enum fit_constraint */
 	double margin;		/* smallest damping ratio of any mode, 0 none
 				   (fitprob_set_margin) */
+	int resolved;		/* every mode in the data's band at least as
+				   wide as the data's spacing */
 	int objective;		/* enum fit_objective */
 	int channel;		/* for FIT_OBJ_CHANNEL */
 	ga_options ga;

@@ -472,18 +472,62 @@ fitprob_init(fitprob *fp, const model *m, const table *t, int constraint,
 	}
 	fp->ndata = fp->nres;
 	fp->ncap = 3 * fp->nmat;
-	fitprob_set_margin(fp, 0.0);
+	fitprob_set_margin(fp, 0.0, 0);
 	return BD_OK;
 }
 
 void
-fitprob_set_margin(fitprob *fp, double zeta)
+fitprob_set_margin(fitprob *fp, double zeta, int resolved)
 {
 	if (fp->constraint == FIT_STABLE && !(zeta > 0.0))
 		zeta = FITPROB_STABLE_ZETA;
 	fp->margin = zeta > 0.0 ? zeta : 0.0;
-	fp->nstab = fp->margin > 0.0 ? 6 * fp->m->nseg : 0;
+	fp->resolved = resolved && fp->t->n >= 2;
+	fp->nstab = fp->margin > 0.0 || fp->resolved ? 6 * fp->m->nseg : 0;
 	fp->nres = fp->ndata + fp->ncap + fp->nstab;
+}
+
+/* The decay rate that resolved asks of a mode of damped frequency f
+ * (Hz): pi Delta(f) inside the band of the data (fitprob.h), into *ask,
+ * and its derivative with respect to f into *dask. */
+static void
+resolved_ask(const fitprob *fp, double f, double *ask, double *dask)
+{
+	const double *x = fp->t->freq;
+	int n = fp->t->n, i;
+	double d, dd = 0.0, w = 1.0, dw = 0.0;
+	double lo = x[0], hi = x[n - 1], d0 = x[1] - x[0];
+	double d1 = x[n - 1] - x[n - 2];
+
+	/* the spacing, linear between the middles of the intervals */
+	if (n == 2 || f <= 0.5 * (x[0] + x[1]))
+		d = d0;
+	else if (f >= 0.5 * (x[n - 2] + x[n - 1]))
+		d = d1;
+	else {
+		for (i = 1; i + 1 < n && f > 0.5 * (x[i] + x[i + 1]); i++)
+			;
+		{
+			double m0 = 0.5 * (x[i - 1] + x[i]);
+			double m1 = 0.5 * (x[i] + x[i + 1]);
+			double s0 = x[i] - x[i - 1], s1 = x[i + 1] - x[i];
+
+			dd = (s1 - s0) / (m1 - m0);
+			d = s0 + dd * (f - m0);
+		}
+	}
+	/* the ramps outside the band */
+	if (f < lo - d0 || f > hi + d1)
+		w = 0.0;
+	else if (f < lo) {
+		w = 1.0 - (lo - f) / d0;
+		dw = 1.0 / d0;
+	} else if (f > hi) {
+		w = 1.0 - (f - hi) / d1;
+		dw = -1.0 / d1;
+	}
+	*ask = M_PI * d * w;
+	*dask = M_PI * (dd * w + d * dw);
 }
 
 /* The stability penalty at the parameters p: its residuals into r
@@ -497,6 +541,8 @@ stability_penalty(const fitprob *fp, const double *p, const double *L,
 {
 	const int np = fp->m->np, ne = fp->nstab;
 	double re[POLES_MAX], im[POLES_MAX], gap[POLES_MAX], ssq = 0.0;
+	double dask[POLES_MAX];
+	int byband[POLES_MAX];
 	double *dre = NULL, *dim = NULL;
 	int order[POLES_MAX], j, k, v, rc;
 
@@ -511,8 +557,18 @@ stability_penalty(const fitprob *fp, const double *p, const double *L,
 	 * may change from one point to the next, the sorted values are
 	 * continuous. */
 	for (k = 0; rc == BD_OK && k < ne; k++) {
-		gap[k] = re[k] + fp->margin * hypot(re[k], im[k]) +
-		    FITPROB_STABLE_RATE;
+		double ask = fp->margin * hypot(re[k], im[k]), band = 0.0;
+
+		byband[k] = 0;
+		dask[k] = 0.0;
+		if (fp->resolved && im[k] != 0.0)
+			resolved_ask(fp, fabs(im[k]) / (2.0 * M_PI), &band,
+			    &dask[k]);
+		if (band > ask) {
+			ask = band;
+			byband[k] = 1;
+		}
+		gap[k] = re[k] + ask + FITPROB_STABLE_RATE;
 		order[k] = k;
 	}
 	for (k = 1; rc == BD_OK && k < ne; k++) {
@@ -541,8 +597,14 @@ stability_penalty(const fitprob *fp, const double *p, const double *L,
 				double div = chain(fp, dim + (size_t)k * np, 1, L,
 				    v);
 
-				dr = drv + (w > 0.0 ? fp->margin * (re[k] * drv +
-				    im[k] * div) / w : 0.0);
+				if (byband[k])
+					/* d ask = dask df, f = |im| / 2 pi */
+					dr = drv + dask[k] * (im[k] > 0.0 ?
+					    div : -div) / (2.0 * M_PI);
+				else
+					dr = drv + (w > 0.0 ? fp->margin *
+					    (re[k] * drv + im[k] * div) / w :
+					    0.0);
 			}
 			jac[(size_t)j * fp->n + v] = FITPROB_STABLE_W * dr;
 		}

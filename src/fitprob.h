@@ -34,7 +34,15 @@
  *   FITPROB_STABLE_W * max(0, re lambda_k + zeta |lambda_k| + sigma),
  * zero while the mode's damping ratio -re / |lambda| is at least zeta
  * and it decays at least at sigma = FITPROB_STABLE_RATE; zeta is the
- * margin (FITPROB_STABLE_ZETA by default under FIT_STABLE).  The
+ * margin (FITPROB_STABLE_ZETA by default under FIT_STABLE).  With
+ * resolved, a mode whose damped frequency f lies in the band of the
+ * data must also decay at least at pi Delta(f) (the larger of the two
+ * asks counts), Delta(f) the spacing of the measured frequencies there:
+ * its half-power band, sigma / pi wide in Hz, is then at least as wide
+ * as the spacing, so no mode fits between two measured frequencies
+ * unseen (response_peaks_check).  Delta(f) runs linearly between the
+ * middles of the intervals, and the ask falls linearly to 0 over one
+ * spacing below the lowest and above the highest frequency.  The
  * penalty is soft: a fit pays for a small violation with J, which
  * sigma absorbs.
  * Its derivatives come from the eigenvectors (poles_sensitivity).  The
@@ -164,6 +172,9 @@ typedef struct fitprob {
 	int ncap;		/* FIT_PSD: caps on the diagonals, 3 nmat */
 	int nstab;		/* stability penalty residuals, 0 if none */
 	double margin;		/* the penalty's zeta */
+	int resolved;		/* the penalty also asks every mode in the
+				   data's band to decay at pi times the
+				   data's spacing there */
 	int *res_ch, *res_k;	/* per residual: channel (CH_COUNT + ch for
 				 * a phase) and row (sum/weighted) */
 	double *res_w;		/* per residual: weight */
@@ -196,7 +207,7 @@ void fitprob_free(fitprob *fp);
 
 /* Sets the stability margin zeta of the penalty (0: none, except under
  * FIT_STABLE, which keeps FITPROB_STABLE_ZETA) and the residual count. */
-void fitprob_set_margin(fitprob *fp, double zeta);
+void fitprob_set_margin(fitprob *fp, double zeta, int resolved);
 
 /* The box the GA searches (n values each): the variables' bounds, and
  * under FIT_PSD the region where the modes of a seated body in the

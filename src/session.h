@@ -21,6 +21,8 @@ typedef struct session {
 				 * FIT_OBJ_AUTO by default */
 	int constraint;		/* enum fit_constraint */
 	double margin;		/* smallest damping ratio asked of fits, 0 none */
+	int resolved;		/* fits keep every mode in the data's band at
+				   least as wide as the data's spacing */
 	int threads;		/* 0 = OpenMP default */
 	int interactive;	/* stdin and stdout are terminals (decided once) */
 	int quiet;		/* --quiet: no progress lines */

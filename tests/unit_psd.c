@@ -52,6 +52,42 @@ thaw_matrices(model *m)
 			m->par[i].frozen = 0;
 }
 
+/* The worst relative difference between rows r0 to r1 - 1 of jac (the
+ * Jacobian of fp at x) and central differences, relative to |fd| +
+ * floor.  A variable of the L of psd steps by h, another by rel max(|x|,
+ * xmin): the eigenvalues carry round-off of 1e-16 of the stiffest mode
+ * (some 1e3 rad/s), so the penalties' steps are at least 1e-2.  x is
+ * left as it was. */
+static double
+fd_worst(fitprob *fp, double *x, const double *jac, int r0, int r1,
+    double h, double rel, double xmin, double floor)
+{
+	double *r = malloc(sizeof *r * (size_t)fp->nres);
+	double *r2 = malloc(sizeof *r2 * (size_t)fp->nres), worst = 0.0;
+	int i, j;
+
+	for (j = 0; j < fp->n; j++) {
+		double keep = x[j], hj = fp->var[j].kind == 2 ? h :
+		    rel * (fabs(keep) > xmin ? fabs(keep) : xmin);
+
+		x[j] = keep + hj;
+		fitprob_residuals(fp, x, r2, NULL);
+		x[j] = keep - hj;
+		fitprob_residuals(fp, x, r, NULL);
+		x[j] = keep;
+		for (i = r0; i < r1; i++) {
+			double fd = (r2[i] - r[i]) / (2 * hj);
+			double e = fabs(fd - jac[(size_t)i * fp->n + j]) /
+			    (fabs(fd) + floor);
+			if (e > worst)
+				worst = e;
+		}
+	}
+	free(r);
+	free(r2);
+	return worst;
+}
+
 /* Under constrain psd a diagonal entry of K or C above its cap (the
  * caps of fitprob.h, or a bound of the user's) costs a penalty with the
  * Jacobian of central differences, and one within costs nothing. */
@@ -60,8 +96,8 @@ test_caps(void)
 {
 	static model m;
 	fitprob fp;
-	double *x, *r, *r2, *jac, worst = 0.0, v0, v1, pen = 0.0;
-	int i, j, k = -1, ok;
+	double *x, *r, *jac, worst = 0.0, v0, v1, pen = 0.0;
+	int i, k = -1, ok;
 
 	model_paper15(&m);
 	thaw_matrices(&m);
@@ -70,7 +106,6 @@ test_caps(void)
 	    NULL) == BD_OK;
 	x = malloc(sizeof *x * (size_t)fp.n);
 	r = malloc(sizeof *r * (size_t)fp.nres);
-	r2 = malloc(sizeof *r2 * (size_t)fp.nres);
 	jac = malloc(sizeof *jac * (size_t)fp.nres * fp.n);
 	fitprob_start(&fp, x);
 	v0 = fitprob_value(&fp, x, 0, NULL);
@@ -92,27 +127,12 @@ test_caps(void)
 	fitprob_residuals(&fp, x, r, jac);
 	tap_ok(k >= 0 && v1 > v0 + 0.9 * 25.0, "K4[y,y] 50 %% above a bound "
 	    "of 2e5 costs (10 * 0.5)^2 (objective %.4g -> %.4g)", v0, v1);
-	for (j = 0; j < fp.n; j++) {
-		double keep = x[j], h = 1e-6;
-
-		x[j] = keep + h;
-		fitprob_residuals(&fp, x, r2, NULL);
-		x[j] = keep - h;
-		fitprob_residuals(&fp, x, r, NULL);
-		x[j] = keep;
-		for (i = fp.ndata; i < fp.ndata + fp.ncap; i++) {
-			double fd = (r2[i] - r[i]) / (2 * h);
-			double e = fabs(fd - jac[(size_t)i * fp.n + j]) /
-			    (fabs(fd) + 1e-6);
-			if (e > worst)
-				worst = e;
-		}
-	}
+	worst = fd_worst(&fp, x, jac, fp.ndata, fp.ndata + fp.ncap, 1e-6, 1e-6,
+	    1.0, 1e-6);
 	tap_ok(worst < 1e-6, "the caps' Jacobian matches central differences "
 	    "(worst rel err %.2g)", worst);
 	free(x);
 	free(r);
-	free(r2);
 	free(jac);
 	fitprob_free(&fp);
 }
@@ -265,8 +285,8 @@ test_penalty_jacobian(void)
 {
 	static model m;
 	fitprob fp;
-	double *x, *r, *r2, *jac, worst = 0.0, pen = 0.0;
-	int i, j, nr, rc;
+	double *x, *r, *jac, worst = 0.0, pen = 0.0;
+	int i, nr, rc;
 
 	model_paper15(&m);
 	thaw_matrices(&m);
@@ -284,39 +304,94 @@ test_penalty_jacobian(void)
 	    "(%d)", fp.nstab);
 	x = malloc(sizeof *x * (size_t)fp.n);
 	r = malloc(sizeof *r * (size_t)nr);
-	r2 = malloc(sizeof *r2 * (size_t)nr);
 	jac = malloc(sizeof *jac * (size_t)nr * fp.n);
 	fitprob_start(&fp, x);
 	fitprob_residuals(&fp, x, r, jac);
 	for (i = fp.ndata; i < nr; i++)
 		pen += r[i] * r[i];
-	for (j = 0; j < fp.n; j++) {
-		/* steps of at least 1e-2: the eigenvalues carry round-off
-		 * of 1e-16 of the stiffest mode (some 1e3 rad/s) */
-		double keep = x[j], h = 1e-5 * (fabs(keep) > 1e3 ? fabs(keep) :
-		    1e3);
-
-		x[j] = keep + h;
-		fitprob_residuals(&fp, x, r2, NULL);
-		x[j] = keep - h;
-		fitprob_residuals(&fp, x, r, NULL);
-		x[j] = keep;
-		for (i = fp.ndata; i < nr; i++) {
-			double fd = (r2[i] - r[i]) / (2 * h);
-			double e = fabs(fd - jac[(size_t)i * fp.n + j]) /
-			    (fabs(fd) + 1e-3);
-			if (e > worst)
-				worst = e;
-		}
-	}
+	worst = fd_worst(&fp, x, jac, fp.ndata, nr, 1e-5, 1e-5, 1e3, 1e-3);
 	tap_ok(pen > 0.0 && worst < 1e-4, "the penalty of an unstable model "
 	    "(%.3g) has the Jacobian of central differences (worst rel err "
 	    "%.2g)", pen, worst);
 	free(x);
 	free(r);
-	free(r2);
 	free(jac);
 	fitprob_free(&fp);
+}
+
+/* resolved: a model with every damper near 5 N s/m has modes some 0.1
+ * Hz wide, narrower than the data's 0.65 Hz spacing.  Their damping ratios
+ * pass the default margin, so constrain stable alone costs nothing;
+ * with resolved they cost, under stable and under psd, and the
+ * penalty's Jacobian is that of central differences. */
+static void
+test_resolved(void)
+{
+	static const int cons[3] = { FIT_STABLE, FIT_PSD, FIT_STABLE };
+	static const char *const what[3] = { "stable", "psd",
+		"stable, frequencies 12 % apart" };
+	static model m;
+	table *geo = table_alloc(NF);
+	int c, i, ch, k;
+
+	/* frequencies in a geometric row: the spacing changes along the
+	 * band and the ask with it */
+	for (k = 0; k < NF; k++)
+		geo->freq[k] = 0.5 * pow(1.12, k);
+	for (ch = CH_STHT_X; ch <= CH_STHT_Z; ch++) {
+		table_add_column(geo, ch, 0);
+		for (k = 0; k < NF; k++)
+			geo->val[ch][k] = data->val[ch][k];
+	}
+
+	model_paper15(&m);
+	thaw_matrices(&m);
+	/* distinct values on each axis and connection: no two modes may
+	 * coincide in frequency or in their penalty, or the sorted residuals
+	 * have no derivative */
+	for (i = 0; i < m.np; i++)
+		if (m.par[i].row == m.par[i].col && (m.par[i].kind == PAR_C ||
+		    m.par[i].kind == PAR_K))
+			m.par[i].value *= (m.par[i].kind == PAR_C ? 0.025 : 1.0) *
+			    (1.0 + 0.37 * m.par[i].row + 0.29 * (i % 5));
+	m.par[model_param_find(&m, "K2[x,y]")].value = 3e3;
+	m.par[model_param_find(&m, "K2[y,x]")].value = 3e3;
+	for (c = 0; c < 3; c++) {
+		fitprob fp;
+		double *x, *r, *jac, worst = 0.0, pen0 = 0.0, pen = 0.0;
+		int nr;
+
+		fitprob_init(&fp, &m, c < 2 ? data : geo, cons[c], FIT_OBJ_SUM,
+		    0, NULL, NULL);
+		fitprob_set_margin(&fp, 0.0, 0);
+		x = malloc(sizeof *x * (size_t)fp.n);
+		r = malloc(sizeof *r * (size_t)(fp.ndata + fp.ncap +
+		    6 * m.nseg));
+		jac = malloc(sizeof *jac * (size_t)(fp.ndata + fp.ncap +
+		    6 * m.nseg) * fp.n);
+		fitprob_start(&fp, x);
+		fitprob_residuals(&fp, x, r, NULL);
+		for (i = fp.ndata + fp.ncap; i < fp.nres; i++)
+			pen0 += r[i] * r[i];
+		fitprob_set_margin(&fp, 0.0, 1);
+		nr = fp.nres;
+		fitprob_residuals(&fp, x, r, jac);
+		for (i = fp.ndata + fp.ncap; i < nr; i++)
+			pen += r[i] * r[i];
+		tap_ok(pen0 == 0.0 && pen > 1.0 && nr == fp.ndata + fp.ncap +
+		    6 * m.nseg, "%s: modes narrower than the spacing cost "
+		    "nothing without resolved, %.3g with it", what[c], pen);
+		worst = fd_worst(&fp, x, jac, fp.ndata + fp.ncap, nr, 1e-4, 1e-5,
+		    1e3, 1e-3);
+		tap_ok(worst < 1e-4, "%s, resolved: the penalty's Jacobian is "
+		    "that of central differences (worst rel err %.2g)", what[c],
+		    worst);
+		free(x);
+		free(r);
+			free(jac);
+		fitprob_free(&fp);
+	}
+	table_free(geo);
 }
 
 /* constrain stable from an unstable start ends stable, with every mode
@@ -394,6 +469,7 @@ main(void)
 	test_reentry();
 	test_sensitivity();
 	test_penalty_jacobian();
+	test_resolved();
 	test_stable_fit();
 	test_summary();
 	testdir_remove();
