@@ -738,6 +738,7 @@ cmd_report(session *s, int argc, char **argv)
 	    &err) != BD_OK)
 		return cmd_error(s, "%s", err.msg);
 	warn_aicc(s, &u);
+	cmd_check_peaks(s, S_MODEL(s));
 	if (to != NULL) {	/* a table instead (cmd_eval.c) */
 		i = cmd_write_report(s, &u, to);
 		fit_uncertainty_free(&u);
@@ -884,8 +885,9 @@ const cmd cmd_table_fit[] = {
 	  "report all shows every one.  A warning says when the k free\n"
 	  "variables (and the variance) come close to the n residuals: AICc\n"
 	  "and the standard errors are unreliable when 2k > n and AICc is\n"
-	  "meaningless (inf) when n - k - 1 <= 0.  to FILE writes a table\n"
-	  "instead: quantity, unit, value, std_error (.csv commas, else\n"
-	  "tabs).", cmd_report, report_words, NULL, cmd_to_word },
+	  "meaningless (inf) when n - k - 1 <= 0.  Another warns, as eval\n"
+	  "does, when the model peaks between the measured frequencies.  to\n"
+	  "FILE writes a table instead: quantity, unit, value, std_error\n"
+	  "(.csv commas, else tabs).", cmd_report, report_words, NULL, cmd_to_word },
 	{ NULL }
 };
