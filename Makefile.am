@@ -275,7 +275,8 @@ EXTRA_DIST += \
 	bench/README \
 	bench/constrained.sh \
 	bench/phase-seeds.sh \
-	bench/peer_scipy.py
+	bench/peer_scipy.py \
+	bench/peer_psd_scipy.py
 CLEANFILES = $(EXTRA_PROGRAMS) bench/fit_trace.txt
 
 .PHONY: bench
