@@ -20,6 +20,7 @@ fit_default_options(void)
 
 	o.constraint = FIT_FREE;
 	o.margin = 0.0;
+	o.resolved = 0;
 	o.objective = FIT_OBJ_SUM;
 	o.channel = 0;
 	o.ga = ga_default_options();
