@@ -888,6 +888,7 @@ const cmd cmd_table_fit[] = {
 	  "meaningless (inf) when n - k - 1 <= 0.  Another warns, as eval\n"
 	  "does, when the model peaks between the measured frequencies.  to\n"
 	  "FILE writes a table instead: quantity, unit, value, std_error\n"
-	  "(.csv commas, else tabs).", cmd_report, report_words, NULL, cmd_to_word },
+	  "(.csv commas, else tabs).", cmd_report, report_words, NULL,
+	  cmd_to_word },
 	{ NULL }
 };
