@@ -38,19 +38,30 @@ cmd_objective(session *s, objective_result *r)
 }
 
 
+/* The channels t holds values of, one bit each (1u << ch). */
+static unsigned
+data_channels(const table *t)
+{
+	unsigned mask = 0;
+	int ch;
+
+	for (ch = 0; ch < CH_COUNT; ch++)
+		if (table_count(t, ch) > 0)
+			mask |= 1u << ch;
+	return mask;
+}
+
 int
 cmd_check_accuracy(session *s, const model *m)
 {
 	response_accuracy acc;
 	response_ws *ws;
-	unsigned mask = 0;
-	int ch, rc;
+	unsigned mask;
+	int rc;
 
 	if (s->data == NULL)
 		return 0;
-	for (ch = 0; ch < CH_COUNT; ch++)
-		if (table_count(s->data, ch) > 0)
-			mask |= 1u << ch;
+	mask = data_channels(s->data);
 	ws = response_alloc(m, s->data->n);
 	if (ws == NULL)
 		return 0;
@@ -73,7 +84,7 @@ cmd_check_peaks(session *s, const model *m)
 	const table *t = s->data;
 	response_peaks pk;
 	unsigned char *has;
-	unsigned mask = 0;
+	unsigned mask;
 	char zeta[64] = "";
 	int ch, k, rc;
 
@@ -82,13 +93,11 @@ cmd_check_peaks(session *s, const model *m)
 	has = malloc((size_t)CH_COUNT * t->n);
 	if (has == NULL)
 		return 0;
-	for (ch = 0; ch < CH_COUNT; ch++) {
-		if (table_count(t, ch) > 0)
-			mask |= 1u << ch;
+	mask = data_channels(t);
+	for (ch = 0; ch < CH_COUNT; ch++)
 		for (k = 0; k < t->n; k++)
-			has[ch * t->n + k] = table_count(t, ch) > 0 &&
+			has[ch * t->n + k] = (mask & 1u << ch) &&
 			    !isnan(t->val[ch][k]);
-	}
 	rc = response_peaks_check(m, NULL, t->freq, t->n, mask, has, &pk);
 	free(has);
 	if (rc != BD_OK || pk.npeak == 0)
@@ -120,7 +129,7 @@ eval_reference(session *s)
 	double total = 0.0;
 	response_accuracy acc;
 	response_ws *ws = response_alloc(m, t->n);
-	unsigned mask = 0;
+	unsigned mask = data_channels(t);
 	int ch, k, rc;
 
 	if (out == NULL || ws == NULL) {
@@ -128,9 +137,6 @@ eval_reference(session *s)
 		response_free(ws);
 		return cmd_error(s, "out of memory");
 	}
-	for (ch = 0; ch < CH_COUNT; ch++)
-		if (table_count(t, ch) > 0)
-			mask |= 1u << ch;
 	rc = response_reference(m, NULL, t->freq, t->n, out);
 	if (rc == BD_OK)
 		rc = response_check(m, NULL, t->freq, t->n, mask, ws, &acc);

@@ -595,9 +595,9 @@ static int
 cmd_constrain(session *s, int argc, char **argv)
 {
 	const char *v[1] = { NULL };
-	char *opt[2];
+	char *ov[2] = { argv[0], NULL };
 	double zeta = 0.0;
-	int i, j, nopt = 0, resolved = 0;
+	int i, j, resolved = 0;
 
 	if (argc == 1) {
 		printf("constrain %s", cmd_constraint_names[s->constraint]);
@@ -611,19 +611,15 @@ cmd_constrain(session *s, int argc, char **argv)
 	for (j = 2; j < argc; j++) {
 		if (strcmp(argv[j], "resolved") == 0 && !resolved)
 			resolved = 1;
-		else if (strchr(argv[j], '=') != NULL && nopt == 0)
-			opt[nopt++] = argv[j];
+		else if (strchr(argv[j], '=') != NULL && ov[1] == NULL)
+			ov[1] = argv[j];
 		else
 			return cmd_usage(s, cmd_find("constrain"));
 	}
-	/* the options after a placeholder for the command's name */
-	{
-		char *ov[2] = { argv[0], nopt ? opt[0] : NULL };
-
-		if (cmd_parse_options(s, 1 + nopt, ov, 1, constrain_keys, v) !=
-		    CMD_OK)
-			return CMD_FAIL;
-	}
+	/* the option, after the command's name as cmd_parse_options reads */
+	if (cmd_parse_options(s, ov[1] ? 2 : 1, ov, 1, constrain_keys, v) !=
+	    CMD_OK)
+		return CMD_FAIL;
 	if (v[0] != NULL && cmd_opt_number(s, "margin", v[0], 0, 1, &zeta) != CMD_OK)
 		return CMD_FAIL;
 	s->constraint = i;
