@@ -65,26 +65,36 @@ util_parse_long(const char *s, long lo, long hi, long *v)
  * filled before it is marked used and marked unused before it is reused. */
 #define LIVE_MAX 64
 static char live_name[LIVE_MAX][PATH_MAX];
+/* A linked file's witness: the temporary file whose rename makes it
+ * reachable; once that name is gone the file stays.  Empty for none. */
+static char live_witness[LIVE_MAX][PATH_MAX];
 static volatile sig_atomic_t live_used[LIVE_MAX];
 
-/* Puts name on the list; returns its slot, or -1 when the list is full or
- * the name too long. */
+/* Puts name on the list, with its witness (NULL for none); returns its
+ * slot, or -1 when the list is full or a name too long. */
 static int
-live_add(const char *name)
+live_add_witness(const char *name, const char *witness)
 {
-	size_t n = strlen(name);
+	size_t n = strlen(name), w = witness != NULL ? strlen(witness) : 0;
 	int i;
 
-	if (n >= PATH_MAX)
+	if (n >= PATH_MAX || w >= PATH_MAX)
 		return -1;
 	for (i = 0; i < LIVE_MAX; i++)
 		if (!live_used[i]) {
 			memcpy(live_name[i], name, n + 1);
+			memcpy(live_witness[i], w ? witness : "", w + 1);
 			atomic_signal_fence(memory_order_seq_cst);
 			live_used[i] = 1;
 			return i;
 		}
 	return -1;
+}
+
+static int
+live_add(const char *name)
+{
+	return live_add_witness(name, NULL);
 }
 
 static void
@@ -97,11 +107,18 @@ live_drop(int slot)
 void
 atomic_cleanup(void)
 {
-	int i;
+	int i, e = errno;
 
-	for (i = 0; i < LIVE_MAX; i++)
-		if (live_used[i])
-			unlink(live_name[i]);
+	for (i = 0; i < LIVE_MAX; i++) {
+		if (!live_used[i])
+			continue;
+		/* the rename that commits the group has happened */
+		if (live_witness[i][0] != '\0' &&
+		    access(live_witness[i], F_OK) != 0 && errno == ENOENT)
+			continue;
+		unlink(live_name[i]);
+	}
+	errno = e;
 }
 
 /* Frees what af holds and clears it; touches no file. */
@@ -215,6 +232,11 @@ resolve(atomic_file *af, struct stat *old, bd_error *err)
 			return bd_fail(err, BD_ERR_IO, "%s: cannot write: %s",
 			    path, strerror(e));
 		memset(old, 0, sizeof *old);
+		/* A file that must be new is created where its name is, never
+		 * where a dangling link points (outside the folder). */
+		if ((af->flags & ATOMIC_NEW) && lstat(path, &lst) == 0)
+			return bd_fail(err, BD_ERR_INVAL, "%s: exists already "
+			    "(a link to a missing file)", path);
 		if ((af->target = dangling_target(path)) == NULL)
 			return bd_fail(err, errno == ENOMEM ? BD_ERR_NOMEM :
 			    BD_ERR_IO, "%s: cannot write: %s", path,
@@ -488,9 +510,11 @@ sync_dir(const char *path)
 
 /* Stage two: the temporary file becomes the target.  ATOMIC_NEW links
  * it, so that a file that appeared meanwhile is never replaced; the new
- * name then stays on the cleanup list until the group is done. */
+ * name then stays on the cleanup list until a later rename of the group
+ * makes it reachable (see keep_reachable).  The folder is synced by the
+ * caller. */
 static int
-finish(atomic_file *af, bd_error *err)
+finish(atomic_file *af, const char *witness, bd_error *err)
 {
 	int e;
 
@@ -510,24 +534,54 @@ finish(atomic_file *af, bd_error *err)
 		}
 		af->linked = 1;
 		live_drop(af->slot);
-		af->slot = live_add(af->target);
+		af->slot = live_add_witness(af->target, witness);
 		unlink(af->tmp);
 	} else if (rename(af->tmp, af->target) != 0)
 		return bd_fail(err, BD_ERR_IO, "%s: cannot replace: %s",
 		    af->path, strerror(errno));
-	sync_dir(af->target);
 	return BD_OK;
+}
+
+/* A rename of the group has succeeded: the files linked before it may be
+ * what the renamed file names (a session's script loads its model
+ * files), so from now on nothing removes them, neither a signal nor a
+ * later failure.  Between the rename and this call atomic_cleanup keeps
+ * them too, as their witness is gone. */
+static void
+keep_reachable(atomic_file *af, int upto)
+{
+	int j;
+
+	for (j = 0; j <= upto; j++)
+		if (af[j].linked) {
+			live_drop(af[j].slot);
+			af[j].slot = -1;
+			af[j].linked = 0;
+			free(af[j].tmp);
+			af[j].tmp = NULL;
+		}
 }
 
 int
 atomic_commit_all(atomic_file *af, int n, bd_error *err)
 {
-	int i, rc = BD_OK;
+	int i, j, rc = BD_OK;
 
 	for (i = 0; i < n && rc == BD_OK; i++)
 		rc = write_tmp(&af[i], err);
-	for (i = 0; i < n && rc == BD_OK; i++)
-		rc = finish(&af[i], err);
+	for (i = 0; i < n && rc == BD_OK; i++) {
+		/* a linked file's witness: the next file renamed */
+		for (j = i + 1; j < n && (af[j].in_place ||
+		    (af[j].flags & ATOMIC_NEW)); j++)
+			;
+		if ((rc = finish(&af[i], j < n ? af[j].tmp : NULL, err)) !=
+		    BD_OK)
+			break;
+		if (!af[i].in_place && !(af[i].flags & ATOMIC_NEW))
+			keep_reachable(af, i);
+		if (!af[i].in_place)
+			sync_dir(af[i].target);
+	}
 	for (i = 0; i < n; i++) {
 		if (rc != BD_OK && af[i].linked)
 			unlink(af[i].target);

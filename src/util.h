@@ -39,8 +39,17 @@ int util_parse_long(const char *s, long lo, long hi, long *v);
  *   waited on; the same goes for a regular file that is biodyn's own
  *   standard output or error (/dev/stdout when it is redirected);
  * - a directory or a socket is refused.
+ * - with ATOMIC_NEW, any existing name is refused, a dangling symbolic
+ *   link too: a file that must be new is created where its name is.
  * The temporary file is TARGET.tmpXXXXXX; until it is renamed its name is
- * on a list that atomic_cleanup removes when a fatal signal arrives. */
+ * on a list that atomic_cleanup removes when a fatal signal arrives.
+ *
+ * The rule of this write path: a file that a committed rename made
+ * reachable is never removed by anything, neither by atomic_cleanup on a
+ * signal nor by the failure of a later step.  A rename is committed once
+ * it has returned; the folder's sync that follows it is not part of the
+ * commit.  Only temporary files, and files linked by a group whose
+ * renames have not begun, are ever removed. */
 enum {
 	ATOMIC_REGULAR = 1,	/* refuse a device or pipe: a regular or new file */
 	ATOMIC_NEW = 2,		/* the target must not exist; never replaced */
@@ -77,11 +86,14 @@ int atomic_open_flags(atomic_file *af, const char *path, int flags,
 int atomic_commit(atomic_file *af, bd_error *err);
 
 /* Commits n files together: every temporary file is written and synced
- * first, and only when all are complete are they renamed, in order.  A
- * failure before the last rename removes every file this call created;
- * files with ATOMIC_NEW are created, not replaced, so when every file but
- * the last has it the group is all or nothing: the last rename is the
- * one moment the old state becomes the new.  Frees every af. */
+ * first, and only when all are complete are they renamed, in order.
+ * Files with ATOMIC_NEW are created (linked), not replaced; each rename
+ * of a file without it commits the files linked before it, which from
+ * then on stay (they may be what it names).  A failure removes every
+ * file this call created that no rename has committed, so when every
+ * file but the last has ATOMIC_NEW the group is all or nothing: the last
+ * rename is the one moment the old state becomes the new.  Frees every
+ * af. */
 int atomic_commit_all(atomic_file *af, int n, bd_error *err);
 
 /* Removes the temporary file and frees af. */

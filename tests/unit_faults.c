@@ -15,15 +15,24 @@
  * for malloc: a failure is an error naming the file, never a short read
  * taken for the end of the file.
  *
+ * Then the crash test of the same save: for N = 1, 2, ... each fsync,
+ * rename and link in turn is taken as the moment a signal arrives
+ * (SIGTERM, SIGHUP, SIGINT, SIGKILL), just before the call or just
+ * after it, in a child process with biodyn's signal handling.  After
+ * each, the session on disk replays, to the old state or the new one:
+ * a file that a committed rename made reachable is never removed.
+ *
  * The AddressSanitizer build brings its own allocator, whose free cannot
  * take memory from the C library's: there the malloc faults are skipped. */
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/syscall.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "cmd.h"
@@ -61,6 +70,40 @@ faulty(int k)
 	return armed_kind == k && ++calls == fail_at;
 }
 
+static int armed_sig;		/* raise it at the armed call, not fail */
+static int armed_after;		/* ... after the real call, not before */
+static int raise_after;		/* the real call is under way */
+
+/* Whether the call of kind k must fail.  With a signal armed, the armed
+ * call raises it before the real call, or has done() raise it after. */
+static int
+fails(int k)
+{
+	if (!faulty(k))
+		return 0;
+	if (armed_sig == 0)
+		return 1;
+	if (armed_after)
+		raise_after = 1;
+	else
+		raise(armed_sig);
+	return 0;
+}
+
+/* The end of a real call: returns r, raising the signal fails() left. */
+static int
+done(int r)
+{
+	int e = errno;
+
+	if (raise_after) {
+		raise_after = 0;
+		raise(armed_sig);
+	}
+	errno = e;
+	return r;
+}
+
 static void
 arm(int k, long n)
 {
@@ -90,31 +133,33 @@ write(int fd, const void *buf, size_t n)
 int
 fsync(int fd)
 {
-	if (faulty(F_FSYNC)) {
+	if (fails(F_FSYNC)) {
 		errno = EIO;
 		return -1;
 	}
-	return (int)syscall(SYS_fsync, fd);
+	return done((int)syscall(SYS_fsync, fd));
 }
 
 int
 rename(const char *from, const char *to)
 {
-	if (faulty(F_RENAME)) {
+	if (fails(F_RENAME)) {
 		errno = EIO;
 		return -1;
 	}
-	return (int)syscall(SYS_renameat, AT_FDCWD, from, AT_FDCWD, to);
+	return done((int)syscall(SYS_renameat, AT_FDCWD, from, AT_FDCWD,
+	    to));
 }
 
 int
 link(const char *from, const char *to)
 {
-	if (faulty(F_LINK)) {
+	if (fails(F_LINK)) {
 		errno = EIO;
 		return -1;
 	}
-	return (int)syscall(SYS_linkat, AT_FDCWD, from, AT_FDCWD, to, 0);
+	return done((int)syscall(SYS_linkat, AT_FDCWD, from, AT_FDCWD, to,
+	    0));
 }
 
 #ifndef NO_MALLOC_FAULTS
@@ -343,6 +388,156 @@ save_faults(void)
 	session_free(&s);
 }
 
+/* ------------------------------------------------------------ crashes */
+
+/* Replays the script at path in a new session, then runs set (when not
+ * NULL) in each of its two models; returns the state, or NULL when the
+ * replay fails.  With run, saves the session under the armed signal
+ * instead and ends the process: status 3 when the armed call never
+ * came, else 0 for a save that succeeded and 1 for one that failed. */
+static char *
+replay_set(const char *path, const char *set, int run)
+{
+	session r;
+	FILE *fp = fopen(path, "r");
+	char line[400];
+	char *st = NULL;
+	int ok, rc;
+
+	if (fp == NULL || session_init(&r) != BD_OK)
+		return NULL;
+	r.quiet = 1;
+	r.script = path;
+	ok = frontend_batch(&r, fp) == 0;
+	fclose(fp);
+	if (ok && set != NULL)
+		ok = cmd_run_line(&r, set) == CMD_OK &&
+		    cmd_run_line(&r, "use other") == CMD_OK &&
+		    cmd_run_line(&r, set) == CMD_OK &&
+		    cmd_run_line(&r, "use paper15") == CMD_OK;
+	if (run) {
+		frontend_signals(&r);
+		snprintf(line, sizeof line, "save session %s", path);
+		rc = ok ? cmd_run_line(&r, line) : CMD_FAIL;
+		_exit(!disarm() ? 3 : rc == CMD_OK ? 0 : 1);
+	}
+	if (ok)
+		st = state(&r);
+	session_free(&r);
+	return st;
+}
+
+/* Removes the temporary files a SIGKILL leaves (documented). */
+static void
+remove_tmp(void)
+{
+	struct dirent **ent;
+	int n, i;
+
+	n = scandir(testdir, &ent, NULL, alphasort);
+	for (i = 0; i < n; i++) {
+		if (strstr(ent[i]->d_name, ".tmp") != NULL)
+			unlink(testdir_path(ent[i]->d_name));
+		free(ent[i]);
+	}
+	free(ent);
+}
+
+/* One crash: the save of the session at script, with set run in both
+ * models, under sig at call n of kind k.  Returns 0 when the call never
+ * came, 1 when the session on disk is then old or new and replays, -1
+ * (with a failed test) when it is neither. */
+static int
+crash_one(const char *script, int k, long n, int sig, int after,
+    const char *set)
+{
+	char *old = replay_set(script, NULL, 0);
+	char *want = replay_set(script, set, 0);
+	char *got;
+	pid_t pid;
+	int status, r = 1;
+
+	fflush(stdout);
+	fflush(stderr);
+	if ((pid = fork()) == 0) {
+		armed_sig = sig;
+		armed_after = after;
+		arm(k, n);
+		replay_set(script, set, 1);
+	}
+	waitpid(pid, &status, 0);
+	if (WIFEXITED(status) && WEXITSTATUS(status) == 3)
+		r = 0;
+	remove_tmp();
+	got = replay_set(script, NULL, 0);
+	if (r && (old == NULL || want == NULL || got == NULL ||
+	    (strcmp(got, old) != 0 && strcmp(got, want) != 0))) {
+		tap_ok(0, "%s %s %s %ld: the session on disk %s",
+		    strsignal(sig), after ? "after" : "before", kind_name[k],
+		    n, got == NULL ? "does not replay" :
+		    "is neither the old one nor the new one");
+		r = -1;
+	}
+	free(old);
+	free(want);
+	free(got);
+	return r;
+}
+
+/* Saves a new two-model session at script; returns whether it could. */
+static int
+crash_session(const char *script)
+{
+	char line[400];
+	session s;
+	int ok;
+
+	session_init(&s);
+	s.quiet = 1;
+	s.script = "crashes";
+	snprintf(line, sizeof line, "load data %s", testdir_path("data.tbl"));
+	ok = cmd_run_line(&s, line) == CMD_OK &&
+	    cmd_run_line(&s, "clone other") == CMD_OK;
+	snprintf(line, sizeof line, "save session %s", script);
+	ok = ok && cmd_run_line(&s, line) == CMD_OK;
+	session_free(&s);
+	return ok;
+}
+
+static void
+crash_faults(void)
+{
+	static const int sigs[] = { SIGTERM, SIGHUP, SIGINT, SIGKILL };
+	static const int kinds[] = { F_FSYNC, F_RENAME, F_LINK };
+	char script[300], set[64];
+	int a, g, k, r = 1, iter = 100, total = 0;
+	long n;
+
+	snprintf(script, sizeof script, "%s", testdir_path("c.bd"));
+	tap_ok(crash_session(script), "a session to crash");
+	for (g = 0; g < 4; g++)
+		for (a = 0; a < 2; a++)
+			for (k = 0; k < 3; k++) {
+				for (n = 1, r = 1; r > 0; n++) {
+					snprintf(set, sizeof set,
+					    "set C3[y,y] %d", ++iter);
+					r = crash_one(script, kinds[k], n,
+					    sigs[g], a, set);
+				}
+				total += (int)n - 2;
+				/* a broken session breaks every later case */
+				if (r < 0 && !crash_session(script))
+					return;
+				if (r == 0)
+					tap_ok(n > 2, "%s %s each of the %ld "
+					    "%s calls of save session: old or "
+					    "new", strsignal(sigs[g]), a ?
+					    "after" : "before", n - 2,
+					    kind_name[kinds[k]]);
+			}
+	tap_ok(total > 0, "%d crashes in all", total);
+}
+
 /* ------------------------------------------------------------ readers */
 
 #ifndef NO_MALLOC_FAULTS
@@ -533,6 +728,7 @@ main(void)
 	(void)tap_close;
 	testdir_make();
 	save_faults();
+	crash_faults();
 #ifndef NO_MALLOC_FAULTS
 	reader_faults();
 #else
