@@ -202,6 +202,10 @@ one_freq(const model *m, const double *v, double f, lcx *a, lcx *b,
 				fsum.im += t.im;
 			}
 		}
+		/* the seat mass moves with the base: F_a += m.seat s^2 P0_a,
+		 * as in response.c */
+		if (m->seatmass >= 0)
+			fsum.re -= (long double)v[m->seatmass] * w * w;
 		o[3 + ax] = (double)(sqrtl(lcx_abs2(fsum)) / (w * w) *
 		    gain(m, v, 3 + ax, f));
 	}
