@@ -618,6 +618,9 @@ read_row(reader *r)
 			if (!(v > 0.0))
 				return field_fail(r, BD_ERR_RANGE, j,
 				    "frequency must be positive");
+			if (v > TABLE_FREQ_MAX)
+				return field_fail(r, BD_ERR_RANGE, j,
+				    "frequency above 1e6 Hz");
 			if (row > 0 && !(v > t->freq[row - 1])) {
 				snprintf(msg, sizeof msg, "frequencies must "
 				    "increase strictly (%g after %g)", v,
@@ -632,6 +635,10 @@ read_row(reader *r)
 			if (v < 0.0 && c->kind != COL_PH)
 				return field_fail(r, BD_ERR_RANGE, j,
 				    "a standard deviation cannot be negative");
+			if (fabs(v) > TABLE_PHASE_MAX && c->kind == COL_PH)
+				return field_fail(r, BD_ERR_RANGE, j,
+				    "a phase beyond 1e6 degrees (an unwrapped "
+				    "phase never gets there)");
 			if (v > 180.0 && c->kind == COL_PHSD)
 				return field_fail(r, BD_ERR_RANGE, j,
 				    "a phase standard deviation is in degrees "
@@ -641,8 +648,8 @@ read_row(reader *r)
 	}
 	/* The weight of a measured value is 1/sd: a zero or subnormal sd
 	 * would make it infinite, and the weighted objective would drop the
-	 * row without a word (W4).  Beside a missing value it weighs
-	 * nothing. */
+	 * row without a word (W4); one below TABLE_SD_MIN overflows 1/sd^2.
+	 * Beside a missing value it weighs nothing. */
 	for (j = 1; j < r->ncol; j++) {
 		const column *c = &r->col[j];
 
@@ -658,6 +665,12 @@ read_row(reader *r)
 			return field_fail(r, BD_ERR_RANGE, j, "a standard "
 			    "deviation must be positive (it weighs the value "
 			    "by 1/sd)");
+		if ((c->kind == COL_SD || c->kind == COL_PHSD) &&
+		    !isnan(val[row]) && sd[row] < TABLE_SD_MIN)
+			return field_fail(r, BD_ERR_RANGE, j, "a standard "
+			    "deviation below 1e-100 (its weight 1/sd^2 would "
+			    "overflow)");
+
 		/* the phase's weight and its wrap need the modulus */
 		if (c->kind == COL_PH && !isnan(t->ph[c->ch][row]) &&
 		    isnan(t->val[c->ch][row])) {

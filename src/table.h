@@ -7,12 +7,19 @@
  * standard deviation in degrees (at most 180).  A phase needs its modulus
  * column, and a phase value its modulus in the same row.  Fields are
  * separated by tabs, commas or spaces; '#' starts a comment; "nan" or an
- * empty field is a missing value.  Frequencies are positive and strictly
- * increasing. */
+ * empty field is a missing value.  Frequencies are positive, at most
+ * TABLE_FREQ_MAX and strictly increasing.  A phase is at most
+ * TABLE_PHASE_MAX degrees from 0 (beyond, a double cannot wrap it).  An
+ * sd beside a measured value is at least TABLE_SD_MIN (its weight 1/sd^2
+ * must be finite); a missing one (nan) is allowed. */
 #ifndef BIODYN_TABLE_H
 #define BIODYN_TABLE_H
 
 #include "model.h"
+
+#define TABLE_FREQ_MAX 1e6	/* Hz */
+#define TABLE_PHASE_MAX 1e6	/* degrees */
+#define TABLE_SD_MIN 1e-100
 
 typedef struct table {
 	int n;			/* rows */
