@@ -128,7 +128,13 @@ noise_sigma(const table *t, double *sigma, double *c)
 			for (k = 0; k < n; k++)
 				if (!isnan(t->val[ch][k]))
 					sigma[ch * n + k] = t->sd[ch][k];
-			continue;
+			/* a measured value whose sd is missing gets the
+			 * estimate, as a column without sds would (N-W1) */
+			for (k = 0; k < n && !(isfinite(t->val[ch][k]) &&
+			    isnan(t->sd[ch][k])); k++)
+				;
+			if (k == n)
+				continue;
 		}
 		cc = noise_relative(t->freq, t->val[ch], n);
 		tmp = malloc(sizeof *tmp * (size_t)n);
@@ -143,10 +149,10 @@ noise_sigma(const table *t, double *sigma, double *c)
 			bad++;
 			continue;
 		}
-		if (c != NULL)
+		if (c != NULL && t->sd[ch] == NULL)
 			c[ch] = cc;
 		for (k = 0; k < n; k++)
-			if (isfinite(t->val[ch][k]))
+			if (isfinite(t->val[ch][k]) && isnan(sigma[ch * n + k]))
 				sigma[ch * n + k] = cc * fmax(fabs(
 				    t->val[ch][k]), NOISE_MAG_FLOOR * ymed);
 	}

@@ -31,11 +31,12 @@
 double noise_relative(const double *f, const double *y, int n);
 
 /* Noise of every measured value of t: sigma[ch * t->n + k] is the
- * measured sd where t has an sd column for ch, else c_ch max(|y|, floor)
- * with c_ch = noise_relative of the column; NAN where nothing was
- * measured.  c (CH_COUNT, may be NULL) receives c_ch, NAN for channels
- * with sd or without an estimate.  Returns the number of channels whose
- * noise could not be had (no sd and too few values); their sigma is
+ * measured sd where t has one (an sd column for ch, and not nan in that
+ * row), else c_ch max(|y|, floor) with c_ch = noise_relative of the
+ * column; NAN where nothing was measured.  c (CH_COUNT, may be NULL)
+ * receives c_ch, NAN for channels with an sd column or without an
+ * estimate.  Returns the number of channels whose noise could not be had
+ * for some measured value (no sd and too few values); there sigma is
  * NAN. */
 int noise_sigma(const table *t, double *sigma, double *c);
 

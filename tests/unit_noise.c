@@ -91,6 +91,15 @@ main(void)
 	    "the value: c %.4f", cc[ch]);
 	tap_ok(isnan(sigma[CH_STHT_X * NF]), "... NAN where nothing was "
 	    "measured");
+	/* N-W1: a measured value whose sd is missing is not weighed 0 */
+	t->sd[CH_STHT_Z][4] = NAN;
+	tap_ok(noise_sigma(t, sigma, cc) == 0 &&
+	    isfinite(sigma[CH_STHT_Z * NF + 4]) &&
+	    sigma[CH_STHT_Z * NF + 4] > 0.0 &&
+	    sigma[CH_STHT_Z * NF + 7] == t->sd[CH_STHT_Z][7] &&
+	    isnan(cc[CH_STHT_Z]), "N-W1: a value with a missing sd in an sd "
+	    "column gets the estimated noise (%g), the others their sd",
+	    sigma[CH_STHT_Z * NF + 4]);
 	table_free(t);
 	return tap_done();
 }
