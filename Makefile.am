@@ -380,6 +380,7 @@ EXTRA_DIST += \
 SHELL_TESTS += \
 	tests/signals.test \
 	tests/writes.test \
+	tests/hostile.test \
 	tests/numeric.test \
 	tests/limits.test
 

@@ -19,8 +19,18 @@ if [ "${1:-}" = "--one" ]; then
 	results=$3
 	name=$(basename "$table")
 	q=$(printf '%s' "$table" | sed 's/[\\"]/\\&/g')
-	exec "$BIODYN" -q --keep-going --results "$results" \
-	    -e "load data \"$q\"" "$SCRIPT" > "$results.logs/${name%.*}.log" 2>&1
+	log=$results.logs/${name%.*}.log
+	rc=0
+	"$BIODYN" -q --keep-going --results "$results" \
+	    -e "load data \"$q\"" "$SCRIPT" > "$log" 2>&1 || rc=$?
+	# A row that could not be written (whole) fails the table's run,
+	# whatever biodyn's status: the study must not miss it.
+	if grep -q -e '--results .*no row written' -e '--results .*row is cut' \
+	    "$log"; then
+		echo "population.sh: $table: a results row was lost (see $log)" >&2
+		[ "$rc" -ne 0 ] || rc=1
+	fi
+	exit "$rc"
 fi
 jobs=2
 if [ "${1:-}" = "-j" ]; then
@@ -34,7 +44,8 @@ command -v parallel > /dev/null 2>&1 || {
 	exit 2
 }
 mkdir -p "$results.logs"
-# One biodyn a table; --results appends safely from every process.
+# One biodyn a table; --results appends safely from every process.  The
+# status is parallel's: the number of tables whose run failed.
 find "$dir" -maxdepth 1 -type f \( -name '*.txt' -o -name '*.tsv' -o \
     -name '*.csv' \) | sort |
 	parallel -j "$jobs" --halt never "$0" --one {} "$results"

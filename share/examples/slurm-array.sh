@@ -13,6 +13,7 @@
 #SBATCH --time=00:30:00
 #SBATCH --output=biodyn-%A_%a.log
 set -eu
+: "${BIODYN:=biodyn}"
 : "${TABLES:=tables}"
 : "${RESULTS:=results.tsv}"
 : "${SCRIPT:=share/examples/fit-subject.bd}"
@@ -22,5 +23,19 @@ table=$(find "$TABLES" -maxdepth 1 -type f \( -name '*.txt' -o \
     -name '*.tsv' -o -name '*.csv' \) | sort | sed -n "${SLURM_ARRAY_TASK_ID}p")
 [ -n "$table" ] || { echo "no table number $SLURM_ARRAY_TASK_ID in $TABLES" >&2; exit 1; }
 export OMP_NUM_THREADS=${SLURM_CPUS_PER_TASK:-1}
-exec biodyn -q --keep-going --results "$RESULTS" \
-    -e "load data \"$table\"" "$SCRIPT"
+# The name quoted for biodyn: \ and " escaped.
+q=$(printf '%s' "$table" | sed 's/[\\"]/\\&/g')
+err=$(mktemp "${TMPDIR:-/tmp}/biodyn-task.XXXXXX")
+trap 'rm -f "$err"' EXIT
+rc=0
+"$BIODYN" -q --keep-going --results "$RESULTS" \
+    -e "load data \"$q\"" "$SCRIPT" 2> "$err" || rc=$?
+cat "$err" >&2
+# A row that could not be written (whole) fails the task, whatever
+# biodyn's status: the study must not miss it.
+if grep -q -e '--results .*no row written' -e '--results .*row is cut' \
+    "$err"; then
+	echo "slurm-array.sh: $table: a results row was lost" >&2
+	[ "$rc" -ne 0 ] || rc=1
+fi
+exit "$rc"
