@@ -383,6 +383,7 @@ EXTRA_DIST += \
 SHELL_TESTS += \
 	tests/signals.test \
 	tests/writes.test \
+	tests/hostile.test \
 	tests/numeric.test \
 	tests/limits.test
 # The layers: no cycle between the files of src/, a core without the
