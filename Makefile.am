@@ -16,6 +16,7 @@ libbiodyn_a_SOURCES = \
 	src/model.c src/model.h \
 	src/modelfile.c src/modelfile.h \
 	src/response.c src/response.h src/response_int.h \
+	src/response_batch.c \
 	src/response_topo.c src/response_full.c src/response_tree.c \
 	src/response_dense.c src/response_axes.c \
 	src/poles.c src/poles.h \

@@ -4,6 +4,9 @@
  *
  * Files:
  *   response.c       public functions, workspace, arguments, the driver
+ *   response_batch.c what the engines share about a batch once its
+ *                    complex responses are known: outputs, sensors,
+ *                    phases, adjoint weights, rows, singular frequencies
  *   response_topo.c  the segment graph: edges, forest, elimination order
  *   response_full.c  the coupled engine: 3x3 blocks, outputs, adjoint
  *                    right-hand sides, the Jacobian rows
@@ -287,7 +290,7 @@ lane_rot(double *restrict re, double *restrict im, const double *restrict s)
 	}
 }
 
-/* response.c: shared by the engines */
+/* response_batch.c: shared by the engines */
 void batch_omega(const double *freq, int k0, int nl, double *w);
 unsigned batch_outputs(const model *m, const double *v, const batch_out *bo,
     int k0, int nl, unsigned bad, const vc3 *ys, const vc3 *yf,
