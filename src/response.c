@@ -8,6 +8,15 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* a b + c may be one instruction (FMA): faster, and no less exact.  In
+ * ISO C mode GCC keeps them apart unless told.  Above the includes
+ * below, so that their inline functions are built the same way. */
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC optimize ("fp-contract=fast")
+#else
+#pragma STDC FP_CONTRACT ON
+#endif
+
 #include "response_int.h"
 
 /* ------------------------------------------------------------- workspace */
@@ -288,13 +297,13 @@ run(const model *m, const double *p, const double *freq, int nf,
 		v = ws->pv;
 	} else
 		v = p;
-	topo_prepare(ws, m);
+	resp_topo_prepare(ws, m);
 	if (jph == NULL || ph == NULL || (jac == NULL && !bycol))
 		phmask = 0, bo.jph = NULL;
 	/* a channel with phase rows gets its modulus rows too */
 	bo.chmask = ws->chmask = chmask | phmask;
 	ws->phmask = phmask;
-	axes = ws->engine == RESPONSE_AUTO && axes_decoupled(m, v, ws);
+	axes = ws->engine == RESPONSE_AUTO && resp_axes_decoupled(m, v, ws);
 	/* by columns, a call like the last one writes the same columns:
 	 * the flags of which hold zeros stand as they are */
 	if (bycol) {
@@ -317,7 +326,7 @@ run(const model *m, const double *p, const double *freq, int nf,
 			memset(jph + (size_t)ch * nf * m->np, 0,
 			    (size_t)nf * m->np * sizeof *jph);
 	}
-	st = axes ? axes_run(m, v, &bo, ws) : full_run(m, v, &bo, ws);
+	st = axes ? resp_axes_run(m, v, &bo, ws) : resp_full_run(m, v, &bo, ws);
 	if (bycol)
 		jc_finish(&bo, ws, st == BD_ERR_SINGULAR);
 	return st;

@@ -27,6 +27,15 @@
 #include <stdint.h>
 #include <string.h>
 
+/* a b + c may be one instruction (FMA): faster, and no less exact.  In
+ * ISO C mode GCC keeps them apart unless told.  Above the includes
+ * below, so that their inline functions are built the same way. */
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC optimize ("fp-contract=fast")
+#else
+#pragma STDC FP_CONTRACT ON
+#endif
+
 #include "response_int.h"
 
 /* One bit a frequency of a batch. */
@@ -38,7 +47,7 @@ _Static_assert(AXL <= 64, "axmask holds a batch");
  * which a compiler keeps in vectors: without its sign bit a double is 0
  * only when it is 0, and a NAN is not. */
 int
-axes_decoupled(const model *m, const double *v, const response_ws *ws)
+resp_axes_decoupled(const model *m, const double *v, const response_ws *ws)
 {
 	static const int offd[6] = { 1, 2, 3, 5, 6, 7 };
 	uint64_t any = 0;
@@ -603,7 +612,7 @@ axes_jac_rows(const model *m, const double *v, const batch_res *br,
 			}
 		for (q = 0; q < 2; q++)
 			for (b = 0; b < n / LANES && want[q]; b++)
-				batch_sensor_rows(m, &br[b], bo, 3 * q + a,
+				resp_batch_sensor_rows(m, &br[b], bo, 3 * q + a,
 				    k0 + b * LANES, nf - b * LANES < LANES ?
 				    nf - b * LANES : LANES);
 	}
@@ -622,7 +631,7 @@ axes_phase_rows(const model *m, const double *v, batch_res *br,
 	int j, q, a, b, nb = n / LANES;
 
 	for (b = 0; b < nb; b++)
-		batch_phase_mode(ws, &br[b]);
+		resp_batch_phase_mode(ws, &br[b]);
 	for (j = 0; j < m->nseg; j++)
 		for (q = 0; q < 2; q++)
 			for (a = 0; a < 3; a++) {
@@ -667,7 +676,7 @@ axes_batch(const model *m, const double *v, const batch_out *bo, int k0,
 
 		ax_get(&ys, &ws->xh[m->head], b);
 		axes_force(m, ws, b * LANES, &yf);
-		ok[b] = batch_outputs(m, v, bo, k0 + b * LANES, nl,
+		ok[b] = resp_batch_outputs(m, v, bo, k0 + b * LANES, nl,
 		    (unsigned)(bad >> (b * LANES)) & ((1u << LANES) - 1),
 		    &ys, &yf, &br[b]);
 		any |= ok[b];
@@ -679,16 +688,16 @@ axes_batch(const model *m, const double *v, const batch_out *bo, int k0,
 			axes_phase_rows(m, v, br, w, bo, k0, nf, n, ws);
 	}
 	for (b = 0; b < nb; b++)
-		if (batch_nan(m, bo, k0 + b * LANES, nf - b * LANES < LANES ?
+		if (resp_batch_nan(m, bo, k0 + b * LANES, nf - b * LANES < LANES ?
 		    nf - b * LANES : LANES, ok[b]) != BD_OK)
 			status = BD_ERR_SINGULAR;
 	return status;
 }
 
 /* The decoupled engine over all frequencies of bo; the caller has
- * checked axes_decoupled.  Returns BD_OK or BD_ERR_SINGULAR. */
+ * checked resp_axes_decoupled.  Returns BD_OK or BD_ERR_SINGULAR. */
 int
-axes_run(const model *m, const double *v, const batch_out *bo,
+resp_axes_run(const model *m, const double *v, const batch_out *bo,
     response_ws *ws)
 {
 	int k0, status = BD_OK;

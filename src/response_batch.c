@@ -9,17 +9,26 @@
 #include <immintrin.h>
 #endif
 
+/* a b + c may be one instruction (FMA): faster, and no less exact.  In
+ * ISO C mode GCC keeps them apart unless told.  Above the includes
+ * below, so that their inline functions are built the same way. */
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC optimize ("fp-contract=fast")
+#else
+#pragma STDC FP_CONTRACT ON
+#endif
+
 #include "response_int.h"
 #include "util.h"
 
-const double lane_one[LANES] = { 1, 1, 1, 1, 1, 1, 1, 1 };
-const double lane_zero[LANES];
-_Static_assert(LANES == 8, "lane_one holds 8 lanes");
+const double resp_lane_one[LANES] = { 1, 1, 1, 1, 1, 1, 1, 1 };
+const double resp_lane_zero[LANES];
+_Static_assert(LANES == 8, "resp_lane_one holds 8 lanes");
 
 /* w[l] = 2 pi freq[k0 + l]; the lanes past nl repeat the last frequency,
  * so that every lane holds a well-posed problem. */
 void
-batch_omega(const double *freq, int k0, int nl, double *w)
+resp_batch_omega(const double *freq, int k0, int nl, double *w)
 {
 	int l;
 
@@ -170,9 +179,9 @@ lane_mul(double *restrict c, const double *restrict a,
  * times the gain when bo asks for a Jacobian) and stores the outputs
  * that bo asks for.  Returns the mask of lanes whose solve succeeded
  * (not in bad) and whose responses are finite; the others are left for
- * batch_nan. */
+ * resp_batch_nan. */
 LANE_CLONES unsigned
-batch_outputs(const model *m, const double *v, const batch_out *bo, int k0,
+resp_batch_outputs(const model *m, const double *v, const batch_out *bo, int k0,
     int nl, unsigned bad, const vc3 *restrict ys, const vc3 *restrict yf,
     batch_res *restrict br)
 {
@@ -208,7 +217,7 @@ batch_outputs(const model *m, const double *v, const batch_out *bo, int k0,
 	/* the gain of each channel: its sensor's, over w^2 for APMS */
 	for (ch = 0; ch < CH_COUNT; ch++) {
 		if (m->sensor[ch].f < 0) {
-			gp[ch] = ch < 3 ? lane_one : iw2;
+			gp[ch] = ch < 3 ? resp_lane_one : iw2;
 			continue;
 		}
 		sensor_gain(m, v, ch, br->f, g[ch], br->dlf[ch], br->dlz[ch]);
@@ -285,7 +294,7 @@ batch_outputs(const model *m, const double *v, const batch_out *bo, int k0,
  * l < nl, of a Jacobian by rows.  run() has zeroed the rows: the engines
  * write the entries that are not zero. */
 void
-batch_rows(const batch_out *bo, int ch, int k0, int nl, double **row)
+resp_batch_rows(const batch_out *bo, int ch, int k0, int nl, double **row)
 {
 	int l;
 
@@ -298,7 +307,7 @@ batch_rows(const batch_out *bo, int ch, int k0, int nl, double **row)
  * and on APMS the seat mass's: dF_a / dm.seat =
  * -w^2, so d out / dm.seat = -w^2 Re(wF_a). */
 void
-batch_sensor_rows(const model *m, const batch_res *br, const batch_out *bo,
+resp_batch_sensor_rows(const model *m, const batch_res *br, const batch_out *bo,
     int ch, int k0, int nl)
 {
 	double t[LANES];
@@ -323,7 +332,7 @@ batch_sensor_rows(const model *m, const batch_res *br, const batch_out *bo,
  * (response_int.h): wF times -i / |out|, the sensor's phase
  * derivatives.  The engine scales its lambda likewise. */
 void
-batch_phase_mode(const response_ws *ws, batch_res *br)
+resp_batch_phase_mode(const response_ws *ws, batch_res *br)
 {
 	int a;
 
@@ -372,7 +381,7 @@ put_nan(const model *m, int k, const batch_out *bo)
 /* Puts NAN at the lanes of the batch not in ok; returns BD_OK when they
  * all are, else BD_ERR_SINGULAR. */
 int
-batch_nan(const model *m, const batch_out *bo, int k0, int nl, unsigned ok)
+resp_batch_nan(const model *m, const batch_out *bo, int k0, int nl, unsigned ok)
 {
 	int l;
 

@@ -5,6 +5,15 @@
 #include <math.h>
 #include <string.h>
 
+/* a b + c may be one instruction (FMA): faster, and no less exact.  In
+ * ISO C mode GCC keeps them apart unless told.  Above the includes
+ * below, so that their inline functions are built the same way. */
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC optimize ("fp-contract=fast")
+#else
+#pragma STDC FP_CONTRACT ON
+#endif
+
 #include "response_int.h"
 
 static inline double
@@ -134,7 +143,7 @@ dense_copy(response_ws *ws, vblk *x, const unsigned char *nz, int nb,
  * connections ws->vz, factors it and overwrites lane l of ws->vh (B
  * where ws->hnz) with H.  Returns 0 when singular. */
 int
-dense_solve(const model *m, response_ws *ws, int l)
+resp_dense_solve(const model *m, response_ws *ws, int l)
 {
 	int n3 = 3 * m->nseg, i, j, r, c;
 	double complex *a = ws->da + (size_t)l * n3 * n3;
@@ -170,10 +179,10 @@ dense_solve(const model *m, response_ws *ws, int l)
 	return 1;
 }
 
-/* Solves A^T lambda = c on lane l with the factors of dense_solve, in
+/* Solves A^T lambda = c on lane l with the factors of resp_dense_solve, in
  * place in lane l of ws->vlam (blocks where ws->lnz is 0 read as zero). */
 void
-dense_solve_adjoint(response_ws *ws, int l)
+resp_dense_solve_adjoint(response_ws *ws, int l)
 {
 	int n3 = 3 * ws->nseg;
 

@@ -17,6 +17,15 @@
 #include <math.h>
 #include <string.h>
 
+/* a b + c may be one instruction (FMA): faster, and no less exact.  In
+ * ISO C mode GCC keeps them apart unless told.  Above the includes
+ * below, so that their inline functions are built the same way. */
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC optimize ("fp-contract=fast")
+#else
+#pragma STDC FP_CONTRACT ON
+#endif
+
 #include "response_int.h"
 
 /* Sums, once a call, K, eta K and C of the connections into what each
@@ -114,7 +123,7 @@ LANE_INLINE const double *
 vnode_re(const response_ws *ws, int node, int r, int a)
 {
 	if (node < 0)
-		return r == a ? lane_one : lane_zero;
+		return r == a ? resp_lane_one : resp_lane_zero;
 	return ws->vh[node].re[3 * r + a];
 }
 
@@ -122,7 +131,7 @@ LANE_INLINE const double *
 vnode_im(const response_ws *ws, int node, int r, int a)
 {
 	if (node < 0)
-		return lane_zero;
+		return resp_lane_zero;
 	return ws->vh[node].im[3 * r + a];
 }
 
@@ -294,7 +303,7 @@ batch_jac_rows(const model *m, const double *v, const batch_res *br,
 				tr[r] = ws->vlam[2 * cn->to + q].re[3 * r + a];
 				ti[r] = ws->vlam[2 * cn->to + q].im[3 * r + a];
 				fa[r] = r == a ? nfc : 0.0;
-				ar[r] = ai[r] = lane_zero;
+				ar[r] = ai[r] = resp_lane_zero;
 				if (cn->from >= 0) {
 					ar[r] = ws->vlam[2 * cn->from + q].re[3 * r + a];
 					ai[r] = ws->vlam[2 * cn->from + q].im[3 * r + a];
@@ -332,10 +341,10 @@ batch_jac_rows(const model *m, const double *v, const batch_res *br,
 			}
 			for (j = 0; j < m->nseg; j++)
 				jac_put(bo, ch, m->seg[j].mass, k0, nl, jm[j]);
-			batch_sensor_rows(m, br, bo, ch, k0, nl);
+			resp_batch_sensor_rows(m, br, bo, ch, k0, nl);
 			continue;
 		}
-		batch_rows(bo, ch, k0, nl, row);
+		resp_batch_rows(bo, ch, k0, nl, row);
 		for (l = 0; l < nl; l++) {
 			for (i = 0; i < m->nconn; i++) {
 				const model_conn *cn = &m->conn[i];
@@ -351,7 +360,7 @@ batch_jac_rows(const model *m, const double *v, const batch_res *br,
 			for (j = 0; j < m->nseg; j++)
 				row[l][m->seg[j].mass] = jm[j][l];
 		}
-		batch_sensor_rows(m, br, bo, ch, k0, nl);
+		resp_batch_sensor_rows(m, br, bo, ch, k0, nl);
 	}
 }
 
@@ -366,7 +375,7 @@ batch_phase_rows(const model *m, const double *v, batch_res *br,
 	unsigned keep = ws->chmask;
 	int j, q, a, r;
 
-	batch_phase_mode(ws, br);
+	resp_batch_phase_mode(ws, br);
 	for (j = 0; j < m->nseg; j++)
 		for (q = 0; q < 2; q++)
 			for (a = 0; a < 3; a++) {
@@ -396,28 +405,28 @@ full_batch(const model *m, const double *v, const batch_out *bo, int k0,
 	int l;
 
 	batch_responses(m, ws, &ys, &yf);
-	ok = batch_outputs(m, v, bo, k0, nl, bad, &ys, &yf, &br);
+	ok = resp_batch_outputs(m, v, bo, k0, nl, bad, &ys, &yf, &br);
 	if (bo->jac != NULL && ok) {
 		batch_adjoint_rhs(m, ws, &br.wS, &br.wF);
 		if (ws->tree)
-			tree_solve_adjoint(ws);
+			resp_tree_solve_adjoint(ws);
 		else {
 			for (l = 0; l < nl; l++)
 				if (ok >> l & 1)
-					dense_solve_adjoint(ws, l);
+					resp_dense_solve_adjoint(ws, l);
 			memset(ws->lnz, 1, 2 * (size_t)m->nseg);
 		}
 		batch_jac_rows(m, v, &br, ws, k0, nl, bo);
 		if (bo->jph != NULL)
 			batch_phase_rows(m, v, &br, bo, k0, nl, ws);
 	}
-	return batch_nan(m, bo, k0, nl, ok);
+	return resp_batch_nan(m, bo, k0, nl, ok);
 }
 
 /* The coupled engine over all frequencies of bo, LANES at a time.
  * Returns BD_OK or BD_ERR_SINGULAR. */
 int
-full_run(const model *m, const double *v, const batch_out *bo,
+resp_full_run(const model *m, const double *v, const batch_out *bo,
     response_ws *ws)
 {
 	int k0, l, st, status = BD_OK, nf = bo->nf;
@@ -429,13 +438,13 @@ full_run(const model *m, const double *v, const batch_out *bo,
 		double w[LANES];
 		unsigned bad = 0;
 
-		batch_omega(bo->freq, k0, nl, w);
+		resp_batch_omega(bo->freq, k0, nl, w);
 		assemble(m, v, w, ws);
 		if (ws->tree)
-			bad = tree_solve(ws, bo->jac != NULL);
+			bad = resp_tree_solve(ws, bo->jac != NULL);
 		else {
 			for (l = 0; l < nl; l++)
-				if (!dense_solve(m, ws, l))
+				if (!resp_dense_solve(m, ws, l))
 					bad |= 1u << l;
 			memset(ws->hnz, 1, m->nseg);
 		}

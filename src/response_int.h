@@ -45,12 +45,14 @@
 #define LANE_INLINE static inline
 #endif
 
-/* a b + c may be one instruction (FMA): faster, and no less exact.  In
- * ISO C mode GCC keeps them apart unless told. */
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC optimize ("fp-contract=fast")
+/* The engine's functions and data that its files share, and no other
+ * file: prefixed resp_, and hidden from whatever a shared object built
+ * of them would export, as Lua's LUAI_FUNC does.  Each file chooses its
+ * floating-point contraction itself (the pragma at its top). */
+#if defined(__GNUC__) && defined(__ELF__)
+#define RESP_INTERNAL extern __attribute__((visibility("hidden")))
 #else
-#pragma STDC FP_CONTRACT ON
+#define RESP_INTERNAL extern
 #endif
 
 #define CH_STHT_MASK (1u << CH_STHT_X | 1u << CH_STHT_Y | 1u << CH_STHT_Z)
@@ -96,7 +98,7 @@ typedef struct rsum {
 } rsum;
 
 /* The base node's motion and adjoint, as lanes. */
-extern const double lane_one[LANES], lane_zero[LANES];
+RESP_INTERNAL const double resp_lane_one[LANES], resp_lane_zero[LANES];
 
 struct response_ws {
 	int cap_seg, cap_conn;
@@ -177,7 +179,7 @@ lane_force(double *restrict fr, double *restrict fi, const double *zr,
 }
 
 /* response_topo.c */
-void topo_prepare(response_ws *ws, const model *m);
+void resp_topo_prepare(response_ws *ws, const model *m);
 
 /* Where a call's results go: any pointer but freq may be NULL, but jph
  * needs ph.  jac is by rows (response_jacobian) or, with bycol, by
@@ -259,7 +261,7 @@ batch_phase_out(const batch_out *bo)
  * lambda, column by column (one channel each).  The phase phi = arg y
  * has dphi/dp = Im(conj(y) dy/dp) / |y|^2 = Re(w' dy/dp) with w' =
  * -i conj(y) / |y|^2 = -i w / |out|: the same adjoint scaled by -i / |out|
- * a channel.  batch_phase_mode turns br into those weights (wF, and
+ * a channel.  resp_batch_phase_mode turns br into those weights (wF, and
  * dlf, dlz into the sensor's phase derivatives); each engine scales its
  * lambda by lane_rot and runs its row routine once more. */
 typedef struct batch_res {
@@ -291,33 +293,37 @@ lane_rot(double *restrict re, double *restrict im, const double *restrict s)
 }
 
 /* response_batch.c: shared by the engines */
-void batch_omega(const double *freq, int k0, int nl, double *w);
-unsigned batch_outputs(const model *m, const double *v, const batch_out *bo,
-    int k0, int nl, unsigned bad, const vc3 *ys, const vc3 *yf,
+RESP_INTERNAL void resp_batch_omega(const double *freq, int k0, int nl,
+    double *w);
+RESP_INTERNAL unsigned resp_batch_outputs(const model *m, const double *v,
+    const batch_out *bo, int k0, int nl, unsigned bad, const vc3 *ys,
+    const vc3 *yf, batch_res *br);
+RESP_INTERNAL void resp_batch_rows(const batch_out *bo, int ch, int k0,
+    int nl, double **row);
+RESP_INTERNAL void resp_batch_sensor_rows(const model *m,
+    const batch_res *br, const batch_out *bo, int ch, int k0, int nl);
+RESP_INTERNAL void resp_batch_phase_mode(const response_ws *ws,
     batch_res *br);
-void batch_rows(const batch_out *bo, int ch, int k0, int nl, double **row);
-void batch_sensor_rows(const model *m, const batch_res *br,
-    const batch_out *bo, int ch, int k0, int nl);
-void batch_phase_mode(const response_ws *ws, batch_res *br);
-int batch_nan(const model *m, const batch_out *bo, int k0, int nl,
-    unsigned ok);
+RESP_INTERNAL int resp_batch_nan(const model *m, const batch_out *bo,
+    int k0, int nl, unsigned ok);
 
 /* response_full.c: the coupled engine on frequencies [0, nf) */
-int full_run(const model *m, const double *v, const batch_out *bo,
-    response_ws *ws);
+RESP_INTERNAL int resp_full_run(const model *m, const double *v,
+    const batch_out *bo, response_ws *ws);
 
 /* response_tree.c: on the lanes of the current batch */
-unsigned tree_solve(response_ws *ws, int full);
-void tree_solve_adjoint(response_ws *ws);
+RESP_INTERNAL unsigned resp_tree_solve(response_ws *ws, int full);
+RESP_INTERNAL void resp_tree_solve_adjoint(response_ws *ws);
 
 /* response_dense.c: on lane l of the current batch */
-int dense_solve(const model *m, response_ws *ws, int l);
-void dense_solve_adjoint(response_ws *ws, int l);
+RESP_INTERNAL int resp_dense_solve(const model *m, response_ws *ws, int l);
+RESP_INTERNAL void resp_dense_solve_adjoint(response_ws *ws, int l);
 
 /* response_axes.c: whether the decoupled engine can serve v, and the
  * engine itself */
-int axes_decoupled(const model *m, const double *v, const response_ws *ws);
-int axes_run(const model *m, const double *v, const batch_out *bo,
-    response_ws *ws);
+RESP_INTERNAL int resp_axes_decoupled(const model *m, const double *v,
+    const response_ws *ws);
+RESP_INTERNAL int resp_axes_run(const model *m, const double *v,
+    const batch_out *bo, response_ws *ws);
 
 #endif

@@ -5,6 +5,15 @@
  * model's connections or outputs change. */
 #include <string.h>
 
+/* a b + c may be one instruction (FMA): faster, and no less exact.  In
+ * ISO C mode GCC keeps them apart unless told.  Above the includes
+ * below, so that their inline functions are built the same way. */
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC optimize ("fp-contract=fast")
+#else
+#pragma STDC FP_CONTRACT ON
+#endif
+
 #include "response_int.h"
 
 /* Marks, on a forest, the segments whose whole H the outputs read: the
@@ -115,7 +124,7 @@ topo_build(response_ws *ws, const model *m)
 
 /* Rebuilds the cached topology when m's connections differ from it. */
 void
-topo_prepare(response_ws *ws, const model *m)
+resp_topo_prepare(response_ws *ws, const model *m)
 {
 	int i, q;
 

@@ -14,6 +14,15 @@
 #include <math.h>
 #include <string.h>
 
+/* a b + c may be one instruction (FMA): faster, and no less exact.  In
+ * ISO C mode GCC keeps them apart unless told.  Above the includes
+ * below, so that their inline functions are built the same way. */
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC optimize ("fp-contract=fast")
+#else
+#pragma STDC FP_CONTRACT ON
+#endif
+
 #include "response_int.h"
 
 /* The kernels loop over lanes outermost, with the 3x3 loops unrolled
@@ -184,7 +193,7 @@ vblk_inv(vblk *restrict x, const vblk *restrict a)
  * back computes only the blocks the outputs read (ws->need) and the
  * head's diagonal.  Returns the mask of lanes with a singular block. */
 LANE_CLONES unsigned
-tree_solve(response_ws *ws, int full)
+resp_tree_solve(response_ws *ws, int full)
 {
 	int q, n = ws->nseg;
 	unsigned bad = 0;
@@ -224,13 +233,13 @@ tree_solve(response_ws *ws, int full)
 	return bad;
 }
 
-/* A^T lambda = c on every lane after tree_solve(ws, 1), lambda in place
+/* A^T lambda = c on every lane after resp_tree_solve(ws, 1), lambda in place
  * in ws->vlam (two blocks a segment, the STHT and the APMS right-hand
  * sides), skipping the blocks known to be zero (ws->lnz): R_p += W_c^T
  * R_c leaf to root, then lambda_c = D_c^-T (R_c + Z_e^T lambda_p) root to
  * leaf.  Only the kinds whose channels ws->chmask asks for are solved. */
 LANE_CLONES void
-tree_solve_adjoint(response_ws *ws)
+resp_tree_solve_adjoint(response_ws *ws)
 {
 	int q, k, n = ws->nseg;
 	unsigned char *nz = ws->lnz;
