@@ -194,34 +194,6 @@ jc_reserve(response_ws *ws, int np, int nf)
 	return BD_OK;
 }
 
-/* Fills key with what decides which columns engine writes for m (see
- * JC_KEY_MAX); returns its length. */
-static int
-jc_key(const model *m, int engine, unsigned chmask, int nf, int *key)
-{
-	int n = 0, i, ch;
-
-	key[n++] = engine;
-	key[n++] = (int)chmask;
-	key[n++] = m->np;
-	key[n++] = nf;
-	key[n++] = m->nseg;
-	key[n++] = m->nconn;
-	key[n++] = m->seatmass;
-	for (i = 0; i < m->nconn; i++) {
-		key[n++] = m->conn[i].k;
-		key[n++] = m->conn[i].c;
-		key[n++] = m->conn[i].eta;
-	}
-	for (i = 0; i < m->nseg; i++)
-		key[n++] = m->seg[i].mass;
-	for (ch = 0; ch < CH_COUNT; ch++) {
-		key[n++] = m->sensor[ch].f;
-		key[n++] = m->sensor[ch].zeta;
-	}
-	return n;
-}
-
 /* After an engine has filled a Jacobian by columns: the columns of the
  * channels asked for that held something before and were not written
  * now become 0 (unless bo->wr is NULL: the engine wrote the columns of
@@ -267,25 +239,68 @@ jc_finish(const batch_out *bo, response_ws *ws, int singular)
 	}
 }
 
-/* The one entry behind the public functions: any of out, jac, cs
- * (complex STHT), ca (complex APMS), ph (the phases of the channels of
- * phmask) and jph (their rows, by rows; needs ph and a Jacobian) may be
- * NULL.  With bycol the Jacobian goes by columns into ws's own buffer,
- * and jac is not read. */
+/* Fills key with what decides which columns engine writes for m (see
+ * JC_KEY_MAX); returns its length. */
 static int
-run(const model *m, const double *p, const double *freq, int nf,
-    double *out, double *jac, int bycol, unsigned chmask, double *cs,
-    double *ca, double *ph, double *jph, unsigned phmask, response_ws *ws)
+jc_key(const model *m, int engine, unsigned chmask, int nf, int *key)
 {
-	batch_out bo = { freq, nf, m ? m->np : 0, chmask, out, jac, cs, ca,
-	    bycol, NULL, NULL, ph, jph, phmask };
-	const double *v;
-	int st, ch, axes, nkey, key[JC_KEY_MAX];
+	int n = 0, i, ch;
 
-	st = check_args(m, freq, nf, ws);
+	key[n++] = engine;
+	key[n++] = (int)chmask;
+	key[n++] = m->np;
+	key[n++] = nf;
+	key[n++] = m->nseg;
+	key[n++] = m->nconn;
+	key[n++] = m->seatmass;
+	for (i = 0; i < m->nconn; i++) {
+		key[n++] = m->conn[i].k;
+		key[n++] = m->conn[i].c;
+		key[n++] = m->conn[i].eta;
+	}
+	for (i = 0; i < m->nseg; i++)
+		key[n++] = m->seg[i].mass;
+	for (ch = 0; ch < CH_COUNT; ch++) {
+		key[n++] = m->sensor[ch].f;
+		key[n++] = m->sensor[ch].zeta;
+	}
+	return n;
+}
+
+/* By columns: whether the call about to run writes other columns than
+ * the last one on ws, decided by its key, and if so sets bo->wr so that
+ * the engine marks the columns it writes.  A call like the last one
+ * writes the same columns: the flags of which hold zeros stand. */
+static void
+jc_begin(const model *m, int engine, batch_out *bo, response_ws *ws)
+{
+	int key[JC_KEY_MAX], nkey;
+
+	nkey = jc_key(m, engine, bo->chmask, bo->nf, key);
+	if (nkey != ws->jc_nkey ||
+	    memcmp(key, ws->jc_key, nkey * sizeof *key) != 0) {
+		bo->wr = ws->jc_wr;
+		memcpy(ws->jc_key, key, nkey * sizeof *key);
+		ws->jc_nkey = nkey;
+	}
+}
+
+int
+response_compute(const model *m, const double *p,
+    const response_request *req, response_ws *ws)
+{
+	batch_out bo = { req->freq, req->nf, m ? m->np : 0,
+	    req->channels & CH_ALL_MASK, req->out, req->jac, req->cs, req->ca,
+	    req->by_columns, NULL, NULL, req->ph, req->jph,
+	    req->phase_channels & CH_ALL_MASK };
+	unsigned phmask = bo.phout;
+	const double *v;
+	int st, ch, axes, nf = req->nf;
+
+	st = check_args(m, req->freq, nf, ws);
 	if (st != BD_OK)
 		return st;
-	if (bycol) {
+	if (bo.bycol) {
 		st = jc_reserve(ws, m->np, nf);
 		if (st != BD_OK)
 			return st;
@@ -298,62 +313,61 @@ run(const model *m, const double *p, const double *freq, int nf,
 	} else
 		v = p;
 	resp_topo_prepare(ws, m);
-	if (jph == NULL || ph == NULL || (jac == NULL && !bycol))
+	if (bo.jph == NULL || bo.ph == NULL || bo.jac == NULL)
 		phmask = 0, bo.jph = NULL;
 	/* a channel with phase rows gets its modulus rows too */
-	bo.chmask = ws->chmask = chmask | phmask;
+	bo.chmask = ws->chmask = bo.chmask | phmask;
 	ws->phmask = phmask;
 	axes = ws->engine == RESPONSE_AUTO && resp_axes_decoupled(m, v, ws);
-	/* by columns, a call like the last one writes the same columns:
-	 * the flags of which hold zeros stand as they are */
-	if (bycol) {
-		nkey = jc_key(m, axes ? RESPONSE_AXES : ws->tree ?
-		    RESPONSE_TREE : RESPONSE_DENSE, bo.chmask, nf, key);
-		if (nkey != ws->jc_nkey ||
-		    memcmp(key, ws->jc_key, nkey * sizeof *key) != 0) {
-			bo.wr = ws->jc_wr;
-			memcpy(ws->jc_key, key, nkey * sizeof *key);
-			ws->jc_nkey = nkey;
-		}
-	}
+	if (bo.bycol)
+		jc_begin(m, axes ? RESPONSE_AXES : ws->tree ? RESPONSE_TREE :
+		    RESPONSE_DENSE, &bo, ws);
 	/* a channel's rows are one block: one memset is much cheaper than
 	 * one a row */
 	for (ch = 0; ch < CH_COUNT; ch++) {
-		if (jac != NULL && !bycol && (bo.chmask >> ch & 1))
-			memset(jac + (size_t)ch * nf * m->np, 0,
-			    (size_t)nf * m->np * sizeof *jac);
+		if (bo.jac != NULL && !bo.bycol && (bo.chmask >> ch & 1))
+			memset(bo.jac + (size_t)ch * nf * m->np, 0,
+			    (size_t)nf * m->np * sizeof *bo.jac);
 		if (phmask >> ch & 1)
-			memset(jph + (size_t)ch * nf * m->np, 0,
-			    (size_t)nf * m->np * sizeof *jph);
+			memset(bo.jph + (size_t)ch * nf * m->np, 0,
+			    (size_t)nf * m->np * sizeof *bo.jph);
 	}
-	st = axes ? resp_axes_run(m, v, &bo, ws) : resp_full_run(m, v, &bo, ws);
-	if (bycol)
+	st = axes ? resp_axes_run(m, v, &bo, ws) : resp_full_run(m, v, &bo,
+	    ws);
+	if (bo.bycol)
 		jc_finish(&bo, ws, st == BD_ERR_SINGULAR);
 	return st;
 }
+
+/* ------------------------------------------------------ public functions */
 
 int
 response_eval(const model *m, const double *p, const double *freq, int nf,
     double *out, response_ws *ws)
 {
-	return run(m, p, freq, nf, out, NULL, 0, 0, NULL, NULL, NULL, NULL, 0,
-	    ws);
+	response_request req = { .freq = freq, .nf = nf, .out = out };
+
+	return response_compute(m, p, &req, ws);
 }
 
 int
 response_jacobian(const model *m, const double *p, const double *freq,
     int nf, double *out, double *jac, response_ws *ws)
 {
-	return run(m, p, freq, nf, out, jac, 0, CH_ALL_MASK, NULL, NULL, NULL,
-	    NULL, 0, ws);
+	response_request req = { .freq = freq, .nf = nf, .out = out,
+	    .channels = CH_ALL_MASK, .jac = jac };
+
+	return response_compute(m, p, &req, ws);
 }
 
 int
 response_complex(const model *m, const double *p, const double *freq,
     int nf, double *stht, double *apms, response_ws *ws)
 {
-	return run(m, p, freq, nf, NULL, NULL, 0, 0, stht, apms, NULL, NULL, 0,
-	    ws);
+	response_request req = { .freq = freq, .nf = nf, .cs = stht,
+	    .ca = apms };
+
+	return response_compute(m, p, &req, ws);
 }
 
 int
@@ -361,16 +375,20 @@ response_jacobian_channels(const model *m, const double *p,
     const double *freq, int nf, unsigned channels, double *out, double *jac,
     response_ws *ws)
 {
-	return run(m, p, freq, nf, out, jac, 0, channels & CH_ALL_MASK, NULL,
-	    NULL, NULL, NULL, 0, ws);
+	response_request req = { .freq = freq, .nf = nf, .out = out,
+	    .channels = channels, .jac = jac };
+
+	return response_compute(m, p, &req, ws);
 }
 
 int
 response_phase(const model *m, const double *p, const double *freq,
     int nf, double *out, double *ph, response_ws *ws)
 {
-	return run(m, p, freq, nf, out, NULL, 0, 0, NULL, NULL, ph, NULL,
-	    CH_ALL_MASK, ws);
+	response_request req = { .freq = freq, .nf = nf, .out = out,
+	    .phase_channels = CH_ALL_MASK, .ph = ph };
+
+	return response_compute(m, p, &req, ws);
 }
 
 int
@@ -378,10 +396,13 @@ response_jacobian_phase(const model *m, const double *p,
     const double *freq, int nf, unsigned channels, unsigned phase_channels,
     double *out, double *jac, double *ph, double *jph, response_ws *ws)
 {
+	response_request req = { .freq = freq, .nf = nf, .out = out,
+	    .channels = channels, .jac = jac,
+	    .phase_channels = phase_channels, .ph = ph, .jph = jph };
+
 	if (ph == NULL || (jac != NULL && phase_channels && jph == NULL))
 		return BD_ERR_INVAL;
-	return run(m, p, freq, nf, out, jac, 0, channels & CH_ALL_MASK, NULL,
-	    NULL, ph, jph, phase_channels & CH_ALL_MASK, ws);
+	return response_compute(m, p, &req, ws);
 }
 
 int
@@ -399,13 +420,15 @@ response_jacobian_cols_phase(const model *m, const double *p,
     double *out, const double **jac, double *ph, double *jph,
     response_ws *ws)
 {
+	response_request req = { .freq = freq, .nf = nf, .out = out,
+	    .channels = channels, .by_columns = 1,
+	    .phase_channels = phase_channels, .ph = ph, .jph = jph };
 	int st;
 
 	if (jac == NULL || (phase_channels && (ph == NULL || jph == NULL)))
 		return BD_ERR_INVAL;
 	*jac = NULL;
-	st = run(m, p, freq, nf, out, NULL, 1, channels & CH_ALL_MASK, NULL,
-	    NULL, ph, jph, phase_channels & CH_ALL_MASK, ws);
+	st = response_compute(m, p, &req, ws);
 	if (st == BD_OK || st == BD_ERR_SINGULAR)
 		*jac = ws->jc;
 	return st;

@@ -291,8 +291,8 @@ resp_batch_outputs(const model *m, const double *v, const batch_out *bo, int k0,
 }
 
 /* Points row[l] at the Jacobian row of channel ch at frequency k0 + l,
- * l < nl, of a Jacobian by rows.  run() has zeroed the rows: the engines
- * write the entries that are not zero. */
+ * l < nl, of a Jacobian by rows.  response_compute has zeroed the rows:
+ * the engines write the entries that are not zero. */
 void
 resp_batch_rows(const batch_out *bo, int ch, int k0, int nl, double **row)
 {
@@ -347,8 +347,8 @@ resp_batch_phase_mode(const response_ws *ws, batch_res *br)
 
 /* Marks frequency k as singular in every requested output: NAN in out,
  * cs, ca and ph, in the Jacobian rows of the channels asked for (by
- * columns, run() writes them once the engine is done) and in every
- * phase row. */
+ * columns, response_compute writes them once the engine is done) and in
+ * every phase row. */
 static void
 put_nan(const model *m, int k, const batch_out *bo)
 {

@@ -181,11 +181,11 @@ lane_force(double *restrict fr, double *restrict fi, const double *zr,
 /* response_topo.c */
 void resp_topo_prepare(response_ws *ws, const model *m);
 
-/* Where a call's results go: any pointer but freq may be NULL, but jph
- * needs ph.  jac is by rows (response_jacobian) or, with bycol, by
- * columns (response_jacobian_cols): then wr, unless NULL, gets a 1 for
- * each column written, and badk a 1 for each singular frequency, which
- * run() completes.  jph, the phase rows, is by rows either way. */
+/* Where a call's results go, as the engines see them: a
+ * response_request (below) with its masks settled.  jac is by rows or,
+ * with bycol, by columns: then wr, unless NULL, gets a 1 for each column
+ * written, and badk a 1 for each singular frequency, which
+ * response_compute completes.  jph, the phase rows, is by rows either way. */
 typedef struct batch_out {
 	const double *freq;
 	int nf, np;
@@ -291,6 +291,40 @@ lane_rot(double *restrict re, double *restrict im, const double *restrict s)
 		im[l] = -t * s[l];
 	}
 }
+
+/* What one call asks of the engine (response.c, response_compute): the
+ * frequencies, and where each result goes.  Every pointer but freq may
+ * be NULL for a result not wanted.  The public functions of response.h
+ * are fills of it.
+ *   out[ch * nf + k]               moduli
+ *   jac[(ch * nf + k) * np + i]    their derivatives by rows, of the
+ *                                  channels of channels; or with
+ *                                  by_columns into ws->jc, by columns
+ *                                  (response_jacobian_cols), jac unread
+ *   cs, ca [(a * nf + k) * 2 + re/im]  complex STHT and APMS
+ *   ph[ch * nf + k]                phases of the channels of
+ *                                  phase_channels
+ *   jph[(ch * nf + k) * np + i]    their rows, by rows either way; read
+ *                                  only with ph and a Jacobian
+ * A channel of phase_channels gets its modulus rows too. */
+typedef struct response_request {
+	const double *freq;
+	int nf;
+	double *out;
+	unsigned channels;	/* channels whose Jacobian rows are wanted */
+	double *jac;
+	int by_columns;
+	double *cs, *ca;
+	unsigned phase_channels;
+	double *ph, *jph;
+} response_request;
+
+/* response.c: the one entry behind the public functions.  Checks the
+ * arguments, chooses the engine and runs it on what req asks for.
+ * Returns BD_OK, BD_ERR_SINGULAR (NAN at the singular frequencies),
+ * BD_ERR_INVAL or BD_ERR_NOMEM (by columns). */
+RESP_INTERNAL int response_compute(const model *m, const double *p,
+    const response_request *req, response_ws *ws);
 
 /* response_batch.c: shared by the engines */
 RESP_INTERNAL void resp_batch_omega(const double *freq, int k0, int nl,
