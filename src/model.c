@@ -477,3 +477,26 @@ model_is_diagonal(const model *m)
 	}
 	return 1;
 }
+
+int
+model_layout_key(const model *m, int *key)
+{
+	int n = 0, i, ch;
+
+	key[n++] = m->np;
+	key[n++] = m->nseg;
+	key[n++] = m->nconn;
+	key[n++] = m->seatmass;
+	for (i = 0; i < m->nconn; i++) {
+		key[n++] = m->conn[i].k;
+		key[n++] = m->conn[i].c;
+		key[n++] = m->conn[i].eta;
+	}
+	for (i = 0; i < m->nseg; i++)
+		key[n++] = m->seg[i].mass;
+	for (ch = 0; ch < CH_COUNT; ch++) {
+		key[n++] = m->sensor[ch].f;
+		key[n++] = m->sensor[ch].zeta;
+	}
+	return n;
+}

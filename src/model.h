@@ -181,6 +181,17 @@ void model_set_values(model *m, const double *p);
  * that x, y and z never couple, whatever a fit does. */
 int model_is_diagonal(const model *m);
 
+/* Where m keeps the parameters its responses read: the index of each
+ * connection's K, C and loss factor, of each segment's mass, of each
+ * channel's sensor and of the seat mass, and how many of each and of
+ * all parameters there are.  Two models with the same key have their
+ * derivatives in the same columns of a Jacobian, and only then: the
+ * response engine keys the Jacobian columns it keeps on it.  Fills key
+ * (at most MODEL_LAYOUT_KEY_MAX ints) and returns its length. */
+#define MODEL_LAYOUT_KEY_MAX \
+	(4 + 3 * MODEL_MAX_CONN + MODEL_MAX_SEG + 2 * CH_COUNT)
+int model_layout_key(const model *m, int *key);
+
 /* Sum of the segment masses and the seat mass (the mass the seat carries),
  * with values from p (or the model if NULL). */
 double model_total_mass(const model *m, const double *p);

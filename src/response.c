@@ -239,44 +239,21 @@ jc_finish(const batch_out *bo, response_ws *ws, int singular)
 	}
 }
 
-/* Fills key with what decides which columns engine writes for m (see
- * JC_KEY_MAX); returns its length. */
-static int
-jc_key(const model *m, int engine, unsigned chmask, int nf, int *key)
-{
-	int n = 0, i, ch;
-
-	key[n++] = engine;
-	key[n++] = (int)chmask;
-	key[n++] = m->np;
-	key[n++] = nf;
-	key[n++] = m->nseg;
-	key[n++] = m->nconn;
-	key[n++] = m->seatmass;
-	for (i = 0; i < m->nconn; i++) {
-		key[n++] = m->conn[i].k;
-		key[n++] = m->conn[i].c;
-		key[n++] = m->conn[i].eta;
-	}
-	for (i = 0; i < m->nseg; i++)
-		key[n++] = m->seg[i].mass;
-	for (ch = 0; ch < CH_COUNT; ch++) {
-		key[n++] = m->sensor[ch].f;
-		key[n++] = m->sensor[ch].zeta;
-	}
-	return n;
-}
-
 /* By columns: whether the call about to run writes other columns than
- * the last one on ws, decided by its key, and if so sets bo->wr so that
- * the engine marks the columns it writes.  A call like the last one
- * writes the same columns: the flags of which hold zeros stand. */
+ * the last one on ws, and if so sets bo->wr so that the engine marks the
+ * columns it writes.  Which columns an engine writes is decided by the
+ * engine, the channels, the frequencies and the layout of m's
+ * parameters (model_layout_key): a call with the same key as the last
+ * writes the same columns, and the flags of which hold zeros stand. */
 static void
 jc_begin(const model *m, int engine, batch_out *bo, response_ws *ws)
 {
 	int key[JC_KEY_MAX], nkey;
 
-	nkey = jc_key(m, engine, bo->chmask, bo->nf, key);
+	key[0] = engine;
+	key[1] = (int)bo->chmask;
+	key[2] = bo->nf;
+	nkey = 3 + model_layout_key(m, key + 3);
 	if (nkey != ws->jc_nkey ||
 	    memcmp(key, ws->jc_key, nkey * sizeof *key) != 0) {
 		bo->wr = ws->jc_wr;

@@ -88,9 +88,9 @@ typedef struct xc {
 } xc;
 
 /* What decides which columns of a Jacobian an engine writes: the
- * engine, the channels, the layout, where the model keeps its
- * parameters (response.c, jc_key). */
-#define JC_KEY_MAX (7 + 3 * MODEL_MAX_CONN + MODEL_MAX_SEG + 2 * CH_COUNT)
+ * engine, the channels, the number of frequencies and the model's
+ * layout (response.c, jc_begin). */
+#define JC_KEY_MAX (3 + MODEL_LAYOUT_KEY_MAX)
 
 /* Real parts summed over connections: K, eta K and C. */
 typedef struct rsum {

@@ -1,8 +1,174 @@
-/* unit_model.c - model topology and parameter names. */
+/* unit_model.c - model topology, parameter names and the layout key. */
+#include <stdlib.h>
 #include <string.h>
 
 #include "model.h"
+#include "response.h"
 #include "tap.h"
+
+#define NF 9
+static const double freqs[NF] = { 0.5, 1.1, 2.3, 3.7, 5.2, 7.9, 11.0, 15.5,
+    20.0 };
+
+/* The paper's model with every kind of parameter the engine reads: a
+ * loss factor, sensors on two channels and a seat mass. */
+static void
+layout_base(model *m)
+{
+	model_paper15(m);
+	model_add_loss_factor(m, 0, NULL);
+	m->par[m->conn[0].eta].value = 0.1;
+	model_add_sensor(m, CH_STHT_Z, 12.0, 0.1, NULL);
+	model_add_sensor(m, CH_APMS_Z, 15.0, 0.2, NULL);
+	model_add_seat_mass(m, 2.0, NULL);
+}
+
+/* Changes of one field each that decides which Jacobian columns an
+ * engine writes.  Each leaves a column written before unwritten, which
+ * a workspace that missed the change would keep as it was. */
+static void
+np_more(model *m)
+{
+	m->par[m->np] = m->par[m->np - 1];
+	m->np++;
+}
+
+static void
+nseg_more(model *m)
+{
+	model_add_segment(m, "extra", 1.5, NULL);
+}
+
+static void
+nconn_less(model *m)
+{
+	m->nconn--;
+}
+
+static void
+seat_gone(model *m)
+{
+	m->seatmass = -1;
+}
+
+static void
+k_moved(model *m)
+{
+	m->conn[2].k = m->conn[3].k;
+}
+
+static void
+c_moved(model *m)
+{
+	m->conn[2].c = m->conn[3].c;
+}
+
+static void
+eta_gone(model *m)
+{
+	m->conn[0].eta = -1;
+}
+
+static void
+mass_moved(model *m)
+{
+	m->seg[0].mass = m->seg[1].mass;
+}
+
+static void
+sensor_f_gone(model *m)
+{
+	m->sensor[CH_STHT_Z].f = -1;
+}
+
+static void
+sensor_zeta_moved(model *m)
+{
+	m->sensor[CH_STHT_Z].zeta = m->sensor[CH_APMS_Z].zeta;
+}
+
+static const struct layout_change {
+	void (*change)(model *);
+	const char *what;
+} layout_changes[] = {
+	{ np_more, "one parameter more" },
+	{ nseg_more, "one segment more" },
+	{ nconn_less, "one connection less" },
+	{ seat_gone, "no seat mass" },
+	{ k_moved, "K3 at K4's index" },
+	{ c_moved, "C3 at C4's index" },
+	{ eta_gone, "no loss factor" },
+	{ mass_moved, "segment 1's mass at segment 2's index" },
+	{ sensor_f_gone, "no STHT z sensor frequency" },
+	{ sensor_zeta_moved, "STHT z sensor damping at APMS z's index" },
+};
+
+/* The moduli and the Jacobian by columns of m through ws, into out and
+ * jac (CH_COUNT * m->np * NF).  Returns the status. */
+static int
+layout_cols(const model *m, response_ws *ws, double *out, double *jac)
+{
+	const double *jc;
+	int st;
+
+	st = response_jacobian_cols(m, NULL, freqs, NF, (1u << CH_COUNT) - 1,
+	    out, &jc, ws);
+	if (st == BD_OK)
+		memcpy(jac, jc, sizeof *jac * CH_COUNT * m->np * NF);
+	return st;
+}
+
+/* For each change and both engines: the key changes, and a workspace
+ * used for the model before gives, after the change, the moduli and
+ * Jacobian columns of a fresh one, to the bit. */
+static void
+test_layout_key(void)
+{
+	static model m0, m1;
+	int k0[MODEL_LAYOUT_KEY_MAX], k1[MODEL_LAYOUT_KEY_MAX], n0, n1;
+	size_t q, size = sizeof(double) * CH_COUNT * MODEL_MAX_PARAM * NF;
+	double *jac[2] = { malloc(size), malloc(size) };
+	double out[2][CH_COUNT * NF];
+	int e;
+
+	layout_base(&m0);
+	n0 = model_layout_key(&m0, k0);
+	for (q = 0; q < sizeof layout_changes / sizeof *layout_changes; q++) {
+		const struct layout_change *lc = &layout_changes[q];
+
+		m1 = m0;
+		lc->change(&m1);
+		n1 = model_layout_key(&m1, k1);
+		tap_ok(n1 != n0 || memcmp(k0, k1, n0 * sizeof *k0) != 0,
+		    "layout key: %s changes it", lc->what);
+		for (e = 0; e < 2; e++) {
+			int engine = e ? RESPONSE_COUPLED : RESPONSE_AUTO;
+			response_ws *used = response_alloc(m1.nseg > m0.nseg ?
+			    &m1 : &m0, NF), *fresh = response_alloc(&m1, NF);
+			int ok;
+
+			response_set_engine(used, engine);
+			response_set_engine(fresh, engine);
+			ok = layout_cols(&m0, used, out[0], jac[0]) == BD_OK &&
+			    layout_cols(&m0, used, out[0], jac[0]) == BD_OK &&
+			    layout_cols(&m1, used, out[0], jac[0]) == BD_OK &&
+			    layout_cols(&m1, fresh, out[1], jac[1]) == BD_OK &&
+			    response_engine_used(used) ==
+			    response_engine_used(fresh) && (e ||
+			    response_engine_used(fresh) == RESPONSE_AXES);
+			ok = ok && memcmp(out[0], out[1], sizeof out[0]) == 0 &&
+			    memcmp(jac[0], jac[1], sizeof *jac[0] * CH_COUNT *
+			    m1.np * NF) == 0;
+			tap_ok(ok, "layout key: %s, %s engine: a used workspace "
+			    "gives what a fresh one does", lc->what,
+			    e ? "coupled" : "decoupled");
+			response_free(used);
+			response_free(fresh);
+		}
+	}
+	free(jac[0]);
+	free(jac[1]);
+}
 
 int
 main(void)
@@ -62,5 +228,6 @@ main(void)
 	    !model_name_ok("-x") && !model_name_ok(".x") &&
 	    !model_name_ok("abcdefghijklmnopqrstuvwxyz0123456"),
 	    "model names that would break a path or a script are refused");
+	test_layout_key();
 	return tap_done();
 }
