@@ -35,8 +35,11 @@ libbiodyn_a_SOURCES = \
 	src/extend.c src/extend.h \
 	src/diagnose.c src/diagnose.h \
 	src/cmd_diag.c \
+	src/interrupt.c src/interrupt.h \
 	src/session.c src/session.h \
-	src/cmd.h src/commands.c \
+	src/cmd.h src/cmd_table.c src/cmd_report.c \
+	src/cli_report.c src/cli_report.h \
+	src/commands.c src/cmd_undo.c src/cmd_undo.h \
 	src/cmd_core.c src/cmd_io.c src/cmd_params.c src/cmd_eval.c \
 	src/export.c src/export.h \
 	src/undo.c src/undo.h \

@@ -1,15 +1,68 @@
-/* cmd.h - the command table.
+/* cmd.h - the command table, the dispatcher, and the error and option
+ * helpers every command uses.
  *
- * Each command is a descriptor: name, usage, one-line help, function.
- * Dispatch, `help`, the man page check and tab completion all read these
- * tables, so they never disagree.  Each cmd_*.c file exports one table,
- * ended by an entry with a NULL name; commands.c lists the tables. */
+ * Each command is a descriptor: name, usage, one-line help, function,
+ * and flags that say what the dispatcher does around it (undo
+ * snapshots, "moved most", --results rows, saved marks) and what its
+ * words are (for completion).  Dispatch, `help`, the man page check,
+ * undo, results and tab completion all read these tables, so they
+ * never disagree.  Each cmd_*.c file exports one table, ended by an
+ * entry with a NULL name; commands.c lists the tables.
+ *
+ * Layers, from the bottom: session.c, interrupt.c and undo.c (state);
+ * cmd_table.c and cmd_report.c (the registry of tables, errors,
+ * options); cli_report.c (what command modules share, cli_report.h);
+ * the command modules cmd_*.c; commands.c (the dispatcher) with
+ * cmd_undo.c and results.c; frontend.c and repl.c; main.c.  Arrows
+ * point down, with one exception: source and load session run a
+ * script through session.run_script, which main.c sets to
+ * frontend_batch at start-up (session.h). */
 #ifndef BIODYN_CMD_H
 #define BIODYN_CMD_H
 
 #include <stdio.h>
 
 #include "session.h"
+
+/* Flags of a command (cmd.flags) or of one of its first words
+ * (cmd_sub.flags, added when that word is given). */
+enum {
+	/* May change the models: undo takes a snapshot before it, and the
+	 * models it changes are marked modified.  Every command that can
+	 * change a model has it, except undo, which keeps its own. */
+	CMD_CHANGES_MODELS = 1u << 0,
+	/* Prints the entries of the current model that moved most. */
+	CMD_SHOWS_MOVED = 1u << 1,
+	/* Gets a --results row when it succeeds (results.h). */
+	CMD_LOGS_RESULT = 1u << 2,
+	/* When it succeeds, the current model is as in a file (not
+	 * modified). */
+	CMD_MARKS_SAVED = 1u << 3,
+	/* When it succeeds, every model is as in a file. */
+	CMD_MARKS_ALL_SAVED = 1u << 4,
+	/* Reads the model file named by its second word over a model of
+	 * the same name (load model FILE): a modified one is kept. */
+	CMD_REPLACES_MODEL = 1u << 5
+};
+
+/* Kinds of words, for completion. */
+enum cmd_arg {
+	ARG_NONE, ARG_FILE, ARG_SELECTOR, ARG_MODEL, ARG_CHANNEL, ARG_COMMAND
+};
+/* The kind of the first word after the command's name (in a cmd_sub:
+ * of the word after the sub-word), of the second word whatever the
+ * first, and of every word after the name (after the sub-word). */
+#define CMD_ARG1(k) ((unsigned)(k) << 8)
+#define CMD_ARG2(k) ((unsigned)(k) << 12)
+#define CMD_ARGS(k) ((unsigned)(k) << 16)
+#define CMD_ARG_KIND(flags, shift) ((enum cmd_arg)((flags) >> (shift) & 15u))
+
+/* Flags that a first word adds: "load model FILE" reads a model, "load
+ * data FILE" does not. */
+typedef struct cmd_sub {
+	const char *word;
+	unsigned flags;
+} cmd_sub;
 
 typedef struct cmd {
 	const char *name;
@@ -23,19 +76,37 @@ typedef struct cmd {
 	 * takes after the first ("to", "keep"); NULL for none. */
 	const char *const *options;
 	const char *const *words;
+	unsigned flags;		/* CMD_* and CMD_ARG*(ARG_*) */
+	const cmd_sub *subs;	/* ended by a NULL word, or NULL */
 } cmd;
 
 /* Command results: CMD_OK, or CMD_FAIL after the command has reported
  * its error with cmd_error(). */
 enum { CMD_OK = 0, CMD_FAIL = 1 };
 
+/* What a command ran with, handed back through session.outcome (when
+ * not NULL) for its --results row: the seed of ga and fit, the cause
+ * diagnose named ("none" for none). */
+typedef struct cmd_outcome {
+	int seeded;
+	unsigned long seed;
+	const char *verdict;	/* static text, or NULL */
+} cmd_outcome;
+
+/* Sets s->outcome->seed (no effect without an outcome). */
+void cmd_outcome_seed(session *s, unsigned long seed);
+/* Sets s->outcome->verdict to v, a string that outlives the command. */
+void cmd_outcome_verdict(session *s, const char *v);
+
+/* ------------------------------------------------ the table (cmd_table.c) */
+
+/* Registers the tables the functions below read (commands.c does, at
+ * start-up and before the first command). */
+void cmd_set_tables(const cmd *const *tables, int n);
+
 /* Finds a command by exact name, NULL if none.  "exit" and "q" find
  * quit. */
 const cmd *cmd_find(const char *name);
-
-/* The word of list (NULL-terminated) nearest to w within edit distance
- * 2, or NULL: for "did you mean". */
-const char *cmd_nearest(const char *w, const char *const *list);
 
 /* Iterates over every command: call with *pos = 0, then repeatedly;
  * returns NULL at the end. */
@@ -45,9 +116,28 @@ const cmd *cmd_next(int *pos);
  * show them. */
 void cmd_print_table(FILE *fp);
 
+/* The flags of c run with words w[0..n-1]: its own and those of the
+ * sub-word w[1]. */
+unsigned cmd_flags(const cmd *c, int n, char **w);
+
+/* The kind of the word after w[0..nw-1] (w[0] names c), for
+ * completion: ARG_NONE when the table says nothing. */
+enum cmd_arg cmd_arg_kind(const cmd *c, int nw, char **w);
+
+/* ------------------------------------------------------- the dispatcher */
+
+/* Registers the command tables (commands.c); cmd_run_line does it too. */
+void cmd_init(void);
+
 /* Splits a line into words (quotes "..." keep spaces; '#' starts a
  * comment) and runs it.  Returns CMD_OK, CMD_FAIL; an empty line is OK. */
 int cmd_run_line(session *s, const char *line);
+
+/* ---------------------------------------- errors, options (cmd_report.c) */
+
+/* The word of list (NULL-terminated) nearest to w within edit distance
+ * 2, or NULL: for "did you mean". */
+const char *cmd_nearest(const char *w, const char *const *list);
 
 /* Reports an error for the command being run: "SCRIPT:LINE: message" on
  * stderr in batch mode, "error: message" at the terminal.  Returns
@@ -79,19 +169,12 @@ int cmd_opt_number(session *s, const char *key, const char *v, double lo,
 int cmd_opt_whole(session *s, const char *key, const char *v, double lo,
     double hi, double *out);
 
-/* Runs the commands of the script at path in s, as batch mode does
- * (cmd_core.c).  Returns CMD_OK, or CMD_FAIL after the error that
- * stopped it. */
-int cmd_source(session *s, const char *path);
-
 /* How deep the running command is: 1 for a command of the session or
  * its script, more for one that another command runs (source). */
 int cmd_nesting(void);
-
-/* Asks a yes/no question at the terminal (repl.c).  Returns 1 for yes,
- * 0 for no (and at once, without asking, in batch mode), -1 when the
- * input ends. */
-int cmd_confirm(session *s, const char *question);
+/* The dispatcher's count of it: around each command line it runs. */
+void cmd_nesting_enter(void);
+void cmd_nesting_leave(void);
 
 /* Takes a trailing "to FILE" off the words of a command: sets *to to
  * FILE (or NULL when there is none) and shortens *argc by two.  Reports
@@ -104,66 +187,13 @@ int cmd_take_to(session *s, int *argc, char **argv, const char **to);
  * roots of the first two for the entries of L in K = L L^T. */
 const char *cmd_unit_of(const char *name);
 
-struct objective_result;
-/* The J lines of r (cmd_eval.c): 'J CHANNEL' of each measured channel
- * (eqs. 16-21), 'J CHANNEL_phase' of each with phase (rad^2), 'J total'
- * (the sum of the J_i) and 'J global' (eq. 22) when known. */
-void cmd_print_J(const struct objective_result *r);
-
-/* Tables for R and pandas that report and compare write with "to FILE"
- * (cmd_eval.c; export.h has the format). */
-struct fit_uncertainty;
-struct objective_result;
-struct export_table;
-struct table;
-/* report to FILE: quantity, unit, value, std_error: the fit's summary
- * (residuals, free variables, rank, condition, rss, aicc, bic), then one
- * row a variable (std_error empty where the data cannot determine it).
- * Prints "report: wrote FILE".  Returns CMD_OK or reports. */
-int cmd_write_report(session *s, const struct fit_uncertainty *u,
-    const char *path);
-/* compare to FILE: opens the table and writes its header (model, J of
- * each measured channel of t, rss, aicc, bic, free). */
-int cmd_compare_open(session *s, struct export_table *x, const char *path);
-/* One model's row; r NULL for a model that cannot be evaluated (empty
- * numbers). */
-void cmd_compare_row(struct export_table *x, const struct table *t,
-    const char *name, const struct objective_result *r, double rss,
-    double aicc, double bic, int nfree);
-/* Commits the table and prints "compare: wrote FILE". */
-int cmd_compare_commit(session *s, struct export_table *x, const char *path);
-
-/* Resolves selector words into mask (m->np entries) for the current
- * model.  Reports the selector's error and returns -1, or returns the
- * number selected. */
-int cmd_select(session *s, int nw, char **w, unsigned char *mask);
-
 /* Stores a copy of m in the session under name (m's own name if NULL),
  * replacing a model of that name.  Returns its index, or reports the
  * error and returns -1. */
 int cmd_keep_model(session *s, const model *m, const char *name);
 
-/* Prints one line naming the coordinates of m that no connection reaches,
- * which r (poles.h) leaves out of its verdict: an axis when every
- * segment is free along it, SEGMENT.AXIS otherwise.  Prints nothing when
- * there are none. */
-struct poles_report;
-void cmd_print_unconstrained(const model *m, const struct poles_report *r);
 /* { "to", NULL }: the words of a command that writes "to FILE". */
 extern const char *const cmd_to_word[];
-
-/* Warns when the response of m at the data's frequencies is not
- * reproduced to RESPONSE_CHECK_RTOL by a long-double solve
- * (response_check.h), naming the worst frequency.  Returns 1 when it
- * warned, 0 otherwise (also without data). */
-int cmd_check_accuracy(session *s, const model *m);
-/* Warns when the model peaks between the data's measured frequencies
- * (response_peaks_check); returns 1 when it warned. */
-int cmd_check_peaks(session *s, const model *m);
-
-/* Words of the objective and constrain commands, by enum value. */
-extern const char *const cmd_objective_names[];
-extern const char *const cmd_constraint_names[];
 
 /* The per-module tables. */
 extern const cmd cmd_table_core[];	/* help, quit, show, models, use */

@@ -5,9 +5,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cmd.h"
-#include "frontend.h"
-#include "undo.h"
+#include "cli_report.h"
+#include "cmd_undo.h"
 
 static int
 cmd_help(session *s, int argc, char **argv)
@@ -36,33 +35,6 @@ cmd_quit(session *s, int argc, char **argv)
 	if (argc != 1)
 		return cmd_usage(s, cmd_find("quit"));
 	s->quit = 1;
-	return CMD_OK;
-}
-
-int
-cmd_source(session *s, const char *path)
-{
-	const char *script = s->script;
-	long line = s->line;
-	FILE *fp;
-	int rc;
-
-	if (cmd_nesting() > 8)
-		return cmd_error(s, "source: %s: scripts nested too deep", path);
-	if ((fp = fopen(path, "r")) == NULL)
-		return cmd_error(s, "source: %s: %s", path, strerror(errno));
-	s->script = path;
-	rc = frontend_batch(s, fp);
-	fclose(fp);
-	s->script = script;
-	s->line = line;
-	s->quit = 0;	/* quit ends the script, not the session */
-	if (rc == FRONTEND_INTERRUPTED)
-		return cmd_error(s, "source: %s: interrupted", path);
-	if (rc != 0)
-		return cmd_error(s, "source: %s: %s", path, s->keep_going ?
-		    "a command failed (see above)" : "stopped at the error "
-		    "above");
 	return CMD_OK;
 }
 
@@ -317,28 +289,30 @@ cmd_clone(session *s, int argc, char **argv)
 
 const cmd cmd_table_core[] = {
 	{ "help", "help [COMMAND]", "list the commands, or explain one",
-	  NULL, cmd_help, NULL, NULL, NULL },
+	  NULL, cmd_help, NULL, NULL, NULL, CMD_ARG1(ARG_COMMAND), NULL },
 	{ "quit", "quit", "end the session (Ctrl-D, exit and q do the same)",
-	  NULL, cmd_quit, NULL, NULL, NULL },
+	  NULL, cmd_quit, NULL, NULL, NULL, 0, NULL },
 	{ "show", "show [model|params|data|SEL...]", "show the model, its "
 	  "matrices, the data, or selected entries",
 	  "show params prints each K and C as a 3x3 grid, frozen entries\n"
 	  "marked '*'.  show free, show frozen and show SEL... list what a\n"
 	  "selector picks, with values, flags and bounds.",
-	  cmd_show, show_words, NULL, NULL },
+	  cmd_show, show_words, NULL, NULL, CMD_ARGS(ARG_SELECTOR), NULL },
 	{ "models", "models", "list the models of the session ('*' current)",
-	  NULL, cmd_models, NULL, NULL, NULL },
+	  NULL, cmd_models, NULL, NULL, NULL, 0, NULL },
 	{ "use", "use NAME", "make another model of the session current",
-	  NULL, cmd_use, NULL, NULL, NULL },
+	  NULL, cmd_use, NULL, NULL, NULL,
+	  CMD_CHANGES_MODELS | CMD_ARGS(ARG_MODEL), NULL },
 	{ "clone", "clone NAME", "copy the current model under a new name "
-	  "and make it current", NULL, cmd_clone, NULL, NULL, NULL },
+	  "and make it current", NULL, cmd_clone, NULL, NULL, NULL,
+	  CMD_CHANGES_MODELS, NULL },
 	{ "undo", "undo", "put the models back as they were before the last "
 	  "command that changed them",
 	  "fit, refine, ga, set, freeze, thaw, bound, load, import, edit,\n"
 	  "clone, extend, use and source each leave a snapshot of every\n"
 	  "model as it was before them; undo puts the newest back, and again\n"
 	  "goes further back (up to 32).  The data, settings and files are\n"
-	  "not touched.", cmd_undo, NULL, NULL, NULL },
+	  "not touched.", cmd_undo, NULL, NULL, NULL, 0, NULL },
 	{ "source", "source FILE", "run the commands of a script in this "
 	  "session (load session FILE is the same)",
 	  "The lines run as in batch mode: an error names FILE:LINE and\n"
@@ -346,6 +320,7 @@ const cmd cmd_table_core[] = {
 	  "--keep-going; quit ends the script.  A script from 'save session'\n"
 	  "brings back its models, parameters, data and settings; a model\n"
 	  "with changes not saved is kept under a new name.  undo takes back\n"
-	  "the whole script.", cmd_sourcef, NULL, NULL, NULL },
+	  "the whole script.", cmd_sourcef, NULL, NULL, NULL,
+	  CMD_CHANGES_MODELS | CMD_ARG1(ARG_FILE), NULL },
 	{ NULL }
 };

@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cmd.h"
+#include "cli_report.h"
 #include "diagnose.h"
 #include "export.h"
 #include "fit.h"
@@ -351,7 +351,7 @@ cmd_diagnose(session *s, int argc, char **argv)
 		printf(" (the budget cut %d of their refits short; budget= "
 		    "gives more time)", r->tail_cut);
 	printf("\n");
-	snprintf(s->verdict, sizeof s->verdict, "%s", r->verdict >= 0 ?
+	cmd_outcome_verdict(s, r->verdict >= 0 ?
 	    extend_kind_name(r->cand[r->verdict].kind) : "none");
 	print_verdict(r, r->base_model);
 	diag_report_free(r);
@@ -584,6 +584,10 @@ static const char *const extend_words[] = {
 	"hysteretic-damping", "seat-cushion", "axis-coupling", NULL
 };
 
+static const cmd_sub extend_subs[] = {
+	{ "sensor-resonance", CMD_ARG1(ARG_CHANNEL) }, { NULL, 0 }
+};
+
 const cmd cmd_table_diag[] = {
 	{ "diagnose", "diagnose [budget=S] [rounds=N] [k=v...]",
 	  "what the fit gets wrong, and which extension explains it",
@@ -604,7 +608,8 @@ const cmd cmd_table_diag[] = {
 	  "Other options: kinds=K,K... base_starts=N max_iter=N start_iter=N\n"
 	  "blocks=N aicc=D bic=D cv=G seed=N threads=N.\n"
 	  "Last line: verdict: CAUSE delta_aicc=D cv_gain=G ...",
-	  cmd_diagnose, NULL, diag_keys, NULL },
+	  cmd_diagnose, NULL, diag_keys, NULL,
+	  CMD_CHANGES_MODELS | CMD_LOGS_RESULT, NULL },
 	{ "extend", "extend KIND [ARGS...]",
 	  "extend the current model into a new model BASE+KIND",
 	  "extend missing-segment ATTACH MASS F_HZ [ZETA]\n"
@@ -614,12 +619,13 @@ const cmd cmd_table_diag[] = {
 	  "extend seat-cushion K C\n"
 	  "extend axis-coupling [CONN...]\n"
 	  "The new model becomes current.",
-	  cmd_extend, extend_words, NULL, NULL },
+	  cmd_extend, extend_words, NULL, NULL,
+	  CMD_CHANGES_MODELS, extend_subs },
 	{ "compare", "compare [MODEL...] [to FILE]",
 	  "J per channel, RSS, AICc, BIC and free parameters of models",
 	  "Without names, every model of the session.  RSS is the plain sum\n"
 	  "of J_i (eqs. 16-21); AICc and BIC use k = free + 1.  to FILE\n"
 	  "writes the same as a table (.csv commas, else tabs).",
-	  cmd_compare, NULL, NULL, cmd_to_word },
+	  cmd_compare, NULL, NULL, cmd_to_word, CMD_ARGS(ARG_MODEL), NULL },
 	{ NULL }
 };

@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cmd.h"
+#include "cli_report.h"
 #include "export.h"
 #include "fit.h"
 #include "objective.h"
@@ -35,87 +35,6 @@ cmd_objective(session *s, objective_result *r)
 	if (rc != BD_OK)
 		return cmd_error(s, "eval: %s", bd_strerror(rc));
 	return CMD_OK;
-}
-
-
-/* The channels t holds values of, one bit each (1u << ch). */
-static unsigned
-data_channels(const table *t)
-{
-	unsigned mask = 0;
-	int ch;
-
-	for (ch = 0; ch < CH_COUNT; ch++)
-		if (table_count(t, ch) > 0)
-			mask |= 1u << ch;
-	return mask;
-}
-
-int
-cmd_check_accuracy(session *s, const model *m)
-{
-	response_accuracy acc;
-	response_ws *ws;
-	unsigned mask;
-	int rc;
-
-	if (s->data == NULL)
-		return 0;
-	mask = data_channels(s->data);
-	ws = response_alloc(m, s->data->n);
-	if (ws == NULL)
-		return 0;
-	rc = response_check(m, NULL, s->data->freq, s->data->n, mask, ws,
-	    &acc);
-	response_free(ws);
-	if (rc != BD_OK || acc.nbad == 0)
-		return 0;
-	cmd_warn(s, "the response solve keeps too few digits at %d "
-	    "frequencies: %s at %g Hz is off by %.2g relative to a "
-	    "long-double solve, so J is not reliable; stiffnesses that span "
-	    "many decades cause this (see 'show params', 'bound')", acc.nbad,
-	    channel_name(acc.worst_ch), acc.worst_freq, acc.worst_rel);
-	return 1;
-}
-
-int
-cmd_check_peaks(session *s, const model *m)
-{
-	const table *t = s->data;
-	response_peaks pk;
-	unsigned char *has;
-	unsigned mask;
-	char zeta[64] = "";
-	int ch, k, rc;
-
-	if (t == NULL || t->n < 2)
-		return 0;
-	has = malloc((size_t)CH_COUNT * t->n);
-	if (has == NULL)
-		return 0;
-	mask = data_channels(t);
-	for (ch = 0; ch < CH_COUNT; ch++)
-		for (k = 0; k < t->n; k++)
-			has[ch * t->n + k] = (mask & 1u << ch) &&
-			    !isnan(t->val[ch][k]);
-	rc = response_peaks_check(m, NULL, t->freq, t->n, mask, has, &pk);
-	free(has);
-	if (rc != BD_OK || pk.npeak == 0)
-		return 0;
-	if (!isnan(pk.zeta))
-		snprintf(zeta, sizeof zeta, " (a mode of damping ratio %.2g "
-		    "there)", pk.zeta);
-	cmd_warn(s, "the model peaks between the measured frequencies: "
-	    "%s reaches %.3g at %.4g Hz%s, %.3g times the larger of its "
-	    "values at the measured %g and %g Hz; %d such peak%s over the "
-	    "channels.  J, "
-	    "taken at the measured frequencies alone, does not see them, "
-	    "and the data cannot confirm them (see 'poles'; a fit under "
-	    "'constrain none resolved', or psd or stable with resolved, "
-	    "keeps every mode as wide as the data's spacing)",
-	    channel_name(pk.ch), pk.value, pk.freq, zeta,
-	    pk.ratio, pk.lo, pk.hi, pk.npeak, pk.npeak == 1 ? "" : "s");
-	return 1;
 }
 
 /* eval check: J of the long-double reference solve, and how far the
@@ -166,23 +85,6 @@ eval_reference(session *s)
 	return CMD_OK;
 }
 
-void
-cmd_print_J(const objective_result *r)
-{
-	int ch;
-
-	for (ch = 0; ch < CH_COUNT; ch++)
-		if (r->have[ch])
-			printf("J %s %.10g\n", channel_name(ch), r->J[ch]);
-	for (ch = 0; ch < CH_COUNT; ch++)
-		if (r->have_ph[ch])
-			printf("J %s_phase %.10g\n", channel_name(ch),
-			    r->Jph[ch]);
-	printf("J total %.10g\n", r->total);
-	if (!isnan(r->global))
-		printf("J global %.10g\n", r->global);
-}
-
 static int
 cmd_eval(session *s, int argc, char **argv)
 {
@@ -209,28 +111,6 @@ cmd_eval(session *s, int argc, char **argv)
 		    isfinite(r.total) ? "global" : "total",
 		    isfinite(r.total) ? r.global : r.total);
 	return check ? eval_reference(s) : CMD_OK;
-}
-
-void
-cmd_print_unconstrained(const model *m, const poles_report *r)
-{
-	int count[AX_COUNT] = { 0 }, i, q;
-
-	if (r->nunconstrained == 0)
-		return;
-	for (i = 0; i < r->nunconstrained; i++)
-		count[r->unconstrained[i] % 3]++;
-	printf("unconstrained:");
-	for (q = 0; q < AX_COUNT; q++)
-		if (count[q] == m->nseg)
-			printf(" %c", axis_letter[q]);
-	for (i = 0; i < r->nunconstrained; i++) {
-		q = r->unconstrained[i];
-		if (count[q % 3] != m->nseg)
-			printf(" %s.%c", m->seg[q / 3].name, axis_letter[q % 3]);
-	}
-	printf(" (no connection reaches %s; left out of the stability "
-	    "verdict)\n", r->nunconstrained == 1 ? "it" : "them");
 }
 
 /* The damping ratio of eigenvalue re + i im; 0 (not -0) on the axis. */
@@ -588,107 +468,15 @@ done:
 	return rc;
 }
 
-/* report and compare to FILE --------------------------------------- */
-
-int
-cmd_write_report(session *s, const fit_uncertainty *u, const char *path)
-{
-	static const char *const head[] = { "quantity", "unit", "value",
-	    "std_error" };
-	static const char *const what[] = { "residuals", "free_variables",
-	    "rank", "condition", "rss", "aicc", "bic" };
-	double v[7];
-	export_table t;
-	bd_error err;
-	int i;
-
-	v[0] = u->nres;
-	v[1] = u->n;
-	v[2] = u->rank;
-	v[3] = u->cond;
-	v[4] = u->rss;
-	v[5] = u->aicc;
-	v[6] = u->bic;
-	if (export_open(&t, path, &err) != BD_OK)
-		return cmd_error(s, "%s", err.msg);
-	export_header(&t, head, 4);
-	for (i = 0; i < 7; i++) {
-		export_text(&t, what[i]);
-		export_text(&t, "-");
-		export_num(&t, v[i]);
-		export_text(&t, NULL);
-		export_end_row(&t);
-	}
-	for (i = 0; i < u->n; i++) {
-		export_text(&t, u->name[i]);
-		export_text(&t, cmd_unit_of(u->name[i]));
-		export_num(&t, u->value[i]);
-		export_num(&t, u->se[i]);
-		export_end_row(&t);
-	}
-	if (export_commit(&t, &err) != BD_OK)
-		return cmd_error(s, "%s", err.msg);
-	printf("report: wrote %s (%d variables)\n", path, u->n);
-	return CMD_OK;
-}
-
-int
-cmd_compare_open(session *s, export_table *x, const char *path)
-{
-	bd_error err;
-	int ch;
-
-	if (export_open(x, path, &err) != BD_OK)
-		return cmd_error(s, "%s", err.msg);
-	export_text(x, "model");
-	for (ch = 0; ch < CH_COUNT; ch++)
-		if (table_count(s->data, ch) > 0)
-			export_text(x, channel_name(ch));
-	export_text(x, "rss");
-	export_text(x, "aicc");
-	export_text(x, "bic");
-	export_text(x, "free");
-	export_end_row(x);
-	return CMD_OK;
-}
-
-void
-cmd_compare_row(export_table *x, const table *t, const char *name,
-    const objective_result *r, double rss, double aicc, double bic,
-    int nfree)
-{
-	int ch;
-
-	export_text(x, name);
-	for (ch = 0; ch < CH_COUNT; ch++)
-		if (table_count(t, ch) > 0)
-			export_num(x, r != NULL && r->have[ch] ? r->J[ch] : NAN);
-	export_num(x, r != NULL ? rss : NAN);
-	export_num(x, r != NULL ? aicc : NAN);
-	export_num(x, r != NULL ? bic : NAN);
-	if (r != NULL)
-		export_num(x, nfree);
-	else
-		export_text(x, NULL);
-	export_end_row(x);
-}
-
-int
-cmd_compare_commit(session *s, export_table *x, const char *path)
-{
-	bd_error err;
-
-	if (export_commit(x, &err) != BD_OK)
-		return cmd_error(s, "%s", err.msg);
-	printf("compare: wrote %s\n", path);
-	return CMD_OK;
-}
-
 static const char *const poles_words[] = { "all", "to", NULL };
 static const char *const export_words[] = { "model", NULL };
 static const char *const export_keys[] = { "grid", NULL };
 static const char *const export_flags[] = { "measured", "residuals",
 	"phase", NULL };
+
+static const cmd_sub export_subs[] = {
+	{ "model", CMD_ARG1(ARG_FILE) }, { NULL, 0 }
+};
 
 const cmd cmd_table_eval[] = {
 	{ "eval", "eval [check]", "errors J_i against the data; warns of "
@@ -705,7 +493,7 @@ const cmd cmd_table_eval[] = {
 	  "data's spacing, which J cannot see).  fit, refine and ga warn the\n"
 	  "same after their result.  check: also prints 'reference J ...'\n"
 	  "from that solve and the worst difference.",
-	  cmd_eval, eval_words, NULL, NULL },
+	  cmd_eval, eval_words, NULL, NULL, 0, NULL },
 	{ "poles", "poles [all] [to FILE]", "eigenvalues of the state matrix: "
 	  "fn, zeta, fd; stability, passivity",
 	  "Lists one eigenvalue of each conjugate pair (all: both) with its\n"
@@ -717,7 +505,7 @@ const cmd cmd_table_eval[] = {
 	  "'passive: yes|no' and 'stable: yes|no'.  to FILE writes every\n"
 	  "eigenvalue as a table (re_rad_s, im_rad_s, freq_hz, zeta,\n"
 	  "stability; .csv commas, else tabs) and prints the passive and\n"
-	  "stable lines.", cmd_poles, poles_words, NULL, NULL },
+	  "stable lines.", cmd_poles, poles_words, NULL, NULL, 0, NULL },
 	{ "export", "export model FILE [grid=N] [measured] [residuals] [phase]",
 	  "write the model's responses as a table for R, pandas or 'load data'",
 	  "Columns freq_hz and the six responses of the current model at the\n"
@@ -731,6 +519,6 @@ const cmd cmd_table_eval[] = {
 	  "(-180, 180]).  A .csv file gets commas, any other name tabs; a\n"
 	  "missing value is an empty field.  Without measured and residuals\n"
 	  "the file is a data table biodyn can load.",
-	  cmd_export, export_words, export_keys, export_flags },
+	  cmd_export, export_words, export_keys, export_flags, 0, export_subs },
 	{ NULL }
 };

@@ -5,7 +5,7 @@
 #include <string.h>
 #include <time.h>
 
-#include "cmd.h"
+#include "cli_report.h"
 #include "fit.h"
 #include "params.h"
 #include "poles.h"
@@ -14,13 +14,6 @@
 #include "tui_monitor.h"
 #include "util.h"
 
-/* Indexed by enum fit_objective. */
-const char *const cmd_objective_names[] = {
-	"sum", "weighted", "global", "noise", "auto", NULL
-};
-const char *const cmd_constraint_names[] = {
-	"none", "symmetric", "psd", "stable", NULL
-};
 static const char *const loss_names[] = { "none", "huber", "cauchy", NULL };
 
 static int
@@ -495,6 +488,8 @@ run_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 		return cmd_error(s, "no data loaded (use 'load data FILE')");
 	if (parse_fit_options(s, argc, argv, &o) != CMD_OK)
 		return CMD_FAIL;
+	if (do_ga)
+		cmd_outcome_seed(s, (unsigned long)o.ga.seed);
 	if (ensure_jstar(s, &o, &pc) != CMD_OK)
 		return CMD_FAIL;
 	model_get_values(S_MODEL(s), before);
@@ -816,7 +811,7 @@ const cmd cmd_table_fit[] = {
 	  "(the modulus's sd or noise); global uses the moduli alone.\n"
 	  "The J_i printed are always the paper's, unweighted; the phase\n"
 	  "errors are printed apart (J CHANNEL_phase).",
-	  cmd_objective, cmd_objective_names, NULL, NULL },
+	  cmd_objective, cmd_objective_names, NULL, NULL, 0, NULL },
 	{ "constrain", "constrain [none|symmetric|psd|stable] [margin=ZETA] "
 	  "[resolved]",
 	  "show or choose a physical constraint for fitting",
@@ -835,23 +830,25 @@ const cmd cmd_table_fit[] = {
 	  "such peaks).  With margin= or resolved every mode must also decay\n"
 	  "at 0.01 1/s, so the fit is stable.",
 	  cmd_constrain, cmd_constraint_names, constrain_keys,
-	  constrain_words },
+	  constrain_words, 0, NULL },
 	{ "jstar", "jstar [compute [k=v...]|CHANNEL VALUE]", "show, compute "
 	  "or set the J_i* of eq. 22", NULL, cmd_jstar, jstar_words,
-	  option_keys, NULL },
+	  option_keys, NULL, 0, NULL },
 	{ "seed", "seed [N]", "show or set the default seed of ga and fit",
-	  NULL, cmd_seed, NULL, NULL, NULL },
+	  NULL, cmd_seed, NULL, NULL, NULL, 0, NULL },
 	{ "ga", "ga [k=v...]", "genetic algorithm on the free entries",
 	  "Options: pop= gens= seed= threads= time= (seconds) target=\n"
 	  "pc= (crossover rate) pm= (mutation rate) elite=.  The same seed\n"
 	  "gives the same result whatever the thread count.  Ctrl-C stops\n"
-	  "and keeps the best individual.", cmd_ga, NULL, option_keys, NULL },
+	  "and keeps the best individual.", cmd_ga, NULL, option_keys, NULL,
+	  CMD_CHANGES_MODELS | CMD_SHOWS_MOVED | CMD_LOGS_RESULT, NULL },
 	{ "refine", "refine [k=v...]", "Ceres least squares from the current "
 	  "parameters",
 	  "Options: max_iter= refine_time= (seconds) loss=none|huber|cauchy\n"
 	  "loss_scale= ftol= gtol= ptol= (function, gradient and parameter\n"
 	  "tolerances).  Analytic derivatives; bounds and frozen entries are\n"
-	  "honoured.", cmd_refine, NULL, option_keys, NULL },
+	  "honoured.", cmd_refine, NULL, option_keys, NULL,
+	  CMD_CHANGES_MODELS | CMD_SHOWS_MOVED | CMD_LOGS_RESULT, NULL },
 	{ "fit", "fit [starts=N] [budget=S] [k=v...]", "parallel ga starts, "
 	  "each refined; the best refined in full",
 	  "Takes the options of ga and refine, and starts= (independent GA\n"
@@ -870,7 +867,8 @@ const cmd cmd_table_fit[] = {
 	  "Ctrl-C keeps the best start so far; the warning names each start\n"
 	  "it cut (start k of N, in its ga or its refine), gives the J kept\n"
 	  "and says which starts and whether the full refine did not run.",
-	  cmd_fitc, NULL, option_keys, NULL },
+	  cmd_fitc, NULL, option_keys, NULL,
+	  CMD_CHANGES_MODELS | CMD_SHOWS_MOVED | CMD_LOGS_RESULT, NULL },
 	{ "report", "report [all] [to FILE]", "standard errors, correlations, "
 	  "identifiability, RSS, AICc, BIC",
 	  "Standard errors come from the Jacobian at the current parameters\n"
@@ -885,6 +883,6 @@ const cmd cmd_table_fit[] = {
 	  "does, when the model peaks between the measured frequencies.  to\n"
 	  "FILE writes a table instead: quantity, unit, value, std_error\n"
 	  "(.csv commas, else tabs).", cmd_report, report_words, NULL,
-	  cmd_to_word },
+	  cmd_to_word, 0, NULL },
 	{ NULL }
 };

@@ -10,7 +10,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "cmd.h"
+#include "cli_report.h"
 #include "fitprob.h"
 #include "modelfile.h"
 #include "params.h"
@@ -461,6 +461,19 @@ cmd_import(session *s, int argc, char **argv)
 	return CMD_OK;
 }
 
+static const cmd_sub load_subs[] = {
+	{ "model", CMD_MARKS_SAVED | CMD_REPLACES_MODEL }, { NULL, 0 }
+};
+
+static const cmd_sub save_subs[] = {
+	{ "model", CMD_MARKS_SAVED }, { "params", CMD_MARKS_SAVED },
+	{ "session", CMD_MARKS_ALL_SAVED }, { NULL, 0 }
+};
+
+static const cmd_sub import_subs[] = {
+	{ "table2", CMD_ARG1(ARG_FILE) }, { NULL, 0 }
+};
+
 const cmd cmd_table_io[] = {
 	{ "load", "load data|params|model|session FILE", "read a data table, "
 	  "parameters, a model, or a saved session",
@@ -473,7 +486,8 @@ const cmd cmd_table_io[] = {
 	  "head, force, loss, sensor and parameter lines.  Published models,\n"
 	  "each with its citation, ship in share/models (see its README).\n"
 	  "load session runs a script from 'save session' (as source does).",
-	  cmd_load, load_words, NULL, NULL },
+	  cmd_load, load_words, NULL, NULL,
+	  CMD_CHANGES_MODELS | CMD_ARG2(ARG_FILE), load_subs },
 	{ "save", "save params|model|session FILE", "write the parameters, "
 	  "the model, or a script that replays the session",
 	  "Every file is written to a temporary file, synced and renamed: a\n"
@@ -483,10 +497,11 @@ const cmd cmd_table_io[] = {
 	  "script restores the models, parameters, flags, bounds, data, J_i*,\n"
 	  "objective, constraint, seed and current model.  See FILES in\n"
 	  "biodyn(1).",
-	  cmd_save, save_words, NULL, NULL },
+	  cmd_save, save_words, NULL, NULL, CMD_ARG2(ARG_FILE), save_subs },
 	{ "import", "import table2 FILE", "read K and C in the paper's "
 	  "Table 2 layout", "Rows k_{ij} VALUE c_{ij} VALUE; i is the "
 	  "connection, j = 1..9 row-major\nover the paper's (x, z, y) order.",
-	  cmd_import, import_words, NULL, NULL },
+	  cmd_import, import_words, NULL, NULL,
+	  CMD_CHANGES_MODELS, import_subs },
 	{ NULL }
 };

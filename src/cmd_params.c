@@ -4,70 +4,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cmd.h"
+#include "cli_report.h"
 #include "params.h"
 #include "fitprob.h"
 #include "rules.h"
 #include "selector.h"
 #include "util.h"
-
-/* For a selector that matched nothing: the parameter, matrix or group
- * name nearest to the first word that fails alone (edit distance <= 2),
- * or NULL.  The name is in a static buffer. */
-static const char *
-nearest_selector(const model *m, int nw, char **w)
-{
-	static const char *const groups[] = { "K", "C", "diag", "offdiag",
-	    "all", "masses", "free", "frozen" };
-	static char names[MODEL_MAX_PARAM + 2 * MODEL_MAX_CONN + 8][48];
-	static char found[48];
-	const char *list[MODEL_MAX_PARAM + 2 * MODEL_MAX_CONN + 9], *near;
-	unsigned char mask[MODEL_MAX_PARAM];
-	bd_error err;
-	int i, k, n = 0;
-
-	for (k = 0; k < 8; k++)
-		snprintf(names[n++], sizeof names[0], "%s", groups[k]);
-	for (i = 0; i < m->nconn; i++) {
-		snprintf(names[n++], sizeof names[0], "K%d", i + 1);
-		snprintf(names[n++], sizeof names[0], "C%d", i + 1);
-	}
-	for (i = 0; i < m->np; i++)
-		model_param_name(m, i, names[n++], sizeof names[0]);
-	for (i = 0; i < n; i++)
-		list[i] = names[i];
-	list[n] = NULL;
-	for (k = 0; k < nw; k++)
-		if (selector_match(m, 1, &w[k], mask, &err) < 0) {
-			if ((near = cmd_nearest(w[k], list)) == NULL)
-				return NULL;
-			snprintf(found, sizeof found, "%s", near);
-			return found;
-		}
-	return NULL;
-}
-
-/* Resolves the selector words argv[first..last) into mask.  Reports the
- * selector's error and returns -1, or returns the count. */
-int
-cmd_select(session *s, int nw, char **w, unsigned char *mask)
-{
-	bd_error err;
-	int n;
-
-	if (nw <= 0)
-		return cmd_error(s, "no parameters selected"), -1;
-	n = selector_match(S_MODEL(s), nw, w, mask, &err);
-	if (n < 0) {
-		const char *near = nearest_selector(S_MODEL(s), nw, w);
-
-		if (near != NULL)
-			return cmd_error(s, "%s (did you mean '%s'?)", err.msg,
-			    near), -1;
-		return cmd_error(s, "%s", err.msg), -1;
-	}
-	return n;
-}
 
 /* A number for set or bound: decimal, or -inf/inf where allowed. */
 static int
@@ -214,13 +156,17 @@ const cmd cmd_table_params[] = {
 	  "their union.  A value outside an entry's bounds is refused.  Under\n"
 	  "constrain symmetric or psd an off-diagonal entry of K or C sets its\n"
 	  "mirror K[c,r] too.  The editor follows the same rules.",
-	  cmd_set, NULL, NULL, NULL },
+	  cmd_set, NULL, NULL, NULL,
+	  CMD_CHANGES_MODELS | CMD_ARGS(ARG_SELECTOR), NULL },
 	{ "freeze", "freeze SEL...", "exclude entries from fitting", NULL,
-	  cmd_freeze, NULL, NULL, NULL },
+	  cmd_freeze, NULL, NULL, NULL,
+	  CMD_CHANGES_MODELS | CMD_ARGS(ARG_SELECTOR), NULL },
 	{ "thaw", "thaw SEL...", "include entries in fitting again", NULL,
-	  cmd_thaw, NULL, NULL, NULL },
+	  cmd_thaw, NULL, NULL, NULL,
+	  CMD_CHANGES_MODELS | CMD_ARGS(ARG_SELECTOR), NULL },
 	{ "bound", "bound SEL... MIN MAX", "bounds for fitting (-inf, inf allowed)",
 	  "Values outside the new bounds are moved onto them, with a warning.",
-	  cmd_bound, NULL, NULL, NULL },
+	  cmd_bound, NULL, NULL, NULL,
+	  CMD_CHANGES_MODELS | CMD_ARGS(ARG_SELECTOR), NULL },
 	{ NULL }
 };

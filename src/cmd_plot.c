@@ -956,6 +956,10 @@ done:
 	return rc;
 }
 
+static const cmd_sub plot_subs[] = {
+	{ "compare", CMD_ARGS(ARG_MODEL) }, { NULL, 0 }
+};
+
 const cmd cmd_table_plot[] = {
 	{ "plot", "plot WHAT [to FILE] [keep] [k=v...]",
 	  "figures of the model against the data, through gnuplot",
@@ -977,6 +981,6 @@ const cmd cmd_table_plot[] = {
 	  "The y range keeps the measured points in view: a model spike\n"
 	  "beyond their spread is cut and marked 'off scale'; yrange=auto\n"
 	  "shows everything.", cmd_plot, kind_words, option_keys,
-	  plot_words },
+	  plot_words, CMD_ARG1(ARG_CHANNEL), plot_subs },
 	{ NULL }
 };

@@ -158,12 +158,14 @@ const cmd cmd_table_tui[] = {
 	  "hjkl move, PgUp/PgDn page, Enter or a digit types a value (Enter\n"
 	  "accepts, Esc abandons), f freezes or thaws, b sets bounds,\n"
 	  "u undoes, q quits keeping the changes, ? lists the keys.\n"
-	  "Needs a terminal.", cmd_edit, NULL, NULL, NULL },
+	  "Needs a terminal.", cmd_edit, NULL, NULL, NULL, CMD_CHANGES_MODELS,
+	  NULL },
 	{ "view", "view [stht|apms] [x|y|z] | view all",
 	  "measured vs model as a text plot in the terminal",
 	  "Plots through gnuplot's dumb terminal ($BIODYN_GNUPLOT, else\n"
 	  "gnuplot), sized to the terminal (80x24, or $COLUMNS x $LINES,\n"
 	  "when not at one).  The model curve covers the data's frequencies,\n"
-	  "0.5-20 Hz without data.", cmd_view, view_words, NULL, NULL },
+	  "0.5-20 Hz without data.", cmd_view, view_words, NULL, NULL,
+	  0, NULL },
 	{ NULL }
 };

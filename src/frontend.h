@@ -22,6 +22,12 @@ int frontend_batch(session *s, FILE *fp);
  * as frontend_batch does. */
 int frontend_lines(session *s, char **lines, int n);
 
+/* Asks a yes/no question at the terminal (repl.c, readline).  Returns 1
+ * for yes, 0 for no (and at once, without asking, in batch mode), -1
+ * when the input ends.  main.c lends it to the commands as
+ * session.confirm. */
+int frontend_confirm(session *s, const char *question);
+
 /* The interactive loop (readline when built with it).  Returns 0. */
 int frontend_repl(session *s);
 

@@ -72,6 +72,10 @@ main(int argc, char **argv)
 		fprintf(stderr, "biodyn: out of memory\n");
 		return 1;
 	}
+	/* What the commands borrow from the front end (session.h). */
+	cmd_init();
+	s.run_script = frontend_batch;
+	s.confirm = frontend_confirm;
 	pre = calloc((size_t)argc, sizeof *pre);
 	while ((opt = getopt_long(argc, argv, "kqe:r:hV", longopts, NULL)) !=
 	    -1) {

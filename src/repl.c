@@ -152,22 +152,6 @@ history_save(const char *path, int added)
 static const char *const sel_groups[] = { "K", "C", "diag", "offdiag",
 	"all", "masses", "free", "frozen", NULL };
 
-/* Commands whose words are selectors. */
-static const char *const sel_cmds[] = { "set", "freeze", "thaw", "bound",
-	"show", NULL };
-
-/* Commands whose words name models of the session. */
-static const char *const model_cmds[] = { "use", "compare", NULL };
-
-static int
-in_list(const char *const *list, const char *w)
-{
-	for (; list != NULL && *list != NULL; list++)
-		if (strcmp(*list, w) == 0)
-			return 1;
-	return 0;
-}
-
 /* The candidates of one completion, built in full and handed out by
  * gen_list. */
 static struct {
@@ -328,9 +312,11 @@ words_before(const char *line, int end, char **w, int max)
 	return n;
 }
 
-/* Is this word position one that takes a file name? */
+/* Is this word position one that takes a file name?  kind is what the
+ * command's table says of it. */
 static int
-wants_file(int nw, char **w, const char *text, int after_eq)
+wants_file(int nw, char **w, const char *text, int after_eq,
+    enum cmd_arg kind)
 {
 	if (strchr(text, '/') != NULL || text[0] == '~' || text[0] == '.')
 		return 1;
@@ -338,15 +324,7 @@ wants_file(int nw, char **w, const char *text, int after_eq)
 		return 0;
 	if (nw >= 2 && strcmp(w[nw - 1], "to") == 0)
 		return 1;
-	if (nw == 1 && strcmp(w[0], "source") == 0)
-		return 1;
-	if (nw == 2 && (strcmp(w[0], "load") == 0 || strcmp(w[0], "save") == 0))
-		return 1;
-	if (nw == 2 && strcmp(w[0], "import") == 0 &&
-	    strcmp(w[1], "table2") == 0)
-		return 1;
-	return nw == 2 && strcmp(w[0], "export") == 0 &&
-	    strcmp(w[1], "model") == 0;
+	return kind == ARG_FILE;
 }
 
 /* readline's completion hook: commands, sub-words, the key= options and
@@ -358,6 +336,7 @@ complete(const char *text, int start, int end)
 {
 	char *w[64];
 	const cmd *c;
+	enum cmd_arg kind;
 	int nw, pos = 0, after_eq;
 	char **r = NULL;
 
@@ -374,7 +353,9 @@ complete(const char *text, int start, int end)
 			eq[1] = '\0';
 	}
 	cand_clear();
-	if (wants_file(nw, w, text, after_eq)) {
+	c = nw > 0 ? cmd_find(w[0]) : NULL;
+	kind = c != NULL ? cmd_arg_kind(c, nw, w) : ARG_NONE;
+	if (wants_file(nw, w, text, after_eq, kind)) {
 		r = rl_completion_matches(text, rl_filename_completion_function);
 		goto out;
 	}
@@ -384,25 +365,21 @@ complete(const char *text, int start, int end)
 	} else if (nw == 0) {
 		while ((c = cmd_next(&pos)) != NULL)
 			cand_add(text, c->name);
-	} else if ((c = cmd_find(w[0])) != NULL) {
+	} else if (c != NULL) {
 		if (nw == 1 && c->subwords != NULL)
 			cand_add_list(text, c->subwords);
 		if (nw > 1 || c->subwords == NULL) {
 			cand_add_options(text, c);
 			cand_add_list(text, c->words);
 		}
-		if (in_list(sel_cmds, w[0]))
+		if (kind == ARG_SELECTOR)
 			cand_add_params(text);
-		else if (in_list(model_cmds, w[0]) || (nw >= 2 &&
-		    strcmp(w[0], "plot") == 0 && strcmp(w[1], "compare") == 0))
+		else if (kind == ARG_MODEL)
 			cand_add_models(text);
-		else if (strcmp(w[0], "help") == 0 && nw == 1)
+		else if (kind == ARG_COMMAND)
 			while ((c = cmd_next(&pos)) != NULL)
 				cand_add(text, c->name);
-		if (strcmp(w[0], "plot") == 0 && nw == 1)
-			cand_add_channels(text);	/* plot stht_x */
-		if (strcmp(w[0], "extend") == 0 && nw == 2 &&
-		    strcmp(w[1], "sensor-resonance") == 0)
+		else if (kind == ARG_CHANNEL)
 			cand_add_channels(text);
 	}
 	if (cand.n == 1 && cand.v[0][strlen(cand.v[0]) - 1] == '=')
@@ -458,7 +435,7 @@ line_read(const char *prompt)
 }
 
 int
-cmd_confirm(session *s, const char *question)
+frontend_confirm(session *s, const char *question)
 {
 	char *line;
 	int yes;
@@ -488,7 +465,7 @@ leave_at_eof(session *s)
 	putchar('\n');
 	snprintf(q, sizeof q, "%s %s changes not saved ('save session FILE' "
 	    "keeps them). Quit anyway? [y/N] ", names, n == 1 ? "has" : "have");
-	return cmd_confirm(s, q) != 0;
+	return frontend_confirm(s, q) != 0;
 }
 
 int

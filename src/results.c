@@ -10,7 +10,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "cmd.h"
+#include "cli_report.h"
 #include "export.h"
 #include "objective.h"
 #include "poles.h"
@@ -23,36 +23,11 @@ const char *const results_columns[] = {
 	"apms_y", "apms_z", "J_total", "stable", "passive", "verdict", NULL
 };
 
-/* Whether w names a command that gets a row. */
-static int
-logged(const char *w)
-{
-	return strcmp(w, "fit") == 0 || strcmp(w, "refine") == 0 ||
-	    strcmp(w, "ga") == 0 || strcmp(w, "diagnose") == 0;
-}
-
-/* The seed the command ran with: its seed= word, else the session's;
- * refine and diagnose use none of their own. */
-static void
-seed_of(const session *s, int n, char **w, char *buf, size_t size)
-{
-	int i;
-
-	buf[0] = '\0';
-	if (strcmp(w[0], "fit") != 0 && strcmp(w[0], "ga") != 0)
-		return;
-	for (i = 1; i < n; i++)
-		if (strncmp(w[i], "seed=", 5) == 0) {
-			snprintf(buf, size, "%s", w[i] + 5);
-			return;
-		}
-	snprintf(buf, size, "%lu", s->seed);
-}
-
 /* Writes the row (and the header first when head) into a malloc'd
  * buffer; returns it with its length in *len, or NULL. */
 static char *
-make_row(session *s, int n, char **w, char sep, int head, size_t *len)
+make_row(session *s, int n, char **w, const cmd_outcome *out, char sep,
+    int head, size_t *len)
 {
 	const model *m = S_MODEL(s);
 	objective_result r;
@@ -78,7 +53,9 @@ make_row(session *s, int n, char **w, char sep, int head, size_t *len)
 	for (i = 0; i < n && k < (int)sizeof cmdline - 1; i++)
 		k += snprintf(cmdline + k, sizeof cmdline - k, "%s%s",
 		    i ? " " : "", w[i]);
-	seed_of(s, n, w, seed, sizeof seed);
+	seed[0] = '\0';
+	if (out->seeded)
+		snprintf(seed, sizeof seed, "%lu", out->seed);
 	export_open_stream(&t, fp, sep);
 	if (head)
 		export_header(&t, results_columns,
@@ -100,7 +77,7 @@ make_row(session *s, int n, char **w, char sep, int head, size_t *len)
 	export_num(&t, have_j ? r.total : NAN);
 	export_text(&t, !have_poles ? NULL : pr->stable ? "yes" : "no");
 	export_text(&t, !have_poles ? NULL : pr->passive ? "yes" : "no");
-	export_text(&t, strcmp(w[0], "diagnose") == 0 ? s->verdict : NULL);
+	export_text(&t, out->verdict);
 	export_end_row(&t);
 	free(pr);
 	response_free(ws);
@@ -112,7 +89,7 @@ make_row(session *s, int n, char **w, char sep, int head, size_t *len)
 }
 
 void
-results_after(session *s, int n, char **w, int rc)
+results_after(session *s, int n, char **w, const cmd_outcome *out, int rc)
 {
 	char *row = NULL;
 	size_t len = 0;
@@ -120,8 +97,7 @@ results_after(session *s, int n, char **w, int rc)
 	ssize_t k = -1;
 	int fd, e = 0;
 
-	if (s->results == NULL || rc != CMD_OK || !logged(w[0]) ||
-	    s->data == NULL)
+	if (s->results == NULL || rc != CMD_OK || s->data == NULL)
 		return;
 	fd = open(s->results, O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0666);
 	if (fd < 0) {
@@ -133,7 +109,7 @@ results_after(session *s, int n, char **w, int rc)
 	 * for every process that shares the file. */
 	while (flock(fd, LOCK_EX) != 0 && errno == EINTR)
 		;
-	if (fstat(fd, &st) == 0 && (row = make_row(s, n, w,
+	if (fstat(fd, &st) == 0 && (row = make_row(s, n, w, out,
 	    export_separator(s->results), st.st_size == 0, &len)) != NULL) {
 		k = write(fd, row, len);
 		e = errno;

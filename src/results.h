@@ -12,13 +12,15 @@
 #ifndef BIODYN_RESULTS_H
 #define BIODYN_RESULTS_H
 
-#include "session.h"
+#include "cmd.h"
 
-/* After the command of words w[0..n-1] ended with rc: when s->results
- * is set and the command is fit, refine, ga or diagnose and succeeded,
- * appends its row.  A failed write is reported as a warning; it does
- * not fail the command. */
-void results_after(session *s, int n, char **w, int rc);
+/* After the command of words w[0..n-1], one flagged CMD_LOGS_RESULT
+ * (fit, refine, ga, diagnose), ended with rc: when s->results is set,
+ * data are loaded and the command succeeded, appends its row, with the
+ * seed and verdict of out.  A failed write is reported as a warning; it
+ * does not fail the command. */
+void results_after(session *s, int n, char **w, const cmd_outcome *out,
+    int rc);
 
 /* The columns of a row, NULL-terminated (for the documentation and the
  * tests). */

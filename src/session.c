@@ -4,9 +4,6 @@
 
 #include "fitprob.h"
 #include "session.h"
-#include "undo.h"
-
-volatile sig_atomic_t session_interrupted;
 
 int
 session_init(session *s)
@@ -32,7 +29,8 @@ session_free(session *s)
 	for (i = 0; i < s->nmodels; i++)
 		free(s->models[i]);
 	table_free(s->data);
-	undo_free(s);
+	if (s->undo_free != NULL)
+		s->undo_free(s);
 	memset(s, 0, sizeof *s);
 }
 

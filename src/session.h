@@ -2,8 +2,9 @@
 #ifndef BIODYN_SESSION_H
 #define BIODYN_SESSION_H
 
-#include <signal.h>
+#include <stdio.h>
 
+#include "interrupt.h"
 #include "model.h"
 #include "table.h"
 
@@ -32,8 +33,18 @@ typedef struct session {
 	int quit;		/* set by the quit command */
 	int interrupt_used;	/* the command's long run stopped on SIGINT */
 	struct undo_state *undo;	/* undo.c: snapshots, modified models */
+	void (*undo_free)(struct session *);	/* frees undo, set with it */
 	const char *results;	/* --results FILE, or NULL (results.h) */
-	char verdict[32];	/* the cause the last diagnose named, or "none" */
+	/* What the running command ran with, for results.h (cmd.h), or
+	 * NULL outside the dispatcher. */
+	struct cmd_outcome *outcome;
+	/* Hooks the front end sets at start-up (main.c), the one place where
+	 * control goes up the layers: run_script runs a script as batch mode
+	 * does (source, load session); confirm asks a yes/no question at the
+	 * terminal (1 yes, 0 no, -1 end of input).  NULL: source fails and
+	 * every question is answered no. */
+	int (*run_script)(struct session *s, FILE *fp);
+	int (*confirm)(struct session *s, const char *question);
 } session;
 
 /* The model commands work on. */
@@ -50,9 +61,6 @@ int session_find_model(const session *s, const char *name);
 /* Stores a copy of m under its name (replacing a model of the same name);
  * returns the index or a negative status. */
 int session_put_model(session *s, const model *m);
-
-/* Set by the SIGINT handler; long runs poll it and stop cleanly. */
-extern volatile sig_atomic_t session_interrupted;
 
 /* Called by a command whose long run (ga, refine, fit, jstar, diagnose)
  * stopped because of session_interrupted: the SIGINT is used up, so a

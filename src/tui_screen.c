@@ -5,6 +5,7 @@
 
 #include <curses.h>
 
+#include "interrupt.h"
 #include "tui_screen.h"
 
 static SCREEN *screen;

@@ -1,16 +1,10 @@
 /* undo.c - snapshots of the models around commands, undo, modified
  * models (see undo.h). */
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "cmd.h"
-#include "modelfile.h"
 #include "undo.h"
-
-/* Entries listed after a fit. */
-#define MOVED_SHOWN 5
 
 struct undo_state {
 	undo_snap entry[UNDO_MAX];	/* oldest first */
@@ -23,26 +17,26 @@ struct undo_state {
 	int nnames;
 };
 
+static void free_state(session *s);
+
 /* The undo state of s, made on first use; NULL when out of memory. */
 static struct undo_state *
 state(session *s)
 {
-	if (s->undo == NULL)
-		s->undo = calloc(1, sizeof *s->undo);
+	if (s->undo == NULL && (s->undo = calloc(1, sizeof *s->undo)) != NULL)
+		s->undo_free = free_state;
 	return s->undo;
 }
 
-static void
-snap_free(undo_snap *snap)
+void
+undo_snap_free(undo_snap *snap)
 {
 	free(snap->models);
 	snap->models = NULL;
 }
 
-/* Whether a and b are the same model: topology, names and every
- * parameter with its bounds and flag. */
-static int
-model_same(const model *a, const model *b)
+int
+undo_model_same(const model *a, const model *b)
 {
 	int i;
 
@@ -68,9 +62,8 @@ model_same(const model *a, const model *b)
 	return 1;
 }
 
-/* The model of snap named name, or NULL. */
-static const model *
-snap_find(const undo_snap *snap, const char *name)
+const model *
+undo_snap_find(const undo_snap *snap, const char *name)
 {
 	int i;
 
@@ -92,82 +85,35 @@ tracked(const struct undo_state *u, const char *name)
 	return -1;
 }
 
-/* Whether the session's model named name is modified. */
-static int
-is_dirty(session *s, const char *name)
+int
+undo_is_modified(session *s, const char *name, const char **why)
 {
 	struct undo_state *u = state(s);
 	int i = u != NULL ? tracked(u, name) : -1;
 
+	if (why != NULL)
+		*why = i >= 0 ? u->why[i] : "";
 	return i >= 0 && u->dirty[i];
 }
 
-/* A free name for a copy of name: name.1, name.2 ... cut to fit. */
-static void
-copy_name(const session *s, const char *name, char *buf, size_t size)
+void
+undo_renamed(session *s, const char *from, const char *to)
 {
-	int k;
+	struct undo_state *u = state(s);
+	int i = u != NULL ? tracked(u, from) : -1;
 
-	for (k = 1; k < 1000; k++) {
-		char suffix[8];
-		int room;
-
-		snprintf(suffix, sizeof suffix, ".%d", k);
-		room = (int)(size - 1 - strlen(suffix));
-		snprintf(buf, size, "%.*s%s", room, name, suffix);
-		if (session_find_model(s, buf) < 0)
-			return;
-	}
+	if (i >= 0)
+		snprintf(u->name[i], MODEL_NAME_MAX, "%s", to);
 }
 
-/* "load model FILE" over a modified model of the same name: asks at a
- * terminal, else keeps the modified one under a new name.  Returns 0
- * when the command is not to run. */
-static int
-guard_load_model(session *s, const char *path)
-{
-	model *m = malloc(sizeof *m);
-	bd_error err;
-	char copy[MODEL_NAME_MAX], q[256];
-	int i, run = 1;
-
-	if (m == NULL)
-		return 1;
-	model_init(m, NULL);
-	if (modelfile_read(m, path, &err) != BD_OK ||
-	    (i = session_find_model(s, m->name)) < 0 ||
-	    !is_dirty(s, m->name) || model_same(m, s->models[i])) {
-		free(m);	/* the command reports a bad file itself */
-		return 1;
-	}
-	if (s->interactive && cmd_nesting() == 1) {
-		snprintf(q, sizeof q, "model %s has changes not saved (last: "
-		    "%s); replace it with %s? [y/N] ", m->name,
-		    state(s)->why[tracked(state(s), m->name)], path);
-		run = cmd_confirm(s, q) == 1;
-		if (!run)
-			printf("load model: kept %s as it is (clone it, or "
-			    "save model FILE, to keep both)\n", m->name);
-	} else {
-		copy_name(s, m->name, copy, sizeof copy);
-		cmd_warn(s, "model %s has changes not saved; they are kept "
-		    "as model %s", m->name, copy);
-		snprintf(s->models[i]->name, MODEL_NAME_MAX, "%s", copy);
-		if ((i = tracked(state(s), m->name)) >= 0)
-			snprintf(state(s)->name[i], MODEL_NAME_MAX, "%s", copy);
-	}
-	free(m);
-	return run;
-}
-
-int
-undo_before(session *s, undo_snap *snap, int n, char **w)
+void
+undo_before(session *s, undo_snap *snap, int take, int n, char **w)
 {
 	int i, len = 0;
 
 	memset(snap, 0, sizeof *snap);
-	if (strcmp(w[0], "undo") == 0)
-		return 1;
+	if (!take)
+		return;
 	snap->nmodels = s->nmodels;
 	snap->cur = s->cur;
 	snap->models = malloc((size_t)s->nmodels * sizeof *snap->models);
@@ -176,71 +122,13 @@ undo_before(session *s, undo_snap *snap, int n, char **w)
 	for (i = 0; i < n && len < (int)sizeof snap->what - 1; i++)
 		len += snprintf(snap->what + len, sizeof snap->what - len,
 		    "%s%s", i ? " " : "", w[i]);
-	if (n == 3 && strcmp(w[0], "load") == 0 && strcmp(w[1], "model") == 0 &&
-	    !guard_load_model(s, w[2])) {
-		snap_free(snap);
-		snap->skipped = 1;
-		return 0;
-	}
-	return 1;
-}
-
-/* Prints the entries of the current model that moved most from its
- * state in snap: the change of each against its old size plus the mean
- * size of its kind, so that an entry leaving zero counts too. */
-static void
-print_moved(session *s, const undo_snap *snap)
-{
-	const model *m = S_MODEL(s), *o = snap_find(snap, m->name);
-	double scale[8] = { 0 }, score[MOVED_SHOWN];
-	int count[8] = { 0 }, best[MOVED_SHOWN], nb = 0, i, j;
-	char name[64];
-
-	if (o == NULL || o->np != m->np)
-		return;
-	for (i = 0; i < m->np; i++) {
-		int k = o->par[i].kind & 7;
-
-		scale[k] += fabs(o->par[i].value);
-		count[k]++;
-	}
-	for (i = 0; i < 8; i++)
-		scale[i] = count[i] > 0 ? scale[i] / count[i] : 0;
-	for (i = 0; i < m->np; i++) {
-		double a = o->par[i].value, b = m->par[i].value;
-		double v = fabs(b - a) / (fabs(a) + scale[o->par[i].kind & 7] +
-		    1e-300);
-
-		if (!(v > 1e-9))
-			continue;
-		/* Into best[], largest first, MOVED_SHOWN at most. */
-		if (nb < MOVED_SHOWN)
-			nb++;
-		else if (v <= score[nb - 1])
-			continue;
-		for (j = nb - 1; j > 0 && score[j - 1] < v; j--) {
-			score[j] = score[j - 1];
-			best[j] = best[j - 1];
-		}
-		score[j] = v;
-		best[j] = i;
-	}
-	if (nb == 0) {
-		printf("moved: nothing\n");
-		return;
-	}
-	printf("moved most:");
-	for (j = 0; j < nb; j++)
-		printf("%s %s %.4g -> %.4g", j ? "," : "",
-		    model_param_name(m, best[j], name, sizeof name),
-		    o->par[best[j]].value, m->par[best[j]].value);
-	printf(" ('undo' goes back)\n");
 }
 
 /* Brings the modified flags up to date after a command that left the
  * models as they are in s, from snap before it. */
 static void
-track(session *s, const undo_snap *snap, int n, char **w, int rc)
+track(session *s, const undo_snap *snap, const char *why, unsigned saved,
+    int rc)
 {
 	struct undo_state *u = state(s), old;
 	int i, k;
@@ -250,7 +138,7 @@ track(session *s, const undo_snap *snap, int n, char **w, int rc)
 	old = *u;
 	u->nnames = s->nmodels;
 	for (i = 0; i < s->nmodels; i++) {
-		const model *m = s->models[i], *o = snap_find(snap, m->name);
+		const model *m = s->models[i], *o = undo_snap_find(snap, m->name);
 
 		snprintf(u->name[i], MODEL_NAME_MAX, "%s", m->name);
 		k = tracked(&old, m->name);
@@ -258,50 +146,48 @@ track(session *s, const undo_snap *snap, int n, char **w, int rc)
 		snprintf(u->why[i], sizeof u->why[i], "%s", k >= 0 ?
 		    old.why[k] : "");
 		if ((o == NULL && snap->models != NULL) ||
-		    (o != NULL && !model_same(o, m))) {
+		    (o != NULL && !undo_model_same(o, m))) {
 			u->dirty[i] = 1;
-			snprintf(u->why[i], sizeof u->why[i], "%s", w[0]);
+			snprintf(u->why[i], sizeof u->why[i], "%s", why);
 		}
 	}
-	if (rc != CMD_OK || n < 2)
+	if (rc != 0)
 		return;
-	if ((strcmp(w[0], "load") == 0 && strcmp(w[1], "model") == 0) ||
-	    (strcmp(w[0], "save") == 0 && (strcmp(w[1], "model") == 0 ||
-	    strcmp(w[1], "params") == 0)))
+	if (saved & UNDO_SAVED_CURRENT)
 		u->dirty[s->cur] = 0;
-	if (strcmp(w[0], "save") == 0 && strcmp(w[1], "session") == 0)
+	if (saved & UNDO_SAVED_ALL)
 		for (i = 0; i < u->nnames; i++)
 			u->dirty[i] = 0;
 }
 
-void
-undo_after(session *s, undo_snap *snap, int n, char **w, int rc)
+int
+undo_after(session *s, undo_snap *snap, const char *why, unsigned saved,
+    int rc)
 {
-	struct undo_state *u = state(s);
 	int i, changed;
 
-	if (snap->skipped)
-		return;
-	if (strcmp(w[0], "undo") == 0 || snap->models == NULL) {
-		if (strcmp(w[0], "undo") != 0)
-			track(s, snap, n, w, rc);
-		snap_free(snap);
-		return;
+	if (snap->models == NULL) {
+		track(s, snap, why, saved, rc);
+		return 0;
 	}
 	changed = snap->nmodels != s->nmodels || snap->cur != s->cur;
 	for (i = 0; i < s->nmodels && !changed; i++)
-		changed = !model_same(&snap->models[i], s->models[i]);
-	track(s, snap, n, w, rc);
-	if (changed && rc == CMD_OK && (strcmp(w[0], "fit") == 0 ||
-	    strcmp(w[0], "refine") == 0 || strcmp(w[0], "ga") == 0))
-		print_moved(s, snap);
-	/* The commands of a sourced script are undone with it. */
-	if (!changed || u == NULL || cmd_nesting() > 1) {
-		snap_free(snap);
+		changed = !undo_model_same(&snap->models[i], s->models[i]);
+	track(s, snap, why, saved, rc);
+	return changed;
+}
+
+void
+undo_keep(session *s, undo_snap *snap)
+{
+	struct undo_state *u = state(s);
+
+	if (snap->models == NULL || u == NULL) {
+		undo_snap_free(snap);
 		return;
 	}
 	if (u->n == UNDO_MAX) {
-		snap_free(&u->entry[0]);
+		undo_snap_free(&u->entry[0]);
 		memmove(u->entry, u->entry + 1, (UNDO_MAX - 1) * sizeof *u->entry);
 		u->n--;
 	}
@@ -328,8 +214,8 @@ undo_modified(const session *s, char *buf, size_t size)
 	return n;
 }
 
-void
-undo_free(session *s)
+static void
+free_state(session *s)
 {
 	struct undo_state *u = s->undo;
 	int i;
@@ -337,29 +223,26 @@ undo_free(session *s)
 	if (u == NULL)
 		return;
 	for (i = 0; i < u->n; i++)
-		snap_free(&u->entry[i]);
+		undo_snap_free(&u->entry[i]);
 	free(u);
 	s->undo = NULL;
 }
 
 int
-cmd_undo(session *s, int argc, char **argv)
+undo_pop(session *s, char *what, size_t size, int *left)
 {
 	struct undo_state *u = state(s);
 	undo_snap *e;
 	int i, touched[SESSION_MAX_MODELS];
 
-	if (argc != 1)
-		return cmd_usage(s, cmd_find("undo"));
 	if (u == NULL || u->n == 0)
-		return cmd_error(s, "undo: nothing to undo (no command has "
-		    "changed a model, or every change is undone)");
+		return BD_ERR_RANGE;
 	e = &u->entry[u->n - 1];
 	/* A model that undo changes is modified afterwards. */
 	for (i = 0; i < e->nmodels; i++) {
 		int j = session_find_model(s, e->models[i].name);
 
-		touched[i] = j < 0 || !model_same(&e->models[i], s->models[j]);
+		touched[i] = j < 0 || !undo_model_same(&e->models[i], s->models[j]);
 	}
 	/* The snapshot's models take the place of the session's. */
 	for (i = e->nmodels; i < s->nmodels; i++) {
@@ -370,16 +253,16 @@ cmd_undo(session *s, int argc, char **argv)
 		if (i >= s->nmodels &&
 		    (s->models[i] = malloc(sizeof(model))) == NULL) {
 			s->nmodels = i;
-			return cmd_error(s, "out of memory");
+			return BD_ERR_NOMEM;
 		}
 		memcpy(s->models[i], &e->models[i], sizeof(model));
 	}
 	s->nmodels = e->nmodels;
 	s->cur = e->cur;
-	printf("undo: the models as before '%s' (current %s; %d more to "
-	    "undo)\n", e->what, S_MODEL(s)->name, u->n - 1);
-	snap_free(e);
+	snprintf(what, size, "%s", e->what);
+	undo_snap_free(e);
 	u->n--;
+	*left = u->n;
 	for (i = 0; i < s->nmodels; i++) {
 		int k = tracked(u, s->models[i]->name);
 
@@ -395,5 +278,5 @@ cmd_undo(session *s, int argc, char **argv)
 			snprintf(u->why[k], sizeof u->why[k], "undo");
 		}
 	}
-	return CMD_OK;
+	return BD_OK;
 }
