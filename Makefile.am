@@ -44,8 +44,11 @@ libbiodyn_core_a_SOURCES = \
 	src/plot_gnuplot.c \
 	src/plot_layout.c src/plot_layout.h
 libbiodyn_cli_a_SOURCES = \
+	src/interrupt.c src/interrupt.h \
 	src/session.c src/session.h \
-	src/cmd.h src/commands.c \
+	src/cmd.h src/cmd_table.c src/cmd_report.c \
+	src/cli_report.c src/cli_report.h \
+	src/commands.c src/cmd_undo.c src/cmd_undo.h \
 	src/cmd_core.c src/cmd_io.c src/cmd_params.c src/cmd_eval.c \
 	src/cmd_fit.c src/cmd_diag.c src/cmd_plot.c src/cmd_tui.c \
 	src/undo.c src/undo.h \
