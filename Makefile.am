@@ -28,7 +28,7 @@ libbiodyn_a_SOURCES = \
 	src/fitprob.c src/fitprob.h \
 	src/fit.c src/fit.h \
 	src/search.c src/search.h \
-	src/cmd_fit.c \
+	src/cmd_fit.c src/options.c src/options.h \
 	src/ga.c src/ga.h \
 	src/refine_ceres.cc src/refine.h \
 	src/residual.c src/residual.h \
@@ -38,6 +38,7 @@ libbiodyn_a_SOURCES = \
 	src/session.c src/session.h \
 	src/cmd.h src/commands.c \
 	src/cmd_core.c src/cmd_io.c src/cmd_params.c src/cmd_eval.c \
+	src/sessionfile.c src/sessionfile.h \
 	src/export.c src/export.h \
 	src/undo.c src/undo.h \
 	src/rules.c src/rules.h \
@@ -141,7 +142,8 @@ UNIT_TESTS = \
 	tests/unit_tui_edit \
 	tests/unit_tui_view \
 	tests/unit_tui_monitor \
-	tests/unit_faults
+	tests/unit_faults \
+	tests/unit_options
 check_PROGRAMS = $(UNIT_TESTS)
 # Writes data with a hidden effect for tests/diagnose.test.
 check_PROGRAMS += \
@@ -227,6 +229,9 @@ nodist_EXTRA_tests_unit_tui_view_SOURCES = dummy.cxx
 tests_unit_faults_SOURCES = tests/unit_faults.c tests/tap.h tests/testdir.h
 tests_unit_faults_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_faults_SOURCES = dummy.cxx
+tests_unit_options_SOURCES = tests/unit_options.c tests/tap.h
+tests_unit_options_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_options_SOURCES = dummy.cxx
 tests_unit_tui_monitor_SOURCES = tests/unit_tui_monitor.c tests/tap.h
 tests_unit_tui_monitor_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_tui_monitor_SOURCES = dummy.cxx

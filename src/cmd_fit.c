@@ -7,6 +7,7 @@
 
 #include "cmd.h"
 #include "fit.h"
+#include "options.h"
 #include "params.h"
 #include "poles.h"
 #include "residual.h"
@@ -21,7 +22,6 @@ const char *const cmd_objective_names[] = {
 const char *const cmd_constraint_names[] = {
 	"none", "symmetric", "psd", "stable", NULL
 };
-static const char *const loss_names[] = { "none", "huber", "cauchy", NULL };
 
 static int
 word_index(const char *const *list, const char *w)
@@ -98,134 +98,30 @@ progress_done(progress_ctx *pc)
 
 /* Options ------------------------------------------------------------ */
 
-enum {
-	O_POP, O_GENS, O_SEED, O_THREADS, O_TIME, O_TARGET, O_PC, O_PM,
-	O_ELITE, O_MAXITER, O_RTIME, O_LOSS, O_LSCALE, O_FTOL, O_GTOL, O_PTOL,
-	O_STARTS, O_SCREEN, O_BUDGET, O_NOPT
-};
-static const char *const option_keys[] = {
-	"pop", "gens", "seed", "threads", "time", "target", "pc", "pm",
-	"elite", "max_iter", "refine_time", "loss", "loss_scale", "ftol",
-	"gtol", "ptol", "starts", "screen_iter", "budget", NULL
-};
-
-/* Fills o from the session's defaults and the key=value words. */
+/* Fills o from the session's settings, then the key=value words of
+ * options_fit: budget= alone leaves the starts to the budget and grows
+ * the full refine; elite must stay below pop. */
 static int
 parse_fit_options(session *s, int argc, char **argv, fit_options *o)
 {
-	const char *v[O_NOPT] = { NULL };
-	double d = 0.0;
-	int i;
+	const char *v[OPTIONS_MAX];
 
 	*o = fit_constraint_options(s->constraint);
 	o->margin = s->margin;
 	o->resolved = s->resolved;
 	o->objective = s->objective;
 	o->ga.seed = s->seed;
-	o->ga.threads = o->threads = s->threads;
-	if (cmd_parse_options(s, argc, argv, 1, option_keys, v) != CMD_OK)
+	o->threads = s->threads;
+	if (options_parse(s, argc, argv, 1, options_fit, options_fit_keys, o,
+	    v) != CMD_OK)
 		return CMD_FAIL;
-	for (i = 0; i < O_NOPT; i++) {
-		if (v[i] == NULL)
-			continue;
-		switch (i) {
-		case O_POP:
-			if (cmd_opt_whole(s, "pop", v[i], 4, 100000, &d))
-				return CMD_FAIL;
-			o->ga.pop = (int)d;
-			break;
-		case O_GENS:
-			if (cmd_opt_whole(s, "gens", v[i], 0, 1e7, &d))
-				return CMD_FAIL;
-			o->ga.gens = (int)d;
-			break;
-		case O_SEED:
-			if (cmd_opt_whole(s, "seed", v[i], 0, 4294967295.0, &d))
-				return CMD_FAIL;
-			o->ga.seed = (uint64_t)d;
-			break;
-		case O_THREADS:
-			if (cmd_opt_whole(s, "threads", v[i], 0, 256, &d))
-				return CMD_FAIL;
-			o->ga.threads = o->threads = (int)d;
-			break;
-		case O_TIME:
-			if (cmd_opt_number(s, "time", v[i], 0, 1e6, &d))
-				return CMD_FAIL;
-			o->ga.time_limit_s = d;
-			break;
-		case O_TARGET:
-			if (cmd_opt_number(s, "target", v[i], -1e300, 1e300, &d))
-				return CMD_FAIL;
-			o->ga.target = d;
-			break;
-		case O_PC:
-			if (cmd_opt_number(s, "pc", v[i], 0, 1, &d))
-				return CMD_FAIL;
-			o->ga.crossover_rate = d;
-			break;
-		case O_PM:
-			if (cmd_opt_number(s, "pm", v[i], 0, 1, &d))
-				return CMD_FAIL;
-			o->ga.mutation_rate = d;
-			break;
-		case O_ELITE:
-			if (cmd_opt_whole(s, "elite", v[i], 0, 1000, &d))
-				return CMD_FAIL;
-			o->ga.elite = (int)d;
-			break;
-		case O_MAXITER:
-			if (cmd_opt_whole(s, "max_iter", v[i], 0, 1e7, &d))
-				return CMD_FAIL;
-			o->refine.max_iter = (int)d;
-			break;
-		case O_RTIME:
-			if (cmd_opt_number(s, "refine_time", v[i], 0, 1e6, &d))
-				return CMD_FAIL;
-			o->refine.time_limit_s = d;
-			break;
-		case O_LOSS:
-			o->refine.loss = word_index(loss_names, v[i]);
-			if (o->refine.loss < 0)
-				return cmd_error(s, "loss=%s: expected none, "
-				    "huber or cauchy", v[i]);
-			break;
-		case O_LSCALE:
-			if (cmd_opt_number(s, "loss_scale", v[i], 1e-300, 1e300, &d))
-				return CMD_FAIL;
-			o->refine.loss_scale = d;
-			break;
-		case O_FTOL:
-		case O_GTOL:
-		case O_PTOL:
-			if (cmd_opt_number(s, option_keys[i], v[i], 0, 1, &d))
-				return CMD_FAIL;
-			*(i == O_FTOL ? &o->refine.function_tol : i == O_GTOL ?
-			    &o->refine.gradient_tol : &o->refine.parameter_tol) = d;
-			break;
-		case O_STARTS:
-			if (cmd_opt_whole(s, "starts", v[i], 1, 1000, &d))
-				return CMD_FAIL;
-			o->starts = (int)d;
-			break;
-		case O_SCREEN:
-			if (cmd_opt_whole(s, "screen_iter", v[i], 0, 1e7, &d))
-				return CMD_FAIL;
-			o->screen_iter = (int)d;
-			break;
-		case O_BUDGET:
-			if (cmd_opt_number(s, "budget", v[i], 0.01, 1e6, &d))
-				return CMD_FAIL;
-			o->budget_s = d;
-			/* budget= alone: as many starts as it allows */
-			if (v[O_STARTS] == NULL)
-				o->starts = 0;
-			break;
-		}
+	o->ga.threads = o->threads;	/* threads= is one knob for both */
+	if (options_given(options_fit, v, "budget")) {
+		if (!options_given(options_fit, v, "starts"))
+			o->starts = 0;	/* as many as the budget allows */
+		fit_scale_final(o, o->budget_s, options_given(options_fit, v,
+		    "max_iter"), options_given(options_fit, v, "refine_time"));
 	}
-	if (v[O_BUDGET] != NULL)
-		fit_scale_final(o, o->budget_s, v[O_MAXITER] != NULL,
-		    v[O_RTIME] != NULL);
 	if (o->ga.elite >= o->ga.pop)
 		return cmd_error(s, "elite=%d must be smaller than pop=%d",
 		    o->ga.elite, o->ga.pop);
@@ -600,10 +496,7 @@ cmd_constrain(session *s, int argc, char **argv)
 	int i, j, resolved = 0;
 
 	if (argc == 1) {
-		printf("constrain %s", cmd_constraint_names[s->constraint]);
-		if (s->margin > 0.0)
-			printf(" margin=%g", s->margin);
-		printf("%s\n", s->resolved ? " resolved" : "");
+		options_put_setting(stdout, s, "constrain", 6);
 		return CMD_OK;
 	}
 	if (argc > 4 || (i = word_index(cmd_constraint_names, argv[1])) < 0)
@@ -679,22 +572,11 @@ cmd_jstar(session *s, int argc, char **argv)
 	return CMD_OK;
 }
 
+/* seed and threads: whole-number settings of options_session. */
 static int
 cmd_seed(session *s, int argc, char **argv)
 {
-	long n;
-
-	if (argc == 1) {
-		printf("seed %lu\n", s->seed);
-		return CMD_OK;
-	}
-	if (argc != 2)
-		return cmd_usage(s, cmd_find("seed"));
-	if (util_parse_long(argv[1], 0, 4294967295L, &n) != BD_OK)
-		return cmd_error(s, "seed %s: expected a whole number in [0, "
-		    "4294967295]", argv[1]);
-	s->seed = (unsigned long)n;
-	return CMD_OK;
+	return options_setting_cmd(s, argc, argv);
 }
 
 /* Warns when the free variables come close to the residuals: AICc
@@ -838,20 +720,27 @@ const cmd cmd_table_fit[] = {
 	  constrain_words },
 	{ "jstar", "jstar [compute [k=v...]|CHANNEL VALUE]", "show, compute "
 	  "or set the J_i* of eq. 22", NULL, cmd_jstar, jstar_words,
-	  option_keys, NULL },
+	  options_fit_keys, NULL },
 	{ "seed", "seed [N]", "show or set the default seed of ga and fit",
 	  NULL, cmd_seed, NULL, NULL, NULL },
+	{ "threads", "threads [N]", "show or set the default threads of ga, "
+	  "fit and diagnose",
+	  "0, the default, lets OpenMP choose (one a core).  The threads=\n"
+	  "option of ga, fit, jstar compute or diagnose overrides it for one\n"
+	  "command.  save session keeps it when it is not 0.",
+	  options_setting_cmd, NULL, NULL, NULL },
 	{ "ga", "ga [k=v...]", "genetic algorithm on the free entries",
 	  "Options: pop= gens= seed= threads= time= (seconds) target=\n"
 	  "pc= (crossover rate) pm= (mutation rate) elite=.  The same seed\n"
 	  "gives the same result whatever the thread count.  Ctrl-C stops\n"
-	  "and keeps the best individual.", cmd_ga, NULL, option_keys, NULL },
+	  "and keeps the best individual.", cmd_ga, NULL, options_fit_keys,
+	  NULL },
 	{ "refine", "refine [k=v...]", "Ceres least squares from the current "
 	  "parameters",
 	  "Options: max_iter= refine_time= (seconds) loss=none|huber|cauchy\n"
 	  "loss_scale= ftol= gtol= ptol= (function, gradient and parameter\n"
 	  "tolerances).  Analytic derivatives; bounds and frozen entries are\n"
-	  "honoured.", cmd_refine, NULL, option_keys, NULL },
+	  "honoured.", cmd_refine, NULL, options_fit_keys, NULL },
 	{ "fit", "fit [starts=N] [budget=S] [k=v...]", "parallel ga starts, "
 	  "each refined; the best refined in full",
 	  "Takes the options of ga and refine, and starts= (independent GA\n"
@@ -870,7 +759,7 @@ const cmd cmd_table_fit[] = {
 	  "Ctrl-C keeps the best start so far; the warning names each start\n"
 	  "it cut (start k of N, in its ga or its refine), gives the J kept\n"
 	  "and says which starts and whether the full refine did not run.",
-	  cmd_fitc, NULL, option_keys, NULL },
+	  cmd_fitc, NULL, options_fit_keys, NULL },
 	{ "report", "report [all] [to FILE]", "standard errors, correlations, "
 	  "identifiability, RSS, AICc, BIC",
 	  "Standard errors come from the Jacobian at the current parameters\n"

@@ -15,6 +15,7 @@
 #include "objective.h"
 #include "poles.h"
 #include "fitprob.h"
+#include "options.h"
 #include "results.h"
 
 const char *const results_columns[] = {
@@ -46,7 +47,7 @@ seed_of(const session *s, int n, char **w, char *buf, size_t size)
 			snprintf(buf, size, "%s", w[i] + 5);
 			return;
 		}
-	snprintf(buf, size, "%lu", s->seed);
+	options_text(options_find(options_session, "seed"), s, 17, buf, size);
 }
 
 /* Writes the row (and the header first when head) into a malloc'd
@@ -59,7 +60,7 @@ make_row(session *s, int n, char **w, char sep, int head, size_t *len)
 	poles_report *pr = malloc(sizeof *pr);
 	response_ws *ws = response_alloc(m, s->data->n);
 	export_table t;
-	char *buf = NULL, cmdline[512], seed[32], when[40];
+	char *buf = NULL, cmdline[512], seed[32], when[40], constraint[32];
 	FILE *fp = open_memstream(&buf, len);
 	time_t now = time(NULL);
 	int ch, i, k = 0, have_poles, have_j;
@@ -94,7 +95,9 @@ make_row(session *s, int n, char **w, char sep, int head, size_t *len)
 	export_text(&t, cmd_objective_names[s->objective == FIT_OBJ_AUTO &&
 	    s->data != NULL ? fitprob_objective_auto(s->data) :
 	    s->objective]);
-	export_text(&t, cmd_constraint_names[s->constraint]);
+	options_text(options_find(options_session, "constrain"), s, 17,
+	    constraint, sizeof constraint);
+	export_text(&t, constraint);
 	for (ch = 0; ch < CH_COUNT; ch++)
 		export_num(&t, have_j && r.have[ch] ? r.J[ch] : NAN);
 	export_num(&t, have_j ? r.total : NAN);
