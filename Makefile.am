@@ -48,6 +48,8 @@ libbiodyn_cli_a_SOURCES = \
 	src/session.c src/session.h \
 	src/cmd.h src/cmd_table.c src/cmd_report.c \
 	src/cli_report.c src/cli_report.h \
+	src/options.c src/options.h \
+	src/sessionfile.c src/sessionfile.h \
 	src/commands.c src/cmd_undo.c src/cmd_undo.h \
 	src/cmd_core.c src/cmd_io.c src/cmd_params.c src/cmd_eval.c \
 	src/cmd_fit.c src/cmd_diag.c src/cmd_plot.c src/cmd_tui.c \
@@ -148,7 +150,8 @@ UNIT_TESTS = \
 	tests/unit_tui_edit \
 	tests/unit_tui_view \
 	tests/unit_tui_monitor \
-	tests/unit_faults
+	tests/unit_faults \
+	tests/unit_options
 check_PROGRAMS = $(UNIT_TESTS)
 # Writes data with a hidden effect for tests/diagnose.test.
 check_PROGRAMS += \
@@ -234,6 +237,9 @@ nodist_EXTRA_tests_unit_tui_view_SOURCES = dummy.cxx
 tests_unit_faults_SOURCES = tests/unit_faults.c tests/tap.h tests/testdir.h
 tests_unit_faults_LDADD = $(CLI_LIBS)
 nodist_EXTRA_tests_unit_faults_SOURCES = dummy.cxx
+tests_unit_options_SOURCES = tests/unit_options.c tests/tap.h
+tests_unit_options_LDADD = $(CLI_LIBS)
+nodist_EXTRA_tests_unit_options_SOURCES = dummy.cxx
 tests_unit_tui_monitor_SOURCES = tests/unit_tui_monitor.c tests/tap.h
 tests_unit_tui_monitor_LDADD = $(CLI_LIBS)
 nodist_EXTRA_tests_unit_tui_monitor_SOURCES = dummy.cxx

@@ -15,6 +15,7 @@
 #include "objective.h"
 #include "poles.h"
 #include "fitprob.h"
+#include "options.h"
 #include "results.h"
 
 const char *const results_columns[] = {
@@ -34,7 +35,7 @@ make_row(session *s, int n, char **w, const cmd_outcome *out, char sep,
 	poles_report *pr = malloc(sizeof *pr);
 	response_ws *ws = response_alloc(m, s->data->n);
 	export_table t;
-	char *buf = NULL, cmdline[512], seed[32], when[40];
+	char *buf = NULL, cmdline[512], seed[32], when[40], constraint[32];
 	FILE *fp = open_memstream(&buf, len);
 	time_t now = time(NULL);
 	int ch, i, k = 0, have_poles, have_j;
@@ -71,7 +72,9 @@ make_row(session *s, int n, char **w, const cmd_outcome *out, char sep,
 	export_text(&t, cmd_objective_names[s->objective == FIT_OBJ_AUTO &&
 	    s->data != NULL ? fitprob_objective_auto(s->data) :
 	    s->objective]);
-	export_text(&t, cmd_constraint_names[s->constraint]);
+	options_text(options_find(options_session, "constrain"), s, 17,
+	    constraint, sizeof constraint);
+	export_text(&t, constraint);
 	for (ch = 0; ch < CH_COUNT; ch++)
 		export_num(&t, have_j && r.have[ch] ? r.J[ch] : NAN);
 	export_num(&t, have_j ? r.total : NAN);
