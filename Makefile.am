@@ -26,7 +26,7 @@ libbiodyn_a_SOURCES = \
 	src/objective.c src/objective.h \
 	src/noise.c src/noise.h \
 	src/fitprob.c src/fitprob.h \
-	src/fit.c src/fit.h \
+	src/fit.c src/fit.h src/fit_run.c \
 	src/search.c src/search.h \
 	src/cmd_fit.c \
 	src/ga.c src/ga.h \

@@ -104,15 +104,16 @@ int fit_refine(model *m, const table *t, const double *jstar,
 
 struct search_result;
 
-/* The `fit` strategy, on the search of search.h: o->starts independent
- * GA runs (seeds derived from o->ga.seed, run in parallel), each refined
- * for o->screen_iter iterations, the launching stopped by o->budget_s;
- * the best of them is refined in full (o->refine).  Moduli-only fits of
- * the matrix model have many local minima, so many starts beat one long
- * run.  Stores the result in m; res->start_value is the objective of m
- * as given.  sr, when not NULL, receives the search's account (every
- * start's objective, how many came near the best; release it with
- * search_result_free). */
+/* The `fit` strategy, on the search of search.h (fit_run.c sits above
+ * search.c, which runs fit_ga and fit_refine as its single start):
+ * o->starts independent GA runs (seeds derived from o->ga.seed, run in
+ * parallel), each refined for o->screen_iter iterations, the launching
+ * stopped by o->budget_s; the best of them is refined in full
+ * (o->refine).  Moduli-only fits of the matrix model have many local
+ * minima, so many starts beat one long run.  Stores the result in m;
+ * res->start_value is the objective of m as given.  sr, when not NULL,
+ * receives the search's account (every start's objective, how many came
+ * near the best; release it with search_result_free). */
 int fit_run(model *m, const table *t, const double *jstar,
     const fit_options *o, fit_progress_fn cb, void *ctx,
     volatile sig_atomic_t *stop, fit_result *res, struct search_result *sr,
