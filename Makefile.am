@@ -25,7 +25,8 @@ libbiodyn_a_SOURCES = \
 	src/selector.c src/selector.h \
 	src/objective.c src/objective.h \
 	src/noise.c src/noise.h \
-	src/fitprob.c src/fitprob.h \
+	src/fitprob.c src/fitprob.h src/fitmap.h \
+	src/fitmap_free.c src/fitmap_sym.c src/fitmap_psd.c src/fitmap_stable.c \
 	src/fit.c src/fit.h src/fit_run.c \
 	src/search.c src/search.h \
 	src/cmd_fit.c \

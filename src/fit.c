@@ -135,59 +135,37 @@ ga_relay(const ga_progress *p, void *ctx)
 	return r->cb(&fpg, r->ctx);
 }
 
-/* Under FIT_PSD the caps on the diagonal are a soft penalty, so a fit
- * may end a little above a bound.  Brings every such entry back onto its
- * bound by scaling its row and column (D K D with D diagonal and
- * positive keeps K positive semidefinite).  Returns 1 when it changed p. */
+/* Fills res's closing fields from the model at x and stores it in m.
+ * An entry that a soft penalty let past its bound (fitprob_clamp) is
+ * brought back onto it first, and the J_i are those of the model kept.
+ * Returns BD_OK, or BD_ERR_NOMEM with err filled, res->message set and
+ * m unchanged. */
 static int
-clamp_psd(const fitprob *fp, double *p)
-{
-	int mat, a, r, c, changed = 0;
-
-	for (mat = 0; mat < fp->nmat; mat++) {
-		int base = fp->mat_base[mat];
-		double d[3];
-
-		for (a = 0; a < 3; a++) {
-			double hi = fp->m->par[base + 4 * a].hi;
-
-			d[a] = p[base + 4 * a] > hi && hi > 0.0 ?
-			    sqrt(hi / p[base + 4 * a]) : 1.0;
-			changed |= d[a] != 1.0;
-		}
-		for (r = 0; r < 3; r++)
-			for (c = 0; c < 3; c++)
-				p[base + 3 * r + c] *= d[r] * d[c];
-		for (a = 0; a < 3; a++)	/* exactly on the bound */
-			if (d[a] != 1.0)
-				p[base + 4 * a] = fp->m->par[base + 4 * a].hi;
-	}
-	return changed;
-}
-
-/* Fills res's closing fields from the model at x.  Under FIT_PSD an
- * entry the soft caps let past its bound is brought back onto it first,
- * and the J_i are those of the model kept. */
-static void
-finish(fitprob *fp, model *m, const double *x, fit_result *res)
+finish(fitprob *fp, model *m, const double *x, fit_result *res,
+    bd_error *err)
 {
 	double *p = malloc(sizeof *p * (size_t)m->np);
+	response_ws *ws = NULL;
 
 	res->final_value = fitprob_value(fp, x, 0, &res->r);
 	if (p != NULL) {
 		fitprob_expand(fp, x, p);
-		if (fp->constraint == FIT_PSD && clamp_psd(fp, p)) {
-			response_ws *ws = response_alloc(m, fp->t->n);
-
+		if (!fitprob_clamp(fp, p)) {
 			model_set_values(m, p);
-			if (ws != NULL)
-				objective_eval(m, NULL, fp->t, fp->jstar,
-				    &res->r, ws);
+			free(p);
+			return BD_OK;
+		}
+		if ((ws = response_alloc(m, fp->t->n)) != NULL) {
+			model_set_values(m, p);
+			objective_eval(m, NULL, fp->t, fp->jstar, &res->r, ws);
 			response_free(ws);
-		} else
-			model_set_values(m, p);
+			free(p);
+			return BD_OK;
+		}
 		free(p);
 	}
+	snprintf(res->message, sizeof res->message, "out of memory");
+	return bd_fail(err, BD_ERR_NOMEM, "out of memory");
 }
 
 int
@@ -198,7 +176,7 @@ fit_ga(model *m, const table *t, const double *jstar, const fit_options *o,
 	fitprob fp;
 	ga_workspace *w;
 	double *x, *box;
-	int *scale, i, rc;
+	int *scale, i, rc, fr;
 	relay rl;
 
 	rc = start_problem(&fp, m, t, jstar, o, res, err);
@@ -241,15 +219,15 @@ fit_ga(model *m, const table *t, const double *jstar, const fit_options *o,
 		ga_get_progress(w, &gp);
 		res->steps = gp.generation;
 		res->evaluations = gp.evaluations;
-		if (isfinite(best))
-			finish(&fp, m, x, res);
-		else
-			res->final_value = res->start_value;
 		snprintf(res->message, sizeof res->message, "%s",
 		    rc == BD_ERR_INTERRUPTED ? "interrupted" :
 		    ga_stop_reason(w) == GA_STOP_TIME ? "time limit" :
 		    ga_stop_reason(w) == GA_STOP_TARGET ? "target reached" :
 		    "generations done");
+		if (!isfinite(best))
+			res->final_value = res->start_value;
+		else if ((fr = finish(&fp, m, x, res, err)) != BD_OK)
+			rc = fr;
 	} else
 		bd_fail(err, rc, "ga: %s", bd_strerror(rc));
 	res->time_s = util_now() - rl.t0;
@@ -295,7 +273,7 @@ fit_refine(model *m, const table *t, const double *jstar,
 	refine_options ro = o->refine;
 	refine_summary sum;
 	double *x;
-	int rc;
+	int rc, fr;
 	relay rl;
 
 	memset(&sum, 0, sizeof sum);
@@ -330,17 +308,16 @@ fit_refine(model *m, const table *t, const double *jstar,
 			double v = fitprob_value(&fp, x, 0, NULL);
 
 			res->steps = sum.iterations;
-			/* Keep the start if Ceres ended anywhere worse. */
-			if (v <= res->start_value)
-				finish(&fp, m, x, res);
-			else {
-				fitprob_start(&fp, x);
-				res->final_value = fitprob_value(&fp, x, 0,
-				    &res->r);
-			}
 			snprintf(res->message, sizeof res->message, "%s",
 			    rc == BD_ERR_INTERRUPTED ? "interrupted" :
 			    sum.message);
+			/* Keep the start if Ceres ended anywhere worse. */
+			if (v > res->start_value) {
+				fitprob_start(&fp, x);
+				res->final_value = fitprob_value(&fp, x, 0,
+				    &res->r);
+			} else if ((fr = finish(&fp, m, x, res, err)) != BD_OK)
+				rc = fr;
 		} else
 			bd_fail(err, rc, "refine: %s", sum.message[0] ?
 			    sum.message : bd_strerror(rc));

@@ -1,4 +1,6 @@
-/* fitprob.c - variables, constraints, residuals and objective values. */
+/* fitprob.c - a fitting problem's data, weights, residuals and objective
+ * values.  How the variables map onto the parameters under each
+ * constraint is the map's (fitmap.h). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -7,209 +9,24 @@
 #include <omp.h>
 #endif
 
-#include "fitprob.h"
+#include "fitmap.h"
 #include "noise.h"
-#include "poles.h"
 #include "util.h"
 
-static int
-is_matrix_kind(int kind)
+/* The method table of constraint; FIT_FREE's for an unknown one. */
+static const struct fit_map *
+map_of(int constraint)
 {
-	return kind == PAR_K || kind == PAR_C;
-}
-
-/* Index of the [x,x] entry of the matrix parameter i belongs to. */
-static int
-matrix_base(const model *m, int i)
-{
-	const model_param *p = &m->par[i];
-	const model_conn *c = &m->conn[p->owner];
-
-	return p->kind == PAR_K ? c->k : c->c;
-}
-
-/* Cholesky of the symmetric part of the 3x3 matrix K (row-major) into L,
- * shifting the diagonal until it succeeds, so any start maps to a nearby
- * positive definite matrix.  Off-diagonal entries marked frozen-zero in
- * keep_zero stay zero. */
-static void
-start_cholesky(const double *K, double *L)
-{
-	double S[9], shift = 0.0, tr;
-	int r, c, k, tries;
-
-	for (r = 0; r < 3; r++)
-		for (c = 0; c < 3; c++)
-			S[3 * r + c] = 0.5 * (K[3 * r + c] + K[3 * c + r]);
-	tr = fabs(S[0]) + fabs(S[4]) + fabs(S[8]);
-	if (tr == 0.0)
-		tr = 1.0;
-	for (tries = 0; tries < 40; tries++) {
-		int ok = 1;
-
-		memset(L, 0, 9 * sizeof *L);
-		for (c = 0; c < 3 && ok; c++) {
-			double d = S[4 * c] + shift;
-			for (k = 0; k < c; k++)
-				d -= L[3 * c + k] * L[3 * c + k];
-			if (!(d > 0.0)) {
-				ok = 0;
-				break;
-			}
-			L[4 * c] = sqrt(d);
-			for (r = c + 1; r < 3; r++) {
-				double v = S[3 * r + c];
-				for (k = 0; k < c; k++)
-					v -= L[3 * r + k] * L[3 * c + k];
-				L[3 * r + c] = v / L[4 * c];
-			}
-		}
-		if (ok)
-			return;
-		shift = shift == 0.0 ? 1e-9 * tr : shift * 10.0;
+	switch (constraint) {
+	case FIT_SYMMETRIC:
+		return &fitmap_sym;
+	case FIT_PSD:
+		return &fitmap_psd;
+	case FIT_STABLE:
+		return &fitmap_stable;
+	default:
+		return &fitmap_free;
 	}
-	memset(L, 0, 9 * sizeof *L);
-	L[0] = L[4] = L[8] = sqrt(tr / 3.0);
-}
-
-/* The upper bound of diagonal entry a of the matrix at base (t: 0 K,
- * 1 C): its own bound, or the cap of fitprob.h when it has none. */
-static double
-diag_cap(const model *m, int base, int t, int a)
-{
-	double hi = m->par[base + 4 * a].hi;
-
-	return hi < HUGE_VAL ? hi : t == 0 ? FITPROB_K_MAX : FITPROB_C_MAX;
-}
-
-static void expand_L(const fitprob *fp, const double *x, double *p,
-    double *L);
-static double chain(const fitprob *fp, const double *jrow, size_t stride,
-    const double *L, int v);
-static double cap_penalty(const fitprob *fp, const double *p,
-    const double *L, double *r, double *jac, double *row);
-
-/* Keeps K - L L^T of the start in mat_E where it is round-off (within
- * 1e-12 of the matrix's largest entry), so that the start's variables
- * reproduce its K exactly: at x0, fl(L L^T) + fl(K - fl(L L^T)) = K,
- * the difference being exact between numbers this close (Sterbenz).
- * Elsewhere (a start that is not positive definite, or one whose L has a
- * diagonal entry below the floor) the correction is zero and the start
- * moves to L L^T. */
-static void
-roundoff_correction(fitprob *fp)
-{
-	double *x, *p, *L;
-	int mat, j;
-
-	if (fp->nmat == 0)
-		return;
-	x = malloc(sizeof *x * (size_t)(fp->n + 1));
-	p = malloc(sizeof *p * (size_t)fp->m->np);
-	L = malloc(sizeof *L * 9 * (size_t)fp->nmat);
-	if (x != NULL && p != NULL && L != NULL) {
-		fitprob_start(fp, x);
-		expand_L(fp, x, p, L);
-		for (mat = 0; mat < fp->nmat; mat++) {
-			const double *k0 = fp->p0 + fp->mat_base[mat];
-			const double *k1 = p + fp->mat_base[mat];
-			double *e = fp->mat_E + 9 * mat, mx = 0.0;
-			int ok = 1;
-
-			for (j = 0; j < 9; j++)
-				if (fabs(k0[j]) > mx)
-					mx = fabs(k0[j]);
-			for (j = 0; j < 9; j++) {
-				e[j] = k0[j] - k1[j];
-				ok &= fabs(e[j]) <= 1e-12 * mx;
-			}
-			if (!ok)
-				memset(e, 0, 9 * sizeof *e);
-		}
-	}
-	free(x);
-	free(p);
-	free(L);
-}
-
-static int
-add_var(fitprob *fp, fitvar v, double lo, double hi, int logscale)
-{
-	fp->var[fp->n] = v;
-	fp->lo[fp->n] = lo;
-	fp->hi[fp->n] = hi;
-	fp->logscale[fp->n] = logscale;
-	return fp->n++;
-}
-
-static int
-setup_vars(fitprob *fp)
-{
-	const model *m = fp->m;
-	int i, a, b;
-
-	for (i = 0; i < m->np; i++) {
-		const model_param *p = &m->par[i];
-		fitvar v = { 0, i, -1, -1, 0, 0 };
-
-		if (is_matrix_kind(p->kind) && fp->constraint == FIT_PSD)
-			continue;
-		if (is_matrix_kind(p->kind) && fp->constraint == FIT_SYMMETRIC &&
-		    p->row != p->col) {
-			if (p->row > p->col || p->frozen)
-				continue;
-			v.kind = 1;
-			v.q = matrix_base(m, i) + 3 * p->col + p->row;
-		} else if (p->frozen)
-			continue;
-		add_var(fp, v, p->lo, p->hi, is_matrix_kind(p->kind));
-	}
-	if (fp->constraint != FIT_PSD)
-		return BD_OK;
-	for (i = 0; i < m->nconn; i++) {
-		int bases[2] = { m->conn[i].k, m->conn[i].c }, t;
-
-		for (t = 0; t < 2; t++) {
-			int base = bases[t], any = 0, mat;
-
-			for (a = 0; a < 9; a++)
-				any |= !m->par[base + a].frozen;
-			if (!any)
-				continue;
-			mat = fp->nmat++;
-			fp->mat_base[mat] = base;
-			start_cholesky(fp->p0 + base, fp->mat_L + 9 * mat);
-			for (a = 0; a < 3; a++)
-				for (b = 0; b <= a; b++) {
-					fitvar v = { 2, -1, -1, mat, a, b };
-
-					if (m->par[base + 3 * a + b].frozen &&
-					    m->par[base + 3 * b + a].frozen)
-						continue;
-					/* A positive diagonal keeps L L^T
-					 * positive definite, hence every mode
-					 * damped and the model stable.  The
-					 * diagonal is searched as log L_aa,
-					 * the rest as L_ab / L_bb: both are
-					 * scale-free, so the GA's linear box
-					 * (x0 -/+ |x0|, and -/+ 1) is
-					 * sensible.  The caps on K_aa are a
-					 * penalty, not bounds of these. */
-					if (a == b)
-						add_var(fp, v, log(t == 0 ?
-						    FITPROB_LK_MIN :
-						    FITPROB_LC_MIN), HUGE_VAL, 0);
-					else
-						add_var(fp, v, -HUGE_VAL,
-						    HUGE_VAL, 0);
-				}
-			for (a = 0; a < 3; a++)
-				fp->mat_cap[3 * mat + a] = diag_cap(m, base, t,
-				    a);
-		}
-	}
-	roundoff_correction(fp);
-	return BD_OK;
 }
 
 int
@@ -385,6 +202,7 @@ fitprob_init(fitprob *fp, const model *m, const table *t, int constraint,
 	fp->m = m;
 	fp->t = t;
 	fp->constraint = constraint;
+	fp->map = map_of(constraint);
 	fp->channel = channel;
 	if (t == NULL || t->n == 0)
 		return bd_fail(err, BD_ERR_NODATA, "no data loaded");
@@ -417,25 +235,20 @@ fitprob_init(fitprob *fp, const model *m, const table *t, int constraint,
 	fp->hi = calloc(np, sizeof *fp->hi);
 	fp->logscale = calloc(np, sizeof *fp->logscale);
 	fp->p0 = calloc(np, sizeof *fp->p0);
-	fp->mat_base = calloc(2 * (size_t)m->nconn + 1, sizeof *fp->mat_base);
-	fp->mat_L = calloc(18 * (size_t)m->nconn + 1, sizeof *fp->mat_L);
-	fp->mat_E = calloc(18 * (size_t)m->nconn + 1, sizeof *fp->mat_E);
-	fp->mat_cap = calloc(6 * (size_t)m->nconn + 1, sizeof *fp->mat_cap);
 	fp->ws = calloc((size_t)fp->nthreads, sizeof *fp->ws);
 	fp->scratch_p = calloc(np * (size_t)fp->nthreads, sizeof(double));
 	fp->scratch_out = calloc((size_t)(CH_COUNT * nf * fp->nthreads),
 	    sizeof(double));
 	fp->scratch_ph = calloc((size_t)(CH_COUNT * nf * fp->nthreads),
 	    sizeof(double));
-	fp->scratch_L = calloc((18 * (size_t)m->nconn + 1) *
-	    (size_t)fp->nthreads, sizeof(double));
+	fp->scratch_L = calloc(FITMAP_STATE_SIZE(m) * (size_t)fp->nthreads,
+	    sizeof(double));
 	if (fp->phmask)
 		fp->jac_ph = calloc((size_t)(CH_COUNT * nf) * np,
 		    sizeof(double));
 	fp->wk = calloc((size_t)(2 * CH_COUNT * nf), sizeof(double));
 	fp->ph_meas = calloc((size_t)(CH_COUNT * nf), sizeof(double));
 	if (!fp->var || !fp->lo || !fp->hi || !fp->logscale || !fp->p0 ||
-	    !fp->mat_base || !fp->mat_L || !fp->mat_E || !fp->mat_cap ||
 	    !fp->ws || !fp->scratch_p || !fp->scratch_out || !fp->scratch_L ||
 	    !fp->scratch_ph || (fp->phmask && !fp->jac_ph) || !fp->wk ||
 	    !fp->ph_meas) {
@@ -448,18 +261,10 @@ fitprob_init(fitprob *fp, const model *m, const table *t, int constraint,
 			return bd_fail(err, BD_ERR_NOMEM, "out of memory");
 		}
 	model_get_values(m, fp->p0);
-	if (constraint == FIT_SYMMETRIC)
-		/* Free pairs start from their mean. */
-		for (i = 0; i < m->np; i++) {
-			const model_param *p = &m->par[i];
-			if (is_matrix_kind(p->kind) && p->row < p->col &&
-			    !p->frozen) {
-				int q = matrix_base(m, i) + 3 * p->col + p->row;
-				fp->p0[i] = fp->p0[q] = 0.5 * (fp->p0[i] +
-				    fp->p0[q]);
-			}
-		}
-	setup_vars(fp);
+	if (fp->map->alloc(fp) != BD_OK) {
+		fitprob_free(fp);
+		return bd_fail(err, BD_ERR_NOMEM, "out of memory");
+	}
 	if (fp->n == 0) {
 		fitprob_free(fp);
 		return bd_fail(err, BD_ERR_INVAL, "no free parameters "
@@ -471,7 +276,6 @@ fitprob_init(fitprob *fp, const model *m, const table *t, int constraint,
 		return rc;
 	}
 	fp->ndata = fp->nres;
-	fp->ncap = 3 * fp->nmat;
 	fitprob_set_margin(fp, 0.0, 0);
 	return BD_OK;
 }
@@ -479,171 +283,12 @@ fitprob_init(fitprob *fp, const model *m, const table *t, int constraint,
 void
 fitprob_set_margin(fitprob *fp, double zeta, int resolved)
 {
-	if (fp->constraint == FIT_STABLE && !(zeta > 0.0))
-		zeta = FITPROB_STABLE_ZETA;
+	if (!(zeta > 0.0))
+		zeta = fp->map->margin;
 	fp->margin = zeta > 0.0 ? zeta : 0.0;
 	fp->resolved = resolved && fp->t->n >= 2;
 	fp->nstab = fp->margin > 0.0 || fp->resolved ? 6 * fp->m->nseg : 0;
 	fp->nres = fp->ndata + fp->ncap + fp->nstab;
-}
-
-/* The decay rate that resolved asks of a mode of damped frequency f
- * (Hz): pi Delta(f) inside the band of the data (fitprob.h), into *ask,
- * and its derivative with respect to f into *dask. */
-static void
-resolved_ask(const fitprob *fp, double f, double *ask, double *dask)
-{
-	const double *x = fp->t->freq;
-	int n = fp->t->n, i;
-	double d, dd = 0.0, w = 1.0, dw = 0.0;
-	double lo = x[0], hi = x[n - 1], d0 = x[1] - x[0];
-	double d1 = x[n - 1] - x[n - 2];
-
-	/* the spacing, linear between the middles of the intervals */
-	if (n == 2 || f <= 0.5 * (x[0] + x[1]))
-		d = d0;
-	else if (f >= 0.5 * (x[n - 2] + x[n - 1]))
-		d = d1;
-	else {
-		for (i = 1; i + 1 < n && f > 0.5 * (x[i] + x[i + 1]); i++)
-			;
-		{
-			double m0 = 0.5 * (x[i - 1] + x[i]);
-			double m1 = 0.5 * (x[i] + x[i + 1]);
-			double s0 = x[i] - x[i - 1], s1 = x[i + 1] - x[i];
-
-			dd = (s1 - s0) / (m1 - m0);
-			d = s0 + dd * (f - m0);
-		}
-	}
-	/* the ramps outside the band */
-	if (f < lo - d0 || f > hi + d1)
-		w = 0.0;
-	else if (f < lo) {
-		w = 1.0 - (lo - f) / d0;
-		dw = 1.0 / d0;
-	} else if (f > hi) {
-		w = 1.0 - (f - hi) / d1;
-		dw = -1.0 / d1;
-	}
-	*ask = M_PI * d * w;
-	*dask = M_PI * (dd * w + d * dw);
-}
-
-/* The stability penalty at the parameters p: its residuals into r
- * (nstab), and, when jac is not NULL, their rows over the variables
- * (nstab x n) through the mapping of each variable (L is expand_L's).
- * Returns the sum of squares, or HUGE_VAL when the eigenvalues cannot be
- * computed. */
-static double
-stability_penalty(const fitprob *fp, const double *p, const double *L,
-    double *r, double *jac)
-{
-	const int np = fp->m->np, ne = fp->nstab;
-	double re[POLES_MAX], im[POLES_MAX], gap[POLES_MAX], ssq = 0.0;
-	double dask[POLES_MAX];
-	int byband[POLES_MAX];
-	double *dre = NULL, *dim = NULL;
-	int order[POLES_MAX], j, k, v, rc;
-
-	if (jac != NULL) {
-		dre = malloc(sizeof *dre * 2 * (size_t)ne * (size_t)np);
-		if (dre == NULL)
-			return HUGE_VAL;
-		dim = dre + (size_t)ne * np;
-	}
-	rc = poles_sensitivity(fp->m, p, re, im, dre, dim);
-	/* Residual j is the j-th largest: the order of LAPACK's eigenvalues
-	 * may change from one point to the next, the sorted values are
-	 * continuous. */
-	for (k = 0; rc == BD_OK && k < ne; k++) {
-		double ask = fp->margin * hypot(re[k], im[k]), band = 0.0;
-
-		byband[k] = 0;
-		dask[k] = 0.0;
-		if (fp->resolved && im[k] != 0.0)
-			resolved_ask(fp, fabs(im[k]) / (2.0 * M_PI), &band,
-			    &dask[k]);
-		if (band > ask) {
-			ask = band;
-			byband[k] = 1;
-		}
-		gap[k] = re[k] + ask + FITPROB_STABLE_RATE;
-		order[k] = k;
-	}
-	for (k = 1; rc == BD_OK && k < ne; k++) {
-		int j = k, t = order[k];
-
-		for (; j > 0 && gap[order[j - 1]] < gap[t]; j--)
-			order[j] = order[j - 1];
-		order[j] = t;
-	}
-	for (j = 0; rc == BD_OK && j < ne; j++) {
-		int k = order[j];
-		double w = hypot(re[k], im[k]), g = gap[k], rk = 0.0;
-		if (g > 0.0)
-			rk = FITPROB_STABLE_W * g;
-		if (r != NULL)
-			r[j] = rk;
-		ssq += rk * rk;
-		if (jac == NULL)
-			continue;
-		for (v = 0; v < fp->n; v++) {
-			double dr = 0.0;
-
-			if (g > 0.0) {
-				double drv = chain(fp, dre + (size_t)k * np, 1, L,
-				    v);
-				double div = chain(fp, dim + (size_t)k * np, 1, L,
-				    v);
-
-				if (byband[k])
-					/* d ask = dask df, f = |im| / 2 pi */
-					dr = drv + dask[k] * (im[k] > 0.0 ?
-					    div : -div) / (2.0 * M_PI);
-				else
-					dr = drv + (w > 0.0 ? fp->margin *
-					    (re[k] * drv + im[k] * div) / w :
-					    0.0);
-			}
-			jac[(size_t)j * fp->n + v] = FITPROB_STABLE_W * dr;
-		}
-	}
-	free(dre);
-	return rc == BD_OK && isfinite(ssq) ? ssq : HUGE_VAL;
-}
-
-/* The caps on the diagonal of every matrix under FIT_PSD: residuals
- * FITPROB_CAP_W * max(0, K_aa / cap - 1) into r (ncap) and, when jac is
- * not NULL, their rows over the variables.  Returns their sum of
- * squares. */
-static double
-cap_penalty(const fitprob *fp, const double *p, const double *L, double *r,
-    double *jac, double *row)
-{
-	double ssq = 0.0;
-	int mat, a, v;
-
-	for (mat = 0; mat < fp->nmat; mat++)
-		for (a = 0; a < 3; a++) {
-			int i = 3 * mat + a, q = fp->mat_base[mat] + 4 * a;
-			double cap = fp->mat_cap[i], g = p[q] / cap - 1.0;
-			double ri = g > 0.0 ? FITPROB_CAP_W * g : 0.0;
-
-			ssq += ri * ri;
-			if (r != NULL)
-				r[i] = ri;
-			if (jac == NULL)
-				continue;
-			/* row: d K_aa / d p, a unit vector */
-			row[q] = 1.0;
-			for (v = 0; v < fp->n; v++)
-				jac[(size_t)i * fp->n + v] = g > 0.0 ?
-				    FITPROB_CAP_W / cap * chain(fp, row, 1, L, v) :
-				    0.0;
-			row[q] = 0.0;
-		}
-	return ssq;
 }
 
 void
@@ -651,6 +296,8 @@ fitprob_free(fitprob *fp)
 {
 	int i;
 
+	if (fp->map != NULL && fp->map->free != NULL)
+		fp->map->free(fp);
 	if (fp->ws)
 		for (i = 0; i < fp->nthreads; i++)
 			response_free(fp->ws[i]);
@@ -660,10 +307,6 @@ fitprob_free(fitprob *fp)
 	free(fp->hi);
 	free(fp->logscale);
 	free(fp->p0);
-	free(fp->mat_base);
-	free(fp->mat_L);
-	free(fp->mat_E);
-	free(fp->mat_cap);
 	free(fp->res_ch);
 	free(fp->res_k);
 	free(fp->res_w);
@@ -678,98 +321,42 @@ fitprob_free(fitprob *fp)
 }
 
 void
+fitprob_expand(const fitprob *fp, const double *x, double *p)
+{
+	double L[18 * MODEL_MAX_CONN + 1];
+
+	fp->map->expand(fp, x, p, L);
+}
+
+void
 fitprob_search_box(const fitprob *fp, double *lo, double *hi)
 {
 	int i;
 
 	for (i = 0; i < fp->n; i++) {
-		const fitvar *v = &fp->var[i];
-
 		lo[i] = fp->lo[i];
 		hi[i] = fp->hi[i];
-		if (v->kind != 2)
-			continue;
-		if (v->a != v->b) {
-			lo[i] = -1.0;
-			hi[i] = 1.0;
-		} else
-			hi[i] = 0.5 * log(fp->m->par[fp->mat_base[v->mat]].kind ==
-			    PAR_K ? FITPROB_SEARCH_K : FITPROB_SEARCH_C);
-		if (hi[i] < lo[i])
-			hi[i] = lo[i];
+		if (fp->map->box != NULL)
+			fp->map->box(fp, i, &lo[i], &hi[i]);
 	}
 }
 
 void
 fitprob_start(const fitprob *fp, double *x)
 {
-	int i;
-
-	for (i = 0; i < fp->n; i++) {
-		const fitvar *v = &fp->var[i];
-
-		if (v->kind == 2) {
-			const double *l = fp->mat_L + 9 * v->mat;
-
-			x[i] = v->a == v->b ? log(l[4 * v->a]) :
-			    l[3 * v->a + v->b] / l[4 * v->b];
-		}
-		else
-			x[i] = fp->p0[v->p];
-		if (x[i] < fp->lo[i])
-			x[i] = fp->lo[i];
-		if (x[i] > fp->hi[i])
-			x[i] = fp->hi[i];
-	}
+	fitmap_start(fp, x);
 }
 
-/* Expands x into p, leaving the current L matrices in L (nmat * 9). */
-static void
-expand_L(const fitprob *fp, const double *x, double *p, double *L)
+int
+fitprob_clamp(const fitprob *fp, double *p)
 {
-	int i, mat, r, c, k;
-
-	memcpy(p, fp->p0, sizeof *p * (size_t)fp->m->np);
-	if (fp->nmat)
-		memcpy(L, fp->mat_L, sizeof *L * 9 * (size_t)fp->nmat);
-	for (i = 0; i < fp->n; i++) {
-		const fitvar *v = &fp->var[i];
-
-		if (v->kind == 0)
-			p[v->p] = x[i];
-		else if (v->kind == 1)
-			p[v->p] = p[v->q] = x[i];
-		else if (v->a == v->b)
-			L[9 * v->mat + 4 * v->a] = exp(x[i]);
-	}
-	/* an off-diagonal variable is L_ab / L_bb */
-	for (i = 0; i < fp->n; i++) {
-		const fitvar *v = &fp->var[i];
-
-		if (v->kind == 2 && v->a != v->b)
-			L[9 * v->mat + 3 * v->a + v->b] = x[i] *
-			    L[9 * v->mat + 4 * v->b];
-	}
-	for (mat = 0; mat < fp->nmat; mat++) {
-		const double *l = L + 9 * mat, *e = fp->mat_E + 9 * mat;
-		double *K = p + fp->mat_base[mat];
-
-		for (r = 0; r < 3; r++)
-			for (c = 0; c < 3; c++) {
-				double sum = 0.0;
-				for (k = 0; k <= (r < c ? r : c); k++)
-					sum += l[3 * r + k] * l[3 * c + k];
-				K[3 * r + c] = sum + e[3 * r + c];
-			}
-	}
+	return fp->map->clamp != NULL && fp->map->clamp(fp, p);
 }
 
-void
-fitprob_expand(const fitprob *fp, const double *x, double *p)
+char *
+fitprob_var_name(const fitprob *fp, int i, char *buf, size_t size)
 {
-	double L[18 * MODEL_MAX_CONN];
-
-	expand_L(fp, x, p, L);
+	return fp->map->var_name(fp, i, buf, size);
 }
 
 /* The error of measured value k of slot ch (a channel, or CH_COUNT + a
@@ -830,7 +417,7 @@ fitprob_value(fitprob *fp, const double *x, int thread,
 	double J[2 * CH_COUNT], Jw[2 * CH_COUNT], value = 0.0;
 	int ch, rc;
 
-	expand_L(fp, x, p, L);
+	fp->map->expand(fp, x, p, L);
 	rc = fp->phmask ? response_jacobian_phase(fp->m, p, fp->t->freq, nf, 0,
 	    fp->phmask, out, NULL, ph, NULL, fp->ws[thread]) :
 	    response_eval(fp->m, p, fp->t->freq, nf, out, fp->ws[thread]);
@@ -861,61 +448,10 @@ fitprob_value(fitprob *fp, const double *x, int thread,
 		r->global = objective_global(fp->have, J, fp->jstar);
 	}
 	if (fp->ncap > 0)
-		value += cap_penalty(fp, p, L, NULL, NULL, NULL);
+		value += fp->map->penalty(fp, p, L, NULL, NULL);
 	if (fp->nstab > 0)
-		value += stability_penalty(fp, p, L, NULL, NULL);
+		value += fitmap_stability_penalty(fp, p, L, NULL, NULL);
 	return isfinite(value) ? value : HUGE_VAL;
-}
-
-/* d(row of the full Jacobian)/d L_ab of matrix mat, with
- * dK_rc/dL_ab = delta_ra L_cb + delta_ca L_rb.  The row's entry for
- * parameter i is jrow[i * stride]. */
-static double
-dk_dl(const fitprob *fp, const double *jrow, size_t stride, const double *L,
-    int mat, int a, int b)
-{
-	const double *l = L + 9 * mat;
-	size_t base = (size_t)fp->mat_base[mat];
-	double d = 0.0;
-	int k;
-
-	for (k = 0; k < 3; k++)
-		d += jrow[(base + 3 * a + k) * stride] * l[3 * k + b] +
-		    jrow[(base + 3 * k + a) * stride] * l[3 * k + b];
-	return d;
-}
-
-/* d(row of the full Jacobian)/d x_v under the variable's mapping: a
- * diagonal variable is log L_bb and also scales the off-diagonal
- * variables L_ab = x L_bb of its column.  The row's entry for parameter
- * i is jrow[i * stride]. */
-static double
-chain(const fitprob *fp, const double *jrow, size_t stride, const double *L,
-    int v)
-{
-	const fitvar *fv = &fp->var[v];
-	const double *l;
-	int a, b, w;
-	double d;
-
-	if (fv->kind == 0)
-		return jrow[fv->p * stride];
-	if (fv->kind == 1)
-		return jrow[fv->p * stride] + jrow[fv->q * stride];
-	l = L + 9 * fv->mat;
-	a = fv->a;
-	b = fv->b;
-	if (a != b)
-		return dk_dl(fp, jrow, stride, L, fv->mat, a, b) * l[4 * b];
-	d = dk_dl(fp, jrow, stride, L, fv->mat, b, b) * l[4 * b];
-	for (w = 0; w < fp->n; w++) {
-		const fitvar *o = &fp->var[w];
-		if (o->kind == 2 && o->mat == fv->mat && o->b == b &&
-		    o->a != b)
-			d += dk_dl(fp, jrow, stride, L, o->mat, o->a, b) *
-			    l[3 * o->a + b];
-	}
-	return d;
 }
 
 int
@@ -929,7 +465,7 @@ fitprob_residuals(fitprob *fp, const double *x, double *res, double *jac)
 	int i, v, rc, ch;
 	unsigned mask;
 
-	expand_L(fp, x, p, L);
+	fp->map->expand(fp, x, p, L);
 	for (ch = 0, mask = 0; ch < CH_COUNT; ch++)
 		mask |= fp->have[ch] ? 1u << ch : 0;
 	/* only the channels with data are read below; the Jacobian of the
@@ -962,8 +498,8 @@ fitprob_residuals(fitprob *fp, const double *x, double *res, double *jac)
 					if (isnan(y))
 						continue;
 					d += 2.0 * (out[ch * nf + k] - y) *
-					    chain(fp, jc + (size_t)ch * np * nf +
-					    k, nf, L, v);
+					    fp->map->chain_row(fp, jc +
+					    (size_t)ch * np * nf + k, nf, L, v);
 				}
 				jac[(size_t)i * fp->n + v] = d * fp->res_w[i];
 			}
@@ -984,19 +520,13 @@ fitprob_residuals(fitprob *fp, const double *x, double *res, double *jac)
 				continue;
 			for (v = 0; v < fp->n; v++)
 				jac[(size_t)i * fp->n + v] = fp->res_w[i] *
-				    chain(fp, jrow, stride, L, v);
+				    fp->map->chain_row(fp, jrow, stride, L,
+				    v);
 		}
-	if (fp->ncap > 0) {
-		/* a zero row over the parameters, for cap_penalty */
-		double *row = jac ? calloc((size_t)np, sizeof *row) : NULL;
-
-		if (jac != NULL && row == NULL)
-			return -1;
-		cap_penalty(fp, p, L, res + fp->ndata, jac ? jac +
-		    (size_t)fp->ndata * fp->n : NULL, row);
-		free(row);
-	}
-	if (fp->nstab > 0 && !isfinite(stability_penalty(fp, p, L,
+	if (fp->ncap > 0)
+		fp->map->penalty(fp, p, L, res + fp->ndata, jac ? jac +
+		    (size_t)fp->ndata * fp->n : NULL);
+	if (fp->nstab > 0 && !isfinite(fitmap_stability_penalty(fp, p, L,
 	    res + fp->ndata + fp->ncap, jac ? jac + (size_t)(fp->ndata +
 	    fp->ncap) * fp->n : NULL)))
 		return -1;
@@ -1006,21 +536,3 @@ fitprob_residuals(fitprob *fp, const double *x, double *res, double *jac)
 	return 0;
 }
 
-char *
-fitprob_var_name(const fitprob *fp, int i, char *buf, size_t size)
-{
-	const fitvar *v = &fp->var[i];
-	char a[64], b[64];
-
-	if (v->kind == 0)
-		model_param_name(fp->m, v->p, buf, size);
-	else if (v->kind == 1)
-		snprintf(buf, size, "%s=%s", model_param_name(fp->m, v->p, a,
-		    sizeof a), model_param_name(fp->m, v->q, b, sizeof b));
-	else {
-		const model_param *p = &fp->m->par[fp->mat_base[v->mat]];
-		snprintf(buf, size, "L(%c%d)[%c,%c]", p->kind == PAR_K ? 'K' :
-		    'C', p->owner + 1, axis_letter[v->a], axis_letter[v->b]);
-	}
-	return buf;
-}

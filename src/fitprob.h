@@ -138,18 +138,28 @@ double fitprob_phase_weight(double y, double ph, double ph_sd, double wy,
     int objective);
 
 /* How a variable maps onto the parameters. */
+enum fitvar_kind {
+	FITVAR_PARAM,	/* one parameter, p */
+	FITVAR_PAIR,	/* FIT_SYMMETRIC: K[r,c] = K[c,r], p and q */
+	FITVAR_L	/* FIT_PSD: an entry of L, mat, a and b */
+};
+
 typedef struct fitvar {
-	int kind;	/* 0 plain, 1 symmetric pair, 2 L entry */
-	int p, q;	/* plain: p; pair: p (r<c) and q (c<r) */
-	int mat;	/* L entry: which PSD matrix (index into mat_base) */
+	enum fitvar_kind kind;
+	int p, q;	/* param: p; pair: p (r<c) and q (c<r) */
+	int mat;	/* L entry: which of the map's matrices */
 	int a, b;	/* L entry: row a >= column b; the variable is
 			 * log L_aa when a == b, else L_ab / L_bb */
 } fitvar;
+
+struct fit_map;		/* the constraint's mapping (fitmap.h) */
 
 typedef struct fitprob {
 	const model *m;
 	const table *t;
 	int constraint;		/* enum fit_constraint */
+	const struct fit_map *map;	/* ... and its mapping */
+	void *state;		/* the map's own, NULL if none */
 	int objective;		/* enum fit_objective */
 	int channel;		/* for FIT_OBJ_CHANNEL */
 	double jstar[CH_COUNT];
@@ -161,15 +171,10 @@ typedef struct fitprob {
 	double *lo, *hi;	/* variable bounds */
 	int *logscale;		/* 1 when a variable spans decades */
 	double *p0;		/* parameter values with the frozen ones */
-	int nmat;		/* FIT_PSD: matrices written as L L^T */
-	int *mat_base;		/* their [x,x] parameter index */
-	double *mat_L;		/* their starting L, 9 each, row-major */
-	double *mat_E;		/* K - L L^T at the start when that is
-				   round-off, else 0; 9 each */
-	double *mat_cap;	/* caps of their diagonal entries, 3 each */
 	int nres;		/* residuals: ndata, ncap, then nstab */
 	int ndata;		/* residuals of the data */
-	int ncap;		/* FIT_PSD: caps on the diagonals, 3 nmat */
+	int ncap;		/* the map's penalty (FIT_PSD: caps on the
+				   diagonals, 3 per matrix), 0 if none */
 	int nstab;		/* stability penalty residuals, 0 if none */
 	double margin;		/* the penalty's zeta */
 	int resolved;		/* the penalty also asks every mode in the
@@ -191,7 +196,8 @@ typedef struct fitprob {
 	double *scratch_out;	/* per thread: CH_COUNT * nf */
 	double *scratch_ph;	/* per thread: CH_COUNT * nf, phases */
 	double *jac_ph;		/* the phases' rows, when fitted */
-	double *scratch_L;	/* per thread: nmat * 9 */
+	double *scratch_L;	/* per thread: what the map's expansion of
+				   a point leaves (FIT_PSD: its L) */
 } fitprob;
 
 /* Sets up the problem for m's free parameters against t.  jstar is
@@ -223,6 +229,13 @@ void fitprob_start(const fitprob *fp, double *x);
 
 /* Full parameter vector for x (m->np doubles). */
 void fitprob_expand(const fitprob *fp, const double *x, double *p);
+
+/* Brings the full parameter vector p back within the bounds that the
+ * constraint's soft penalty lets a fit pass: under FIT_PSD a diagonal
+ * entry above its bound goes onto it, its row and column scaled so that
+ * the matrix stays positive semidefinite.  Returns 1 when it changed p,
+ * else 0. */
+int fitprob_clamp(const fitprob *fp, double *p);
 
 /* Objective value at x, using thread's workspace; fills r when not NULL
  * (J per channel of the expanded model).  HUGE_VAL when the model cannot

@@ -67,7 +67,7 @@ fd_worst(fitprob *fp, double *x, const double *jac, int r0, int r1,
 	int i, j;
 
 	for (j = 0; j < fp->n; j++) {
-		double keep = x[j], hj = fp->var[j].kind == 2 ? h :
+		double keep = x[j], hj = fp->var[j].kind == FITVAR_L ? h :
 		    rel * (fabs(keep) > xmin ? fabs(keep) : xmin);
 
 		x[j] = keep + hj;

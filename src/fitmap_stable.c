@@ -1,0 +1,135 @@
+/* fitmap_stable.c - FIT_STABLE, FIT_FREE's variables with the stability
+ * penalty on by default; and that penalty (fitprob.h), which any map
+ * adds under a margin or resolved. */
+#include <math.h>
+#include <stdlib.h>
+
+#include "fitmap.h"
+#include "poles.h"
+
+/* The decay rate that resolved asks of a mode of damped frequency f
+ * (Hz): pi Delta(f) inside the band of the data (fitprob.h), into *ask,
+ * and its derivative with respect to f into *dask. */
+static void
+resolved_ask(const fitprob *fp, double f, double *ask, double *dask)
+{
+	const double *x = fp->t->freq;
+	int n = fp->t->n, i;
+	double d, dd = 0.0, w = 1.0, dw = 0.0;
+	double lo = x[0], hi = x[n - 1], d0 = x[1] - x[0];
+	double d1 = x[n - 1] - x[n - 2];
+
+	/* the spacing, linear between the middles of the intervals */
+	if (n == 2 || f <= 0.5 * (x[0] + x[1]))
+		d = d0;
+	else if (f >= 0.5 * (x[n - 2] + x[n - 1]))
+		d = d1;
+	else {
+		for (i = 1; i + 1 < n && f > 0.5 * (x[i] + x[i + 1]); i++)
+			;
+		{
+			double m0 = 0.5 * (x[i - 1] + x[i]);
+			double m1 = 0.5 * (x[i] + x[i + 1]);
+			double s0 = x[i] - x[i - 1], s1 = x[i + 1] - x[i];
+
+			dd = (s1 - s0) / (m1 - m0);
+			d = s0 + dd * (f - m0);
+		}
+	}
+	/* the ramps outside the band */
+	if (f < lo - d0 || f > hi + d1)
+		w = 0.0;
+	else if (f < lo) {
+		w = 1.0 - (lo - f) / d0;
+		dw = 1.0 / d0;
+	} else if (f > hi) {
+		w = 1.0 - (f - hi) / d1;
+		dw = -1.0 / d1;
+	}
+	*ask = M_PI * d * w;
+	*dask = M_PI * (dd * w + d * dw);
+}
+
+/* The rows of jac are nstab x n; L is the map's expand's. */
+double
+fitmap_stability_penalty(const fitprob *fp, const double *p, const double *L,
+    double *r, double *jac)
+{
+	const int np = fp->m->np, ne = fp->nstab;
+	double re[POLES_MAX], im[POLES_MAX], gap[POLES_MAX], ssq = 0.0;
+	double dask[POLES_MAX];
+	int byband[POLES_MAX];
+	double *dre = NULL, *dim = NULL;
+	int order[POLES_MAX], j, k, v, rc;
+
+	if (jac != NULL) {
+		dre = malloc(sizeof *dre * 2 * (size_t)ne * (size_t)np);
+		if (dre == NULL)
+			return HUGE_VAL;
+		dim = dre + (size_t)ne * np;
+	}
+	rc = poles_sensitivity(fp->m, p, re, im, dre, dim);
+	/* Residual j is the j-th largest: the order of LAPACK's eigenvalues
+	 * may change from one point to the next, the sorted values are
+	 * continuous. */
+	for (k = 0; rc == BD_OK && k < ne; k++) {
+		double ask = fp->margin * hypot(re[k], im[k]), band = 0.0;
+
+		byband[k] = 0;
+		dask[k] = 0.0;
+		if (fp->resolved && im[k] != 0.0)
+			resolved_ask(fp, fabs(im[k]) / (2.0 * M_PI), &band,
+			    &dask[k]);
+		if (band > ask) {
+			ask = band;
+			byband[k] = 1;
+		}
+		gap[k] = re[k] + ask + FITPROB_STABLE_RATE;
+		order[k] = k;
+	}
+	for (k = 1; rc == BD_OK && k < ne; k++) {
+		int j = k, t = order[k];
+
+		for (; j > 0 && gap[order[j - 1]] < gap[t]; j--)
+			order[j] = order[j - 1];
+		order[j] = t;
+	}
+	for (j = 0; rc == BD_OK && j < ne; j++) {
+		int k = order[j];
+		double w = hypot(re[k], im[k]), g = gap[k], rk = 0.0;
+		if (g > 0.0)
+			rk = FITPROB_STABLE_W * g;
+		if (r != NULL)
+			r[j] = rk;
+		ssq += rk * rk;
+		if (jac == NULL)
+			continue;
+		for (v = 0; v < fp->n; v++) {
+			double dr = 0.0;
+
+			if (g > 0.0) {
+				double drv = fp->map->chain_row(fp, dre +
+				    (size_t)k * np, 1, L, v);
+				double div = fp->map->chain_row(fp, dim +
+				    (size_t)k * np, 1, L, v);
+
+				if (byband[k])
+					/* d ask = dask df, f = |im| / 2 pi */
+					dr = drv + dask[k] * (im[k] > 0.0 ?
+					    div : -div) / (2.0 * M_PI);
+				else
+					dr = drv + (w > 0.0 ? fp->margin *
+					    (re[k] * drv + im[k] * div) / w :
+					    0.0);
+			}
+			jac[(size_t)j * fp->n + v] = FITPROB_STABLE_W * dr;
+		}
+	}
+	free(dre);
+	return rc == BD_OK && isfinite(ssq) ? ssq : HUGE_VAL;
+}
+
+const struct fit_map fitmap_stable = {
+	FITMAP_FREE_METHODS,
+	.margin = FITPROB_STABLE_ZETA,
+};
