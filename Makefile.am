@@ -31,8 +31,9 @@ libbiodyn_core_a_SOURCES = \
 	src/rules.c src/rules.h \
 	src/objective.c src/objective.h \
 	src/noise.c src/noise.h \
-	src/fitprob.c src/fitprob.h \
-	src/fit.c src/fit.h \
+	src/fitprob.c src/fitprob.h src/fitmap.h \
+	src/fitmap_free.c src/fitmap_sym.c src/fitmap_psd.c src/fitmap_stable.c \
+	src/fit.c src/fit.h src/fit_run.c \
 	src/search.c src/search.h \
 	src/ga.c src/ga.h \
 	src/refine_ceres.cc src/refine.h \
