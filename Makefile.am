@@ -134,6 +134,7 @@ UNIT_TESTS = \
 	tests/unit_objective \
 	tests/unit_noise \
 	tests/unit_residual \
+	tests/unit_diagnose \
 	tests/unit_extend \
 	tests/ref_table2 \
 	tests/unit_fit \
@@ -205,6 +206,9 @@ nodist_EXTRA_tests_unit_objective_SOURCES = dummy.cxx
 tests_unit_residual_SOURCES = tests/unit_residual.c tests/tap.h
 tests_unit_residual_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_residual_SOURCES = dummy.cxx
+tests_unit_diagnose_SOURCES = tests/unit_diagnose.c tests/tap.h
+tests_unit_diagnose_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_diagnose_SOURCES = dummy.cxx
 tests_unit_psd_SOURCES = tests/unit_psd.c tests/tap.h tests/testdir.h
 tests_unit_psd_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_psd_SOURCES = dummy.cxx

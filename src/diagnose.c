@@ -1060,8 +1060,8 @@ diag_run(const model *m, const table *t, const diag_options *opt,
 	rc = search_run(rep->base_model, wt, NULL, &fo, &so, base_start, NULL,
 	    NULL, NULL, stop, &br, err);
 	if (rc != BD_OK && rc != BD_ERR_INTERRUPTED) {
-		rc = bd_fail(err, rc, "diagnose: the base model could not be "
-		    "refitted: %s", err->msg);
+		rc = bd_prefix(err, rc, "diagnose: the base model could not "
+		    "be refitted: ");
 		goto fail;
 	}
 	interrupted |= rc == BD_ERR_INTERRUPTED;

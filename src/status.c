@@ -1,6 +1,7 @@
 /* status.c - status codes and error messages. */
 #include <stdarg.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "status.h"
 
@@ -34,5 +35,25 @@ bd_fail(bd_error *e, int status, const char *fmt, ...)
 		vsnprintf(e->msg, sizeof e->msg, fmt, ap);
 		va_end(ap);
 	}
+	return status;
+}
+
+int
+bd_prefix(bd_error *e, int status, const char *fmt, ...)
+{
+	char old[BD_ERROR_MAX];
+	va_list ap;
+	int n;
+
+	if (e == NULL)
+		return status;
+	/* vsnprintf must not read the buffer it writes */
+	memcpy(old, e->msg, sizeof old);
+	old[sizeof old - 1] = '\0';
+	va_start(ap, fmt);
+	n = vsnprintf(e->msg, sizeof e->msg, fmt, ap);
+	va_end(ap);
+	if (n >= 0 && (size_t)n < sizeof e->msg)
+		snprintf(e->msg + n, sizeof e->msg - (size_t)n, "%s", old);
 	return status;
 }

@@ -37,4 +37,11 @@ const char *bd_strerror(int status);
 int bd_fail(bd_error *e, int status, const char *fmt, ...)
 	__attribute__((format(printf, 3, 4)));
 
+/* Puts the formatted text before the message e holds already (which may
+ * be e's own words from a call that failed beneath), truncating at
+ * BD_ERROR_MAX, and returns status: `bd_prefix(err, rc, "load: ")`.
+ * Does nothing to a NULL e. */
+int bd_prefix(bd_error *e, int status, const char *fmt, ...)
+	__attribute__((format(printf, 3, 4)));
+
 #endif

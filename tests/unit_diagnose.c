@@ -1,0 +1,146 @@
+/* unit_diagnose.c - diagnosis on a small table built here: the paper's
+ * topology with distinct diagonal K and C, a 14 Hz sensor resonance
+ * hidden on stht_z, 3 % seeded noise on two channels. */
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "diagnose.h"
+#include "extend.h"
+#include "model.h"
+#include "response.h"
+#include "table.h"
+#include "tap.h"
+
+#define NF 30
+#define NOISE 0.03
+
+static uint64_t rng;
+
+static double
+uniform(void)
+{
+	rng = rng * 6364136223846793005ULL + 1442695040888963407ULL;
+	return ((double)(rng >> 11) + 0.5) / 9007199254740992.0;
+}
+
+static double
+gauss(void)
+{
+	return sqrt(-2.0 * log(uniform())) * cos(2.0 * M_PI * uniform());
+}
+
+/* The base: diagonal K and C, masses frozen, the diagonals of the first
+ * and last connections free. */
+static void
+base_model(model *m)
+{
+	int i, a, j;
+
+	model_paper15(m);
+	for (j = 0; j < m->np; j++)
+		m->par[j].frozen = 1;
+	for (i = 0; i < m->nconn; i++)
+		for (a = 0; a < 3; a++) {
+			model_param *k = &m->par[m->conn[i].k + 4 * a];
+			model_param *c = &m->par[m->conn[i].c + 4 * a];
+
+			k->value = 2e4 * (1.0 + 0.3 * i) * (a == AX_Z ? 3.0 :
+			    1.0);
+			c->value = 150.0 + 40.0 * i;
+			k->frozen = c->frozen = i != 0 && i != m->nconn - 1;
+		}
+}
+
+/* stht_z and apms_z of the base with a sensor resonance on stht_z, times
+ * 1 + 0.03 N(0, 1). */
+static table *
+hidden_table(const model *base)
+{
+	static const int chans[] = { CH_STHT_Z, CH_APMS_Z };
+	static model m;
+	double f[NF], out[CH_COUNT * NF];
+	extend_result er;
+	bd_error err;
+	response_ws *ws;
+	table *t;
+	int i, k;
+
+	memcpy(&m, base, sizeof m);
+	if (extend_sensor(&m, CH_STHT_Z, 14.0, 0.15, &er, &err) != BD_OK)
+		return NULL;
+	for (k = 0; k < NF; k++)
+		f[k] = 0.5 + (20.0 - 0.5) * k / (NF - 1);
+	ws = response_alloc(&m, NF);
+	t = table_alloc(NF);
+	if (ws == NULL || t == NULL ||
+	    response_eval(&m, NULL, f, NF, out, ws) != BD_OK) {
+		response_free(ws);
+		table_free(t);
+		return NULL;
+	}
+	memcpy(t->freq, f, sizeof f);
+	rng = 3;
+	for (i = 0; i < 2; i++) {
+		table_add_column(t, chans[i], 0);
+		for (k = 0; k < NF; k++)
+			t->val[chans[i]][k] = out[chans[i] * NF + k] *
+			    (1.0 + NOISE * gauss());
+	}
+	response_free(ws);
+	return t;
+}
+
+/* Quick options: a fixed number of rounds, few starts, short refits. */
+static diag_options
+quick_options(void)
+{
+	diag_options o = diag_default_options();
+
+	o.kinds = 1u << EXT_SENSOR_RESONANCE;
+	o.rounds = 1;
+	o.base_starts = 2;
+	o.max_iter = 100;
+	o.start_iter = 40;
+	o.threads = 2;
+	return o;
+}
+
+/* A base with nothing free cannot be refitted: the message says so and
+ * carries the refit's own reason after it, whole. */
+static void
+test_base_error(const model *base, const table *t)
+{
+	static model m;
+	diag_options o = quick_options();
+	diag_report rep;
+	bd_error err;
+	int i, rc;
+
+	memcpy(&m, base, sizeof m);
+	for (i = 0; i < m.np; i++)
+		m.par[i].frozen = 1;
+	rc = diag_run(&m, t, &o, NULL, NULL, NULL, &rep, &err);
+	tap_ok(rc == BD_ERR_INVAL, "nothing free: diag_run fails (%d)", rc);
+	tap_ok(strcmp(err.msg, "diagnose: the base model could not be "
+	    "refitted: no free parameters (see 'thaw')") == 0,
+	    "nothing free: the whole message (%s)", err.msg);
+	tap_ok(rep.base_model == NULL && rep.ncand == 0,
+	    "nothing free: the report holds nothing");
+}
+
+int
+main(void)
+{
+	static model base;
+	table *t;
+
+	base_model(&base);
+	t = hidden_table(&base);
+	if (!tap_ok(t != NULL, "the table is built"))
+		return tap_done();
+	test_base_error(&base, t);
+	table_free(t);
+	return tap_done();
+}
