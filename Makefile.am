@@ -33,7 +33,8 @@ libbiodyn_a_SOURCES = \
 	src/refine_ceres.cc src/refine.h \
 	src/residual.c src/residual.h \
 	src/extend.c src/extend.h \
-	src/diagnose.c src/diagnose.h \
+	src/diagnose.c src/diagnose.h src/diag_int.h \
+	src/diag_score.c src/diag_cand.c \
 	src/cmd_diag.c \
 	src/session.c src/session.h \
 	src/cmd.h src/commands.c \

@@ -311,6 +311,7 @@ cmd_diagnose(session *s, int argc, char **argv)
 	const model *m = S_MODEL(s);
 	diag_options o;
 	diag_report *r;
+	diag_work *w;
 	bd_error err;
 	char name[MODEL_NAME_MAX];
 	int rc;
@@ -320,10 +321,21 @@ cmd_diagnose(session *s, int argc, char **argv)
 	if (parse_diag_options(s, argc, argv, &o) != CMD_OK)
 		return CMD_FAIL;
 	r = calloc(1, sizeof *r);
-	if (r == NULL)
+	w = diag_alloc(&o);
+	if (r == NULL || w == NULL) {
+		free(r);
+		diag_free(w);
 		return cmd_error(s, "out of memory");
-	rc = diag_run(m, s->data, &o, on_diag_progress, s, &session_interrupted,
-	    r, &err);
+	}
+	/* the stages of diagnose.h; Ctrl-C ends the rounds, and what was
+	 * found is still compared */
+	diag_set_progress(w, on_diag_progress, s, &session_interrupted);
+	rc = diag_init(w, m, s->data, &err);
+	while (rc == BD_OK)
+		rc = diag_iterate(w, &err);
+	if (rc == DIAG_DONE || rc == BD_ERR_INTERRUPTED)
+		rc = diag_finish(w, r, &err);
+	diag_free(w);
 	if (rc == BD_ERR_INTERRUPTED)
 		session_use_interrupt(s);
 	if (rc != BD_OK && rc != BD_ERR_INTERRUPTED) {

@@ -1,6 +1,6 @@
 /* diagnose.h - what a fitted model gets wrong, and which extension fixes it.
  *
- * diagnose_run takes a model fitted to a table and does three things:
+ * diag_run takes a model fitted to a table and does three things:
  *
  * 1. Residual analysis per channel (residual.h): randomness, peaks and
  *    dips, trends, low-frequency asymptotes; and physical checks of the
@@ -155,6 +155,64 @@ int diag_run(const model *m, const table *t, const diag_options *o,
     diag_progress_fn cb, void *ctx, volatile sig_atomic_t *stop,
     diag_report *rep, bd_error *err);
 void diag_report_free(diag_report *rep);
+
+/* The same step by step, as search.h runs a search:
+ *
+ *   w = diag_alloc(o);                  NULL when out of memory
+ *   diag_set_progress(w, cb, ctx, stop);
+ *   rc = diag_init(w, m, t, err);       analysis, base, candidates
+ *   while (rc == BD_OK)
+ *           rc = diag_iterate(w, err);  one GA round
+ *   if (rc == DIAG_DONE || rc == BD_ERR_INTERRUPTED)
+ *           rc = diag_finish(w, rep, err);  refits, cross-validation,
+ *                                           the verdict
+ *   diag_free(w);
+ *
+ * A workspace serves one diagnosis.  m and t must stay as they are until
+ * diag_finish returns. */
+#define DIAG_DONE 1		/* diag_iterate: the rounds are over */
+typedef struct diag_work diag_work;
+
+/* A workspace with options o (NULL: the defaults), or NULL. */
+diag_work *diag_alloc(const diag_options *o);
+
+/* cb may be NULL and is called from one thread at a time; stop may be
+ * NULL.  Call before diag_init. */
+void diag_set_progress(diag_work *w, diag_progress_fn cb, void *ctx,
+    volatile sig_atomic_t *stop);
+
+/* Analyses m against t (residuals, physical checks, the noise), makes
+ * the weighted table, searches the base and sets up the candidates with
+ * their fixed starts.  Returns BD_OK, BD_ERR_INTERRUPTED (diag_finish
+ * then reports what was done), or BD_ERR_NODATA, BD_ERR_NOMEM or the
+ * status of a failing step with err filled; after an error only
+ * diag_free is left to call. */
+int diag_init(diag_work *w, const model *m, const table *t, bd_error *err);
+
+/* Runs one GA round of every candidate still in the search.  Returns
+ * BD_OK while more rounds may run, DIAG_DONE when o->rounds rounds have
+ * run, the search share of the budget is spent or no candidate has
+ * starts left, BD_ERR_INTERRUPTED, or an error status with err filled
+ * (then only diag_free is left to call). */
+int diag_iterate(diag_work *w, bd_error *err);
+
+/* Refits every candidate's best start, gives the base what their
+ * searches found for its part, cross-validates, compares and decides.
+ * Fills rep as diag_run does and returns the same statuses; on error
+ * rep holds nothing to free.  Runs once. */
+int diag_finish(diag_work *w, diag_report *rep, bd_error *err);
+
+/* Releases w and whatever it holds; w may be NULL. */
+void diag_free(diag_work *w);
+
+/* What diag_init and the rounds have found so far: the analysis, the
+ * noise, the base and the rounds run (no candidates yet). */
+const diag_report *diag_partial(const diag_work *w);
+
+/* The candidates under search, and the best objective candidate i has
+ * reached (HUGE_VAL when none). */
+int diag_ncand(const diag_work *w);
+double diag_cand_best(const diag_work *w, int i);
 
 /* The name under which a candidate's model is kept: "BASE+KIND". */
 void diag_model_name(const char *base, int kind, char *buf, size_t size);

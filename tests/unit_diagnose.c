@@ -130,6 +130,73 @@ test_base_error(const model *base, const table *t)
 	    "nothing free: the report holds nothing");
 }
 
+/* The stages one by one, with the rounds fixed so that nothing depends
+ * on the machine's speed. */
+static void
+test_stages(const model *base, const table *t)
+{
+	diag_options o = quick_options();
+	diag_work *w = diag_alloc(&o);
+	const diag_report *p;
+	diag_report rep, again;
+	bd_error err;
+	double before[DIAG_MAX_CAND];
+	int i, n, rc, kept = 1, ran = 1;
+
+	if (!tap_ok(w != NULL, "diag_alloc"))
+		return;
+	rc = diag_init(w, base, t, &err);
+	p = diag_partial(w);
+	n = diag_ncand(w);
+	tap_ok(rc == BD_OK, "init: BD_OK (%d)", rc);
+	tap_ok(p->ch[CH_STHT_Z].have && p->ch[CH_APMS_Z].have &&
+	    !p->ch[CH_STHT_X].have, "init: the two measured channels analysed");
+	tap_ok(p->noise_c[CH_STHT_Z] > 0.01 && p->noise_c[CH_STHT_Z] < 0.06 &&
+	    p->noise_c[CH_APMS_Z] > 0.01 && p->noise_c[CH_APMS_Z] < 0.06,
+	    "init: the noise estimated, 1 to 6 %% (%.3g, %.3g)",
+	    p->noise_c[CH_STHT_Z], p->noise_c[CH_APMS_Z]);
+	tap_ok(p->base.ok && p->base.n == 2 * NF && p->base.k == 13,
+	    "init: the base refitted (n %d, k %d)", p->base.n, p->base.k);
+	tap_ok(n == 2, "init: a sensor candidate for each channel (%d)", n);
+	for (i = 0; i < n; i++) {
+		before[i] = diag_cand_best(w, i);
+		ran &= isfinite(before[i]);
+	}
+	tap_ok(n > 0 && ran, "init: every candidate's fixed starts ran");
+
+	rc = diag_iterate(w, &err);
+	tap_ok(rc == BD_OK && p->rounds == 1, "iterate: a round ran (%d)", rc);
+	for (i = 0; i < n; i++)
+		kept &= diag_cand_best(w, i) <= before[i];
+	tap_ok(kept, "iterate: each candidate improved or kept its best");
+	rc = diag_iterate(w, &err);
+	tap_ok(rc == DIAG_DONE && p->rounds == 1,
+	    "iterate: done after rounds=1 (%d)", rc);
+
+	rc = diag_finish(w, &rep, &err);
+	tap_ok(rc == BD_OK, "finish: BD_OK (%d)", rc);
+	tap_ok(rep.ncand == 2 && rep.base_model != NULL,
+	    "finish: the report holds the base and both candidates");
+	if (tap_ok(rep.verdict >= 0, "finish: a verdict")) {
+		const diag_candidate *c = &rep.cand[rep.verdict];
+
+		tap_ok(c->kind == EXT_SENSOR_RESONANCE &&
+		    c->channel == CH_STHT_Z, "finish: the sensor on stht_z "
+		    "(%s)", c->label);
+		tap_ok(fabs(c->freq_hz - 14.0) < 1.5, "finish: at 14 Hz (%.3g)",
+		    c->freq_hz);
+		tap_ok(c->daicc < o.aicc_max && c->daicc == c->fit.aicc -
+		    rep.base.aicc, "finish: its dAICc %.2f, candidate minus "
+		    "base", c->daicc);
+	}
+	diag_report_free(&rep);
+	tap_ok(diag_iterate(w, &err) == BD_ERR_INVAL &&
+	    diag_finish(w, &again, &err) == BD_ERR_INVAL &&
+	    again.base_model == NULL && again.ncand == 0,
+	    "after finish: nothing more to run, nothing in a second report");
+	diag_free(w);
+}
+
 int
 main(void)
 {
@@ -141,6 +208,7 @@ main(void)
 	if (!tap_ok(t != NULL, "the table is built"))
 		return tap_done();
 	test_base_error(&base, t);
+	test_stages(&base, t);
 	table_free(t);
 	return tap_done();
 }
