@@ -522,7 +522,8 @@ compare_one(session *s, const model *m, export_table *x)
 {
 	response_ws *ws = response_alloc(m, s->data->n);
 	objective_result r;
-	int ch, n = 0, k = 1, i;
+	residual_ic ic;
+	int ch;
 
 	if (ws == NULL)
 		return cmd_error(s, "out of memory");
@@ -536,22 +537,18 @@ compare_one(session *s, const model *m, export_table *x)
 		return CMD_OK;
 	}
 	response_free(ws);
-	for (ch = 0; ch < CH_COUNT; ch++)
-		n += table_count(s->data, ch);
-	for (i = 0; i < m->np; i++)
-		k += !m->par[i].frozen;
+	residual_criteria(m, s->data, r.total, &ic);
 	if (x != NULL) {
-		cmd_compare_row(x, s->data, m->name, &r, r.total,
-		    residual_aicc(r.total, n, k), residual_bic(r.total, n, k),
-		    k - 1);
+		cmd_compare_row(x, s->data, m->name, &r, r.total, ic.aicc,
+		    ic.bic, ic.k - 1);
 		return CMD_OK;
 	}
 	printf("%-24s", m->name);
 	for (ch = 0; ch < CH_COUNT; ch++)
 		if (r.have[ch])
 			printf(" %10.4g", r.J[ch]);
-	printf(" %10.4g %10.2f %10.2f %5d\n", r.total,
-	    residual_aicc(r.total, n, k), residual_bic(r.total, n, k), k - 1);
+	printf(" %10.4g %10.2f %10.2f %5d\n", r.total, ic.aicc, ic.bic,
+	    ic.k - 1);
 	return CMD_OK;
 }
 

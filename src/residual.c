@@ -526,6 +526,22 @@ residual_bic(double rss, int n, int k)
 	return n * log(rss / n) + k * log((double)n);
 }
 
+void
+residual_criteria(const model *m, const table *t, double rss,
+    residual_ic *ic)
+{
+	int ch, i;
+
+	ic->n = 0;
+	ic->k = 1;
+	for (ch = 0; ch < CH_COUNT; ch++)
+		ic->n += table_count(t, ch);
+	for (i = 0; i < m->np; i++)
+		ic->k += !m->par[i].frozen;
+	ic->aicc = residual_aicc(rss, ic->n, ic->k);
+	ic->bic = residual_bic(rss, ic->n, ic->k);
+}
+
 int
 residual_cv_blocks(int n, int nblocks, int *block_of)
 {

@@ -13,6 +13,7 @@
 #define BIODYN_RESIDUAL_H
 
 #include "status.h"
+#include "table.h"
 
 #define RESIDUAL_MAX_FEATURES 8
 
@@ -154,6 +155,16 @@ int residual_lowfreq_check(int ch, const double *f, const double *y,
 double residual_aic(double rss, int n, int k);
 double residual_aicc(double rss, int n, int k);
 double residual_bic(double rss, int n, int k);
+
+/* The criteria of a fit of m to t whose squared residuals sum to rss,
+ * counted as `compare` reports them: n = the measured moduli of t, k =
+ * m's free parameters + 1 (the noise level). */
+typedef struct residual_ic {
+	int n, k;
+	double aicc, bic;
+} residual_ic;
+void residual_criteria(const model *m, const table *t, double rss,
+    residual_ic *ic);
 
 /* How far AICc can be trusted with k parameters (counted as above) for n
  * points.  RESIDUAL_AICC_MEANINGLESS when n - k - 1 <= 0: AICc is +inf
