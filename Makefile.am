@@ -39,7 +39,8 @@ libbiodyn_core_a_SOURCES = \
 	src/refine_ceres.cc src/refine.h \
 	src/residual.c src/residual.h \
 	src/extend.c src/extend.h \
-	src/diagnose.c src/diagnose.h \
+	src/diagnose.c src/diagnose.h src/diag_int.h \
+	src/diag_score.c src/diag_cand.c \
 	src/export.c src/export.h \
 	src/plot.h \
 	src/plot_gnuplot.c \
@@ -144,6 +145,7 @@ UNIT_TESTS = \
 	tests/unit_objective \
 	tests/unit_noise \
 	tests/unit_residual \
+	tests/unit_diagnose \
 	tests/unit_extend \
 	tests/ref_table2 \
 	tests/unit_fit \
@@ -216,6 +218,9 @@ nodist_EXTRA_tests_unit_objective_SOURCES = dummy.cxx
 tests_unit_residual_SOURCES = tests/unit_residual.c tests/tap.h
 tests_unit_residual_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_residual_SOURCES = dummy.cxx
+tests_unit_diagnose_SOURCES = tests/unit_diagnose.c tests/tap.h
+tests_unit_diagnose_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_diagnose_SOURCES = dummy.cxx
 tests_unit_psd_SOURCES = tests/unit_psd.c tests/tap.h tests/testdir.h
 tests_unit_psd_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_psd_SOURCES = dummy.cxx

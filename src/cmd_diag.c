@@ -311,6 +311,7 @@ cmd_diagnose(session *s, int argc, char **argv)
 	const model *m = S_MODEL(s);
 	diag_options o;
 	diag_report *r;
+	diag_work *w;
 	bd_error err;
 	char name[MODEL_NAME_MAX];
 	int rc;
@@ -320,10 +321,21 @@ cmd_diagnose(session *s, int argc, char **argv)
 	if (parse_diag_options(s, argc, argv, &o) != CMD_OK)
 		return CMD_FAIL;
 	r = calloc(1, sizeof *r);
-	if (r == NULL)
+	w = diag_alloc(&o);
+	if (r == NULL || w == NULL) {
+		free(r);
+		diag_free(w);
 		return cmd_error(s, "out of memory");
-	rc = diag_run(m, s->data, &o, on_diag_progress, s, &session_interrupted,
-	    r, &err);
+	}
+	/* the stages of diagnose.h; Ctrl-C ends the rounds, and what was
+	 * found is still compared */
+	diag_set_progress(w, on_diag_progress, s, &session_interrupted);
+	rc = diag_init(w, m, s->data, &err);
+	while (rc == BD_OK)
+		rc = diag_iterate(w, &err);
+	if (rc == DIAG_DONE || rc == BD_ERR_INTERRUPTED)
+		rc = diag_finish(w, r, &err);
+	diag_free(w);
 	if (rc == BD_ERR_INTERRUPTED)
 		session_use_interrupt(s);
 	if (rc != BD_OK && rc != BD_ERR_INTERRUPTED) {
@@ -510,7 +522,8 @@ compare_one(session *s, const model *m, export_table *x)
 {
 	response_ws *ws = response_alloc(m, s->data->n);
 	objective_result r;
-	int ch, n = 0, k = 1, i;
+	residual_ic ic;
+	int ch;
 
 	if (ws == NULL)
 		return cmd_error(s, "out of memory");
@@ -524,22 +537,18 @@ compare_one(session *s, const model *m, export_table *x)
 		return CMD_OK;
 	}
 	response_free(ws);
-	for (ch = 0; ch < CH_COUNT; ch++)
-		n += table_count(s->data, ch);
-	for (i = 0; i < m->np; i++)
-		k += !m->par[i].frozen;
+	residual_criteria(m, s->data, r.total, &ic);
 	if (x != NULL) {
-		cmd_compare_row(x, s->data, m->name, &r, r.total,
-		    residual_aicc(r.total, n, k), residual_bic(r.total, n, k),
-		    k - 1);
+		cmd_compare_row(x, s->data, m->name, &r, r.total, ic.aicc,
+		    ic.bic, ic.k - 1);
 		return CMD_OK;
 	}
 	printf("%-24s", m->name);
 	for (ch = 0; ch < CH_COUNT; ch++)
 		if (r.have[ch])
 			printf(" %10.4g", r.J[ch]);
-	printf(" %10.4g %10.2f %10.2f %5d\n", r.total,
-	    residual_aicc(r.total, n, k), residual_bic(r.total, n, k), k - 1);
+	printf(" %10.4g %10.2f %10.2f %5d\n", r.total, ic.aicc, ic.bic,
+	    ic.k - 1);
 	return CMD_OK;
 }
 
