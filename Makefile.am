@@ -42,6 +42,7 @@ libbiodyn_a_SOURCES = \
 	src/undo.c src/undo.h \
 	src/rules.c src/rules.h \
 	src/results.c src/results.h \
+	src/curves.c src/curves.h \
 	src/cmd_plot.c \
 	src/plot.h \
 	src/plot_gnuplot.c \
@@ -121,6 +122,7 @@ UNIT_TESTS = \
 	tests/unit_util \
 	tests/unit_model \
 	tests/unit_plot \
+	tests/unit_curves \
 	tests/unit_ga \
 	tests/unit_refine \
 	tests/unit_response \
@@ -165,6 +167,9 @@ nodist_EXTRA_tests_unit_model_SOURCES = dummy.cxx
 tests_unit_plot_SOURCES = tests/unit_plot.c tests/tap.h
 tests_unit_plot_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_plot_SOURCES = dummy.cxx
+tests_unit_curves_SOURCES = tests/unit_curves.c tests/tap.h
+tests_unit_curves_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_curves_SOURCES = dummy.cxx
 tests_unit_ga_SOURCES = tests/unit_ga.c tests/tap.h
 tests_unit_ga_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_ga_SOURCES = dummy.cxx

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "cmd.h"
+#include "curves.h"
 #include "export.h"
 #include "fit.h"
 #include "objective.h"
@@ -350,11 +351,6 @@ cmd_poles(session *s, int argc, char **argv)
 
 /* export ---------------------------------------------------------- */
 
-/* Frequencies used when there is no data: the span of the paper's
- * Table 1, as in plot. */
-#define EXPORT_LO 0.5
-#define EXPORT_HI 20.0
-
 /* The rows of an export: the data's frequencies and, with grid > 0,
  * grid frequencies evenly spaced over the data's span (0.5-20 Hz without
  * data), merged in order.  Stores in *row the data row of each frequency
@@ -364,32 +360,35 @@ static double *
 export_freqs(const table *t, long grid, int **row, int *n)
 {
 	int nd = t != NULL ? t->n : 0, i = 0, k = 0;
-	double lo = nd > 0 ? t->freq[0] : EXPORT_LO;
-	double hi = nd > 0 ? t->freq[nd - 1] : EXPORT_HI;
+	double lo, hi, *fg = malloc(((size_t)grid + 1) * sizeof *fg);
 	double *f = malloc(((size_t)nd + (size_t)grid + 1) * sizeof *f);
 	long g = 0;
 
 	*row = malloc(((size_t)nd + (size_t)grid + 1) * sizeof **row);
-	if (f == NULL || *row == NULL) {
+	if (f == NULL || *row == NULL || fg == NULL) {
 		free(f);
 		free(*row);
+		free(fg);
 		return NULL;
 	}
+	curves_span(t, 0, &lo, &hi);
+	if (grid > 0)
+		curves_grid(CURVES_LINEAR, lo, hi, (int)grid, fg);
 	while (i < nd || g < grid) {
-		double fg = g < grid ? (grid > 1 ? lo + (hi - lo) * g /
-		    (grid - 1) : lo) : INFINITY;
+		double x = g < grid ? fg[g] : INFINITY;
 
-		if (i < nd && t->freq[i] <= fg) {
-			if (fabs(t->freq[i] - fg) <= 1e-12 * fg)
+		if (i < nd && t->freq[i] <= x) {
+			if (fabs(t->freq[i] - x) <= 1e-12 * x)
 				g++;	/* the same frequency once */
 			f[k] = t->freq[i];
 			(*row)[k++] = i++;
 		} else {
-			f[k] = fg;
+			f[k] = x;
 			(*row)[k++] = -1;
 			g++;
 		}
 	}
+	free(fg);
 	*n = k;
 	return f;
 }

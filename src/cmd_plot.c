@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "cmd.h"
+#include "curves.h"
 #include "objective.h"
 #include "plot.h"
 #include "response.h"
@@ -24,10 +25,6 @@ enum fig_kind { FIG_ONE, FIG_ALL, FIG_RESIDUALS, FIG_COMPARE };
  * model's spikes (plot.h); A:B is the caller's; auto holds everything. */
 enum yrange_mode { YR_DATA, YR_GIVEN, YR_ALL };
 
-/* Frequencies used when there is no data: the span of the paper's
- * Table 1. */
-#define FREQ_LO 0.5
-#define FREQ_HI 20.0
 #define DEFAULT_POINTS 400
 #define LEGEND_MAX (MODEL_NAME_MAX + 48)
 
@@ -407,42 +404,16 @@ parse_request(session *s, int argc, char **argv, plot_request *r)
 
 /* Building the figure ------------------------------------------------ */
 
-/* Frequency span of the figure: xrange=, the data's, or the paper's. */
+/* Frequency span of the figure: xrange=, the data's, or the paper's
+ * (curves.h). */
 static void
 freq_span(const session *s, const plot_request *r, double *lo, double *hi)
 {
 	if (r->has_xrange) {
 		*lo = r->xmin;
 		*hi = r->xmax;
-	} else if (s->data != NULL && s->data->n > 0) {
-		*lo = s->data->freq[0];
-		*hi = s->data->freq[s->data->n - 1];
-	} else {
-		*lo = FREQ_LO;
-		*hi = FREQ_HI;
-	}
-	if (!(*hi > *lo))
-		*hi = *lo * 2;
-}
-
-/* Fills fs->grid with r->npts frequencies: log spaced over [lo, hi] on a
- * log axis; on a linear axis evenly spaced over xrange=, or without it up
- * to hi from near zero, so that the curve starts at the left edge of an
- * axis drawn from 0. */
-static void
-make_grid(const plot_request *r, double lo, double hi, double *grid)
-{
-	int k, n = r->npts;
-
-	for (k = 0; k < n; k++)
-		if (r->xlog)
-			grid[k] = lo * pow(hi / lo, (double)k / (n - 1));
-		else if (r->has_xrange)
-			grid[k] = lo + (hi - lo) * k / (n - 1);
-		else
-			grid[k] = hi * (k + 1) / n;
-	if (r->xlog)
-		grid[n - 1] = hi;
+	} else
+		curves_span(s->data, 1, lo, hi);
 }
 
 /* Responses of m at the n frequencies f into out[0] (moduli) and, when
@@ -453,41 +424,6 @@ responses(const model *m, const double *f, int n, double *const *out,
 {
 	return out[1] != NULL ? response_phase(m, NULL, f, n, out[0], out[1],
 	    ws) : response_eval(m, NULL, f, n, out[0], ws);
-}
-
-/* The phases ph (radians, CH_COUNT rows of n) in degrees, each row
- * unwrapped: no step between neighbours larger than half a turn. */
-static void
-unwrap_degrees(double *ph, int n)
-{
-	int ch, k;
-
-	for (ch = 0; ch < CH_COUNT; ch++) {
-		double *p = ph + (size_t)ch * n;
-
-		for (k = 0; k < n; k++) {
-			p[k] *= 180.0 / M_PI;
-			if (k > 0 && !isnan(p[k - 1]))
-				p[k] = p[k - 1] + util_wrap_angle((p[k] - p[k - 1])
-				    * (M_PI / 180.0)) * (180.0 / M_PI);
-		}
-	}
-}
-
-/* The curve y (n points on grid g, increasing) at x, linearly
- * interpolated, held at the ends. */
-static double
-curve_at(const double *g, const double *y, int n, double x)
-{
-	int j = 1;
-
-	if (x <= g[0])
-		return y[0];
-	while (j < n - 1 && g[j] < x)
-		j++;
-	if (x >= g[j])
-		return y[j];
-	return y[j - 1] + (y[j] - y[j - 1]) * (x - g[j - 1]) / (g[j] - g[j - 1]);
 }
 
 /* Measured phases, and phase residuals, as the figure draws them (in
@@ -501,24 +437,15 @@ place_phases(const plot_request *r, figure_store *fs, const table *t)
 	int ch, k, n = t->n;
 
 	for (ch = 0; ch < CH_COUNT; ch++) {
-		double *y = fs->meas_ph + (size_t)ch * n, prev = NAN;
-
-		for (k = 0; k < n; k++) {
+		curves_place_phases(t->freq, t->ph[ch], n, fs->grid,
+		    fs->curve[0][1] + (size_t)ch * r->npts, r->npts,
+		    fs->meas_ph + (size_t)ch * n);
+		for (k = 0; k < n && fs->fitted[1] != NULL; k++) {
 			double dr = t->ph[ch] != NULL ? t->ph[ch][k] *
 			    (M_PI / 180.0) : NAN;
-			/* the first point goes near the curve, the next
-			 * near the point before */
-			double near = !isnan(prev) ? prev : curve_at(fs->grid,
-			    fs->curve[0][1] + (size_t)ch * r->npts, r->npts,
-			    t->freq[k]);
 
-			y[k] = near + util_wrap_angle(dr - near * (M_PI / 180.0))
-			    * (180.0 / M_PI);
-			if (!isnan(y[k]))
-				prev = y[k];
-			if (fs->fitted[1] != NULL)
-				fs->resid[1][ch * n + k] = util_wrap_angle(dr -
-				    fs->fitted[1][ch * n + k]) * (180.0 / M_PI);
+			fs->resid[1][ch * n + k] = util_wrap_angle(dr -
+			    fs->fitted[1][ch * n + k]) * (180.0 / M_PI);
 		}
 	}
 }
@@ -530,7 +457,7 @@ static int
 evaluate(session *s, const plot_request *r, figure_store *fs)
 {
 	const table *t = s->data;
-	int i, q, nq, n = t != NULL ? t->n : 0, rc;
+	int i, q, nq, ch, n = t != NULL ? t->n : 0, rc;
 
 	fs->phase = t != NULL && table_has_phase(t);
 	nq = 1 + fs->phase;
@@ -568,8 +495,9 @@ evaluate(session *s, const plot_request *r, figure_store *fs)
 			return cmd_error(s, "plot: model %s: %s", m->name,
 			    bd_strerror(rc));
 		}
-		if (fs->phase)
-			unwrap_degrees(fs->curve[i][1], r->npts);
+		for (ch = 0; fs->phase && ch < CH_COUNT; ch++)
+			curves_unwrap_degrees(fs->curve[i][1] +
+			    (size_t)ch * r->npts, r->npts);
 		memset(&fs->J[i], 0, sizeof fs->J[i]);
 		if (t != NULL)
 			objective_eval(m, NULL, t, NULL, &fs->J[i], ws);
@@ -924,7 +852,11 @@ cmd_plot(session *s, int argc, char **argv)
 		rc = cmd_error(s, "out of memory");
 		goto done;
 	}
-	make_grid(r, lo, hi, fs->grid);
+	/* log spaced on a log axis; on a linear axis evenly spaced over
+	 * xrange=, or without it up to hi from near zero, so that the curve
+	 * starts at the left edge of an axis drawn from 0 */
+	curves_grid(r->xlog ? CURVES_LOG : r->has_xrange ? CURVES_LINEAR :
+	    CURVES_FROM_ZERO, lo, hi, r->npts, fs->grid);
 	if (evaluate(s, r, fs) != CMD_OK ||
 	    build_figure(s, r, fs, &fig) != CMD_OK)
 		goto done;

@@ -7,6 +7,8 @@
 #include <unistd.h>
 
 #include "cmd.h"
+#include "curves.h"
+#include "plot.h"
 #include "response.h"
 #include "tui_screen.h"
 #include "tui_view.h"
@@ -82,22 +84,14 @@ cmd_view(session *s, int argc, char **argv)
 		"STHT z", "APMS x", "APMS y", "APMS z" };
 	const table *t = s->data;
 	tui_view_panel p[CH_COUNT];
-	double lo = 0.5, hi = 20.0, *f, *out;
-	const char *prog = getenv("BIODYN_GNUPLOT");
+	double lo, hi, *f, *out;
 	response_ws *ws;
 	bd_error err;
-	int want[CH_COUNT], np = 0, ch, k, rc, cols, lines;
+	int want[CH_COUNT], np = 0, ch, rc, cols, lines;
 
 	if (!view_channels(argc, argv, want))
 		return cmd_usage(s, cmd_find("view"));
-	if (prog == NULL || *prog == '\0')
-		prog = "gnuplot";
-	if (t != NULL && t->n > 0) {
-		lo = t->freq[0];
-		hi = t->freq[t->n - 1];
-		if (hi <= lo)
-			hi = lo * 2.0;
-	}
+	curves_span(t, 1, &lo, &hi);
 	f = malloc(VIEW_POINTS * sizeof *f);
 	out = malloc(CH_COUNT * VIEW_POINTS * sizeof *out);
 	ws = response_alloc(S_MODEL(s), VIEW_POINTS);
@@ -107,8 +101,7 @@ cmd_view(session *s, int argc, char **argv)
 		response_free(ws);
 		return cmd_error(s, "out of memory");
 	}
-	for (k = 0; k < VIEW_POINTS; k++)
-		f[k] = lo + (hi - lo) * k / (VIEW_POINTS - 1);
+	curves_grid(CURVES_LINEAR, lo, hi, VIEW_POINTS, f);
 	/* eqs. 10-15 on a fine grid over the data's range */
 	rc = response_eval(S_MODEL(s), NULL, f, VIEW_POINTS, out, ws);
 	response_free(ws);
@@ -141,7 +134,7 @@ cmd_view(session *s, int argc, char **argv)
 		np++;
 	}
 	term_size(&cols, &lines);
-	rc = tui_view_plot(prog, p, np, cols, lines, &err);
+	rc = tui_view_plot(plot_gnuplot_program(), p, np, cols, lines, &err);
 	free(f);
 	free(out);
 	if (rc != BD_OK)
