@@ -127,11 +127,11 @@ eval_reference(session *s)
 	const table *t = s->data;
 	const model *m = S_MODEL(s);
 	double *out = malloc(sizeof *out * (size_t)(CH_COUNT * t->n + 1));
-	double total = 0.0;
+	objective_result J;
 	response_accuracy acc;
 	response_ws *ws = response_alloc(m, t->n);
 	unsigned mask = data_channels(t);
-	int ch, k, rc;
+	int ch, rc;
 
 	if (out == NULL || ws == NULL) {
 		free(out);
@@ -142,28 +142,20 @@ eval_reference(session *s)
 	if (rc == BD_OK)
 		rc = response_check(m, NULL, t->freq, t->n, mask, ws, &acc);
 	response_free(ws);
-	if (rc != BD_OK) {
-		free(out);
+	if (rc == BD_OK)	/* eqs. 16-21 on the reference moduli */
+		rc = objective_of_values(t, out, NULL, NULL, &J);
+	free(out);
+	if (rc != BD_OK)
 		return cmd_error(s, "eval check: %s", bd_strerror(rc));
-	}
-	for (ch = 0; ch < CH_COUNT; ch++) {
-		double J = 0.0;
-
-		if (!(mask & 1u << ch))
-			continue;
-		for (k = 0; k < t->n; k++)
-			if (!isnan(t->val[ch][k]))
-				J += (out[ch * t->n + k] - t->val[ch][k]) *
-				    (out[ch * t->n + k] - t->val[ch][k]);
-		printf("reference J %s %.10g\n", channel_name(ch), J);
-		total += J;
-	}
-	printf("reference J total %.10g\n", total);
+	for (ch = 0; ch < CH_COUNT; ch++)
+		if (J.have[ch])
+			printf("reference J %s %.10g\n", channel_name(ch),
+			    J.J[ch]);
+	printf("reference J total %.10g\n", J.total);
 	printf("accuracy: worst relative difference %.3g (%s at %g Hz), "
 	    "%d of %d frequencies above %g\n", acc.worst_rel,
 	    channel_name(acc.worst_ch), acc.worst_freq, acc.nbad, t->n,
 	    RESPONSE_CHECK_RTOL);
-	free(out);
 	return CMD_OK;
 }
 

@@ -72,6 +72,35 @@ sum_errors(const table *t, const double *out, const double *ph,
 	}
 }
 
+/* Marks the channels of t in r and zeroes its sums.  Returns whether t
+ * has a channel with a value. */
+static int
+start_result(const table *t, objective_result *r)
+{
+	int ch, any = 0;
+
+	for (ch = 0; ch < CH_COUNT; ch++) {
+		r->have[ch] = table_count(t, ch) > 0;
+		r->have_ph[ch] = r->have[ch] && table_count_phase(t, ch) > 0;
+		r->J[ch] = r->Jw[ch] = r->Jph[ch] = r->Jwph[ch] = 0.0;
+		any |= r->have[ch];
+	}
+	r->total = 0.0;
+	r->global = NAN;
+	return any;
+}
+
+int
+objective_of_values(const table *t, const double *out, const double *ph,
+    const double *jstar, objective_result *r)
+{
+	if (!start_result(t, r))
+		return BD_ERR_NODATA;
+	sum_errors(t, out, ph, r);
+	r->global = objective_global(r->have, r->J, jstar);
+	return BD_OK;
+}
+
 /* The output buffer is allocated per call: its cost is small next to the
  * response itself, and response_ws is not ours to extend.  Returns
  * BD_ERR_NODATA when t has no channel with a value. */
@@ -81,19 +110,12 @@ objective_eval(const model *m, const double *p, const table *t,
 {
 	double *out, *ph = NULL;
 	unsigned phmask = 0;
-	int ch, st, any = 0;
+	int ch, st;
 
-	for (ch = 0; ch < CH_COUNT; ch++) {
-		r->have[ch] = table_count(t, ch) > 0;
-		r->have_ph[ch] = r->have[ch] && table_count_phase(t, ch) > 0;
-		r->J[ch] = r->Jw[ch] = r->Jph[ch] = r->Jwph[ch] = 0.0;
-		any |= r->have[ch];
-		phmask |= r->have_ph[ch] ? 1u << ch : 0;
-	}
-	r->total = 0.0;
-	r->global = NAN;
-	if (!any)
+	if (!start_result(t, r))
 		return BD_ERR_NODATA;
+	for (ch = 0; ch < CH_COUNT; ch++)
+		phmask |= r->have_ph[ch] ? 1u << ch : 0;
 	out = malloc((size_t)CH_COUNT * (size_t)t->n * sizeof *out);
 	if (phmask)
 		ph = malloc((size_t)CH_COUNT * (size_t)t->n * sizeof *ph);

@@ -38,6 +38,14 @@ typedef struct objective_result {
 int objective_eval(const model *m, const double *p, const table *t,
     const double *jstar, objective_result *r, response_ws *ws);
 
+/* Fills r as objective_eval does, from model values already computed at
+ * t's frequencies: out[ch * t->n + k] the moduli of every channel and,
+ * when ph is not NULL, ph[ch * t->n + k] the phases in radians (NULL
+ * leaves the phase errors 0).  jstar as for objective_eval.  Returns
+ * BD_OK, or BD_ERR_NODATA when t has no channel with a value. */
+int objective_of_values(const table *t, const double *out, const double *ph,
+    const double *jstar, objective_result *r);
+
 /* The phase error of one value: model phase (radians) less measured
  * phase (degrees), wrapped to (-pi, pi]. */
 double objective_phase_error(double model_rad, double measured_deg);
