@@ -45,7 +45,8 @@ libbiodyn_a_SOURCES = \
 	src/curves.c src/curves.h \
 	src/cmd_plot.c \
 	src/plot.h \
-	src/plot_gnuplot.c \
+	src/plot_gnuplot.c src/plot_int.h \
+	src/plot_check.c src/plot_run.c \
 	src/plot_layout.c src/plot_layout.h \
 	src/frontend.c src/frontend.h src/repl.c \
 	src/tui_fmt.c src/tui_fmt.h \

@@ -111,8 +111,27 @@ const char *plot_gnuplot_program(void);
 
 /* Writes s to f as a gnuplot string expression that gnuplot takes
  * literally (single-quoted parts; no `command`, no @macro, no escapes).
- * s must hold no newline. */
+ * s must pass plot_check_text. */
 void plot_quote(FILE *f, const char *s);
+
+/* Refuses a string with control characters (newlines included), which
+ * would end a gnuplot command in the middle of a string.  what names the
+ * string in the message.  NULL is accepted.  Returns BD_OK or
+ * BD_ERR_INVAL. */
+int plot_check_text(const char *s, const char *what, bd_error *err);
+
+/* Runs prog (looked up on PATH, no shell) with the len bytes of script
+ * on its standard input and waits for it; *status gets the wait status.
+ * With text not NULL, what prog prints on either stream is collected
+ * into *text (malloc'd, NUL-terminated, the first 8 KiB; the caller
+ * frees it); with text NULL, prog writes to biodyn's own standard output
+ * and error, which the caller flushes first.  SIGPIPE is blocked while
+ * writing, so a program that dies early gives EPIPE here rather than
+ * killing biodyn.  Returns BD_OK when prog ran (whatever its status),
+ * BD_ERR_UNSUPPORTED when it cannot be started, BD_ERR_IO or
+ * BD_ERR_NOMEM with a message. */
+int plot_run_script(const char *prog, const char *script, size_t len,
+    char **text, int *status, bd_error *err);
 
 /* Draws fig into outfile, whose extension picks the format: .png
  * (pngcairo), .pdf (pdfcairo) or .svg.  The file appears only when

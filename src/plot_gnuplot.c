@@ -1,39 +1,32 @@
-/* plot_gnuplot.c - draws plot.h figures by running gnuplot.
+/* plot_gnuplot.c - draws plot.h figures by running gnuplot: the size of
+ * the figure, its gnuplot script (from plot_layout.h's layout), the run
+ * and its error message, and the files written (the figure, and with
+ * keep FIGURE.gp and FIGURE.dat).
  *
  * The whole figure (data as inline data blocks, then the commands) is one
  * script fed to gnuplot's standard input through a pipe; gnuplot's
  * standard output and error come back through a second pipe and give the
- * error message when it fails.  gnuplot is started with posix_spawnp, never
- * through a shell.  Every caller string reaches gnuplot in single quotes,
- * where gnuplot expands nothing, and every file name gets a "./" in
- * front when relative, so that gnuplot never reads a name as a pipe
- * ("<cmd", "|cmd") or a pseudo-file ("-", "+"). */
+ * error message when it fails (plot_run.c).  Every caller string reaches
+ * gnuplot in single quotes, where gnuplot expands nothing, and every file
+ * name gets a "./" in front when relative (plot_check.c). */
 #include <errno.h>
-#include <fcntl.h>
 #include <math.h>
-#include <poll.h>
-#include <signal.h>
-#include <spawn.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include "plot.h"
+#include "plot_int.h"
 #include "plot_layout.h"
 #include "util.h"
-
-extern char **environ;
 
 enum fmt { FMT_PNG, FMT_PDF, FMT_SVG };
 
 static const char *const fmt_ext[] = { ".png", ".pdf", ".svg" };
 
-#define NOT_FOUND_HINT "gnuplot not found (install the Debian package " \
-	"gnuplot-nox, or set BIODYN_GNUPLOT)"
 #define NO_CAIRO_HINT "this gnuplot has no cairo terminals (install the " \
 	"Debian package gnuplot-nox, or gnuplot-qt / gnuplot-x11, which " \
 	"also have cairo)"
@@ -50,8 +43,6 @@ static const int measured_pt[] = { 6, 4, 8, 12 };
 
 /* The largest PNG side accepted, in pixels. */
 #define PNG_MAX 20000
-/* gnuplot's output kept for the error message, in bytes. */
-#define ERRTEXT_MAX 8192
 
 plot_options
 plot_default_options(void)
@@ -67,88 +58,6 @@ plot_default_options(void)
 	o.linewidth = 1;
 	o.keep = 0;
 	return o;
-}
-
-const char *
-plot_gnuplot_program(void)
-{
-	const char *p = getenv("BIODYN_GNUPLOT");
-
-	return p != NULL && *p != '\0' ? p : "gnuplot";
-}
-
-/* Refuses a string with control characters (newlines included), which
- * would end a gnuplot command in the middle of a string.  what names the
- * string in the message.  NULL is accepted. */
-static int
-check_text(const char *s, const char *what, bd_error *err)
-{
-	const unsigned char *p;
-
-	if (s == NULL)
-		return BD_OK;
-	for (p = (const unsigned char *)s; *p; p++)
-		if (*p < 0x20 || *p == 0x7f)
-			return bd_fail(err, BD_ERR_INVAL, "%s contains a %s "
-			    "(not allowed in a plot) after \"%.*s\"", what,
-			    *p == '\n' ? "newline" : "control character",
-			    (int)((const char *)p - s < 60 ?
-			    (const char *)p - s : 60), s);
-	return BD_OK;
-}
-
-/* Writes prefix and s as one gnuplot string expression.  Text goes in
- * single quotes, where gnuplot substitutes nothing (no `command`, no
- * @macro).  An apostrophe becomes a separate "'" joined with '.': the
- * doubling '' that gnuplot documents fails in gnuplot 5.4 for two
- * apostrophes in a row or at the start of a string. */
-static void
-put_quoted_after(FILE *f, const char *prefix, const char *s)
-{
-	const char *part[2] = { prefix, s };
-	int i, open = 0, any = 0;
-	const char *p;
-
-	for (i = 0; i < 2; i++)
-		for (p = part[i]; *p; p++) {
-			if (*p == '\'') {
-				if (open)
-					fputc('\'', f);
-				fputs(any ? ".\"'\"" : "\"'\"", f);
-				open = 0;
-			} else {
-				if (!open)
-					fputs(any ? ".'" : "'", f);
-				fputc(*p, f);
-				open = 1;
-			}
-			any = 1;
-		}
-	if (open)
-		fputc('\'', f);
-	else if (!any)
-		fputs("''", f);
-}
-
-/* Writes s as a gnuplot single-quoted string. */
-static void
-put_quoted(FILE *f, const char *s)
-{
-	put_quoted_after(f, "", s);
-}
-
-void
-plot_quote(FILE *f, const char *s)
-{
-	put_quoted_after(f, "", s);
-}
-
-/* Writes a file name as a quoted string that gnuplot opens as a plain
- * file: a relative name gets "./" in front. */
-static void
-put_path(FILE *f, const char *path)
-{
-	put_quoted_after(f, path[0] == '/' ? "" : "./", path);
 }
 
 /* Finds the format from the extension of path.  Sets *fmt and returns
@@ -170,94 +79,6 @@ format_of(const char *path, enum fmt *fmt, bd_error *err)
 		}
 	return bd_fail(err, BD_ERR_INVAL, "%s: unknown extension '%s' "
 	    "(use .png, .pdf or .svg)", path, dot);
-}
-
-/* Checks an axis range given by the caller. */
-static int
-check_range(int has, int log, double lo, double hi, int panel,
-    const char *axis, bd_error *err)
-{
-	if (!has)
-		return BD_OK;
-	if (!isfinite(lo) || !isfinite(hi) || !(lo < hi) || (log && lo <= 0))
-		return bd_fail(err, BD_ERR_INVAL, "panel %d: bad %s range "
-		    "[%g, %g]", panel, axis, lo, hi);
-	return BD_OK;
-}
-
-/* Checks a whole figure: layout, strings, series, ranges. */
-static int
-check_figure(const plot_figure *fig, bd_error *err)
-{
-	int i, j, rc;
-	char what[64];
-
-	if (fig == NULL || fig->panels == NULL || fig->rows < 1 ||
-	    fig->cols < 1 || fig->rows > 10 || fig->cols > 10 ||
-	    fig->npanels < 1 || fig->npanels > fig->rows * fig->cols)
-		return bd_fail(err, BD_ERR_INVAL, "plot: a figure needs 1 to "
-		    "rows x cols panels on a grid of at most 10 x 10");
-	if ((rc = check_text(fig->title, "figure title", err)) != BD_OK)
-		return rc;
-	for (i = 0; i < fig->npanels; i++) {
-		const plot_panel *p = &fig->panels[i];
-
-		const char *text[] = { p->title, p->xlabel, p->ylabel,
-		    p->note };
-		static const char *const name[] = { "title", "x label",
-		    "y label", "note" };
-
-		for (j = 0; j < 4; j++) {
-			snprintf(what, sizeof what, "panel %d %s", i + 1,
-			    name[j]);
-			if ((rc = check_text(text[j], what, err)) != BD_OK)
-				return rc;
-		}
-		if ((rc = check_range(p->has_xrange, p->xlog, p->xmin,
-		    p->xmax, i + 1, "x", err)) != BD_OK ||
-		    (rc = check_range(p->has_yrange, p->ylog, p->ymin,
-		    p->ymax, i + 1, "y", err)) != BD_OK)
-			return rc;
-		if ((unsigned)p->key > PLOT_KEY_NONE || p->nseries < 0 ||
-		    (p->nseries > 0 && p->series == NULL))
-			return bd_fail(err, BD_ERR_INVAL, "panel %d: bad key "
-			    "or series list", i + 1);
-		for (j = 0; j < p->nseries; j++) {
-			const plot_series *s = &p->series[j];
-
-			snprintf(what, sizeof what, "panel %d series %d "
-			    "title", i + 1, j + 1);
-			if ((rc = check_text(s->title, what, err)) != BD_OK)
-				return rc;
-			if ((unsigned)s->style > PLOT_IMPULSES || s->n < 0 ||
-			    (s->n > 0 && (s->x == NULL || s->y == NULL)) ||
-			    (s->n > 0 && s->style == PLOT_ERRORBARS &&
-			    s->err == NULL))
-				return bd_fail(err, BD_ERR_INVAL, "panel %d "
-				    "series %d: bad style or missing data",
-				    i + 1, j + 1);
-		}
-	}
-	return BD_OK;
-}
-
-/* Checks the options and fills in the defaults they leave open. */
-static int
-check_options(const plot_options *o, bd_error *err)
-{
-	if (!isfinite(o->width) || !isfinite(o->height) || o->width < 0 ||
-	    o->height < 0 || !(o->dpi > 0 && o->dpi < 10000) ||
-	    !(o->fontsize > 0 && o->fontsize < 200) ||
-	    !(o->linewidth > 0 && o->linewidth < 100) ||
-	    (o->unit != PLOT_INCH && o->unit != PLOT_CM))
-		return bd_fail(err, BD_ERR_INVAL, "plot: bad size, dpi, font "
-		    "size or line width");
-	if (o->font == NULL || *o->font == '\0' ||
-	    strpbrk(o->font, ",'") != NULL ||
-	    check_text(o->font, "font", err) != BD_OK)
-		return bd_fail(err, BD_ERR_INVAL, "plot: bad font name (a "
-		    "family name without commas or control characters)");
-	return BD_OK;
 }
 
 /* The printed size of the figure in inches, and for a PNG its size in
@@ -410,7 +231,7 @@ put_setup(FILE *f, const script_ctx *c)
 	}
 	fprintf(f, "'%s,%.3g'\n", o->font, o->fontsize);	/* no ' in it */
 	fputs("set output ", f);
-	put_path(f, c->output);
+	plot_quote_path(f, c->output);
 	fputc('\n', f);
 
 	fputs("# Text and legends are placed at screen coordinates by biodyn,\n"
@@ -462,7 +283,7 @@ put_text(FILE *f, const script_ctx *c, int n, const plot_text *t)
 	static const char *const just[] = { "left", "center", "right" };
 
 	fprintf(f, "set label %d ", n);
-	put_quoted(f, t->s);
+	plot_quote(f, t->s);
 	fprintf(f, " at screen %.5f, screen %.5f %s%s front font ',%.3g'%s\n",
 	    t->x / c->win, t->y / c->hin, just[t->just],
 	    t->rotate ? " rotate by 90" : "", t->pt,
@@ -537,7 +358,7 @@ put_panel(FILE *f, const script_ctx *c, int i, int *block)
 		if (c->datafile == NULL)
 			fprintf(f, "$p%dd%d", i, j);
 		else {
-			put_path(f, c->datafile);
+			plot_quote_path(f, c->datafile);
 			fprintf(f, " index %d", *block);
 		}
 		(*block)++;
@@ -629,153 +450,6 @@ first_lines(const char *text, char *out, size_t size)
 			*s = ' ';
 }
 
-/* pipe() with both ends closed on exec, so that gnuplot inherits only
- * the ends dup'ed onto its standard streams. */
-static int
-cloexec_pipe(int fd[2])
-{
-	if (pipe(fd) != 0)
-		return -1;
-	fcntl(fd[0], F_SETFD, FD_CLOEXEC);
-	fcntl(fd[1], F_SETFD, FD_CLOEXEC);
-	return 0;
-}
-
-/* Runs prog with script on its standard input, collecting what it prints
- * (both streams) into *text (malloc'd, caller frees).  Sets *status to
- * the wait status.  SIGPIPE is blocked while writing, so a gnuplot that
- * dies early gives EPIPE here rather than killing the program.  Returns
- * BD_OK when gnuplot ran, BD_ERR_UNSUPPORTED when it cannot be started. */
-static int
-run_program(const char *prog, const char *script, size_t len, char **text,
-    int *status, bd_error *err)
-{
-	int in[2] = { -1, -1 }, out[2] = { -1, -1 };
-	posix_spawn_file_actions_t fa;
-	posix_spawnattr_t attr;
-	sigset_t pipeset, oldset, empty, pending;
-	char *argv[2];
-	char *buf;
-	size_t nbuf = 0, done = 0;
-	pid_t pid;
-	int rc, had_pipe;
-
-	*text = NULL;
-	buf = malloc(ERRTEXT_MAX + 1);
-	if (buf == NULL)
-		return bd_fail(err, BD_ERR_NOMEM, "plot: out of memory");
-	if (cloexec_pipe(in) != 0 || cloexec_pipe(out) != 0) {
-		rc = errno;
-		if (in[0] >= 0) {
-			close(in[0]);
-			close(in[1]);
-		}
-		free(buf);
-		return bd_fail(err, BD_ERR_IO, "plot: cannot make a pipe: %s",
-		    strerror(rc));
-	}
-	posix_spawn_file_actions_init(&fa);
-	posix_spawn_file_actions_adddup2(&fa, in[0], 0);
-	posix_spawn_file_actions_adddup2(&fa, out[1], 1);
-	posix_spawn_file_actions_adddup2(&fa, out[1], 2);
-	/* gnuplot starts with default SIGPIPE and no blocked signals. */
-	sigemptyset(&empty);
-	sigemptyset(&pipeset);
-	sigaddset(&pipeset, SIGPIPE);
-	posix_spawnattr_init(&attr);
-	posix_spawnattr_setsigmask(&attr, &empty);
-	posix_spawnattr_setsigdefault(&attr, &pipeset);
-	posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK |
-	    POSIX_SPAWN_SETSIGDEF);
-	argv[0] = (char *)prog;
-	argv[1] = NULL;
-	rc = posix_spawnp(&pid, prog, &fa, &attr, argv, environ);
-	posix_spawn_file_actions_destroy(&fa);
-	posix_spawnattr_destroy(&attr);
-	close(in[0]);
-	close(out[1]);
-	if (rc != 0) {
-		close(in[1]);
-		close(out[0]);
-		free(buf);
-		if (rc == ENOENT || rc == ENOTDIR)
-			return bd_fail(err, BD_ERR_UNSUPPORTED, "%s: "
-			    NOT_FOUND_HINT, prog);
-		return bd_fail(err, BD_ERR_UNSUPPORTED, "%s: cannot run "
-		    "gnuplot: %s (install the Debian package gnuplot-nox, or "
-		    "set BIODYN_GNUPLOT)", prog, strerror(rc));
-	}
-	fcntl(in[1], F_SETFL, fcntl(in[1], F_GETFL) | O_NONBLOCK);
-
-	pthread_sigmask(SIG_BLOCK, &pipeset, &oldset);
-	sigpending(&pending);
-	had_pipe = sigismember(&pending, SIGPIPE);
-	while (out[0] >= 0) {
-		struct pollfd pfd[2];
-		int np = 0, ip = -1, op;
-		ssize_t k;
-		char junk[4096];
-
-		if (in[1] >= 0) {
-			pfd[np].fd = in[1];
-			pfd[np].events = POLLOUT;
-			ip = np++;
-		}
-		pfd[np].fd = out[0];
-		pfd[np].events = POLLIN;
-		op = np++;
-		if (poll(pfd, np, -1) < 0) {
-			if (errno == EINTR)
-				continue;
-			break;
-		}
-		if (ip >= 0 && pfd[ip].revents) {
-			k = write(in[1], script + done, len - done);
-			if (k > 0)
-				done += (size_t)k;
-			if ((k < 0 && errno != EAGAIN && errno != EINTR) ||
-			    done == len) {
-				close(in[1]);	/* EOF: gnuplot finishes */
-				in[1] = -1;
-			}
-		}
-		if (pfd[op].revents) {
-			if (nbuf < ERRTEXT_MAX)
-				k = read(out[0], buf + nbuf, ERRTEXT_MAX - nbuf);
-			else
-				k = read(out[0], junk, sizeof junk);
-			if (k > 0 && nbuf < ERRTEXT_MAX)
-				nbuf += (size_t)k;
-			if (k == 0 || (k < 0 && errno != EINTR &&
-			    errno != EAGAIN)) {
-				close(out[0]);
-				out[0] = -1;
-			}
-		}
-	}
-	if (in[1] >= 0)
-		close(in[1]);
-	if (out[0] >= 0)
-		close(out[0]);
-	/* Take back a SIGPIPE our writes raised, then unblock. */
-	sigpending(&pending);
-	if (!had_pipe && sigismember(&pending, SIGPIPE)) {
-		struct timespec zero = { 0, 0 };
-
-		sigtimedwait(&pipeset, NULL, &zero);
-	}
-	pthread_sigmask(SIG_SETMASK, &oldset, NULL);
-
-	while (waitpid(pid, status, 0) < 0)
-		if (errno != EINTR) {
-			*status = -1;
-			break;
-		}
-	buf[nbuf] = '\0';
-	*text = buf;
-	return BD_OK;
-}
-
 /* Runs gnuplot on script and turns a failure into a message about
  * outfile.  Returns BD_OK when gnuplot exited with status 0. */
 static int
@@ -786,7 +460,7 @@ run_gnuplot(const char *script, size_t len, const char *outfile,
 	char *text, lines[300];
 	int rc, status;
 
-	rc = run_program(prog, script, len, &text, &status, err);
+	rc = plot_run_script(prog, script, len, &text, &status, err);
 	if (rc != BD_OK)
 		return rc;
 	if (status == 0) {
@@ -939,9 +613,9 @@ plot_render_info(const plot_figure *fig, const plot_options *opt,
 
 	if (outfile == NULL || *outfile == '\0')
 		return bd_fail(err, BD_ERR_INVAL, "plot: no output file");
-	if ((rc = check_text(outfile, "output file name", err)) != BD_OK ||
-	    (rc = check_figure(fig, err)) != BD_OK ||
-	    (rc = check_options(o, err)) != BD_OK)
+	if ((rc = plot_check_text(outfile, "output file name", err)) != BD_OK ||
+	    (rc = plot_check_figure(fig, err)) != BD_OK ||
+	    (rc = plot_check_options(o, err)) != BD_OK)
 		return rc;
 	memset(&c, 0, sizeof c);
 	c.fig = fig;
@@ -973,7 +647,8 @@ plot_render_info(const plot_figure *fig, const plot_options *opt,
 	    fmt_ext[c.fmt], err)) != BD_OK)
 		goto fail;
 	c.output = af[nf++].tmp;
-	if ((rc = check_text(c.output, "temporary file name", err)) != BD_OK)
+	if ((rc = plot_check_text(c.output, "temporary file name", err)) !=
+	    BD_OK)
 		goto fail;
 	if ((script = script_text(&c, &len)) == NULL) {
 		rc = bd_fail(err, BD_ERR_NOMEM, "plot: out of memory");

@@ -1,12 +1,11 @@
-/* tui_view.c - text plots through gnuplot's dumb terminal. */
-#include <errno.h>
+/* tui_view.c - text plots through gnuplot's dumb terminal.  The script
+ * is built in memory and run by plot.h's plot_run_script, with the
+ * string checks and quoting of plot_render. */
 #include <math.h>
-#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include "plot.h"
 #include "tui_view.h"
@@ -14,7 +13,7 @@
 int
 tui_view_quote(FILE *fp, const char *s)
 {
-	if (strpbrk(s, "\r\n") != NULL)
+	if (plot_check_text(s, "text", NULL) != BD_OK)
 		return BD_ERR_INVAL;
 	plot_quote(fp, s);
 	return BD_OK;
@@ -38,10 +37,35 @@ write_block(FILE *fp, const char *name, const double *x, const double *y,
 	return k;
 }
 
-/* Writes the whole script; returns the number of points plotted, or
- * BD_ERR_INVAL for a title with a newline. */
+/* Writes panel i's title and y label as gnuplot commands.  Returns
+ * BD_OK, or BD_ERR_INVAL (a control character) with a message. */
 static int
-write_script(FILE *fp, const tui_view_panel *p, int np, int cols, int lines)
+write_labels(FILE *fp, const tui_view_panel *p, int i, bd_error *err)
+{
+	const char *title = p->title ? p->title : "";
+	const char *ylabel = p->ylabel ? p->ylabel : "";
+	char what[32];
+	int rc;
+
+	snprintf(what, sizeof what, "panel %d title", i + 1);
+	if ((rc = plot_check_text(title, what, err)) != BD_OK)
+		return rc;
+	snprintf(what, sizeof what, "panel %d y label", i + 1);
+	if ((rc = plot_check_text(ylabel, what, err)) != BD_OK)
+		return rc;
+	fprintf(fp, "set title ");
+	plot_quote(fp, title);
+	fprintf(fp, "\nset ylabel ");
+	plot_quote(fp, ylabel);
+	fprintf(fp, "\n");
+	return BD_OK;
+}
+
+/* Writes the whole script; returns the number of points plotted, or
+ * BD_ERR_INVAL for a title with a control character, with a message. */
+static int
+write_script(FILE *fp, const tui_view_panel *p, int np, int cols, int lines,
+    bd_error *err)
 {
 	int i, total = 0, nm, nd, rows = np > 3 ? 2 : 1;
 	char name[16];
@@ -58,14 +82,8 @@ write_script(FILE *fp, const tui_view_panel *p, int np, int cols, int lines)
 		snprintf(name, sizeof name, "d%d", i);
 		nd = write_block(fp, name, p[i].df, p[i].dv, p[i].dn);
 		total += nm + nd;
-		fprintf(fp, "set title ");
-		if (tui_view_quote(fp, p[i].title ? p[i].title : "") != BD_OK)
+		if (write_labels(fp, &p[i], i, err) != BD_OK)
 			return BD_ERR_INVAL;
-		fprintf(fp, "\nset ylabel ");
-		if (tui_view_quote(fp, p[i].ylabel ? p[i].ylabel : "") !=
-		    BD_OK)
-			return BD_ERR_INVAL;
-		fprintf(fp, "\n");
 		if (nm + nd == 0) {
 			/* An empty panel still keeps the layout. */
 			fprintf(fp, "set xrange [0.5:20]\nset yrange [0:1]\n"
@@ -90,53 +108,35 @@ int
 tui_view_plot(const char *program, const tui_view_panel *p, int np,
     int cols, int lines, bd_error *err)
 {
-	struct sigaction ign, old;
-	int fd[2], status, n, e;
-	pid_t pid;
-	FILE *fp;
+	char *script = NULL;
+	size_t len = 0;
+	FILE *fp = open_memstream(&script, &len);
+	int status, n, rc;
 
-	if (pipe(fd) != 0)
-		return bd_fail(err, BD_ERR_IO, "pipe: %s", strerror(errno));
+	if (fp == NULL)
+		return bd_fail(err, BD_ERR_NOMEM, "out of memory");
+	n = write_script(fp, p, np, cols, lines, err);
+	if ((fclose(fp) != 0 || script == NULL) && n >= 0)
+		n = bd_fail(err, BD_ERR_NOMEM, "out of memory");
+	if (n < 0) {
+		free(script);
+		return n;
+	}
+	/* gnuplot draws on our standard output: what we wrote comes first */
 	fflush(stdout);
-	pid = fork();
-	if (pid < 0) {
-		e = errno;
-		close(fd[0]);
-		close(fd[1]);
-		return bd_fail(err, BD_ERR_IO, "fork: %s", strerror(e));
-	}
-	if (pid == 0) {
-		char *argv[2];
+	rc = plot_run_script(program, script, len, NULL, &status, err);
+	free(script);
+	if (rc == BD_ERR_UNSUPPORTED) {
+		/* cannot be started: the exit status a shell gives */
+		bd_error why;
 
-		argv[0] = (char *)program;
-		argv[1] = NULL;
-		dup2(fd[0], 0);
-		close(fd[0]);
-		close(fd[1]);
-		execvp(program, argv);
-		fprintf(stderr, "%s: %s\n", program, strerror(errno));
-		_exit(127);
+		if (err == NULL)
+			return BD_ERR_IO;
+		why = *err;
+		return bd_fail(err, BD_ERR_IO, "%s (exit status 127)", why.msg);
 	}
-	close(fd[0]);
-	/* A gnuplot that dies early must not take biodyn with it. */
-	memset(&ign, 0, sizeof ign);
-	ign.sa_handler = SIG_IGN;
-	sigaction(SIGPIPE, &ign, &old);
-	fp = fdopen(fd[1], "w");
-	if (fp == NULL) {
-		close(fd[1]);
-		n = BD_ERR_NOMEM;
-	} else {
-		n = write_script(fp, p, np, cols, lines);
-		fclose(fp);
-	}
-	sigaction(SIGPIPE, &old, NULL);
-	while (waitpid(pid, &status, 0) < 0 && errno == EINTR)
-		;
-	if (n == BD_ERR_INVAL)
-		return bd_fail(err, BD_ERR_INVAL, "a title holds a newline");
-	if (n < 0)
-		return bd_fail(err, n, "out of memory");
+	if (rc != BD_OK)
+		return rc;
 	if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
 		return bd_fail(err, BD_ERR_IO, "%s failed (exit status %d)",
 		    program, WIFEXITED(status) ? WEXITSTATUS(status) : -1);

@@ -18,9 +18,10 @@ typedef struct tui_view_panel {
 
 /* Draws the panels (one, or a grid of them) as a cols x lines text plot
  * on standard output by running `program` (gnuplot) with the script on a
- * pipe; no shell is involved.  Returns BD_OK, or BD_ERR_IO when the
- * program cannot be run or fails, BD_ERR_NODATA when no panel has a
- * point, with a message. */
+ * pipe (plot.h's plot_run_script; no shell is involved).  Returns BD_OK,
+ * or BD_ERR_IO when the program cannot be run or fails, BD_ERR_NODATA
+ * when no panel has a point, BD_ERR_INVAL when a title or label holds a
+ * control character (nothing is run then), with a message. */
 int tui_view_plot(const char *program, const tui_view_panel *p, int np,
     int cols, int lines, bd_error *err);
 
@@ -28,7 +29,7 @@ int tui_view_plot(const char *program, const tui_view_panel *p, int np,
  * literally: single-quoted parts, where gnuplot substitutes nothing.  In
  * double quotes gnuplot 5.4 runs `command` and reads escapes, so those
  * are never used.  Returns BD_OK, or BD_ERR_INVAL when s holds a
- * newline or a carriage return. */
+ * control character (plot.h's plot_check_text). */
 int tui_view_quote(FILE *fp, const char *s);
 
 #endif
