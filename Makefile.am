@@ -47,7 +47,8 @@ libbiodyn_a_SOURCES = \
 	src/plot.h \
 	src/plot_gnuplot.c src/plot_int.h \
 	src/plot_check.c src/plot_run.c \
-	src/plot_layout.c src/plot_layout.h \
+	src/plot_layout.c src/plot_layout.h src/plot_layout_int.h \
+	src/plot_axis.c src/plot_clip.c \
 	src/frontend.c src/frontend.h src/repl.c \
 	src/tui_fmt.c src/tui_fmt.h \
 	src/tui_edit.c src/tui_edit.h \

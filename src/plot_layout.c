@@ -11,7 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "plot_layout.h"
+#include "plot_layout_int.h"
 #include "util.h"
 
 /* Advance widths of DejaVu Sans, ' ' to '~', in 1/1000 em (read from
@@ -38,12 +38,6 @@ static const short dejavu_width[95] = {
 #define SAMPLE_LEN 2.2		/* a legend sample line, in legend em */
 #define SAMPLE_GAP 0.5		/* sample to text, in legend em */
 #define MIN_LEGEND_PT 5.0
-/* The y range shows the measured points and at most CLIP_SPAN times
- * their spread beyond them on either side: a spike of the model beyond
- * that is cut and marked, so that one unstable pole cannot squeeze the
- * data into a corner.  Without measured points the model's own 5-95 %
- * spread serves. */
-#define CLIP_SPAN 1.0
 #define MAX_PASSES 8
 #define MIN_FONT_SCALE 0.5
 
@@ -81,631 +75,6 @@ plot_text_box(const plot_text *t)
 		b.y1 = t->y + h / 2;
 	}
 	return b;
-}
-
-/* Axis values ---------------------------------------------------------- */
-
-/* The value on the drawn scale: log10 on a log axis. */
-static double
-tr(double v, int log)
-{
-	return log ? log10(v) : v;
-}
-
-static double
-untr(double t, int log)
-{
-	return log ? pow(10, t) : t;
-}
-
-/* Whether v can be drawn on an axis. */
-static int
-drawable(double v, int log)
-{
-	return isfinite(v) && (!log || v > 0);
-}
-
-/* The smallest step of 1, 2 or 5 times a power of ten that puts at most
- * maxint intervals over span. */
-static double
-nice_step(double span, int maxint)
-{
-	static const double mult[] = { 1, 2, 5, 10 };
-	double p;
-	int i;
-
-	if (maxint < 1)
-		maxint = 1;
-	p = pow(10, floor(log10(span / maxint)));
-	for (i = 0; i < 3; i++)
-		if (span / (mult[i] * p) <= maxint * (1 + 1e-9))
-			break;
-	return mult[i] * p;
-}
-
-/* Formats v for a tick label: plain digits from 1e-4 to below 1e6 with
- * the decimals the step needs, else a short exponent ("2e6", "5e-5"). */
-static void
-format_tick(double v, double step, char *buf, size_t size)
-{
-	double a = fabs(v);
-	int dec;
-
-	if (a < step * 1e-6)
-		v = a = 0;	/* -0 and rounding noise */
-	if (a == 0 || (a >= 1e-4 && a < 1e6 && step >= 1e-4)) {
-		dec = step >= 1 ? 0 : (int)ceil(-log10(step) - 1e-9);
-		if (dec > 8)
-			dec = 8;
-		snprintf(buf, size, "%.*f", dec, v);
-		return;
-	}
-	{
-		char tmp[32], *e, *d;
-
-		snprintf(tmp, sizeof tmp, "%.3g", v);
-		e = strchr(tmp, 'e');
-		if (e == NULL) {
-			snprintf(buf, size, "%s", tmp);
-			return;
-		}
-		*e++ = '\0';
-		d = e;
-		if (*d == '+')
-			d++;
-		else if (*d == '-')
-			d++;
-		while (*d == '0' && d[1] != '\0')
-			d++;
-		snprintf(buf, size, "%se%s%s", tmp, *e == '-' ? "-" : "", d);
-	}
-}
-
-static void
-add_tick(plot_axis *a, double v, int major, double step)
-{
-	plot_tick *t;
-
-	if (a->nticks >= PLOT_TICKS_MAX)
-		return;
-	t = &a->tick[a->nticks++];
-	t->v = v;
-	t->major = major;
-	t->label[0] = '\0';
-	if (major)
-		format_tick(v, step, t->label, sizeof t->label);
-}
-
-/* Linear ticks over [a->lo, a->hi] at multiples of step. */
-static void
-linear_ticks(plot_axis *a, double step)
-{
-	double k0 = ceil(a->lo / step - 1e-9), k1 = floor(a->hi / step + 1e-9);
-	double k;
-
-	a->nticks = 0;
-	while (k1 - k0 + 1 > PLOT_TICKS_MAX)
-		step *= 2, k0 = ceil(a->lo / step - 1e-9),
-		    k1 = floor(a->hi / step + 1e-9);
-	for (k = k0; k <= k1; k++)
-		add_tick(a, k * step, 1, step);
-}
-
-/* Log ticks over [a->lo, a->hi] (values, not logs): 1, 2 and 5 times the
- * powers of ten labelled, the others unlabelled, at density 0; at
- * density 1 only the powers of ten are labelled; beyond, every d-th
- * power of ten, without minor ticks. */
-static void
-log_ticks(plot_axis *a, int density)
-{
-	int k, m, k0 = (int)floor(log10(a->lo) + 1e-9);
-	int k1 = (int)floor(log10(a->hi) + 1e-9), nmajor = 0, every;
-
-	a->nticks = 0;
-	every = density <= 1 ? 1 : density;
-	if (k1 - k0 > 6 && every < (k1 - k0 + 5) / 6)
-		every = (k1 - k0 + 5) / 6;
-	for (k = k0; k <= k1; k++)
-		for (m = 1; m <= 9; m++) {
-			double v = m * pow(10, k);
-			int major;
-
-			if (v < a->lo * (1 - 1e-9) || v > a->hi * (1 + 1e-9))
-				continue;
-			if (every > 1 && (m != 1 || k % every != 0))
-				continue;
-			major = m == 1 || (density == 0 && (m == 2 || m == 5));
-			nmajor += major;
-			add_tick(a, v, major, v);
-		}
-	if (nmajor < 2)	/* less than a decade: label every tick */
-		for (k = 0; k < a->nticks; k++)
-			if (!a->tick[k].major) {
-				a->tick[k].major = 1;
-				format_tick(a->tick[k].v, a->tick[k].v,
-				    a->tick[k].label, sizeof a->tick[k].label);
-			}
-}
-
-/* Rounds [*lo, *hi] (logs) outward to 1, 2 or 5 times a power of ten. */
-static void
-log_round_out(double *lo, double *hi)
-{
-	static const double m[] = { 1, 2, 5, 10 };
-	double k = floor(*lo + 1e-9), best = k;
-	int i;
-
-	for (i = 0; i < 3; i++)
-		if (k + log10(m[i]) <= *lo + 1e-9)
-			best = k + log10(m[i]);
-	*lo = best;
-	k = floor(*hi - 1e-9);
-	for (i = 0; i < 4; i++)
-		if (k + log10(m[i]) >= *hi - 1e-9) {
-			*hi = k + log10(m[i]);
-			break;
-		}
-}
-
-/* Data spans --------------------------------------------------------- */
-
-/* Whether series s is measured data (points, error bars or residual
- * stems), as opposed to a model curve. */
-static int
-is_measured(const plot_series *s)
-{
-	return s->style != PLOT_LINES;
-}
-
-/* Widens [*lo, *hi] (drawn scale) by v. */
-static void
-widen(double v, double *lo, double *hi, int *any)
-{
-	if (!*any || v < *lo)
-		*lo = v;
-	if (!*any || v > *hi)
-		*hi = v;
-	*any = 1;
-}
-
-/* The drawn-scale span in y of the series of p that measured selects
- * (1 measured, 0 curves) at x within [xlo, xhi] (values).  Error bars
- * count.  Returns whether there was any point. */
-static int
-y_span(const plot_panel *p, int measured, double xlo, double xhi,
-    double *lo, double *hi)
-{
-	int i, j, any = 0;
-
-	for (j = 0; j < p->nseries; j++) {
-		const plot_series *s = &p->series[j];
-
-		if (is_measured(s) != measured)
-			continue;
-		for (i = 0; i < s->n; i++) {
-			double x = s->x[i], y = s->y[i];
-
-			if (!drawable(x, p->xlog) || !drawable(y, p->ylog) ||
-			    x < xlo || x > xhi)
-				continue;
-			widen(tr(y, p->ylog), lo, hi, &any);
-			if (s->style == PLOT_ERRORBARS && isfinite(s->err[i])) {
-				if (drawable(y + s->err[i], p->ylog))
-					widen(tr(y + s->err[i], p->ylog), lo, hi,
-					    &any);
-				if (drawable(y - s->err[i], p->ylog))
-					widen(tr(y - s->err[i], p->ylog), lo, hi,
-					    &any);
-			}
-		}
-	}
-	return any;
-}
-
-/* The 5 % and 95 % quantiles of the model curves of p (drawn scale) at x
- * within [xlo, xhi].  Returns 0 when there is no point, -1 when out of
- * memory. */
-static int
-curve_quantiles(const plot_panel *p, double xlo, double xhi, double *q05,
-    double *q95)
-{
-	int i, j, n = 0, cap = 0;
-	double *v;
-
-	for (j = 0; j < p->nseries; j++)
-		if (!is_measured(&p->series[j]))
-			cap += p->series[j].n;
-	if (cap == 0)
-		return 0;
-	if ((v = malloc((size_t)cap * sizeof *v)) == NULL)
-		return -1;
-	for (j = 0; j < p->nseries; j++) {
-		const plot_series *s = &p->series[j];
-
-		if (is_measured(s))
-			continue;
-		for (i = 0; i < s->n; i++)
-			if (drawable(s->x[i], p->xlog) &&
-			    drawable(s->y[i], p->ylog) && s->x[i] >= xlo &&
-			    s->x[i] <= xhi)
-				v[n++] = tr(s->y[i], p->ylog);
-	}
-	if (n > 0) {
-		qsort(v, (size_t)n, sizeof *v, util_cmp_double);
-		*q05 = v[(int)floor(0.05 * (n - 1))];
-		*q95 = v[(int)ceil(0.95 * (n - 1))];
-	}
-	free(v);
-	return n > 0;
-}
-
-/* The x range of panel p (drawn scale): the caller's, or the data's,
- * rounded out to ticks on a linear axis. */
-static void
-x_range(const plot_panel *p, plot_axis *a, int density)
-{
-	double lo = 0, hi = 0, step;
-	int i, j, any = 0;
-
-	a->log = p->xlog;
-	if (p->has_xrange) {
-		a->lo = p->xmin;
-		a->hi = p->xmax;
-	} else {
-		for (j = 0; j < p->nseries; j++)
-			for (i = 0; i < p->series[j].n; i++) {
-				const plot_series *s = &p->series[j];
-
-				if (drawable(s->x[i], p->xlog) &&
-				    drawable(s->y[i], p->ylog))
-					widen(tr(s->x[i], p->xlog), &lo, &hi,
-					    &any);
-			}
-		if (!any) {
-			lo = 0;
-			hi = 1;
-		} else if (!(hi > lo)) {
-			lo -= p->xlog ? 0.5 : fabs(lo) > 0 ? fabs(lo) / 2 : 1;
-			hi = lo + (p->xlog ? 1 : 2 * (fabs(lo) > 0 ? fabs(lo) /
-			    2 : 1));
-		}
-		if (!p->xlog) {
-			step = nice_step(hi - lo, 6);
-			lo = floor(lo / step + 1e-9) * step;
-			hi = ceil(hi / step - 1e-9) * step;
-		}
-		a->lo = untr(lo, p->xlog);
-		a->hi = untr(hi, p->xlog);
-	}
-	if (a->log)
-		log_ticks(a, density);
-	else
-		linear_ticks(a, nice_step(a->hi - a->lo, 6 - density));
-}
-
-/* The state of one panel between passes. */
-typedef struct panel_plan {
-	int density[2];		/* tick coarseness of x and y */
-	double head;		/* head room (drawn scale) at the legend's end */
-	int head_top;		/* the head room is at the top */
-	double base_lo, base_hi;	/* y range before head room, drawn scale */
-	double wy;		/* widest y tick label */
-	double legend_pt;
-	int nentries;
-	int note;
-	double bx0, by0, bx1, by1;	/* legend and note block */
-} panel_plan;
-
-/* The automatic y range of p (drawn scale), before rounding: the measured
- * points, and the curves as far as CLIP_SPAN allows. */
-static int
-auto_y_range(const plot_panel *p, double xlo, double xhi, double *lo,
-    double *hi)
-{
-	double mlo = 0, mhi = 0, clo = 0, chi = 0, span, cap_lo = 0, cap_hi = 0;
-	int hm = y_span(p, 1, xlo, xhi, &mlo, &mhi);
-	int hc = y_span(p, 0, xlo, xhi, &clo, &chi);
-
-	if (!hm && !hc) {
-		*lo = 0;
-		*hi = 1;
-		return 0;
-	}
-	if (p->yfit_all) {
-		*lo = hm && (!hc || mlo < clo) ? mlo : clo;
-		*hi = hm && (!hc || mhi > chi) ? mhi : chi;
-		return 0;
-	}
-	if (hm) {
-		cap_lo = mlo;
-		cap_hi = mhi;
-	} else if (curve_quantiles(p, xlo, xhi, &cap_lo, &cap_hi) < 0) {
-		return -1;
-	}
-	span = cap_hi - cap_lo;
-	if (!(span > 0))
-		span = p->ylog ? 1 : fabs(cap_hi) > 0 ? fabs(cap_hi) / 2 : 1;
-	cap_lo -= CLIP_SPAN * span;
-	cap_hi += CLIP_SPAN * span;
-	/* The measured points, and the curves as far as the caps. */
-	*lo = hm ? mlo : clo;
-	*hi = hm ? mhi : chi;
-	if (hc && clo < *lo)
-		*lo = clo;
-	if (hc && chi > *hi)
-		*hi = chi;
-	if (*lo < cap_lo)
-		*lo = cap_lo;
-	if (*hi > cap_hi)
-		*hi = cap_hi;
-	return 0;
-}
-
-/* Sets the y axis of p from plan: range, rounding, head room, ticks. */
-static int
-y_axis(const plot_panel *p, const plot_axis *ax, panel_plan *pl,
-    plot_axis *a)
-{
-	double lo, hi, step = 1;
-	int impulses = 0, j;
-
-	a->log = p->ylog;
-	for (j = 0; j < p->nseries; j++)
-		if (p->series[j].style == PLOT_IMPULSES)
-			impulses = 1;
-	if (p->has_yrange) {
-		a->lo = p->ymin;
-		a->hi = p->ymax;
-		pl->base_lo = tr(a->lo, a->log);
-		pl->base_hi = tr(a->hi, a->log);
-		if (a->log)
-			log_ticks(a, pl->density[1]);
-		else
-			linear_ticks(a, nice_step(a->hi - a->lo,
-			    6 - pl->density[1]));
-		return 0;
-	}
-	if (auto_y_range(p, ax->lo, ax->hi, &lo, &hi) < 0)
-		return -1;
-	if (!a->log) {
-		if (impulses || (lo >= 0 && lo <= 0.5 * hi))
-			lo = lo < 0 ? lo : 0;
-		if (impulses || (hi <= 0 && hi >= 0.5 * lo))
-			hi = hi > 0 ? hi : 0;
-	}
-	if (!(hi > lo)) {
-		double d = a->log ? 0.5 : fabs(lo) > 0 ? fabs(lo) / 10 : 1;
-
-		lo -= d;
-		hi += d;
-	}
-	if (a->log) {
-		log_round_out(&lo, &hi);
-	} else {
-		step = nice_step(hi - lo, 6 - pl->density[1]);
-		lo = floor(lo / step + 1e-9) * step;
-		hi = ceil(hi / step - 1e-9) * step;
-	}
-	pl->base_lo = lo;
-	pl->base_hi = hi;
-	if (pl->head_top)
-		hi += pl->head;
-	else
-		lo -= pl->head;
-	a->lo = untr(lo, a->log);
-	a->hi = untr(hi, a->log);
-	if (a->log)
-		log_ticks(a, pl->density[1]);
-	else
-		linear_ticks(a, step);
-	return 0;
-}
-
-/* Position of value v on axis a between inches p0 and p1. */
-static double
-axis_pos(const plot_axis *a, double v, double p0, double p1)
-{
-	double t0 = tr(a->lo, a->log), t1 = tr(a->hi, a->log);
-
-	return p0 + (tr(v, a->log) - t0) / (t1 - t0) * (p1 - p0);
-}
-
-/* The value at inch q on axis a between inches p0 and p1. */
-static double
-axis_value(const plot_axis *a, double q, double p0, double p1)
-{
-	double t0 = tr(a->lo, a->log), t1 = tr(a->hi, a->log);
-
-	return untr(t0 + (q - p0) / (p1 - p0) * (t1 - t0), a->log);
-}
-
-/* Clipping ------------------------------------------------------------- */
-
-/* Whether y (value) is within [lo, hi] (drawn scale): 0 inside, 1 above,
- * -1 below; 2 when it cannot be drawn. */
-static int
-side(double y, int log, double lo, double hi)
-{
-	double t;
-
-	if (!drawable(y, log))
-		return 2;
-	t = tr(y, log);
-	return t > hi + 1e-12 * fabs(hi) ? 1 : t < lo - 1e-12 * fabs(lo) ?
-	    -1 : 0;
-}
-
-/* The off-scale runs of curve s: counts them and, with mx (room for s->n
- * values) not NULL, stores the x of each run's extreme and its side. */
-static int
-offscale_runs(const plot_series *s, const plot_panel *p, const plot_axis *ax,
-    double lo, double hi, double *mx, int *mside)
-{
-	int i, n = 0, run = 0, best = -1;
-
-	for (i = 0; i <= s->n; i++) {
-		int sd = i < s->n ? side(s->y[i], p->ylog, lo, hi) : 2;
-
-		if (run != 0 && sd != run) {
-			if (best >= 0 && s->x[best] >= ax->lo &&
-			    s->x[best] <= ax->hi) {
-				if (mx != NULL) {
-					mx[n] = s->x[best];
-					mside[n] = run;
-				}
-				n++;
-			}
-			run = 0;
-			best = -1;
-		}
-		if (sd == 1 || sd == -1) {
-			if (run == 0)
-				best = i;
-			run = sd;
-			if ((sd == 1 && s->y[i] > s->y[best]) ||
-			    (sd == -1 && s->y[i] < s->y[best]))
-				best = i;
-		}
-	}
-	return n;
-}
-
-/* The point where the segment from (x0, y0) to (x1, y1) (values) crosses
- * y = c (drawn scale), interpolated on the drawn scales. */
-static double
-cross_x(double x0, double y0, double x1, double y1, double c, int xlog,
-    int ylog)
-{
-	double t0 = tr(y0, ylog), t1 = tr(y1, ylog), u;
-
-	u = t1 != t0 ? (c - t0) / (t1 - t0) : 0;
-	return untr(tr(x0, xlog) + u * (tr(x1, xlog) - tr(x0, xlog)), xlog);
-}
-
-/* Appends a point to d (room made by the caller). */
-static void
-put(plot_drawn *d, double x, double y)
-{
-	d->x[d->n] = x;
-	d->y[d->n] = y;
-	d->n++;
-}
-
-/* The value on the edge of [lo, hi] (drawn scale) on side sd. */
-static double
-edge(int sd, double lo, double hi)
-{
-	return sd > 0 ? hi : lo;
-}
-
-/* Fills d with curve s cut to [lo, hi] (drawn scale): a segment that
- * leaves the range ends on its edge, and a NaN breaks the line until the
- * curve comes back.  Returns 0, or -1 when out of memory. */
-static int
-clip_curve(const plot_series *s, const plot_panel *p, double lo, double hi,
-    plot_drawn *d)
-{
-	int i, prev = 2, xl = p->xlog, yl = p->ylog;
-
-	d->x = malloc((size_t)(3 * s->n + 1) * sizeof *d->x);
-	d->y = malloc((size_t)(3 * s->n + 1) * sizeof *d->y);
-	if (d->x == NULL || d->y == NULL)
-		return -1;
-	d->n = 0;
-	for (i = 0; i < s->n; i++) {
-		double x0 = i > 0 ? s->x[i - 1] : 0, y0 = i > 0 ? s->y[i - 1] : 0;
-		int sd = isfinite(s->x[i]) ? side(s->y[i], yl, lo, hi) : 2;
-
-		if (prev != 2 && sd != 2 && sd != prev) {
-			if (prev != 0)	/* comes back in, or passes through */
-				put(d, cross_x(x0, y0, s->x[i], s->y[i],
-				    edge(prev, lo, hi), xl, yl),
-				    untr(edge(prev, lo, hi), yl));
-			if (sd != 0) {	/* goes out */
-				put(d, cross_x(x0, y0, s->x[i], s->y[i],
-				    edge(sd, lo, hi), xl, yl),
-				    untr(edge(sd, lo, hi), yl));
-				put(d, s->x[i], NAN);
-			}
-		}
-		if (sd == 0)
-			put(d, s->x[i], s->y[i]);
-		else if (sd == 2 && prev == 0)
-			put(d, isfinite(s->x[i]) ? s->x[i] : x0, NAN);
-		prev = sd;
-	}
-	return 0;
-}
-
-/* Copies series s into d unchanged. */
-static int
-copy_series(const plot_series *s, plot_drawn *d)
-{
-	size_t n = (size_t)s->n;
-
-	d->x = malloc(n * sizeof *d->x);
-	d->y = malloc(n * sizeof *d->y);
-	if (d->x == NULL || d->y == NULL)
-		return -1;
-	memcpy(d->x, s->x, n * sizeof *d->x);
-	memcpy(d->y, s->y, n * sizeof *d->y);
-	if (s->style == PLOT_ERRORBARS) {
-		if ((d->err = malloc(n * sizeof *d->err)) == NULL)
-			return -1;
-		memcpy(d->err, s->err, n * sizeof *d->err);
-	}
-	d->n = s->n;
-	return 0;
-}
-
-/* Points of s that can be drawn. */
-static int
-usable(const plot_series *s, const plot_panel *p)
-{
-	int i, n = 0;
-
-	for (i = 0; i < s->n; i++)
-		n += drawable(s->x[i], p->xlog) && drawable(s->y[i], p->ylog);
-	return n;
-}
-
-/* The highest (top) or lowest drawn y (drawn scale) of the panel at x
- * within [xa, xb] (values), with curves cut at the clip range.  Returns
- * 0 when nothing is drawn there. */
-static int
-extreme_in(const plot_panel *p, const panel_plan *pl, double xa, double xb,
-    int top, double *v)
-{
-	int i, j, any = 0;
-	double lo = 0, hi = 0;
-
-	for (j = 0; j < p->nseries; j++) {
-		const plot_series *s = &p->series[j];
-
-		for (i = 0; i < s->n; i++) {
-			double x = s->x[i], y = s->y[i], t;
-
-			if (!drawable(x, p->xlog) || !drawable(y, p->ylog) ||
-			    x < xa || x > xb)
-				continue;
-			t = tr(y, p->ylog);
-			if (s->style == PLOT_ERRORBARS && isfinite(s->err[i])) {
-				double e = top ? y + s->err[i] : y - s->err[i];
-
-				if (drawable(e, p->ylog))
-					t = tr(e, p->ylog);
-			}
-			if (s->style == PLOT_LINES) {
-				if (t > pl->base_hi)
-					t = pl->base_hi;
-				if (t < pl->base_lo)
-					t = pl->base_lo;
-			}
-			widen(t, &lo, &hi, &any);
-		}
-	}
-	*v = top ? hi : lo;
-	return any;
 }
 
 /* Layout passes -------------------------------------------------------- */
@@ -751,12 +120,13 @@ panel_margins(const pass_ctx *c, int i, double m[4])
 	for (k = 0; k < ax->nticks; k++)
 		if (ax->tick[k].major) {
 			double w = plot_text_width(ax->tick[k].label, pt) / 2;
+			double v = plot_tr(ax->tick[k].v, ax->log);
+			double hi = plot_tr(ax->hi, ax->log);
 
-			if (fabs(tr(ax->tick[k].v, ax->log) - tr(ax->lo, ax->log)) <
-			    1e-9 * (1 + fabs(tr(ax->hi, ax->log))))
+			if (fabs(v - plot_tr(ax->lo, ax->log)) <
+			    1e-9 * (1 + fabs(hi)))
 				first = w;
-			if (fabs(tr(ax->tick[k].v, ax->log) - tr(ax->hi, ax->log)) <
-			    1e-9 * (1 + fabs(tr(ax->hi, ax->log))))
+			if (fabs(v - hi) < 1e-9 * (1 + fabs(hi)))
 				last = w;
 		}
 	m[0] = PAD * em + (has_text(p->ylabel) ? em + LABEL_GAP * em : 0) +
@@ -857,7 +227,7 @@ legend_entries(const plot_panel *p, const plot_panel_layout *pl,
 		return 0;
 	for (j = 0; j < p->nseries; j++)
 		if (has_text(p->series[j].title) &&
-		    usable(&p->series[j], p) > 0) {
+		    plot_usable(&p->series[j], p) > 0) {
 			n++;
 			if ((x = plot_text_width(p->series[j].title, pt)) > *w)
 				*w = x;
@@ -938,9 +308,9 @@ make_head_room(pass_ctx *c, int i)
 
 	if (p->has_yrange || pp->bx1 <= pp->bx0 || !(hi > lo))
 		return 0;
-	xa = axis_value(ax, pp->bx0, pl->x0, pl->x1);
-	xb = axis_value(ax, pp->bx1, pl->x0, pl->x1);
-	if (!extreme_in(p, pp, xa, xb, pp->head_top, &v))
+	xa = plot_axis_value(ax, pp->bx0, pl->x0, pl->x1);
+	xb = plot_axis_value(ax, pp->bx1, pl->x0, pl->x1);
+	if (!plot_extreme_in(p, pp, xa, xb, pp->head_top, &v))
 		return 0;
 	if (pp->head_top) {
 		frac = (pp->by0 - pad - pl->y0) / ph;	/* room under it */
@@ -971,7 +341,7 @@ crowded(const plot_axis *a, int horizontal, double p0, double p1,
 	for (k = 0; k < a->nticks; k++) {
 		if (!a->tick[k].major)
 			continue;
-		q = axis_pos(a, a->tick[k].v, p0, p1);
+		q = plot_axis_pos(a, a->tick[k].v, p0, p1);
 		w = horizontal ? plot_text_width(a->tick[k].label, pt) : em;
 		if (any && q - prev < (w + prevw) / 2 + 0.4 * em)
 			return 1;
@@ -997,19 +367,19 @@ one_pass(pass_ctx *c, int *again, bd_error *err)
 		plot_panel_layout *pl = &c->l->panel[i];
 		panel_plan *pp = &c->plan[i];
 
-		x_range(p, &pl->axis[0], pp->density[0]);
-		if (y_axis(p, &pl->axis[0], pp, &pl->axis[1]) < 0)
+		plot_x_range(p, &pl->axis[0], pp->density[0]);
+		if (plot_y_axis(p, &pl->axis[0], pp, &pl->axis[1]) < 0)
 			return bd_fail(err, BD_ERR_NOMEM, "out of memory");
-		pl->clip_lo = p->has_yrange ? tr(p->ymin, p->ylog) :
+		pl->clip_lo = p->has_yrange ? plot_tr(p->ymin, p->ylog) :
 		    pp->base_lo;
-		pl->clip_hi = p->has_yrange ? tr(p->ymax, p->ylog) :
+		pl->clip_hi = p->has_yrange ? plot_tr(p->ymax, p->ylog) :
 		    pp->base_hi;
 		pl->nclipped = 0;
 		for (j = 0; j < p->nseries; j++)
 			if (p->series[j].style == PLOT_LINES)
-				pl->nclipped += offscale_runs(&p->series[j], p,
-				    &pl->axis[0], pl->clip_lo, pl->clip_hi, NULL,
-				    NULL);
+				pl->nclipped += plot_offscale_runs(
+				    &p->series[j], p, &pl->axis[0], pl->clip_lo,
+				    pl->clip_hi, NULL, NULL);
 		pp->wy = widest_label(&pl->axis[1], c->pt);
 	}
 	/* The y labels of a column line up: the widest tick label counts. */
@@ -1107,85 +477,6 @@ add_mark(plot_panel_layout *pl, enum plot_sample kind, int style, double x0,
 	return 0;
 }
 
-/* The data blocks of panel i: series, curves cut to the clip range, and
- * the off-scale marks of each cut curve. */
-static int
-make_drawn(const plot_panel *p, plot_panel_layout *pl)
-{
-	int j, nmodel = 0, nmeasured = 0;
-
-	pl->drawn = calloc((size_t)(2 * p->nseries + 1), sizeof *pl->drawn);
-	if (pl->drawn == NULL)
-		return -1;
-	for (j = 0; j < p->nseries; j++) {
-		const plot_series *s = &p->series[j];
-		plot_drawn *d;
-
-		if (usable(s, p) == 0)
-			continue;
-		d = &pl->drawn[pl->ndrawn++];
-		d->series = j;
-		d->style = s->style;
-		switch (s->style) {
-		case PLOT_LINES:
-			d->ls = PLOT_LS_MODEL(nmodel++);
-			break;
-		case PLOT_POINTS:
-		case PLOT_ERRORBARS:
-			d->ls = PLOT_LS_MEASURED(nmeasured++);
-			break;
-		case PLOT_IMPULSES:
-			d->ls = PLOT_LS_IMPULSE;
-			pl->impulses = 1;
-			break;
-		}
-		if (s->style != PLOT_LINES) {
-			if (copy_series(s, d) < 0)
-				return -1;
-			continue;
-		}
-		if (clip_curve(s, p, pl->clip_lo, pl->clip_hi, d) < 0)
-			return -1;
-		{
-			double *mx = malloc((size_t)(s->n + 1) * sizeof *mx);
-			int *ms = malloc((size_t)(s->n + 1) * sizeof *ms);
-			int k, n;
-			plot_drawn *m;
-
-			if (mx == NULL || ms == NULL) {
-				free(mx);
-				free(ms);
-				return -1;
-			}
-			n = offscale_runs(s, p, &pl->axis[0], pl->clip_lo,
-			    pl->clip_hi, mx, ms);
-			if (n > 0) {
-				m = &pl->drawn[pl->ndrawn++];
-				m->series = j;
-				m->markers = 1;
-				m->style = PLOT_POINTS;
-				m->ls = d->ls;
-				m->x = malloc((size_t)n * sizeof *m->x);
-				m->y = malloc((size_t)n * sizeof *m->y);
-				if (m->x == NULL || m->y == NULL) {
-					free(mx);
-					free(ms);
-					return -1;
-				}
-				for (k = 0; k < n; k++) {
-					m->x[k] = mx[k];
-					m->y[k] = untr(ms[k] > 0 ? pl->clip_hi :
-					    pl->clip_lo, p->ylog);
-				}
-				m->n = n;
-			}
-			free(mx);
-			free(ms);
-		}
-	}
-	return 0;
-}
-
 /* The texts and legend samples of panel i. */
 static int
 make_texts(pass_ctx *c, int i)
@@ -1201,15 +492,15 @@ make_texts(pass_ctx *c, int i)
 	a = &pl->axis[0];
 	for (k = 0; k < a->nticks; k++)
 		if (a->tick[k].major && add_text(&pl->text, &pl->ntext,
-		    axis_pos(a, a->tick[k].v, pl->x0, pl->x1),
+		    plot_axis_pos(a, a->tick[k].v, pl->x0, pl->x1),
 		    pl->y0 - TICK_GAP * em - em / 2, pt, PLOT_CENTRE, 0,
 		    a->tick[k].label) < 0)
 			return -1;
 	a = &pl->axis[1];
 	for (k = 0; k < a->nticks; k++)
 		if (a->tick[k].major && add_text(&pl->text, &pl->ntext,
-		    pl->x0 - TICK_GAP * em, axis_pos(a, a->tick[k].v, pl->y0,
-		    pl->y1), pt, PLOT_RIGHT, 0, a->tick[k].label) < 0)
+		    pl->x0 - TICK_GAP * em, plot_axis_pos(a, a->tick[k].v,
+		    pl->y0, pl->y1), pt, PLOT_RIGHT, 0, a->tick[k].label) < 0)
 			return -1;
 	if (has_text(p->xlabel) && add_text(&pl->text, &pl->ntext,
 	    (pl->x0 + pl->x1) / 2, pl->y0 - TICK_GAP * em - em -
@@ -1319,7 +610,7 @@ layout_at(const plot_figure *fig, const plot_options *o, double pt,
 	    fig->title) < 0)
 		rc = BD_ERR_NOMEM;
 	for (i = 0; i < fig->npanels && rc == BD_OK; i++)
-		if (make_drawn(&fig->panels[i], &l->panel[i]) < 0 ||
+		if (plot_make_drawn(&fig->panels[i], &l->panel[i]) < 0 ||
 		    make_texts(&c, i) < 0)
 			rc = BD_ERR_NOMEM;
 	free(c.plan);
