@@ -43,7 +43,7 @@ libbiodyn_a_SOURCES = \
 	src/rules.c src/rules.h \
 	src/results.c src/results.h \
 	src/curves.c src/curves.h \
-	src/cmd_plot.c \
+	src/cmd_plot.c src/plot_build.c src/plot_build.h \
 	src/plot.h \
 	src/plot_gnuplot.c src/plot_int.h \
 	src/plot_check.c src/plot_run.c \
