@@ -1,5 +1,7 @@
-/* plot_layout.c - ranges, ticks, margins, legends and clipping of a
- * figure (see plot_layout.h).
+/* plot_layout.c - the layout of a figure (see plot_layout.h): text
+ * widths, the passes that place margins, plot areas and legends, and the
+ * final texts and legend samples.  The axes are plot_axis.c's, the data
+ * blocks and the clipping of curves plot_clip.c's.
  *
  * Lengths are inches from the bottom left of the canvas.  The layout is
  * found in a few passes: ranges and ticks give the tick labels, their
