@@ -42,9 +42,12 @@ libbiodyn_core_a_SOURCES = \
 	src/diagnose.c src/diagnose.h src/diag_int.h \
 	src/diag_score.c src/diag_cand.c \
 	src/export.c src/export.h \
+	src/curves.c src/curves.h \
 	src/plot.h \
-	src/plot_gnuplot.c \
-	src/plot_layout.c src/plot_layout.h
+	src/plot_gnuplot.c src/plot_int.h \
+	src/plot_check.c src/plot_run.c \
+	src/plot_layout.c src/plot_layout.h src/plot_layout_int.h \
+	src/plot_axis.c src/plot_clip.c
 libbiodyn_cli_a_SOURCES = \
 	src/interrupt.c src/interrupt.h \
 	src/session.c src/session.h \
@@ -55,6 +58,7 @@ libbiodyn_cli_a_SOURCES = \
 	src/commands.c src/cmd_undo.c src/cmd_undo.h \
 	src/cmd_core.c src/cmd_io.c src/cmd_params.c src/cmd_eval.c \
 	src/cmd_fit.c src/cmd_diag.c src/cmd_plot.c src/cmd_tui.c \
+	src/plot_build.c src/plot_build.h \
 	src/undo.c src/undo.h \
 	src/results.c src/results.h \
 	src/frontend.c src/frontend.h src/repl.c \
@@ -132,6 +136,7 @@ UNIT_TESTS = \
 	tests/unit_util \
 	tests/unit_model \
 	tests/unit_plot \
+	tests/unit_curves \
 	tests/unit_ga \
 	tests/unit_refine \
 	tests/unit_response \
@@ -178,6 +183,9 @@ nodist_EXTRA_tests_unit_model_SOURCES = dummy.cxx
 tests_unit_plot_SOURCES = tests/unit_plot.c tests/tap.h
 tests_unit_plot_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_plot_SOURCES = dummy.cxx
+tests_unit_curves_SOURCES = tests/unit_curves.c tests/tap.h
+tests_unit_curves_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_curves_SOURCES = dummy.cxx
 tests_unit_ga_SOURCES = tests/unit_ga.c tests/tap.h
 tests_unit_ga_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_ga_SOURCES = dummy.cxx

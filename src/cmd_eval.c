@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "cli_report.h"
+#include "curves.h"
 #include "export.h"
 #include "fit.h"
 #include "objective.h"
@@ -45,11 +46,11 @@ eval_reference(session *s)
 	const table *t = s->data;
 	const model *m = S_MODEL(s);
 	double *out = malloc(sizeof *out * (size_t)(CH_COUNT * t->n + 1));
-	double total = 0.0;
+	objective_result J;
 	response_accuracy acc;
 	response_ws *ws = response_alloc(m, t->n);
 	unsigned mask = data_channels(t);
-	int ch, k, rc;
+	int ch, rc;
 
 	if (out == NULL || ws == NULL) {
 		free(out);
@@ -60,28 +61,20 @@ eval_reference(session *s)
 	if (rc == BD_OK)
 		rc = response_check(m, NULL, t->freq, t->n, mask, ws, &acc);
 	response_free(ws);
-	if (rc != BD_OK) {
-		free(out);
+	if (rc == BD_OK)	/* eqs. 16-21 on the reference moduli */
+		rc = objective_of_values(t, out, NULL, NULL, &J);
+	free(out);
+	if (rc != BD_OK)
 		return cmd_error(s, "eval check: %s", bd_strerror(rc));
-	}
-	for (ch = 0; ch < CH_COUNT; ch++) {
-		double J = 0.0;
-
-		if (!(mask & 1u << ch))
-			continue;
-		for (k = 0; k < t->n; k++)
-			if (!isnan(t->val[ch][k]))
-				J += (out[ch * t->n + k] - t->val[ch][k]) *
-				    (out[ch * t->n + k] - t->val[ch][k]);
-		printf("reference J %s %.10g\n", channel_name(ch), J);
-		total += J;
-	}
-	printf("reference J total %.10g\n", total);
+	for (ch = 0; ch < CH_COUNT; ch++)
+		if (J.have[ch])
+			printf("reference J %s %.10g\n", channel_name(ch),
+			    J.J[ch]);
+	printf("reference J total %.10g\n", J.total);
 	printf("accuracy: worst relative difference %.3g (%s at %g Hz), "
 	    "%d of %d frequencies above %g\n", acc.worst_rel,
 	    channel_name(acc.worst_ch), acc.worst_freq, acc.nbad, t->n,
 	    RESPONSE_CHECK_RTOL);
-	free(out);
 	return CMD_OK;
 }
 
@@ -230,11 +223,6 @@ cmd_poles(session *s, int argc, char **argv)
 
 /* export ---------------------------------------------------------- */
 
-/* Frequencies used when there is no data: the span of the paper's
- * Table 1, as in plot. */
-#define EXPORT_LO 0.5
-#define EXPORT_HI 20.0
-
 /* The rows of an export: the data's frequencies and, with grid > 0,
  * grid frequencies evenly spaced over the data's span (0.5-20 Hz without
  * data), merged in order.  Stores in *row the data row of each frequency
@@ -244,32 +232,35 @@ static double *
 export_freqs(const table *t, long grid, int **row, int *n)
 {
 	int nd = t != NULL ? t->n : 0, i = 0, k = 0;
-	double lo = nd > 0 ? t->freq[0] : EXPORT_LO;
-	double hi = nd > 0 ? t->freq[nd - 1] : EXPORT_HI;
+	double lo, hi, *fg = malloc(((size_t)grid + 1) * sizeof *fg);
 	double *f = malloc(((size_t)nd + (size_t)grid + 1) * sizeof *f);
 	long g = 0;
 
 	*row = malloc(((size_t)nd + (size_t)grid + 1) * sizeof **row);
-	if (f == NULL || *row == NULL) {
+	if (f == NULL || *row == NULL || fg == NULL) {
 		free(f);
 		free(*row);
+		free(fg);
 		return NULL;
 	}
+	curves_span(t, 0, &lo, &hi);
+	if (grid > 0)
+		curves_grid(CURVES_LINEAR, lo, hi, (int)grid, fg);
 	while (i < nd || g < grid) {
-		double fg = g < grid ? (grid > 1 ? lo + (hi - lo) * g /
-		    (grid - 1) : lo) : INFINITY;
+		double x = g < grid ? fg[g] : INFINITY;
 
-		if (i < nd && t->freq[i] <= fg) {
-			if (fabs(t->freq[i] - fg) <= 1e-12 * fg)
+		if (i < nd && t->freq[i] <= x) {
+			if (fabs(t->freq[i] - x) <= 1e-12 * x)
 				g++;	/* the same frequency once */
 			f[k] = t->freq[i];
 			(*row)[k++] = i++;
 		} else {
-			f[k] = fg;
+			f[k] = x;
 			(*row)[k++] = -1;
 			g++;
 		}
 	}
+	free(fg);
 	*n = k;
 	return f;
 }
