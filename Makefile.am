@@ -412,7 +412,7 @@ SHELL_TESTS += \
 	tests/limits.test
 # The layers: no cycle between the files of src/, a core without the
 # front end (README, "Source map").
-# SHELL_TESTS += tests/layers.test (on once the cycles are cut)
+SHELL_TESTS += tests/layers.test
 EXTRA_DIST += tests/cycles.sh tests/longfuncs.sh
 
 # ---------------------------------------------------------------- sanitizers
