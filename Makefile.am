@@ -413,6 +413,17 @@ SHELL_TESTS += \
 # The layers: no cycle between the files of src/, a core without the
 # front end (README, "Source map").
 SHELL_TESTS += tests/layers.test
+# Lists the dependency cycles between the files of src/ (none: prints
+# nothing), then the files over 800 lines and functions over 150.
+.PHONY: cycles
+cycles: $(noinst_LIBRARIES)
+	@rm -rf cycles.tmp && mkdir cycles.tmp && \
+	for l in $(noinst_LIBRARIES); do \
+	  (cd cycles.tmp && ar x ../$$l) || exit 1; done; \
+	$(SHELL) $(top_srcdir)/tests/cycles.sh cycles.tmp/*.o; st=$$?; \
+	rm -rf cycles.tmp; \
+	$(SHELL) $(top_srcdir)/tests/longfuncs.sh $(top_srcdir)/src/*.c \
+	  $(top_srcdir)/src/*.cc; exit $$st
 EXTRA_DIST += tests/cycles.sh tests/longfuncs.sh
 
 # ---------------------------------------------------------------- sanitizers
