@@ -8,6 +8,7 @@
 #include "model.h"
 
 const char axis_letter[AX_COUNT] = { 'x', 'y', 'z' };
+const char *const rot_axis_name[ROT_COUNT] = { "pitch", "roll" };
 
 static const char *const channel_names[CH_COUNT] = {
 	"stht_x", "stht_y", "stht_z", "apms_x", "apms_y", "apms_z"
@@ -57,6 +58,7 @@ model_init(model *m, const char *name)
 	snprintf(m->name, sizeof m->name, "%s", name ? name : "model");
 	m->head = -1;
 	m->seatmass = -1;
+	m->sensor_h = -1;
 	for (ch = 0; ch < CH_COUNT; ch++)
 		m->sensor[ch].f = m->sensor[ch].zeta = -1;
 }
@@ -128,6 +130,7 @@ model_add_segment(model *m, const char *name, double mass, bd_error *err)
 	m->par[mp].frozen = 1;
 	snprintf(m->seg[m->nseg].name, MODEL_NAME_MAX, "%s", name);
 	m->seg[m->nseg].mass = mp;
+	m->seg[m->nseg].height = -1;
 	return m->nseg++;
 }
 
@@ -285,6 +288,108 @@ model_add_seat_mass(model *m, double mass, bd_error *err)
 	return BD_OK;
 }
 
+int
+rot_axis_find(const char *name)
+{
+	int a;
+
+	for (a = 0; a < ROT_COUNT; a++)
+		if (strcmp(name, rot_axis_name[a]) == 0)
+			return a;
+	return -1;
+}
+
+int
+model_rot_find(const model *m, int seg, int axis)
+{
+	int r;
+
+	for (r = 0; r < m->nrot; r++)
+		if (m->rot[r].seg == seg && m->rot[r].axis == axis)
+			return r;
+	return -1;
+}
+
+/* A new parameter of kind with value, bounds [lo, hi] and frozen flag;
+ * the caller has checked there is room. */
+static int
+add_bounded(model *m, int kind, int owner, int row, double value, double lo,
+    double hi, int frozen)
+{
+	int p = add_param(m, kind, owner, row, 0, value);
+
+	m->par[p].lo = lo;
+	m->par[p].hi = hi;
+	m->par[p].frozen = frozen;
+	return p;
+}
+
+int
+model_set_sensor_height(model *m, double h, bd_error *err)
+{
+	if (!model_value_ok(PAR_SENSOR_H, h))
+		return bd_fail(err, BD_ERR_RANGE, "sensor height: %s",
+		    model_value_rule(PAR_SENSOR_H));
+	if (m->sensor_h >= 0) {
+		m->par[m->sensor_h].value = h;
+		return BD_OK;
+	}
+	if (m->np >= MODEL_MAX_PARAM)
+		return bd_fail(err, BD_ERR_RANGE, "more than %d parameters",
+		    MODEL_MAX_PARAM);
+	/* Frozen, as the masses: where the sensor sits is measured. */
+	m->sensor_h = add_bounded(m, PAR_SENSOR_H, 0, 0, h, 0.0, HUGE_VAL, 1);
+	return BD_OK;
+}
+
+int
+model_add_rotation(model *m, int conn, int axis, bd_error *err)
+{
+	model_rot *r;
+	int seg, st;
+	double mass, h, in, kr, k;
+
+	if (conn < 0 || conn >= m->nconn)
+		return bd_fail(err, BD_ERR_RANGE, "no connection %d", conn + 1);
+	if (axis < 0 || axis >= ROT_COUNT)
+		return bd_fail(err, BD_ERR_RANGE, "no rotation axis %d", axis);
+	seg = m->conn[conn].to;
+	if (model_rot_find(m, seg, axis) >= 0)
+		return bd_fail(err, BD_ERR_INVAL, "segment '%s' already has "
+		    "a %s", m->seg[seg].name, rot_axis_name[axis]);
+	if (strcmp(m->seg[seg].name, "sensor") == 0)
+		return bd_fail(err, BD_ERR_INVAL, "a segment named 'sensor' "
+		    "cannot rotate: h.sensor is the accelerometer's height");
+	if (m->nrot >= MODEL_MAX_ROT)
+		return bd_fail(err, BD_ERR_RANGE, "more than %d rotations",
+		    MODEL_MAX_ROT);
+	if (m->np + 5 > MODEL_MAX_PARAM)
+		return bd_fail(err, BD_ERR_RANGE, "more than %d parameters",
+		    MODEL_MAX_PARAM);
+	if (m->sensor_h < 0 &&
+	    (st = model_set_sensor_height(m, 0.0, err)) != BD_OK)
+		return st;
+	if (m->seg[seg].height < 0)
+		m->seg[seg].height = add_bounded(m, PAR_HEIGHT, seg, 0,
+		    MODEL_START_H, 0.0, HUGE_VAL, 1);
+	/* A start that is statically stable and well damped. */
+	mass = m->par[m->seg[seg].mass].value;
+	h = m->par[m->seg[seg].height].value;
+	in = mass * MODEL_START_H * MODEL_START_H;
+	kr = 2.0 * mass * MODEL_G * h;
+	k = kr - mass * MODEL_G * h;
+	r = &m->rot[m->nrot];
+	r->conn = conn;
+	r->seg = seg;
+	r->axis = axis;
+	r->kr = add_bounded(m, PAR_KR, m->nrot, axis, kr, 0.0, MODEL_KR_MAX, 0);
+	r->cr = add_bounded(m, PAR_CR, m->nrot, axis, 0.6 * sqrt(k * (in +
+	    mass * h * h)), 0.0, MODEL_CR_MAX, 0);
+	r->inertia = add_bounded(m, PAR_INERTIA, m->nrot, axis, in, 0.0,
+	    HUGE_VAL, 1);
+	return m->nrot++;
+}
+
 void
 model_paper15(model *m)
 {
@@ -379,6 +484,21 @@ model_param_name(const model *m, int i, char *buf, size_t size)
 	case PAR_SEAT_MASS:
 		snprintf(buf, size, "m.seat");
 		break;
+	case PAR_KR:
+	case PAR_CR:
+		snprintf(buf, size, "%s%d[%s]", p->kind == PAR_KR ? "Kr" : "Cr",
+		    m->rot[p->owner].conn + 1, rot_axis_name[p->row]);
+		break;
+	case PAR_INERTIA:
+		snprintf(buf, size, "I.%s[%s]", m->seg[m->rot[p->owner].seg].name,
+		    rot_axis_name[p->row]);
+		break;
+	case PAR_HEIGHT:
+		snprintf(buf, size, "h.%s", m->seg[p->owner].name);
+		break;
+	case PAR_SENSOR_H:
+		snprintf(buf, size, "h.sensor");
+		break;
 	default:
 		snprintf(buf, size, "?");
 	}
@@ -437,9 +557,12 @@ model_value_ok(int kind, double value)
 	case PAR_MASS:
 	case PAR_SENSOR_F:
 	case PAR_SENSOR_ZETA:
+	case PAR_INERTIA:
 		return value >= DBL_MIN;	/* positive, not subnormal */
 	case PAR_ETA:
 	case PAR_SEAT_MASS:
+	case PAR_HEIGHT:
+	case PAR_SENSOR_H:
 		return value >= 0.0;
 	}
 	return 1;
@@ -459,6 +582,11 @@ model_value_rule(int kind)
 		return "a loss factor must be finite and not negative";
 	case PAR_SEAT_MASS:
 		return "a seat mass must be finite and not negative";
+	case PAR_INERTIA:
+		return "a moment of inertia must be positive and finite";
+	case PAR_HEIGHT:
+	case PAR_SENSOR_H:
+		return "a height must be finite and not negative";
 	}
 	return "a value must be finite";
 }
@@ -498,5 +626,19 @@ model_layout_key(const model *m, int *key)
 		key[n++] = m->sensor[ch].f;
 		key[n++] = m->sensor[ch].zeta;
 	}
+	if (m->nrot == 0)
+		return n;
+	key[n++] = m->nrot;
+	key[n++] = m->sensor_h;
+	key[n++] = m->tilt;
+	for (i = 0; i < m->nrot; i++) {
+		key[n++] = m->rot[i].conn;
+		key[n++] = m->rot[i].axis;
+		key[n++] = m->rot[i].kr;
+		key[n++] = m->rot[i].cr;
+		key[n++] = m->rot[i].inertia;
+	}
+	for (i = 0; i < m->nseg; i++)
+		key[n++] = m->seg[i].height;
 	return n;
 }

@@ -42,8 +42,27 @@ enum param_kind {
 	PAR_MASS,	/* segment mass, kg */
 	PAR_SENSOR_F,	/* a channel's sensor or fixture resonance, Hz */
 	PAR_SENSOR_ZETA,	/* its damping ratio */
-	PAR_SEAT_MASS	/* a mass fixed rigidly to the seat, kg (m.seat) */
+	PAR_SEAT_MASS,	/* a mass fixed rigidly to the seat, kg (m.seat) */
+	/* rotation (model_add_rotation): owner is the rotation, row its
+	 * axis (enum rot_axis), except for the two heights */
+	PAR_KR,		/* rotational stiffness at a joint, N m/rad (Kr6[pitch]) */
+	PAR_CR,		/* rotational damping, N m s/rad (Cr6[pitch]) */
+	PAR_INERTIA,	/* moment of inertia about the centre of mass,
+			   kg m^2 (I.head[pitch]) */
+	PAR_HEIGHT,	/* height of a segment's centre of mass above its
+			   joint, m (h.head); owner is the segment */
+	PAR_SENSOR_H	/* height of the head accelerometer above the
+			   head's joint, m (h.sensor) */
 };
+
+/* Rotation axes.  Pitch is about y: theta > 0 moves the centre of mass
+ * along +x.  Roll is about x: theta > 0 moves it along +y. */
+enum rot_axis { ROT_PITCH, ROT_ROLL, ROT_COUNT };
+extern const char *const rot_axis_name[ROT_COUNT];	/* "pitch", "roll" */
+/* The translational axis a rotation moves the centre of mass along. */
+#define ROT_TRANS_AXIS(axis) ((axis) == ROT_PITCH ? AX_X : AX_Y)
+
+#define MODEL_G 9.80665		/* m/s^2, standard gravity */
 
 typedef struct model_param {
 	double value;
@@ -57,7 +76,21 @@ typedef struct model_param {
 typedef struct model_segment {
 	char name[MODEL_NAME_MAX];
 	int mass;	/* parameter index */
+	int height;	/* parameter index of h.NAME, or -1 (no rotation) */
 } model_segment;
+
+/* A rotational degree of freedom (DESIGN.md section 8): segment seg, the
+ * `to` segment of connection conn, pitches or rolls by a small angle
+ * theta about a joint at its translational point P_seg.  Its centre of
+ * mass is at P_seg + h theta along ROT_TRANS_AXIS(axis), h = h.SEG.  At
+ * the joint acts a rotational spring Kr and damper Cr, on theta less
+ * the angle of the segment conn starts at when that one rotates about
+ * the same axis (else on theta alone), and gravity, -m g h theta. */
+typedef struct model_rot {
+	int conn, seg, axis;
+	int kr, cr, inertia;	/* parameter indices */
+} model_rot;
+#define MODEL_MAX_ROT (2 * MODEL_MAX_SEG)
 
 typedef struct model_conn {
 	int from;	/* segment index, MODEL_SEAT or MODEL_BACKREST */
@@ -85,6 +118,10 @@ typedef struct model {
 	int force[MODEL_MAX_CONN];
 	model_sensor sensor[CH_COUNT];
 	int seatmass;		/* parameter index of m.seat, or -1 */
+	int nrot;		/* rotations, in the order they were added */
+	model_rot rot[MODEL_MAX_ROT];
+	int sensor_h;		/* parameter index of h.sensor, or -1 */
+	int tilt;		/* the head sensor's tilt is counted */
 	int np;
 	model_param par[MODEL_MAX_PARAM];
 } model;
@@ -153,21 +190,52 @@ int model_add_sensor(model *m, int channel, double f_hz, double zeta,
  * Returns BD_OK or a negative status (already present, negative mass). */
 int model_add_seat_mass(model *m, double mass, bd_error *err);
 
+/* Lets the `to` segment of connection conn rotate about axis (enum
+ * rot_axis) about a joint at its translational point, with the
+ * parameters Kr<conn>[axis] and Cr<conn>[axis] (free, in [0,
+ * MODEL_KR_MAX] and [0, MODEL_CR_MAX]) and I.SEG[axis] (frozen, positive),
+ * and, with the first rotation of the segment, h.SEG (frozen, >= 0), and
+ * with the first rotation of the model h.sensor (frozen, >= 0, value 0).
+ * Starts, not data: h = MODEL_START_H, I = m (MODEL_START_H)^2, Kr = 2 m
+ * g h (twice the gravity term), Cr for a damping ratio of 0.3.  Returns
+ * the rotation's index or a negative status (no such connection, the
+ * segment already rotates about that axis, a segment named "sensor",
+ * whose h would be the sensor's, too many parameters). */
+#define MODEL_KR_MAX 1e6	/* N m/rad: K_MAX times a lever of 0.1 m */
+#define MODEL_CR_MAX 1e4	/* N m s/rad: C_MAX times 0.01 m^2 */
+#define MODEL_START_H 0.1	/* m */
+int model_add_rotation(model *m, int conn, int axis, bd_error *err);
+
+/* Gives m the parameter h.sensor (frozen, >= 0) with value h, or sets its
+ * value when it has it.  STHT along x (y) reads the head's point plus
+ * h.sensor times its pitch (roll) angle; with m->tilt, also g theta over
+ * s^2: the gravity a tilted accelerometer sees.  Returns BD_OK or a
+ * negative status (a negative or non-finite height, no room). */
+int model_set_sensor_height(model *m, double h, bd_error *err);
+
+/* The rotation of segment seg about axis, or -1. */
+int model_rot_find(const model *m, int seg, int axis);
+
+/* Rotation axis for "pitch" or "roll", or -1. */
+int rot_axis_find(const char *name);
+
 /* Segment index for name, MODEL_SEAT for "seat", MODEL_BACKREST for
  * "backrest", or a 1-based number "3"; -100 when unknown. */
 int model_find_node(const model *m, const char *name);
 const char *model_node_name(const model *m, int node);
 
 /* Writes a parameter's name ("K2[x,z]", "C4[y,y]", "m.pelvis", "m.seat",
- * "eta3", "sensor.stht_z.f") into buf; returns buf. */
+ * "eta3", "sensor.stht_z.f", "Kr6[pitch]", "Cr6[roll]", "I.head[pitch]",
+ * "h.head", "h.sensor") into buf; returns buf. */
 char *model_param_name(const model *m, int i, char *buf, size_t size);
 
 /* Index of the parameter with this exact name, or -1. */
 int model_param_find(const model *m, const char *name);
 
 /* Whether a parameter of this kind (enum param_kind) can hold value:
- * every value finite; masses, sensor frequencies and damping ratios
- * positive (and not subnormal); loss factors not negative.  The same
+ * every value finite; masses, sensor frequencies and damping ratios and
+ * moments of inertia positive (and not subnormal); loss factors and
+ * heights not negative.  The same
  * rule for every way a value comes in (params_check). */
 int model_value_ok(int kind, double value);
 /* That rule in words: "a mass must be positive and finite". */
@@ -189,7 +257,8 @@ int model_is_diagonal(const model *m);
  * response engine keys the Jacobian columns it keeps on it.  Fills key
  * (at most MODEL_LAYOUT_KEY_MAX ints) and returns its length. */
 #define MODEL_LAYOUT_KEY_MAX \
-	(4 + 3 * MODEL_MAX_CONN + MODEL_MAX_SEG + 2 * CH_COUNT)
+	(4 + 3 * MODEL_MAX_CONN + MODEL_MAX_SEG + 2 * CH_COUNT + \
+	3 + 5 * MODEL_MAX_ROT + MODEL_MAX_SEG)
 int model_layout_key(const model *m, int *key);
 
 /* Sum of the segment masses and the seat mass (the mass the seat carries),

@@ -1,8 +1,8 @@
 /* modelfile.c - model files: topology keywords plus parameter lines.
  *
  * The file is read twice: the first pass builds the topology from the
- * keyword lines (name, segment, connection, loss, sensor, seatmass, head,
- * force),
+ * keyword lines (name, segment, connection, loss, sensor, seatmass,
+ * rotation, head, force),
  * the second applies every other line as a parameter line, so parameter
  * lines may name anything the topology defines, wherever they stand. */
 #include <errno.h>
@@ -18,7 +18,7 @@
 
 static const char *const keywords[] = {
 	"name", "segment", "connection", "loss", "sensor", "seatmass", "head",
-	"force"
+	"force", "rotation"
 };
 
 static int
@@ -169,8 +169,35 @@ topology_line(model *m, int nw, char **w, int *named, bd_error *err)
 			return st;
 		return model_add_loss_factor(m, c, err);
 	}
+	if (strcmp(w[0], "rotation") == 0) {
+		int axis;
+
+		if ((st = nargs(nw, w, 2, 2, "CONNECTION pitch|roll", err)) !=
+		    BD_OK || (st = parse_conn(m, w[1], &c, err)) != BD_OK)
+			return st;
+		if ((axis = rot_axis_find(w[2])) < 0)
+			return bd_fail(err, BD_ERR_PARSE, "rotation: '%s': "
+			    "pitch or roll", w[2]);
+		st = model_add_rotation(m, c, axis, err);
+		return st < 0 ? st : BD_OK;
+	}
+	if (strcmp(w[0], "sensor") == 0 && nw == 3 &&
+	    strcmp(w[1], "height") == 0) {
+		if ((st = parse_number("sensor height", w[2], &a, err)) != BD_OK)
+			return st;
+		return model_set_sensor_height(m, a, err);
+	}
+	if (strcmp(w[0], "sensor") == 0 && nw == 3 &&
+	    strcmp(w[1], "tilt") == 0) {
+		if (strcmp(w[2], "on") != 0 && strcmp(w[2], "off") != 0)
+			return bd_fail(err, BD_ERR_PARSE, "usage: sensor tilt "
+			    "on|off");
+		m->tilt = strcmp(w[2], "on") == 0;
+		return BD_OK;
+	}
 	if (strcmp(w[0], "sensor") == 0) {
-		st = nargs(nw, w, 3, 3, "CHANNEL F_HZ ZETA", err);
+		st = nargs(nw, w, 3, 3, "CHANNEL F_HZ ZETA | height H | "
+		    "tilt on|off", err);
 		if (st != BD_OK)
 			return st;
 		if ((ch = channel_find(w[1])) < 0)
@@ -397,8 +424,10 @@ conn_axes(const model_conn *c, char *buf, size_t size)
 }
 
 /* The topology is written in parameter order (each segment, connection,
- * loss factor, sensor and seat mass where its first parameter stands), so that
- * reading the file back builds the parameters in the same order.  A
+ * loss factor, sensor, seat mass, sensor height and rotation where its
+ * first parameter stands), so that reading the file back builds the
+ * parameters in the same order (a rotation's h.SEG and h.sensor come
+ * just before its Kr when it made them).  A
  * segment added after a connection that now reaches it (a seat cushion)
  * is written just before that connection instead. */
 void
@@ -411,7 +440,7 @@ modelfile_print(const model *m, FILE *fp)
 	fprintf(fp, "# biodyn model\nname %s\n", m->name);
 	for (i = 0; i < m->np; i++) {
 		const model_param *p = &m->par[i];
-		const model_conn *c = &m->conn[p->owner];
+		const model_conn *c = &m->conn[p->kind == PAR_K ? p->owner : 0];
 
 		if (p->kind == PAR_MASS)
 			write_segment(m, p->owner, done, fp);
@@ -433,7 +462,16 @@ modelfile_print(const model *m, FILE *fp)
 			    util_format_exact(a, sizeof a, p->value),
 			    util_format_exact(b, sizeof b,
 			    m->par[m->sensor[p->owner].zeta].value));
+		else if (p->kind == PAR_SENSOR_H)
+			fprintf(fp, "sensor height %s\n",
+			    util_format_exact(a, sizeof a, p->value));
+		else if (p->kind == PAR_KR)
+			fprintf(fp, "rotation %d %s\n",
+			    m->rot[p->owner].conn + 1,
+			    rot_axis_name[m->rot[p->owner].axis]);
 	}
+	if (m->tilt)
+		fputs("sensor tilt on\n", fp);
 	if (m->head >= 0)
 		fprintf(fp, "head %s\n", model_node_name(m, m->head));
 	if (m->nforce > 0) {

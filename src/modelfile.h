@@ -9,6 +9,12 @@
  *   loss 3                         # connection 3 gets a loss factor eta3
  *   sensor stht_z 12.0 0.2         # a sensor resonance on one channel
  *   seatmass 6.5                   # a mass fixed to the seat: m.seat
+ *   rotation 6 pitch               # the `to` segment of connection 6
+ *                                  # pitches (or: roll) about its joint:
+ *                                  # Kr6[pitch] Cr6[pitch] I.head[pitch]
+ *                                  # h.head h.sensor
+ *   sensor height 0.05             # h.sensor: the head sensor's height
+ *   sensor tilt on                 # count the tilted sensor's g theta
  *   head head
  *   force 1                        # connections whose force APMS measures
  *   K1[z,z] 5e4 free 0 1e6         # any parameter-file line

@@ -33,7 +33,7 @@ unknown_name(const model *m, char *name, bd_error *err)
 	if (strcmp(name, "name") == 0 || strcmp(name, "segment") == 0 ||
 	    strcmp(name, "connection") == 0 || strcmp(name, "head") == 0 ||
 	    strcmp(name, "force") == 0 || strcmp(name, "loss") == 0 ||
-	    strcmp(name, "sensor") == 0)
+	    strcmp(name, "sensor") == 0 || strcmp(name, "rotation") == 0)
 		return bd_fail(err, BD_ERR_PARSE, "'%s' is a line of a model "
 		    "file, not of a parameter file (use 'load model FILE')",
 		    name);
@@ -62,7 +62,16 @@ positive_kind(int kind)
 {
 	return kind == PAR_MASS || kind == PAR_SENSOR_F ||
 	    kind == PAR_SENSOR_ZETA || kind == PAR_ETA ||
-	    kind == PAR_SEAT_MASS;
+	    kind == PAR_SEAT_MASS || kind == PAR_INERTIA ||
+	    kind == PAR_HEIGHT || kind == PAR_SENSOR_H;
+}
+
+/* Whether the kind may hold 0 (so that a bound of [0, 0] is a range). */
+static int
+zero_ok_kind(int kind)
+{
+	return kind == PAR_ETA || kind == PAR_SEAT_MASS ||
+	    kind == PAR_HEIGHT || kind == PAR_SENSOR_H;
 }
 
 int
@@ -80,8 +89,7 @@ params_check(const model *m, int i, double value, double lo, double hi,
 		return bd_fail(err, BD_ERR_RANGE, "%s: bounds [%g, %g] are not "
 		    "a range", name, lo, hi);
 	if (positive_kind(p->kind) && (lo < 0.0 ||
-	    (p->kind != PAR_ETA && p->kind != PAR_SEAT_MASS &&
-	    !(hi > 0.0))))
+	    (!zero_ok_kind(p->kind) && !(hi > 0.0))))
 		return bd_fail(err, BD_ERR_RANGE, "%s: bounds [%g, %g] reach "
 		    "values it cannot hold: %s", name, lo, hi,
 		    model_value_rule(p->kind));

@@ -14,6 +14,9 @@
 #define KINDS_KC (KIND_BIT(PAR_K) | KIND_BIT(PAR_C))
 #define KINDS_SENSOR (KIND_BIT(PAR_SENSOR_F) | KIND_BIT(PAR_SENSOR_ZETA))
 #define KINDS_MASS (KIND_BIT(PAR_MASS) | KIND_BIT(PAR_SEAT_MASS))
+#define KINDS_HEIGHT (KIND_BIT(PAR_HEIGHT) | KIND_BIT(PAR_SENSOR_H))
+#define KINDS_ROT (KIND_BIT(PAR_KR) | KIND_BIT(PAR_CR) | \
+	KIND_BIT(PAR_INERTIA) | KINDS_HEIGHT)
 
 enum { DIAG_ANY, DIAG_ONLY, DIAG_OFF };
 
@@ -21,6 +24,7 @@ typedef struct pattern {
 	unsigned kinds;		/* KIND_BIT of each kind selected */
 	int owner;		/* connection, segment or channel; -1 any */
 	int row, col;		/* matrix entry; -1 any */
+	int rseg;		/* the rotating segment of I.SEG; -1 any */
 	int diag;		/* DIAG_ANY, DIAG_ONLY, DIAG_OFF */
 	int frozen;		/* -1 any, 0 free only, 1 frozen only */
 } pattern;
@@ -28,16 +32,24 @@ typedef struct pattern {
 static pattern
 pattern_any(unsigned kinds)
 {
-	pattern p = { kinds, -1, -1, -1, DIAG_ANY, -1 };
+	pattern p = { kinds, -1, -1, -1, -1, DIAG_ANY, -1 };
 
 	return p;
 }
 
 static int
-pattern_fits(const pattern *p, const model_param *q)
+pattern_fits(const model *m, const pattern *p, const model_param *q)
 {
 	if (!(p->kinds & KIND_BIT(q->kind)))
 		return 0;
+	if (q->kind == PAR_KR || q->kind == PAR_CR || q->kind == PAR_INERTIA) {
+		const model_rot *r = &m->rot[q->owner];
+
+		return (p->owner < 0 || r->conn == p->owner) &&
+		    (p->rseg < 0 || r->seg == p->rseg) &&
+		    (p->row < 0 || q->row == p->row) &&
+		    (p->frozen < 0 || (q->frozen != 0) == p->frozen);
+	}
 	if (p->owner >= 0 && q->owner != p->owner)
 		return 0;
 	if (q->kind == PAR_K || q->kind == PAR_C) {
@@ -133,12 +145,28 @@ parse_matrix(const model *m, const char *word, pattern *p, bd_error *err)
 	    &p->col, err);
 }
 
+/* The segment named by the len characters at name, into *seg. */
+static int
+find_segment(const model *m, const char *word, const char *name, size_t len,
+    int *seg, bd_error *err)
+{
+	int i;
+
+	for (i = 0; i < m->nseg; i++)
+		if (strlen(m->seg[i].name) == len &&
+		    strncmp(m->seg[i].name, name, len) == 0) {
+			*seg = i;
+			return BD_OK;
+		}
+	return bd_fail(err, BD_ERR_NOMATCH, "%s: no segment '%.*s'", word,
+	    (int)len, name);
+}
+
 /* "m.NAME", "m.seat" (the seat mass) or "m.*" (all of them). */
 static int
 parse_mass(const model *m, const char *word, pattern *p, bd_error *err)
 {
 	const char *name = word + 2;
-	int i;
 
 	*p = pattern_any(KINDS_MASS);
 	if (*name == '\0')
@@ -153,13 +181,7 @@ parse_mass(const model *m, const char *word, pattern *p, bd_error *err)
 		    "with 'seatmass M')", word);
 	}
 	p->kinds = KIND_BIT(PAR_MASS);
-	for (i = 0; i < m->nseg; i++)
-		if (strcmp(m->seg[i].name, name) == 0) {
-			p->owner = i;
-			return BD_OK;
-		}
-	return bd_fail(err, BD_ERR_NOMATCH, "%s: no segment '%s'", word,
-	    name);
+	return find_segment(m, word, name, strlen(name), &p->owner, err);
 }
 
 /* "eta3" or "eta*". */
@@ -208,6 +230,80 @@ parse_sensor(const char *word, pattern *p, bd_error *err)
 	return BD_OK;
 }
 
+/* The "[pitch]" of a rotation's name at s, "[*]" or nothing (any axis),
+ * into *axis. */
+static int
+parse_rot_axis(const char *word, const char *s, int *axis, bd_error *err)
+{
+	char name[16];
+	size_t len = strlen(s);
+
+	*axis = -1;
+	if (len == 0)
+		return BD_OK;
+	if (s[0] != '[' || s[len - 1] != ']' || len - 2 >= sizeof name)
+		return bd_fail(err, BD_ERR_PARSE, "%s: not a selector "
+		    "(expected an entry like Kr6[pitch])", word);
+	memcpy(name, s + 1, len - 2);
+	name[len - 2] = '\0';
+	if (strcmp(name, "*") == 0)
+		return BD_OK;
+	if ((*axis = rot_axis_find(name)) < 0)
+		return bd_fail(err, BD_ERR_RANGE, "%s: a rotation is pitch or "
+		    "roll", word);
+	return BD_OK;
+}
+
+/* "Kr", "Kr6", "Kr*", "Kr6[pitch]", "Cr*[roll]" ... */
+static int
+parse_rot_matrix(const model *m, const char *word, pattern *p, bd_error *err)
+{
+	const char *s = word + 2, *br = strchr(word, '[');
+	size_t len = br != NULL ? (size_t)(br - s) : strlen(s);
+	int st;
+
+	*p = pattern_any(KIND_BIT(word[0] == 'K' ? PAR_KR : PAR_CR));
+	if (len > 0 && (st = parse_conn(m, word, s, len, &p->owner, err)) !=
+	    BD_OK)
+		return st;
+	return parse_rot_axis(word, s + len, &p->row, err);
+}
+
+/* "I.SEG[pitch]", "I.SEG", "I.*", "I.*[roll]". */
+static int
+parse_inertia(const model *m, const char *word, pattern *p, bd_error *err)
+{
+	const char *s = word + 2, *br = strchr(word, '[');
+	size_t len = br != NULL ? (size_t)(br - s) : strlen(s);
+	int st;
+
+	*p = pattern_any(KIND_BIT(PAR_INERTIA));
+	if (len == 0)
+		return bd_fail(err, BD_ERR_PARSE,
+		    "%s: not a selector (expected I.SEGMENT[pitch])", word);
+	if (!(len == 1 && *s == '*') &&
+	    (st = find_segment(m, word, s, len, &p->rseg, err)) != BD_OK)
+		return st;
+	return parse_rot_axis(word, s + len, &p->row, err);
+}
+
+/* "h.SEG", "h.sensor" or "h.*" (all the heights). */
+static int
+parse_height(const model *m, const char *word, pattern *p, bd_error *err)
+{
+	const char *name = word + 2;
+
+	*p = pattern_any(KINDS_HEIGHT);
+	if (strcmp(name, "*") == 0)
+		return BD_OK;
+	if (strcmp(name, "sensor") == 0) {
+		p->kinds = KIND_BIT(PAR_SENSOR_H);
+		return BD_OK;
+	}
+	p->kinds = KIND_BIT(PAR_HEIGHT);
+	return find_segment(m, word, name, strlen(name), &p->owner, err);
+}
+
 /* Parses one word into p. */
 static int
 parse_word(const model *m, const char *w, pattern *p, bd_error *err)
@@ -221,6 +317,7 @@ parse_word(const model *m, const char *w, pattern *p, bd_error *err)
 		{ "diag", KINDS_KC, DIAG_ONLY, -1 },
 		{ "offdiag", KINDS_KC, DIAG_OFF, -1 },
 		{ "masses", KINDS_MASS, DIAG_ANY, -1 },
+		{ "rotation", KINDS_ROT, DIAG_ANY, -1 },
 		{ "free", ~0u, DIAG_ANY, 0 },
 		{ "frozen", ~0u, DIAG_ANY, 1 },
 	};
@@ -233,8 +330,14 @@ parse_word(const model *m, const char *w, pattern *p, bd_error *err)
 			p->frozen = groups[i].frozen;
 			return BD_OK;
 		}
+	if (strncmp(w, "Kr", 2) == 0 || strncmp(w, "Cr", 2) == 0)
+		return parse_rot_matrix(m, w, p, err);
 	if (w[0] == 'K' || w[0] == 'C')
 		return parse_matrix(m, w, p, err);
+	if (strncmp(w, "I.", 2) == 0)
+		return parse_inertia(m, w, p, err);
+	if (strncmp(w, "h.", 2) == 0)
+		return parse_height(m, w, p, err);
 	if (strncmp(w, "m.", 2) == 0)
 		return parse_mass(m, w, p, err);
 	if (strncmp(w, "eta", 3) == 0)
@@ -242,8 +345,8 @@ parse_word(const model *m, const char *w, pattern *p, bd_error *err)
 	if (strncmp(w, "sensor.", 7) == 0)
 		return parse_sensor(w, p, err);
 	return bd_fail(err, BD_ERR_PARSE, "%s: not a selector (try K2[x,z], "
-	    "K3, K*[x,z], m.pelvis, eta3, K, C, diag, offdiag, masses, free, "
-	    "frozen or all)", w);
+	    "K3, K*[x,z], m.pelvis, eta3, Kr6[pitch], I.head[pitch], h.head, "
+	    "K, C, diag, offdiag, masses, rotation, free, frozen or all)", w);
 }
 
 /* Says why a well-formed word selects nothing. */
@@ -274,6 +377,10 @@ nomatch(const model *m, const char *w, const pattern *p, bd_error *err)
 	if (p->kinds == KIND_BIT(PAR_ETA))
 		return bd_fail(err, BD_ERR_NOMATCH,
 		    "%s: no connection has a loss factor", w);
+	if ((p->kinds & KINDS_ROT) == p->kinds)
+		return bd_fail(err, BD_ERR_NOMATCH, "%s: no such rotation in "
+		    "the model (a model file gives one with 'rotation "
+		    "CONNECTION pitch|roll')", w);
 	if ((p->kinds & KINDS_SENSOR) == p->kinds)
 		return bd_fail(err, BD_ERR_NOMATCH, "%s: no such sensor "
 		    "resonance in the model", w);
@@ -295,7 +402,7 @@ selector_match(const model *m, int nw, char **words, unsigned char *mask,
 		if ((st = parse_word(m, words[k], &p, err)) != BD_OK)
 			return st;
 		for (i = n = 0; i < m->np; i++)
-			if (pattern_fits(&p, &m->par[i]) &&
+			if (pattern_fits(m, &p, &m->par[i]) &&
 			    !model_param_absent(m, i)) {
 				n++;
 				if (!mask[i])

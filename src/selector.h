@@ -4,6 +4,10 @@
  * seat mass), "eta3"; a whole matrix "K3"; a wildcard "K*[x,z]",
  * "C2[*,y]", "m.*" (the segment masses and the seat mass); or a group:
  * "K", "C", "diag", "offdiag", "all", "masses" (as m.*), "free", "frozen".
+ * Rotations: "Kr6[pitch]", "Cr6[roll]", "Kr6" (both axes), "Kr*[pitch]",
+ * "Kr" and "Cr" (all), "I.head[pitch]", "I.head", "I.*", "h.head",
+ * "h.sensor", "h.*" (every height), and the group "rotation" (all of
+ * these).
  * Several words select the union.  The absent entries of a connection
  * that acts along some axes alone are never selected. */
 #ifndef BIODYN_SELECTOR_H
