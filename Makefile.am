@@ -18,11 +18,12 @@ libbiodyn_core_a_SOURCES = \
 	src/status.c src/status.h \
 	src/util.c src/util.h \
 	src/model.c src/model.h \
+	src/rotation.c src/rotation.h \
 	src/modelfile.c src/modelfile.h \
 	src/response.c src/response.h src/response_int.h \
 	src/response_batch.c \
 	src/response_topo.c src/response_full.c src/response_tree.c \
-	src/response_dense.c src/response_axes.c \
+	src/response_dense.c src/response_axes.c src/response_rot.c \
 	src/poles.c src/poles.h \
 	src/response_check.c src/response_check.h \
 	src/table.c src/table.h \
@@ -435,3 +436,7 @@ UNIT_TESTS += tests/unit_seatmass
 tests_unit_seatmass_SOURCES = tests/unit_seatmass.c tests/tap.h
 tests_unit_seatmass_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_seatmass_SOURCES = dummy.cxx
+UNIT_TESTS += tests/unit_rotation
+tests_unit_rotation_SOURCES = tests/unit_rotation.c tests/tap.h
+tests_unit_rotation_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_rotation_SOURCES = dummy.cxx

@@ -295,10 +295,11 @@ response_compute(const model *m, const double *p,
 	/* a channel with phase rows gets its modulus rows too */
 	bo.chmask = ws->chmask = bo.chmask | phmask;
 	ws->phmask = phmask;
-	axes = ws->engine == RESPONSE_AUTO && resp_axes_decoupled(m, v, ws);
+	axes = m->nrot == 0 && ws->engine == RESPONSE_AUTO &&
+	    resp_axes_decoupled(m, v, ws);
 	if (bo.bycol)
-		jc_begin(m, axes ? RESPONSE_AXES : ws->tree ? RESPONSE_TREE :
-		    RESPONSE_DENSE, &bo, ws);
+		jc_begin(m, axes ? RESPONSE_AXES : ws->tree && m->nrot == 0 ?
+		    RESPONSE_TREE : RESPONSE_DENSE, &bo, ws);
 	/* a channel's rows are one block: one memset is much cheaper than
 	 * one a row */
 	for (ch = 0; ch < CH_COUNT; ch++) {
@@ -309,8 +310,9 @@ response_compute(const model *m, const double *p,
 			memset(bo.jph + (size_t)ch * nf * m->np, 0,
 			    (size_t)nf * m->np * sizeof *bo.jph);
 	}
-	st = axes ? resp_axes_run(m, v, &bo, ws) : resp_full_run(m, v, &bo,
-	    ws);
+	/* models with rotations: generalised coordinates (response_rot.c) */
+	st = m->nrot > 0 ? resp_rot_run(m, v, &bo, ws) : axes ?
+	    resp_axes_run(m, v, &bo, ws) : resp_full_run(m, v, &bo, ws);
 	if (bo.bycol)
 		jc_finish(&bo, ws, st == BD_ERR_SINGULAR);
 	return st;

@@ -16,6 +16,7 @@
 
 #include "poles.h"
 #include "response_check.h"
+#include "rotation.h"
 #include "util.h"
 
 typedef struct lcx {
@@ -140,17 +141,44 @@ node_motion(const lcx *x, int node, int r, int a)
 	return node < 0 ? u : x[(3 * node + r) * 3 + a];
 }
 
-/* The six moduli at one frequency into o. */
+/* The system of a model with rotations at w into a and b, from the terms
+ * of rotation.h: a base column goes to the right-hand side, negated. */
+static void
+rot_system(const model *m, long double w, lcx *a, lcx *b, const rot_term *t,
+    int nt)
+{
+	int n = rot_ncoord(m), i;
+
+	for (i = 0; i < nt; i++) {
+		long double re = t[i].k - (long double)t[i].m * w * w;
+		long double im = t[i].ke + (long double)t[i].c * w;
+
+		if (t[i].col < n) {
+			a[t[i].row * n + t[i].col].re += re;
+			a[t[i].row * n + t[i].col].im += im;
+		} else {
+			b[t[i].row * 3 + t[i].col - n].re -= re;
+			b[t[i].row * 3 + t[i].col - n].im -= im;
+		}
+	}
+}
+
+/* The six moduli at one frequency into o.  A model with rotations has
+ * its nt terms in t (rotation.h). */
 static int
 one_freq(const model *m, const double *v, double f, lcx *a, lcx *b,
-    double *o)
+    double *o, const rot_term *t, int nt)
 {
-	int n = 3 * m->nseg, i, j, r, c, q, ax, ch;
+	int n = rot_ncoord(m), i, j, r, c, q, ax, ch;
 	long double w = 2.0L * (long double)M_PI * f;
 	lcx z[9];
 
 	memset(a, 0, sizeof *a * (size_t)n * n);
 	memset(b, 0, sizeof *b * (size_t)n * 3);
+	if (m->nrot > 0) {
+		rot_system(m, w, a, b, t, nt);
+		goto solve;
+	}
 	for (j = 0; j < m->nseg; j++)
 		for (r = 0; r < 3; r++)
 			a[(3 * j + r) * n + 3 * j + r].re -= w * w *
@@ -182,10 +210,23 @@ one_freq(const model *m, const double *v, double f, lcx *a, lcx *b,
 				d->im -= zz.im;
 			}
 	}
+solve:
 	if (lu_solve(n, a, b) != 0)
 		return -1;
 	for (ax = 0; ax < 3; ax++) {
 		lcx h = b[(3 * m->head + ax) * 3 + ax], fsum = { 0.0L, 0.0L };
+		int th = rot_head_coord(m, ax);
+
+		/* the head sensor's height and tilt (rotation.h), in long
+		 * double: h.sensor - g / w^2 with the tilt */
+		if (th >= 0) {
+			long double gs = m->sensor_h >= 0 ? v[m->sensor_h] : 0.0;
+
+			if (m->tilt)
+				gs -= (long double)MODEL_G / (w * w);
+			h.re += gs * b[th * 3 + ax].re;
+			h.im += gs * b[th * 3 + ax].im;
+		}
 
 		o[ax] = (double)(sqrtl(lcx_abs2(h)) * gain(m, v, ax, f));
 		for (q = 0; q < m->nforce; q++) {
@@ -219,9 +260,10 @@ int
 response_reference(const model *m, const double *p, const double *freq,
     int nf, double *out)
 {
-	int n = 3 * m->nseg, k, ch, rc = BD_OK;
+	int n = rot_ncoord(m), k, ch, rc = BD_OK, nt = 0;
 	double *v = NULL, o[CH_COUNT];
 	lcx *a, *b;
+	rot_term *t = NULL;
 
 	if (m->nseg < 1 || m->head < 0 || m->head >= m->nseg || nf < 0)
 		return BD_ERR_INVAL;
@@ -236,8 +278,18 @@ response_reference(const model *m, const double *p, const double *freq,
 		return BD_ERR_NOMEM;
 	}
 	b = a + (size_t)n * n;
+	if (m->nrot > 0) {
+		t = malloc(sizeof *t * (size_t)rot_max_terms(m));
+		if (t == NULL) {
+			free(a);
+			free(v);
+			return BD_ERR_NOMEM;
+		}
+		nt = rot_system_terms(m, p, t);
+	}
 	for (k = 0; k < nf; k++) {
-		if (!(freq[k] > 0.0) || one_freq(m, p, freq[k], a, b, o) != 0) {
+		if (!(freq[k] > 0.0) || one_freq(m, p, freq[k], a, b, o, t,
+		    nt) != 0) {
 			for (ch = 0; ch < CH_COUNT; ch++)
 				out[ch * nf + k] = NAN;
 			rc = freq[k] > 0.0 ? BD_ERR_SINGULAR : BD_ERR_INVAL;
@@ -246,6 +298,7 @@ response_reference(const model *m, const double *p, const double *freq,
 		for (ch = 0; ch < CH_COUNT; ch++)
 			out[ch * nf + k] = o[ch];
 	}
+	free(t);
 	free(a);
 	free(v);
 	return rc;

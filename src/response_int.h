@@ -353,6 +353,10 @@ RESP_INTERNAL void resp_tree_solve_adjoint(response_ws *ws);
 RESP_INTERNAL int resp_dense_solve(const model *m, response_ws *ws, int l);
 RESP_INTERNAL void resp_dense_solve_adjoint(response_ws *ws, int l);
 
+/* response_rot.c: the engine of models with rotations (rotation.h) */
+RESP_INTERNAL int resp_rot_run(const model *m, const double *v,
+    const batch_out *bo, response_ws *ws);
+
 /* response_axes.c: whether the decoupled engine can serve v, and the
  * engine itself */
 RESP_INTERNAL int resp_axes_decoupled(const model *m, const double *v,
