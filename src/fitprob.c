@@ -483,7 +483,7 @@ fitprob_set_margin(fitprob *fp, double zeta, int resolved)
 		zeta = FITPROB_STABLE_ZETA;
 	fp->margin = zeta > 0.0 ? zeta : 0.0;
 	fp->resolved = resolved && fp->t->n >= 2;
-	fp->nstab = fp->margin > 0.0 || fp->resolved ? 6 * fp->m->nseg : 0;
+	fp->nstab = fp->margin > 0.0 || fp->resolved ? poles_count(fp->m) : 0;
 	fp->nres = fp->ndata + fp->ncap + fp->nstab;
 }
 

@@ -28,6 +28,7 @@
 #include <string.h>
 
 #include "poles.h"
+#include "rotation.h"
 
 #define POLES_RTOL 1e-9
 #define POLES_EIG_RTOL 1e-12
@@ -63,10 +64,16 @@ eig_cmp(const void *pa, const void *pb)
 static int
 reached_coords(const model *m, const double *p, int *idx)
 {
-	int n3 = 3 * m->nseg, i, q, r, c, half, n = 0;
+	int n3 = rot_ncoord(m), i, q, r, c, half, n = 0;
 
 	for (q = 0; q < n3; q++)
 		idx[q] = 0;
+	/* an angle, and the axis its centre of mass moves along, are held
+	 * by the joint (its inertia couples them) */
+	for (i = 0; i < m->nrot; i++) {
+		idx[3 * m->nseg + i] = 1;
+		idx[3 * m->rot[i].seg + ROT_TRANS_AXIS(m->rot[i].axis)] = 1;
+	}
 	for (i = 0; i < m->nconn; i++) {
 		const model_conn *cn = &m->conn[i];
 
@@ -93,12 +100,14 @@ reached_coords(const model *m, const double *p, int *idx)
  * n coordinates that idx numbers, is positive definite: a Cholesky
  * factorisation of its symmetric part succeeds with every pivot above
  * 1e-13 of the largest diagonal entry. */
+static int definite(double *a, int n);
+
 static int
 assembled_definite(const model *m, const double *p, const int *idx, int n,
     int damping)
 {
-	int i, j, k, r, c, ok = 1;
-	double *a = calloc((size_t)n * n + 1, sizeof *a), dmax = 0.0;
+	int i, r, c, ok;
+	double *a = calloc((size_t)n * n + 1, sizeof *a);
 
 	if (a == NULL)
 		return 0;
@@ -123,6 +132,20 @@ assembled_definite(const model *m, const double *p, const int *idx, int n,
 				a[br * n + idx[3 * u + c]] -= v;
 			}
 	}
+	ok = definite(a, n);
+	free(a);
+	return ok && n > 0;
+}
+
+/* Whether the n x n symmetric a (row-major, overwritten) is positive
+ * definite: a Cholesky factorisation succeeds with every pivot above
+ * 1e-13 of the largest diagonal entry. */
+static int
+definite(double *a, int n)
+{
+	int i, j, k, ok = 1;
+	double dmax = 0.0;
+
 	for (i = 0; i < n; i++)
 		if (a[i * n + i] > dmax)
 			dmax = a[i * n + i];
@@ -144,8 +167,7 @@ assembled_definite(const model *m, const double *p, const int *idx, int n,
 			a[i * n + j] = v / d;
 		}
 	}
-	free(a);
-	return ok && n > 0;
+	return ok;
 }
 
 /* Sets *sym and *psd for the row-major 3x3 matrix k (see the file
@@ -234,11 +256,166 @@ state_matrix(const model *m, const double *p, const int *idx, int n3,
 }
 
 int
+poles_count(const model *m)
+{
+	return 2 * rot_ncoord(m);
+}
+
+/* The total M, C and K of a model with rotations (rotation.h, the base
+ * fixed, loss factors left out) on the nq coordinates that idx numbers,
+ * into mm, cc, kk (nq x nq, row-major).  Returns 0, or -1 out of
+ * memory. */
+static int
+rot_totals(const model *m, const double *p, const int *idx, int nq,
+    double *mm, double *cc, double *kk)
+{
+	int nc = rot_ncoord(m), nt, i;
+	rot_term *t = malloc(sizeof *t * (size_t)(rot_max_terms(m) + 1));
+
+	if (t == NULL)
+		return -1;
+	memset(mm, 0, sizeof *mm * (size_t)nq * nq);
+	memset(cc, 0, sizeof *cc * (size_t)nq * nq);
+	memset(kk, 0, sizeof *kk * (size_t)nq * nq);
+	nt = rot_system_terms(m, p, t);
+	for (i = 0; i < nt; i++) {
+		int r, c;
+
+		if (t[i].col >= nc || (r = idx[t[i].row]) < 0 ||
+		    (c = idx[t[i].col]) < 0)
+			continue;
+		mm[r * nq + c] += t[i].m;
+		cc[r * nq + c] += t[i].c;
+		kk[r * nq + c] += t[i].k;
+	}
+	free(t);
+	return 0;
+}
+
+/* Solves a x = b in place for nr right-hand sides (a n x n, b n x nr,
+ * both row-major) by Gaussian elimination with partial pivoting.
+ * Returns 0, or -1 when a is singular. */
+static int
+real_solve(double *a, double *b, int n, int nr)
+{
+	int i, j, k;
+
+	for (k = 0; k < n; k++) {
+		int pv = k;
+
+		for (i = k + 1; i < n; i++)
+			if (fabs(a[i * n + k]) > fabs(a[pv * n + k]))
+				pv = i;
+		if (!(fabs(a[pv * n + k]) > 0.0))
+			return -1;
+		for (j = 0; j < n && pv != k; j++) {
+			double t = a[k * n + j];
+			a[k * n + j] = a[pv * n + j];
+			a[pv * n + j] = t;
+		}
+		for (j = 0; j < nr && pv != k; j++) {
+			double t = b[k * nr + j];
+			b[k * nr + j] = b[pv * nr + j];
+			b[pv * nr + j] = t;
+		}
+		for (i = k + 1; i < n; i++) {
+			double f = a[i * n + k] / a[k * n + k];
+
+			for (j = k + 1; j < n; j++)
+				a[i * n + j] -= f * a[k * n + j];
+			for (j = 0; j < nr; j++)
+				b[i * nr + j] -= f * b[k * nr + j];
+		}
+	}
+	for (k = n - 1; k >= 0; k--)
+		for (j = 0; j < nr; j++) {
+			double v = b[k * nr + j];
+
+			for (i = k + 1; i < n; i++)
+				v -= a[k * n + i] * b[i * nr + j];
+			b[k * nr + j] = v / a[k * n + k];
+		}
+	return 0;
+}
+
+/* As state_matrix, for a model with rotations: M is not diagonal, so
+ * the lower rows are -M^-1 [K C] from a solve.  Returns 1, or 0 when an
+ * entry is not finite, M is singular or memory runs out. */
+static int
+rot_state_matrix(const model *m, const double *p, const int *idx, int n3,
+    double *a)
+{
+	int n = 2 * n3, i, j, ok = 1;
+	double *mm = malloc(sizeof *mm * (5 * (size_t)n3 * n3 + 1));
+	double *cc = mm + (size_t)n3 * n3, *kk = cc + (size_t)n3 * n3;
+	double *x = kk + (size_t)n3 * n3;
+
+	if (mm == NULL || rot_totals(m, p, idx, n3, mm, cc, kk) != 0) {
+		free(mm);
+		return 0;
+	}
+	/* x = [K C], n3 x 2 n3; kk and cc are overwritten below */
+	for (i = 0; i < n3; i++)
+		for (j = 0; j < n3; j++) {
+			x[i * n + j] = kk[i * n3 + j];
+			x[i * n + n3 + j] = cc[i * n3 + j];
+		}
+	if (real_solve(mm, x, n3, n) != 0)
+		ok = 0;
+	for (i = 0; ok && i < n3; i++) {
+		a[i + (size_t)(n3 + i) * n] = 1.0;
+		for (j = 0; j < n; j++)
+			a[n3 + i + (size_t)j * n] = -x[i * n + j];
+	}
+	for (i = 0; ok && i < n * n; i++)
+		if (!isfinite(a[i]))
+			ok = 0;
+	free(mm);
+	return ok;
+}
+
+/* Passivity and the theorem's definiteness for a model with rotations:
+ * every Kr and Cr not negative and the total K, gravity included,
+ * positive semidefinite (*psd); K and C positive definite (*def). */
+static void
+rot_passive(const model *m, const double *p, const int *idx, int n3,
+    int *psd, int *def)
+{
+	double *mm = malloc(sizeof *mm * (3 * (size_t)n3 * n3 + 1) +
+	    sizeof *mm * (size_t)(4 * n3 + 16));
+	double *cc, *kk, *w, *work, mx = 0.0;
+	int i, lwork = 3 * n3 + 16, info, n = n3;
+
+	*psd = *def = 0;
+	if (mm == NULL)
+		return;
+	cc = mm + (size_t)n3 * n3;
+	kk = cc + (size_t)n3 * n3;
+	w = kk + (size_t)n3 * n3;
+	work = w + n3;
+	if (n3 > 0 && rot_totals(m, p, idx, n3, mm, cc, kk) == 0) {
+		*psd = 1;
+		for (i = 0; i < m->nrot; i++)
+			if (p[m->rot[i].kr] < 0.0 || p[m->rot[i].cr] < 0.0)
+				*psd = 0;
+		for (i = 0; i < n3 * n3; i++)
+			mx = fmax(mx, fabs(kk[i]));
+		/* mm: a copy of K for the eigenvalues */
+		memcpy(mm, kk, sizeof *mm * (size_t)n3 * n3);
+		dsyev_("N", "U", &n, mm, &n, w, work, &lwork, &info);
+		if (info != 0 || w[0] < -POLES_RTOL * mx)
+			*psd = 0;
+		*def = definite(kk, n3) && definite(cc, n3);
+	}
+	free(mm);
+}
+
+int
 poles_compute(const model *m, const double *p, poles_report *r,
     bd_error *err)
 {
 	double *v = NULL, *a = NULL, *wr, *wi, *work, wq, mx;
-	int idx[3 * MODEL_MAX_SEG];
+	int idx[ROT_MAX_COORD], rpsd = 1, rdef = 1;
 	int n3, n, i, j, q, lwork, info, st = BD_OK;
 	eig *e = NULL;
 
@@ -272,7 +449,8 @@ poles_compute(const model *m, const double *p, poles_report *r,
 	}
 	wr = a + (size_t)n * n;
 	wi = wr + n;
-	if (!state_matrix(m, p, idx, n3, a)) {
+	if (!(m->nrot > 0 ? rot_state_matrix(m, p, idx, n3, a) :
+	    state_matrix(m, p, idx, n3, a))) {
 		st = bd_fail(err, BD_ERR_SOLVER,
 		    "the state matrix has non-finite entries");
 		goto out;
@@ -324,9 +502,13 @@ poles_compute(const model *m, const double *p, poles_report *r,
 	}
 	/* A model that no connection holds at all is not stable: nothing
 	 * in it is shown to come back to rest. */
-	r->certified = r->passive && r->nunstable == 0 &&
-	    assembled_definite(m, p, idx, n3, 0) &&
-	    assembled_definite(m, p, idx, n3, 1);
+	if (m->nrot > 0) {
+		rot_passive(m, p, idx, n3, &rpsd, &rdef);
+		r->passive = r->passive && rpsd;
+	}
+	r->certified = r->passive && r->nunstable == 0 && (m->nrot > 0 ?
+	    rdef : assembled_definite(m, p, idx, n3, 0) &&
+	    assembled_definite(m, p, idx, n3, 1));
 	r->stable = n > 0 && (r->certified ||
 	    (r->nunstable == 0 && r->nmarginal == 0));
 out:
@@ -380,12 +562,68 @@ entry_sens(const model *m, const double *p, const double complex *u,
 	    (p[m->seg[row / 3].mass] * den);
 }
 
+/* The derivatives of eigenvalue lam of a model with rotations, right
+ * vector v and left vector u (n = 2 n3 entries each; n3 =
+ * rot_ncoord(m)), u^H v = den, with respect to every parameter into dre
+ * and dim (m->np each): d lam = -z^H (dK + lam dC + lam^2 dM) v1 / den
+ * with v1 the upper half of v and z = M^-1 u2, u2 its lower half (for
+ * the state matrix [0 I; -M^-1 K, -M^-1 C]).  Returns 0, or -1 (memory,
+ * a singular M). */
+static int
+rot_sensitivity(const model *m, const double *p, const double complex *u,
+    const double complex *v, double complex den, double complex lam,
+    double *dre, double *dim)
+{
+	int n3 = rot_ncoord(m), i, j, e, nt, all[ROT_MAX_COORD];
+	double *mm = malloc(sizeof *mm * (5 * (size_t)n3 * n3 + 2 * n3 + 1));
+	double *cc = mm + (size_t)n3 * n3, *kk = cc + (size_t)n3 * n3;
+	double *z = kk + (size_t)n3 * n3;
+	rot_term t[ROT_MAX_PTERMS];
+
+	if (mm == NULL)
+		return -1;
+	for (i = 0; i < n3; i++)
+		all[i] = i;
+	if (rot_totals(m, p, all, n3, mm, cc, kk) != 0) {
+		free(mm);
+		return -1;
+	}
+	/* z = M^-1 u2, real and imaginary parts as two right-hand sides */
+	for (i = 0; i < n3; i++) {
+		z[2 * i] = creal(u[n3 + i]);
+		z[2 * i + 1] = cimag(u[n3 + i]);
+	}
+	if (real_solve(mm, z, n3, 2) != 0) {
+		free(mm);
+		return -1;
+	}
+	for (j = 0; j < m->np; j++) {
+		double complex d = 0.0;
+
+		nt = rot_param_terms(m, p, j, t);
+		for (e = 0; e < nt; e++) {
+			double complex zr;
+
+			if (t[e].col >= n3)
+				continue;
+			zr = CMPLX(z[2 * t[e].row], z[2 * t[e].row + 1]);
+			d -= conj(zr) * (t[e].k + lam * t[e].c + lam * lam *
+			    t[e].m) * v[t[e].col];
+		}
+		d /= den;
+		dre[j] = creal(d);
+		dim[j] = cimag(d);
+	}
+	free(mm);
+	return 0;
+}
+
 int
 poles_sensitivity(const model *m, const double *p, double *re, double *im,
     double *dre, double *dim)
 {
-	int n3 = 3 * m->nseg, n = 2 * n3, i, j, k, lwork, info, st = BD_OK;
-	int all[3 * MODEL_MAX_SEG];
+	int n3 = rot_ncoord(m), n = 2 * n3, i, j, k, lwork, info, st = BD_OK;
+	int all[ROT_MAX_COORD];
 	double *a, *wr, *wi, *vl, *vr, *work, wq;
 	double complex *u, *v;
 
@@ -407,7 +645,8 @@ poles_sensitivity(const model *m, const double *p, double *re, double *im,
 	vr = vl + (size_t)n * n;
 	wr = vr + (size_t)n * n;
 	wi = wr + n;
-	if (!state_matrix(m, p, all, n3, a)) {
+	if (!(m->nrot > 0 ? rot_state_matrix(m, p, all, n3, a) :
+	    state_matrix(m, p, all, n3, a))) {
 		st = BD_ERR_SOLVER;
 		goto out;
 	}
@@ -453,6 +692,15 @@ poles_sensitivity(const model *m, const double *p, double *re, double *im,
 		if (cabs(den) == 0.0) {
 			st = BD_ERR_SOLVER;	/* a defective eigenvalue */
 			goto out;
+		}
+		if (m->nrot > 0) {
+			if (rot_sensitivity(m, p, u, v, den, CMPLX(wr[k], wi[k]),
+			    dre + (size_t)k * m->np, dim + (size_t)k * m->np) !=
+			    0) {
+				st = BD_ERR_SOLVER;
+				goto out;
+			}
+			continue;
 		}
 		for (j = 0; j < m->np; j++) {
 			dre[(size_t)k * m->np + j] = 0.0;

@@ -23,7 +23,17 @@
 
 #include "model.h"
 
-#define POLES_MAX (6 * MODEL_MAX_SEG)
+/* A model with rotations (model.h) has 3 nseg + nrot coordinates, its
+ * mass matrix the coupled one of rotation.h, and gravity in its
+ * stiffness: its state matrix is [0 I; -M^-1 K, -M^-1 C] over those.
+ * It is passive when besides its connections every Kr and Cr is not
+ * negative and its total K, gravity included, is positive
+ * semidefinite. */
+#define POLES_MAX (2 * (3 * MODEL_MAX_SEG + 2 * MODEL_MAX_SEG))
+
+/* The number of eigenvalues poles_sensitivity gives: twice 3 nseg +
+ * nrot. */
+int poles_count(const model *m);
 
 typedef struct poles_report {
 	int n;				/* number of eigenvalues: twice
@@ -38,7 +48,8 @@ typedef struct poles_report {
 	int k_psd[MODEL_MAX_CONN];	/* symmetric part positive semidefinite */
 	int c_symmetric[MODEL_MAX_CONN];
 	int c_psd[MODEL_MAX_CONN];
-	int passive;			/* every K and C symmetric and PSD */
+	int passive;			/* every K and C symmetric and PSD
+					   (and the rotations', above) */
 	int nunconstrained;		/* coordinates no connection reaches */
 	int unconstrained[3 * MODEL_MAX_SEG];	/* 3 * segment + axis */
 } poles_report;
@@ -70,12 +81,14 @@ extern const char *const poles_class_names[];	/* by enum poles_class */
 int poles_compute(const model *m, const double *p, poles_report *r,
     bd_error *err);
 
-/* The eigenvalues of the state matrix of m at p (6 nseg of them, in
- * LAPACK's order, not sorted) into re and im, and, when dre is not NULL,
- * their derivatives with respect to every parameter:
- * dre[k * m->np + j] = d re(lambda_k) / d p_j (dim likewise), nonzero
- * for the K and C entries only, from the left and right eigenvectors
- * (d lambda = u^H dA v / u^H v).  re and im hold POLES_MAX values, dre
+/* The eigenvalues of the state matrix of m at p (poles_count(m) of
+ * them: 6 nseg without rotations, in LAPACK's order, not sorted) into
+ * re and im, and, when dre is not NULL, their derivatives with respect
+ * to every parameter: dre[k * m->np + j] = d re(lambda_k) / d p_j (dim
+ * likewise), from the left and right eigenvectors (d lambda = u^H dA v
+ * / u^H v).  Without rotations they are nonzero for the K and C entries
+ * only; with rotations, for every parameter the system reads (masses,
+ * I and h too).  re and im hold POLES_MAX values, dre
  * and dim POLES_MAX * m->np.  Returns BD_OK, BD_ERR_SINGULAR (a mass not
  * positive), BD_ERR_SOLVER (non-finite entries, dgeev failed, or a
  * defective eigenvalue) or BD_ERR_NOMEM. */

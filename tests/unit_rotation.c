@@ -329,6 +329,62 @@ test_jacobian(void)
 	response_free(ws);
 }
 
+/* The eigenvalue derivatives of the enlarged state (the stability
+ * penalty of fits) against central differences. */
+static void
+test_pole_sensitivity(void)
+{
+	static model m;
+	static double re[POLES_MAX], im[POLES_MAX], rp[POLES_MAX], ip[POLES_MAX];
+	static double rm[POLES_MAX], imm[POLES_MAX];
+	static double dre[POLES_MAX * MODEL_MAX_PARAM], dim[POLES_MAX *
+	    MODEL_MAX_PARAM];
+	double v[MODEL_MAX_PARAM], worst = 0.0;
+	char wname[64] = "";
+	int j, k, n;
+
+	rich_model(&m);
+	model_get_values(&m, v);
+	n = poles_count(&m);
+	tap_ok(n == 2 * (6 + 3) && poles_sensitivity(&m, v, re, im, dre, dim)
+	    == BD_OK, "poles_sensitivity: 18 eigenvalues (6 coordinates and "
+	    "3 angles)");
+	for (j = 0; j < m.np; j++) {
+		double h = 1e-6 * fmax(fabs(v[j]), 1e-3), keep = v[j];
+
+		v[j] = keep + h;
+		poles_sensitivity(&m, v, rp, ip, NULL, NULL);
+		v[j] = keep - h;
+		poles_sensitivity(&m, v, rm, imm, NULL, NULL);
+		v[j] = keep;
+		for (k = 0; k < n; k++) {
+			int a = 0, b = 0, i;
+			double fr, fi, d;
+
+			/* the same eigenvalue: the nearest */
+			for (i = 1; i < n; i++) {
+				if (hypot(rp[i] - re[k], ip[i] - im[k]) <
+				    hypot(rp[a] - re[k], ip[a] - im[k]))
+					a = i;
+				if (hypot(rm[i] - re[k], imm[i] - im[k]) <
+				    hypot(rm[b] - re[k], imm[b] - im[k]))
+					b = i;
+			}
+			fr = (rp[a] - rm[b]) / (2.0 * h);
+			fi = (ip[a] - imm[b]) / (2.0 * h);
+			d = hypot(fr - dre[(size_t)k * m.np + j], fi -
+			    dim[(size_t)k * m.np + j]) / (hypot(fr, fi) +
+			    hypot(re[k], im[k]) / fmax(fabs(keep), 1e-3));
+			if (d > worst) {
+				worst = d;
+				model_param_name(&m, j, wname, sizeof wname);
+			}
+		}
+	}
+	tap_ok(worst < 1e-5, "eigenvalue derivatives (every parameter) are "
+	    "the central difference's (worst %.1e at %s)", worst, wname);
+}
+
 static void
 test_reference(void)
 {
@@ -399,6 +455,7 @@ main(void)
 	test_natural_frequency();
 	test_gravity();
 	test_jacobian();
+	test_pole_sensitivity();
 	test_reference();
 	test_round_trip();
 	return tap_done();
