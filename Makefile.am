@@ -32,23 +32,34 @@ libbiodyn_core_a_SOURCES = \
 	src/rules.c src/rules.h \
 	src/objective.c src/objective.h \
 	src/noise.c src/noise.h \
-	src/fitprob.c src/fitprob.h \
-	src/fit.c src/fit.h \
+	src/fitprob.c src/fitprob.h src/fitmap.h \
+	src/fitmap_free.c src/fitmap_sym.c src/fitmap_psd.c src/fitmap_stable.c \
+	src/fit.c src/fit.h src/fit_run.c \
 	src/search.c src/search.h \
 	src/ga.c src/ga.h \
 	src/refine_ceres.cc src/refine.h \
 	src/residual.c src/residual.h \
 	src/extend.c src/extend.h \
-	src/diagnose.c src/diagnose.h \
+	src/diagnose.c src/diagnose.h src/diag_int.h \
+	src/diag_score.c src/diag_cand.c \
 	src/export.c src/export.h \
+	src/curves.c src/curves.h \
 	src/plot.h \
-	src/plot_gnuplot.c \
-	src/plot_layout.c src/plot_layout.h
+	src/plot_gnuplot.c src/plot_int.h \
+	src/plot_check.c src/plot_run.c \
+	src/plot_layout.c src/plot_layout.h src/plot_layout_int.h \
+	src/plot_axis.c src/plot_clip.c
 libbiodyn_cli_a_SOURCES = \
+	src/interrupt.c src/interrupt.h \
 	src/session.c src/session.h \
-	src/cmd.h src/commands.c \
+	src/cmd.h src/cmd_table.c src/cmd_report.c \
+	src/cli_report.c src/cli_report.h \
+	src/options.c src/options.h \
+	src/sessionfile.c src/sessionfile.h \
+	src/commands.c src/cmd_undo.c src/cmd_undo.h \
 	src/cmd_core.c src/cmd_io.c src/cmd_params.c src/cmd_eval.c \
 	src/cmd_fit.c src/cmd_diag.c src/cmd_plot.c src/cmd_tui.c \
+	src/plot_build.c src/plot_build.h \
 	src/undo.c src/undo.h \
 	src/results.c src/results.h \
 	src/frontend.c src/frontend.h src/repl.c \
@@ -126,6 +137,7 @@ UNIT_TESTS = \
 	tests/unit_util \
 	tests/unit_model \
 	tests/unit_plot \
+	tests/unit_curves \
 	tests/unit_ga \
 	tests/unit_refine \
 	tests/unit_response \
@@ -139,6 +151,7 @@ UNIT_TESTS = \
 	tests/unit_objective \
 	tests/unit_noise \
 	tests/unit_residual \
+	tests/unit_diagnose \
 	tests/unit_extend \
 	tests/ref_table2 \
 	tests/unit_fit \
@@ -146,7 +159,8 @@ UNIT_TESTS = \
 	tests/unit_tui_edit \
 	tests/unit_tui_view \
 	tests/unit_tui_monitor \
-	tests/unit_faults
+	tests/unit_faults \
+	tests/unit_options
 check_PROGRAMS = $(UNIT_TESTS)
 # Writes data with a hidden effect for tests/diagnose.test.
 check_PROGRAMS += \
@@ -170,6 +184,9 @@ nodist_EXTRA_tests_unit_model_SOURCES = dummy.cxx
 tests_unit_plot_SOURCES = tests/unit_plot.c tests/tap.h
 tests_unit_plot_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_plot_SOURCES = dummy.cxx
+tests_unit_curves_SOURCES = tests/unit_curves.c tests/tap.h
+tests_unit_curves_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_curves_SOURCES = dummy.cxx
 tests_unit_ga_SOURCES = tests/unit_ga.c tests/tap.h
 tests_unit_ga_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_ga_SOURCES = dummy.cxx
@@ -210,6 +227,9 @@ nodist_EXTRA_tests_unit_objective_SOURCES = dummy.cxx
 tests_unit_residual_SOURCES = tests/unit_residual.c tests/tap.h
 tests_unit_residual_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_residual_SOURCES = dummy.cxx
+tests_unit_diagnose_SOURCES = tests/unit_diagnose.c tests/tap.h
+tests_unit_diagnose_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_diagnose_SOURCES = dummy.cxx
 tests_unit_psd_SOURCES = tests/unit_psd.c tests/tap.h tests/testdir.h
 tests_unit_psd_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_psd_SOURCES = dummy.cxx
@@ -232,6 +252,9 @@ nodist_EXTRA_tests_unit_tui_view_SOURCES = dummy.cxx
 tests_unit_faults_SOURCES = tests/unit_faults.c tests/tap.h tests/testdir.h
 tests_unit_faults_LDADD = $(CLI_LIBS)
 nodist_EXTRA_tests_unit_faults_SOURCES = dummy.cxx
+tests_unit_options_SOURCES = tests/unit_options.c tests/tap.h
+tests_unit_options_LDADD = $(CLI_LIBS)
+nodist_EXTRA_tests_unit_options_SOURCES = dummy.cxx
 tests_unit_tui_monitor_SOURCES = tests/unit_tui_monitor.c tests/tap.h
 tests_unit_tui_monitor_LDADD = $(CLI_LIBS)
 nodist_EXTRA_tests_unit_tui_monitor_SOURCES = dummy.cxx
@@ -390,7 +413,7 @@ SHELL_TESTS += \
 	tests/limits.test
 # The layers: no cycle between the files of src/, a core without the
 # front end (README, "Source map").
-# SHELL_TESTS += tests/layers.test (on once the cycles are cut)
+SHELL_TESTS += tests/layers.test
 EXTRA_DIST += tests/cycles.sh tests/longfuncs.sh
 
 # ---------------------------------------------------------------- sanitizers
