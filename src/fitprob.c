@@ -11,6 +11,7 @@
 
 #include "fitmap.h"
 #include "noise.h"
+#include "poles.h"
 #include "util.h"
 
 /* The method table of constraint; FIT_FREE's for an unknown one. */
