@@ -452,6 +452,7 @@ EXTRA_DIST += \
 SHELL_TESTS += \
 	tests/poles.test \
 	tests/seatmass.test \
+	tests/rotation.test \
 	tests/library.test
 # Phase columns: the fit that moduli alone cannot tell from its mirror.
 SHELL_TESTS += tests/phase.test

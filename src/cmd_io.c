@@ -173,6 +173,10 @@ const cmd cmd_table_io[] = {
 	  "Model files: segment NAME MASS, connection FROM TO [AXES] (AXES:\n"
 	  "the axes it acts along, like z; its other entries do not exist),\n"
 	  "seatmass M (m.seat: a mass fixed to the seat, added to the APMS),\n"
+	  "rotation N pitch|roll (connection N's end segment pitches or rolls\n"
+	  "about a joint at its point: KrN[pitch] CrN[pitch] I.SEG[pitch]\n"
+	  "h.SEG h.sensor), sensor height H (the head sensor's height above\n"
+	  "its joint), sensor tilt on|off (count g theta of the tilted sensor),\n"
 	  "head, force, loss, sensor and parameter lines.  Published models,\n"
 	  "each with its citation, ship in share/models (see its README).\n"
 	  "load session runs a script from 'save session' (as source does).",

@@ -152,7 +152,9 @@ const cmd cmd_table_params[] = {
 	  "Selectors: one entry K2[x,z] C4[y,y] m.pelvis m.seat eta3; a matrix\n"
 	  "K3; wildcards K*[x,z] C2[*,y] m.*; groups K C diag offdiag all\n"
 	  "masses free frozen.  m.seat is the seat mass (model files:\n"
-	  "seatmass M); m.* and masses take it too.  Several words select\n"
+	  "seatmass M); m.* and masses take it too.  Rotations: Kr6[pitch]\n"
+	  "Cr6[roll] Kr6 Kr*[pitch] Kr Cr I.head[pitch] I.* h.head h.sensor\n"
+	  "h.* and the group rotation.  Several words select\n"
 	  "their union.  A value outside an entry's bounds is refused.  Under\n"
 	  "constrain symmetric or psd an off-diagonal entry of K or C sets its\n"
 	  "mirror K[c,r] too.  The editor follows the same rules.",
