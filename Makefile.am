@@ -292,15 +292,20 @@ EXTRA_DIST += tests/pty
 # ---------------------------------------------------------------- bench
 EXTRA_PROGRAMS = \
 	bench/bench_model \
+	bench/bench_rot \
 	bench/bench_fit
 bench_bench_model_SOURCES = bench/bench_model.c
 bench_bench_model_LDADD = $(CORE_LIBS)
 nodist_EXTRA_bench_bench_model_SOURCES = dummy.cxx
+bench_bench_rot_SOURCES = bench/bench_rot.c
+bench_bench_rot_LDADD = $(CORE_LIBS)
+nodist_EXTRA_bench_bench_rot_SOURCES = dummy.cxx
 bench_bench_fit_SOURCES = bench/bench_fit.c
 bench_bench_fit_LDADD = $(CORE_LIBS)
 nodist_EXTRA_bench_bench_fit_SOURCES = dummy.cxx
 EXTRA_DIST += \
 	bench/README \
+	bench/timing.h \
 	bench/constrained.sh \
 	bench/phase-seeds.sh \
 	bench/peer_scipy.py \
@@ -308,8 +313,9 @@ EXTRA_DIST += \
 CLEANFILES = $(EXTRA_PROGRAMS) bench/fit_trace.txt
 
 .PHONY: bench
-bench: bench/bench_model$(EXEEXT) bench/bench_fit$(EXEEXT) biodyn$(EXEEXT) tests/gen_diag$(EXEEXT)
+bench: bench/bench_model$(EXEEXT) bench/bench_rot$(EXEEXT) bench/bench_fit$(EXEEXT) biodyn$(EXEEXT) tests/gen_diag$(EXEEXT)
 	./bench/bench_model$(EXEEXT) $(top_srcdir)/share
+	./bench/bench_rot$(EXEEXT)
 	./bench/bench_fit$(EXEEXT) $(top_srcdir)/share bench/fit_trace.txt
 	$(SHELL) $(top_srcdir)/bench/diagnose.sh ./biodyn$(EXEEXT) \
 		./tests/gen_diag$(EXEEXT)

@@ -18,23 +18,14 @@
  * compares runs made under the same load. */
 #include <stdio.h>
 #include <stdlib.h>
-#include <time.h>
 
 #include "model.h"
 #include "response.h"
+#include "timing.h"
 
 #define NF 40
 #define ROUNDS 7
 #define ROUND_S 0.15
-
-static double
-now(void)
-{
-	struct timespec ts;
-
-	clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-	return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 /* Deterministic values: a stiff positive diagonal, small off-diagonal
  * entries of either sign (none when diag), so the model is near a
@@ -76,7 +67,7 @@ rate(int kind, double secs, const model *m, const double *p,
     const double *freq, double *out, double *jm, response_ws *ws)
 {
 	const double *jc;
-	double t0 = now(), t;
+	double t0 = bench_now(), t;
 	long n = 0, batch = 32, i;
 
 	do {
@@ -97,24 +88,9 @@ rate(int kind, double secs, const model *m, const double *p,
 			else
 				response_eval(m, p, freq, NF, out, ws);
 		n += batch;
-		t = now() - t0;
+		t = bench_now() - t0;
 	} while (t < secs);
 	return n / t;
-}
-
-static int
-cmp_double(const void *a, const void *b)
-{
-	double x = *(const double *)a, y = *(const double *)b;
-
-	return (x > y) - (x < y);
-}
-
-static double
-median(double *x, int n)
-{
-	qsort(x, n, sizeof *x, cmp_double);
-	return n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
 }
 
 int
@@ -184,7 +160,7 @@ main(int argc, char **argv)
 				    out, jm, ws);
 	for (k = 0; k < RUN_KINDS; k++)
 		for (d = 0; d < 2; d++)
-			med[k][d] = median(r[k][d], ROUNDS);
+			med[k][d] = bench_median(r[k][d], ROUNDS);
 	for (k = 0; k < RUN_KINDS; k++) {
 		printf("%s %.0f %s\n", name[k], med[k][0], unit[k]);
 		if (k == RUN_EVAL)

@@ -110,7 +110,8 @@ int response_complex(const model *m, const double *p, const double *freq,
 /* Which engine serves the calls on a workspace.  RESPONSE_AUTO, the
  * default, takes the decoupled-axes engine whenever the values allow it;
  * RESPONSE_COUPLED always solves the coupled 3x3-block system (for tests
- * and benchmarks that compare the two). */
+ * and benchmarks that compare the two; a model with rotations then
+ * solves one LU of every coordinate, not its independent blocks). */
 enum response_engine {
 	RESPONSE_AUTO,
 	RESPONSE_COUPLED,

@@ -1,12 +1,17 @@
 /* response_rot.c - the engine for models with rotations: the system of
  * rotation.h in generalised coordinates (3 nseg + nrot of them, the mass
- * matrix no longer diagonal), one dense complex LU a frequency.
+ * matrix no longer diagonal), a complex LU a frequency.
  *
  * The decoupled-axes engine does not serve these models: pitch couples x
  * with the angle and roll y, so the per-axis problems are no longer
- * scalar ones on a tree.  The models are small (paper15 with four
- * rotations has 19 coordinates), and one LU serves the three excitation
- * axes and every adjoint.
+ * scalar ones on a tree.  But when the terms at the call's values split
+ * the coordinates into independent blocks (every off-diagonal K and C
+ * entry 0: x with the pitch angles, y with the roll angles, z), each
+ * block is factored alone, which costs a few times less than one LU of
+ * the whole.  The blocks are found from the terms with a non-zero
+ * coefficient; RESPONSE_COUPLED (response_set_engine) keeps one block of
+ * every coordinate, the reference the tests compare with.  One LU a
+ * frequency serves the three excitation axes and every adjoint.
  *
  * Outputs, excitation along a (P0 = e_a):
  *   STHT_a = q[3 head + a] + g_s q[head's angle for a]   (rotation.h)
@@ -28,17 +33,23 @@
 typedef double complex cx;
 
 /* What one call keeps: the system's and each parameter's terms, the
- * matrix, its LU, and the derivatives of a batch. */
+ * blocks, the matrix, its LU, and the derivatives of a batch.  The
+ * matrix is held with the coordinates in block order: coordinate c is
+ * row and column pos[c], ord[pos[c]] = c, block b is [blk[b], blk[b +
+ * 1]); the base columns stay n .. n + 2. */
 typedef struct rot_work {
 	int n, nb, np;		/* coordinates, columns with the base, params */
 	rot_term *sys;		/* the system's terms */
 	int nsys;
 	rot_term *pt;		/* every parameter's terms, in order */
 	int *pt0;		/* parameter j's are pt[pt0[j] .. pt0[j + 1]) */
-	cx *a;			/* n x nb, row-major */
-	int *piv;
+	int *ord, *pos, *blk;	/* n, n and nblk + 1 entries */
+	int nblk;
+	cx *a;			/* n x nb, row-major, in block order */
+	cx *dinv;		/* the inverse of U's diagonal */
+	int *piv;		/* row k was swapped with row piv[k] */
 	cx *q;			/* 3 x nb: the motion for each excitation */
-	cx *lam, *g;		/* n each */
+	cx *lam, *g, *tmp;	/* n each */
 	cx *dy;			/* [ch][np][LANES] */
 } rot_work;
 
@@ -48,6 +59,7 @@ work_free(rot_work *w)
 	free(w->sys);
 	free(w->pt);
 	free(w->pt0);
+	free(w->ord);
 	free(w->a);
 	free(w->piv);
 	free(w->q);
@@ -55,28 +67,89 @@ work_free(rot_work *w)
 	free(w->dy);
 }
 
-/* Builds the terms and the room of a call; returns BD_OK or
+static int
+uf_root(int *up, int i)
+{
+	while (up[i] != i)
+		i = up[i] = up[up[i]];
+	return i;
+}
+
+/* Splits the coordinates into the blocks that the system's non-zero
+ * terms couple (one block when one is asked for), in the order of their
+ * first coordinate, each keeping its coordinates' order.  up is scratch
+ * of n entries. */
+static void
+find_blocks(rot_work *w, int one, int *up)
+{
+	int n = w->n, i, b, k = 0;
+
+	for (i = 0; i < n; i++)
+		up[i] = one ? 0 : i;
+	for (i = 0; !one && i < w->nsys; i++) {
+		const rot_term *t = &w->sys[i];
+		int r, c;
+
+		if (t->col >= n)
+			continue;
+		r = uf_root(up, t->row);
+		c = uf_root(up, t->col);
+		if (r != c)
+			up[r > c ? r : c] = r < c ? r : c;
+	}
+	for (i = 0; i < n; i++)
+		up[i] = uf_root(up, i);
+	w->nblk = 0;
+	for (b = 0; b < n; b++) {
+		if (up[b] != b)
+			continue;
+		w->blk[w->nblk++] = k;
+		for (i = b; i < n; i++)
+			if (up[i] == b) {
+				w->pos[i] = k;
+				w->ord[k++] = i;
+			}
+	}
+	w->blk[w->nblk] = n;
+}
+
+/* Builds the terms, the blocks and the room of a call; returns BD_OK or
  * BD_ERR_NOMEM. */
 static int
-work_init(rot_work *w, const model *m, const double *v, int jac)
+work_init(rot_work *w, const model *m, const double *v, int jac, int one)
 {
 	rot_term tmp[ROT_MAX_PTERMS];
-	int j, npt = 0;
+	int i, j, npt = 0;
 
 	memset(w, 0, sizeof *w);
 	w->n = rot_ncoord(m);
 	w->nb = w->n + 3;
 	w->np = m->np;
 	w->sys = malloc(sizeof *w->sys * (size_t)(rot_max_terms(m) + 1));
-	w->a = malloc(sizeof *w->a * (size_t)w->n * w->nb);
+	w->ord = malloc(sizeof *w->ord * 4 * (size_t)(w->n + 1));
+	w->a = malloc(sizeof *w->a * (size_t)(w->n * w->nb + w->n));
 	w->piv = malloc(sizeof *w->piv * (size_t)w->n);
 	w->q = malloc(sizeof *w->q * 3 * (size_t)w->nb);
-	w->lam = malloc(sizeof *w->lam * 2 * (size_t)w->n);
+	w->lam = malloc(sizeof *w->lam * 3 * (size_t)w->n);
 	w->pt0 = malloc(sizeof *w->pt0 * (size_t)(m->np + 1));
-	if (!w->sys || !w->a || !w->piv || !w->q || !w->lam || !w->pt0)
+	if (!w->sys || !w->ord || !w->a || !w->piv || !w->q || !w->lam ||
+	    !w->pt0)
 		return BD_ERR_NOMEM;
+	w->pos = w->ord + w->n;
+	w->blk = w->pos + w->n;
+	w->dinv = w->a + (size_t)w->n * w->nb;
 	w->g = w->lam + w->n;
+	w->tmp = w->g + w->n;
 	w->nsys = rot_system_terms(m, v, w->sys);
+	/* a term of all-zero coefficients adds nothing */
+	for (i = j = 0; i < w->nsys; i++) {
+		const rot_term *t = &w->sys[i];
+
+		if (t->m != 0.0 || t->c != 0.0 || t->k != 0.0 || t->ke != 0.0)
+			w->sys[j++] = *t;
+	}
+	w->nsys = j;
+	find_blocks(w, one, w->blk + w->n + 1);
 	if (!jac)
 		return BD_OK;
 	for (j = 0; j < m->np; j++)
@@ -100,47 +173,84 @@ term_at(const rot_term *t, double om)
 	return CMPLX(t->k - t->m * om * om, t->ke + t->c * om);
 }
 
-/* Assembles A at om and factors its n x n part in place (partial
- * pivoting); the base columns are carried along.  Returns 0, or -1 on a
- * zero or non-finite pivot. */
+/* |re| + |im|, the pivot's size. */
+static inline double
+cx_size(cx z)
+{
+	return fabs(creal(z)) + fabs(cimag(z));
+}
+
+/* 1 / z without the library's guarded division. */
+static inline cx
+cx_inv(cx z)
+{
+	double r = creal(z), i = cimag(z), d = r * r + i * i;
+
+	return CMPLX(r / d, -i / d);
+}
+
+/* Factors block [b0, b1) of A in place (partial pivoting); the base
+ * columns are carried along.  Returns 0, or -1 on a zero or non-finite
+ * pivot. */
 static int
-assemble_lu(rot_work *w, double om)
+factor_block(rot_work *w, int b0, int b1)
 {
 	int n = w->n, nb = w->nb, i, j, k;
 	cx *a = w->a;
 
-	memset(a, 0, sizeof *a * (size_t)n * nb);
-	for (i = 0; i < w->nsys; i++)
-		a[w->sys[i].row * nb + w->sys[i].col] += term_at(&w->sys[i], om);
-	for (k = 0; k < n; k++) {
+	for (k = b0; k < b1; k++) {
 		int p = k;
-		double best = cabs(a[k * nb + k]);
+		double best = cx_size(a[k * nb + k]);
+		cx d;
 
-		for (i = k + 1; i < n; i++)
-			if (cabs(a[i * nb + k]) > best) {
-				best = cabs(a[i * nb + k]);
+		for (i = k + 1; i < b1; i++)
+			if (cx_size(a[i * nb + k]) > best) {
+				best = cx_size(a[i * nb + k]);
 				p = i;
 			}
 		if (!(best > 0.0) || !isfinite(best))
 			return -1;
 		w->piv[k] = p;
 		if (p != k)
-			for (j = 0; j < nb; j++) {
+			for (j = b0; j < nb; j = j + 1 == b1 ? n : j + 1) {
 				cx t = a[k * nb + j];
 
 				a[k * nb + j] = a[p * nb + j];
 				a[p * nb + j] = t;
 			}
-		for (i = k + 1; i < n; i++) {
-			cx f = a[i * nb + k] / a[k * nb + k];
+		d = w->dinv[k] = cx_inv(a[k * nb + k]);
+		for (i = k + 1; i < b1; i++) {
+			cx f = a[i * nb + k] * d;
 
 			a[i * nb + k] = f;
 			if (f == 0.0)
 				continue;
-			for (j = k + 1; j < nb; j++)
+			for (j = k + 1 < b1 ? k + 1 : n; j < nb;
+			    j = j + 1 == b1 ? n : j + 1)
 				a[i * nb + j] -= f * a[k * nb + j];
 		}
 	}
+	return 0;
+}
+
+/* Assembles A at om and factors each block.  Returns 0, or -1 on a zero
+ * or non-finite pivot. */
+static int
+assemble_lu(rot_work *w, double om)
+{
+	int n = w->n, nb = w->nb, i, b;
+	cx *a = w->a;
+
+	memset(a, 0, sizeof *a * (size_t)n * nb);
+	for (i = 0; i < w->nsys; i++) {
+		const rot_term *t = &w->sys[i];
+		int c = t->col < n ? w->pos[t->col] : t->col;
+
+		a[w->pos[t->row] * nb + c] += term_at(t, om);
+	}
+	for (b = 0; b < w->nblk; b++)
+		if (factor_block(w, w->blk[b], w->blk[b + 1]) != 0)
+			return -1;
 	return 0;
 }
 
@@ -149,45 +259,63 @@ assemble_lu(rot_work *w, double om)
 static void
 solve_motion(const rot_work *w, int ax, cx *q)
 {
-	int n = w->n, nb = w->nb, i, j;
+	int n = w->n, nb = w->nb, i, j, b;
 	const cx *a = w->a;
+	cx *x = w->tmp;
 
-	for (i = n - 1; i >= 0; i--) {
-		cx s = -a[i * nb + n + ax];
+	for (b = 0; b < w->nblk; b++) {
+		int b0 = w->blk[b], b1 = w->blk[b + 1];
 
-		for (j = i + 1; j < n; j++)
-			s -= a[i * nb + j] * q[j];
-		q[i] = s / a[i * nb + i];
+		for (i = b1 - 1; i >= b0; i--) {
+			cx s = -a[i * nb + n + ax];
+
+			for (j = i + 1; j < b1; j++)
+				s -= a[i * nb + j] * x[j];
+			x[i] = s * w->dinv[i];
+		}
 	}
+	for (i = 0; i < n; i++)
+		q[w->ord[i]] = x[i];
 	for (j = 0; j < 3; j++)
 		q[n + j] = j == ax;
 }
 
-/* lambda = A^-T g: U^T z = g, L^T y = z, then the row swaps undone in
- * reverse order. */
+/* lambda = A^-T g: in each block where g is not 0, U^T z = g, L^T y = z,
+ * then the row swaps undone in reverse order. */
 static void
 solve_adjoint(const rot_work *w, const cx *g, cx *lam)
 {
-	int n = w->n, nb = w->nb, i, j;
+	int n = w->n, nb = w->nb, i, j, b;
 	const cx *a = w->a;
+	cx *x = w->tmp;
 
-	for (i = 0; i < n; i++) {
-		cx s = g[i];
+	for (b = 0; b < w->nblk; b++) {
+		int b0 = w->blk[b], b1 = w->blk[b + 1], nz = 0;
 
-		for (j = 0; j < i; j++)
-			s -= a[j * nb + i] * lam[j];
-		lam[i] = s / a[i * nb + i];
-	}
-	for (i = n - 1; i >= 0; i--)
-		for (j = i + 1; j < n; j++)
-			lam[i] -= a[j * nb + i] * lam[j];
-	for (i = n - 1; i >= 0; i--)
-		if (w->piv[i] != i) {
-			cx t = lam[i];
+		for (i = b0; i < b1; i++)
+			nz |= (x[i] = g[w->ord[i]]) != 0.0;
+		if (!nz)
+			continue;
+		for (i = b0; i < b1; i++) {
+			cx s = x[i];
 
-			lam[i] = lam[w->piv[i]];
-			lam[w->piv[i]] = t;
+			for (j = b0; j < i; j++)
+				s -= a[j * nb + i] * x[j];
+			x[i] = s * w->dinv[i];
 		}
+		for (i = b1 - 1; i >= b0; i--)
+			for (j = i + 1; j < b1; j++)
+				x[i] -= a[j * nb + i] * x[j];
+		for (i = b1 - 1; i >= b0; i--)
+			if (w->piv[i] != i) {
+				cx t = x[i];
+
+				x[i] = x[w->piv[i]];
+				x[w->piv[i]] = t;
+			}
+	}
+	for (i = 0; i < n; i++)
+		lam[w->ord[i]] = x[i];
 }
 
 /* Z_i[r][c] of connection i at om. */
@@ -289,10 +417,13 @@ channel_derivs(const model *m, const double *v, rot_work *w, int ch, int l,
 	for (j = 0; j < w->np; j++) {
 		cx d = direct_term(m, v, ch, j, q, w->n, om);
 
+		/* in a system of blocks most terms meet a 0 of lambda or q */
 		for (e = w->pt0[j]; e < w->pt0[j + 1]; e++) {
 			const rot_term *t = &w->pt[e];
 
-			d -= w->lam[t->row] * term_at(t, om) * q[t->col];
+			if (w->lam[t->row] != 0.0 && q[t->col] != 0.0)
+				d -= w->lam[t->row] * term_at(t, om) *
+				    q[t->col];
 		}
 		dy[(size_t)j * LANES + l] = d;
 	}
@@ -363,7 +494,8 @@ resp_rot_run(const model *m, const double *v, const batch_out *bo,
 	int k0, nl, l, a, ch, t, st = BD_OK, jac = bo->jac != NULL;
 
 	ws->used = RESPONSE_DENSE;
-	if (work_init(&w, m, v, jac) != BD_OK) {
+	if (work_init(&w, m, v, jac, ws->engine == RESPONSE_COUPLED) !=
+	    BD_OK) {
 		work_free(&w);
 		return BD_ERR_NOMEM;
 	}

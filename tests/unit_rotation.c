@@ -331,6 +331,73 @@ test_jacobian(void)
 
 /* The eigenvalue derivatives of the enlarged state (the stability
  * penalty of fits) against central differences. */
+/* Worst |a - b| over |b|, the floor 1e-9 of each run of nk entries' size
+ * keeping the entries that vanish from dividing by 0. */
+static double
+worst_rel(const double *a, const double *b, int n, int nk)
+{
+	double w = 0.0;
+	int i, k;
+
+	for (i = 0; i < n; i += nk) {
+		double big = 0.0;
+
+		for (k = i; k < i + nk; k++)
+			big = fmax(big, fabs(b[k]));
+		for (k = i; k < i + nk; k++)
+			w = fmax(w, fabs(a[k] - b[k]) / fmax(fabs(b[k]),
+			    1e-9 * big + 1e-300));
+	}
+	return w;
+}
+
+/* With every off-diagonal K and C entry 0 the engine solves x with the
+ * pitch angles, y with the roll angles and z apart: the same numbers as
+ * one LU of the whole (RESPONSE_COUPLED), values, phases and every
+ * derivative, by rows and by columns. */
+static void
+test_blocks(void)
+{
+	static model m;
+	static double jac[2][CH_COUNT * NFJ * MODEL_MAX_PARAM];
+	static double jph[2][CH_COUNT * NFJ * MODEL_MAX_PARAM];
+	static double col[2][CH_COUNT * NFJ * MODEL_MAX_PARAM];
+	double out[2][CH_COUNT * NFJ], ph[2][CH_COUNT * NFJ];
+	double we = 0.0, wj = 0.0, wc = 0.0;
+	const double *jc;
+	response_ws *ws;
+	int i, j, e, np;
+
+	rich_model(&m);
+	for (i = 0; i < m.nconn; i++)
+		for (j = 0; j < 9; j++)
+			if (j % 4 != 0)
+				m.par[m.conn[i].k + j].value =
+				    m.par[m.conn[i].c + j].value = 0.0;
+	np = m.np;
+	ws = response_alloc(&m, NFJ);
+	for (e = 0; e < 2; e++) {
+		response_set_engine(ws, e ? RESPONSE_COUPLED : RESPONSE_AUTO);
+		tap_ok(response_jacobian_phase(&m, NULL, fj, NFJ, 0x3f, 0x3f,
+		    out[e], jac[e], ph[e], jph[e], ws) == BD_OK &&
+		    response_jacobian_cols(&m, NULL, fj, NFJ, 0x3f, out[e], &jc,
+		    ws) == BD_OK, "diagonal K and C, %s: Jacobians",
+		    e ? "one LU" : "blocks");
+		memcpy(col[e], jc, sizeof *jc * CH_COUNT * NFJ * np);
+	}
+	response_free(ws);
+	we = fmax(worst_rel(out[0], out[1], CH_COUNT * NFJ, NFJ),
+	    worst_rel(ph[0], ph[1], CH_COUNT * NFJ, NFJ));
+	wj = fmax(worst_rel(jac[0], jac[1], CH_COUNT * NFJ * np, np),
+	    worst_rel(jph[0], jph[1], CH_COUNT * NFJ * np, np));
+	wc = worst_rel(col[0], col[1], CH_COUNT * NFJ * np, NFJ);
+	tap_ok(we < 1e-12, "blocks: moduli and phases are one LU's to %.1e "
+	    "(< 1e-12)", we);
+	tap_ok(wj < 1e-12, "blocks: every derivative by rows, moduli and "
+	    "phases, is one LU's to %.1e (< 1e-12)", wj);
+	tap_ok(wc < 1e-12, "blocks: by columns, to %.1e (< 1e-12)", wc);
+}
+
 static void
 test_pole_sensitivity(void)
 {
@@ -455,6 +522,7 @@ main(void)
 	test_natural_frequency();
 	test_gravity();
 	test_jacobian();
+	test_blocks();
 	test_pole_sensitivity();
 	test_reference();
 	test_round_trip();
