@@ -117,7 +117,9 @@ EXTRA_DIST += \
 	docs/phase-case-moduli.txt \
 	docs/phase-fit.png \
 	docs/table1-stable.bd \
-	docs/table1-stable.png
+	docs/table1-stable.png \
+	docs/table1-rotation.bd \
+	docs/table1-rotation.png
 
 man_MANS = man/biodyn.1
 EXTRA_DIST += $(man_MANS)
