@@ -408,6 +408,7 @@ SHELL_TESTS += \
 	tests/signals.test \
 	tests/writes.test \
 	tests/hostile.test \
+	tests/hostile2.test \
 	tests/numeric.test \
 	tests/limits.test
 # The layers: no cycle between the files of src/, a core without the

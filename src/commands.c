@@ -102,8 +102,9 @@ run_words(session *s, int n, char **words)
 		s->outcome = outer;
 	}
 	cmd_undo_after(s, &snap, flags, words[0], rc);
-	if (flags & CMD_LOGS_RESULT)
-		results_after(s, n, words, &out, rc);
+	if ((flags & CMD_LOGS_RESULT) &&
+	    results_after(s, n, words, &out, rc) != CMD_OK)
+		rc = CMD_FAIL;
 	return rc;
 }
 

@@ -10,6 +10,7 @@
 #include "config.h"
 #include "cmd.h"
 #include "frontend.h"
+#include "results.h"
 
 static void
 usage(FILE *fp)
@@ -110,6 +111,17 @@ main(int argc, char **argv)
 		    "(try 'biodyn --help')\n");
 		status = 2;
 		goto done;
+	}
+	if (s.results != NULL) {
+		bd_error err;
+
+		/* Refused here, before any fit runs: rows that could never
+		 * be written would only be lost later. */
+		if (results_check(s.results, &err) != BD_OK) {
+			fprintf(stderr, "biodyn: %s\n", err.msg);
+			status = 1;
+			goto done;
+		}
 	}
 	if (optind < argc && strcmp(argv[optind], "-") != 0) {
 		struct stat st;

@@ -1,6 +1,7 @@
 /* results.c - the shared table of results (see results.h). */
 #include <errno.h>
 #include <fcntl.h>
+#include <libgen.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -17,6 +18,7 @@
 #include "fitprob.h"
 #include "options.h"
 #include "results.h"
+#include "util.h"
 
 const char *const results_columns[] = {
 	"time", "script", "line", "command", "data", "model", "seed",
@@ -91,42 +93,132 @@ make_row(session *s, int n, char **w, const cmd_outcome *out, char sep,
 	return buf;
 }
 
-void
+/* Opens the table at path for one append.  O_NONBLOCK makes a pipe with
+ * no reader fail at once (ENXIO), not wait.  Only a regular file with a
+ * write bit is taken: a pipe, a device or a directory would lose the
+ * rows, and a read-only table is refused even for root, as every other
+ * write of biodyn refuses one (util.h).  A missing file is created when
+ * create is set.  Returns the descriptor, or -1 with err filled. */
+static int
+open_table(const char *path, int create, bd_error *err)
+{
+	struct stat st;
+	int fd, e;
+
+	if (path[0] == '\0') {
+		bd_fail(err, BD_ERR_INVAL, "--results: the file name is empty");
+		return -1;
+	}
+	fd = open(path, O_RDWR | O_APPEND | O_NONBLOCK | O_CLOEXEC |
+	    (create ? O_CREAT : 0), 0666);
+	if (fd < 0) {
+		e = errno;
+		bd_fail(err, BD_ERR_IO, "--results %s: %s", path, e == ENXIO ?
+		    "a pipe that no process reads" : strerror(e));
+		return -1;
+	}
+	if (fstat(fd, &st) != 0)
+		bd_fail(err, BD_ERR_IO, "--results %s: %s", path,
+		    strerror(errno));
+	else if (!S_ISREG(st.st_mode))
+		bd_fail(err, BD_ERR_INVAL, "--results %s: not a regular file "
+		    "(a directory, a device or a pipe)", path);
+	else if ((st.st_mode & 0222) == 0)
+		bd_fail(err, BD_ERR_IO, "--results %s: read-only (mode %04o): "
+		    "not appended to", path, (unsigned)(st.st_mode & 07777));
+	else
+		return fd;
+	close(fd);
+	return -1;
+}
+
+int
+results_check(const char *path, bd_error *err)
+{
+	char *dir;
+	size_t n;
+	int fd = open_table(path, 0, err), ok;
+
+	if (fd >= 0) {
+		close(fd);
+		return BD_OK;
+	}
+	if (path[0] == '\0')
+		return BD_ERR_INVAL;
+	if (errno == ENOENT) {
+		/* Created at the first row: its folder must take it.  (Not
+		 * created now, so a run with no row leaves no file.) */
+		if ((dir = strdup(path)) == NULL)
+			return bd_fail(err, BD_ERR_NOMEM, "out of memory");
+		ok = access(dirname(dir), W_OK | X_OK) == 0 ? 0 : errno;
+		free(dir);
+		if (ok == 0)
+			return BD_OK;
+		bd_fail(err, BD_ERR_IO, "--results %s: %s", path,
+		    strerror(ok));
+	}
+	/* The words the recipes in share/examples look for. */
+	n = strlen(err->msg);
+	snprintf(err->msg + n, sizeof err->msg - n, "; no row written");
+	return BD_ERR_IO;
+}
+
+/* Appends row (len bytes) to the table open on fd, whole or not at all:
+ * under the lock, a table whose last byte is not a newline (a row cut
+ * by a process killed while writing it) gets one first, so that the row
+ * starts a line; a failed write is cut back to the size before it.
+ * Returns 0, or -1 with errno set. */
+static int
+append_row(int fd, const char *row, size_t len, off_t size)
+{
+	char last = '\n';
+	int e;
+
+	if (size > 0 && pread(fd, &last, 1, size - 1) != 1)
+		last = '\n';
+	if ((last == '\n' || util_write_all(fd, "\n", 1) == 0) &&
+	    util_write_all(fd, row, len) == 0)
+		return 0;
+	e = errno;
+	while (ftruncate(fd, size) != 0 && errno == EINTR)
+		;
+	errno = e;
+	return -1;
+}
+
+int
 results_after(session *s, int n, char **w, const cmd_outcome *out, int rc)
 {
 	char *row = NULL;
 	size_t len = 0;
 	struct stat st;
-	ssize_t k = -1;
-	int fd, e = 0;
+	bd_error err;
+	int fd, k = -1, e = 0;
 
 	if (s->results == NULL || rc != CMD_OK || s->data == NULL)
-		return;
-	fd = open(s->results, O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0666);
-	if (fd < 0) {
-		cmd_warn(s, "--results %s: %s; no row written", s->results,
-		    strerror(errno));
-		return;
-	}
+		return CMD_OK;
+	if ((fd = open_table(s->results, 1, &err)) < 0)
+		return cmd_error(s, "%s; no row written", err.msg);
 	/* The lock makes "empty, so write the header" and the row one step
 	 * for every process that shares the file. */
 	while (flock(fd, LOCK_EX) != 0 && errno == EINTR)
 		;
-	if (fstat(fd, &st) == 0 && (row = make_row(s, n, w, out,
-	    export_separator(s->results), st.st_size == 0, &len)) != NULL) {
-		k = write(fd, row, len);
+	if (fstat(fd, &st) != 0)
 		e = errno;
-	}
-	flock(fd, LOCK_UN);
-	if (close(fd) != 0 && k >= 0) {
+	else if ((row = make_row(s, n, w, out, export_separator(s->results),
+	    st.st_size == 0, &len)) == NULL)
+		e = ENOMEM;
+	else if ((k = append_row(fd, row, len, st.st_size)) != 0)
+		e = errno;
+	/* close() reports a write that failed late (NFS): the row may be
+	 * lost, and the command says so. */
+	if (close(fd) != 0 && k == 0) {
 		k = -1;
 		e = errno;
 	}
-	if (row == NULL)
-		cmd_warn(s, "--results %s: out of memory; no row written",
-		    s->results);
-	else if (k != (ssize_t)len)
-		cmd_warn(s, "--results %s: %s", s->results, k < 0 ?
-		    strerror(e) : "short write: the row is cut");
 	free(row);
+	if (k != 0)
+		return cmd_error(s, "--results %s: %s; no row written",
+		    s->results, strerror(e));
+	return CMD_OK;
 }

@@ -363,10 +363,8 @@ atomic_open(atomic_file *af, const char *path, bd_error *err)
 	return atomic_open_flags(af, path, 0, NULL, err);
 }
 
-/* Writes len bytes of buf to fd, whatever the partial writes and
- * interruptions.  Returns 0, or -1 with errno set. */
-static int
-write_all(int fd, const char *buf, size_t len)
+int
+util_write_all(int fd, const char *buf, size_t len)
 {
 	while (len > 0) {
 		ssize_t k = write(fd, buf, len);
@@ -438,7 +436,8 @@ write_tmp(atomic_file *af, bd_error *err)
 	if (af->fd < 0 && (af->fd = open(af->tmp, O_RDONLY)) < 0)
 		return bd_fail(err, BD_ERR_IO, "%s: write failed: %s",
 		    af->path, strerror(errno));
-	if (write_all(af->fd, af->buf, af->len) != 0 || fsync(af->fd) != 0) {
+	if (util_write_all(af->fd, af->buf, af->len) != 0 ||
+	    fsync(af->fd) != 0) {
 		e = errno;
 		return bd_fail(err, BD_ERR_IO, "%s: write failed: %s",
 		    af->path, strerror(e));
@@ -472,7 +471,7 @@ write_in_place(atomic_file *af, bd_error *err)
 	}
 	if ((flags = fcntl(fd, F_GETFL)) >= 0)
 		fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
-	if (write_all(fd, af->buf, af->len) != 0)
+	if (util_write_all(fd, af->buf, af->len) != 0)
 		e = errno;
 	if (af->stream_fd < 0 && close(fd) != 0 && e == 0)
 		e = errno;

@@ -72,6 +72,11 @@ typedef struct atomic_file {
 	size_t len;
 } atomic_file;
 
+/* Writes len bytes of buf to fd, whatever the partial writes and
+ * interruptions.  Returns 0, or -1 with errno set (EIO for a write
+ * that took nothing). */
+int util_write_all(int fd, const char *buf, size_t len);
+
 /* atomic_open with flags 0. */
 int atomic_open(atomic_file *af, const char *path, bd_error *err);
 
