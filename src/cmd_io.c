@@ -100,8 +100,13 @@ cmd_load(session *s, int argc, char **argv)
 			return cmd_error(s, "%s", err.msg);
 		return CMD_OK;
 	}
-	if (strcmp(argv[1], "session") == 0)
-		return cmd_source(s, argv[2]);	/* cmd_core.c */
+	if (strcmp(argv[1], "session") == 0) {
+		int lock = sessionfile_read_lock(argv[2]), rc;
+
+		rc = cmd_source(s, argv[2]);	/* cli_report.c */
+		sessionfile_read_unlock(lock);
+		return rc;
+	}
 	return cmd_error(s, "load: '%s' is not data, params, model or session",
 	    argv[1]);
 }

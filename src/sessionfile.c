@@ -1,11 +1,14 @@
 /* sessionfile.c - save session: a script that replays the session and
  * a model file for each of its models, written all or nothing. */
+#include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <libgen.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -33,25 +36,95 @@ typedef struct saver {
 /* How long a save waits for another one in the same folder. */
 #define LOCK_WAIT_MS 5000
 
-/* Takes the folder's lock, waiting at most LOCK_WAIT_MS; goes on without
- * it after that (a save stays consistent without the lock, it only may
- * leave the other save's model files behind). */
-static void
-lock_dir(saver *v)
+/* Takes the lock on the folder open on fd (LOCK_EX to save, LOCK_SH to
+ * read), waiting at most LOCK_WAIT_MS.  Returns 0, or -1 after that: the
+ * caller goes on without it (a save stays consistent without the lock,
+ * it only may leave the other save's model files behind; a load may
+ * find a model file removed). */
+static int
+lock_wait(int fd, int how)
 {
 	struct timespec ts = { 0, 10 * 1000 * 1000 };
 	int waited;
 
-	if ((v->lock = open(v->dir, O_RDONLY | O_DIRECTORY)) < 0)
-		return;
-	for (waited = 0; flock(v->lock, LOCK_EX | LOCK_NB) != 0; waited += 10)
-		if (errno != EWOULDBLOCK || waited >= LOCK_WAIT_MS) {
-			close(v->lock);
-			v->lock = -1;
-			return;
-		}
+	for (waited = 0; flock(fd, how | LOCK_NB) != 0; waited += 10)
+		if (errno != EWOULDBLOCK || waited >= LOCK_WAIT_MS)
+			return -1;
 		else
 			nanosleep(&ts, NULL);
+	return 0;
+}
+
+/* The folders this process reads a session from (sessionfile_read_lock),
+ * by descriptor; -1 in a free slot. */
+#define READERS_MAX 16
+static int readers[READERS_MAX] = { -1, -1, -1, -1, -1, -1, -1, -1, -1, -1,
+	-1, -1, -1, -1, -1, -1 };
+
+/* A save in a folder this process reads a session from would wait on its
+ * own shared lock: the reader's lock goes (this process is the writer
+ * now, and what it replays next is its own doing). */
+static void
+drop_own_readers(int dirfd)
+{
+	struct stat a, b;
+	int i;
+
+	if (fstat(dirfd, &a) != 0)
+		return;
+	for (i = 0; i < READERS_MAX; i++)
+		if (readers[i] >= 0 && fstat(readers[i], &b) == 0 &&
+		    a.st_dev == b.st_dev && a.st_ino == b.st_ino)
+			flock(readers[i], LOCK_UN);
+}
+
+/* Takes the folder's lock for a save. */
+static void
+lock_dir(saver *v)
+{
+	if ((v->lock = open(v->dir, O_RDONLY | O_DIRECTORY)) < 0)
+		return;
+	drop_own_readers(v->lock);
+	if (lock_wait(v->lock, LOCK_EX) != 0) {
+		close(v->lock);
+		v->lock = -1;
+	}
+}
+
+int
+sessionfile_read_lock(const char *path)
+{
+	char *copy = strdup(path), *dir;
+	int fd = -1, i;
+
+	if (copy == NULL)
+		return -1;
+	dir = dirname(copy);
+	for (i = 0; i < READERS_MAX && readers[i] >= 0; i++)
+		;
+	if (i < READERS_MAX &&
+	    (fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC)) >= 0 &&
+	    lock_wait(fd, LOCK_SH) != 0) {
+		close(fd);
+		fd = -1;
+	}
+	free(copy);
+	if (fd >= 0)
+		readers[i] = fd;
+	return fd;
+}
+
+void
+sessionfile_read_unlock(int fd)
+{
+	int i;
+
+	if (fd < 0)
+		return;
+	for (i = 0; i < READERS_MAX; i++)
+		if (readers[i] == fd)
+			readers[i] = -1;
+	close(fd);
 }
 
 /* The path in a line 'load model "PATH"' as save_session writes it, if it
@@ -140,7 +213,11 @@ free_generation(const session *s, const saver *v)
 		for (i = 0, taken = 0; i < s->nmodels && !taken; i++) {
 			char *p = model_path(v, s->models[i], gen);
 
-			taken = p == NULL || access(p, F_OK) == 0;
+			struct stat st;
+
+			/* lstat: a link, even a dangling one, takes the name */
+			taken = p == NULL || lstat(p, &st) == 0 ||
+			    errno != ENOENT;
 			free(p);
 		}
 		if (!taken || gen > v->gen + 1000)
@@ -232,6 +309,68 @@ saver_free(saver *v)
 	free(v->base);
 }
 
+/* Removes the model file at p unless the new script loads it (one of
+ * mp[0..n-1]). */
+static void
+remove_unloaded(session *s, const char *p, char **mp, int n)
+{
+	int k;
+
+	for (k = 0; k < n && strcmp(p, mp[k]) != 0; k++)
+		;
+	if (k == n && unlink(p) != 0 && errno != ENOENT)
+		cmd_warn(s, "%s: old model file not removed: %s", p,
+		    strerror(errno));
+}
+
+/* Whether name is BASE.NAME.GEN.model of this session with GEN at most
+ * gen.  NAME must hold no '.': the files of a session whose script is
+ * BASE.x (BASE.x.NAME.GEN.model) then never match. */
+static int
+orphan_name(const saver *v, const char *name, long gen)
+{
+	size_t bn = strlen(v->base), n = strlen(name);
+	const char *mid = name + bn + 1, *dot;
+	char *end;
+	long g;
+
+	if (n < bn + 10 || strncmp(name, v->base, bn) != 0 ||
+	    name[bn] != '.' || strcmp(name + n - 6, ".model") != 0)
+		return 0;
+	dot = strchr(mid, '.');
+	if (dot == NULL || dot == mid || dot[1] < '0' || dot[1] > '9')
+		return 0;
+	g = strtol(dot + 1, &end, 10);
+	return end == name + n - 6 && g <= gen;
+}
+
+/* Removes this session's model files of generations up to v->gen that
+ * the new script does not load (mp[0..n-1]): those a save killed before
+ * its rename left behind (SIGKILL, a power cut).  Only under the
+ * folder's lock, so that no other save is under way. */
+static void
+remove_orphans(session *s, const saver *v, char **mp, int n)
+{
+	DIR *dp;
+	struct dirent *e;
+	char *p;
+	size_t len;
+
+	if (v->lock < 0 || (dp = opendir(v->dir)) == NULL)
+		return;
+	while ((e = readdir(dp)) != NULL) {
+		if (!orphan_name(v, e->d_name, v->gen))
+			continue;
+		len = strlen(v->dir) + strlen(e->d_name) + 2;
+		if ((p = malloc(len)) == NULL)
+			break;
+		snprintf(p, len, "%s/%s", v->dir, e->d_name);
+		remove_unloaded(s, p, mp, n);
+		free(p);
+	}
+	closedir(dp);
+}
+
 int
 sessionfile_save(session *s, const char *path)
 {
@@ -240,7 +379,7 @@ sessionfile_save(session *s, const char *path)
 	char *mp[SESSION_MAX_MODELS] = { NULL };
 	saver v;
 	bd_error err;
-	int i, k, n = 0, rc = CMD_FAIL;
+	int i, n = 0, rc = CMD_FAIL;
 
 	if (atomic_open_flags(script, path, ATOMIC_REGULAR, NULL, &err) !=
 	    BD_OK)
@@ -282,13 +421,9 @@ sessionfile_save(session *s, const char *path)
 		goto out;
 	}
 	/* The new session is in place: the old model files go. */
-	for (i = 0; i < v.nold; i++) {
-		for (k = 0; k < s->nmodels && strcmp(v.old[i], mp[k]) != 0; k++)
-			;
-		if (k == s->nmodels && unlink(v.old[i]) != 0 && errno != ENOENT)
-			cmd_warn(s, "%s: old model file not removed: %s",
-			    v.old[i], strerror(errno));
-	}
+	for (i = 0; i < v.nold; i++)
+		remove_unloaded(s, v.old[i], mp, s->nmodels);
+	remove_orphans(s, &v, mp, s->nmodels);
 	rc = CMD_OK;
 out:
 	if (n >= 0) {
