@@ -16,6 +16,8 @@
 #include "cmd.h"
 #include "plot.h"
 #include "plot_build.h"
+#include "plot_layout.h"
+#include "table.h"
 #include "util.h"
 
 #define DEFAULT_POINTS 400	/* points of each model curve */
@@ -51,6 +53,13 @@ parse_range(session *s, const char *key, const char *v, double *lo,
 		return cmd_error(s, "%s=%s: expected A:B with A < B (e.g. "
 		    "%s=%s)%s", key, v, key, key[0] == 'x' ? "0.5:20" : "0:3",
 		    key[0] == 'y' ? ", or auto" : "");
+	if (fabs(*lo) > PLOT_RANGE_MAX || fabs(*hi) > PLOT_RANGE_MAX ||
+	    !isfinite(*hi - *lo))
+		return cmd_error(s, "%s=%s: the ends must lie within "
+		    "-1e300 and 1e300", key, v);
+	if (plot_flat(*lo, *hi))
+		return cmd_error(s, "%s=%s: too narrow (B - A must be at least "
+		    "%g of the larger of |A| and |B|)", key, v, PLOT_RANGE_MIN);
 	return CMD_OK;
 }
 
@@ -166,6 +175,9 @@ apply_options(session *s, const char **v, plot_request *r, char *unit)
 			return cmd_error(s, "xrange=%s: frequencies are %s",
 			    v[O_XRANGE], r->xlog ? "positive on a log axis" :
 			    "not negative");
+		if (r->xmax > TABLE_FREQ_MAX)
+			return cmd_error(s, "xrange=%s: frequencies go up to "
+			    "%g Hz", v[O_XRANGE], TABLE_FREQ_MAX);
 		r->has_xrange = 1;
 	}
 	if (v[O_YRANGE] != NULL && strcmp(v[O_YRANGE], "auto") == 0)

@@ -75,6 +75,12 @@ format_tick(double v, double step, char *buf, size_t size)
 	}
 }
 
+int
+plot_flat(double lo, double hi)
+{
+	return !(hi - lo > PLOT_RANGE_MIN * fmax(fabs(lo), fabs(hi)));
+}
+
 static void
 add_tick(plot_axis *a, double v, int major, double step)
 {
@@ -95,14 +101,19 @@ static void
 linear_ticks(plot_axis *a, double step)
 {
 	double k0 = ceil(a->lo / step - 1e-9), k1 = floor(a->hi / step + 1e-9);
-	double k;
+	long i, n;
 
 	a->nticks = 0;
 	while (k1 - k0 + 1 > PLOT_TICKS_MAX)
 		step *= 2, k0 = ceil(a->lo / step - 1e-9),
 		    k1 = floor(a->hi / step + 1e-9);
-	for (k = k0; k <= k1; k++)
-		add_tick(a, k * step, 1, step);
+	if (!(k1 >= k0))	/* no tick, or NaN */
+		return;
+	/* An integer count: beyond 2^53, k0 + 1 == k0, and a loop on the
+	 * double k would never end. */
+	n = (long)(k1 - k0);
+	for (i = 0; i <= n; i++)
+		add_tick(a, (k0 + (double)i) * step, 1, step);
 }
 
 /* Log ticks over [a->lo, a->hi] (values, not logs): 1, 2 and 5 times the
@@ -278,7 +289,7 @@ plot_x_range(const plot_panel *p, plot_axis *a, int density)
 		if (!any) {
 			lo = 0;
 			hi = 1;
-		} else if (!(hi > lo)) {
+		} else if (plot_flat(lo, hi)) {
 			lo -= p->xlog ? 0.5 : fabs(lo) > 0 ? fabs(lo) / 2 : 1;
 			hi = lo + (p->xlog ? 1 : 2 * (fabs(lo) > 0 ? fabs(lo) /
 			    2 : 1));
@@ -324,7 +335,7 @@ auto_y_range(const plot_panel *p, double xlo, double xhi, double *lo,
 		return -1;
 	}
 	span = cap_hi - cap_lo;
-	if (!(span > 0))
+	if (plot_flat(cap_lo, cap_hi))
 		span = p->ylog ? 1 : fabs(cap_hi) > 0 ? fabs(cap_hi) / 2 : 1;
 	cap_lo -= CLIP_SPAN * span;
 	cap_hi += CLIP_SPAN * span;
@@ -374,7 +385,7 @@ plot_y_axis(const plot_panel *p, const plot_axis *ax, panel_plan *pl,
 		if (impulses || (hi <= 0 && hi >= 0.5 * lo))
 			hi = hi > 0 ? hi : 0;
 	}
-	if (!(hi > lo)) {
+	if (plot_flat(lo, hi)) {
 		double d = a->log ? 0.5 : fabs(lo) > 0 ? fabs(lo) / 10 : 1;
 
 		lo -= d;

@@ -136,8 +136,9 @@ evaluate(const session *s, const plot_request *r, figure_store *fs,
 			fs->singular = 1;
 		else if (rc != BD_OK) {
 			response_free(ws);
-			return bd_fail(err, rc, "plot: model %s: %s", m->name,
-			    bd_strerror(rc));
+			return bd_fail(err, rc, "plot: model %s: %s (at %g to "
+			    "%g Hz)", m->name, bd_strerror(rc), fs->grid[0],
+			    fs->grid[r->npts - 1]);
 		}
 		for (ch = 0; fs->phase && ch < CH_COUNT; ch++)
 			curves_unwrap_degrees(fs->curve[i][1] +
@@ -429,10 +430,11 @@ plot_build(const session *s, const plot_request *r, plot_figure *fig,
 	if ((fs->grid = malloc((size_t)r->npts * sizeof *fs->grid)) == NULL)
 		return bd_fail(err, BD_ERR_NOMEM, "out of memory");
 	/* log spaced on a log axis; on a linear axis evenly spaced over
-	 * xrange=, or without it up to hi from near zero, so that the curve
-	 * starts at the left edge of an axis drawn from 0 */
-	curves_grid(r->xlog ? CURVES_LOG : r->has_xrange ? CURVES_LINEAR :
-	    CURVES_FROM_ZERO, lo, hi, r->npts, fs->grid);
+	 * xrange=, or without it (or from 0) up to hi from near zero, so
+	 * that the curve starts at the left edge of an axis drawn from 0
+	 * (the model has no response at 0 Hz) */
+	curves_grid(r->xlog ? CURVES_LOG : r->has_xrange && lo > 0 ?
+	    CURVES_LINEAR : CURVES_FROM_ZERO, lo, hi, r->npts, fs->grid);
 	if ((rc = evaluate(s, r, fs, err)) != BD_OK ||
 	    (rc = build_figure(s, r, fs, fig, err)) != BD_OK)
 		return rc;

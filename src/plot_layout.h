@@ -21,6 +21,17 @@
 
 #define PLOT_TICKS_MAX 64
 
+/* The narrowest axis range, relative to the larger magnitude of its
+ * ends: below it, a double no longer tells the ticks apart. */
+#define PLOT_RANGE_MIN 1e-12
+/* The widest: ends and width of a range stay finite with room for the
+ * layout's arithmetic. */
+#define PLOT_RANGE_MAX 1e300
+
+/* Whether [lo, hi] is too narrow to draw (equal ends, a few ulps apart,
+ * or NaN): such a range is widened, or refused when the user gave it. */
+int plot_flat(double lo, double hi);
+
 enum plot_just { PLOT_LEFT, PLOT_CENTRE, PLOT_RIGHT };
 
 /* One piece of text: anchored at (x, y) inches, y its vertical centre. */
