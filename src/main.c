@@ -160,6 +160,10 @@ main(int argc, char **argv)
 			status = rc == FRONTEND_INTERRUPTED ? rc : status | rc;
 		}
 	}
+	/* A table that holds the row of an interrupted run is not the
+	 * study's finished result: the run says so (results.h). */
+	if (s.results_cut && status == 0 && !s.interactive)
+		status = FRONTEND_INTERRUPTED;
 done:
 	if (fp != stdin)
 		fclose(fp);

@@ -56,6 +56,8 @@ make_row(session *s, int n, char **w, const cmd_outcome *out, char sep,
 	for (i = 0; i < n && k < (int)sizeof cmdline - 1; i++)
 		k += snprintf(cmdline + k, sizeof cmdline - k, "%s%s",
 		    i ? " " : "", w[i]);
+	if (k >= (int)sizeof cmdline - 1)	/* cut: say so */
+		memcpy(cmdline + sizeof cmdline - 4, "...", 4);
 	seed[0] = '\0';
 	if (out->seeded)
 		snprintf(seed, sizeof seed, "%lu", out->seed);
@@ -82,7 +84,9 @@ make_row(session *s, int n, char **w, const cmd_outcome *out, char sep,
 	export_num(&t, have_j ? r.total : NAN);
 	export_text(&t, !have_poles ? NULL : pr->stable ? "yes" : "no");
 	export_text(&t, !have_poles ? NULL : pr->passive ? "yes" : "no");
-	export_text(&t, out->verdict);
+	/* A run stopped by SIGINT is not a finished result: its row says
+	 * so where a diagnose's verdict goes. */
+	export_text(&t, s->interrupt_used ? "interrupted" : out->verdict);
 	export_end_row(&t);
 	free(pr);
 	response_free(ws);
@@ -220,5 +224,6 @@ results_after(session *s, int n, char **w, const cmd_outcome *out, int rc)
 	if (k != 0)
 		return cmd_error(s, "--results %s: %s; no row written",
 		    s->results, strerror(e));
+	s->results_cut |= s->interrupt_used;
 	return CMD_OK;
 }

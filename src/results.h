@@ -19,7 +19,8 @@
 /* After the command of words w[0..n-1], one flagged CMD_LOGS_RESULT
  * (fit, refine, ga, diagnose), ended with rc: when s->results is set,
  * data are loaded and the command succeeded, appends its row, with the
- * seed and verdict of out.  Returns CMD_OK, or CMD_FAIL after
+ * seed and verdict of out; the verdict of a run that SIGINT stopped is
+ * "interrupted", and s->results_cut is set.  Returns CMD_OK, or CMD_FAIL after
  * reporting with cmd_error that no row was written (a lost row fails the
  * command, and so the run). */
 int results_after(session *s, int n, char **w, const cmd_outcome *out,

@@ -35,6 +35,7 @@ typedef struct session {
 	struct undo_state *undo;	/* undo.c: snapshots, modified models */
 	void (*undo_free)(struct session *);	/* frees undo, set with it */
 	const char *results;	/* --results FILE, or NULL (results.h) */
+	int results_cut;	/* a row of a run that SIGINT stopped was written */
 	/* What the running command ran with, for results.h (cmd.h), or
 	 * NULL outside the dispatcher. */
 	struct cmd_outcome *outcome;
