@@ -36,11 +36,10 @@ typedef struct saver {
 /* How long a save waits for another one in the same folder. */
 #define LOCK_WAIT_MS 5000
 
-/* Takes the lock on the folder open on fd (LOCK_EX to save, LOCK_SH to
- * read), waiting at most LOCK_WAIT_MS.  Returns 0, or -1 after that: the
- * caller goes on without it (a save stays consistent without the lock,
- * it only may leave the other save's model files behind; a load may
- * find a model file removed). */
+/* Takes the lock on the folder open on fd (how: LOCK_EX), waiting at
+ * most LOCK_WAIT_MS.  Returns 0, or -1 after that: the caller goes on
+ * without it (a save stays consistent without the lock, it only may
+ * leave the other save's model files behind). */
 static int
 lock_wait(int fd, int how)
 {
@@ -102,9 +101,13 @@ sessionfile_read_lock(const char *path)
 	dir = dirname(copy);
 	for (i = 0; i < READERS_MAX && readers[i] >= 0; i++)
 		;
+	/* Blocking, not polled: a save that follows another at once holds
+	 * the lock nearly all the time, and only a waiter queued on it is
+	 * sure to get it between two.  A save is short; Ctrl-C ends the
+	 * wait (EINTR: no SA_RESTART), and the load goes on without it. */
 	if (i < READERS_MAX &&
 	    (fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC)) >= 0 &&
-	    lock_wait(fd, LOCK_SH) != 0) {
+	    flock(fd, LOCK_SH) != 0) {
 		close(fd);
 		fd = -1;
 	}
@@ -185,7 +188,21 @@ read_old(saver *v, const char *target, const char *path, bd_error *err)
 	fclose(fp);
 	if (v->gen < 0 || v->gen > 1000000000L)
 		v->gen = 0;
-	return st < 0 ? st : BD_OK;
+	if (st < 0) {
+		/* "PATH:LINE: why" reads like a failed load: this is a save
+		 * that refuses to replace the file */
+		char why[BD_ERROR_MAX], *w = NULL;
+		size_t n = strlen(path);
+
+		if (strncmp(err->msg, path, n) == 0 && err->msg[n] == ':')
+			lineno = strtol(err->msg + n + 1, &w, 10);
+		snprintf(why, sizeof why, "%s", w != NULL && w[0] == ':' &&
+		    w[1] == ' ' ? w + 2 : err->msg);
+		return bd_fail(err, st, "save session %s: the file there is "
+		    "not a session script (%s, line %ld); not replaced", path,
+		    why, lineno);
+	}
+	return BD_OK;
 }
 
 /* The name of model m in generation gen, malloc'd. */

@@ -26,8 +26,9 @@ int sessionfile_save(session *s, const char *path);
 /* Takes a shared lock on the folder of the session script at path, for
  * as long as it is replayed (load session): saves take it exclusively,
  * so a load sees one whole generation, old or new, never a script whose
- * model files a save has just removed.  Waits for a save at most 5 s,
- * then goes on without the lock.  A save from this process into that
+ * model files a save has just removed.  Waits for a save under way (a
+ * save is short); Ctrl-C ends the wait, and the load goes on without
+ * the lock.  A save from this process into that
  * folder (a script that saves itself) drops the lock.  Returns a
  * descriptor for sessionfile_read_unlock, or -1 without a lock. */
 int sessionfile_read_lock(const char *path);
