@@ -169,6 +169,14 @@ int cmd_opt_number(session *s, const char *key, const char *v, double lo,
 int cmd_opt_whole(session *s, const char *key, const char *v, double lo,
     double hi, double *out);
 
+/* Warns when path names the file the session's data were loaded from:
+ * the write about to happen replaces it (N-W8). */
+void cmd_warn_replaces_data(session *s, const char *path);
+
+/* v as a whole number in [lo, hi], as cmd_opt_whole reads it, into *out:
+ * BD_OK, or BD_ERR_RANGE with *out as it was and nothing reported. */
+int cmd_whole(const char *v, double lo, double hi, double *out);
+
 /* How deep the running command is: 1 for a command of the session or
  * its script, more for one that another command runs (source). */
 int cmd_nesting(void);

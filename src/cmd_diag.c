@@ -399,6 +399,18 @@ ext_number(session *s, const char *what, const char *v, double *out)
 	return CMD_OK;
 }
 
+/* ext_number, and positive and finite: each argument named. */
+static int
+ext_positive(session *s, const char *what, const char *v, double *out)
+{
+	if (ext_number(s, what, v, out) != CMD_OK)
+		return CMD_FAIL;
+	if (!(*out > 0) || !isfinite(*out))
+		return cmd_error(s, "%s %s: must be positive and finite", what,
+		    v);
+	return CMD_OK;
+}
+
 /* Applies extension kind with its arguments argv[2..] to m. */
 static int
 apply_extension(session *s, model *m, int kind, int argc, char **argv,
@@ -416,10 +428,16 @@ apply_extension(session *s, model *m, int kind, int argc, char **argv,
 		att = model_find_node(m, argv[2]);
 		if (att == -100)
 			return cmd_error(s, "no segment '%s'", argv[2]);
-		if (ext_number(s, "MASS", argv[3], &a) ||
-		    ext_number(s, "F_HZ", argv[4], &b) ||
-		    (argc == 6 && ext_number(s, "ZETA", argv[5], &c)))
+		if (ext_positive(s, "MASS", argv[3], &a) ||
+		    ext_positive(s, "F_HZ", argv[4], &b) ||
+		    (argc == 6 && ext_positive(s, "ZETA (the damping ratio)",
+		    argv[5], &c)))
 			return CMD_FAIL;
+		if (!(extend_segment_k(b, a) > 0) ||
+		    !isfinite(extend_segment_k(b, a)))
+			return cmd_error(s, "MASS %s and F_HZ %s give a "
+			    "stiffness of %g N/m, not a positive finite one",
+			    argv[3], argv[4], extend_segment_k(b, a));
 		n = extend_segment(m, att, a, extend_segment_k(b, a),
 		    extend_segment_c(c, extend_segment_k(b, a), a), NULL, er,
 		    err);

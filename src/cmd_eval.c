@@ -345,6 +345,7 @@ write_export(session *s, const export_req *r, const double *f,
 	}
 	for (k = 0; k < nh; k++)
 		head[k] = names[k];
+	cmd_warn_replaces_data(s, r->path);
 	if (export_open(&x, r->path, &err) != BD_OK)
 		return cmd_error(s, "%s", err.msg);
 	export_header(&x, head, nh);

@@ -494,6 +494,17 @@ cmd_constrain(session *s, int argc, char **argv)
 		options_put_setting(stdout, s, "constrain", 6);
 		return CMD_OK;
 	}
+	if (argc >= 2 && strcmp(argv[1], "resolved") == 0) {
+		char margin[40] = "";
+
+		/* the usage alone reads as if resolved were not a word */
+		if (s->margin > 0)
+			snprintf(margin, sizeof margin, " margin=%g", s->margin);
+		cmd_error(s, "constrain: the constraint comes first, then "
+		    "resolved ('constrain %s%s resolved' keeps the current "
+		    "one)", cmd_constraint_names[s->constraint], margin);
+		return cmd_usage(s, cmd_find("constrain"));
+	}
 	if (argc > 4 || (i = word_index(cmd_constraint_names, argv[1])) < 0)
 		return cmd_usage(s, cmd_find("constrain"));
 	for (j = 2; j < argc; j++) {

@@ -119,6 +119,7 @@ cmd_save(session *s, int argc, char **argv)
 
 	if (argc != 3)
 		return cmd_usage(s, cmd_find("save"));
+	cmd_warn_replaces_data(s, argv[2]);
 	if (strcmp(argv[1], "session") == 0)
 		return sessionfile_save(s, argv[2]);
 	if (strcmp(argv[1], "params") == 0)

@@ -324,7 +324,7 @@ parse_request(session *s, int argc, char **argv, plot_request *r)
 			if (i + 1 >= argc || r->out != NULL)
 				rc = cmd_error(s, "plot: 'to' takes one FILE");
 			else
-				r->out = argv[++i];
+				cmd_warn_replaces_data(s, r->out = argv[++i]);
 		} else if (strcmp(argv[i], "keep") == 0) {
 			r->o.keep = 1;
 		} else if (strcmp(argv[i], "title=") == 0) {

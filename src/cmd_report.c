@@ -179,16 +179,24 @@ cmd_opt_number(session *s, const char *key, const char *v, double lo,
 }
 
 int
-cmd_opt_whole(session *s, const char *key, const char *v, double lo,
-    double hi, double *out)
+cmd_whole(const char *v, double lo, double hi, double *out)
 {
 	double d;
 
 	if (util_parse_double(v, &d) != BD_OK || d < lo || d > hi ||
 	    d != floor(d))
+		return BD_ERR_RANGE;
+	*out = d;
+	return BD_OK;
+}
+
+int
+cmd_opt_whole(session *s, const char *key, const char *v, double lo,
+    double hi, double *out)
+{
+	if (cmd_whole(v, lo, hi, out) != BD_OK)
 		return cmd_error(s, "%s=%s: expected a whole number in "
 		    "[%.0f, %.0f]", key, v, lo, hi);
-	*out = d;
 	return CMD_OK;
 }
 
@@ -226,6 +234,23 @@ cmd_outcome_verdict(session *s, const char *v)
 		s->outcome->verdict = v;
 }
 
+void
+cmd_warn_replaces_data(session *s, const char *path)
+{
+	char *a, *b;
+
+	if (s->data == NULL || s->data->path == NULL)
+		return;
+	a = realpath(path, NULL);
+	b = a != NULL ? realpath(s->data->path, NULL) : NULL;
+	if (b != NULL && strcmp(a, b) == 0)
+		cmd_warn(s, "%s: this replaces the loaded data file (the data "
+		    "in the session stay as loaded; a saved session replays "
+		    "the new file)", path);
+	free(a);
+	free(b);
+}
+
 int
 cmd_take_to(session *s, int *argc, char **argv, const char **to)
 {
@@ -239,6 +264,7 @@ cmd_take_to(session *s, int *argc, char **argv, const char **to)
 				    "the end", argv[0]);
 			*to = argv[i + 1];
 			*argc -= 2;
+			cmd_warn_replaces_data(s, *to);
 			return CMD_OK;
 		}
 	return CMD_OK;

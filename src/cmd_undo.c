@@ -33,7 +33,8 @@ copy_name(const session *s, const char *name, char *buf, size_t size)
 
 /* "load model FILE" over a modified model of the same name: asks at a
  * terminal, else keeps the modified one under a new name.  Returns 0
- * when the command is not to run. */
+ * when the command is not to run, -1 when it fails (reported), 1 to run
+ * it. */
 static int
 guard_load_model(session *s, const char *path)
 {
@@ -60,6 +61,13 @@ guard_load_model(session *s, const char *path)
 		if (!run)
 			printf("load model: kept %s as it is (clone it, or "
 			    "save model FILE, to keep both)\n", m->name);
+	} else if (s->nmodels >= SESSION_MAX_MODELS) {
+		/* no room for the new model beside the kept one: refuse
+		 * before anything is renamed */
+		cmd_error(s, "model %s has changes not saved, and the session "
+		    "has no room (%d models) to keep them under a new name; "
+		    "save or drop a model first", m->name, SESSION_MAX_MODELS);
+		run = -1;
 	} else {
 		copy_name(s, m->name, copy, sizeof copy);
 		cmd_warn(s, "model %s has changes not saved; they are kept "
@@ -75,13 +83,14 @@ int
 cmd_undo_before(session *s, undo_snap *snap, unsigned flags, int n, char **w)
 {
 	undo_before(s, snap, (flags & CMD_CHANGES_MODELS) != 0, n, w);
-	if (n == 3 && (flags & CMD_REPLACES_MODEL) &&
-	    !guard_load_model(s, w[2])) {
+	int run = n == 3 && (flags & CMD_REPLACES_MODEL) ?
+	    guard_load_model(s, w[2]) : 1;
+
+	if (run <= 0) {
 		undo_snap_free(snap);
 		snap->skipped = 1;
-		return 0;
 	}
-	return 1;
+	return run;
 }
 
 /* Prints the entries of the current model that moved most from its

@@ -16,8 +16,9 @@
  * the flags ask for.  For load model FILE over a modified model of the
  * same name, asks at a terminal whether to replace it (returns 0: do
  * not run the command) or, in batch mode and in scripts, keeps the
- * modified model under a new name and says so.  Returns 1 to run the
- * command. */
+ * modified model under a new name and says so, or, with no room for
+ * both, reports the error (returns -1: the command fails, nothing is
+ * renamed).  Returns 1 to run the command. */
 int cmd_undo_before(session *s, undo_snap *snap, unsigned flags, int n,
     char **w);
 

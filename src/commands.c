@@ -84,7 +84,7 @@ run_words(session *s, int n, char **words)
 	cmd_outcome out = { 0, 0, NULL }, *outer = s->outcome;
 	undo_snap snap;
 	unsigned flags;
-	int rc = CMD_OK;
+	int rc = CMD_OK, run;
 
 	if (c == NULL) {
 		const char *near = nearest_command(words[0]);
@@ -96,11 +96,12 @@ run_words(session *s, int n, char **words)
 		    words[0]);
 	}
 	flags = cmd_flags(c, n, words);
-	if (cmd_undo_before(s, &snap, flags, n, words)) {
+	if ((run = cmd_undo_before(s, &snap, flags, n, words)) > 0) {
 		s->outcome = &out;
 		rc = c->fn(s, n, words);
 		s->outcome = outer;
-	}
+	} else if (run < 0)
+		rc = CMD_FAIL;
 	cmd_undo_after(s, &snap, flags, words[0], rc);
 	if ((flags & CMD_LOGS_RESULT) &&
 	    results_after(s, n, words, &out, rc) != CMD_OK)

@@ -61,8 +61,20 @@ fitprob_weighted_check(const table *t, bd_error *err)
 			snprintf(cols + len, sizeof cols - len, "%s%s_sd",
 			    n++ ? ", " : "", channel_name(ch));
 		}
-	if (n == 0)
+	if (n == 0) {
+		int k;
+
+		/* A measured value with a missing sd would weigh 0 (N-W1). */
+		for (ch = 0; ch < CH_COUNT; ch++)
+			for (k = 0; t->sd[ch] != NULL && k < t->n; k++)
+				if (!isnan(t->val[ch][k]) && isnan(t->sd[ch][k]))
+					return bd_fail(err, BD_ERR_INVAL,
+					    "objective weighted: %s at %g Hz has "
+					    "no sd; give one, or use objective "
+					    "noise", channel_name(ch),
+					    t->freq[k]);
 		return BD_OK;
+	}
 	return bd_fail(err, BD_ERR_INVAL, "objective weighted needs standard "
 	    "deviations: the data have no %s column%s", cols, n > 1 ? "s" : "");
 }

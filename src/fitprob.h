@@ -125,7 +125,8 @@ int fitprob_objective_auto(const table *t);
 /* Whether objective weighted can weigh t: BD_OK when every measured
  * channel of t has an sd column, else BD_ERR_INVAL with a message in err
  * naming each missing column ("... the data have no stht_x_sd, stht_z_sd
- * column").  `objective weighted` asks at once; fitprob_init asks again
+ * column"), or naming the first measured value whose sd is missing
+ * (nan).  `objective weighted` asks at once; fitprob_init asks again
  * for data loaded after it. */
 int fitprob_weighted_check(const table *t, bd_error *err);
 

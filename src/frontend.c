@@ -211,8 +211,23 @@ frontend_batch(session *s, FILE *fp)
 				break;
 			continue;
 		}
-		if (ln > 0 && line[ln - 1] == '\r')
+		/* A byte order mark (Notepad writes one) is not a command. */
+		if (lineno == 1 && ln >= 3 && memcmp(line, "\357\273\277", 3) ==
+		    0) {
+			ln -= 3;
+			memmove(line, line + 3, ln + 1);
+		}
+		while (ln > 0 && line[ln - 1] == '\r')
 			line[--ln] = '\0';
+		if (memchr(line, '\r', ln) != NULL) {
+			/* Read as one line, an old Mac file's commands would
+			 * run as the words of its first. */
+			s->line = lineno;
+			cmd_error(s, "CR line ends (old Mac); convert them to "
+			    "LF");
+			status = 1;
+			break;
+		}
 		if (!cont) {
 			start = lineno;
 			len = 0;

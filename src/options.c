@@ -262,7 +262,7 @@ int
 options_setting_cmd(session *s, int argc, char **argv)
 {
 	const opt_entry *e = options_find(options_session, argv[0]);
-	long n;
+	double n;
 
 	if (e == NULL || e->type != OPT_WHOLE || e->line != NULL)
 		return cmd_error(s, "%s: not a setting", argv[0]);
@@ -275,9 +275,10 @@ options_setting_cmd(session *s, int argc, char **argv)
 	}
 	if (argc != 2)
 		return cmd_usage(s, cmd_find(argv[0]));
-	if (util_parse_long(argv[1], (long)e->min, (long)e->max, &n) != BD_OK)
+	/* as the options of a command read it: 1e3 is 1000 */
+	if (cmd_whole(argv[1], e->min, e->max, &n) != BD_OK)
 		return cmd_error(s, "%s %s: expected a whole number in [%.0f, "
 		    "%.0f]", e->name, argv[1], e->min, e->max);
-	set_value(e, s, (double)n);
+	set_value(e, s, n);
 	return CMD_OK;
 }
