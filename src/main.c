@@ -10,6 +10,7 @@
 #include "config.h"
 #include "cmd.h"
 #include "frontend.h"
+#include "results.h"
 
 static void
 usage(FILE *fp)
@@ -111,6 +112,17 @@ main(int argc, char **argv)
 		status = 2;
 		goto done;
 	}
+	if (s.results != NULL) {
+		bd_error err;
+
+		/* Refused here, before any fit runs: rows that could never
+		 * be written would only be lost later. */
+		if (results_check(s.results, &err) != BD_OK) {
+			fprintf(stderr, "biodyn: %s\n", err.msg);
+			status = 1;
+			goto done;
+		}
+	}
 	if (optind < argc && strcmp(argv[optind], "-") != 0) {
 		struct stat st;
 
@@ -148,6 +160,10 @@ main(int argc, char **argv)
 			status = rc == FRONTEND_INTERRUPTED ? rc : status | rc;
 		}
 	}
+	/* A table that holds the row of an interrupted run is not the
+	 * study's finished result: the run says so (results.h). */
+	if (s.results_cut && status == 0 && !s.interactive)
+		status = FRONTEND_INTERRUPTED;
 done:
 	if (fp != stdin)
 		fclose(fp);
