@@ -282,6 +282,7 @@ SHELL_TESTS = \
 	tests/diagnose.test \
 	tests/diagnose_cases.test \
 	tests/psd.test \
+	tests/criteria.test \
 	tests/peaks.test \
 	tests/resolved.test
 TESTS = $(UNIT_TESTS) $(SHELL_TESTS)

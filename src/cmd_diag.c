@@ -523,6 +523,7 @@ compare_one(session *s, const model *m, export_table *x)
 	response_ws *ws = response_alloc(m, s->data->n);
 	objective_result r;
 	residual_ic ic;
+	bd_error err;
 	int ch;
 
 	if (ws == NULL)
@@ -537,9 +538,11 @@ compare_one(session *s, const model *m, export_table *x)
 		return CMD_OK;
 	}
 	response_free(ws);
-	residual_criteria(m, s->data, r.total, &ic);
+	if (residual_criteria(m, s->data, s->constraint, s->objective, 0,
+	    &ic, &err) != BD_OK)
+		return cmd_error(s, "%s: %s", m->name, err.msg);
 	if (x != NULL) {
-		cmd_compare_row(x, s->data, m->name, &r, r.total, ic.aicc,
+		cmd_compare_row(x, s->data, m->name, &r, ic.chi2, ic.aicc,
 		    ic.bic, ic.k - 1);
 		return CMD_OK;
 	}
@@ -547,7 +550,7 @@ compare_one(session *s, const model *m, export_table *x)
 	for (ch = 0; ch < CH_COUNT; ch++)
 		if (r.have[ch])
 			printf(" %10.4g", r.J[ch]);
-	printf(" %10.4g %10.2f %10.2f %5d\n", r.total, ic.aicc, ic.bic,
+	printf(" %10.4g %10.2f %10.2f %5d\n", ic.chi2, ic.aicc, ic.bic,
 	    ic.k - 1);
 	return CMD_OK;
 }
@@ -632,9 +635,12 @@ const cmd cmd_table_diag[] = {
 	  CMD_CHANGES_MODELS, extend_subs },
 	{ "compare", "compare [MODEL...] [to FILE]",
 	  "J per channel, RSS, AICc, BIC and free parameters of models",
-	  "Without names, every model of the session.  RSS is the plain sum\n"
-	  "of J_i (eqs. 16-21); AICc and BIC use k = free + 1.  to FILE\n"
-	  "writes the same as a table (.csv commas, else tabs).",
+	  "Without names, every model of the session.  RSS is the chi2 of\n"
+	  "the objective (noise units under noise and weighted, the sum of\n"
+	  "J_i under sum) over the measured values; free counts the\n"
+	  "variables of the constraint, and AICc and BIC use k = free + 1,\n"
+	  "as report and diagnose do.  to FILE writes the same as a table\n"
+	  "(.csv commas, else tabs).",
 	  cmd_compare, NULL, NULL, cmd_to_word, CMD_ARGS(ARG_MODEL), NULL },
 	{ NULL }
 };

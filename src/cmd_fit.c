@@ -583,13 +583,13 @@ warn_aicc(session *s, const fit_uncertainty *u)
 	if (u->aicc_trust == RESIDUAL_AICC_MEANINGLESS)
 		cmd_warn(s, "%d free variables for %d residuals: AICc is "
 		    "meaningless (n - k - 1 <= 0, k = %d counting the "
-		    "variance); freeze entries or add data", u->n, u->nres,
-		    u->n + 1);
+		    "variance); freeze entries or add data", u->n, u->nvalues,
+		    u->k);
 	else if (u->aicc_trust == RESIDUAL_AICC_UNRELIABLE)
 		cmd_warn(s, "%d free variables (and the variance) for %d "
 		    "residuals, more than half: AICc and the standard errors "
 		    "are unreliable; freeze entries or add data", u->n,
-		    u->nres);
+		    u->nvalues);
 }
 
 static int
@@ -607,8 +607,8 @@ cmd_report(session *s, int argc, char **argv)
 		return cmd_usage(s, cmd_find("report"));
 	if (s->data == NULL)
 		return cmd_error(s, "no data loaded");
-	if (fit_uncertainty_compute(S_MODEL(s), s->data, s->constraint, &u,
-	    &err) != BD_OK)
+	if (fit_uncertainty_compute(S_MODEL(s), s->data, s->constraint,
+	    s->objective, &u, &err) != BD_OK)
 		return cmd_error(s, "%s", err.msg);
 	warn_aicc(s, &u);
 	cmd_check_peaks(s, S_MODEL(s));

@@ -97,9 +97,11 @@ double diag_chi2(const model *m, const table *wt, const int *block_of, int b,
 int diag_count_free(const model *m);
 
 /* Fills df with the numbers of m against wt: rss and chi2 per channel,
- * n = the measured values the fits weigh (moduli and phases), k as
- * given, AICc and BIC; ok when rss is finite. */
-void diag_score(const model *m, const table *wt, int k, diag_fit *df);
+ * and n, k, AICc and BIC counted as residual_criteria counts them under
+ * constraint (k: the free variables + 1 + extra); ok when rss is
+ * finite. */
+void diag_score(const model *m, const table *wt, int constraint, int extra,
+    diag_fit *df);
 
 /* Refits m's free parameters to wt in noise units (at most max_iter Ceres
  * iterations, and time_s seconds when positive) and scores it into df

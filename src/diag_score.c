@@ -21,19 +21,6 @@ phase_weight(const table *wt, int ch, int k)
 	    0.0, FIT_OBJ_WEIGHTED);
 }
 
-/* The measured values a fit to wt weighs: moduli and phases. */
-static int
-count_values(const table *wt)
-{
-	int ch, k, n = 0;
-
-	for (ch = 0; ch < CH_COUNT; ch++)
-		for (k = 0; wt->val[ch] != NULL && k < wt->n; k++)
-			n += (!isnan(wt->val[ch][k]) && wt->sd[ch][k] > 0.0) +
-			    (phase_weight(wt, ch, k) > 0.0);
-	return n;
-}
-
 double
 diag_chi2(const model *m, const table *wt, const int *block_of, int b,
     double *chi2)
@@ -96,7 +83,7 @@ diag_refit(model *m, const table *wt, int constraint, int max_iter,
 	fit_options fo = fit_default_options();
 	fit_result res;
 	bd_error err;
-	int rc = BD_OK, nvar = 0;
+	int rc = BD_OK;
 
 	fo.objective = FIT_OBJ_WEIGHTED;
 	fo.constraint = constraint;
@@ -107,14 +94,11 @@ diag_refit(model *m, const table *wt, int constraint, int max_iter,
 	df->cut = 0;
 	if (max_iter > 0 && diag_count_free(m) > 0) {
 		rc = fit_refine(m, wt, NULL, &fo, NULL, NULL, stop, &res, &err);
-		nvar = res.nvar;
 		df->cut = rc == BD_OK && time_s > 0.0 && res.time_s >= time_s;
 		if (rc == BD_ERR_INTERRUPTED)
 			rc = BD_OK;
 	}
-	if (nvar == 0)
-		nvar = diag_count_free(m);
-	diag_score(m, wt, nvar + 1, df);
+	diag_score(m, wt, constraint, 0, df);
 	df->ok = df->ok && rc == BD_OK;
 	return rc;
 }
@@ -174,14 +158,19 @@ diag_noise_table(const table *t, const diag_report *rep, const double *sigma)
 }
 
 void
-diag_score(const model *m, const table *wt, int k, diag_fit *df)
+diag_score(const model *m, const table *wt, int constraint, int extra,
+    diag_fit *df)
 {
+	residual_ic ic;
+	bd_error err;
+
 	df->rss = diag_chi2(m, wt, NULL, -1, df->chi2);
-	df->n = count_values(wt);
-	df->k = k;
+	df->ok = isfinite(df->rss) && residual_criteria(m, wt, constraint,
+	    FIT_OBJ_WEIGHTED, extra, &ic, &err) == BD_OK;
+	df->n = df->ok ? ic.n : 0;
+	df->k = df->ok ? ic.k : 1 + extra;
 	df->aicc = residual_aicc(df->rss, df->n, df->k);
 	df->bic = residual_bic(df->rss, df->n, df->k);
-	df->ok = isfinite(df->rss);
 }
 
 fit_options

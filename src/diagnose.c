@@ -105,7 +105,8 @@ analyse(const model *m, const table *t, const diag_options *o,
 	}
 	rep->nnull = -1;
 	if (diag_count_free(m) > 0 &&
-	    fit_uncertainty_compute(m, t, o->constraint, &u, &e2) == BD_OK) {
+	    fit_uncertainty_compute(m, t, o->constraint, FIT_OBJ_AUTO, &u,
+	    &e2) == BD_OK) {
 		rep->nnull = u.nnull;
 		for (i = 0; i < u.nnull && i < 3; i++) {
 			int j, best = 0;
@@ -273,8 +274,7 @@ init_base(diag_work *w, const model *m, bd_error *err)
 	w->interrupted |= rc == BD_ERR_INTERRUPTED;
 	rep->base_starts = w->br.nstarts;
 	rep->base_near = w->br.near;
-	diag_score(rep->base_model, w->wt, diag_count_free(rep->base_model) +
-	    1, &rep->base);
+	diag_score(rep->base_model, w->wt, w->o.constraint, 0, &rep->base);
 	rep->nres = rep->base.n;
 	if (!rep->base.ok)
 		return bd_fail(err, BD_ERR_SOLVER, "diagnose: the base model "
@@ -478,8 +478,8 @@ base_share(diag_work *w)
 		rep->tail_cut += df.cut;
 		if (df.ok && df.rss < rep->base.rss * (1.0 - 1e-9)) {
 			memcpy(rep->base_model, w->trial, sizeof *w->trial);
-			diag_score(rep->base_model, w->wt, rep->base.k,
-			    &rep->base);
+			diag_score(rep->base_model, w->wt, w->o.constraint,
+			    0, &rep->base);
 			rep->base_improved++;
 		}
 	}
@@ -510,8 +510,8 @@ report_cands(diag_work *w)
 		dc->m = c->m;
 		c->m = NULL;
 		/* the scale is one fitted number, not a parameter */
-		diag_score(dc->m, w->wt, diag_count_free(dc->m) + 1 +
-		    (dc->kind == EXT_MASS_MISMATCH), &dc->fit);
+		diag_score(dc->m, w->wt, w->o.constraint,
+		    dc->kind == EXT_MASS_MISMATCH, &dc->fit);
 	}
 	for (kind = 0; kind < EXT_COUNT; kind++)
 		if ((w->o.kinds & KIND_BIT(kind)) && w->skip[kind][0] != '\0' &&

@@ -375,8 +375,9 @@ fit_uncertainty_free(fit_uncertainty *u)
 
 int
 fit_uncertainty_compute(const model *m, const table *t, int constraint,
-    fit_uncertainty *u, bd_error *err)
+    int objective, fit_uncertainty *u, bd_error *err)
 {
+	residual_ic ic;
 	fitprob fp;
 	double *x = NULL, *r = NULL, *jac = NULL, *A = NULL, *w = NULL;
 	double *work = NULL, *scale = NULL, s2, tol;
@@ -384,6 +385,9 @@ fit_uncertainty_compute(const model *m, const table *t, int constraint,
 	char jobz = 'V', uplo = 'U';
 
 	memset(u, 0, sizeof *u);
+	rc = residual_criteria(m, t, constraint, objective, 0, &ic, err);
+	if (rc != BD_OK)
+		return rc;
 	rc = fitprob_init(&fp, m, t, constraint, FIT_OBJ_SUM, 0, NULL, err);
 	if (rc != BD_OK)
 		return rc;
@@ -414,9 +418,9 @@ fit_uncertainty_compute(const model *m, const table *t, int constraint,
 		    "evaluated at its current parameters");
 		goto out;
 	}
-	u->rss = 0.0;
-	for (i = 0; i < fp.nres; i++)
-		u->rss += r[i] * r[i];
+	u->nvalues = ic.n;
+	u->k = ic.k;
+	u->rss = ic.chi2;
 	/* Scale each column by the variable's magnitude (relative changes). */
 	for (j = 0; j < n; j++) {
 		double cn = 0.0;
@@ -460,8 +464,9 @@ fit_uncertainty_compute(const model *m, const table *t, int constraint,
 		}
 	}
 	u->cond = w[0] > 0 ? sqrt(w[n - 1] / w[0]) : HUGE_VAL;
-	k = n + 1;	/* parameters counted by AICc/BIC */
-	s2 = fp.nres > u->rank ? u->rss / (fp.nres - u->rank) : NAN;
+	for (s2 = 0.0, i = 0; i < fp.ndata; i++)
+		s2 += r[i] * r[i];
+	s2 = fp.ndata > u->rank ? s2 / (fp.ndata - u->rank) : NAN;
 	/* Covariance in scaled units: V diag(1/w) V^T over the range. */
 	for (i = 0; i < n; i++)
 		for (j = 0; j < n; j++) {
@@ -496,10 +501,9 @@ fit_uncertainty_compute(const model *m, const table *t, int constraint,
 		}
 	for (i = 0; i < n; i++)
 		u->corr[(size_t)i * n + i] = isnan(u->se[i]) ? NAN : 1.0;
-	/* least squares with unknown variance; k counts the variance too */
-	u->aicc = residual_aicc(u->rss, fp.nres, k);
-	u->bic = residual_bic(u->rss, fp.nres, k);
-	u->aicc_trust = residual_aicc_trust(fp.nres, k);
+	u->aicc = ic.aicc;
+	u->bic = ic.bic;
+	u->aicc_trust = ic.trust;
 	rc = BD_OK;
 out:
 	free(x);

@@ -129,13 +129,17 @@ int fit_jstar(const model *m, const table *t, const fit_options *o,
 /* Uncertainty at m's current values (eqs. 16-21 residuals, the model's
  * constraint).  The Jacobian's columns are scaled by each variable's
  * magnitude before the analysis, so the rank and the null directions are
- * about relative changes. */
+ * about relative changes.  rss, aicc, bic and their n and k are
+ * residual_criteria's under constraint and objective, the numbers that
+ * compare and diagnose give for the same fit. */
 typedef struct fit_uncertainty {
 	int n;			/* variables */
-	int nres;		/* residuals */
-	double rss;		/* residual sum of squares */
+	int nres;		/* residuals, the penalty rows included */
+	int nvalues;		/* measured values weighed (residual_ic n) */
+	int k;			/* free variables + 1 (residual_ic k) */
+	double rss;		/* chi2 of residual_criteria */
 	double aicc, bic;	/* least squares with unknown variance */
-	int aicc_trust;		/* residual_aicc_trust of nres and n + 1 */
+	int aicc_trust;		/* residual_aicc_trust of nvalues and k */
 	int rank;		/* numerical rank of the scaled Jacobian */
 	double cond;		/* largest over smallest singular value */
 	double *value;		/* n: variable values */
@@ -147,7 +151,7 @@ typedef struct fit_uncertainty {
 } fit_uncertainty;
 
 int fit_uncertainty_compute(const model *m, const table *t,
-    int constraint, fit_uncertainty *u, bd_error *err);
+    int constraint, int objective, fit_uncertainty *u, bd_error *err);
 void fit_uncertainty_free(fit_uncertainty *u);
 
 #endif

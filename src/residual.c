@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "fitprob.h"
 #include "model.h"
 #include "residual.h"
 #include "util.h"
@@ -526,20 +527,60 @@ residual_bic(double rss, int n, int k)
 	return n * log(rss / n) + k * log((double)n);
 }
 
-void
-residual_criteria(const model *m, const table *t, double rss,
-    residual_ic *ic)
+int
+residual_criteria(const model *m, const table *t, int constraint,
+    int objective, int extra, residual_ic *ic, bd_error *err)
 {
-	int ch, i;
+	model *one = NULL;
+	fitprob fp;
+	double *x = NULL, *r = NULL, chi2 = 0.0;
+	int i, rc, nvar;
 
-	ic->n = 0;
-	ic->k = 1;
-	for (ch = 0; ch < CH_COUNT; ch++)
-		ic->n += table_count(t, ch);
-	for (i = 0; i < m->np; i++)
-		ic->k += !m->par[i].frozen;
-	ic->aicc = residual_aicc(rss, ic->n, ic->k);
-	ic->bic = residual_bic(rss, ic->n, ic->k);
+	if (objective == FIT_OBJ_AUTO)
+		objective = fitprob_objective_auto(t);
+	if (objective == FIT_OBJ_GLOBAL || objective == FIT_OBJ_CHANNEL)
+		objective = FIT_OBJ_SUM;
+	/* fitprob wants a free variable; with none, one thawed parameter
+	 * gives the same residuals (re-entry is exact) and k counts 0 */
+	nvar = -1;
+	for (i = 0; i < m->np && nvar < 0; i++)
+		if (!m->par[i].frozen)
+			nvar = 0;
+	if (nvar < 0) {
+		if ((one = malloc(sizeof *one)) == NULL)
+			return bd_fail(err, BD_ERR_NOMEM, "out of memory");
+		memcpy(one, m, sizeof *one);
+		if (one->np > 0)
+			one->par[0].frozen = 0;
+		m = one;
+	}
+	rc = fitprob_init(&fp, m, t, constraint, objective, 0, NULL, err);
+	if (rc != BD_OK) {
+		free(one);
+		return rc;
+	}
+	x = malloc(sizeof *x * (size_t)fp.n);
+	r = malloc(sizeof *r * (size_t)fp.nres);
+	if (x == NULL || r == NULL)
+		rc = bd_fail(err, BD_ERR_NOMEM, "out of memory");
+	else {
+		fitprob_start(&fp, x);
+		if (fitprob_residuals(&fp, x, r, NULL) != 0)
+			chi2 = HUGE_VAL;
+		for (i = 0; i < fp.ndata && isfinite(chi2); i++)
+			chi2 += r[i] * r[i];
+		ic->n = fp.ndata;
+		ic->k = (one != NULL ? 0 : fp.n) + 1 + extra;
+		ic->chi2 = chi2;
+		ic->aicc = residual_aicc(chi2, ic->n, ic->k);
+		ic->bic = residual_bic(chi2, ic->n, ic->k);
+		ic->trust = residual_aicc_trust(ic->n, ic->k);
+	}
+	free(x);
+	free(r);
+	fitprob_free(&fp);
+	free(one);
+	return rc;
 }
 
 int

@@ -12,6 +12,7 @@
 #ifndef BIODYN_RESIDUAL_H
 #define BIODYN_RESIDUAL_H
 
+#include "model.h"
 #include "status.h"
 #include "table.h"
 
@@ -156,15 +157,26 @@ double residual_aic(double rss, int n, int k);
 double residual_aicc(double rss, int n, int k);
 double residual_bic(double rss, int n, int k);
 
-/* The criteria of a fit of m to t whose squared residuals sum to rss,
- * counted as `compare` reports them: n = the measured moduli of t, k =
- * m's free parameters + 1 (the noise level). */
+/* The criteria of m's fit to t, counted one way for report, compare,
+ * diagnose and the --results rows:
+ *   n     the measured values the objective weighs: moduli, and phases
+ *         where they are fitted; never the penalty rows of psd or stable;
+ *   k     the free variables under the constraint (72, not 84, for the
+ *         off-diagonal pairs tied by symmetric or psd), + 1 for the noise
+ *         level, + extra (a fitted number that is no parameter);
+ *   chi2  the sum of the squared data residuals of the objective: noise
+ *         units under weighted and noise, the plain sum of J_i under sum
+ *         (and under global or channel, which have no residual a value).
+ * objective FIT_OBJ_AUTO is resolved for t.  A model with nothing free
+ * has k = 1 + extra.  Returns BD_OK, or fitprob_init's error (no data,
+ * weighted without sd, out of memory), ic then untouched. */
 typedef struct residual_ic {
 	int n, k;
-	double aicc, bic;
+	double chi2, aicc, bic;
+	int trust;		/* residual_aicc_trust(n, k) */
 } residual_ic;
-void residual_criteria(const model *m, const table *t, double rss,
-    residual_ic *ic);
+int residual_criteria(const model *m, const table *t, int constraint,
+    int objective, int extra, residual_ic *ic, bd_error *err);
 
 /* How far AICc can be trusted with k parameters (counted as above) for n
  * points.  RESIDUAL_AICC_MEANINGLESS when n - k - 1 <= 0: AICc is +inf

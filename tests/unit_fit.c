@@ -505,7 +505,7 @@ test_rank(void)
 			free(t->val[i]);
 			t->val[i] = NULL;
 		}
-	fit_uncertainty_compute(&m, t, FIT_FREE, &u, NULL);
+	fit_uncertainty_compute(&m, t, FIT_FREE, FIT_OBJ_SUM, &u, NULL);
 	tap_ok(u.n == 3 && u.rank == 1 && u.nnull == 2,
 	    "rank deficiency found (rank %d of %d)", u.rank, u.n);
 	for (i = 0; i < u.n; i++) {
