@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cli_report.h"
 #include "diagnose.h"
@@ -14,15 +15,51 @@
 
 /* diagnose ------------------------------------------------------------ */
 
+/* Where diagnose's progress goes.  At a terminal it is one line that
+ * each report rewrites (a carriage return, then clear to its end); in
+ * batch mode a line when the stage changes, so a long diagnosis prints
+ * a few lines, not one a GA round. */
+typedef struct diag_progress {
+	session *s;
+	int tty;		/* rewrite one line on stderr */
+	int shown;		/* something is on that line */
+	char last[32];		/* batch: the stage last printed */
+	double t0;
+} diag_progress;
+
 static int
 on_diag_progress(const char *stage, int done, int total, void *ctx)
 {
-	session *s = ctx;
+	diag_progress *p = ctx;
+	const char *who = p->s->interactive ? "biodyn" : p->s->script;
+	char what[96];
 
-	if (!s->quiet)
-		fprintf(stderr, "%s: diagnose: %s (%d)\n", s->interactive ?
-		    "biodyn" : s->script, stage, total);
+	if (p->s->quiet)
+		return session_interrupted;
+	if (strcmp(stage, "round") == 0)
+		snprintf(what, sizeof what, "GA round %d, %d candidates",
+		    done, total);
+	else
+		snprintf(what, sizeof what, "%s (%d)", stage, total);
+	if (p->tty) {
+		fprintf(stderr, "\r%s: diagnose: %s, %.0f s\033[K", who, what,
+		    util_now() - p->t0);
+		fflush(stderr);
+		p->shown = 1;
+	} else if (strcmp(stage, p->last) != 0) {
+		fprintf(stderr, "%s: diagnose: %s\n", who, what);
+		snprintf(p->last, sizeof p->last, "%s", stage);
+	}
 	return session_interrupted;
+}
+
+/* Clears the terminal's progress line. */
+static void
+diag_progress_done(diag_progress *p)
+{
+	if (p->shown)
+		fprintf(stderr, "\r\033[K");
+	p->shown = 0;
 }
 
 static void
@@ -165,11 +202,55 @@ print_candidates(const diag_report *r)
 	}
 }
 
+/* The values that say what candidate c found, " key=value" each. */
 static void
-print_verdict(const diag_report *r, const model *base)
+print_found(const diag_candidate *c, const model *base)
+{
+	switch (c->kind) {
+	case EXT_MISSING_SEGMENT:
+		printf(" attach=%s freq_hz=%.3g axis=%c mass_kg=%.3g",
+		    model_node_name(base, c->attach), c->freq_hz,
+		    axis_letter[c->axis], c->mass_kg);
+		break;
+	case EXT_MASS_MISMATCH:
+		printf(" mass_kg=%.4g", c->mass_kg);
+		break;
+	case EXT_SENSOR_RESONANCE:
+		printf(" channel=%s freq_hz=%.3g", channel_name(c->channel),
+		    c->freq_hz);
+		break;
+	}
+}
+
+/* The verdict's lines.  An interrupted diagnosis names the best
+ * candidate it had, by dAICc, and says it was cut: its comparison is
+ * incomplete, so it is no verdict of none either. */
+static void
+print_verdict(const diag_report *r, const model *base, int interrupted)
 {
 	const diag_candidate *c;
 
+	if (interrupted) {
+		int i, best = r->verdict;
+
+		for (i = 0; i < r->ncand && r->verdict < 0; i++)
+			if (r->cand[i].fit.ok && r->cand[i].m != NULL &&
+			    (best < 0 || r->cand[i].daicc < r->cand[best].daicc))
+				best = i;
+		printf("the diagnosis was interrupted: the best candidate so "
+		    "far is not a verdict\n");
+		if (best < 0) {
+			printf("verdict: interrupted best=none\n");
+			return;
+		}
+		c = &r->cand[best];
+		printf("verdict: interrupted best=%s delta_aicc=%.2f "
+		    "delta_bic=%.2f cv_gain=%.3f", extend_kind_name(c->kind),
+		    c->daicc, c->dbic, c->cv_gain);
+		print_found(c, base);
+		printf("\n");
+		return;
+	}
 	if (r->verdict < 0) {
 		double best = 0.0, cvg = 0.0;
 		int i;
@@ -194,20 +275,7 @@ print_verdict(const diag_report *r, const model *base)
 		    r->cand[r->where].attach), r->cand[r->where].daicc);
 	printf("verdict: %s delta_aicc=%.2f delta_bic=%.2f cv_gain=%.3f",
 	    extend_kind_name(c->kind), c->daicc, c->dbic, c->cv_gain);
-	switch (c->kind) {
-	case EXT_MISSING_SEGMENT:
-		printf(" attach=%s freq_hz=%.3g axis=%c mass_kg=%.3g",
-		    model_node_name(base, c->attach), c->freq_hz,
-		    axis_letter[c->axis], c->mass_kg);
-		break;
-	case EXT_MASS_MISMATCH:
-		printf(" mass_kg=%.4g", c->mass_kg);
-		break;
-	case EXT_SENSOR_RESONANCE:
-		printf(" channel=%s freq_hz=%.3g", channel_name(c->channel),
-		    c->freq_hz);
-		break;
-	}
+	print_found(c, base);
 	if (r->tie >= 0)
 		printf(" also=%s", extend_kind_name(r->cand[r->tie].kind));
 	printf("\n");
@@ -314,12 +382,14 @@ cmd_diagnose(session *s, int argc, char **argv)
 	diag_work *w;
 	bd_error err;
 	char name[MODEL_NAME_MAX];
+	diag_progress prog = { s, 0, 0, "", util_now() };
 	int rc;
 
 	if (s->data == NULL)
 		return cmd_error(s, "no data loaded (use 'load data FILE')");
 	if (parse_diag_options(s, argc, argv, &o) != CMD_OK)
 		return CMD_FAIL;
+	prog.tty = s->interactive && isatty(STDERR_FILENO);
 	r = calloc(1, sizeof *r);
 	w = diag_alloc(&o);
 	if (r == NULL || w == NULL) {
@@ -329,12 +399,13 @@ cmd_diagnose(session *s, int argc, char **argv)
 	}
 	/* the stages of diagnose.h; Ctrl-C ends the rounds, and what was
 	 * found is still compared */
-	diag_set_progress(w, on_diag_progress, s, &session_interrupted);
+	diag_set_progress(w, on_diag_progress, &prog, &session_interrupted);
 	rc = diag_init(w, m, s->data, &err);
 	while (rc == BD_OK)
 		rc = diag_iterate(w, &err);
 	if (rc == DIAG_DONE || rc == BD_ERR_INTERRUPTED)
 		rc = diag_finish(w, r, &err);
+	diag_progress_done(&prog);
 	diag_free(w);
 	if (rc == BD_ERR_INTERRUPTED)
 		session_use_interrupt(s);
@@ -363,9 +434,10 @@ cmd_diagnose(session *s, int argc, char **argv)
 		printf(" (the budget cut %d of their refits short; budget= "
 		    "gives more time)", r->tail_cut);
 	printf("\n");
-	cmd_outcome_verdict(s, r->verdict >= 0 ?
-	    extend_kind_name(r->cand[r->verdict].kind) : "none");
-	print_verdict(r, r->base_model);
+	cmd_outcome_verdict(s, rc == BD_ERR_INTERRUPTED ? "interrupted" :
+	    r->verdict >= 0 ? extend_kind_name(r->cand[r->verdict].kind) :
+	    "none");
+	print_verdict(r, r->base_model, rc == BD_ERR_INTERRUPTED);
 	diag_report_free(r);
 	free(r);
 	return rc == BD_OK ? CMD_OK : CMD_FAIL;
@@ -619,7 +691,8 @@ const cmd cmd_table_diag[] = {
 	  "The chosen model is kept as BASE+CAUSE.\n"
 	  "Other options: kinds=K,K... base_starts=N max_iter=N start_iter=N\n"
 	  "blocks=N aicc=D bic=D cv=G seed=N threads=N.\n"
-	  "Last line: verdict: CAUSE delta_aicc=D cv_gain=G ...",
+	  "Last line: verdict: CAUSE delta_aicc=D cv_gain=G ..., or after\n"
+	  "Ctrl-C verdict: interrupted best=CAUSE ...",
 	  cmd_diagnose, NULL, diag_keys, NULL,
 	  CMD_CHANGES_MODELS | CMD_LOGS_RESULT, NULL },
 	{ "extend", "extend KIND [ARGS...]",
