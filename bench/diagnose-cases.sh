@@ -4,7 +4,7 @@
 # per case.
 #
 # usage: diagnose-cases.sh BIODYN GEN_CASES [CASES] [DIAGNOSE_OPTIONS]
-#   CASES: space-separated KIND:SEED words (default: the 40 cases below
+#   CASES: space-separated KIND:SEED words (default: the 46 cases below
 #   and three on the full-matrix base); KIND:SEED:full fits the base with
 #   every K and C entry free (no `set offdiag 0`, `freeze offdiag`),
 #   where a verdict must be right or none, never a wrong cause;
@@ -20,7 +20,8 @@
 # (plus `save params`, to measure the fit against the truth's noise).
 # A verdict is right when it names the effect and its key value: a
 # segment's frequency within 15 % of one of its two resonances, a total
-# mass within 10 %, a sensor's channel and its frequency within 10 %.
+# mass within 10 %, a sensor's channel and its frequency within 10 %, a
+# coupling's connection and axis pair.
 # Prints one line a case, then `name value unit` lines, and with
 # KEEP_DIR=DIR keeps every case's files there.
 set -eu
@@ -44,6 +45,7 @@ if [ -z "$cases" ]; then
 	# cushion case in 50 draws that a base found by a global search
 	# does not absorb (see tests/gen_cases.c).
 	for s in 1 2 3 4; do cases="$cases hysteretic:$s"; done
+	for s in 1 2 3 4 5 6; do cases="$cases coupling:$s"; done
 	cases="$cases none:1:full segment:2:full sensor:2:full"
 fi
 top=${KEEP_DIR:-$(mktemp -d "${TMPDIR:-/tmp}/biodyn-cases.XXXXXX")}
@@ -89,8 +91,8 @@ EOF
 	/^diagnose took / { dt = $3 }
 	END {
 		named = v == "" ? "error" : v
-		split("none none segment missing-segment mass mass-mismatch sensor sensor-resonance hysteretic hysteretic-damping cushion seat-cushion", w, " ")
-		for (i = 1; i < 12; i += 2) cause[w[i]] = w[i + 1]
+		split("none none segment missing-segment mass mass-mismatch sensor sensor-resonance hysteretic hysteretic-damping cushion seat-cushion coupling axis-coupling", w, " ")
+		for (i = 1; i < 14; i += 2) cause[w[i]] = w[i + 1]
 		want = cause[kind]
 		ok = named == want
 		key = ""
@@ -110,6 +112,11 @@ EOF
 			    near(got["freq_hz"], truth["freq_hz"], 0.10)
 			key = sprintf("%s %s/%s %s", got["channel"], got["freq_hz"],
 			    truth["freq_hz"], truth["channel"])
+		}
+		if (ok && kind == "coupling") {
+			ok = got["conn"] == truth["conn"] && got["axes"] == truth["axes"]
+			key = sprintf("conn %s/%s axes %s/%s", got["conn"],
+			    truth["conn"], got["axes"], truth["axes"])
 		}
 		fitok = chi2 + 0 > 0 && chi2 <= 1.10 * truth["chi2_base_truth"]
 		printf "%s %s %s %d %.1f %.1f %s %s %d %s %s\n", kind, seed, named, ok,

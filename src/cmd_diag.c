@@ -219,6 +219,11 @@ print_found(const diag_candidate *c, const model *base)
 		printf(" channel=%s freq_hz=%.3g", channel_name(c->channel),
 		    c->freq_hz);
 		break;
+	case EXT_AXIS_COUPLING:
+		if (c->conn >= 0)
+			printf(" conn=%d axes=%c%c", c->conn + 1,
+			    axis_letter[c->axes[0]], axis_letter[c->axes[1]]);
+		break;
 	}
 }
 
@@ -273,11 +278,27 @@ print_verdict(const diag_report *r, const model *base, int interrupted)
 		printf("the location is uncertain: attached to %s fits about "
 		    "as well (dAICc %.2f)\n", model_node_name(base,
 		    r->cand[r->where].attach), r->cand[r->where].daicc);
+	if (r->alt >= 0)
+		printf("the %s is uncertain: %s fits about as well (dAICc "
+		    "%.2f, cv_gain %.3f)\n", c->kind == EXT_SENSOR_RESONANCE ?
+		    "channel" : "connection", r->cand[r->alt].label,
+		    r->cand[r->alt].daicc, r->cand[r->alt].cv_gain);
+	if (r->over >= 0)
+		printf("%s is chosen over %s (dAICc %.2f): it predicts the "
+		    "held-out frequencies better (cv_gain %.3f against "
+		    "%.3f)\n", c->label, r->cand[r->over].label,
+		    r->cand[r->over].daicc, c->cv_gain,
+		    r->cand[r->over].cv_gain);
 	printf("verdict: %s delta_aicc=%.2f delta_bic=%.2f cv_gain=%.3f",
 	    extend_kind_name(c->kind), c->daicc, c->dbic, c->cv_gain);
 	print_found(c, base);
+	/* also=: the near-equals, another kind by its name, the same
+	 * kind elsewhere by its label */
 	if (r->tie >= 0)
 		printf(" also=%s", extend_kind_name(r->cand[r->tie].kind));
+	if (r->alt >= 0)
+		printf("%s%s", r->tie >= 0 ? "," : " also=",
+		    r->cand[r->alt].label);
 	printf("\n");
 }
 

@@ -59,15 +59,16 @@ masses_free(const model *m)
 #define SENSOR_OFF_ZETA 0.7071	/* flattest: |H|^2 = 1 / (1 + r^4) */
 
 /* Builds the candidate's model from its base optimum into m: the
- * extension switched off (x < 0: nested, so that the base is one of its
- * points) or at grid value x.  Fills c->par once.  Returns BD_OK or the
+ * extension switched off (x < 0, but for axis coupling, whose grid is
+ * signed, x == 0: nested, so that the base is one of its points) or at
+ * grid value x.  Fills c->par once.  Returns BD_OK or the
  * extension's status. */
 static int
 build(diag_cand *c, double x, model *m, bd_error *err)
 {
 	const model *base = c->base;
 	extend_result er;
-	int rc, i, a, off = x < 0.0;
+	int rc, i, off = x < 0.0 && c->kind != EXT_AXIS_COUPLING;
 
 	memcpy(m, base, sizeof *m);
 	switch (c->kind) {
@@ -106,27 +107,11 @@ build(diag_cand *c, double x, model *m, bd_error *err)
 		break;
 	}
 	case EXT_AXIS_COUPLING:
-		rc = extend_coupling(m, &c->conn, 1, &er, err);
-		if (rc == BD_OK && !off) {
-			const model_conn *cn = &m->conn[c->conn];
-
-			/* Coupling enters the moduli at second order, so a
-			 * start at zero has no gradient: start at 20 %. */
-			for (i = 0; i < 9; i++) {
-				int r = i / 3, col = i % 3;
-				double kk, cc;
-
-				if (r == col)
-					continue;
-				a = r * 3 + r;
-				kk = sqrt(fabs(m->par[cn->k + a].value *
-				    m->par[cn->k + col * 3 + col].value));
-				cc = sqrt(fabs(m->par[cn->c + a].value *
-				    m->par[cn->c + col * 3 + col].value));
-				m->par[cn->k + i].value = 0.2 * x * kk;
-				m->par[cn->c + i].value = 0.2 * x * cc;
-			}
-		}
+		/* Coupling enters the moduli at second order, so a start
+		 * at zero has no gradient: the grid is a signed fraction of
+		 * the geometric mean of the two diagonal entries. */
+		rc = extend_coupling_pair(m, c->conn, c->axes[0], c->axes[1],
+		    off ? 0.0 : x, &er, err);
 		break;
 	default:
 		return bd_fail(err, BD_ERR_INVAL, "unknown extension");
@@ -169,6 +154,26 @@ diag_focus(diag_cand *cs, int nc, int keep)
 		}
 		cs[i].dropped = better >= keep &&
 		    !(vi <= lead + DIAG_FOCUS_WINDOW);
+	}
+}
+
+void
+diag_prune_coupling(diag_cand *cs, int nc, int keep)
+{
+	int i, j;
+
+	for (i = 0; i < nc; i++) {
+		int better = 0;
+
+		if (cs[i].kind != EXT_AXIS_COUPLING || !cs[i].ga_starts)
+			continue;
+		for (j = 0; j < nc; j++)
+			if (j != i && cs[j].kind == EXT_AXIS_COUPLING &&
+			    (cs[j].s.res.best_value < cs[i].s.res.best_value ||
+			    (cs[j].s.res.best_value == cs[i].s.res.best_value &&
+			    j < i)))
+				better++;
+		cs[i].ga_starts = better < keep;
 	}
 }
 
@@ -253,7 +258,8 @@ neutral_base(const model *base, model *m)
 	for (i = 0; i < base->np; i++) {
 		model_param *p = &m->par[i];
 
-		if (p->frozen || (p->kind != PAR_K && p->kind != PAR_C))
+		if (p->frozen || (p->kind != PAR_K && p->kind != PAR_C) ||
+		    base->par[i].frozen)
 			continue;
 		p->value = p->row != p->col ? 0.0 : p->kind == PAR_K ?
 		    MODEL_START_K : MODEL_START_C;
@@ -265,11 +271,13 @@ diag_cand_start(int k, model *m, int *ga, void *ctx)
 {
 	diag_cand *c = ctx;
 	bd_error err;
+	double x;
 	int j;
 
 	*ga = 0;
 	if (k == 0)
-		return build(c, -1.0, m, &err) == BD_OK ? 0 : BD_ERR_INVAL;
+		return build(c, c->kind == EXT_AXIS_COUPLING ? 0.0 : -1.0, m,
+		    &err) == BD_OK ? 0 : BD_ERR_INVAL;
 	if (k <= c->ngrid)
 		return build(c, c->grid[k - 1], m, &err) == BD_OK ? 0 :
 		    BD_ERR_INVAL;
@@ -283,10 +291,14 @@ diag_cand_start(int k, model *m, int *ga, void *ctx)
 		memcpy(m, c->seed, sizeof *m);
 		return 0;
 	}
-	if (build(c, c->grid[c->order[(j - j / 4) % c->ngrid]], m, &err) !=
-	    BD_OK)
+	x = c->grid[c->order[(j - j / 4) % c->ngrid]];
+	if (build(c, x, m, &err) != BD_OK)
 		return BD_ERR_INVAL;
 	neutral_base(c->base, m);
+	/* a coupling start is its fraction of the neutral diagonal */
+	if (c->kind == EXT_AXIS_COUPLING && extend_coupling_pair(m, c->conn,
+	    c->axes[0], c->axes[1], x, NULL, &err) != BD_OK)
+		return BD_ERR_INVAL;
 	return 0;
 }
 
@@ -320,7 +332,7 @@ diag_make_cands(const model *base, const table *t, const diag_report *rep,
 		apms |= rep->ch[ch].have;
 #define NEW(kd) (memset(&cs[n], 0, sizeof cs[n]), cs[n].kind = (kd), \
 	cs[n].attach = cs[n].channel = cs[n].conn = -1, cs[n].base = base, \
-	cs[n].ga_starts = 1, &cs[n])
+	cs[n].ga_starts = 1, cs[n].constraint = o->constraint, &cs[n])
 	if (o->kinds & KIND_BIT(EXT_MISSING_SEGMENT))
 		for (att = -1; att < base->nseg && n < max; att++) {
 			diag_cand *c = NEW(EXT_MISSING_SEGMENT);
@@ -390,18 +402,30 @@ diag_make_cands(const model *base, const table *t, const diag_report *rep,
 			snprintf(skip[EXT_AXIS_COUPLING], 128, "the base has "
 			    "off-diagonal entries already");
 		else
-			for (j = 0; j < base->nconn && n < max; j++) {
-				diag_cand *c = NEW(EXT_AXIS_COUPLING);
+			for (j = 0; j < base->nconn; j++)
+				for (i = 0; i < AX_COUNT; i++) {
+					int a = i < 2 ? 0 : 1, b = i < 1 ? 1 : 2;
+					diag_cand *c;
 
-				/* 12 more entries on the full engine: the two
-				 * signs, refined, and no GA */
-				c->conn = j;
-				c->grid[0] = 1.0;
-				c->grid[1] = -1.0;
-				c->ngrid = 2;
-				c->ga_starts = 0;
-				n++;
-			}
+					if (n >= max || model_param_absent(base,
+					    base->conn[j].k + a * 3 + b))
+						continue;
+					/* a symmetric pair of K and C, from
+					 * both signs at two fractions of
+					 * the diagonal */
+					c = NEW(EXT_AXIS_COUPLING);
+					c->conn = j;
+					c->axes[0] = a;
+					c->axes[1] = b;
+					if (c->constraint == FIT_FREE)
+						c->constraint = FIT_SYMMETRIC;
+					c->grid[0] = 0.35;
+					c->grid[1] = -0.35;
+					c->grid[2] = 0.65;
+					c->grid[3] = -0.65;
+					c->ngrid = 4;
+					n++;
+				}
 	}
 #undef NEW
 	return n;
@@ -416,7 +440,7 @@ diag_describe(const diag_cand *c, diag_candidate *dc)
 
 	dc->attach = MODEL_SEAT;
 	dc->axis = -1;
-	dc->channel = -1;
+	dc->channel = dc->conn = -1;
 	dc->freq_hz = dc->mass_kg = NAN;
 	for (i = 0; i < c->npar && dc->npar < DIAG_MAX_EXTPAR; i++) {
 		snprintf(dc->parname[dc->npar], sizeof dc->parname[0], "%s",
@@ -462,8 +486,12 @@ diag_describe(const diag_cand *c, diag_candidate *dc)
 		    channel_name(c->channel));
 		break;
 	case EXT_AXIS_COUPLING:
-		snprintf(dc->label, sizeof dc->label, "axis-coupling@%d",
-		    c->conn + 1);
+		dc->conn = c->conn;
+		dc->axes[0] = c->axes[0];
+		dc->axes[1] = c->axes[1];
+		snprintf(dc->label, sizeof dc->label, "axis-coupling@%d:%c%c",
+		    c->conn + 1, axis_letter[c->axes[0]],
+		    axis_letter[c->axes[1]]);
 		break;
 	default:
 		snprintf(dc->label, sizeof dc->label, "%s",

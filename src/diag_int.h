@@ -38,11 +38,16 @@ typedef struct diag_features {
 typedef struct diag_cand {
 	int kind;
 	int attach, channel, conn;	/* where, by kind; -1 if none */
+	int axes[2];			/* axis coupling: the pair a < b */
+	int constraint;			/* of its fits: the session's, but
+					 * symmetric for a coupling pair
+					 * when that is free, so that the
+					 * pair is tied */
 	const model *base;		/* the base optimum it extends */
 	int ngrid;			/* fixed starts after the nested one */
 	double grid[16];		/* frequency, factor, eta or sign */
 	int order[16];			/* grid points, best fixed start first */
-	int ga_starts;			/* 0: no GA starts (axis coupling) */
+	int ga_starts;			/* 0: no GA starts */
 	model *seed;			/* best fixed start, for GA starts */
 	search s;
 	int live;			/* s is set up */
@@ -171,6 +176,13 @@ void diag_rank_grid(diag_cand *c);
  * the pelvis or on the spine) in the search until one pulls away: after
  * four rounds their order is often still that of their first starts. */
 void diag_focus(diag_cand *cs, int nc, int keep);
+
+/* Coupling pairs are many (three a connection) and most fit no better
+ * than the base: after their fixed starts only the DIAG_COUPLING_KEEP
+ * whose best is lowest get GA starts, and the others keep their fixed
+ * starts' best. */
+#define DIAG_COUPLING_KEEP 3
+void diag_prune_coupling(diag_cand *cs, int nc, int keep);
 
 /* A mass scale is one number held fixed in each start; its best value
  * lies between grid points.  Refits the fitted candidate m at factors

@@ -139,38 +139,91 @@ base_start(int k, model *m, int *ga, void *ctx)
 
 /* The verdict ------------------------------------------------------ */
 
-static void
-decide(diag_report *rep, const diag_options *o)
+/* Whether b is a as a cause elsewhere: the same kind on another
+ * channel, or in another connection or axis pair. */
+static int
+elsewhere(const diag_candidate *a, const diag_candidate *b)
 {
-	int i;
+	if (a->kind != b->kind)
+		return 0;
+	if (a->kind == EXT_SENSOR_RESONANCE)
+		return a->channel != b->channel;
+	if (a->kind == EXT_AXIS_COUPLING)
+		return a->conn != b->conn || a->axes[0] != b->axes[0] ||
+		    a->axes[1] != b->axes[1];
+	return 0;
+}
 
-	rep->verdict = rep->tie = rep->where = -1;
+/* The candidate of lowest dAICc among those that pass ok and lie within
+ * tie of v (any, when v < 0), other than v; -1 if none. */
+static int
+nearest(const diag_report *rep, int v, double tie,
+    int (*ok)(const diag_report *, int, int))
+{
+	int i, best = -1;
+
+	for (i = 0; i < rep->ncand; i++)
+		if (i != v && ok(rep, v, i) && (v < 0 ||
+		    fabs(rep->cand[i].daicc - rep->cand[v].daicc) < tie) &&
+		    (best < 0 || rep->cand[i].daicc < rep->cand[best].daicc))
+			best = i;
+	return best;
+}
+
+static int
+is_significant(const diag_report *rep, int v, int i)
+{
+	(void)v;
+	return rep->cand[i].significant;
+}
+
+static int
+other_kind(const diag_report *rep, int v, int i)
+{
+	return rep->cand[i].significant &&
+	    rep->cand[i].kind != rep->cand[v].kind;
+}
+
+static int
+other_attach(const diag_report *rep, int v, int i)
+{
+	return rep->cand[i].fit.ok &&
+	    rep->cand[i].kind == EXT_MISSING_SEGMENT &&
+	    rep->cand[v].kind == EXT_MISSING_SEGMENT;
+}
+
+static int
+other_place(const diag_report *rep, int v, int i)
+{
+	return rep->cand[i].fit.ok &&
+	    elsewhere(&rep->cand[v], &rep->cand[i]);
+}
+
+void
+diag_decide(diag_report *rep, const diag_options *o)
+{
+	int i, low;
+
+	rep->verdict = rep->tie = rep->where = rep->alt = rep->over = -1;
 	for (i = 0; i < rep->ncand; i++) {
 		diag_candidate *c = &rep->cand[i];
 
 		c->significant = c->fit.ok && c->daicc < o->aicc_max &&
 		    c->dbic < o->bic_max && c->cv_gain > o->cv_min;
-		if (c->significant && (rep->verdict < 0 ||
-		    c->daicc < rep->cand[rep->verdict].daicc))
-			rep->verdict = i;
 	}
-	if (rep->verdict < 0)
+	if ((low = nearest(rep, -1, 0.0, is_significant)) < 0)
 		return;
+	rep->verdict = low;
 	for (i = 0; i < rep->ncand; i++)
-		if (i != rep->verdict && rep->cand[i].fit.ok &&
-		    rep->cand[i].kind == EXT_MISSING_SEGMENT &&
-		    rep->cand[rep->verdict].kind == EXT_MISSING_SEGMENT &&
-		    rep->cand[i].daicc < rep->cand[rep->verdict].daicc +
-		    o->tie_aicc && (rep->where < 0 ||
-		    rep->cand[i].daicc < rep->cand[rep->where].daicc))
-			rep->where = i;
-	for (i = 0; i < rep->ncand; i++)
-		if (i != rep->verdict && rep->cand[i].significant &&
-		    rep->cand[i].kind != rep->cand[rep->verdict].kind &&
-		    rep->cand[i].daicc < rep->cand[rep->verdict].daicc +
-		    o->tie_aicc && (rep->tie < 0 ||
-		    rep->cand[i].daicc < rep->cand[rep->tie].daicc))
-			rep->tie = i;
+		if (rep->cand[i].significant && rep->cand[i].daicc <
+		    rep->cand[low].daicc + o->tie_aicc &&
+		    rep->cand[i].cv_gain > rep->cand[rep->verdict].cv_gain)
+			rep->verdict = i;
+	if (rep->verdict != low)
+		rep->over = low;
+	rep->where = nearest(rep, rep->verdict, o->tie_aicc, other_attach);
+	rep->alt = nearest(rep, rep->verdict, o->tie_aicc, other_place);
+	rep->tie = nearest(rep, rep->verdict, o->tie_aicc, other_kind);
 }
 
 /* The stages ------------------------------------------------------- */
@@ -305,6 +358,7 @@ init_cands(diag_work *w, const table *t, bd_error *err)
 		search_options so = diag_search_options(w->nt, w->o.max_iter);
 
 		so.starts = w->cs[i].ngrid + 1;	/* the fixed starts first */
+		fo.constraint = w->cs[i].constraint;
 		if (search_init(&w->cs[i].s, rep->base_model, w->wt, NULL, &fo,
 		    &so, diag_cand_start, &w->cs[i], NULL, NULL, w->stop) !=
 		    BD_OK)
@@ -336,6 +390,8 @@ init_cands(diag_work *w, const table *t, bd_error *err)
 				    sizeof *c->seed);
 		}
 	}
+	if (!w->interrupted)
+		diag_prune_coupling(w->cs, w->nc, DIAG_COUPLING_KEEP);
 	return BD_OK;
 }
 
@@ -510,7 +566,7 @@ report_cands(diag_work *w)
 		dc->m = c->m;
 		c->m = NULL;
 		/* the scale is one fitted number, not a parameter */
-		diag_score(dc->m, w->wt, w->o.constraint,
+		diag_score(dc->m, w->wt, c->constraint,
 		    dc->kind == EXT_MASS_MISMATCH, &dc->fit);
 	}
 	for (kind = 0; kind < EXT_COUNT; kind++)
@@ -550,8 +606,8 @@ cross_validate(diag_work *w, bd_error *err)
 		cv[i] = HUGE_VAL;
 		if (mm != NULL && ok && !(w->stop && *w->stop))
 			cv[i] = diag_cv_one(mm, w->wt, w->block_of, b,
-			    w->o.constraint, w->o.max_iter, tlim, &cut,
-			    w->stop);
+			    j == 0 ? w->o.constraint : w->cs[j - 1].constraint,
+			    w->o.max_iter, tlim, &cut, w->stop);
 		if (cut) {
 #pragma omp atomic
 			rep->tail_cut++;
@@ -590,7 +646,7 @@ compare_cands(diag_work *w)
 			dc->dchi2[ch] = dc->fit.chi2[ch] - rep->base.chi2[ch];
 		diag_describe(&w->cs[i], dc);
 	}
-	decide(rep, &w->o);
+	diag_decide(rep, &w->o);
 }
 
 /* Steps 3 to 5 refit each candidate, give the base its share of each

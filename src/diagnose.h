@@ -37,7 +37,7 @@
 #include "residual.h"
 #include "table.h"
 
-#define DIAG_MAX_CAND 32	/* candidates kept in a report */
+#define DIAG_MAX_CAND 48	/* candidates kept in a report */
 #define DIAG_MAX_EXTPAR 24	/* extension parameters listed per candidate */
 #define DIAG_MAX_BOUND 16	/* parameters at bounds listed */
 
@@ -104,6 +104,8 @@ typedef struct diag_candidate {
 	double freq_hz;		/* its resonance on that axis, or the sensor's */
 	double mass_kg;		/* mass-mismatch: total mass; segment: its mass */
 	int channel;		/* sensor-resonance: the channel, else -1 */
+	int conn;		/* axis-coupling: the connection, else -1 */
+	int axes[2];		/* ... and its axis pair */
 	int npar;
 	char parname[DIAG_MAX_EXTPAR][48];
 	double parval[DIAG_MAX_EXTPAR];
@@ -142,8 +144,26 @@ typedef struct diag_report {
 				 * this close, or -1 */
 	int where;		/* missing-segment: another attachment point
 				 * within tie_aicc, or -1 */
+	int alt;		/* sensor-resonance or axis-coupling: the
+				 * same kind on another channel, or another
+				 * connection or axis pair, within
+				 * tie_aicc, or -1 */
+	int over;		/* the candidate of lowest dAICc when the
+				 * verdict went to a near-equal with the
+				 * better held-out gain, or -1 */
 	double time_s;
 } diag_report;
+
+/* The verdict from rep's scored candidates (fit, daicc, dbic, cv_gain,
+ * kind, channel, conn, axes): marks each significant (dAICc below
+ * aicc_max, dBIC below bic_max, CV gain above cv_min), and among the
+ * significant ones within tie_aicc of the lowest dAICc chooses the one
+ * with the best CV gain, since near-equals in AICc are told apart best
+ * by how they predict held-out frequencies.  Then fills tie, where and
+ * alt: the nearest rival of another kind, at another attachment, or of
+ * the same kind elsewhere, within tie_aicc of the verdict.  Sets
+ * verdict, tie, where, alt and over (-1 where none). */
+void diag_decide(diag_report *rep, const diag_options *o);
 
 /* Diagnoses m against t.  m should be fitted already; it is not changed.
  * o may be NULL for the defaults; cb may be NULL; stop may be NULL.  On

@@ -432,3 +432,40 @@ extend_coupling(model *m, const int *conns, int nconn, extend_result *res,
 	}
 	return draft_end(d, BD_OK, m, res, err);
 }
+
+int
+extend_coupling_pair(model *m, int conn, int a, int b, double frac,
+    extend_result *res, bd_error *err)
+{
+	const model_conn *cn;
+	draft *d;
+	int mat, rc;
+
+	if ((rc = check_conns(m, &conn, 1, err)) < 0)
+		return rc;
+	if (a < 0 || b >= AX_COUNT || a >= b)
+		return bd_fail(err, BD_ERR_INVAL, "axis pair %d,%d: give two "
+		    "axes, the lower first", a, b);
+	if (!(frac > -1.0 && frac < 1.0))
+		return bd_fail(err, BD_ERR_INVAL, "coupling fraction %g "
+		    "outside (-1, 1)", frac);
+	cn = &m->conn[conn];
+	if (model_param_absent(m, cn->k + a * 3 + b))
+		return bd_fail(err, BD_ERR_INVAL, "connection %d does not "
+		    "act along both axes", conn + 1);
+	if (!(d = draft_begin(m, EXT_AXIS_COUPLING, err)))
+		return BD_ERR_NOMEM;
+	for (mat = 0; mat < 2; mat++) {
+		int p0 = mat ? cn->c : cn->k;
+		model_param *pab = &d->m.par[p0 + a * 3 + b];
+		model_param *pba = &d->m.par[p0 + b * 3 + a];
+		double g = sqrt(fabs(d->m.par[p0 + a * 4].value *
+		    d->m.par[p0 + b * 4].value));
+
+		pab->value = pba->value = frac * g;
+		pab->frozen = pba->frozen = 0;
+		note(d, p0 + a * 3 + b);
+		note(d, p0 + b * 3 + a);
+	}
+	return draft_end(d, BD_OK, m, res, err);
+}

@@ -111,4 +111,13 @@ int extend_cushion(model *m, double k, double c, extend_result *res,
 int extend_coupling(model *m, const int *conns, int nconn,
     extend_result *res, bd_error *err);
 
+/* "axis-coupling" of one axis pair a < b (AX_*) of connection conn
+ * (0-based): K[a,b] = K[b,a] = frac sqrt(K[a,a] K[b,b]), and C likewise,
+ * all four thawed, |frac| < 1, so that a positive diagonal base stays
+ * positive definite.  Fit under FIT_SYMMETRIC (or FIT_PSD) the pair is
+ * tied: two variables, K and C.  res->par lists the four entries.
+ * Refused when the connection does not act along both axes. */
+int extend_coupling_pair(model *m, int conn, int a, int b, double frac,
+    extend_result *res, bd_error *err);
+
 #endif

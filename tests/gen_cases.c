@@ -17,6 +17,10 @@
  *   sensor      a resonance of 10-16 Hz (damping 0.05-0.2) on STHT x or y
  *   hysteretic  loss factors of 0.15-0.35 on every connection
  *   cushion     a cushion under the body, 6-12 Hz (damping ratio 0.3)
+ *   coupling    a symmetric coupling of two axes in one connection:
+ *               K[a,b] = K[b,a] and C[a,b] = C[b,a], 0.4-0.7 of the
+ *               geometric mean of the two diagonal entries, either sign
+ *               (refitted as a tied pair, constrain symmetric)
  * It evaluates the six responses at 40 frequencies from 0.5 to 20 Hz and
  * multiplies each by 1 + 0.03 N(0, 1).  Odd seeds write _sd columns (the
  * true 3 %), even seeds none.
@@ -135,8 +139,8 @@ free_diagonal(model *m)
 typedef struct effect {
 	char kind[16];
 	char attach[16];
-	double f_z, f_xy, mass, factor, zeta, eta;
-	int channel;
+	double f_z, f_xy, mass, factor, zeta, eta, frac;
+	int channel, conn, axes[2];
 	extend_result er;
 } effect;
 
@@ -191,6 +195,17 @@ apply(model *m, effect *e, bd_error *err)
 		k = extend_segment_k(e->f_z, mt);
 		rc = extend_cushion(m, k, extend_segment_c(0.3, k, mt), &e->er,
 		    err);
+	} else if (strcmp(e->kind, "coupling") == 0) {
+		static const int pair[3][2] = { { 0, 1 }, { 0, 2 }, { 1, 2 } };
+		int p;
+
+		e->conn = (int)(uniform() * m->nconn);
+		p = (int)(uniform() * 3);
+		e->axes[0] = pair[p][0];
+		e->axes[1] = pair[p][1];
+		e->frac = between(0.4, 0.7) * (uniform() < 0.5 ? -1.0 : 1.0);
+		rc = extend_coupling_pair(m, e->conn, e->axes[0], e->axes[1],
+		    e->frac, &e->er, err);
 	} else
 		return bd_fail(err, BD_ERR_INVAL, "unknown effect %s", e->kind);
 	return rc;
@@ -199,8 +214,8 @@ apply(model *m, effect *e, bd_error *err)
 /* Refines m's free parameters against t in noise units; fills the chi2,
  * AICc and BIC (k = free + 1). */
 static int
-refit(model *m, const table *t, int extra, double *chi2, double *aicc,
-    double *bic)
+refit(model *m, const table *t, int extra, int constraint, double *chi2,
+    double *aicc, double *bic)
 {
 	fit_options o = fit_default_options();
 	fit_result r;
@@ -208,6 +223,7 @@ refit(model *m, const table *t, int extra, double *chi2, double *aicc,
 	int rc;
 
 	o.objective = FIT_OBJ_WEIGHTED;
+	o.constraint = constraint;
 	o.refine.max_iter = 3000;
 	o.refine.threads = 1;
 	rc = fit_refine(m, t, NULL, &o, NULL, NULL, NULL, &r, &err);
@@ -307,7 +323,7 @@ make_case(const char *dir, const char *kind, unsigned long seed)
 		/* the base refined from the truth without the effect */
 		memcpy(&b0, &base, sizeof b0);
 		free_diagonal(&b0);
-		if (refit(&b0, t, 0, &c0, &a0, &bb0) != BD_OK)
+		if (refit(&b0, t, 0, FIT_FREE, &c0, &a0, &bb0) != BD_OK)
 			continue;
 		ct = c0;
 		cg = HUGE_VAL;
@@ -320,8 +336,9 @@ make_case(const char *dir, const char *kind, unsigned long seed)
 			x0.par[e.er.par[i]].frozen = 0;
 		/* a mass scale is one fitted number, though not a
 		 * parameter */
-		if (refit(&x0, t, strcmp(kind, "mass") == 0, &c1, &a1,
-		    &b1) != BD_OK)
+		if (refit(&x0, t, strcmp(kind, "mass") == 0,
+		    strcmp(kind, "coupling") == 0 ? FIT_SYMMETRIC : FIT_FREE,
+		    &c1, &a1, &b1) != BD_OK)
 			continue;
 		if (!(a1 - a0 < MARGIN && b1 - bb0 < MARGIN))
 			continue;
@@ -385,6 +402,9 @@ make_case(const char *dir, const char *kind, unsigned long seed)
 		fprintf(fp, "eta %.3g\n", e.eta);
 	else if (strcmp(kind, "cushion") == 0)
 		fprintf(fp, "freq_hz %.4g\n", e.f_z);
+	else if (strcmp(kind, "coupling") == 0)
+		fprintf(fp, "conn %d\naxes %c%c\nfrac %.3g\n", e.conn + 1,
+		    axis_letter[e.axes[0]], axis_letter[e.axes[1]], e.frac);
 	fprintf(fp, "chi2_base_truth %.6g\n", ct);
 	if (isfinite(cg))
 		fprintf(fp, "chi2_base_global %.6g\n", cg);

@@ -197,6 +197,76 @@ test_stages(const model *base, const table *t)
 	diag_free(w);
 }
 
+/* Sets candidate i of rep to made-up scores. */
+static void
+score(diag_report *rep, int i, int kind, int where, double daicc,
+    double cv_gain)
+{
+	diag_candidate *c = &rep->cand[i];
+
+	memset(c, 0, sizeof *c);
+	c->kind = kind;
+	c->channel = c->conn = c->attach = -1;
+	if (kind == EXT_SENSOR_RESONANCE)
+		c->channel = where;
+	else if (kind == EXT_AXIS_COUPLING) {
+		c->conn = where;
+		c->axes[0] = AX_X;
+		c->axes[1] = AX_Z;
+	} else if (kind == EXT_MISSING_SEGMENT)
+		c->attach = where;
+	c->fit.ok = 1;
+	c->daicc = daicc;
+	c->dbic = daicc + 5.0;
+	c->cv_gain = cv_gain;
+	if (i >= rep->ncand)
+		rep->ncand = i + 1;
+}
+
+/* The decision on made-up scores: near-equals in AICc are said and told
+ * apart by their held-out gain. */
+static void
+test_decide(void)
+{
+	static diag_report rep;
+	diag_options o = diag_default_options();
+
+	/* the issue's case: a sensor on apms_z 0.7 units ahead of the true
+	 * one on stht_z, whose held-out gain is better */
+	memset(&rep, 0, sizeof rep);
+	score(&rep, 0, EXT_SENSOR_RESONANCE, CH_APMS_Z, -97.41, 0.137);
+	score(&rep, 1, EXT_SENSOR_RESONANCE, CH_STHT_Z, -96.68, 0.155);
+	score(&rep, 2, EXT_MISSING_SEGMENT, 0, -40.0, 0.2);
+	diag_decide(&rep, &o);
+	tap_ok(rep.verdict == 1 && rep.over == 0 && rep.alt == 0 &&
+	    rep.tie < 0, "a near tie between channels: the better held-out "
+	    "gain wins, and the other channel is said (verdict %d, alt %d)",
+	    rep.verdict, rep.alt);
+	/* far apart: the lowest dAICc wins, no rival said */
+	rep.cand[1].daicc = -80.0;
+	diag_decide(&rep, &o);
+	tap_ok(rep.verdict == 0 && rep.over < 0 && rep.alt < 0 &&
+	    rep.tie < 0, "17 units apart: the lowest dAICc, no rival said");
+	/* a coupling in another connection, and another kind, near */
+	memset(&rep, 0, sizeof rep);
+	score(&rep, 0, EXT_AXIS_COUPLING, 5, -120.0, 0.30);
+	score(&rep, 1, EXT_AXIS_COUPLING, 3, -118.5, 0.25);
+	score(&rep, 2, EXT_MISSING_SEGMENT, 3, -117.0, 0.28);
+	diag_decide(&rep, &o);
+	tap_ok(rep.verdict == 0 && rep.alt == 1 && rep.tie == 2 &&
+	    rep.over < 0, "another connection and another kind, both near, "
+	    "both said (alt %d, tie %d)", rep.alt, rep.tie);
+	/* an insignificant rival (its held-out gain below cv) never wins */
+	rep.cand[1].cv_gain = 0.05;
+	rep.cand[1].daicc = -121.0;
+	rep.cand[2].cv_gain = 0.9;
+	rep.cand[2].dbic = -5.0;
+	diag_decide(&rep, &o);
+	tap_ok(rep.verdict == 0 && rep.tie < 0,
+	    "a rival that is not significant is not chosen (verdict %d)",
+	    rep.verdict);
+}
+
 int
 main(void)
 {
@@ -207,6 +277,7 @@ main(void)
 	t = hidden_table(&base);
 	if (!tap_ok(t != NULL, "the table is built"))
 		return tap_done();
+	test_decide();
 	test_base_error(&base, t);
 	test_stages(&base, t);
 	table_free(t);

@@ -351,6 +351,32 @@ test_coupling(void)
 	snap();
 	tap_ok(extend_coupling(&m, bad, 1, &res, NULL) < 0 && unchanged(),
 	    "bad connection refused, model unchanged");
+
+	/* one symmetric pair, away from zero */
+	fresh();
+	for (i = 0; i < m.np; i++)
+		if ((m.par[i].kind == PAR_K || m.par[i].kind == PAR_C) &&
+		    m.par[i].row != m.par[i].col) {
+			m.par[i].value = 0.0;
+			m.par[i].frozen = 1;
+		}
+	tap_ok(extend_coupling_pair(&m, 5, AX_X, AX_Z, -0.5, &res, NULL) ==
+	    BD_OK && res.npar == 4, "pair x-z of connection 6: 4 entries");
+	tap_ok(par("K6[x,z]")->value == par("K6[z,x]")->value &&
+	    fabs(par("K6[x,z]")->value + 0.5 * sqrt(par("K6[x,x]")->value *
+	    par("K6[z,z]")->value)) < 1e-9 * par("K6[z,z]")->value &&
+	    par("C6[x,z]")->value == par("C6[z,x]")->value &&
+	    par("C6[x,z]")->value < 0.0,
+	    "K and C pairs equal, at -0.5 of the geometric mean");
+	tap_ok(!par("K6[x,z]")->frozen && !par("C6[z,x]")->frozen &&
+	    par("K6[x,y]")->frozen && par("K5[x,z]")->frozen,
+	    "only the pair thawed");
+	snap();
+	tap_ok(extend_coupling_pair(&m, 5, AX_Z, AX_X, 0.5, &res, NULL) < 0 &&
+	    extend_coupling_pair(&m, 5, AX_X, AX_Y, 1.0, &res, NULL) < 0 &&
+	    extend_coupling_pair(&m, 6, AX_X, AX_Y, 0.5, &res, NULL) < 0 &&
+	    unchanged(), "a reversed pair, |frac| >= 1 or a bad connection "
+	    "refused, model unchanged");
 }
 
 static void
