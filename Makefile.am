@@ -284,7 +284,9 @@ SHELL_TESTS = \
 	tests/safety_pty.test \
 	tests/diagnose.test \
 	tests/diagnose_cases.test \
+	tests/diagnose_interrupt.test \
 	tests/psd.test \
+	tests/criteria.test \
 	tests/peaks.test \
 	tests/resolved.test
 TESTS = $(UNIT_TESTS) $(SHELL_TESTS)

@@ -38,11 +38,16 @@ typedef struct diag_features {
 typedef struct diag_cand {
 	int kind;
 	int attach, channel, conn;	/* where, by kind; -1 if none */
+	int axes[2];			/* axis coupling: the pair a < b */
+	int constraint;			/* of its fits: the session's, but
+					 * symmetric for a coupling pair
+					 * when that is free, so that the
+					 * pair is tied */
 	const model *base;		/* the base optimum it extends */
 	int ngrid;			/* fixed starts after the nested one */
 	double grid[16];		/* frequency, factor, eta or sign */
 	int order[16];			/* grid points, best fixed start first */
-	int ga_starts;			/* 0: no GA starts (axis coupling) */
+	int ga_starts;			/* 0: no GA starts */
 	model *seed;			/* best fixed start, for GA starts */
 	search s;
 	int live;			/* s is set up */
@@ -97,9 +102,11 @@ double diag_chi2(const model *m, const table *wt, const int *block_of, int b,
 int diag_count_free(const model *m);
 
 /* Fills df with the numbers of m against wt: rss and chi2 per channel,
- * n = the measured values the fits weigh (moduli and phases), k as
- * given, AICc and BIC; ok when rss is finite. */
-void diag_score(const model *m, const table *wt, int k, diag_fit *df);
+ * and n, k, AICc and BIC counted as residual_criteria counts them under
+ * constraint (k: the free variables + 1 + extra); ok when rss is
+ * finite. */
+void diag_score(const model *m, const table *wt, int constraint, int extra,
+    diag_fit *df);
 
 /* Refits m's free parameters to wt in noise units (at most max_iter Ceres
  * iterations, and time_s seconds when positive) and scores it into df
@@ -169,6 +176,13 @@ void diag_rank_grid(diag_cand *c);
  * the pelvis or on the spine) in the search until one pulls away: after
  * four rounds their order is often still that of their first starts. */
 void diag_focus(diag_cand *cs, int nc, int keep);
+
+/* Coupling pairs are many (three a connection) and most fit no better
+ * than the base: after their fixed starts only the DIAG_COUPLING_KEEP
+ * whose best is lowest get GA starts, and the others keep their fixed
+ * starts' best. */
+#define DIAG_COUPLING_KEEP 3
+void diag_prune_coupling(diag_cand *cs, int nc, int keep);
 
 /* A mass scale is one number held fixed in each start; its best value
  * lies between grid points.  Refits the fitted candidate m at factors
