@@ -34,7 +34,7 @@ cmd_quit(session *s, int argc, char **argv)
 {
 	if (argc != 1)
 		return cmd_usage(s, cmd_find("quit"));
-	s->quit = 1;
+	s->quit = cmd_undo_may_quit(s, 0);
 	return CMD_OK;
 }
 

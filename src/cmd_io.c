@@ -152,7 +152,8 @@ cmd_import(session *s, int argc, char **argv)
 }
 
 static const cmd_sub load_subs[] = {
-	{ "model", CMD_MARKS_SAVED | CMD_REPLACES_MODEL }, { NULL, 0 }
+	{ "model", CMD_MARKS_SAVED | CMD_REPLACES_MODEL },
+	{ "session", CMD_MARKS_ALL_SAVED }, { NULL, 0 }
 };
 
 static const cmd_sub save_subs[] = {

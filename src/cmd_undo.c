@@ -1,7 +1,7 @@
 /* cmd_undo.c - undo at the command line: the undo command, the
  * snapshots around each command as its flags ask, "moved most" after a
- * fit, and the question before load model replaces a modified model
- * (see cmd_undo.h; the state is undo.c's). */
+ * fit, and the questions before load model replaces a modified model
+ * and before quitting with one (see cmd_undo.h; the state is undo.c's). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -69,6 +69,24 @@ guard_load_model(session *s, const char *path)
 	}
 	free(m);
 	return run;
+}
+
+int
+cmd_undo_may_quit(session *s, int at_eof)
+{
+	static int asked;
+	char names[256], q[400];
+	int n;
+
+	if (!s->interactive || asked || s->confirm == NULL ||
+	    cmd_nesting() > 1 || (n = undo_modified(s, names, sizeof names)) == 0)
+		return 1;
+	asked = 1;
+	if (at_eof)
+		putchar('\n');
+	snprintf(q, sizeof q, "%s %s changes not saved ('save session FILE' "
+	    "keeps them). Quit anyway? [y/N] ", names, n == 1 ? "has" : "have");
+	return s->confirm(s, q) != 0;
 }
 
 int

@@ -28,6 +28,13 @@ int cmd_undo_before(session *s, undo_snap *snap, unsigned flags, int n,
 void cmd_undo_after(session *s, undo_snap *snap, unsigned flags,
     const char *why, int rc);
 
+/* Whether to end the session now (quit, q, exit, Ctrl-D): at a
+ * terminal, with models whose changes are not saved, asks once; after
+ * that, and in batch mode and scripts, it leaves.  at_eof: the cursor
+ * is still on the prompt's line (Ctrl-D), so a newline comes first.
+ * An end of input at the question leaves. */
+int cmd_undo_may_quit(session *s, int at_eof);
+
 /* The undo command (cmd_core.c lists it with the core ones). */
 int cmd_undo(session *s, int argc, char **argv);
 

@@ -9,14 +9,15 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <sys/stat.h>
 
 #include <readline/history.h>
 #include <readline/readline.h>
 
 #include "cmd.h"
+#include "cmd_undo.h"
 #include "frontend.h"
-#include "undo.h"
 #include "util.h"
 
 #define HISTORY_MAX 1000
@@ -434,10 +435,14 @@ line_read(const char *prompt)
 	return readline(prompt);
 }
 
+/* A line typed at a question that answers neither yes nor no: it was
+ * typed ahead as a command, so it runs after the question (as no). */
+static char *pending;
+
 int
 frontend_confirm(session *s, const char *question)
 {
-	char *line;
+	char *line, *w, *end;
 	int yes;
 
 	if (!s->interactive)
@@ -446,33 +451,30 @@ frontend_confirm(session *s, const char *question)
 		putchar('\n');
 		return -1;
 	}
-	yes = line[strspn(line, " \t")] == 'y' ||
-	    line[strspn(line, " \t")] == 'Y';
-	free(line);
-	return yes;
-}
-
-/* At Ctrl-D: with models whose changes are not saved, asks once whether
- * to leave.  Returns whether to leave. */
-static int
-leave_at_eof(session *s)
-{
-	char names[256], q[400];
-	int n = undo_modified(s, names, sizeof names);
-
-	if (n == 0)
-		return 1;
-	putchar('\n');
-	snprintf(q, sizeof q, "%s %s changes not saved ('save session FILE' "
-	    "keeps them). Quit anyway? [y/N] ", names, n == 1 ? "has" : "have");
-	return frontend_confirm(s, q) != 0;
+	w = line + strspn(line, " \t");
+	for (end = w + strlen(w); end > w && (end[-1] == ' ' ||
+	    end[-1] == '\t'); end--)
+		;
+	*end = '\0';
+	yes = strcasecmp(w, "y") == 0 || strcasecmp(w, "yes") == 0;
+	if (yes || *w == '\0' || strcasecmp(w, "n") == 0 ||
+	    strcasecmp(w, "no") == 0) {
+		free(line);
+		return yes;
+	}
+	printf("biodyn: '%s' is not y or n: taken as no; it runs next, as a "
+	    "command\n", w);
+	memmove(line, w, strlen(w) + 1);
+	free(pending);
+	pending = line;
+	return 0;
 }
 
 int
 frontend_repl(session *s)
 {
 	char *line, *path;
-	int added = 0, asked = 0;
+	int added = 0;
 	HIST_ENTRY *last;
 
 	repl_session = s;
@@ -481,10 +483,11 @@ frontend_repl(session *s)
 	history_load(path);
 	printf("biodyn: type 'help' for commands, Ctrl-D to quit.\n");
 	while (!s->quit) {
-		if ((line = line_read("biodyn> ")) == NULL) {
-			if (asked || leave_at_eof(s))
+		line = pending != NULL ? pending : line_read("biodyn> ");
+		pending = NULL;
+		if (line == NULL) {
+			if (cmd_undo_may_quit(s, 1))
 				break;
-			asked = 1;	/* once: Ctrl-D again leaves */
 			continue;
 		}
 		last = history_length > 0 ? history_get(history_base +
