@@ -109,6 +109,9 @@ parse_fit_options(session *s, int argc, char **argv, fit_options *o)
 	    v) != CMD_OK)
 		return CMD_FAIL;
 	o->ga.threads = o->threads;	/* threads= is one knob for both */
+	if (options_given(options_fit, v, "from") && strcmp(argv[0], "fit"))
+		return cmd_error(s, "%s: from= is fit's option; %s starts "
+		    "from the current values", argv[0], argv[0]);
 	if (options_given(options_fit, v, "budget")) {
 		if (!options_given(options_fit, v, "starts"))
 			o->starts = 0;	/* as many as the budget allows */
@@ -308,10 +311,12 @@ warn_fit_interrupted(session *s, const fit_options *o,
 
 /* What the starts of a fit found: how many ran, how many came within
  * 1 % of the best (a cheap sign of whether the global optimum was
- * found), and whether the budget or the iteration cap cut anything. */
+ * found), and whether the budget or the iteration cap cut anything.
+ * warm: every start began at the current values, an incumbent other
+ * than the model's start, so the count says nothing and is not given. */
 static void
 print_starts(session *s, const fit_options *o, const search_result *sr,
-    const fit_result *res)
+    const fit_result *res, int warm)
 {
 	int k;
 
@@ -320,8 +325,14 @@ print_starts(session *s, const fit_options *o, const search_result *sr,
 	if (sr->nstarts <= 8)
 		for (k = 0; k < sr->nstarts; k++)
 			print_start(o, sr, k);
-	printf("starts: %d run, %d within 1%% of the best (start %d)",
-	    sr->nstarts, sr->near, sr->best + 1);
+	if (warm)
+		printf("starts: %d run, from the current values, not the "
+		    "model's start, so 'within 1%%' is not counted (best: "
+		    "start %d)", sr->nstarts, sr->best + 1);
+	else
+		printf("starts: %d run, %d within 1%% of the best (start %d; "
+		    "each began at the model's start)", sr->nstarts, sr->near,
+		    sr->best + 1);
 	if (o->refine.max_iter > 0 && sr->status == BD_OK)
 		printf("; its full refine: %d of at most %d iterations",
 		    res->steps, o->refine.max_iter);
@@ -370,6 +381,23 @@ ensure_jstar(session *s, const fit_options *o, progress_ctx *pc)
 
 /* Commands ----------------------------------------------------------- */
 
+/* fit from=start: puts every free entry of m at its start value.
+ * Returns whether the current values were another point (a warm start
+ * under from=current). */
+static int
+fit_from(model *m, int from)
+{
+	int i, moved = 0;
+
+	for (i = 0; i < m->np; i++)
+		if (!m->par[i].frozen && m->par[i].value != m->par[i].start) {
+			moved = 1;
+			if (from == FIT_FROM_START)
+				m->par[i].value = m->par[i].start;
+		}
+	return moved && from == FIT_FROM_CURRENT;
+}
+
 static int
 run_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 {
@@ -394,15 +422,17 @@ run_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 	    o.refine.max_iter, do_ga && do_refine ? o.refine.max_iter : 0);
 	if (do_ga && do_refine) {
 		search_result sr;
+		int warm = fit_from(S_MODEL(s), o.from);
 
 		rc = fit_run(S_MODEL(s), s->data, s->jstar, &o, on_progress, &pc,
 		    &session_interrupted, &res, &sr, &err);
 		progress_done(&pc);
 		if (rc != BD_OK && rc != BD_ERR_INTERRUPTED) {
+			model_set_values(S_MODEL(s), before);
 			search_result_free(&sr);
 			return cmd_error(s, "%s", err.msg);
 		}
-		print_starts(s, &o, &sr, &res);
+		print_starts(s, &o, &sr, &res, warm);
 		shown = print_result(s, "fit", &res, S_MODEL(s), before);
 		if (rc == BD_ERR_INTERRUPTED && shown == CMD_OK) {
 			warn_fit_interrupted(s, &o, &sr, &res);
@@ -739,6 +769,10 @@ const cmd cmd_table_fit[] = {
 	  CMD_CHANGES_MODELS | CMD_SHOWS_MOVED | CMD_LOGS_RESULT, NULL },
 	{ "fit", "fit [starts=N] [budget=S] [k=v...]", "parallel ga starts, "
 	  "each refined; the best refined in full",
+	  "Starts from the model's start (from=start, the default: every\n"
+	  "free entry at its value when the model was read, by load model\n"
+	  "or as built in), so a fit gives the same result whatever came\n"
+	  "before; from=current starts from the current values instead.\n"
 	  "Takes the options of ga and refine, and starts= (independent GA\n"
 	  "runs, default 32; they run in parallel, one a core, and the same\n"
 	  "seed gives the same result whatever the number of threads),\n"
@@ -748,7 +782,8 @@ const cmd cmd_table_fit[] = {
 	  "spent).  Then the best start is refined in full (max_iter=,\n"
 	  "default 20000; a budget of S seconds raises it to 1000 S and the\n"
 	  "refine's time limit to S).  Reports how many starts ran, how many\n"
-	  "came within 1 % of the best and how many of its cap the full\n"
+	  "came within 1 % of the best (counted only when the starts began\n"
+	  "at the model's start) and how many of its cap the full\n"
 	  "refine used, J per channel and whether the result is stable and\n"
 	  "passive;\n"
 	  "warns when it is not, and when the budget or the cap cut it.\n"

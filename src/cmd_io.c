@@ -72,6 +72,7 @@ load_model(session *s, const char *path)
 		free(m);
 		return cmd_error(s, "%s", err.msg);
 	}
+	model_keep_start(m);
 	i = cmd_keep_model(s, m, NULL);
 	free(m);
 	if (i < 0)

@@ -22,6 +22,7 @@ fit_default_options(void)
 	o.resolved = 0;
 	o.objective = FIT_OBJ_SUM;
 	o.channel = 0;
+	o.from = FIT_FROM_START;
 	o.ga = ga_default_options();
 	o.ga.pop = 80;
 	o.ga.gens = 150;

@@ -31,7 +31,13 @@ typedef struct fit_options {
 	double budget_s;	/* fit_run: wall seconds for launching
 				 * starts; 0 = no limit */
 	int threads;		/* fit_run: parallel starts; 0 = default */
+	int from;		/* the fit command's start, enum fit_from;
+				   fit_run starts from m as given */
 } fit_options;
+
+/* Where the fit command starts: every free entry at its start value
+ * (model_param.start: the model file's), or at its current value. */
+enum fit_from { FIT_FROM_START, FIT_FROM_CURRENT };
 
 /* fit's defaults: this many starts, launched for at most this many
  * seconds.  On six-channel data with a diagonal base 8 starts find what

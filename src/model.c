@@ -314,6 +314,7 @@ model_paper15(model *m)
 			m->par[m->conn[i].c + 4 * a].value = MODEL_START_C;
 		}
 	}
+	model_keep_start(m);
 }
 
 int
@@ -499,4 +500,13 @@ model_layout_key(const model *m, int *key)
 		key[n++] = m->sensor[ch].zeta;
 	}
 	return n;
+}
+
+void
+model_keep_start(model *m)
+{
+	int i;
+
+	for (i = 0; i < m->np; i++)
+		m->par[i].start = m->par[i].value;
 }

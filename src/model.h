@@ -52,6 +52,8 @@ typedef struct model_param {
 	int kind;	/* enum param_kind */
 	int owner;	/* connection, segment or channel index */
 	int row, col;	/* matrix entry for PAR_K and PAR_C */
+	double start;	/* the value when the model was read (its file's, or
+			   the built-in start): fit from=start begins here */
 } model_param;
 
 typedef struct model_segment {
@@ -107,6 +109,10 @@ void model_init(model *m, const char *name);
 #define MODEL_START_K 2e4	/* N/m */
 #define MODEL_START_C 200.0	/* N s/m */
 void model_paper15(model *m);
+
+/* Makes every parameter's value its start (model_param.start): done by
+ * model_paper15 and by load model once the file is read. */
+void model_keep_start(model *m);
 
 /* Adds a segment; returns its index or a negative status (duplicate or
  * reserved name, too many segments). */

@@ -13,6 +13,7 @@
 	unsigned long: OPT_ULONG, unsigned long long: OPT_ULLONG)
 
 static const char *const loss_names[] = { "none", "huber", "cauchy", NULL };
+static const char *const from_names[] = { "start", "current", NULL };
 
 /* The options of ga, refine and fit, once: X(key, type, min, max,
  * choices, field of fit_options, text).  The keys and the entries are
@@ -51,7 +52,9 @@ static const char *const loss_names[] = { "none", "huber", "cauchy", NULL };
 	X("screen_iter", WHOLE, 0, 1e7, NULL, screen_iter, \
 	    "fit's refine iterations for each start") \
 	X("budget", NUMBER, 0.01, 1e6, NULL, budget_s, \
-	    "fit's seconds for launching starts")
+	    "fit's seconds for launching starts") \
+	X("from", CHOICE, 0, 0, from_names, from, \
+	    "fit's start: the model file's values or the current ones")
 
 #define FIT_KEY(key, type, lo, hi, ch, field, text) key,
 #define FIT_ENTRY(key, type, lo, hi, ch, field, text) \
