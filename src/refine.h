@@ -67,14 +67,20 @@ typedef struct refine_options {
  * with refine_summary_free. */
 typedef struct refine_summary {
 	int status;		/* same as refine_solve's return value */
-	int converged;		/* a tolerance was met */
+	int converged;		/* at a stationary point: Ceres' gradient
+				   tolerance met, or its step or function
+				   tolerance met where no one variable's
+				   Gauss-Newton step would remove more than
+				   1e-10 of the cost */
 	double initial_cost;	/* Ceres cost 0.5 * sum rho(r_i^2) at the start */
 	double final_cost;	/* the same at the returned x */
 	double initial_ssq;	/* sum r_i^2 (no loss) at the start */
 	double final_ssq;	/* sum r_i^2 (no loss) at the returned x */
 	int iterations;		/* iterations after the start */
 	double time_s;		/* wall time in the solver */
-	char message[REFINE_MSG_MAX];	/* termination reason or error */
+	char message[REFINE_MSG_MAX];	/* how it ended, in biodyn's words
+					   ("converged: ...", "stopped: ..."),
+					   or the error */
 	int n;			/* size of the arrays below */
 	int have_covariance;
 	double *covariance;	/* n x n row-major, or NULL */

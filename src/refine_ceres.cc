@@ -159,6 +159,97 @@ ssq_at(const double *x, int m, refine_residual_fn f, void *ctx,
 	return sum;
 }
 
+
+// How far x is from a stationary point of the cost within the bounds:
+// the largest cosine between the residuals and the Jacobian's column of
+// a variable not held by an active bound (under a robust loss both
+// weighted by sqrt(rho'), as Ceres' own gradient is).  Its square is the
+// share of the cost that a Gauss-Newton step in that one variable would
+// remove, so it is 0 at a stationary point whatever the units of the
+// variables.  NaN when it cannot be told.
+double
+off_stationary(const refine_options *o, int n, const double *x,
+    const double *lo, const double *hi, int m, refine_residual_fn f,
+    void *ctx)
+{
+	std::vector<double> r(m), jac((size_t)m * n), w(m, 1.0);
+
+	if (f(x, r.data(), jac.data(), ctx) != 0 || !all_finite(r.data(), m) ||
+	    !all_finite(jac.data(), jac.size()))
+		return NAN;
+	for (int i = 0; i < m; i++) {
+		double s = r[i] * r[i], a2 = o->loss_scale * o->loss_scale;
+
+		if (o->loss == REFINE_LOSS_HUBER && s > a2)
+			w[i] = std::sqrt(o->loss_scale / std::sqrt(s));
+		else if (o->loss == REFINE_LOSS_CAUCHY)
+			w[i] = std::sqrt(1.0 / (1.0 + s / a2));
+		r[i] *= w[i];
+	}
+	double rr = 0.0;
+	for (int i = 0; i < m; i++)
+		rr += r[i] * r[i];
+	if (rr == 0.0)
+		return 0.0;
+	double worst = 0.0;
+	for (int j = 0; j < n; j++) {
+		double g = 0.0, c = 0.0;
+
+		for (int i = 0; i < m; i++) {
+			double e = w[i] * jac[(size_t)i * n + j];
+
+			g += e * r[i];
+			c += e * e;
+		}
+		bool held = (lo && std::isfinite(lo[j]) && x[j] <= lo[j] &&
+		    g > 0.0) || (hi && std::isfinite(hi[j]) && x[j] >= hi[j] &&
+		    g < 0.0);
+		// A step below the parameter tolerance cannot be resolved.
+		double step = std::fabs(g) / c;
+		if (!held && c > 0.0 && step > o->parameter_tol *
+		    (std::fabs(x[j]) + o->parameter_tol))
+			worst = std::max(worst, std::fabs(g) / std::sqrt(c * rr));
+	}
+	return worst;
+}
+
+// A point is stationary when no one variable's Gauss-Newton step would
+// remove more than STATIONARY_SHARE of the cost (off_stationary^2).
+const double STATIONARY_SHARE = 1e-10;
+
+// The refine's end in biodyn's words, and whether it converged.  Ceres'
+// CONVERGENCE on a small step or a small decrease counts only at a
+// stationary point: on an ill-conditioned problem the step can shrink
+// long before the gradient does, and another refine then goes on.
+int
+say_end(refine_summary *s, const ceres::Solver::Summary &cs, double off)
+{
+	const std::string &why = cs.message;
+
+	if (cs.termination_type == ceres::NO_CONVERGENCE) {
+		set_message(s, why.rfind("Maximum solver time", 0) == 0 ?
+		    "stopped: the time limit came first, not converged" :
+		    "stopped: the iteration cap came first, not converged");
+		return 0;
+	}
+	if (cs.termination_type != ceres::CONVERGENCE) {
+		set_message(s, "stopped by its caller");
+		return 0;
+	}
+	if (why.rfind("Gradient tolerance", 0) == 0 ||
+	    off * off <= STATIONARY_SHARE) {
+		set_message(s, "converged: at a stationary point (the gradient "
+		    "and the step both small)");
+		return 1;
+	}
+	set_message(s, why.rfind("Function tolerance", 0) == 0 ?
+	    "stopped: the objective stopped falling before the gradient "
+	    "became small (not a minimum proven; 'refine' may go on)" :
+	    "stopped: the step became too small before the gradient did "
+	    "(not a minimum proven; 'refine' may go on)");
+	return 0;
+}
+
 bool
 options_ok(const refine_options *o)
 {
@@ -274,13 +365,13 @@ solve(const refine_options *o, int n, double *x, const double *lo,
 	s->iterations = cs.iterations.empty() ? 0 :
 	    (int)cs.iterations.size() - 1;
 	s->time_s = cs.total_time_in_seconds;
-	set_message(s, std::string(ceres::TerminationTypeToString(
-	    cs.termination_type)) + ": " + cs.message);
+	s->converged = say_end(s, cs, cs.termination_type ==
+	    ceres::CONVERGENCE ? off_stationary(o, n, x, lo, hi, m, f, ctx) :
+	    NAN);
 
 	int status;
 	switch (cs.termination_type) {
 	case ceres::CONVERGENCE:
-		s->converged = 1;
 		status = BD_OK;
 		break;
 	case ceres::NO_CONVERGENCE:
