@@ -115,27 +115,30 @@ zeta_of(double re, double im)
 	return w > 0 ? 0.0 - re / w : 0.0;
 }
 
-/* Writes every eigenvalue of r as a row of path: re, im (rad/s), freq_hz,
- * zeta and stability.  Prints "poles: wrote FILE". */
+/* Writes every eigenvalue of r as a row of path, in the columns that
+ * poles prints: re, im (rad/s), fn_hz (undamped, |lambda| / 2 pi, the one
+ * papers quote), zeta, fd_hz (damped, |im| / 2 pi) and stability.  Prints
+ * "poles: wrote FILE". */
 static int
 write_poles(session *s, const poles_report *r, const char *path)
 {
-	static const char *const head[] = { "re_rad_s", "im_rad_s", "freq_hz",
-	    "zeta", "stability" };
+	static const char *const head[] = { "re_rad_s", "im_rad_s", "fn_hz",
+	    "zeta", "fd_hz", "stability" };
 	export_table t;
 	bd_error err;
 	int i;
 
 	if (export_open(&t, path, &err) != BD_OK)
 		return cmd_error(s, "%s", err.msg);
-	export_header(&t, head, 5);
+	export_header(&t, head, 6);
 	for (i = 0; i < r->n; i++) {
 		double re = r->re[i], im = r->im[i];
 
 		export_num(&t, re);
 		export_num(&t, im);
-		export_num(&t, fabs(im) / (2 * M_PI));
+		export_num(&t, hypot(re, im) / (2 * M_PI));
 		export_num(&t, zeta_of(re, im));
+		export_num(&t, fabs(im) / (2 * M_PI));
 		export_text(&t, re > 0.0 ? "unstable" : re == 0.0 ? "marginal" :
 		    "stable");
 		export_end_row(&t);
@@ -494,8 +497,9 @@ const cmd cmd_table_eval[] = {
 	  "unconstrained axes (no connection reaches them: x and y of a\n"
 	  "vertical-only model), which the verdict leaves out; and ends with\n"
 	  "'passive: yes|no' and 'stable: yes|no'.  to FILE writes every\n"
-	  "eigenvalue as a table (re_rad_s, im_rad_s, freq_hz, zeta,\n"
-	  "stability; .csv commas, else tabs) and prints the passive and\n"
+	  "eigenvalue as a table (re_rad_s, im_rad_s, fn_hz undamped, zeta,\n"
+	  "fd_hz damped, stability; .csv commas, else tabs) and prints the\n"
+	  "passive and\n"
 	  "stable lines.", cmd_poles, poles_words, NULL, NULL, 0, NULL },
 	{ "export", "export model FILE [grid=N] [measured] [residuals] [phase]",
 	  "write the model's responses as a table for R, pandas or 'load data'",
