@@ -453,7 +453,7 @@ run_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 {
 	fit_options o;
 	fit_result res;
-	progress_ctx pc = { s, NULL, NULL, 0, 0.0, { NULL, 0, 0, 0, 0 } };
+	progress_ctx pc = { s, NULL, NULL, 0, 0.0, { NULL, 0, 0, 0, 0, 0 } };
 	bd_error err;
 	double before[MODEL_MAX_PARAM];
 	int rc = BD_OK, shown, warned = 0;
@@ -611,7 +611,7 @@ cmd_jstar(session *s, int argc, char **argv)
 	}
 	if (strcmp(argv[1], "compute") == 0) {
 		fit_options o;
-		progress_ctx pc = { s, NULL, NULL, 0, 0.0, { NULL, 0, 0, 0, 0 } };
+		progress_ctx pc = { s, NULL, NULL, 0, 0.0, { NULL, 0, 0, 0, 0, 0 } };
 		double js[CH_COUNT];
 		bd_error err;
 		int rc;

@@ -38,6 +38,10 @@ struct tui_monitor {
 	double spent[2];	/* seconds in finished ga [0], refine [1] */
 	long steps[2];		/* their steps */
 	long offset;		/* steps of earlier stages, for the trace */
+	int nga;		/* anytime: GA stages begun (the starts) */
+	int final;		/* anytime: in the final refinement */
+	double run_best;	/* planned: the best of the run so far */
+	int have_best;
 };
 
 tui_monitor *
@@ -65,6 +69,7 @@ tui_monitor_plan_of(const char *what, int starts, long ga_steps,
 
 	p.what = what;
 	p.starts = starts > 0 ? starts : 1;
+	p.anytime = starts <= 0;
 	p.ga_steps = ga_steps;
 	p.screen_steps = final_steps > 0 && screen_steps > final_steps ?
 	    final_steps : screen_steps;
@@ -107,6 +112,10 @@ stage_follow(tui_monitor *mon, const monitor_state *st)
 			mon->offset += mon->stage_step;
 		}
 		mon->nstage++;
+		if (strcmp(st->stage, "ga") == 0)
+			mon->nga++;
+		mon->final = strcmp(st->stage, "refine") == 0 &&
+		    strcmp(mon->stage, "starts") == 0 ? 1 : mon->final;
 		snprintf(mon->stage, sizeof mon->stage, "%s", st->stage);
 		mon->stage_t0 = mon->have_last ? mon->last.elapsed : 0;
 	}
@@ -137,6 +146,8 @@ current_start(const tui_monitor *mon)
 	const monitor_plan *p = &mon->plan;
 	int per = (p->ga_steps > 0) + (p->screen_steps > 0);
 
+	if (p->anytime)
+		return mon->final ? 0 : mon->nga > 0 ? mon->nga : 1;
 	if (per == 0 || mon->nstage == 0)
 		return 1;
 	if (mon->nstage > p->starts * per)
@@ -166,7 +177,7 @@ plan_left(const tui_monitor *mon, const monitor_state *st, double *starts,
 	*starts = 0;
 	*final = p->final_steps > 0 && *partial == 0 ? p->final_steps * r :
 	    p->final_steps > 0 ? NAN : 0;
-	if (mon->nstage > p->starts * per) {	/* in the final refinement */
+	if (current_start(mon) == 0) {	/* in the final refinement */
 		*final = (p->final_steps - st->step) * r;
 		*partial = 0;
 		return;
@@ -253,6 +264,10 @@ fmt_where(const tui_monitor *mon, const monitor_state *st, char *buf,
 	if (k == 0)
 		n = (size_t)snprintf(buf, size, "final refinement, step %ld",
 		    st->step);
+	else if (mon->plan.anytime)
+		n = (size_t)snprintf(buf, size, "start %d (as many as the budget "
+		    "allows), %s step %ld", k, mon->nstage > 0 ? mon->stage :
+		    "ga", st->step);
 	else if (mon->plan.starts > 1)
 		n = (size_t)snprintf(buf, size, "start %d of %d, %s step %ld", k,
 		    mon->plan.starts, mon->nstage > 0 ? mon->stage : "ga",
@@ -279,7 +294,10 @@ fmt_plan_left(const tui_monitor *mon, const monitor_state *st, char *buf,
 	fmt_time(final, b, sizeof b);
 	/* Before a stage of each kind has run, the GA's (or refine's) pace
 	 * alone gives a lower bound. */
-	if (isnan(starts))
+	if (mon->plan.anytime && current_start(mon) != 0)
+		snprintf(buf, size, "until the budget is spent + final "
+		    "refinement");
+	else if (isnan(starts) && current_start(mon) != 0)
 		snprintf(buf, size, "?");
 	else if (current_start(mon) == 0)
 		snprintf(buf, size, "<= %s", b);
@@ -301,7 +319,7 @@ print_line(tui_monitor *mon, const monitor_state *st, const char *when)
 		fmt_plan_left(mon, st, left, sizeof left);
 		fprintf(stderr, "%s: %s%s%s best %s elapsed %s left %s\n",
 		    mon->what, when, *when ? " " : "", where,
-		    fmt_best(st->best, best, sizeof best), el, left);
+		    fmt_best(mon->run_best, best, sizeof best), el, left);
 		return;
 	}
 	fmt_time(time_left(mon, st), left, sizeof left);
@@ -411,7 +429,8 @@ screen_draw(const tui_monitor *mon, const monitor_state *st)
 		printw("  elapsed %s  left %s", el, left);
 	}
 	mvprintw(1, 0, "best %s   (Ctrl-C stops and keeps the best)",
-	    fmt_best(st->best, b, sizeof b));
+	    fmt_best(mon->plan.starts > 0 ? mon->run_best : st->best, b,
+	    sizeof b));
 	for (ch = 0; ch < CH_COUNT; ch++)
 		if (st->have[ch] && isfinite(st->J[ch]))
 			sum += st->J[ch];
@@ -453,6 +472,9 @@ tui_monitor_update(tui_monitor *mon, const monitor_state *st)
 	if (mon == NULL)
 		return;
 	stage_follow(mon, st);
+	if (!mon->have_best || st->best < mon->run_best)
+		mon->run_best = st->best;
+	mon->have_best = 1;
 	trace_add(mon, st);
 	if (mon->screen) {
 		t = util_now();

@@ -30,11 +30,15 @@ typedef struct monitor_state {
  * starts each run the GA for ga_steps generations and refine for
  * screen_steps iterations, then the best start is refined for up to
  * final_steps iterations.  A run of one stage has starts 1 and one of
- * the step counts. */
+ * the step counts.  An anytime fit (budget= alone) launches starts until
+ * its budget is spent: their number is not known, each GA stage begins
+ * a start, and a refinement right after the "starts" stage is the final
+ * one.  The best shown is the best of the whole run, so it never rises. */
 typedef struct monitor_plan {
 	const char *what;	/* the command ("fit"), or NULL */
 	int starts;		/* 0: no plan */
 	long ga_steps, screen_steps, final_steps;
+	int anytime;		/* starts launched until a budget is spent */
 } monitor_plan;
 
 typedef struct tui_monitor tui_monitor;
@@ -47,7 +51,7 @@ tui_monitor *tui_monitor_open(session *s, const char *what,
 
 /* The plan of a command: starts of ga_steps GA generations and
  * screen_steps refine iterations, then final_steps (screen_steps is cut
- * to final_steps as fit_run does). */
+ * to final_steps as fit_run does); starts 0: an anytime fit. */
 monitor_plan tui_monitor_plan_of(const char *what, int starts,
     long ga_steps, long screen_steps, long final_steps);
 

@@ -122,6 +122,49 @@ run_plan(void)
 	return capture_end();
 }
 
+/* An anytime fit (budget= alone): two starts whose second GA begins
+ * worse than the first start's best, then the final refinement, which
+ * comes right after the "starts" stage.  A line every 10 s (1 s a
+ * step).  Returns what the batch monitor printed. */
+static char *
+run_anytime(void)
+{
+	monitor_plan plan = tui_monitor_plan_of("fit", 0, 10, 10, 20);
+	static const char *const stage[] = { "ga", "refine", "starts" };
+	static const double best[2][3] = { { 10, 0.5, 0.5 }, { 8, 0.4, 0.4 } };
+	session s;
+	tui_monitor *mon;
+	monitor_state st;
+	double t = 0;
+	int k, j, i;
+
+	memset(&s, 0, sizeof s);
+	capture_begin();
+	mon = tui_monitor_open(&s, "run", 0);
+	tui_monitor_set_plan(mon, &plan);
+	memset(&st, 0, sizeof st);
+	for (k = 0; k < 2; k++)
+		for (j = 0; j < 3; j++)
+			for (i = 0; i <= (j == 2 ? 0 : 10); i++, t += 1) {
+				st.stage = stage[j];
+				st.total = j == 2 ? 0 : 10;
+				st.step = j == 2 ? k + 1 : i;
+				st.best = best[k][j];
+				st.elapsed = t;
+				tui_monitor_update(mon, &st);
+			}
+	for (i = 0; i <= 15; i++, t += 1) {
+		st.stage = "refine";
+		st.total = 20;
+		st.step = i;
+		st.best = 0.3;
+		st.elapsed = t;
+		tui_monitor_update(mon, &st);
+	}
+	tui_monitor_close(mon, NULL);
+	return capture_end();
+}
+
 int
 main(void)
 {
@@ -184,6 +227,24 @@ main(void)
 	tap_ok(strstr(out, "fit: done final refinement, step 8/20 best "
 	    "0.25 elapsed 54s left <= ") != NULL,
 	    "the final refinement and what it may still take");
+	if (tap_failed > 0)
+		printf("# %s", out);
+
+	/* Under budget= each stage is labelled, and best never rises. */
+	out = run_anytime();
+	tap_ok(strstr(out, "fit: start 1 (as many as the budget allows), ga "
+	    "step 0/10 best 10 ") != NULL, "anytime: start 1, in its ga");
+	tap_ok(strstr(out, "fit: start 2 (as many as the budget allows), ga "
+	    "step") != NULL, "anytime: start 2, in its ga");
+	tap_ok(strstr(out, "fit: start 2 (as many as the budget allows), ga "
+	    "step 7/10 best 0.5 ") != NULL && strstr(out, "best 8") == NULL,
+	    "... with the best of the run (0.5), not its own (8)");
+	tap_ok(strstr(out, "fit: final refinement, step") != NULL &&
+	    strstr(out, "final refinement, step") > strstr(out, "start 2 ("),
+	    "the final refinement only after the starts");
+	tap_ok(strstr(out, "left until the budget is spent + final "
+	    "refinement") != NULL, "the time left: the budget, then the "
+	    "final refinement");
 	if (tap_failed > 0)
 		printf("# %s", out);
 	unlink(path);
