@@ -122,6 +122,26 @@ run_plan(void)
 	return capture_end();
 }
 
+/* Feeds mon the steps 0..last of a stage of total steps (0: unknown),
+ * at best, one a second from *t on. */
+static void
+feed(tui_monitor *mon, const char *stage, long total, long last,
+    double best, double *t)
+{
+	monitor_state st;
+	long i;
+
+	memset(&st, 0, sizeof st);
+	st.stage = stage;
+	st.total = total;
+	st.best = best;
+	for (i = 0; i <= last; i++, *t += 1) {
+		st.step = total > 0 ? i : last;
+		st.elapsed = *t;
+		tui_monitor_update(mon, &st);
+	}
+}
+
 /* An anytime fit (budget= alone): two starts whose second GA begins
  * worse than the first start's best, then the final refinement, which
  * comes right after the "starts" stage.  A line every 10 s (1 s a
@@ -130,37 +150,21 @@ static char *
 run_anytime(void)
 {
 	monitor_plan plan = tui_monitor_plan_of("fit", 0, 10, 10, 20);
-	static const char *const stage[] = { "ga", "refine", "starts" };
-	static const double best[2][3] = { { 10, 0.5, 0.5 }, { 8, 0.4, 0.4 } };
 	session s;
 	tui_monitor *mon;
-	monitor_state st;
 	double t = 0;
-	int k, j, i;
 
 	memset(&s, 0, sizeof s);
 	capture_begin();
 	mon = tui_monitor_open(&s, "run", 0);
 	tui_monitor_set_plan(mon, &plan);
-	memset(&st, 0, sizeof st);
-	for (k = 0; k < 2; k++)
-		for (j = 0; j < 3; j++)
-			for (i = 0; i <= (j == 2 ? 0 : 10); i++, t += 1) {
-				st.stage = stage[j];
-				st.total = j == 2 ? 0 : 10;
-				st.step = j == 2 ? k + 1 : i;
-				st.best = best[k][j];
-				st.elapsed = t;
-				tui_monitor_update(mon, &st);
-			}
-	for (i = 0; i <= 15; i++, t += 1) {
-		st.stage = "refine";
-		st.total = 20;
-		st.step = i;
-		st.best = 0.3;
-		st.elapsed = t;
-		tui_monitor_update(mon, &st);
-	}
+	feed(mon, "ga", 10, 10, 10, &t);
+	feed(mon, "refine", 10, 10, 0.5, &t);
+	feed(mon, "starts", 0, 0, 0.5, &t);
+	feed(mon, "ga", 10, 10, 8, &t);
+	feed(mon, "refine", 10, 10, 0.4, &t);
+	feed(mon, "starts", 0, 0, 0.4, &t);
+	feed(mon, "refine", 20, 15, 0.3, &t);
 	tui_monitor_close(mon, NULL);
 	return capture_end();
 }
