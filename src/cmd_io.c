@@ -134,7 +134,9 @@ cmd_import(session *s, int argc, char **argv)
 {
 	bd_error err;
 	const model *m = S_MODEL(s);
+	char names[200], nm[64];
 	int i, out = 0;
+	size_t len = 0;
 
 	if (argc != 3 || strcmp(argv[1], "table2") != 0)
 		return cmd_usage(s, cmd_find("import"));
@@ -142,13 +144,23 @@ cmd_import(session *s, int argc, char **argv)
 		return cmd_error(s, "%s", err.msg);
 	/* Table 2 is loaded as printed, negative diagonal entries and all;
 	 * a fit would start by moving them onto their bounds. */
-	for (i = 0; i < m->np; i++)
-		out += m->par[i].value < m->par[i].lo ||
-		    m->par[i].value > m->par[i].hi;
+	names[0] = '\0';
+	for (i = 0; i < m->np; i++) {
+		const model_param *p = &m->par[i];
+
+		if (p->value >= p->lo && p->value <= p->hi)
+			continue;
+		if (out++ < 4 && len < sizeof names)
+			len += (size_t)snprintf(names + len, sizeof names - len,
+			    "%s%s %g (bounds [%g, %g])", out > 1 ? ", " : "",
+			    model_param_name(m, i, nm, sizeof nm), p->value,
+			    p->lo, p->hi);
+	}
 	if (out > 0)
 		cmd_warn(s, "%d of the imported values lie outside their "
-		    "bounds (see 'show params'); a fit moves them onto the "
-		    "bounds first", out);
+		    "bounds: %s%s; a fit moves them onto the bounds first "
+		    "('show SEL' gives an entry's bounds)", out, names,
+		    out > 4 ? ", ..." : "");
 	return CMD_OK;
 }
 
