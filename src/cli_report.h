@@ -29,6 +29,14 @@ void cmd_print_J(const struct objective_result *r);
  * there are none. */
 void cmd_print_unconstrained(const model *m, const struct poles_report *r);
 
+/* After a fit: whether m is stable and passive (r from poles_compute),
+ * its class and its slowest (or fastest-growing) mode, with a warning
+ * when it is not stable.  A model with no growing mode that is not shown
+ * stable is neutrally stable: its modes on the imaginary axis are named
+ * (rigid-body at zero, undamped elsewhere), never "UNSTABLE". */
+void cmd_print_verdict(session *s, const model *m,
+    const struct poles_report *r);
+
 /* Warns when the response of m at the data's frequencies is not
  * reproduced to RESPONSE_CHECK_RTOL by a long-double solve
  * (response_check.h), naming the worst frequency.  Returns 1 when it

@@ -126,82 +126,6 @@ parse_fit_options(session *s, int argc, char **argv, fit_options *o)
 
 /* Reporting ---------------------------------------------------------- */
 
-/* The modes of pr on the imaginary axis (marginal) that sit at zero:
- * rigid-body modes, a motion that no spring resists. */
-static int
-rigid_modes(const poles_report *pr)
-{
-	double big = 0.0;
-	int i, n = 0;
-
-	for (i = 0; i < pr->n; i++)
-		big = fmax(big, hypot(pr->re[i], pr->im[i]));
-	for (i = 0; i < pr->n; i++)
-		n += hypot(pr->re[i], pr->im[i]) <= 1e-9 * big;
-	return n;
-}
-
-/* After a fit: whether m is stable and passive, its class, and the
- * slowest (or fastest-growing) mode.  A model not shown stable with no
- * growing mode is neutrally stable: its modes on the imaginary axis are
- * named (rigid-body at zero, undamped elsewhere), never "UNSTABLE". */
-static void
-print_verdict(session *s, const model *m, const poles_report *pr)
-{
-	const char *pas = pr->passive ? "passive" : "not passive";
-	int neutral = !pr->stable && pr->nunstable == 0;
-	int rigid = neutral ? rigid_modes(pr) : 0;
-	char what[160];
-	poles_summary ps;
-
-	snprintf(what, sizeof what, "%d rigid-body mode%s at zero", rigid,
-	    rigid == 1 ? "" : "s");
-	if (pr->nmarginal > rigid)
-		snprintf(what + strlen(what), sizeof what - strlen(what),
-		    "%s%d undamped mode%s on the imaginary axis", rigid ?
-		    ", " : "", pr->nmarginal - rigid, pr->nmarginal - rigid == 1
-		    ? "" : "s");
-	if (rigid == 0 && pr->nmarginal == 0)
-		snprintf(what, sizeof what, "no mode decays");
-	if (neutral)
-		printf("model: neutrally stable (%s), %s\n", what, pas);
-	else
-		printf("model: %s, %s\n", pr->stable ? "stable" : "UNSTABLE",
-		    pas);
-	cmd_print_unconstrained(m, pr);
-	if (pr->n > 0) {
-		poles_summarise(pr, &ps);
-		if (neutral)
-			printf("class: neutrally stable, %s", pas);
-		else
-			printf("class: %s", poles_class_names[ps.cls]);
-		printf("; smallest damping ratio %.3g at %.3g Hz; ",
-		    ps.zeta_min, ps.zeta_min_hz);
-		if (ps.slow_re > 0.0 && pr->nunstable > 0)
-			printf("fastest-growing mode grows at %.3g 1/s (time "
-			    "constant %.3g s)", ps.slow_re, 1.0 / ps.slow_re);
-		else if (neutral)
-			printf("slowest mode neither decays nor grows");
-		else
-			printf("slowest mode decays at %.3g 1/s (time constant "
-			    "%.3g s)", -ps.slow_re, -1.0 / ps.slow_re);
-		printf(" at %.3g Hz\n", ps.slow_hz);
-	}
-	if (pr->nunstable > 0)
-		cmd_warn(s, "the fitted model is unstable (%d unstable "
-		    "eigenvalues): %s; try 'constrain stable' or "
-		    "'constrain psd'", pr->nunstable,
-		    s->data != NULL && table_has_phase(s->data) ?
-		    "phases rule out unstable modes only where the "
-		    "data see them, not outside the measured band or "
-		    "where a mode barely shows" :
-		    "moduli alone cannot tell");
-	else if (neutral)
-		cmd_warn(s, "the fitted model is neutrally stable, not "
-		    "asymptotically: %s, within the solver's resolution "
-		    "(see 'poles')", what);
-}
-
 /* Says what was minimised when the session's objective is auto or
  * noise: the choice, and the noise estimated per channel; and that
  * objective global leaves the phases out. */
@@ -264,7 +188,7 @@ print_result(session *s, const char *what, const fit_result *res,
 	print_objective(s, res);
 	cmd_print_J(&res->r);
 	if (pr != NULL && poles_compute(m, NULL, pr, NULL) == BD_OK)
-		print_verdict(s, m, pr);
+		cmd_print_verdict(s, m, pr);
 	free(pr);
 	cmd_check_accuracy(s, m);
 	cmd_check_peaks(s, m);
