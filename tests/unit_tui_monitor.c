@@ -122,6 +122,53 @@ run_plan(void)
 	return capture_end();
 }
 
+/* Feeds mon the steps 0..last of a stage of total steps (0: unknown),
+ * at best, one a second from *t on. */
+static void
+feed(tui_monitor *mon, const char *stage, long total, long last,
+    double best, double *t)
+{
+	monitor_state st;
+	long i;
+
+	memset(&st, 0, sizeof st);
+	st.stage = stage;
+	st.total = total;
+	st.best = best;
+	for (i = 0; i <= last; i++, *t += 1) {
+		st.step = total > 0 ? i : last;
+		st.elapsed = *t;
+		tui_monitor_update(mon, &st);
+	}
+}
+
+/* An anytime fit (budget= alone): two starts whose second GA begins
+ * worse than the first start's best, then the final refinement, which
+ * comes right after the "starts" stage.  A line every 10 s (1 s a
+ * step).  Returns what the batch monitor printed. */
+static char *
+run_anytime(void)
+{
+	monitor_plan plan = tui_monitor_plan_of("fit", 0, 10, 10, 20);
+	session s;
+	tui_monitor *mon;
+	double t = 0;
+
+	memset(&s, 0, sizeof s);
+	capture_begin();
+	mon = tui_monitor_open(&s, "run", 0);
+	tui_monitor_set_plan(mon, &plan);
+	feed(mon, "ga", 10, 10, 10, &t);
+	feed(mon, "refine", 10, 10, 0.5, &t);
+	feed(mon, "starts", 0, 0, 0.5, &t);
+	feed(mon, "ga", 10, 10, 8, &t);
+	feed(mon, "refine", 10, 10, 0.4, &t);
+	feed(mon, "starts", 0, 0, 0.4, &t);
+	feed(mon, "refine", 20, 15, 0.3, &t);
+	tui_monitor_close(mon, NULL);
+	return capture_end();
+}
+
 int
 main(void)
 {
@@ -184,6 +231,24 @@ main(void)
 	tap_ok(strstr(out, "fit: done final refinement, step 8/20 best "
 	    "0.25 elapsed 54s left <= ") != NULL,
 	    "the final refinement and what it may still take");
+	if (tap_failed > 0)
+		printf("# %s", out);
+
+	/* Under budget= each stage is labelled, and best never rises. */
+	out = run_anytime();
+	tap_ok(strstr(out, "fit: start 1 (as many as the budget allows), ga "
+	    "step 0/10 best 10 ") != NULL, "anytime: start 1, in its ga");
+	tap_ok(strstr(out, "fit: start 2 (as many as the budget allows), ga "
+	    "step") != NULL, "anytime: start 2, in its ga");
+	tap_ok(strstr(out, "fit: start 2 (as many as the budget allows), ga "
+	    "step 7/10 best 0.5 ") != NULL && strstr(out, "best 8") == NULL,
+	    "... with the best of the run (0.5), not its own (8)");
+	tap_ok(strstr(out, "fit: final refinement, step") != NULL &&
+	    strstr(out, "final refinement, step") > strstr(out, "start 2 ("),
+	    "the final refinement only after the starts");
+	tap_ok(strstr(out, "left until the budget is spent + final "
+	    "refinement") != NULL, "the time left: the budget, then the "
+	    "final refinement");
 	if (tap_failed > 0)
 		printf("# %s", out);
 	unlink(path);
