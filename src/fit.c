@@ -30,6 +30,11 @@ fit_default_options(void)
 	o.refine.time_limit_s = 60.0;
 	o.starts = FIT_DEFAULT_STARTS;
 	o.screen_iter = 1500;
+	/* resolved, Table 1, seed 1: 11137 refine iterations of 8 starts
+	 * become 6729, each start within 0.1 % of its objective at the
+	 * cap (bench/README) */
+	o.screen_stall = 100;
+	o.screen_stall_rel = 1e-3;
 	o.budget_s = FIT_DEFAULT_BUDGET_S;
 	o.threads = 0;
 	return o;

@@ -28,6 +28,13 @@ typedef struct fit_options {
 	int starts;		/* fit_run: independent GA starts; 0 = as many
 				 * as the budget allows */
 	int screen_iter;	/* fit_run: refine iterations per start */
+	int screen_stall;	/* fit_run: under a stability penalty
+				   (margin, resolved or FIT_STABLE), a
+				   start's refine ends when its cost fell
+				   by less than screen_stall_rel over this
+				   many iterations; 0 = never.  The full
+				   refine of the best start never stalls. */
+	double screen_stall_rel;
 	double budget_s;	/* fit_run: wall seconds for launching
 				 * starts; 0 = no limit */
 	int threads;		/* fit_run: parallel starts; 0 = default */

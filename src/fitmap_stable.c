@@ -68,7 +68,9 @@ fitmap_stability_penalty(const fitprob *fp, const double *p, const double *L,
 			return HUGE_VAL;
 		dim = dre + (size_t)ne * np;
 	}
-	rc = poles_sensitivity(fp->m, p, re, im, dre, dim);
+	/* the eigenvalues alone; the derivatives below only of the modes
+	 * that break the constraint (poles_mode_sensitivity) */
+	rc = poles_sensitivity(fp->m, p, re, im, NULL, NULL);
 	/* Residual j is the j-th largest: the order of LAPACK's eigenvalues
 	 * may change from one point to the next, the sorted values are
 	 * continuous. */
@@ -104,6 +106,11 @@ fitmap_stability_penalty(const fitprob *fp, const double *p, const double *L,
 		ssq += rk * rk;
 		if (jac == NULL)
 			continue;
+		if (g > 0.0 && poles_mode_sensitivity(fp->m, p, re[k], im[k],
+		    dre + (size_t)k * np, dim + (size_t)k * np) != BD_OK) {
+			rc = BD_ERR_SOLVER;
+			break;
+		}
 		for (v = 0; v < fp->n; v++) {
 			double dr = 0.0;
 

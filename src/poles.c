@@ -380,6 +380,408 @@ entry_sens(const model *m, const double *p, const double complex *u,
 	    (p[m->seg[row / 3].mass] * den);
 }
 
+
+/* Eigenvalues only of the real n x n matrix a (column-major, destroyed)
+ * into wr, wi: balancing, reduction to Hessenberg form by stabilised
+ * elimination and the Francis double-shift QR (EISPACK balanc, elmhes
+ * and hqr, as Numerical Recipes gives them), written out so that no
+ * call goes to BLAS for vectors of three.  Returns 0, or -1 when the QR
+ * did not converge (the caller then asks LAPACK). */
+#define A_(i, j) a[((i) - 1) + (size_t)((j) - 1) * n]
+static int
+eig_hqr(double *a, int n, double *wr, double *wi)
+{
+	int nn, m, l, k, j, its, i, mmin, last = 0;
+	double z, y, x, w, v, u, t, s, r = 0.0, q = 0.0, p = 0.0, anorm = 0.0;
+
+	while (!last) {		/* balanc, radix 2 */
+		last = 1;
+		for (i = 1; i <= n; i++) {
+			double c = 0.0, f = 1.0, g;
+
+			r = 0.0;
+			for (j = 1; j <= n; j++)
+				if (j != i) {
+					c += fabs(A_(j, i));
+					r += fabs(A_(i, j));
+				}
+			if (c == 0.0 || r == 0.0)
+				continue;
+			g = r / 2.0;
+			s = c + r;
+			while (c < g) {
+				f *= 2.0;
+				c *= 4.0;
+			}
+			g = r * 2.0;
+			while (c > g) {
+				f /= 2.0;
+				c /= 4.0;
+			}
+			if ((c + r) / f < 0.95 * s) {
+				last = 0;
+				g = 1.0 / f;
+				for (j = 1; j <= n; j++)
+					A_(i, j) *= g;
+				for (j = 1; j <= n; j++)
+					A_(j, i) *= f;
+			}
+		}
+	}
+	for (m = 2; m < n; m++) {	/* elmhes */
+		x = 0.0;
+		i = m;
+		for (j = m; j <= n; j++)
+			if (fabs(A_(j, m - 1)) > fabs(x)) {
+				x = A_(j, m - 1);
+				i = j;
+			}
+		if (i != m) {
+			for (j = m - 1; j <= n; j++) {
+				t = A_(i, j);
+				A_(i, j) = A_(m, j);
+				A_(m, j) = t;
+			}
+			for (j = 1; j <= n; j++) {
+				t = A_(j, i);
+				A_(j, i) = A_(j, m);
+				A_(j, m) = t;
+			}
+		}
+		if (x != 0.0)
+			for (i = m + 1; i <= n; i++) {
+				y = A_(i, m - 1);
+				if (y == 0.0)
+					continue;
+				y /= x;
+				A_(i, m - 1) = 0.0;	/* the multiplier, not kept */
+				for (j = m; j <= n; j++)
+					A_(i, j) -= y * A_(m, j);
+				for (j = 1; j <= n; j++)
+					A_(j, m) += y * A_(j, i);
+			}
+	}
+	for (i = 1; i <= n; i++)	/* hqr */
+		for (j = i > 1 ? i - 1 : 1; j <= n; j++)
+			anorm += fabs(A_(i, j));
+	nn = n;
+	t = 0.0;
+	while (nn >= 1) {
+		its = 0;
+		do {
+			for (l = nn; l >= 2; l--) {
+				s = fabs(A_(l - 1, l - 1)) + fabs(A_(l, l));
+				if (s == 0.0)
+					s = anorm;
+				if (fabs(A_(l, l - 1)) + s == s) {
+					A_(l, l - 1) = 0.0;
+					break;
+				}
+			}
+			x = A_(nn, nn);
+			if (l == nn) {
+				wr[nn - 1] = x + t;
+				wi[nn - 1] = 0.0;
+				nn--;
+				continue;
+			}
+			y = A_(nn - 1, nn - 1);
+			w = A_(nn, nn - 1) * A_(nn - 1, nn);
+			if (l == nn - 1) {
+				p = 0.5 * (y - x);
+				q = p * p + w;
+				z = sqrt(fabs(q));
+				x += t;
+				if (q >= 0.0) {
+					z = p + copysign(z, p);
+					wr[nn - 2] = wr[nn - 1] = x + z;
+					if (z != 0.0)
+						wr[nn - 1] = x - w / z;
+					wi[nn - 2] = wi[nn - 1] = 0.0;
+				} else {
+					wr[nn - 2] = wr[nn - 1] = x + p;
+					wi[nn - 2] = z;
+					wi[nn - 1] = -z;
+				}
+				nn -= 2;
+				continue;
+			}
+			if (its == 60)
+				return -1;
+			if (its == 10 || its == 20) {	/* exceptional shift */
+				t += x;
+				for (i = 1; i <= nn; i++)
+					A_(i, i) -= x;
+				s = fabs(A_(nn, nn - 1)) + fabs(A_(nn - 1, nn - 2));
+				y = x = 0.75 * s;
+				w = -0.4375 * s * s;
+			}
+			++its;
+			for (m = nn - 2; m >= l; m--) {
+				z = A_(m, m);
+				r = x - z;
+				s = y - z;
+				p = (r * s - w) / A_(m + 1, m) + A_(m, m + 1);
+				q = A_(m + 1, m + 1) - z - r - s;
+				r = A_(m + 2, m + 1);
+				s = fabs(p) + fabs(q) + fabs(r);
+				p /= s;
+				q /= s;
+				r /= s;
+				if (m == l)
+					break;
+				u = fabs(A_(m, m - 1)) * (fabs(q) + fabs(r));
+				v = fabs(p) * (fabs(A_(m - 1, m - 1)) + fabs(z) +
+				    fabs(A_(m + 1, m + 1)));
+				if (u + v == v)
+					break;
+			}
+			for (i = m + 2; i <= nn; i++) {
+				A_(i, i - 2) = 0.0;
+				if (i != m + 2)
+					A_(i, i - 3) = 0.0;
+			}
+			for (k = m; k <= nn - 1; k++) {
+				if (k != m) {
+					p = A_(k, k - 1);
+					q = A_(k + 1, k - 1);
+					r = 0.0;
+					if (k != nn - 1)
+						r = A_(k + 2, k - 1);
+					if ((x = fabs(p) + fabs(q) + fabs(r)) != 0.0) {
+						p /= x;
+						q /= x;
+						r /= x;
+					}
+				}
+				s = copysign(sqrt(p * p + q * q + r * r), p);
+				if (s == 0.0)
+					continue;
+				if (k == m) {
+					if (l != m)
+						A_(k, k - 1) = -A_(k, k - 1);
+				} else
+					A_(k, k - 1) = -s * x;
+				p += s;
+				x = p / s;
+				y = q / s;
+				z = r / s;
+				q /= p;
+				r /= p;
+				for (j = k; j <= nn; j++) {
+					p = A_(k, j) + q * A_(k + 1, j);
+					if (k != nn - 1) {
+						p += r * A_(k + 2, j);
+						A_(k + 2, j) -= p * z;
+					}
+					A_(k + 1, j) -= p * y;
+					A_(k, j) -= p * x;
+				}
+				mmin = nn < k + 3 ? nn : k + 3;
+				for (i = l; i <= mmin; i++) {
+					p = x * A_(i, k) + y * A_(i, k + 1);
+					if (k != nn - 1) {
+						p += z * A_(i, k + 2);
+						A_(i, k + 2) -= p * r;
+					}
+					A_(i, k + 1) -= p * q;
+					A_(i, k) -= p;
+				}
+			}
+		} while (l < nn - 1);
+	}
+	return 0;
+}
+#undef A_
+
+/* The derivatives of one eigenvalue with right vector v and left vector
+ * u of the state matrix (u^H v = den) with respect to every parameter,
+ * into dre and dim (np each; zero but for the K and C entries). */
+static void
+mode_derivatives(const model *m, const double *p, const double complex *u,
+    const double complex *v, double complex den, double *dre, double *dim)
+{
+	int i, j;
+
+	for (j = 0; j < m->np; j++) {
+		dre[j] = 0.0;
+		dim[j] = 0.0;
+	}
+	for (i = 0; i < m->nconn; i++) {
+		const model_conn *c = &m->conn[i];
+		int fa = c->from, b = c->to, half, r, q;
+
+		for (half = 0; half < 2; half++)
+			for (r = 0; r < 3; r++)
+				for (q = 0; q < 3; q++) {
+					double complex d = entry_sens(m, p, u,
+					    v, den, 3 * b + r, 3 * b + q, half);
+					int pi = (half ? c->c : c->k) + 3 * r + q;
+
+					if (fa >= 0)
+						d += entry_sens(m, p, u, v, den,
+						    3 * fa + r, 3 * fa + q, half) -
+						    entry_sens(m, p, u, v, den,
+						    3 * fa + r, 3 * b + q, half) -
+						    entry_sens(m, p, u, v, den,
+						    3 * b + r, 3 * fa + q, half);
+					dre[pi] = creal(d);
+					dim[pi] = cimag(d);
+				}
+	}
+}
+
+/* LU with partial pivoting of the n x n complex matrix b (row-major), in
+ * place; piv gets the row swaps.  A zero pivot is replaced by a tiny
+ * one, so that a singular b (the point of inverse iteration) still
+ * solves. */
+static void
+clu(double complex *b, int n, int *piv, double tiny)
+{
+	int i, j, k;
+
+	for (k = 0; k < n; k++) {
+		double complex row[3 * MODEL_MAX_SEG];
+
+		piv[k] = k;
+		for (i = k + 1; i < n; i++)
+			if (cabs(b[i * n + k]) > cabs(b[piv[k] * n + k]))
+				piv[k] = i;
+		if (piv[k] != k) {
+			memcpy(row, b + k * n, sizeof row[0] * (size_t)n);
+			memcpy(b + k * n, b + piv[k] * n, sizeof row[0] * (size_t)n);
+			memcpy(b + piv[k] * n, row, sizeof row[0] * (size_t)n);
+		}
+		if (cabs(b[k * n + k]) < tiny)
+			b[k * n + k] = tiny;
+		for (i = k + 1; i < n; i++) {
+			double complex l = b[i * n + k] / b[k * n + k];
+
+			b[i * n + k] = l;
+			for (j = k + 1; j < n; j++)
+				b[i * n + j] -= l * b[k * n + j];
+		}
+	}
+}
+
+/* Solves B x = r (adj 0) or B^H x = r (adj 1) in place with clu's
+ * factors of B. */
+static void
+clu_solve(const double complex *b, int n, const int *piv, double complex *r,
+    int adj)
+{
+	int i, j;
+
+	if (!adj) {
+		for (i = 0; i < n; i++) {
+			double complex t = r[piv[i]];
+
+			r[piv[i]] = r[i];
+			r[i] = t;
+			for (j = 0; j < i; j++)
+				r[i] -= b[i * n + j] * r[j];
+		}
+		for (i = n - 1; i >= 0; i--) {
+			for (j = i + 1; j < n; j++)
+				r[i] -= b[i * n + j] * r[j];
+			r[i] /= b[i * n + i];
+		}
+		return;
+	}
+	/* B^H = U^H L^H P^T */
+	for (i = 0; i < n; i++) {
+		for (j = 0; j < i; j++)
+			r[i] -= conj(b[j * n + i]) * r[j];
+		r[i] /= conj(b[i * n + i]);
+	}
+	for (i = n - 1; i >= 0; i--)
+		for (j = i + 1; j < n; j++)
+			r[i] -= conj(b[j * n + i]) * r[j];
+	for (i = n - 1; i >= 0; i--) {
+		double complex t = r[piv[i]];
+
+		r[piv[i]] = r[i];
+		r[i] = t;
+	}
+}
+
+static void
+cnormalise(double complex *x, int n)
+{
+	double s = 0.0;
+	int i;
+
+	for (i = 0; i < n; i++)
+		s += creal(x[i] * conj(x[i]));
+	s = s > 0.0 ? 1.0 / sqrt(s) : 1.0;
+	for (i = 0; i < n; i++)
+		x[i] *= s;
+}
+
+int
+poles_mode_sensitivity(const model *m, const double *p, double lre,
+    double lim, double *dre, double *dim)
+{
+	int n3 = 3 * m->nseg, n = 2 * n3, i, j, it, piv[3 * MODEL_MAX_SEG];
+	int all[3 * MODEL_MAX_SEG];
+	double complex lam = CMPLX(lre, lim), den = 0.0;
+	double complex b[9 * MODEL_MAX_SEG * MODEL_MAX_SEG];
+	double complex u[POLES_MAX], v[POLES_MAX], x[3 * MODEL_MAX_SEG];
+	double complex z[3 * MODEL_MAX_SEG];
+	double *a, norm = 0.0;
+
+	for (i = 0; i < n3; i++)
+		all[i] = i;
+	for (j = 0; j < m->nseg; j++)
+		if (!(p[m->seg[j].mass] > 0.0) || !isfinite(p[m->seg[j].mass]))
+			return BD_ERR_SINGULAR;
+	a = calloc((size_t)n * n, sizeof *a);
+	if (a == NULL)
+		return BD_ERR_NOMEM;
+	if (!state_matrix(m, p, all, n3, a)) {
+		free(a);
+		return BD_ERR_SOLVER;
+	}
+	/* B(lam) = lam^2 I - lam A22 - A21 = M^-1 (lam^2 M + lam C + K):
+	 * a right null vector x gives v = [x; lam x], a left one z gives
+	 * u = [(lam I - A22)^H z; z] (poles.h) */
+	for (i = 0; i < n3; i++)
+		for (j = 0; j < n3; j++) {
+			double a21 = a[n3 + i + (size_t)j * n];
+			double a22 = a[n3 + i + (size_t)(n3 + j) * n];
+
+			b[i * n3 + j] = (i == j ? lam * lam : 0.0) - lam * a22 -
+			    a21;
+			norm = fmax(norm, cabs(b[i * n3 + j]));
+		}
+	clu(b, n3, piv, 1e-300 + 1e-15 * norm);
+	for (i = 0; i < n3; i++)
+		x[i] = z[i] = 1.0 + 0.1 * i;	/* not orthogonal to either */
+	for (it = 0; it < 2; it++) {	/* inverse iteration */
+		clu_solve(b, n3, piv, x, 0);
+		cnormalise(x, n3);
+		clu_solve(b, n3, piv, z, 1);
+		cnormalise(z, n3);
+	}
+	for (i = 0; i < n3; i++) {
+		double complex s = conj(lam) * z[i];
+
+		for (j = 0; j < n3; j++)
+			s -= a[n3 + j + (size_t)(n3 + i) * n] * z[j];
+		u[i] = s;
+		u[n3 + i] = z[i];
+		v[i] = x[i];
+		v[n3 + i] = lam * x[i];
+	}
+	free(a);
+	for (i = 0; i < n; i++)
+		den += conj(u[i]) * v[i];
+	if (cabs(den) == 0.0)
+		return BD_ERR_SOLVER;
+	mode_derivatives(m, p, u, v, den, dre, dim);
+	return BD_OK;
+}
+
 int
 poles_sensitivity(const model *m, const double *p, double *re, double *im,
     double *dre, double *dim)
@@ -410,6 +812,18 @@ poles_sensitivity(const model *m, const double *p, double *re, double *im,
 	if (!state_matrix(m, p, all, n3, a)) {
 		st = BD_ERR_SOLVER;
 		goto out;
+	}
+	/* the eigenvalues alone by eig_hqr, LAPACK where it fails */
+	if (dre == NULL) {
+		if (eig_hqr(a, n, wr, wi) == 0) {
+			for (k = 0; k < n; k++) {
+				re[k] = wr[k];
+				im[k] = wi[k];
+			}
+			goto out;
+		}
+		memset(a, 0, sizeof *a * (size_t)n * n);
+		state_matrix(m, p, all, n3, a);
 	}
 	lwork = -1;
 	dgeev_(dre ? "V" : "N", dre ? "V" : "N", &n, a, &n, wr, wi, vl, &n, vr,
@@ -454,39 +868,8 @@ poles_sensitivity(const model *m, const double *p, double *re, double *im,
 			st = BD_ERR_SOLVER;	/* a defective eigenvalue */
 			goto out;
 		}
-		for (j = 0; j < m->np; j++) {
-			dre[(size_t)k * m->np + j] = 0.0;
-			dim[(size_t)k * m->np + j] = 0.0;
-		}
-		for (i = 0; i < m->nconn; i++) {
-			const model_conn *c = &m->conn[i];
-			int fa = c->from, b = c->to, half, r, q;
-
-			for (half = 0; half < 2; half++)
-				for (r = 0; r < 3; r++)
-					for (q = 0; q < 3; q++) {
-						double complex d = entry_sens(m, p,
-						    u, v, den, 3 * b + r,
-						    3 * b + q, half);
-						int pi = (half ? c->c : c->k) +
-						    3 * r + q;
-
-						if (fa >= 0)
-							d += entry_sens(m, p, u,
-							    v, den, 3 * fa + r,
-							    3 * fa + q, half) -
-							    entry_sens(m, p, u,
-							    v, den, 3 * fa + r,
-							    3 * b + q, half) -
-							    entry_sens(m, p, u,
-							    v, den, 3 * b + r,
-							    3 * fa + q, half);
-						dre[(size_t)k * m->np + pi] =
-						    creal(d);
-						dim[(size_t)k * m->np + pi] =
-						    cimag(d);
-					}
-		}
+		mode_derivatives(m, p, u, v, den, dre + (size_t)k * m->np,
+		    dim + (size_t)k * m->np);
 	}
 out:
 	free(a);

@@ -82,4 +82,14 @@ int poles_compute(const model *m, const double *p, poles_report *r,
 int poles_sensitivity(const model *m, const double *p, double *re,
     double *im, double *dre, double *dim);
 
+/* The derivatives of one eigenvalue lre + i lim of the state matrix of m
+ * at p (as poles_sensitivity gave it) with respect to every parameter,
+ * into dre and dim (m->np each), from the null vectors of the quadratic
+ * pencil lambda^2 M + lambda C + K (inverse iteration on its LU), so
+ * that one mode costs a 3 nseg solve instead of every eigenvector of
+ * the state matrix.  Returns BD_OK, BD_ERR_SINGULAR, BD_ERR_SOLVER or
+ * BD_ERR_NOMEM. */
+int poles_mode_sensitivity(const model *m, const double *p, double lre,
+    double lim, double *dre, double *dim);
+
 #endif

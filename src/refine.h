@@ -56,6 +56,10 @@ typedef struct refine_options {
 	int want_covariance;	/* fill covariance, singular values, null space */
 	double null_tol;	/* relative singular value counted as zero */
 	int threads;		/* Ceres threads; 0 = 1 */
+	int stall_iter;		/* stop when the cost fell by less than
+				   stall_rel of itself over the last
+				   stall_iter iterations; 0 = never */
+	double stall_rel;
 	volatile sig_atomic_t *stop;	/* stop when *stop != 0; may be NULL */
 	refine_progress_fn progress;	/* may be NULL */
 	void *progress_ctx;
@@ -86,7 +90,8 @@ typedef struct refine_summary {
 
 /* Defaults: 200 iterations, no time limit, no loss (scale 1), tolerances
  * 1e-10 (function), 1e-12 (gradient), 1e-10 (parameter), no covariance,
- * null_tol 1e-7, one thread, no stop flag, no progress callback. */
+ * null_tol 1e-7, one thread, no stall test, no stop flag, no progress
+ * callback. */
 refine_options refine_default_options(void);
 
 /* Minimises over x (n values: the start on entry, clipped into the bounds;

@@ -127,6 +127,17 @@ public:
 	ceres::CallbackReturnType
 	operator()(const ceres::IterationSummary &it) override
 	{
+		// a solve that gained less than stall_rel of its cost over
+		// the last stall_iter iterations ends there (refine.h)
+		if (o_->stall_iter > 0) {
+			size_t k;
+
+			hist_.push_back(it.cost);
+			k = hist_.size();
+			if (k > (size_t)o_->stall_iter && it.cost >
+			    (1.0 - o_->stall_rel) * hist_[k - 1 - o_->stall_iter])
+				return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+		}
 		if (o_->progress &&
 		    o_->progress(it.iteration, it.cost, o_->progress_ctx)) {
 			stopped = true;
@@ -143,6 +154,7 @@ public:
 
 private:
 	const refine_options *o_;
+	std::vector<double> hist_;
 };
 
 // sum r^2 at x through the callback, or NAN when it fails.
@@ -165,7 +177,8 @@ options_ok(const refine_options *o)
 	return o->max_iter >= 0 && o->time_limit_s >= 0.0 &&
 	    (o->loss == REFINE_LOSS_NONE || o->loss == REFINE_LOSS_HUBER ||
 	    o->loss == REFINE_LOSS_CAUCHY) && o->loss_scale > 0.0 &&
-	    o->null_tol >= 0.0 && o->threads >= 0;
+	    o->null_tol >= 0.0 && o->threads >= 0 && o->stall_iter >= 0 &&
+	    o->stall_rel >= 0.0 && o->stall_rel < 1.0;
 }
 
 // Covariance (ceres::Covariance, DENSE_SVD with truncation at null_tol)
@@ -321,6 +334,8 @@ refine_default_options(void)
 	o.want_covariance = 0;
 	o.null_tol = 1e-7;
 	o.threads = 0;
+	o.stall_iter = 0;
+	o.stall_rel = 0.0;
 	o.stop = nullptr;
 	o.progress = nullptr;
 	o.progress_ctx = nullptr;

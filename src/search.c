@@ -67,6 +67,10 @@ search_init(search *s, const model *base, const table *t,
 	s->fo.refine.threads = 1;
 	s->fo.refine.max_iter = fo->screen_iter < fo->refine.max_iter ?
 	    fo->screen_iter : fo->refine.max_iter;
+	if (fo->margin > 0.0 || fo->resolved || fo->constraint == FIT_STABLE) {
+		s->fo.refine.stall_iter = fo->screen_stall;
+		s->fo.refine.stall_rel = fo->screen_stall_rel;
+	}
 #ifdef _OPENMP
 	s->nthreads = s->so.threads > 0 ? s->so.threads : omp_get_max_threads();
 #else

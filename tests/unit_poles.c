@@ -309,6 +309,70 @@ test_flags(void)
 	tap_close(r.n, 6, 0, "six eigenvalues for one segment");
 }
 
+/* The paper's 15-DoF model with every K and C entry set to a fixed
+ * pseudo-random value (diagonal K 1e4 to 1e5 N/m, C 100 to 1000 N s/m,
+ * off-diagonal entries up to a tenth of that, not symmetric): the
+ * eigenvalues
+ * alone (eig_hqr) agree with those that come with the vectors (dgeev),
+ * and the derivatives of each eigenvalue from the pencil's null vectors
+ * (poles_mode_sensitivity) with those from the state matrix's
+ * eigenvectors. */
+static void
+test_mode_sensitivity(void)
+{
+	static model m;
+	static double p[MODEL_MAX_PARAM], dre[POLES_MAX * MODEL_MAX_PARAM];
+	static double dim[POLES_MAX * MODEL_MAX_PARAM];
+	double re[POLES_MAX], im[POLES_MAX], re2[POLES_MAX], im2[POLES_MAX];
+	double r1[MODEL_MAX_PARAM], i1[MODEL_MAX_PARAM], ev = 0.0, dv = 0.0;
+	double big = 0.0;
+	unsigned s = 12345;
+	int i, j, k, n, ok = 1;
+
+	model_paper15(&m);
+	model_get_values(&m, p);
+	for (i = 0; i < m.nconn; i++)
+		for (j = 0; j < 9; j++) {
+			double u1, u2;
+
+			s = s * 1103515245u + 12345u;
+			u1 = ((s >> 8) % 2001) / 1000.0 - 1.0;
+			s = s * 1103515245u + 12345u;
+			u2 = ((s >> 8) % 2001) / 1000.0 - 1.0;
+			p[m.conn[i].k + j] = j % 4 == 0 ? 5.5e4 + 4.5e4 * u1 :
+			    1e4 * u1;
+			p[m.conn[i].c + j] = j % 4 == 0 ? 550.0 + 450.0 * u2 :
+			    100.0 * u2;
+		}
+	n = 6 * m.nseg;
+	ok = poles_sensitivity(&m, p, re2, im2, NULL, NULL) == BD_OK &&
+	    poles_sensitivity(&m, p, re, im, dre, dim) == BD_OK;
+	tap_ok(ok, "perturbed 15-DoF: eigenvalues with and without vectors");
+	for (k = 0; ok && k < n; k++) {
+		double best = HUGE_VAL, sc = 0.0, d = 0.0;
+
+		big = fmax(big, hypot(re[k], im[k]));
+		for (j = 0; j < n; j++)	/* the same set, in any order */
+			best = fmin(best, hypot(re[k] - re2[j], im[k] - im2[j]));
+		ev = fmax(ev, best);
+		if (poles_mode_sensitivity(&m, p, re[k], im[k], r1, i1) != BD_OK) {
+			ok = 0;
+			break;
+		}
+		for (j = 0; j < m.np; j++) {
+			sc = fmax(sc, fabs(dre[k * m.np + j]) +
+			    fabs(dim[k * m.np + j]));
+			d = fmax(d, fabs(dre[k * m.np + j] - r1[j]) +
+			    fabs(dim[k * m.np + j] - i1[j]));
+		}
+		dv = fmax(dv, d / sc);
+	}
+	tap_ok(ok && ev <= 1e-12 * big, "eigenvalues alone agree with "
+	    "dgeev's (%g of max |lambda|)", ev / big);
+	tap_ok(ok && dv < 1e-9, "each eigenvalue's derivatives from the "
+	    "pencil agree with the eigenvectors' (rel %g)", dv);
+}
+
 int
 main(void)
 {
@@ -316,5 +380,6 @@ main(void)
 	test_two_mass();
 	test_vertical();
 	test_flags();
+	test_mode_sensitivity();
 	return tap_done();
 }
