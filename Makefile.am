@@ -283,7 +283,7 @@ SHELL_TESTS = \
 	tests/diagnose_cases.test \
 	tests/psd.test \
 	tests/peaks.test \
-	tests/resolved.test
+	tests/resolved.test tests/physical.test
 TESTS = $(UNIT_TESTS) $(SHELL_TESTS)
 EXTRA_DIST += tests/setup $(SHELL_TESTS) tests/svgtext.py
 EXTRA_DIST += tests/pty

@@ -7,6 +7,7 @@
 
 #include "cli_report.h"
 #include "cmd_undo.h"
+#include "options.h"
 
 static int
 cmd_help(session *s, int argc, char **argv)
@@ -220,6 +221,8 @@ cmd_show(session *s, int argc, char **argv)
 			    s->data->path ? s->data->path : "", s->data->n);
 		else
 			printf("no data loaded\n");
+		options_put_setting(stdout, s, "constrain", 6);
+		printf("# %s\n", options_constrain_note);
 		return CMD_OK;
 	}
 	if (argc == 2 && strcmp(argv[1], "model") == 0) {

@@ -250,6 +250,8 @@ parse_diag_options(session *s, int argc, char **argv, diag_options *o)
 
 	*o = diag_default_options();
 	o->constraint = s->constraint;
+	o->margin = s->margin;
+	o->resolved = s->resolved;
 	o->threads = s->threads;
 	o->seed = s->seed;
 	if (cmd_parse_options(s, argc, argv, 1, diag_keys, v) != CMD_OK)

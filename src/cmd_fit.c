@@ -183,6 +183,10 @@ print_result(session *s, const char *what, const fit_result *res,
 		    "generations" : "iterations", res->time_s,
 		    res->start_value, res->final_value);
 	print_objective(s, res);
+	if (s->constraint == FIT_FREE && s->margin <= 0.0 && !s->resolved)
+		printf("constraint: none (as in the paper): the model may be "
+		    "unstable; the default 'constrain none resolved' keeps it "
+		    "stable\n");
 	cmd_print_J(&res->r);
 	if (pr != NULL && poles_compute(m, NULL, pr, NULL) == BD_OK) {
 		poles_summary ps;
@@ -213,6 +217,12 @@ print_result(session *s, const char *what, const fit_result *res,
 			    "solver's resolution (see 'poles')", pr->nmarginal);
 	}
 	free(pr);
+	if (res->mode.broken)
+		cmd_warn(s, "the constraint does not hold: the mode at %.3g Hz "
+		    "decays at %.3g 1/s, %.3g short of the %.3g 1/s asked "
+		    "(tolerance %g%%)", res->mode.hz, res->mode.rate,
+		    res->mode.ask - res->mode.rate, res->mode.ask,
+		    100.0 * FITPROB_STABLE_TOL);
 	cmd_check_accuracy(s, m);
 	cmd_check_peaks(s, m);
 	return CMD_OK;
@@ -370,6 +380,33 @@ ensure_jstar(session *s, const fit_options *o, progress_ctx *pc)
 
 /* Commands ----------------------------------------------------------- */
 
+/* Whether the fit o asks for can hold on m and the session's data: a
+ * stability penalty needs some damping (a C entry free or not zero), and
+ * resolved two measured frequencies.  Says why not (an error) and returns
+ * CMD_FAIL, instead of fitting a penalty that cannot reach zero. */
+static int
+check_constraint(session *s, const model *m, const fit_options *o)
+{
+	int i, j, damped = 0;
+
+	if (o->margin <= 0.0 && !o->resolved && o->constraint != FIT_STABLE)
+		return CMD_OK;
+	for (i = 0; i < m->nconn && !damped; i++)
+		for (j = 0; j < 9; j++)
+			damped |= !m->par[m->conn[i].c + j].frozen ||
+			    m->par[m->conn[i].c + j].value != 0.0;
+	if (!damped)
+		return cmd_error(s, "the model has no damping (every C entry "
+		    "is 0 and frozen), so no mode can decay and the fit cannot "
+		    "be stable; 'constrain none' fits without the constraint");
+	if (o->resolved && s->data->n < 2)
+		return cmd_error(s, "resolved needs two measured frequencies or "
+		    "more and the data have %d; 'constrain %s unresolved' "
+		    "keeps the fit stable without it", s->data->n,
+		    cmd_constraint_names[o->constraint]);
+	return CMD_OK;
+}
+
 static int
 run_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 {
@@ -382,7 +419,8 @@ run_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 
 	if (s->data == NULL)
 		return cmd_error(s, "no data loaded (use 'load data FILE')");
-	if (parse_fit_options(s, argc, argv, &o) != CMD_OK)
+	if (parse_fit_options(s, argc, argv, &o) != CMD_OK ||
+	    check_constraint(s, S_MODEL(s), &o) != CMD_OK)
 		return CMD_FAIL;
 	if (do_ga)
 		cmd_outcome_seed(s, (unsigned long)o.ga.seed);
@@ -422,6 +460,9 @@ run_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 		progress_done(&pc);
 		if (rc != BD_OK && rc != BD_ERR_INTERRUPTED)
 			return cmd_error(s, "%s", err.msg);
+		if (rc == BD_OK)
+			fit_enforce(S_MODEL(s), s->data, s->jstar, &o,
+			    &session_interrupted, &res);
 		shown = print_result(s, "refine", &res, S_MODEL(s), before);
 	}
 	if (rc == BD_ERR_INTERRUPTED) {
@@ -480,7 +521,8 @@ cmd_objective(session *s, int argc, char **argv)
 }
 
 static const char *const constrain_keys[] = { "margin", NULL };
-static const char *const constrain_words[] = { "resolved", NULL };
+static const char *const constrain_words[] = { "resolved", "unresolved",
+	NULL };
 
 static int
 cmd_constrain(session *s, int argc, char **argv)
@@ -488,17 +530,20 @@ cmd_constrain(session *s, int argc, char **argv)
 	const char *v[1] = { NULL };
 	char *ov[2] = { argv[0], NULL };
 	double zeta = 0.0;
-	int i, j, resolved = 0;
+	int i, j, resolved = -1;
 
 	if (argc == 1) {
 		options_put_setting(stdout, s, "constrain", 6);
+		printf("# %s\n", options_constrain_note);
 		return CMD_OK;
 	}
 	if (argc > 4 || (i = word_index(cmd_constraint_names, argv[1])) < 0)
 		return cmd_usage(s, cmd_find("constrain"));
 	for (j = 2; j < argc; j++) {
-		if (strcmp(argv[j], "resolved") == 0 && !resolved)
+		if (strcmp(argv[j], "resolved") == 0 && resolved < 0)
 			resolved = 1;
+		else if (strcmp(argv[j], "unresolved") == 0 && resolved < 0)
+			resolved = 0;
 		else if (strchr(argv[j], '=') != NULL && ov[1] == NULL)
 			ov[1] = argv[j];
 		else
@@ -512,7 +557,9 @@ cmd_constrain(session *s, int argc, char **argv)
 		return CMD_FAIL;
 	s->constraint = i;
 	s->margin = zeta;
-	s->resolved = resolved;
+	/* psd, symmetric and stable keep resolved unless told; a bare
+	 * none is the paper's fit, without any constraint */
+	s->resolved = resolved >= 0 ? resolved : i != FIT_FREE;
 	return CMD_OK;
 }
 
@@ -695,8 +742,15 @@ const cmd cmd_table_fit[] = {
 	  "errors are printed apart (J CHANNEL_phase).",
 	  cmd_objective, cmd_objective_names, NULL, NULL, 0, NULL },
 	{ "constrain", "constrain [none|symmetric|psd|stable] [margin=ZETA] "
-	  "[resolved]",
+	  "[resolved|unresolved]",
 	  "show or choose a physical constraint for fitting",
+	  "The default is 'constrain none resolved': free K and C, every mode\n"
+	  "decaying at 0.01 1/s at least and every mode among the measured\n"
+	  "frequencies at pi times their spacing, so fits are stable and show\n"
+	  "no peak the data cannot see.  symmetric, psd and stable keep\n"
+	  "resolved unless 'unresolved' follows; a bare 'constrain none' fits\n"
+	  "without any constraint, as the paper did, and its model may be\n"
+	  "unstable (each fit says so).\n"
 	  "symmetric ties K[r,c] = K[c,r] and C likewise (the r < c entry\n"
 	  "carries the pair).  psd writes each K and C as L L^T, so every fit\n"
 	  "is passive and stable; a penalty keeps each diagonal entry of K and\n"

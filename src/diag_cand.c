@@ -215,7 +215,7 @@ diag_mass_line_search(model *m, const table *wt, const diag_options *o,
 		memcpy(t, m, sizeof *t);
 		if (extend_mass_similar(t, step[i], NULL, &err) != BD_OK)
 			goto out;
-		diag_refit(t, wt, o->constraint, o->start_iter, 0.0,
+		diag_refit(t, wt, o, o->start_iter, 0.0,
 		    stop, &df);
 		x[2 * i] = log(step[i]);
 		y[2 * i] = df.ok ? df.rss : HUGE_VAL;
@@ -230,7 +230,7 @@ diag_mass_line_search(model *m, const table *wt, const diag_options *o,
 		v = fmin(fmax(v, 2.0 * x[0]), 2.0 * x[2]);
 		memcpy(t, m, sizeof *t);
 		if (extend_mass_similar(t, exp(v), NULL, &err) == BD_OK) {
-			diag_refit(t, wt, o->constraint, o->max_iter, 0.0,
+			diag_refit(t, wt, o, o->max_iter, 0.0,
 		    stop, &df);
 			if (df.ok && df.rss < diag_chi2(best, wt, NULL, -1, NULL))
 				memcpy(best, t, sizeof *best);

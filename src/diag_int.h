@@ -101,12 +101,13 @@ int diag_count_free(const model *m);
  * given, AICc and BIC; ok when rss is finite. */
 void diag_score(const model *m, const table *wt, int k, diag_fit *df);
 
-/* Refits m's free parameters to wt in noise units (at most max_iter Ceres
+/* Refits m's free parameters to wt in noise units under o's constraint,
+ * margin and resolved (at most max_iter Ceres
  * iterations, and time_s seconds when positive) and scores it into df
  * with k = free variables + 1; df->cut says whether the time limit
  * stopped it.  A model with nothing free is evaluated as it is.  Returns
  * BD_OK (also when *stop cut the refit) or the refine status. */
-int diag_refit(model *m, const table *wt, int constraint, int max_iter,
+int diag_refit(model *m, const table *wt, const diag_options *o, int max_iter,
     double time_s, volatile sig_atomic_t *stop, diag_fit *df);
 
 /* Held-out squared error of the model fitted as m on block b: refits a
@@ -115,7 +116,7 @@ int diag_refit(model *m, const table *wt, int constraint, int max_iter,
  * the block, or HUGE_VAL.  time_s limits the refit (0: none); *cut says
  * whether it stopped there. */
 double diag_cv_one(const model *m, const table *wt, const int *block_of,
-    int b, int constraint, int max_iter, double time_s, int *cut,
+    int b, const diag_options *o, int max_iter, double time_s, int *cut,
     volatile sig_atomic_t *stop);
 
 /* A copy of t whose sd columns hold the noise every fit here uses,

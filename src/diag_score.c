@@ -90,18 +90,14 @@ diag_count_free(const model *m)
 }
 
 int
-diag_refit(model *m, const table *wt, int constraint, int max_iter,
+diag_refit(model *m, const table *wt, const diag_options *o, int max_iter,
     double time_s, volatile sig_atomic_t *stop, diag_fit *df)
 {
-	fit_options fo = fit_default_options();
+	fit_options fo = diag_fit_options(o, max_iter);
 	fit_result res;
 	bd_error err;
 	int rc = BD_OK, nvar = 0;
 
-	fo.objective = FIT_OBJ_WEIGHTED;
-	fo.constraint = constraint;
-	fo.refine.max_iter = max_iter;
-	fo.refine.threads = 1;
 	if (time_s > 0.0)
 		fo.refine.time_limit_s = time_s;
 	df->cut = 0;
@@ -121,7 +117,7 @@ diag_refit(model *m, const table *wt, int constraint, int max_iter,
 
 double
 diag_cv_one(const model *m, const table *wt, const int *block_of, int b,
-    int constraint, int max_iter, double time_s, int *cut,
+    const diag_options *o, int max_iter, double time_s, int *cut,
     volatile sig_atomic_t *stop)
 {
 	table *tr = table_copy(wt);
@@ -136,7 +132,7 @@ diag_cv_one(const model *m, const table *wt, const int *block_of, int b,
 				if (block_of[k] == b)
 					tr->val[ch][k] = NAN;
 		memcpy(c, m, sizeof *c);
-		if (diag_refit(c, tr, constraint, max_iter, time_s, stop,
+		if (diag_refit(c, tr, o, max_iter, time_s, stop,
 		    &df) == BD_OK)
 			e = diag_chi2(c, wt, block_of, b, NULL);
 		*cut = df.cut;
@@ -191,6 +187,8 @@ diag_fit_options(const diag_options *o, int max_iter)
 
 	fo.objective = FIT_OBJ_WEIGHTED;
 	fo.constraint = o->constraint;
+	fo.margin = o->margin;
+	fo.resolved = o->resolved;
 	fo.screen_iter = o->start_iter;
 	fo.refine.max_iter = max_iter;
 	fo.refine.threads = 1;

@@ -26,6 +26,8 @@ diag_default_options(void)
 	    KIND_BIT(EXT_SENSOR_RESONANCE) | KIND_BIT(EXT_HYSTERETIC_DAMPING) |
 	    KIND_BIT(EXT_SEAT_CUSHION) | KIND_BIT(EXT_AXIS_COUPLING);
 	o.constraint = FIT_FREE;
+	o.margin = 0.0;
+	o.resolved = 0;
 	o.max_iter = 2000;
 	o.start_iter = 200;
 	o.base_starts = 8;
@@ -473,7 +475,7 @@ base_share(diag_work *w)
 		w->tail_done = w->u3 + i;
 		memcpy(w->trial, rep->base_model, sizeof *w->trial);
 		diag_base_part(w->cs[i].m, w->trial);
-		diag_refit(w->trial, w->wt, w->o.constraint, w->o.max_iter,
+		diag_refit(w->trial, w->wt, &w->o, w->o.max_iter,
 		    diag_time_left(w, w->nc - i + w->u5), w->stop, &df);
 		rep->tail_cut += df.cut;
 		if (df.ok && df.rss < rep->base.rss * (1.0 - 1e-9)) {
@@ -550,7 +552,7 @@ cross_validate(diag_work *w, bd_error *err)
 		cv[i] = HUGE_VAL;
 		if (mm != NULL && ok && !(w->stop && *w->stop))
 			cv[i] = diag_cv_one(mm, w->wt, w->block_of, b,
-			    w->o.constraint, w->o.max_iter, tlim, &cut,
+			    &w->o, w->o.max_iter, tlim, &cut,
 			    w->stop);
 		if (cut) {
 #pragma omp atomic

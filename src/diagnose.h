@@ -44,6 +44,8 @@
 typedef struct diag_options {
 	unsigned kinds;		/* bit (1u << kind) for each cause tried */
 	int constraint;		/* enum fit_constraint of the refits */
+	double margin;		/* and their fit_options margin, */
+	int resolved;		/* and resolved (fit.h) */
 	int max_iter;		/* Ceres iterations of a full refit: 2000 */
 	int start_iter;		/* iterations of a start's refit: 200 */
 	int base_starts;	/* starts of the base's search: 8 */

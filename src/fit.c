@@ -22,6 +22,7 @@ fit_default_options(void)
 	o.resolved = 0;
 	o.objective = FIT_OBJ_SUM;
 	o.channel = 0;
+	o.stab_scale = 1.0;
 	o.ga = ga_default_options();
 	o.ga.pop = 80;
 	o.ga.gens = 150;
@@ -92,6 +93,7 @@ start_problem(fitprob *fp, model *m, const table *t, const double *jstar,
 	    jstar, err);
 	if (rc != BD_OK)
 		return res->status = rc;
+	fp->stab_scale = o->stab_scale;
 	fitprob_set_margin(fp, o->margin, o->resolved);
 	res->nvar = fp->n;
 	res->nres = fp->nres;
@@ -155,6 +157,7 @@ finish(fitprob *fp, model *m, const double *x, fit_result *res,
 	res->final_value = fitprob_value(fp, x, 0, &res->r);
 	if (p != NULL) {
 		fitprob_expand(fp, x, p);
+		fitprob_stability_check(fp, p, &res->mode);
 		if (!fitprob_clamp(fp, p)) {
 			model_set_values(m, p);
 			free(p);

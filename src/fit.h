@@ -23,6 +23,8 @@ typedef struct fit_options {
 				   wide as the data's spacing */
 	int objective;		/* enum fit_objective */
 	int channel;		/* for FIT_OBJ_CHANNEL */
+	double stab_scale;	/* multiplies the stability penalty's weight
+				   (fitprob.h); 1 */
 	ga_options ga;
 	refine_options refine;
 	int starts;		/* fit_run: independent GA starts; 0 = as many
@@ -47,6 +49,10 @@ typedef struct fit_options {
  * keeps such a fit to seconds and budget= buys more (bench/README). */
 #define FIT_DEFAULT_STARTS 32
 #define FIT_DEFAULT_BUDGET_S 60.0
+
+/* fit_run raises the stability penalty's weight tenfold and refines
+ * again at most this many times while a mode breaks it. */
+#define FIT_ENFORCE_TRIES 3
 
 /* The full refine of an anytime fit may run this many iterations per
  * second of budget, and as many seconds as the budget (at least the
@@ -94,6 +100,8 @@ typedef struct fit_result {
 	double noise_c[CH_COUNT];	/* FIT_OBJ_NOISE: relative noise
 				 * estimated per channel, NAN where sd */
 	char message[256];	/* termination reason */
+	fitprob_mode_check mode;	/* under a stability penalty: the
+				   mode that breaks it most at the end */
 } fit_result;
 
 /* Runs the GA on m's free parameters, then stores the best point in m.
@@ -108,6 +116,14 @@ int fit_ga(model *m, const table *t, const double *jstar,
 int fit_refine(model *m, const table *t, const double *jstar,
     const fit_options *o, fit_progress_fn cb, void *ctx,
     volatile sig_atomic_t *stop, fit_result *res, bd_error *err);
+
+/* Where a mode of m, the result of a fit, still breaks the stability
+ * penalty (res->mode), raises the penalty's weight tenfold and refines
+ * m again from there, at most FIT_ENFORCE_TRIES times; res gets the
+ * last refine's account, the steps and time of all added.  fit_run
+ * does this after its full refine. */
+void fit_enforce(model *m, const table *t, const double *jstar,
+    const fit_options *o, volatile sig_atomic_t *stop, fit_result *res);
 
 struct search_result;
 

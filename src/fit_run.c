@@ -7,6 +7,28 @@
 #include "fit.h"
 #include "search.h"
 
+void
+fit_enforce(model *m, const table *t, const double *jstar, const fit_options *o,
+    volatile sig_atomic_t *stop, fit_result *res)
+{
+	fit_options z = *o;
+	int i;
+
+	for (i = 0; i < FIT_ENFORCE_TRIES && res->mode.broken &&
+	    res->status == BD_OK && !(stop != NULL && *stop); i++) {
+		fit_result r2;
+		bd_error e2;
+
+		z.stab_scale *= 10.0;
+		if (fit_refine(m, t, jstar, &z, NULL, NULL, stop, &r2, &e2) !=
+		    BD_OK)
+			break;
+		r2.steps += res->steps;
+		r2.time_s += res->time_s;
+		*res = r2;
+	}
+}
+
 int
 fit_run(model *m, const table *t, const double *jstar, const fit_options *o,
     fit_progress_fn cb, void *ctx, volatile sig_atomic_t *stop,
@@ -31,6 +53,7 @@ fit_run(model *m, const table *t, const double *jstar, const fit_options *o,
 	rc = search_run(m, t, jstar, o, &so, search_ga_starts, NULL, cb, ctx,
 	    stop, &r, err);
 	if (r.best >= 0) {
+		fit_enforce(m, t, jstar, o, stop, &r.final);
 		*res = r.final;
 		res->start_value = r0.start_value;
 		res->time_s = r.time_s;

@@ -50,6 +50,55 @@ resolved_ask(const fitprob *fp, double f, double *ask, double *dask)
 	*dask = M_PI * (dd * w + d * dw);
 }
 
+/* The decay rate asked of the mode re + i im: the margin's, resolved's
+ * when larger (then *byband is 1 and *dask its derivative with respect
+ * to the frequency), and FITPROB_STABLE_RATE on top. */
+static double
+mode_ask(const fitprob *fp, double re, double im, double *dask, int *byband)
+{
+	double ask = fp->margin * hypot(re, im), band = 0.0;
+
+	*byband = 0;
+	*dask = 0.0;
+	if (fp->resolved && im != 0.0)
+		resolved_ask(fp, fabs(im) / (2.0 * M_PI), &band, dask);
+	if (band > ask) {
+		ask = band;
+		*byband = 1;
+	}
+	return ask + FITPROB_STABLE_RATE;
+}
+
+int
+fitprob_stability_check(const fitprob *fp, const double *p,
+    fitprob_mode_check *c)
+{
+	double re[POLES_MAX], im[POLES_MAX], worst = 0.0;
+	int k, rc = BD_OK, byband;
+
+	c->broken = 0;
+	if (fp->nstab == 0)
+		return BD_OK;
+	rc = poles_sensitivity(fp->m, p, re, im, NULL, NULL);
+	for (k = 0; rc == BD_OK && k < fp->nstab; k++) {
+		double dask, ask = mode_ask(fp, re[k], im[k], &dask, &byband);
+		double miss = (re[k] + ask) / (FITPROB_STABLE_TOL * ask);
+
+		/* a coordinate nothing reaches gives an exact 0 that no
+		 * fit can move (poles.h) */
+		if (re[k] == 0.0 && im[k] == 0.0)
+			continue;
+		if (miss > 1.0 && miss > worst) {
+			worst = miss;
+			c->broken = 1;
+			c->hz = fabs(im[k]) / (2.0 * M_PI);
+			c->rate = -re[k];
+			c->ask = ask;
+		}
+	}
+	return rc;
+}
+
 /* The rows of jac are nstab x n; L is the map's expand's. */
 double
 fitmap_stability_penalty(const fitprob *fp, const double *p, const double *L,
@@ -75,18 +124,8 @@ fitmap_stability_penalty(const fitprob *fp, const double *p, const double *L,
 	 * may change from one point to the next, the sorted values are
 	 * continuous. */
 	for (k = 0; rc == BD_OK && k < ne; k++) {
-		double ask = fp->margin * hypot(re[k], im[k]), band = 0.0;
-
-		byband[k] = 0;
-		dask[k] = 0.0;
-		if (fp->resolved && im[k] != 0.0)
-			resolved_ask(fp, fabs(im[k]) / (2.0 * M_PI), &band,
-			    &dask[k]);
-		if (band > ask) {
-			ask = band;
-			byband[k] = 1;
-		}
-		gap[k] = re[k] + ask + FITPROB_STABLE_RATE;
+		gap[k] = re[k] + mode_ask(fp, re[k], im[k], &dask[k],
+		    &byband[k]);
 		order[k] = k;
 	}
 	for (k = 1; rc == BD_OK && k < ne; k++) {
@@ -100,7 +139,7 @@ fitmap_stability_penalty(const fitprob *fp, const double *p, const double *L,
 		int k = order[j];
 		double w = hypot(re[k], im[k]), g = gap[k], rk = 0.0;
 		if (g > 0.0)
-			rk = FITPROB_STABLE_W * g;
+			rk = fp->stab_w * g;
 		if (r != NULL)
 			r[j] = rk;
 		ssq += rk * rk;
@@ -129,7 +168,7 @@ fitmap_stability_penalty(const fitprob *fp, const double *p, const double *L,
 					    (re[k] * drv + im[k] * div) / w :
 					    0.0);
 			}
-			jac[(size_t)j * fp->n + v] = FITPROB_STABLE_W * dr;
+			jac[(size_t)j * fp->n + v] = fp->stab_w * dr;
 		}
 	}
 	free(dre);

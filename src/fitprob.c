@@ -276,8 +276,28 @@ fitprob_init(fitprob *fp, const model *m, const table *t, int constraint,
 		return rc;
 	}
 	fp->ndata = fp->nres;
+	fp->stab_scale = 1.0;
 	fitprob_set_margin(fp, 0.0, 0);
 	return BD_OK;
+}
+
+/* The sum of the squared weighted measured moduli: what the data term
+ * of a model that gives 0 everywhere would be. */
+static double
+data_scale(const fitprob *fp)
+{
+	const int nf = fp->t->n;
+	double d = 0.0;
+	int ch, k;
+
+	for (ch = 0; ch < CH_COUNT; ch++)
+		for (k = 0; fp->t->val[ch] != NULL && k < nf; k++) {
+			double y = fp->wk[ch * nf + k] * fp->t->val[ch][k];
+
+			if (isfinite(y))
+				d += y * y;
+		}
+	return d;
 }
 
 void
@@ -289,6 +309,8 @@ fitprob_set_margin(fitprob *fp, double zeta, int resolved)
 	fp->resolved = resolved && fp->t->n >= 2;
 	fp->nstab = fp->margin > 0.0 || fp->resolved ? 6 * fp->m->nseg : 0;
 	fp->nres = fp->ndata + fp->ncap + fp->nstab;
+	fp->stab_w = FITPROB_STABLE_W * fp->stab_scale * fmax(1.0,
+	    sqrt(data_scale(fp) / FITPROB_STABLE_DATA));
 }
 
 void

@@ -111,6 +111,16 @@ enum fit_constraint { FIT_FREE, FIT_SYMMETRIC, FIT_PSD, FIT_STABLE };
  * of a fair fit of Table 1, and a fit stops well short of that, so
  * every mode keeps decaying (a time constant of at most some 100 s). */
 #define FITPROB_STABLE_W 30.0
+/* The penalty's weight is FITPROB_STABLE_W times stab_scale times
+ * sqrt(D / FITPROB_STABLE_DATA) when that is above 1, D the data's own
+ * scale under the objective (the sum of the squared weighted measured
+ * moduli): Table 1's STHT under sum, 160, keep the weight of
+ * 30 s, APMS in kg or a small noise raise it, so that the penalty
+ * weighs beside the data term whatever their units. */
+#define FITPROB_STABLE_DATA 200.0
+/* A mode meets the constraint when it misses its asked decay rate by
+ * at most this share of it (fitprob_stability_check). */
+#define FITPROB_STABLE_TOL 0.01
 #define FITPROB_STABLE_RATE 0.01
 #define FITPROB_STABLE_ZETA 1e-3
 enum fit_objective { FIT_OBJ_SUM, FIT_OBJ_WEIGHTED, FIT_OBJ_GLOBAL,
@@ -177,6 +187,8 @@ typedef struct fitprob {
 				   diagonals, 3 per matrix), 0 if none */
 	int nstab;		/* stability penalty residuals, 0 if none */
 	double margin;		/* the penalty's zeta */
+	double stab_scale;	/* multiplies the penalty's weight; 1 */
+	double stab_w;		/* the weight (FITPROB_STABLE_DATA) */
 	int resolved;		/* the penalty also asks every mode in the
 				   data's band to decay at pi times the
 				   data's spacing there */
@@ -212,8 +224,26 @@ int fitprob_init(fitprob *fp, const model *m, const table *t,
 void fitprob_free(fitprob *fp);
 
 /* Sets the stability margin zeta of the penalty (0: none, except under
- * FIT_STABLE, which keeps FITPROB_STABLE_ZETA) and the residual count. */
+ * FIT_STABLE, which keeps FITPROB_STABLE_ZETA), the residual count and
+ * the penalty's weight, fp->stab_scale (set it first; 1 after
+ * fitprob_init) times the data's (FITPROB_STABLE_DATA). */
 void fitprob_set_margin(fitprob *fp, double zeta, int resolved);
+
+/* The mode that breaks the stability penalty's ask most (fitprob.h
+ * top), or none. */
+typedef struct fitprob_mode_check {
+	int broken;		/* a mode misses its ask by more than
+				   FITPROB_STABLE_TOL of it */
+	double hz;		/* that mode's damped frequency */
+	double rate;		/* its decay rate, -re lambda (1/s) */
+	double ask;		/* the rate asked of it */
+} fitprob_mode_check;
+
+/* Checks every mode of the full parameter vector p against the
+ * penalty's ask; c->broken 0 when there is no penalty.  Returns BD_OK
+ * or poles_sensitivity's status. */
+int fitprob_stability_check(const fitprob *fp, const double *p,
+    fitprob_mode_check *c);
 
 /* The box the GA searches (n values each): the variables' bounds, and
  * under FIT_PSD the region where the modes of a seated body in the

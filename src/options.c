@@ -245,8 +245,17 @@ options_put_setting(FILE *fp, const session *s, const char *name,
 			put_value(fp, f, s, digits);
 		}
 	}
+	/* constrain psd, symmetric and stable imply resolved (cmd_fit.c) */
+	if (strcmp(name, "constrain") == 0 && s->constraint != FIT_FREE &&
+	    !s->resolved)
+		fputs(" unresolved", fp);
 	fputc('\n', fp);
 }
+
+const char options_constrain_note[] = "the default 'constrain none "
+    "resolved' keeps every mode decaying and, among the measured "
+    "frequencies, as wide as their spacing; a bare 'constrain none' is the "
+    "paper's unconstrained fit";
 
 void
 options_put_settings(FILE *fp, const session *s, const char *skip)
@@ -254,8 +263,11 @@ options_put_settings(FILE *fp, const session *s, const char *skip)
 	const opt_entry *e;
 
 	for (e = options_session; e->name != NULL; e++)
-		if (e->line == NULL && (skip == NULL || strcmp(e->name, skip)))
+		if (e->line == NULL && (skip == NULL || strcmp(e->name, skip))) {
 			options_put_setting(fp, s, e->name, 17);
+			if (strcmp(e->name, "constrain") == 0)
+				fprintf(fp, "# %s\n", options_constrain_note);
+		}
 }
 
 int

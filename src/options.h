@@ -93,8 +93,13 @@ int options_given(const opt_entry *tab, const char **vals,
 void options_put_setting(FILE *fp, const session *s, const char *name,
     int digits);
 
+/* One line on the default constraint, for show, constrain and a saved
+ * session (a comment there). */
+extern const char options_constrain_note[];
+
 /* Writes the line of every setting of options_session but skip (a name,
- * or NULL), exactly, for a script that replays them. */
+ * or NULL), exactly, for a script that replays them; the constrain line
+ * is followed by options_constrain_note as a comment. */
 void options_put_settings(FILE *fp, const session *s, const char *skip);
 
 /* The command of a whole-number setting (seed, threads): "NAME" shows

@@ -17,6 +17,7 @@ session_init(session *s)
 	s->cur = 0;
 	s->seed = 1;
 	s->objective = FIT_OBJ_AUTO;
+	s->resolved = 1;	/* physical by default: constrain none resolved */
 	s->script = "<stdin>";
 	return BD_OK;
 }

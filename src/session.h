@@ -20,10 +20,11 @@ typedef struct session {
 	unsigned long seed;	/* default seed for ga/fit */
 	int objective;		/* enum fit_objective, for ga/refine/fit;
 				 * FIT_OBJ_AUTO by default */
-	int constraint;		/* enum fit_constraint */
+	int constraint;		/* enum fit_constraint; FIT_FREE by default */
 	double margin;		/* smallest damping ratio asked of fits, 0 none */
 	int resolved;		/* fits keep every mode in the data's band at
-				   least as wide as the data's spacing */
+				   least as wide as the data's spacing, and
+				   every mode decaying: on by default */
 	int threads;		/* 0 = OpenMP default */
 	int interactive;	/* stdin and stdout are terminals (decided once) */
 	int quiet;		/* --quiet: no progress lines */
