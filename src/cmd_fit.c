@@ -533,8 +533,8 @@ cmd_constrain(session *s, int argc, char **argv)
 	int i, j, resolved = -1;
 
 	if (argc == 1) {
-		options_put_setting(stdout, s, "constrain", 6);
 		printf("# %s\n", options_constrain_note);
+		options_put_setting(stdout, s, "constrain", 6);
 		return CMD_OK;
 	}
 	if (argc > 4 || (i = word_index(cmd_constraint_names, argv[1])) < 0)
