@@ -249,9 +249,10 @@ parse_diag_options(session *s, int argc, char **argv, diag_options *o)
 	double d;
 
 	*o = diag_default_options();
+	/* diagnose's fits keep the session's constraint but not its margin
+	 * or resolved: under resolved its refits of a diagonal base fail in
+	 * Ceres (invalid steps), so they stay as the paper's fits for now */
 	o->constraint = s->constraint;
-	o->margin = s->margin;
-	o->resolved = s->resolved;
 	o->threads = s->threads;
 	o->seed = s->seed;
 	if (cmd_parse_options(s, argc, argv, 1, diag_keys, v) != CMD_OK)

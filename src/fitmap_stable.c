@@ -126,6 +126,10 @@ fitmap_stability_penalty(const fitprob *fp, const double *p, const double *L,
 	for (k = 0; rc == BD_OK && k < ne; k++) {
 		gap[k] = re[k] + mode_ask(fp, re[k], im[k], &dask[k],
 		    &byband[k]);
+		/* a coordinate nothing reaches gives an exact 0 that no fit
+		 * can move (poles.h): no residual, no derivative */
+		if (re[k] == 0.0 && im[k] == 0.0)
+			gap[k] = 0.0;
 		order[k] = k;
 	}
 	for (k = 1; rc == BD_OK && k < ne; k++) {

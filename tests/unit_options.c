@@ -97,7 +97,7 @@ static void
 test_settings(void)
 {
 	session s;
-	char *buf = NULL, want[256];
+	char *buf = NULL, want[512];
 	size_t len = 0;
 	FILE *fp;
 
@@ -105,8 +105,10 @@ test_settings(void)
 	fp = open_memstream(&buf, &len);
 	options_put_settings(fp, &s, NULL);
 	fclose(fp);
-	tap_ok(strcmp(buf, "objective auto\nconstrain none\nseed 1\n") == 0,
-	    "a new session's settings lines");
+	snprintf(want, sizeof want, "objective auto\nconstrain none resolved\n"
+	    "# %s\nseed 1\n", options_constrain_note);
+	if (!tap_ok(strcmp(buf, want) == 0, "a new session's settings lines"))
+		printf("# got:\n%s", buf);
 	free(buf);
 	s.constraint = FIT_PSD;
 	s.margin = 0.05;
@@ -117,7 +119,7 @@ test_settings(void)
 	options_put_settings(fp, &s, "objective");
 	fclose(fp);
 	snprintf(want, sizeof want, "constrain psd margin=%.17g resolved\n"
-	    "seed 42\nthreads 3\n", 0.05);
+	    "# %s\nseed 42\nthreads 3\n", 0.05, options_constrain_note);
 	if (!tap_ok(strcmp(buf, want) == 0, "margin, resolved and threads"))
 		printf("# got:\n%s", buf);
 	free(buf);
