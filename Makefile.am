@@ -25,6 +25,7 @@ libbiodyn_core_a_SOURCES = \
 	src/response_topo.c src/response_full.c src/response_tree.c \
 	src/response_dense.c src/response_axes.c src/response_rot.c \
 	src/poles.c src/poles.h \
+	src/poles_hqr.c src/poles_hqr.h \
 	src/response_check.c src/response_check.h \
 	src/table.c src/table.h \
 	src/params.c src/params.h \
@@ -288,7 +289,7 @@ SHELL_TESTS = \
 	tests/psd.test \
 	tests/criteria.test \
 	tests/peaks.test \
-	tests/resolved.test
+	tests/resolved.test tests/physical.test
 TESTS = $(UNIT_TESTS) $(SHELL_TESTS)
 EXTRA_DIST += tests/setup $(SHELL_TESTS) tests/svgtext.py
 EXTRA_DIST += tests/pty

@@ -23,6 +23,7 @@ fit_default_options(void)
 	o.objective = FIT_OBJ_SUM;
 	o.channel = 0;
 	o.from = FIT_FROM_START;
+	o.stab_scale = 1.0;
 	o.ga = ga_default_options();
 	o.ga.pop = 80;
 	o.ga.gens = 150;
@@ -31,6 +32,11 @@ fit_default_options(void)
 	o.refine.time_limit_s = 60.0;
 	o.starts = FIT_DEFAULT_STARTS;
 	o.screen_iter = 1500;
+	/* resolved, Table 1, seed 1: 11137 refine iterations of 8 starts
+	 * become 6729, each start within 0.1 % of its objective at the
+	 * cap (bench/README) */
+	o.screen_stall = 100;
+	o.screen_stall_rel = 1e-3;
 	o.budget_s = FIT_DEFAULT_BUDGET_S;
 	o.threads = 0;
 	return o;
@@ -88,6 +94,7 @@ start_problem(fitprob *fp, model *m, const table *t, const double *jstar,
 	    jstar, err);
 	if (rc != BD_OK)
 		return res->status = rc;
+	fp->stab_scale = o->stab_scale;
 	fitprob_set_margin(fp, o->margin, o->resolved);
 	res->nvar = fp->n;
 	res->nres = fp->nres;
@@ -151,6 +158,7 @@ finish(fitprob *fp, model *m, const double *x, fit_result *res,
 	res->final_value = fitprob_value(fp, x, 0, &res->r);
 	if (p != NULL) {
 		fitprob_expand(fp, x, p);
+		fitprob_stability_check(fp, p, &res->mode);
 		if (!fitprob_clamp(fp, p)) {
 			model_set_values(m, p);
 			free(p);

@@ -50,6 +50,55 @@ resolved_ask(const fitprob *fp, double f, double *ask, double *dask)
 	*dask = M_PI * (dd * w + d * dw);
 }
 
+/* The decay rate asked of the mode re + i im: the margin's, resolved's
+ * when larger (then *byband is 1 and *dask its derivative with respect
+ * to the frequency), and FITPROB_STABLE_RATE on top. */
+static double
+mode_ask(const fitprob *fp, double re, double im, double *dask, int *byband)
+{
+	double ask = fp->margin * hypot(re, im), band = 0.0;
+
+	*byband = 0;
+	*dask = 0.0;
+	if (fp->resolved && im != 0.0)
+		resolved_ask(fp, fabs(im) / (2.0 * M_PI), &band, dask);
+	if (band > ask) {
+		ask = band;
+		*byband = 1;
+	}
+	return ask + FITPROB_STABLE_RATE;
+}
+
+int
+fitprob_stability_check(const fitprob *fp, const double *p,
+    fitprob_mode_check *c)
+{
+	double re[POLES_MAX], im[POLES_MAX], worst = 0.0;
+	int k, rc = BD_OK, byband;
+
+	c->broken = 0;
+	if (fp->nstab == 0)
+		return BD_OK;
+	rc = poles_sensitivity(fp->m, p, re, im, NULL, NULL);
+	for (k = 0; rc == BD_OK && k < fp->nstab; k++) {
+		double dask, ask = mode_ask(fp, re[k], im[k], &dask, &byband);
+		double miss = (re[k] + ask) / (FITPROB_STABLE_TOL * ask);
+
+		/* a coordinate nothing reaches gives an exact 0 that no
+		 * fit can move (poles.h) */
+		if (re[k] == 0.0 && im[k] == 0.0)
+			continue;
+		if (miss > 1.0 && miss > worst) {
+			worst = miss;
+			c->broken = 1;
+			c->hz = fabs(im[k]) / (2.0 * M_PI);
+			c->rate = -re[k];
+			c->ask = ask;
+		}
+	}
+	return rc;
+}
+
 /* The rows of jac are nstab x n; L is the map's expand's. */
 double
 fitmap_stability_penalty(const fitprob *fp, const double *p, const double *L,
@@ -68,23 +117,19 @@ fitmap_stability_penalty(const fitprob *fp, const double *p, const double *L,
 			return HUGE_VAL;
 		dim = dre + (size_t)ne * np;
 	}
-	rc = poles_sensitivity(fp->m, p, re, im, dre, dim);
+	/* the eigenvalues alone; the derivatives below only of the modes
+	 * that break the constraint (poles_mode_sensitivity) */
+	rc = poles_sensitivity(fp->m, p, re, im, NULL, NULL);
 	/* Residual j is the j-th largest: the order of LAPACK's eigenvalues
 	 * may change from one point to the next, the sorted values are
 	 * continuous. */
 	for (k = 0; rc == BD_OK && k < ne; k++) {
-		double ask = fp->margin * hypot(re[k], im[k]), band = 0.0;
-
-		byband[k] = 0;
-		dask[k] = 0.0;
-		if (fp->resolved && im[k] != 0.0)
-			resolved_ask(fp, fabs(im[k]) / (2.0 * M_PI), &band,
-			    &dask[k]);
-		if (band > ask) {
-			ask = band;
-			byband[k] = 1;
-		}
-		gap[k] = re[k] + ask + FITPROB_STABLE_RATE;
+		gap[k] = re[k] + mode_ask(fp, re[k], im[k], &dask[k],
+		    &byband[k]);
+		/* a coordinate nothing reaches gives an exact 0 that no fit
+		 * can move (poles.h): no residual, no derivative */
+		if (re[k] == 0.0 && im[k] == 0.0)
+			gap[k] = 0.0;
 		order[k] = k;
 	}
 	for (k = 1; rc == BD_OK && k < ne; k++) {
@@ -98,12 +143,17 @@ fitmap_stability_penalty(const fitprob *fp, const double *p, const double *L,
 		int k = order[j];
 		double w = hypot(re[k], im[k]), g = gap[k], rk = 0.0;
 		if (g > 0.0)
-			rk = FITPROB_STABLE_W * g;
+			rk = fp->stab_w * g;
 		if (r != NULL)
 			r[j] = rk;
 		ssq += rk * rk;
 		if (jac == NULL)
 			continue;
+		if (g > 0.0 && poles_mode_sensitivity(fp->m, p, re[k], im[k],
+		    dre + (size_t)k * np, dim + (size_t)k * np) != BD_OK) {
+			rc = BD_ERR_SOLVER;
+			break;
+		}
 		for (v = 0; v < fp->n; v++) {
 			double dr = 0.0;
 
@@ -122,7 +172,7 @@ fitmap_stability_penalty(const fitprob *fp, const double *p, const double *L,
 					    (re[k] * drv + im[k] * div) / w :
 					    0.0);
 			}
-			jac[(size_t)j * fp->n + v] = FITPROB_STABLE_W * dr;
+			jac[(size_t)j * fp->n + v] = fp->stab_w * dr;
 		}
 	}
 	free(dre);
