@@ -24,7 +24,7 @@ libbiodyn_core_a_SOURCES = \
 	src/response_batch.c \
 	src/response_topo.c src/response_full.c src/response_tree.c \
 	src/response_dense.c src/response_axes.c src/response_rot.c \
-	src/poles.c src/poles.h \
+	src/poles.c src/poles_sens.c src/poles_int.h src/poles.h \
 	src/poles_hqr.c src/poles_hqr.h \
 	src/response_check.c src/response_check.h \
 	src/table.c src/table.h \

@@ -396,3 +396,47 @@ const char *const cmd_objective_names[] = {
 const char *const cmd_constraint_names[] = {
 	"none", "symmetric", "psd", "stable", NULL
 };
+
+/* fit from=start: puts every free entry of m at its start value.
+ * Returns whether the current values were another point (a warm start
+ * under from=current). */
+int
+cmd_fit_from(model *m, int from)
+{
+	int i, moved = 0;
+
+	for (i = 0; i < m->np; i++)
+		if (!m->par[i].frozen && m->par[i].value != m->par[i].start) {
+			moved = 1;
+			if (from == FIT_FROM_START)
+				m->par[i].value = m->par[i].start;
+		}
+	return moved && from == FIT_FROM_CURRENT;
+}
+
+/* Whether the fit o asks for can hold on m and the session's data: a
+ * stability penalty needs some damping (a C entry free or not zero), and
+ * resolved two measured frequencies.  Says why not (an error) and returns
+ * CMD_FAIL, instead of fitting a penalty that cannot reach zero. */
+int
+cmd_check_constraint(session *s, const model *m, const fit_options *o)
+{
+	int i, j, damped = 0;
+
+	if (o->margin <= 0.0 && !o->resolved && o->constraint != FIT_STABLE)
+		return CMD_OK;
+	for (i = 0; i < m->nconn && !damped; i++)
+		for (j = 0; j < 9; j++)
+			damped |= !m->par[m->conn[i].c + j].frozen ||
+			    m->par[m->conn[i].c + j].value != 0.0;
+	if (!damped)
+		return cmd_error(s, "the model has no damping (every C entry "
+		    "is 0 and frozen), so no mode can decay and the fit cannot "
+		    "be stable; 'constrain none' fits without the constraint");
+	if (o->resolved && s->data->n < 2)
+		return cmd_error(s, "resolved needs two measured frequencies or "
+		    "more and the data have %d; 'constrain %s unresolved' "
+		    "keeps the fit stable without it", s->data->n,
+		    cmd_constraint_names[o->constraint]);
+	return CMD_OK;
+}

@@ -79,4 +79,16 @@ int cmd_source(session *s, const char *path);
 extern const char *const cmd_objective_names[];
 extern const char *const cmd_constraint_names[];
 
+struct fit_options;
+/* fit from=start (enum fit_from): puts every free entry of m at its
+ * start value.  Returns whether the current values were another point
+ * (a warm start under from=current). */
+int cmd_fit_from(model *m, int from);
+/* Whether the fit o asks for can hold on m and the session's data: a
+ * stability penalty needs some damping (a C entry free or not zero), and
+ * resolved two measured frequencies.  Says why not (an error) and
+ * returns CMD_FAIL, instead of fitting a penalty that cannot reach 0. */
+int cmd_check_constraint(session *s, const model *m,
+    const struct fit_options *o);
+
 #endif

@@ -365,50 +365,6 @@ ensure_jstar(session *s, const fit_options *o, progress_ctx *pc)
 
 /* Commands ----------------------------------------------------------- */
 
-/* fit from=start: puts every free entry of m at its start value.
- * Returns whether the current values were another point (a warm start
- * under from=current). */
-static int
-fit_from(model *m, int from)
-{
-	int i, moved = 0;
-
-	for (i = 0; i < m->np; i++)
-		if (!m->par[i].frozen && m->par[i].value != m->par[i].start) {
-			moved = 1;
-			if (from == FIT_FROM_START)
-				m->par[i].value = m->par[i].start;
-		}
-	return moved && from == FIT_FROM_CURRENT;
-}
-
-/* Whether the fit o asks for can hold on m and the session's data: a
- * stability penalty needs some damping (a C entry free or not zero), and
- * resolved two measured frequencies.  Says why not (an error) and returns
- * CMD_FAIL, instead of fitting a penalty that cannot reach zero. */
-static int
-check_constraint(session *s, const model *m, const fit_options *o)
-{
-	int i, j, damped = 0;
-
-	if (o->margin <= 0.0 && !o->resolved && o->constraint != FIT_STABLE)
-		return CMD_OK;
-	for (i = 0; i < m->nconn && !damped; i++)
-		for (j = 0; j < 9; j++)
-			damped |= !m->par[m->conn[i].c + j].frozen ||
-			    m->par[m->conn[i].c + j].value != 0.0;
-	if (!damped)
-		return cmd_error(s, "the model has no damping (every C entry "
-		    "is 0 and frozen), so no mode can decay and the fit cannot "
-		    "be stable; 'constrain none' fits without the constraint");
-	if (o->resolved && s->data->n < 2)
-		return cmd_error(s, "resolved needs two measured frequencies or "
-		    "more and the data have %d; 'constrain %s unresolved' "
-		    "keeps the fit stable without it", s->data->n,
-		    cmd_constraint_names[o->constraint]);
-	return CMD_OK;
-}
-
 static int
 run_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 {
@@ -422,7 +378,7 @@ run_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 	if (s->data == NULL)
 		return cmd_error(s, "no data loaded (use 'load data FILE')");
 	if (parse_fit_options(s, argc, argv, &o) != CMD_OK ||
-	    check_constraint(s, S_MODEL(s), &o) != CMD_OK)
+	    cmd_check_constraint(s, S_MODEL(s), &o) != CMD_OK)
 		return CMD_FAIL;
 	if (do_ga)
 		cmd_outcome_seed(s, (unsigned long)o.ga.seed);
@@ -434,7 +390,7 @@ run_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 	    o.refine.max_iter, do_ga && do_refine ? o.refine.max_iter : 0);
 	if (do_ga && do_refine) {
 		search_result sr;
-		int warm = fit_from(S_MODEL(s), o.from);
+		int warm = cmd_fit_from(S_MODEL(s), o.from);
 
 		rc = fit_run(S_MODEL(s), s->data, s->jstar, &o, on_progress, &pc,
 		    &session_interrupted, &res, &sr, &err);

@@ -294,25 +294,6 @@ fitprob_init(fitprob *fp, const model *m, const table *t, int constraint,
 	return BD_OK;
 }
 
-/* The sum of the squared weighted measured moduli: what the data term
- * of a model that gives 0 everywhere would be. */
-static double
-data_scale(const fitprob *fp)
-{
-	const int nf = fp->t->n;
-	double d = 0.0;
-	int ch, k;
-
-	for (ch = 0; ch < CH_COUNT; ch++)
-		for (k = 0; fp->t->val[ch] != NULL && k < nf; k++) {
-			double y = fp->wk[ch * nf + k] * fp->t->val[ch][k];
-
-			if (isfinite(y))
-				d += y * y;
-		}
-	return d;
-}
-
 void
 fitprob_set_margin(fitprob *fp, double zeta, int resolved)
 {
@@ -322,8 +303,10 @@ fitprob_set_margin(fitprob *fp, double zeta, int resolved)
 	fp->resolved = resolved && fp->t->n >= 2;
 	fp->nstab = fp->margin > 0.0 || fp->resolved ? poles_count(fp->m) : 0;
 	fp->nres = fp->ndata + fp->ncap + fp->nstab;
-	fp->stab_w = FITPROB_STABLE_W * fp->stab_scale * fmax(1.0,
-	    sqrt(data_scale(fp) / FITPROB_STABLE_DATA));
+	/* A fixed weight: scaled to the data's size it swamped the GA on
+	 * data of small noise (tests/rotation.test); a fit whose modes
+	 * still break the constraint raises it (fit_enforce). */
+	fp->stab_w = FITPROB_STABLE_W * fp->stab_scale;
 }
 
 void

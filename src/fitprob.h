@@ -111,13 +111,11 @@ enum fit_constraint { FIT_FREE, FIT_SYMMETRIC, FIT_PSD, FIT_STABLE };
  * of a fair fit of Table 1, and a fit stops well short of that, so
  * every mode keeps decaying (a time constant of at most some 100 s). */
 #define FITPROB_STABLE_W 30.0
-/* The penalty's weight is FITPROB_STABLE_W times stab_scale times
- * sqrt(D / FITPROB_STABLE_DATA) when that is above 1, D the data's own
- * scale under the objective (the sum of the squared weighted measured
- * moduli): Table 1's STHT under sum, 160, keep the weight of
- * 30 s, APMS in kg or a small noise raise it, so that the penalty
- * weighs beside the data term whatever their units. */
-#define FITPROB_STABLE_DATA 200.0
+/* The penalty's weight is FITPROB_STABLE_W times stab_scale.  Where
+ * the data term is large (APMS in kg, a small noise) a fit may end with
+ * a mode short of the constraint; fit_enforce then raises stab_scale
+ * tenfold and refines again, so the constraint holds whatever the
+ * data's units. */
 /* A mode meets the constraint when it misses its asked decay rate by
  * at most this share of it (fitprob_stability_check). */
 #define FITPROB_STABLE_TOL 0.01
@@ -189,7 +187,7 @@ typedef struct fitprob {
 	int nstab;		/* stability penalty residuals, 0 if none */
 	double margin;		/* the penalty's zeta */
 	double stab_scale;	/* multiplies the penalty's weight; 1 */
-	double stab_w;		/* the weight (FITPROB_STABLE_DATA) */
+	double stab_w;		/* the weight, FITPROB_STABLE_W * stab_scale */
 	int resolved;		/* the penalty also asks every mode in the
 				   data's band to decay at pi times the
 				   data's spacing there */
@@ -226,8 +224,8 @@ void fitprob_free(fitprob *fp);
 
 /* Sets the stability margin zeta of the penalty (0: none, except under
  * FIT_STABLE, which keeps FITPROB_STABLE_ZETA), the residual count and
- * the penalty's weight, fp->stab_scale (set it first; 1 after
- * fitprob_init) times the data's (FITPROB_STABLE_DATA). */
+ * the penalty's weight, FITPROB_STABLE_W times fp->stab_scale (set it
+ * first; 1 after fitprob_init). */
 void fitprob_set_margin(fitprob *fp, double zeta, int resolved);
 
 /* The mode that breaks the stability penalty's ask most (fitprob.h
