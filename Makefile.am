@@ -291,7 +291,7 @@ SHELL_TESTS = \
 	tests/peaks.test \
 	tests/resolved.test tests/physical.test
 TESTS = $(UNIT_TESTS) $(SHELL_TESTS)
-EXTRA_DIST += tests/setup $(SHELL_TESTS) tests/svgtext.py
+EXTRA_DIST += tests/setup $(SHELL_TESTS) tests/svgtext.py tests/rng.h
 EXTRA_DIST += tests/pty
 
 # ---------------------------------------------------------------- bench

@@ -71,25 +71,12 @@
 #define NOISE 0.03
 #define MARGIN (-30.0)
 
-static uint64_t rng;
-
-static double
-uniform(void)
-{
-	rng = rng * 6364136223846793005ULL + 1442695040888963407ULL;
-	return ((double)(rng >> 11) + 0.5) / 9007199254740992.0;
-}
+#include "rng.h"
 
 static double
 between(double a, double b)
 {
 	return a + (b - a) * uniform();
-}
-
-static double
-gauss(void)
-{
-	return sqrt(-2.0 * log(uniform())) * cos(2.0 * M_PI * uniform());
 }
 
 /* A physiological diagonal set per connection (x, y, z): stiffer along

@@ -16,20 +16,7 @@
 #define NF 30
 #define NOISE 0.03
 
-static uint64_t rng;
-
-static double
-uniform(void)
-{
-	rng = rng * 6364136223846793005ULL + 1442695040888963407ULL;
-	return ((double)(rng >> 11) + 0.5) / 9007199254740992.0;
-}
-
-static double
-gauss(void)
-{
-	return sqrt(-2.0 * log(uniform())) * cos(2.0 * M_PI * uniform());
-}
+#include "rng.h"
 
 /* The base: diagonal K and C, masses frozen, the diagonals of the first
  * and last connections free. */

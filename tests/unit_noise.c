@@ -8,20 +8,8 @@
 
 #define NF 40
 
-static uint64_t rng = 2012;
-
-static double
-uniform(void)
-{
-	rng = rng * 6364136223846793005ULL + 1442695040888963407ULL;
-	return ((double)(rng >> 11) + 0.5) / 9007199254740992.0;
-}
-
-static double
-gauss(void)
-{
-	return sqrt(-2.0 * log(uniform())) * cos(2.0 * M_PI * uniform());
-}
+#define RNG_SEED 2012
+#include "rng.h"
 
 /* A resonance of 5 Hz with damping ratio zeta, as a transmissibility. */
 static double
