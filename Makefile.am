@@ -31,6 +31,7 @@ libbiodyn_core_a_SOURCES = \
 	src/params.c src/params.h \
 	src/selector.c src/selector.h \
 	src/rules.c src/rules.h \
+	src/ties.c src/ties.h \
 	src/objective.c src/objective.h \
 	src/noise.c src/noise.h \
 	src/fitprob.c src/fitprob.h src/fitmap.h \
@@ -158,6 +159,7 @@ UNIT_TESTS = \
 	tests/unit_extend \
 	tests/ref_table2 \
 	tests/unit_fit \
+	tests/unit_ties \
 	tests/unit_psd \
 	tests/unit_tui_edit \
 	tests/unit_tui_view \
@@ -242,6 +244,9 @@ nodist_EXTRA_tests_unit_extend_SOURCES = dummy.cxx
 tests_unit_fit_SOURCES = tests/unit_fit.c tests/tap.h
 tests_unit_fit_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_fit_SOURCES = dummy.cxx
+tests_unit_ties_SOURCES = tests/unit_ties.c tests/tap.h
+tests_unit_ties_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_ties_SOURCES = dummy.cxx
 tests_ref_table2_SOURCES = tests/ref_table2.c tests/tap.h
 tests_ref_table2_LDADD = $(LAPACK_LIBS) -lm
 
@@ -278,6 +283,7 @@ SHELL_TESTS = \
 	tests/undo.test \
 	tests/session.test \
 	tests/rules.test \
+	tests/ties.test \
 	tests/monitor_pty.test \
 	tests/messages.test \
 	tests/complete_pty.test \

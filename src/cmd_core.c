@@ -8,6 +8,7 @@
 #include "cli_report.h"
 #include "cmd_undo.h"
 #include "options.h"
+#include "ties.h"
 
 static int
 cmd_help(session *s, int argc, char **argv)
@@ -55,8 +56,15 @@ show_bounds(const model_param *p)
 	printf("  [%g, %g]", p->lo, p->hi);
 }
 
+/* The mark after a value: '=' tied (ties.h), '*' frozen. */
+static char
+mark(const model *m, int i)
+{
+	return ties_find(m, i) >= 0 ? '=' : m->par[i].frozen ? '*' : ' ';
+}
+
 /* One matrix of connection i as a labelled grid, 3x3 or over the axes
- * the connection acts along; '*' marks frozen. */
+ * the connection acts along; '*' marks frozen, '=' tied. */
 static void
 show_matrix(const model *m, int i, int base, char letter)
 {
@@ -81,10 +89,22 @@ show_matrix(const model *m, int i, int base, char letter)
 
 			if (!(off >> c & 1u))
 				printf(" %13.6g%c", p->value,
-				    p->frozen ? '*' : ' ');
+				    mark(m, base + 3 * r + c));
 		}
 		printf("\n");
 	}
+}
+
+/* One line a tie: "tie K2[x,y] = 0.5*K3[x,y]". */
+static void
+show_ties(const model *m)
+{
+	char a[64], e[160];
+	int t;
+
+	for (t = 0; t < m->ntie; t++)
+		printf("  tie %s = %s\n", model_param_name(m, m->tie[t].target,
+		    a, sizeof a), ties_expr(m, t, e, sizeof e));
 }
 
 static void
@@ -103,11 +123,12 @@ show_params(const model *m)
 		if (p->kind == PAR_K || p->kind == PAR_C)
 			continue;
 		printf("%-20s %13.6g%c", model_param_name(m, i, name,
-		    sizeof name), p->value, p->frozen ? '*' : ' ');
+		    sizeof name), p->value, mark(m, i));
 		show_bounds(p);
 		printf("\n");
 	}
-	printf("(* frozen)\n");
+	show_ties(m);
+	printf(m->ntie > 0 ? "(* frozen, = tied)\n" : "(* frozen)\n");
 }
 
 /* "  (along z)" for a connection that acts along some axes alone. */
@@ -153,8 +174,10 @@ show_model(const session *s, const model *m)
 		    m->par[m->seatmass].value);
 	for (i = 0; i < m->np; i++)
 		nfree += !m->par[i].frozen;
-	printf("  total mass %.4g kg; %d free, %d frozen\n",
-	    model_total_mass(m, NULL), nfree, model_param_count(m) - nfree);
+	printf("  total mass %.4g kg; %d free, %d frozen", model_total_mass(m,
+	    NULL), nfree, model_param_count(m) - nfree);
+	printf(m->ntie > 0 ? " (%d of them tied)\n" : "\n", m->ntie);
+	show_ties(m);
 	(void)s;
 }
 
@@ -200,7 +223,8 @@ show_selected(session *s, int nw, char **w)
 			continue;
 		printf("%-20s %13.6g%s %s", model_param_name(m, i, name,
 		    sizeof name), p->value, p->kind == PAR_MASS ? " kg" : "",
-		    p->frozen ? "frozen" : "free");
+		    ties_find(m, i) >= 0 ? "tied" : p->frozen ? "frozen" :
+		    "free");
 		show_bounds(p);
 		printf("\n");
 	}

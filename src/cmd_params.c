@@ -9,6 +9,7 @@
 #include "fitprob.h"
 #include "rules.h"
 #include "selector.h"
+#include "ties.h"
 #include "util.h"
 
 /* A number for set or bound: decimal, or -inf/inf where allowed. */
@@ -73,19 +74,25 @@ set_frozen(session *s, int argc, char **argv, int frozen)
 {
 	model *m = S_MODEL(s);
 	unsigned char mask[MODEL_MAX_PARAM];
-	int i, n;
+	int i, n, tied;
 
 	if (argc < 2)
 		return cmd_usage(s, cmd_find(argv[0]));
 	n = cmd_select(s, argc - 1, argv + 1, mask);
 	if (n < 0)
 		return CMD_FAIL;
-	for (i = 0; i < m->np; i++)
-		if (mask[i])
+	for (i = 0, tied = 0; i < m->np; i++)
+		if (mask[i] && !frozen && ties_find(m, i) >= 0)
+			tied++;
+		else if (mask[i])
 			m->par[i].frozen = frozen;
 	if (s->interactive)
-		printf("%s %d %s\n", frozen ? "froze" : "thawed", n,
-		    n == 1 ? "entry" : "entries");
+		printf("%s %d %s\n", frozen ? "froze" : "thawed", n - tied,
+		    n - tied == 1 ? "entry" : "entries");
+	if (tied > 0)
+		cmd_warn(s, "%d tied %s not thawed (untie to fit %s on %s own)",
+		    tied, tied == 1 ? "entry" : "entries", tied == 1 ? "it" :
+		    "them", tied == 1 ? "its" : "their");
 	return CMD_OK;
 }
 
@@ -147,6 +154,57 @@ cmd_bound(session *s, int argc, char **argv)
 	return CMD_OK;
 }
 
+static int
+cmd_tie(session *s, int argc, char **argv)
+{
+	model *m = S_MODEL(s);
+	bd_error err;
+	char a[64], e[160];
+	int n, np = m->np, t;
+
+	if (argc < 4)
+		return cmd_usage(s, cmd_find("tie"));
+	if ((n = ties_parse(m, argc - 1, argv + 1, &err)) < 0)
+		return cmd_error(s, "%s", err.msg);
+	if (!s->interactive)
+		return CMD_OK;
+	if (m->np > np)
+		printf("new factor %s = %.6g (free)\n", model_param_name(m, np,
+		    a, sizeof a), m->par[np].value);
+	t = m->ntie - 1;
+	printf("tied %d %s", n, n == 1 ? "entry" : "entries");
+	if (n == 1 && t >= 0)
+		printf(": %s = %s", model_param_name(m, m->tie[t].target, a,
+		    sizeof a), ties_expr(m, t, e, sizeof e));
+	printf("\n");
+	return CMD_OK;
+}
+
+static int
+cmd_untie(session *s, int argc, char **argv)
+{
+	model *m = S_MODEL(s);
+	unsigned char mask[MODEL_MAX_PARAM];
+	int i, t, n = 0;
+
+	if (argc < 2)
+		return cmd_usage(s, cmd_find("untie"));
+	if (cmd_select(s, argc - 1, argv + 1, mask) < 0)
+		return CMD_FAIL;
+	for (i = 0; i < m->np; i++)
+		if (mask[i] && (t = ties_find(m, i)) >= 0) {
+			ties_remove(m, t);
+			n++;
+		}
+	if (n == 0)
+		return cmd_error(s, "untie: none of the %s selected is tied",
+		    "entries");
+	if (s->interactive)
+		printf("untied %d %s (frozen at %s value; thaw to fit)\n", n,
+		    n == 1 ? "entry" : "entries", n == 1 ? "its" : "their");
+	return CMD_OK;
+}
+
 const cmd cmd_table_params[] = {
 	{ "set", "set SEL... VALUE", "set every entry the selector picks",
 	  "Selectors: one entry K2[x,z] C4[y,y] m.pelvis m.seat eta3; a matrix\n"
@@ -169,6 +227,26 @@ const cmd cmd_table_params[] = {
 	{ "bound", "bound SEL... MIN MAX", "bounds for fitting (-inf, inf allowed)",
 	  "Values outside the new bounds are moved onto them, with a warning.",
 	  cmd_bound, NULL, NULL, NULL,
+	  CMD_CHANGES_MODELS | CMD_ARGS(ARG_SELECTOR), NULL },
+	{ "tie", "tie SEL... = [NUMBER*][FACTOR*]SOURCE",
+	  "make entries follow another: K2[x,y] = 0.5*K3[x,y], C1 = alpha*K1",
+	  "Each entry the selector picks follows the matching entry of SOURCE\n"
+	  "(the k-th of each, when both pick as many: tie C2 = 0.5*C3), or the\n"
+	  "one entry SOURCE names: target = NUMBER * FACTOR * source.  A FACTOR\n"
+	  "is a fitted parameter of its own; a new name makes one, with the\n"
+	  "mean ratio of the entries as its start: tie C1 = alpha*K1 is\n"
+	  "Rayleigh damping with alpha fitted.  A tied entry is frozen; a fit\n"
+	  "moves it with its source, with exact derivatives, and counts only\n"
+	  "the source and the factor as free.  Ties do not chain.  Setting a\n"
+	  "source moves its targets; setting a target is refused.  Under\n"
+	  "constrain psd no K or C entry can be tied, under symmetric no\n"
+	  "off-diagonal one (the constraint sets them).  show lists the ties,\n"
+	  "model files and sessions keep them (tie lines).",
+	  cmd_tie, NULL, NULL, NULL,
+	  CMD_CHANGES_MODELS | CMD_ARGS(ARG_SELECTOR), NULL },
+	{ "untie", "untie SEL...", "entries no longer follow their source",
+	  "They stay frozen at their values; thaw them to fit them.",
+	  cmd_untie, NULL, NULL, NULL,
 	  CMD_CHANGES_MODELS | CMD_ARGS(ARG_SELECTOR), NULL },
 	{ NULL }
 };

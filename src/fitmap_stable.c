@@ -6,6 +6,7 @@
 
 #include "fitmap.h"
 #include "poles.h"
+#include "ties.h"
 
 /* The decay rate that resolved asks of a mode of damped frequency f
  * (Hz): pi Delta(f) inside the band of the data (fitprob.h), into *ask,
@@ -153,6 +154,10 @@ fitmap_stability_penalty(const fitprob *fp, const double *p, const double *L,
 		    dre + (size_t)k * np, dim + (size_t)k * np) != BD_OK) {
 			rc = BD_ERR_SOLVER;
 			break;
+		}
+		if (g > 0.0 && fp->m->ntie > 0) {
+			ties_fold(fp->m, p, dre + (size_t)k * np, 1);
+			ties_fold(fp->m, p, dim + (size_t)k * np, 1);
 		}
 		for (v = 0; v < fp->n; v++) {
 			double dr = 0.0;

@@ -12,6 +12,7 @@
 #include "fitmap.h"
 #include "noise.h"
 #include "poles.h"
+#include "ties.h"
 #include "util.h"
 
 /* The method table of constraint; FIT_FREE's for an unknown one. */
@@ -204,6 +205,29 @@ setup_residuals(fitprob *fp, bd_error *err)
 	return BD_OK;
 }
 
+/* Under psd a K or C entry comes from K = L L^T, under symmetric an
+ * off-diagonal one from its pair: neither can follow a tie. */
+static int
+ties_allowed(const model *m, int constraint, bd_error *err)
+{
+	char a[64];
+	int t;
+
+	for (t = 0; t < m->ntie; t++) {
+		const model_param *q = &m->par[m->tie[t].target];
+
+		if (!fitmap_is_matrix(q->kind) || (constraint != FIT_PSD &&
+		    (constraint != FIT_SYMMETRIC || q->row == q->col)))
+			continue;
+		return bd_fail(err, BD_ERR_INVAL, "%s is tied, and constrain "
+		    "%s sets it itself: untie it, or fit under constrain "
+		    "none or stable", model_param_name(m, m->tie[t].target,
+		    a, sizeof a), constraint == FIT_PSD ? "psd" :
+		    "symmetric");
+	}
+	return BD_OK;
+}
+
 int
 fitprob_init(fitprob *fp, const model *m, const table *t, int constraint,
     int objective, int channel, const double *jstar, bd_error *err)
@@ -236,6 +260,8 @@ fitprob_init(fitprob *fp, const model *m, const table *t, int constraint,
 		return bd_fail(err, BD_ERR_NODATA, objective == FIT_OBJ_CHANNEL
 		    ? "no data for %s" : "the data has no channel%s",
 		    objective == FIT_OBJ_CHANNEL ? channel_name(channel) : "");
+	if ((rc = ties_allowed(m, constraint, err)) != BD_OK)
+		return rc;
 	np = (size_t)m->np;
 	nf = t->n;
 #ifdef _OPENMP
@@ -259,6 +285,11 @@ fitprob_init(fitprob *fp, const model *m, const table *t, int constraint,
 	if (fp->phmask)
 		fp->jac_ph = calloc((size_t)(CH_COUNT * nf) * np,
 		    sizeof(double));
+	if (m->ntie > 0 && (fp->jac_tied = calloc((size_t)(CH_COUNT * nf) *
+	    np, sizeof(double))) == NULL) {
+		fitprob_free(fp);
+		return bd_fail(err, BD_ERR_NOMEM, "out of memory");
+	}
 	fp->wk = calloc((size_t)(2 * CH_COUNT * nf), sizeof(double));
 	fp->ph_meas = calloc((size_t)(CH_COUNT * nf), sizeof(double));
 	if (!fp->var || !fp->lo || !fp->hi || !fp->logscale || !fp->p0 ||
@@ -333,9 +364,19 @@ fitprob_free(fitprob *fp)
 	free(fp->scratch_ph);
 	free(fp->scratch_L);
 	free(fp->jac_ph);
+	free(fp->jac_tied);
 	free(fp->wk);
 	free(fp->ph_meas);
 	memset(fp, 0, sizeof *fp);
+}
+
+/* The map's expansion of x, then the ties. */
+static void
+expand(const fitprob *fp, const double *x, double *p, double *L)
+{
+	fp->map->expand(fp, x, p, L);
+	if (fp->m->ntie > 0)
+		ties_apply(fp->m, p);
 }
 
 void
@@ -343,7 +384,7 @@ fitprob_expand(const fitprob *fp, const double *x, double *p)
 {
 	double L[18 * MODEL_MAX_CONN + 1];
 
-	fp->map->expand(fp, x, p, L);
+	expand(fp, x, p, L);
 }
 
 void
@@ -435,7 +476,7 @@ fitprob_value(fitprob *fp, const double *x, int thread,
 	double J[2 * CH_COUNT], Jw[2 * CH_COUNT], value = 0.0;
 	int ch, rc;
 
-	fp->map->expand(fp, x, p, L);
+	expand(fp, x, p, L);
 	rc = fp->phmask ? response_jacobian_phase(fp->m, p, fp->t->freq, nf, 0,
 	    fp->phmask, out, NULL, ph, NULL, fp->ws[thread]) :
 	    response_eval(fp->m, p, fp->t->freq, nf, out, fp->ws[thread]);
@@ -472,6 +513,33 @@ fitprob_value(fitprob *fp, const double *x, int thread,
 	return isfinite(value) ? value : HUGE_VAL;
 }
 
+/* The Jacobians at p with the ties folded in (ties_fold): the moduli's
+ * columns jc of the channels in mask copied to fp->jac_tied, the
+ * phases' rows in place.  Returns the copy. */
+static const double *
+fold_ties(fitprob *fp, const double *p, const double *jc, unsigned mask)
+{
+	const size_t np = (size_t)fp->m->np, nf = (size_t)fp->t->n;
+	size_t k;
+	int ch;
+
+	for (ch = 0; ch < CH_COUNT; ch++) {
+		double *col = fp->jac_tied + (size_t)ch * np * nf;
+
+		if (mask >> ch & 1u) {
+			memcpy(col, jc + (size_t)ch * np * nf,
+			    sizeof *col * np * nf);
+			for (k = 0; k < nf; k++)
+				ties_fold(fp->m, p, col + k, nf);
+		}
+		if (fp->phmask >> ch & 1u)
+			for (k = 0; k < nf; k++)
+				ties_fold(fp->m, p, fp->jac_ph +
+				    ((size_t)ch * nf + k) * np, 1);
+	}
+	return fp->jac_tied;
+}
+
 int
 fitprob_residuals(fitprob *fp, const double *x, double *res, double *jac)
 {
@@ -483,7 +551,7 @@ fitprob_residuals(fitprob *fp, const double *x, double *res, double *jac)
 	int i, v, rc, ch;
 	unsigned mask;
 
-	fp->map->expand(fp, x, p, L);
+	expand(fp, x, p, L);
 	for (ch = 0, mask = 0; ch < CH_COUNT; ch++)
 		mask |= fp->have[ch] ? 1u << ch : 0;
 	/* only the channels with data are read below; the Jacobian of the
@@ -499,6 +567,8 @@ fitprob_residuals(fitprob *fp, const double *x, double *res, double *jac)
 		rc = response_eval(fp->m, p, t->freq, nf, out, fp->ws[0]);
 	if (rc != BD_OK)
 		return -1;
+	if (jac != NULL && fp->m->ntie > 0)
+		jc = fold_ties(fp, p, jc, mask);
 	if (fp->objective == FIT_OBJ_GLOBAL) {
 		double J[2 * CH_COUNT];
 

@@ -209,13 +209,18 @@ typedef struct fitprob {
 	double *jac_ph;		/* the phases' rows, when fitted */
 	double *scratch_L;	/* per thread: what the map's expansion of
 				   a point leaves (FIT_PSD: its L) */
+	double *jac_tied;	/* with ties: the moduli's Jacobian by
+				   columns, folded (ties_fold) */
 } fitprob;
 
 /* Sets up the problem for m's free parameters against t.  jstar is
  * needed for FIT_OBJ_GLOBAL (every channel present must have J_i* > 0).
  * FIT_OBJ_AUTO is resolved here; fp->objective holds the result.
+ * Ties (ties.h) hold at every point, their targets' derivatives folded
+ * into their sources'.
  * Returns BD_OK, BD_ERR_NODATA (no data for the objective), BD_ERR_INVAL
- * (nothing free; weighted without sd), BD_ERR_NOMEM.  m and t must
+ * (nothing free; weighted without sd; a tied K or C entry that the
+ * constraint's mapping sets, under psd or symmetric), BD_ERR_NOMEM.  m and t must
  * outlive the problem. */
 int fitprob_init(fitprob *fp, const model *m, const table *t,
     int constraint, int objective, int channel, const double *jstar,

@@ -310,6 +310,48 @@ model_rot_find(const model *m, int seg, int axis)
 	return -1;
 }
 
+int
+model_factor_name_ok(const char *s)
+{
+	static const char *const taken[] = { "all", "diag", "offdiag",
+	    "masses", "rotation", "free", "frozen", "start", "current" };
+	size_t i, n = strlen(s);
+
+	if (n == 0 || n >= MODEL_NAME_MAX || s[0] < 'a' || s[0] > 'z' ||
+	    strncmp(s, "eta", 3) == 0 || strspn(s, "abcdefghijklmnopqrstuvwxyz"
+	    "ABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_") != n)
+		return 0;
+	for (i = 0; i < sizeof taken / sizeof taken[0]; i++)
+		if (strcmp(s, taken[i]) == 0)
+			return 0;
+	return 1;
+}
+
+int
+model_add_factor(model *m, const char *name, double value, bd_error *err)
+{
+	int i, p;
+
+	if (!model_factor_name_ok(name))
+		return bd_fail(err, BD_ERR_INVAL, "factor '%s': a factor's name "
+		    "starts with a small letter and has letters, digits and _ "
+		    "(not a group's name, nor eta...)", name);
+	for (i = 0; i < m->nfactor; i++)
+		if (strcmp(m->factor_name[i], name) == 0)
+			return bd_fail(err, BD_ERR_INVAL, "factor '%s' exists "
+			    "already", name);
+	if (!isfinite(value))
+		return bd_fail(err, BD_ERR_RANGE, "factor '%s': the value "
+		    "must be finite", name);
+	if (m->nfactor >= MODEL_MAX_FACTOR ||
+	    (p = add_param(m, PAR_FACTOR, m->nfactor, -1, -1, value)) < 0)
+		return bd_fail(err, BD_ERR_RANGE, "factor '%s': too many "
+		    "factors or parameters", name);
+	snprintf(m->factor_name[m->nfactor++], MODEL_NAME_MAX, "%s", name);
+	m->par[p].start = value;
+	return p;
+}
+
 /* A new parameter of kind with value, bounds [lo, hi] and frozen flag;
  * the caller has checked there is room. */
 static int
@@ -499,6 +541,9 @@ model_param_name(const model *m, int i, char *buf, size_t size)
 		break;
 	case PAR_SENSOR_H:
 		snprintf(buf, size, "h.sensor");
+		break;
+	case PAR_FACTOR:
+		snprintf(buf, size, "%s", m->factor_name[p->owner]);
 		break;
 	default:
 		snprintf(buf, size, "?");

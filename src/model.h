@@ -51,8 +51,11 @@ enum param_kind {
 			   kg m^2 (I.head[pitch]) */
 	PAR_HEIGHT,	/* height of a segment's centre of mass above its
 			   joint, m (h.head); owner is the segment */
-	PAR_SENSOR_H	/* height of the head accelerometer above the
+	PAR_SENSOR_H,	/* height of the head accelerometer above the
 			   head's joint, m (h.sensor) */
+	PAR_FACTOR	/* a named factor that ties use, e.g. alpha of
+			   Rayleigh damping C = alpha K (ties.h); owner
+			   is its index in factor_name */
 };
 
 /* Rotation axes.  Pitch is about y: theta > 0 moves the centre of mass
@@ -94,6 +97,15 @@ typedef struct model_rot {
 } model_rot;
 #define MODEL_MAX_ROT (2 * MODEL_MAX_SEG)
 
+/* A tie (ties.h): parameter target = c * source, or, when factor >= 0,
+ * c * factor * source. */
+typedef struct model_tie {
+	int target, source, factor;	/* parameter indices; factor -1 */
+	double c;
+} model_tie;
+#define MODEL_MAX_TIE 256
+#define MODEL_MAX_FACTOR 16
+
 typedef struct model_conn {
 	int from;	/* segment index, MODEL_SEAT or MODEL_BACKREST */
 	int to;		/* segment index */
@@ -124,6 +136,10 @@ typedef struct model {
 	model_rot rot[MODEL_MAX_ROT];
 	int sensor_h;		/* parameter index of h.sensor, or -1 */
 	int tilt;		/* the head sensor's tilt is counted */
+	int ntie;		/* ties, in the order they were made */
+	model_tie tie[MODEL_MAX_TIE];
+	int nfactor;		/* PAR_FACTOR parameters, by name */
+	char factor_name[MODEL_MAX_FACTOR][MODEL_NAME_MAX];
 	int np;
 	model_param par[MODEL_MAX_PARAM];
 } model;
@@ -219,6 +235,15 @@ int model_add_rotation(model *m, int conn, int axis, bd_error *err);
  * negative status (a negative or non-finite height, no room). */
 int model_set_sensor_height(model *m, double h, bd_error *err);
 
+/* Whether s can name a factor (PAR_FACTOR): a small letter, then
+ * letters, digits and _, and no selector's group name nor eta... */
+int model_factor_name_ok(const char *s);
+
+/* Adds the factor name (a free parameter, no bounds) with value; ties
+ * use it (ties.h).  Returns its parameter index or a negative status. */
+int model_add_factor(model *m, const char *name, double value,
+    bd_error *err);
+
 /* The rotation of segment seg about axis, or -1. */
 int model_rot_find(const model *m, int seg, int axis);
 
@@ -232,7 +257,7 @@ const char *model_node_name(const model *m, int node);
 
 /* Writes a parameter's name ("K2[x,z]", "C4[y,y]", "m.pelvis", "m.seat",
  * "eta3", "sensor.stht_z.f", "Kr6[pitch]", "Cr6[roll]", "I.head[pitch]",
- * "h.head", "h.sensor") into buf; returns buf. */
+ * "h.head", "h.sensor", a factor's name) into buf; returns buf. */
 char *model_param_name(const model *m, int i, char *buf, size_t size);
 
 /* Index of the parameter with this exact name, or -1. */

@@ -1,10 +1,11 @@
 /* modelfile.c - model files: topology keywords plus parameter lines.
  *
- * The file is read twice: the first pass builds the topology from the
- * keyword lines (name, segment, connection, loss, sensor, seatmass,
- * rotation, head, force),
- * the second applies every other line as a parameter line, so parameter
- * lines may name anything the topology defines, wherever they stand. */
+ * The file is read three times: the first pass builds the topology from
+ * the keyword lines (name, segment, connection, loss, sensor, seatmass,
+ * rotation, factor, head, force), the second applies every other line
+ * but tie lines as a parameter line, so parameter lines may name
+ * anything the topology defines, wherever they stand, and the third the
+ * tie lines (tie TARGET = EXPR, ties.h). */
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
@@ -12,13 +13,14 @@
 
 #include "modelfile.h"
 #include "params.h"
+#include "ties.h"
 #include "util.h"
 
 #define MAX_WORDS (MODEL_MAX_CONN + 2)
 
 static const char *const keywords[] = {
 	"name", "segment", "connection", "loss", "sensor", "seatmass", "head",
-	"force", "rotation"
+	"force", "rotation", "factor"
 };
 
 static int
@@ -169,6 +171,12 @@ topology_line(model *m, int nw, char **w, int *named, bd_error *err)
 			return st;
 		return model_add_loss_factor(m, c, err);
 	}
+	if (strcmp(w[0], "factor") == 0) {
+		if ((st = nargs(nw, w, 1, 1, "NAME", err)) != BD_OK)
+			return st;
+		st = model_add_factor(m, w[1], 1.0, err);
+		return st < 0 ? st : BD_OK;
+	}
 	if (strcmp(w[0], "rotation") == 0) {
 		int axis;
 
@@ -295,7 +303,7 @@ finish(model *m, bd_error *err)
 }
 
 /* One pass over the file: topology lines when pass is 0, parameter lines
- * when it is 1. */
+ * when it is 1, tie lines when it is 2. */
 static int
 read_pass(model *m, FILE *fp, const char *path, int pass, long *seen,
     long *lineno, bd_error *err)
@@ -315,10 +323,15 @@ read_pass(model *m, FILE *fp, const char *path, int pass, long *seen,
 			    "%s:%ld: too many words", path, *lineno);
 			break;
 		}
-		if (is_keyword(w[0]) != (pass == 0))
+		/* ties last, so that no parameter line thaws a target */
+		if ((is_keyword(w[0]) ? 0 : strcmp(w[0], "tie") == 0 ? 2 :
+		    1) != pass)
 			continue;
 		st = pass == 0 ? topology_line(m, nw, w, &named, &e) :
-		    params_apply_line(m, nw, w, *lineno, seen, &e);
+		    pass == 1 ? params_apply_line(m, nw, w, *lineno, seen, &e) :
+		    ties_parse(m, nw - 1, w + 1, &e);
+		if (st > 0)
+			st = BD_OK;
 		if (st != BD_OK) {
 			bd_fail(err, st, "%s:%ld: %s", path, *lineno, e.msg);
 			break;
@@ -379,6 +392,10 @@ modelfile_read(model *m, const char *path, bd_error *err)
 	if (st == 0) {
 		rewind(fp);
 		st = read_pass(nm, fp, path, 1, seen, &lineno, err);
+	}
+	if (st == 0 && fin == BD_OK) {
+		rewind(fp);
+		st = read_pass(nm, fp, path, 2, NULL, &lineno, err);
 	}
 	if (st == 0 && fin != BD_OK)
 		st = bd_fail(err, fin, "%s:%ld: %s", path,
@@ -465,6 +482,8 @@ modelfile_print(const model *m, FILE *fp)
 		else if (p->kind == PAR_SENSOR_H)
 			fprintf(fp, "sensor height %s\n",
 			    util_format_exact(a, sizeof a, p->value));
+		else if (p->kind == PAR_FACTOR)
+			fprintf(fp, "factor %s\n", m->factor_name[p->owner]);
 		else if (p->kind == PAR_KR)
 			fprintf(fp, "rotation %d %s\n",
 			    m->rot[p->owner].conn + 1,
@@ -481,6 +500,13 @@ modelfile_print(const model *m, FILE *fp)
 		fputc('\n', fp);
 	}
 	params_print(m, fp);
+	for (i = 0; i < m->ntie; i++) {
+		char t[64], e[160];
+
+		fprintf(fp, "tie %s = %s\n", model_param_name(m,
+		    m->tie[i].target, t, sizeof t), ties_expr(m, i, e,
+		    sizeof e));
+	}
 }
 
 int

@@ -3,6 +3,7 @@
 
 #include "params.h"
 #include "rules.h"
+#include "ties.h"
 
 int
 rules_mirror(const model *m, int i, int symmetric)
@@ -22,11 +23,36 @@ rules_mirror(const model *m, int i, int symmetric)
 }
 
 /* Checks v for parameter i alone: the one check of values that every
- * way in uses (params_check). */
+ * way in uses (params_check); a tied entry is refused, and the entries
+ * that follow i must be able to hold what v gives them. */
 static int
 check_one(const model *m, int i, double v, bd_error *err)
 {
-	return params_check(m, i, v, m->par[i].lo, m->par[i].hi, err);
+	char name[64], e[160];
+	int t, rc;
+
+	if ((t = ties_find(m, i)) >= 0)
+		return bd_fail(err, BD_ERR_RANGE, "%s is tied (= %s): untie it "
+		    "first", model_param_name(m, i, name, sizeof name),
+		    ties_expr(m, t, e, sizeof e));
+	if ((rc = params_check(m, i, v, m->par[i].lo, m->par[i].hi, err)) !=
+	    BD_OK)
+		return rc;
+	for (t = 0; t < m->ntie; t++) {
+		const model_tie *tie = &m->tie[t];
+		double s = tie->source == i ? v : m->par[tie->source].value;
+		double f = tie->factor < 0 ? 1.0 : tie->factor == i ? v :
+		    m->par[tie->factor].value;
+		const model_param *q = &m->par[tie->target];
+
+		if ((tie->source == i || tie->factor == i) &&
+		    (rc = params_check(m, tie->target, tie->c * f * s, q->lo,
+		    q->hi, err)) != BD_OK)
+			return bd_prefix(err, rc, "%s: an entry tied to it "
+			    "cannot follow: ", model_param_name(m, i, name,
+			    sizeof name));
+	}
+	return BD_OK;
 }
 
 int
@@ -57,5 +83,6 @@ rules_set(model *m, int i, double v, int symmetric, bd_error *err)
 	m->par[i].value = v;
 	if (j >= 0)
 		m->par[j].value = v;
+	ties_refresh(m);
 	return BD_OK;
 }

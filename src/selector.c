@@ -344,6 +344,12 @@ parse_word(const model *m, const char *w, pattern *p, bd_error *err)
 		return parse_eta(m, w, p, err);
 	if (strncmp(w, "sensor.", 7) == 0)
 		return parse_sensor(w, p, err);
+	for (i = 0; i < (size_t)m->nfactor; i++)
+		if (strcmp(w, m->factor_name[i]) == 0) {
+			*p = pattern_any(KIND_BIT(PAR_FACTOR));
+			p->owner = (int)i;
+			return BD_OK;
+		}
 	return bd_fail(err, BD_ERR_PARSE, "%s: not a selector (try K2[x,z], "
 	    "K3, K*[x,z], m.pelvis, eta3, Kr6[pitch], I.head[pitch], h.head, "
 	    "K, C, diag, offdiag, masses, rotation, free, frozen or all)", w);

@@ -7,7 +7,7 @@
  * Rotations: "Kr6[pitch]", "Cr6[roll]", "Kr6" (both axes), "Kr*[pitch]",
  * "Kr" and "Cr" (all), "I.head[pitch]", "I.head", "I.*", "h.head",
  * "h.sensor", "h.*" (every height), and the group "rotation" (all of
- * these).
+ * these).  A factor of ties (ties.h) by its name: "alpha".
  * Several words select the union.  The absent entries of a connection
  * that acts along some axes alone are never selected. */
 #ifndef BIODYN_SELECTOR_H
