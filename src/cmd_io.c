@@ -10,6 +10,7 @@
 #include "params.h"
 #include "sessionfile.h"
 #include "table.h"
+#include "ties.h"
 
 static const char *const load_words[] = { "data", "params", "model",
 	"session", NULL };
@@ -97,7 +98,9 @@ cmd_load(session *s, int argc, char **argv)
 	if (strcmp(argv[1], "model") == 0)
 		return load_model(s, argv[2]);
 	if (strcmp(argv[1], "params") == 0) {
-		if (params_read(S_MODEL(s), argv[2], &err) != BD_OK)
+		if (params_read(S_MODEL(s), argv[2], &err) == BD_OK)
+			ties_refresh(S_MODEL(s));
+		else
 			return cmd_error(s, "%s", err.msg);
 		return CMD_OK;
 	}
@@ -148,6 +151,7 @@ cmd_import(session *s, int argc, char **argv)
 		return cmd_usage(s, cmd_find("import"));
 	if (params_import_table2(S_MODEL(s), argv[2], &err) != BD_OK)
 		return cmd_error(s, "%s", err.msg);
+	ties_refresh(S_MODEL(s));
 	/* Table 2 is loaded as printed, negative diagonal entries and all;
 	 * a fit would start by moving them onto their bounds. */
 	names[0] = '\0';

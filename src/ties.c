@@ -141,6 +141,7 @@ ties_refresh(model *m)
 
 		m->par[tie->target].value = tie->c * f *
 		    m->par[tie->source].value;
+		m->par[tie->target].frozen = 1;
 	}
 }
 

@@ -39,7 +39,8 @@ void ties_remove(model *m, int t);
  * from its source and factor in p. */
 void ties_apply(const model *m, double *p);
 
-/* ties_apply on the model's own values. */
+/* ties_apply on the model's own values; every target frozen again (a
+ * parameter file may thaw one). */
 void ties_refresh(model *m);
 
 /* For a row over the parameters, entry i at row[i * stride], at the point
