@@ -28,6 +28,7 @@ libbiodyn_core_a_SOURCES = \
 	src/poles_hqr.c src/poles_hqr.h \
 	src/response_check.c src/response_check.h \
 	src/table.c src/table.h \
+	src/dataset.c src/dataset.h \
 	src/params.c src/params.h \
 	src/selector.c src/selector.h \
 	src/rules.c src/rules.h \
@@ -58,7 +59,7 @@ libbiodyn_cli_a_SOURCES = \
 	src/options.c src/options.h \
 	src/sessionfile.c src/sessionfile.h \
 	src/commands.c src/cmd_undo.c src/cmd_undo.h \
-	src/cmd_core.c src/cmd_io.c src/cmd_params.c src/cmd_eval.c \
+	src/cmd_core.c src/cmd_io.c src/cmd_data.c src/cmd_data.h src/cmd_params.c src/cmd_eval.c \
 	src/cmd_fit.c src/cmd_diag.c src/cmd_plot.c src/cmd_tui.c \
 	src/plot_build.c src/plot_build.h \
 	src/undo.c src/undo.h \
@@ -276,7 +277,7 @@ SHELL_TESTS = \
 	tests/figures.test \
 	tests/exports.test \
 	tests/undo.test \
-	tests/session.test \
+	tests/session.test tests/datasets.test \
 	tests/rules.test \
 	tests/monitor_pty.test \
 	tests/messages.test \

@@ -42,7 +42,10 @@ enum {
 	CMD_MARKS_ALL_SAVED = 1u << 4,
 	/* Reads the model file named by its second word over a model of
 	 * the same name (load model FILE): a modified one is kept. */
-	CMD_REPLACES_MODEL = 1u << 5
+	CMD_REPLACES_MODEL = 1u << 5,
+	/* Reads the current data set: with more than one loaded, the
+	 * dispatcher names it first ("data set NAME"). */
+	CMD_READS_DATA = 1u << 6
 };
 
 /* Kinds of words, for completion. */
@@ -206,6 +209,7 @@ extern const char *const cmd_to_word[];
 /* The per-module tables. */
 extern const cmd cmd_table_core[];	/* help, quit, show, models, use */
 extern const cmd cmd_table_io[];	/* load, save, import */
+extern const cmd cmd_table_data[];	/* data, mask, unmask, range */
 extern const cmd cmd_table_params[];	/* set, freeze, thaw, bound */
 extern const cmd cmd_table_eval[];	/* eval, poles, export */
 extern const cmd cmd_table_fit[];	/* ga, refine, fit, objective, ... */

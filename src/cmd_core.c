@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "cli_report.h"
+#include "cmd_data.h"
 #include "cmd_undo.h"
 #include "options.h"
 
@@ -158,31 +159,6 @@ show_model(const session *s, const model *m)
 	(void)s;
 }
 
-static void
-show_data(const table *t)
-{
-	int ch, k;
-
-	printf("# %s\n%-10s", t->path ? t->path : "data", "freq_hz");
-	for (ch = 0; ch < CH_COUNT; ch++)
-		if (t->val[ch])
-			printf(" %10s", channel_name(ch));
-	for (ch = 0; ch < CH_COUNT; ch++)
-		if (t->ph[ch])
-			printf(" %10s_phase", channel_name(ch));
-	printf("\n");
-	for (k = 0; k < t->n; k++) {
-		printf("%-10g", t->freq[k]);
-		for (ch = 0; ch < CH_COUNT; ch++)
-			if (t->val[ch])
-				printf(" %10.5g", t->val[ch][k]);
-		for (ch = 0; ch < CH_COUNT; ch++)
-			if (t->ph[ch])
-				printf(" %16.5g", t->ph[ch][k]);
-		printf("\n");
-	}
-}
-
 static int
 show_selected(session *s, int nw, char **w)
 {
@@ -234,10 +210,7 @@ cmd_show(session *s, int argc, char **argv)
 		return CMD_OK;
 	}
 	if (argc == 2 && strcmp(argv[1], "data") == 0) {
-		if (s->data == NULL)
-			return cmd_error(s, "no data loaded");
-		show_data(s->data);
-		return CMD_OK;
+		return cmd_data_show(s);
 	}
 	return show_selected(s, argc - 1, argv + 1);
 }
@@ -261,6 +234,8 @@ cmd_use(session *s, int argc, char **argv)
 {
 	int i;
 
+	if (argc == 3 && strcmp(argv[1], "data") == 0)
+		return cmd_data_use(s, argv[2]);
 	if (argc != 2)
 		return cmd_usage(s, cmd_find("use"));
 	i = session_find_model(s, argv[1]);
@@ -303,7 +278,8 @@ const cmd cmd_table_core[] = {
 	  cmd_show, show_words, NULL, NULL, CMD_ARGS(ARG_SELECTOR), NULL },
 	{ "models", "models", "list the models of the session ('*' current)",
 	  NULL, cmd_models, NULL, NULL, NULL, 0, NULL },
-	{ "use", "use NAME", "make another model of the session current",
+	{ "use", "use NAME | use data NAME", "make another model (or data "
+	  "set) of the session current",
 	  NULL, cmd_use, NULL, NULL, NULL,
 	  CMD_CHANGES_MODELS | CMD_ARGS(ARG_MODEL), NULL },
 	{ "clone", "clone NAME", "copy the current model under a new name "

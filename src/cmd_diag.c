@@ -736,7 +736,7 @@ const cmd cmd_table_diag[] = {
 	  "Last line: verdict: CAUSE delta_aicc=D cv_gain=G ..., or after\n"
 	  "Ctrl-C verdict: interrupted best=CAUSE ...",
 	  cmd_diagnose, NULL, diag_keys, NULL,
-	  CMD_CHANGES_MODELS | CMD_LOGS_RESULT, NULL },
+	  CMD_CHANGES_MODELS | CMD_LOGS_RESULT | CMD_READS_DATA, NULL },
 	{ "extend", "extend KIND [ARGS...]",
 	  "extend the current model into a new model BASE+KIND",
 	  "extend missing-segment ATTACH MASS F_HZ [ZETA]\n"
@@ -756,6 +756,7 @@ const cmd cmd_table_diag[] = {
 	  "variables of the constraint, and AICc and BIC use k = free + 1,\n"
 	  "as report and diagnose do.  to FILE writes the same as a table\n"
 	  "(.csv commas, else tabs).",
-	  cmd_compare, NULL, NULL, cmd_to_word, CMD_ARGS(ARG_MODEL), NULL },
+	  cmd_compare, NULL, NULL, cmd_to_word,
+	  CMD_ARGS(ARG_MODEL) | CMD_READS_DATA, NULL },
 	{ NULL }
 };

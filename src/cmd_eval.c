@@ -488,7 +488,7 @@ const cmd cmd_table_eval[] = {
 	  "data's spacing, which J cannot see).  fit, refine and ga warn the\n"
 	  "same after their result.  check: also prints 'reference J ...'\n"
 	  "from that solve and the worst difference.",
-	  cmd_eval, eval_words, NULL, NULL, 0, NULL },
+	  cmd_eval, eval_words, NULL, NULL, CMD_READS_DATA, NULL },
 	{ "poles", "poles [all] [to FILE]", "eigenvalues of the state matrix: "
 	  "fn, zeta, fd; stability, passivity",
 	  "Lists one eigenvalue of each conjugate pair (all: both) with its\n"
@@ -515,6 +515,7 @@ const cmd cmd_table_eval[] = {
 	  "(-180, 180]).  A .csv file gets commas, any other name tabs; a\n"
 	  "missing value is an empty field.  Without measured and residuals\n"
 	  "the file is a data table biodyn can load.",
-	  cmd_export, export_words, export_keys, export_flags, 0, export_subs },
+	  cmd_export, export_words, export_keys, export_flags, CMD_READS_DATA,
+	  export_subs },
 	{ NULL }
 };

@@ -6,6 +6,7 @@
 #include <time.h>
 
 #include "cli_report.h"
+#include "cmd_data.h"
 #include "fit.h"
 #include "options.h"
 #include "params.h"
@@ -366,7 +367,7 @@ ensure_jstar(session *s, const fit_options *o, progress_ctx *pc)
 /* Commands ----------------------------------------------------------- */
 
 static int
-run_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
+stage_words(session *s, int argc, char **argv, int do_ga, int do_refine)
 {
 	fit_options o;
 	fit_result res;
@@ -432,6 +433,21 @@ run_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 			    "are kept");
 	}
 	return shown;
+}
+
+/* ga, refine and fit, after their range= (cmd_data.h) */
+static int
+run_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
+{
+	char **av = cmd_data_take_range(s, &argc, argv);
+	int rc;
+
+	if (av == NULL)
+		return CMD_FAIL;
+	rc = stage_words(s, argc, av, do_ga, do_refine);
+	if (av != argv)
+		free(av);
+	return rc;
 }
 
 static int
@@ -740,7 +756,7 @@ const cmd cmd_table_fit[] = {
 	  constrain_words, 0, NULL },
 	{ "jstar", "jstar [compute [k=v...]|CHANNEL VALUE]", "show, compute "
 	  "or set the J_i* of eq. 22", NULL, cmd_jstar, jstar_words,
-	  options_fit_keys, NULL, 0, NULL },
+	  options_fit_keys, NULL, CMD_READS_DATA, NULL },
 	{ "seed", "seed [N]", "show or set the default seed of ga and fit",
 	  NULL, cmd_seed, NULL, NULL, NULL, 0, NULL },
 	{ "threads", "threads [N]", "show or set the default threads of ga, "
@@ -754,14 +770,16 @@ const cmd cmd_table_fit[] = {
 	  "pc= (crossover rate) pm= (mutation rate) elite=.  The same seed\n"
 	  "gives the same result whatever the thread count.  Ctrl-C stops\n"
 	  "and keeps the best individual.", cmd_ga, NULL, options_fit_keys, NULL,
-	  CMD_CHANGES_MODELS | CMD_SHOWS_MOVED | CMD_LOGS_RESULT, NULL },
+	  CMD_CHANGES_MODELS | CMD_SHOWS_MOVED | CMD_LOGS_RESULT |
+	  CMD_READS_DATA, NULL },
 	{ "refine", "refine [k=v...]", "Ceres least squares from the current "
 	  "parameters",
 	  "Options: max_iter= refine_time= (seconds) loss=none|huber|cauchy\n"
 	  "loss_scale= ftol= gtol= ptol= (function, gradient and parameter\n"
 	  "tolerances).  Analytic derivatives; bounds and frozen entries are\n"
 	  "honoured.", cmd_refine, NULL, options_fit_keys, NULL,
-	  CMD_CHANGES_MODELS | CMD_SHOWS_MOVED | CMD_LOGS_RESULT, NULL },
+	  CMD_CHANGES_MODELS | CMD_SHOWS_MOVED | CMD_LOGS_RESULT |
+	  CMD_READS_DATA, NULL },
 	{ "fit", "fit [starts=N] [budget=S] [k=v...]", "parallel ga starts, "
 	  "each refined; the best refined in full",
 	  "Starts from the model's start (from=start, the default: every\n"
@@ -790,7 +808,8 @@ const cmd cmd_table_fit[] = {
 	  "it cut (start k of N, in its ga or its refine), gives the J kept\n"
 	  "and says which starts and whether the full refine did not run.",
 	  cmd_fitc, NULL, options_fit_keys, NULL,
-	  CMD_CHANGES_MODELS | CMD_SHOWS_MOVED | CMD_LOGS_RESULT, NULL },
+	  CMD_CHANGES_MODELS | CMD_SHOWS_MOVED | CMD_LOGS_RESULT |
+	  CMD_READS_DATA, NULL },
 	{ "report", "report [all] [to FILE]", "standard errors, correlations, "
 	  "identifiability, RSS, AICc, BIC",
 	  "Standard errors come from the Jacobian at the current parameters\n"
@@ -805,6 +824,6 @@ const cmd cmd_table_fit[] = {
 	  "does, when the model peaks between the measured frequencies.  to\n"
 	  "FILE writes a table instead: quantity, unit, value, std_error\n"
 	  "(.csv commas, else tabs).", cmd_report, report_words, NULL,
-	  cmd_to_word, 0, NULL },
+	  cmd_to_word, CMD_READS_DATA, NULL },
 	{ NULL }
 };

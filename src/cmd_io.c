@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "cli_report.h"
+#include "cmd_data.h"
 #include "fitprob.h"
 #include "modelfile.h"
 #include "params.h"
@@ -16,47 +17,6 @@ static const char *const load_words[] = { "data", "params", "model",
 static const char *const save_words[] = { "params", "model", "session",
 	NULL };
 static const char *const import_words[] = { "table2", NULL };
-
-static void
-describe_table(const table *t, char *buf, size_t size)
-{
-	int ch;
-
-	buf[0] = '\0';
-	for (ch = 0; ch < CH_COUNT; ch++)
-		if (t->val[ch] != NULL) {
-			strncat(buf, " ", size - strlen(buf) - 1);
-			strncat(buf, channel_name(ch), size - strlen(buf) - 1);
-			if (t->sd[ch] != NULL)
-				strncat(buf, "(+sd)", size - strlen(buf) - 1);
-			if (t->ph[ch] != NULL)
-				strncat(buf, t->ph_sd[ch] != NULL ?
-				    "(+phase+sd)" : "(+phase)",
-				    size - strlen(buf) - 1);
-		}
-}
-
-static int
-load_data(session *s, const char *path)
-{
-	table *t = NULL;
-	bd_error err;
-	char chans[256];
-	int ch;
-
-	if (table_read(path, &t, &err) != BD_OK)
-		return cmd_error(s, "%s", err.msg);
-	table_free(s->data);
-	s->data = t;
-	/* J_i* belong to the data they were fitted to. */
-	for (ch = 0; ch < CH_COUNT; ch++)
-		s->jstar[ch] = 0.0;
-	describe_table(t, chans, sizeof chans);
-	if (!s->quiet)
-		printf("data: %s: %d frequencies, %g to %g Hz;%s\n", path, t->n,
-		    t->freq[0], t->freq[t->n - 1], chans);
-	return CMD_OK;
-}
 
 static int
 load_model(session *s, const char *path)
@@ -93,7 +53,7 @@ cmd_load(session *s, int argc, char **argv)
 	if (argc != 3)
 		return cmd_usage(s, cmd_find("load"));
 	if (strcmp(argv[1], "data") == 0)
-		return load_data(s, argv[2]);
+		return cmd_data_load(s, argv[2]);
 	if (strcmp(argv[1], "model") == 0)
 		return load_model(s, argv[2]);
 	if (strcmp(argv[1], "params") == 0) {
@@ -185,9 +145,12 @@ static const cmd_sub import_subs[] = {
 };
 
 const cmd cmd_table_io[] = {
-	{ "load", "load data|params|model|session FILE", "read a data table, "
+	{ "load", "load data [NAME=]FILE|params|model|session FILE", "read a "
+	  "data table, "
 	  "parameters, a model, or a saved session",
-	  "load data replaces the measured data (and forgets the J_i*);\n"
+	  "load data FILE replaces the current data set (and forgets its J_i*)\n"
+	  "and names it after the file; load data NAME=FILE adds the set NAME\n"
+	  "and makes it current (see 'help data');\n"
 	  "load params sets the listed entries of the current model, all or\n"
 	  "nothing; load model reads a model file and makes it current.\n"
 	  "Model files: segment NAME MASS, connection FROM TO [AXES] (AXES:\n"
@@ -209,7 +172,8 @@ const cmd cmd_table_io[] = {
 	  "FILE.NAME.GEN.model for each model (GEN grows with each save), then\n"
 	  "FILE, a biodyn script, and removes the old model files; running the\n"
 	  "script restores the models, parameters, flags, bounds, data, J_i*,\n"
-	  "objective, constraint, seed, threads and current model.  See FILES\n"
+	  "data sets with their masks and ranges, objective, constraint, seed,\n"
+	  "threads and current model and data set.  See FILES\n"
 	  "in biodyn(1).",
 	  cmd_save, save_words, NULL, NULL, CMD_ARG2(ARG_FILE), save_subs },
 	{ "import", "import table2 FILE", "read K and C in the paper's "

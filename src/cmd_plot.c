@@ -493,6 +493,6 @@ const cmd cmd_table_plot[] = {
 	  "The y range keeps the measured points in view: a model spike\n"
 	  "beyond their spread is cut and marked 'off scale'; yrange=auto\n"
 	  "shows everything.", cmd_plot, kind_words, option_keys,
-	  plot_words, CMD_ARG1(ARG_CHANNEL), plot_subs },
+	  plot_words, CMD_ARG1(ARG_CHANNEL) | CMD_READS_DATA, plot_subs },
 	{ NULL }
 };

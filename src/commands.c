@@ -10,7 +10,7 @@
 
 /* Every table of commands, in the order `help` lists them. */
 static const cmd *const tables[] = {
-	cmd_table_core, cmd_table_io, cmd_table_params, cmd_table_eval,
+	cmd_table_core, cmd_table_io, cmd_table_data, cmd_table_params, cmd_table_eval,
 	cmd_table_fit, cmd_table_plot, cmd_table_diag, cmd_table_tui
 };
 #define NTABLES (sizeof tables / sizeof tables[0])
@@ -97,6 +97,8 @@ run_words(session *s, int n, char **words)
 	}
 	flags = cmd_flags(c, n, words);
 	if ((run = cmd_undo_before(s, &snap, flags, n, words)) > 0) {
+		if ((flags & CMD_READS_DATA) && s->nsets > 1)
+			printf("data set %s\n", session_data_name(s));
 		s->outcome = &out;
 		rc = c->fn(s, n, words);
 		s->outcome = outer;

@@ -2,6 +2,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "dataset.h"
 #include "fitprob.h"
 #include "session.h"
 
@@ -29,6 +30,8 @@ session_free(session *s)
 
 	for (i = 0; i < s->nmodels; i++)
 		free(s->models[i]);
+	for (i = 0; i < s->nsets; i++)
+		dataset_free(s->sets[i]);
 	table_free(s->data);
 	if (s->undo_free != NULL)
 		s->undo_free(s);
@@ -69,4 +72,105 @@ session_use_interrupt(session *s)
 {
 	s->interrupt_used = 1;
 	session_interrupted = 0;
+}
+
+int
+session_find_data(const session *s, const char *name)
+{
+	int i;
+
+	for (i = 0; i < s->nsets; i++)
+		if (strcmp(s->sets[i]->name, name) == 0)
+			return i;
+	return -1;
+}
+
+const char *
+session_data_name(const session *s)
+{
+	return s->nsets > 0 ? s->sets[s->curset]->name : NULL;
+}
+
+/* Makes set i current with view v. */
+static void
+make_current(session *s, int i, table *v)
+{
+	if (s->nsets > 0 && s->curset != i)
+		memcpy(s->sets[s->curset]->jstar, s->jstar, sizeof s->jstar);
+	table_free(s->data);
+	s->data = v;
+	s->curset = i;
+	memcpy(s->jstar, s->sets[i]->jstar, sizeof s->jstar);
+}
+
+int
+session_put_data(session *s, int i, dataset *d, bd_error *err)
+{
+	table *v;
+	int rc;
+
+	if (i >= SESSION_MAX_DATA || (i != s->nsets && i != s->curset))
+		return bd_fail(err, BD_ERR_RANGE, "at most %d data sets",
+		    SESSION_MAX_DATA);
+	if ((rc = dataset_view(d, &v, err)) != BD_OK)
+		return rc;
+	if (i == s->nsets)
+		s->sets[s->nsets++] = d;
+	else {
+		dataset_free(s->sets[i]);
+		s->sets[i] = d;
+	}
+	make_current(s, i, v);
+	return BD_OK;
+}
+
+int
+session_use_data(session *s, int i, bd_error *err)
+{
+	table *v;
+	int rc = dataset_view(s->sets[i], &v, err);
+
+	if (rc == BD_OK)
+		make_current(s, i, v);
+	return rc;
+}
+
+int
+session_drop_data(session *s, int i, bd_error *err)
+{
+	int next = i != s->curset ? s->curset : i > 0 ? i - 1 : 1, rc;
+	table *v = NULL;
+
+	if (i == s->curset && next < s->nsets &&
+	    (rc = dataset_view(s->sets[next], &v, err)) != BD_OK)
+		return rc;
+	if (i == s->curset) {
+		table_free(s->data);
+		s->data = v;
+		if (v != NULL)
+			memcpy(s->jstar, s->sets[next]->jstar, sizeof s->jstar);
+		else
+			memset(s->jstar, 0, sizeof s->jstar);
+	}
+	dataset_free(s->sets[i]);
+	memmove(&s->sets[i], &s->sets[i + 1],
+	    (size_t)(s->nsets - i - 1) * sizeof s->sets[0]);
+	s->nsets--;
+	s->curset = s->nsets == 0 ? 0 : next > i ? next - 1 : next;
+	return BD_OK;
+}
+
+int
+session_refresh_data(session *s, bd_error *err)
+{
+	table *v;
+	int rc = dataset_view(s->sets[s->curset], &v, err), ch;
+
+	if (rc != BD_OK)
+		return rc;
+	table_free(s->data);
+	s->data = v;
+	for (ch = 0; ch < CH_COUNT; ch++)
+		s->jstar[ch] = s->sets[s->curset]->jstar[ch] = 0.0;
+	return BD_OK;
 }

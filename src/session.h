@@ -9,14 +9,24 @@
 #include "table.h"
 
 #define SESSION_MAX_MODELS 16
+#define SESSION_MAX_DATA 32
+
+struct dataset;
 
 typedef struct session {
 	/* Named models; cur is the one commands work on. */
 	model *models[SESSION_MAX_MODELS];
 	int nmodels;
 	int cur;
-	table *data;		/* measured data, or NULL */
-	double jstar[CH_COUNT];	/* J_i* for eq. 22; <= 0 unknown */
+	/* Named data sets (dataset.h); curset is the one commands work on,
+	 * and data its view (what fits see: without the masked points and
+	 * the rows outside its range), owned here, or NULL with no set. */
+	struct dataset *sets[SESSION_MAX_DATA];
+	int nsets;
+	int curset;
+	table *data;
+	double jstar[CH_COUNT];	/* the current set's J_i* for eq. 22; <= 0
+				   unknown */
 	unsigned long seed;	/* default seed for ga/fit */
 	int objective;		/* enum fit_objective, for ga/refine/fit;
 				 * FIT_OBJ_AUTO by default */
@@ -63,6 +73,32 @@ int session_find_model(const session *s, const char *name);
 /* Stores a copy of m under its name (replacing a model of the same name);
  * returns the index or a negative status. */
 int session_put_model(session *s, const model *m);
+
+/* Finds a data set by name; returns its index or -1. */
+int session_find_data(const session *s, const char *name);
+
+/* The current data set's name, or NULL with none. */
+const char *session_data_name(const session *s);
+
+/* Puts the set d in slot i (s->nsets to add one, s->curset to replace
+ * the current one, which is freed) and makes it current, with d's J_i*.
+ * The session owns d from then on.  On failure (BD_ERR_RANGE: no slot
+ * left, or dataset_view's) nothing changes and d stays the caller's. */
+int session_put_data(session *s, int i, struct dataset *d, bd_error *err);
+
+/* Makes set i current: the one before keeps its J_i*, set i brings its
+ * own, and data becomes set i's view.  On failure nothing changes. */
+int session_use_data(session *s, int i, bd_error *err);
+
+/* Drops set i.  When it is the current one, the set before it (or the
+ * next) becomes current, or none is.  On failure (no memory for the new
+ * current set's view) nothing changes. */
+int session_drop_data(session *s, int i, bd_error *err);
+
+/* Builds data again after the current set's mask or range changed, and
+ * forgets the J_i* (they belong to the data they were fitted to).  On
+ * failure (nothing left to fit) data and the J_i* stay as they were. */
+int session_refresh_data(session *s, bd_error *err);
 
 /* Called by a command whose long run (ga, refine, fit, jstar, diagnose)
  * stopped because of session_interrupted: the SIGINT is used up, so a

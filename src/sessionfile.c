@@ -4,6 +4,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <libgen.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -13,6 +14,7 @@
 #include <unistd.h>
 
 #include "cmd.h"
+#include "dataset.h"
 #include "fitprob.h"
 #include "modelfile.h"
 #include "options.h"
@@ -260,11 +262,80 @@ put_load(session *s, FILE *fp, const char *kind, const char *path)
 	return CMD_OK;
 }
 
+/* Writes set i's mask, range and J_i* (after its load: a mask or a range
+ * forgets the J_i*). */
+static void
+put_trim(session *s, FILE *fp, int i)
+{
+	const dataset *d = s->sets[i];
+	const double *js = i == s->curset ? s->jstar : d->jstar;
+	int ch, k;
+
+	for (k = 0; k < d->raw->n; k++)
+		for (ch = 0; ch < CH_COUNT; ch++)
+			if (dataset_masked(d, k, ch))
+				fprintf(fp, "mask %.17g %s\n", d->raw->freq[k],
+				    channel_name(ch));
+	if (d->lo > 0.0 || d->hi < INFINITY)
+		fprintf(fp, "range %.17g:%.17g\n", d->lo, d->hi);
+	for (ch = 0; ch < CH_COUNT; ch++)
+		if (js[ch] > 0.0)
+			fprintf(fp, "jstar %s %.17g\n", channel_name(ch), js[ch]);
+}
+
+/* Writes the data sets: a lone one named after its file as 'load data
+ * PATH' (which replaces the data of the session that replays it), more
+ * as 'load data NAME=PATH' after 'data drop all', then the current one.
+ * A set whose file has gone since it was loaded is left out with a
+ * warning; anything else stops the save. */
+static int
+put_data(session *s, FILE *fp)
+{
+	char name[DATASET_NAME_MAX], *dp = NULL, *arg;
+	int i, rc = CMD_OK, named = 0, cur = 0;
+
+	for (i = 0; i < s->nsets && !named; i++) {
+		const char *path = s->sets[i]->raw->path;
+
+		dataset_name_from_path(path ? path : "", name, sizeof name);
+		named = s->nsets > 1 || strcmp(name, s->sets[i]->name) != 0;
+	}
+	if (named)
+		fprintf(fp, "data drop all\n");
+	for (i = 0; i < s->nsets && rc == CMD_OK; i++, free(dp)) {
+		const char *path = s->sets[i]->raw->path;
+
+		if ((dp = path != NULL ? realpath(path, NULL) : NULL) == NULL) {
+			if (path == NULL || errno == ENOENT)
+				cmd_warn(s, "%s: data path not saved: %s", path ?
+				    path : s->sets[i]->name, strerror(ENOENT));
+			else
+				rc = cmd_error(s, "save session: %s: %s", path,
+				    strerror(errno));
+			continue;
+		}
+		if (named && (arg = malloc(strlen(dp) + DATASET_NAME_MAX + 2)))
+			sprintf(arg, "%s=%s", s->sets[i]->name, dp);
+		else
+			arg = named ? NULL : dp;
+		rc = arg == NULL ? cmd_error(s, "save session: out of memory") :
+		    put_load(s, fp, "data", arg);
+		if (arg != dp)
+			free(arg);
+		if (rc == CMD_OK)
+			put_trim(s, fp, i);
+		cur += i == s->curset;
+	}
+	if (rc == CMD_OK && cur && s->nsets > 1)
+		fprintf(fp, "use data %s\n", s->sets[s->curset]->name);
+	return rc;
+}
+
 /* Writes the script's text after its load model lines. */
 static int
 put_settings(session *s, FILE *fp)
 {
-	int ch, rc = CMD_OK, early;
+	int rc, early;
 
 	/* objective weighted refuses data without sd, so a session that
 	 * chose it before loading such data names it before the data. */
@@ -272,25 +343,7 @@ put_settings(session *s, FILE *fp)
 	    fitprob_weighted_check(s->data, NULL) != BD_OK;
 	if (early)
 		options_put_setting(fp, s, "objective", 17);
-	if (s->data != NULL && s->data->path != NULL) {
-		char *dp = realpath(s->data->path, NULL);
-
-		/* Data whose file has gone since it was loaded cannot be
-		 * replayed; anything else stops the save. */
-		if (dp != NULL)
-			rc = put_load(s, fp, "data", dp);
-		else if (errno == ENOENT)
-			cmd_warn(s, "%s: data path not saved: %s", s->data->path,
-			    strerror(errno));
-		else
-			rc = cmd_error(s, "save session: %s: %s", s->data->path,
-			    strerror(errno));
-		free(dp);
-	}
-	for (ch = 0; ch < CH_COUNT; ch++)
-		if (s->jstar[ch] > 0.0)
-			fprintf(fp, "jstar %s %.17g\n", channel_name(ch),
-			    s->jstar[ch]);
+	rc = put_data(s, fp);
 	options_put_settings(fp, s, early ? "objective" : NULL);
 	fprintf(fp, "use %s\n", S_MODEL(s)->name);
 	return rc;
