@@ -41,8 +41,10 @@ print_trim(const dataset *d)
 {
 	int n = dataset_mask_count(d);
 
-	if (d->lo > 0.0 || d->hi < INFINITY)
+	if (d->hi < INFINITY)
 		printf("; range %g to %g Hz", d->lo, d->hi);
+	else if (d->lo > 0.0)
+		printf("; range from %g Hz", d->lo);
 	if (n > 0)
 		printf("; %d point%s masked", n, n == 1 ? "" : "s");
 }
@@ -334,7 +336,7 @@ set_range(session *s, const char *what, const char *w)
 	if (d == NULL)
 		return cmd_error(s, "no data loaded (use 'load data FILE')");
 	if (parse_range(w, &lo, &hi) != BD_OK)
-		return cmd_error(s, "%s '%s': expected LO:HI in Hz with 0 <= "
+		return cmd_error(s, "%s'%s': expected LO:HI in Hz with 0 <= "
 		    "LO < HI (either may be left out), or all", what, w);
 	lo0 = d->lo;
 	hi0 = d->hi;
@@ -343,7 +345,7 @@ set_range(session *s, const char *what, const char *w)
 	if (session_refresh_data(s, &err) != BD_OK) {
 		d->lo = lo0;
 		d->hi = hi0;
-		return cmd_error(s, "%s %s: %s; nothing changed", what, w,
+		return cmd_error(s, "%s%s: %s; nothing changed", what, w,
 		    err.msg);
 	}
 	if (!s->quiet)
@@ -363,7 +365,7 @@ cmd_range(session *s, int argc, char **argv)
 	if (argc > 2)
 		return cmd_usage(s, cmd_find("range"));
 	if (argc == 2)
-		return set_range(s, "range", argv[1]);
+		return set_range(s, "range ", argv[1]);
 	if (d == NULL)
 		return cmd_error(s, "no data loaded (use 'load data FILE')");
 	if (d->lo > 0.0 || d->hi < INFINITY)
@@ -374,11 +376,14 @@ cmd_range(session *s, int argc, char **argv)
 }
 
 char **
-cmd_data_take_range(session *s, int *argc, char **argv)
+cmd_data_take_range(session *s, int *argc, char **argv,
+    cmd_data_saved *was)
 {
+	const dataset *d = current(s);
 	char **av;
 	int i, k;
 
+	was->set = 0;
 	for (i = 1; i < *argc; i++)
 		if (strncmp(argv[i], "range=", 6) == 0)
 			break;
@@ -388,10 +393,16 @@ cmd_data_take_range(session *s, int *argc, char **argv)
 		cmd_error(s, "out of memory");
 		return NULL;
 	}
+	if (d != NULL) {
+		was->lo = d->lo;
+		was->hi = d->hi;
+		memcpy(was->jstar, s->jstar, sizeof was->jstar);
+	}
 	if (set_range(s, "range=", argv[i] + 6) != CMD_OK) {
 		free(av);
 		return NULL;
 	}
+	was->set = 1;
 	for (k = 0; k < *argc; k++)
 		if (k != i)
 			av[k - (k > i)] = argv[k];
@@ -400,6 +411,21 @@ cmd_data_take_range(session *s, int *argc, char **argv)
 }
 
 static const char *const data_words[] = { "drop", NULL };
+
+void
+cmd_data_restore(session *s, const cmd_data_saved *was)
+{
+	dataset *d = current(s);
+	bd_error err;
+
+	if (!was->set || d == NULL)
+		return;
+	d->lo = was->lo;
+	d->hi = was->hi;
+	/* the view it had fitted in before: a refresh cannot lack rows */
+	if (session_refresh_data(s, &err) == BD_OK)
+		memcpy(s->jstar, was->jstar, sizeof s->jstar);
+}
 
 const cmd cmd_table_data[] = {
 	{ "data", "data [drop NAME|all]", "list the data sets (name, file, "

@@ -439,12 +439,15 @@ stage_words(session *s, int argc, char **argv, int do_ga, int do_refine)
 static int
 run_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 {
-	char **av = cmd_data_take_range(s, &argc, argv);
+	cmd_data_saved was;
+	char **av = cmd_data_take_range(s, &argc, argv, &was);
 	int rc;
 
 	if (av == NULL)
 		return CMD_FAIL;
 	rc = stage_words(s, argc, av, do_ga, do_refine);
+	if (rc != CMD_OK)
+		cmd_data_restore(s, &was);	/* a failed fit changes nothing */
 	if (av != argv)
 		free(av);
 	return rc;
