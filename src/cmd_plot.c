@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "cmd.h"
+#include "dataset.h"
 #include "plot.h"
 #include "plot_build.h"
 #include "plot_layout.h"
@@ -31,11 +32,55 @@ static const char *const plot_words[] = { "to", "keep", NULL };
 /* Options ------------------------------------------------------------ */
 
 enum { O_SIZE, O_FONT, O_LOG, O_POINTS, O_TITLE, O_CHANNEL, O_MODEL,
-	O_DPI, O_XRANGE, O_YRANGE, O_NOPT };
+	O_DPI, O_XRANGE, O_YRANGE, O_SETS, O_NOPT };
 static const char *const option_keys[] = {
 	"size", "font", "log", "points", "title", "channel", "model", "dpi",
-	"xrange", "yrange", NULL
+	"xrange", "yrange", "sets", NULL
 };
+
+/* sets=all or sets=A,B,...: the data sets to overlay, each drawn with
+ * the model of its name when there is one, else with r's model. */
+static int
+parse_sets(session *s, const char *v, plot_request *r)
+{
+	char *copy = strdup(v), *w, *save = NULL;
+	int i, all = strcmp(v, "all") == 0, m = r->model[0], rc = CMD_OK;
+
+	if (copy == NULL)
+		return cmd_error(s, "out of memory");
+	if (r->kind != FIG_ONE && r->kind != FIG_ALL)
+		rc = cmd_error(s, "sets= is for plot all and plot of one "
+		    "response");
+	r->nset = 0;
+	for (i = 0; all && i < s->nsets && rc == CMD_OK; i++)
+		if (r->nset == SESSION_MAX_MODELS)
+			rc = cmd_error(s, "sets=: at most %d data sets in one "
+			    "figure", SESSION_MAX_MODELS);
+		else
+			r->set[r->nset++] = i;
+	for (w = all ? NULL : strtok_r(copy, ",", &save); w != NULL &&
+	    rc == CMD_OK; w = strtok_r(NULL, ",", &save))
+		if ((i = session_find_data(s, w)) < 0)
+			rc = cmd_error(s, "sets=: no data set '%s' (see 'data')",
+			    w);
+		else if (r->nset == SESSION_MAX_MODELS)
+			rc = cmd_error(s, "sets=: at most %d data sets in one "
+			    "figure", SESSION_MAX_MODELS);
+		else
+			r->set[r->nset++] = i;
+	if (rc == CMD_OK && r->nset == 0)
+		rc = cmd_error(s, "sets=%s: no data set (see 'data')", v);
+	for (i = 0; i < r->nset && rc == CMD_OK; i++) {
+		int k = session_find_model(s, s->sets[r->set[i]]->name);
+
+		r->model[i] = k >= 0 ? k : m;
+	}
+	r->nmodel = rc == CMD_OK ? r->nset : 1;
+	if (rc != CMD_OK)
+		r->nset = 0;
+	free(copy);
+	return rc;
+}
 
 /* Parses "A:B" (two numbers, A < B) of option key into *lo, *hi. */
 static int
@@ -212,6 +257,8 @@ apply_options(session *s, const char **v, plot_request *r, char *unit)
 			    "'models')", v[O_MODEL]);
 		r->model[0] = i;
 	}
+	if (v[O_SETS] != NULL && parse_sets(s, v[O_SETS], r) != CMD_OK)
+		return CMD_FAIL;
 	return CMD_OK;
 }
 
@@ -490,6 +537,9 @@ const cmd cmd_table_plot[] = {
 	  "dpi=N (PNG, 300) title=TEXT (default: the model's name when the\n"
 	  "session has several; title= for none) model=NAME channel=CHANNEL (compare,\n"
 	  "residuals) xrange=A:B (Hz) yrange=A:B|auto.\n"
+	  "sets=A,B|all (all, one response): the data sets in one figure,\n"
+	  "each with a legend entry (its J), and the model of each set's name\n"
+	  "as its curve (else the current model, drawn once); moduli only.\n"
 	  "The y range keeps the measured points in view: a model spike\n"
 	  "beyond their spread is cut and marked 'off scale'; yrange=auto\n"
 	  "shows everything.", cmd_plot, kind_words, option_keys,

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "curves.h"
+#include "dataset.h"
 #include "objective.h"
 #include "plot_build.h"
 #include "response.h"
@@ -22,8 +23,9 @@
 /* Everything a figure points at; plot_render only reads it. */
 typedef struct figure_store {
 	plot_panel panel[NSLOT];
-	plot_series series[NSLOT][SESSION_MAX_MODELS + 2];
-	char legend[NSLOT][SESSION_MAX_MODELS + 2][LEGEND_MAX];
+	plot_series series[NSLOT][2 * SESSION_MAX_MODELS + 2];
+	char legend[NSLOT][2 * SESSION_MAX_MODELS + 2][LEGEND_MAX];
+	table *view[SESSION_MAX_MODELS];	/* sets=: each set's view */
 	char ptitle[NSLOT][64];
 	double *grid;		/* npts frequencies */
 	/* CH_COUNT * npts each: moduli, then phases in degrees (unwrapped
@@ -49,13 +51,24 @@ static const char *const kind_upper[2] = { "STHT", "APMS" };
 /* Frequency span of the figure: xrange=, the data's, or the paper's
  * (curves.h). */
 static void
-freq_span(const session *s, const plot_request *r, double *lo, double *hi)
+freq_span(const session *s, const plot_request *r, const figure_store *fs,
+    double *lo, double *hi)
 {
+	int i;
+
 	if (r->has_xrange) {
 		*lo = r->xmin;
 		*hi = r->xmax;
-	} else
-		curves_span(s->data, 1, lo, hi);
+		return;
+	}
+	curves_span(s->data, 1, lo, hi);
+	for (i = 0; i < r->nset; i++) {
+		double a, b;
+
+		curves_span(fs->view[i], 1, &a, &b);
+		*lo = i == 0 || a < *lo ? a : *lo;
+		*hi = i == 0 || b > *hi ? b : *hi;
+	}
 }
 
 /* Responses of m at the n frequencies f into out[0] (moduli) and, when
@@ -103,7 +116,7 @@ evaluate(const session *s, const plot_request *r, figure_store *fs,
 	const table *t = s->data;
 	int i, q, nq, ch, n = t != NULL ? t->n : 0, rc;
 
-	fs->phase = t != NULL && table_has_phase(t);
+	fs->phase = t != NULL && table_has_phase(t) && r->nset == 0;
 	nq = 1 + fs->phase;
 	for (i = 0; i < r->nmodel; i++) {
 		const model *m = s->models[r->model[i]];
@@ -144,7 +157,9 @@ evaluate(const session *s, const plot_request *r, figure_store *fs,
 			curves_unwrap_degrees(fs->curve[i][1] +
 			    (size_t)ch * r->npts, r->npts);
 		memset(&fs->J[i], 0, sizeof fs->J[i]);
-		if (t != NULL)
+		if (r->nset > 0)
+			objective_eval(m, NULL, fs->view[i], NULL, &fs->J[i], ws);
+		else if (t != NULL)
 			objective_eval(m, NULL, t, NULL, &fs->J[i], ws);
 		if (res && responses(m, t->freq, n, fs->fitted, ws) ==
 		    BD_ERR_SINGULAR)
@@ -232,6 +247,63 @@ measured_of(const figure_store *fs, const table *t, int sl,
 	*err = t->ph_sd[ch];
 	return table_count_phase(t, ch) > 0 ? fs->meas_ph + (size_t)ch * t->n :
 	    NULL;
+}
+
+/* Builds the panel of slot sl of an overlay (sets=): each set's measured
+ * points, named by the set with its model's J, then each set's model
+ * curve ("SET: MODEL"), drawn once ("MODEL") when the sets share it. */
+static void
+overlay_panel(const session *s, const plot_request *r, figure_store *fs,
+    plot_panel *p, int sl, double lo, double hi, int titled)
+{
+	plot_series *sr = fs->series[sl];
+	int i, j, ns = 0, ch = sl % CH_COUNT, shared = 1, points = 0;
+
+	panel_frame(r, fs, p, sl, lo, hi, titled);
+	p->title = titled ? fs->ptitle[sl] : NULL;
+	if (titled)
+		snprintf(fs->ptitle[sl], sizeof fs->ptitle[sl], "%s %c",
+		    kind_upper[ch >= CH_APMS_X], axis_letter[ch % 3]);
+	for (i = 1; i < r->nset; i++)
+		shared &= r->model[i] == r->model[0];
+	for (i = 0; i < r->nset; i++) {
+		const table *t = fs->view[i];
+
+		if (table_count(t, ch) > 0) {
+			legend(fs->legend[sl][ns], s->sets[r->set[i]]->name,
+			    &fs->J[i], sl);
+			sr[ns].title = fs->legend[sl][ns];
+			sr[ns].style = t->sd[ch] != NULL ? PLOT_ERRORBARS :
+			    PLOT_POINTS;
+			sr[ns].n = t->n;
+			sr[ns].x = t->freq;
+			sr[ns].y = t->val[ch];
+			sr[ns].err = t->sd[ch];
+			ns++;
+			points++;
+		}
+	}
+	for (i = 0; i < r->nset; i++) {
+		const char *m = s->models[r->model[i]]->name;
+
+		for (j = 0; j < i && r->model[j] != r->model[i]; j++)
+			;
+		if (j < i)
+			continue;
+		snprintf(fs->legend[sl][ns], LEGEND_MAX, "%s%s%s", shared ?
+		    "" : s->sets[r->set[i]]->name, shared ? "" : ": model ",
+		    m);
+		sr[ns].title = fs->legend[sl][ns];
+		sr[ns].style = PLOT_LINES;
+		sr[ns].n = r->npts;
+		sr[ns].x = fs->grid;
+		sr[ns].y = fs->curve[i][0] + (size_t)ch * r->npts;
+		ns++;
+	}
+	if (points == 0)
+		p->note = "no measured data";
+	p->series = sr;
+	p->nseries = ns;
 }
 
 /* Builds the panel of slot sl: measured points (with error bars when
@@ -362,7 +434,7 @@ build_figure(const session *s, const plot_request *r, figure_store *fs,
 	double lo, hi;
 	int ch, np = 0, present[CH_COUNT];
 
-	freq_span(s, r, &lo, &hi);
+	freq_span(s, r, fs, &lo, &hi);
 	memset(fig, 0, sizeof *fig);
 	/* With several models in the session, say which one this is. */
 	fig->title = r->title != NULL ? r->title : s->nmodels > 1 &&
@@ -385,7 +457,11 @@ build_figure(const session *s, const plot_request *r, figure_store *fs,
 		    fs->phase ? 2 : 3, lo, hi, residual_panel);
 		return BD_OK;
 	}
-	if (r->ch >= 0)
+	if (r->nset > 0)
+		lay_out(s, r, fs, fig, r->ch >= 0 ? &r->ch : all_order,
+		    r->ch >= 0 ? 1 : CH_COUNT, r->ch >= 0 ? 1 : 3, lo, hi,
+		    overlay_panel);
+	else if (r->ch >= 0)
 		lay_out(s, r, fs, fig, &r->ch, 1, 1, lo, hi, model_panel);
 	else if (r->kind == FIG_COMPARE)
 		lay_out(s, r, fs, fig, compare_order, CH_COUNT, 2, lo, hi,
@@ -411,6 +487,8 @@ plot_build_free(figure_store *fs)
 	}
 	free(fs->meas_ph);
 	free(fs->grid);
+	for (i = 0; i < SESSION_MAX_MODELS; i++)
+		table_free(fs->view[i]);
 	free(fs);
 }
 
@@ -420,13 +498,17 @@ plot_build(const session *s, const plot_request *r, plot_figure *fig,
 {
 	figure_store *fs = calloc(1, sizeof *fs);
 	double lo, hi;
-	int rc;
+	int rc, i;
 
 	*fsp = fs;
 	*singular = 0;
 	if (fs == NULL)
 		return bd_fail(err, BD_ERR_NOMEM, "out of memory");
-	freq_span(s, r, &lo, &hi);
+	for (i = 0; i < r->nset; i++)
+		if ((rc = dataset_view(s->sets[r->set[i]], &fs->view[i], err)) !=
+		    BD_OK)
+			return rc;
+	freq_span(s, r, fs, &lo, &hi);
 	if ((fs->grid = malloc((size_t)r->npts * sizeof *fs->grid)) == NULL)
 		return bd_fail(err, BD_ERR_NOMEM, "out of memory");
 	/* log spaced on a log axis; on a linear axis evenly spaced over

@@ -22,6 +22,11 @@ typedef struct plot_request {
 	int ch;			/* the channel, or -1 for every channel */
 	int model[SESSION_MAX_MODELS];	/* session indices */
 	int nmodel;
+	/* sets=: the data sets overlaid (session indices), model[i] the
+	 * curve of set[i] and nmodel == nset; 0 for the current set alone.
+	 * An overlay draws moduli only (no phase panels). */
+	int set[SESSION_MAX_MODELS];
+	int nset;
 	int xlog, ylog;
 	int has_xrange;		/* xrange=A:B */
 	double xmin, xmax;
