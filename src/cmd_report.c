@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "cmd.h"
+#include "dataset.h"
 #include "util.h"
 
 /* Commands running: 1 inside a command typed or read from the script,
@@ -237,18 +238,23 @@ cmd_outcome_verdict(session *s, const char *v)
 void
 cmd_warn_replaces_data(session *s, const char *path)
 {
-	char *a, *b;
+	char *a = realpath(path, NULL), *b;
+	int i;
 
-	if (s->data == NULL || s->data->path == NULL)
-		return;
-	a = realpath(path, NULL);
-	b = a != NULL ? realpath(s->data->path, NULL) : NULL;
-	if (b != NULL && strcmp(a, b) == 0)
-		cmd_warn(s, "%s: this replaces the loaded data file (the data "
-		    "in the session stay as loaded; a saved session replays "
-		    "the new file)", path);
+	/* every data set's file, not only the current one's */
+	for (i = 0; a != NULL && i < s->nsets; i++) {
+		const char *dp = s->sets[i]->raw->path;
+
+		b = dp != NULL ? realpath(dp, NULL) : NULL;
+		if (b != NULL && strcmp(a, b) == 0) {
+			cmd_warn(s, "%s: this replaces the loaded data file (the "
+			    "data in the session stay as loaded; a saved "
+			    "session replays the new file)", path);
+			i = s->nsets;
+		}
+		free(b);
+	}
 	free(a);
-	free(b);
 }
 
 int
