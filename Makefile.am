@@ -149,6 +149,7 @@ UNIT_TESTS = \
 	tests/unit_poles \
 	tests/unit_response_check \
 	tests/unit_table \
+	tests/unit_dataset \
 	tests/unit_params \
 	tests/unit_modelfile \
 	tests/unit_selector \
@@ -212,6 +213,9 @@ nodist_EXTRA_tests_unit_poles_SOURCES = dummy.cxx
 tests_unit_table_SOURCES = tests/unit_table.c tests/tap.h tests/testdir.h
 tests_unit_table_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_table_SOURCES = dummy.cxx
+tests_unit_dataset_SOURCES = tests/unit_dataset.c tests/tap.h
+tests_unit_dataset_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_dataset_SOURCES = dummy.cxx
 tests_unit_params_SOURCES = tests/unit_params.c tests/tap.h tests/testdir.h
 tests_unit_params_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_params_SOURCES = dummy.cxx

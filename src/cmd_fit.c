@@ -809,7 +809,9 @@ const cmd cmd_table_fit[] = {
 	  "warns when it is not, and when the budget or the cap cut it.\n"
 	  "Ctrl-C keeps the best start so far; the warning names each start\n"
 	  "it cut (start k of N, in its ga or its refine), gives the J kept\n"
-	  "and says which starts and whether the full refine did not run.",
+	  "and says which starts and whether the full refine did not run.\n"
+	  "range=LO:HI (fit, ga, refine) fits those frequencies alone and\n"
+	  "keeps them as the data set's range (see 'help range').",
 	  cmd_fitc, NULL, options_fit_keys, NULL,
 	  CMD_CHANGES_MODELS | CMD_SHOWS_MOVED | CMD_LOGS_RESULT |
 	  CMD_READS_DATA, NULL },
