@@ -209,9 +209,8 @@ cmd_show(session *s, int argc, char **argv)
 		show_params(S_MODEL(s));
 		return CMD_OK;
 	}
-	if (argc == 2 && strcmp(argv[1], "data") == 0) {
+	if (argc == 2 && strcmp(argv[1], "data") == 0)
 		return cmd_data_show(s);
-	}
 	return show_selected(s, argc - 1, argv + 1);
 }
 
