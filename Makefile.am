@@ -44,6 +44,7 @@ libbiodyn_core_a_SOURCES = \
 	src/diagnose.c src/diagnose.h src/diag_int.h \
 	src/diag_score.c src/diag_cand.c \
 	src/export.c src/export.h \
+	src/fitlog.c src/fitlog.h \
 	src/curves.c src/curves.h \
 	src/plot.h \
 	src/plot_gnuplot.c src/plot_int.h \
@@ -59,7 +60,8 @@ libbiodyn_cli_a_SOURCES = \
 	src/sessionfile.c src/sessionfile.h \
 	src/commands.c src/cmd_undo.c src/cmd_undo.h \
 	src/cmd_core.c src/cmd_io.c src/cmd_params.c src/cmd_eval.c \
-	src/cmd_fit.c src/cmd_diag.c src/cmd_plot.c src/cmd_tui.c \
+	src/cmd_fit.c src/cmd_fits.c src/cmd_diag.c src/cmd_plot.c \
+	src/cmd_tui.c \
 	src/plot_build.c src/plot_build.h \
 	src/undo.c src/undo.h \
 	src/results.c src/results.h \
@@ -289,7 +291,8 @@ SHELL_TESTS = \
 	tests/psd.test \
 	tests/criteria.test \
 	tests/peaks.test \
-	tests/resolved.test tests/physical.test
+	tests/resolved.test tests/physical.test \
+	tests/fits.test tests/mainjob.test
 TESTS = $(UNIT_TESTS) $(SHELL_TESTS)
 EXTRA_DIST += tests/setup $(SHELL_TESTS) tests/svgtext.py tests/rng.h
 EXTRA_DIST += tests/pty

@@ -27,6 +27,12 @@ data_channels(const table *t)
 	return mask;
 }
 
+/* J sums squared relative errors (eqs. 16-21), so a response off by a
+ * relative 1e-3 moves J and a figure by about as much; below that the
+ * loss is round-off in digits nobody reads, which 'eval check' still
+ * counts against RESPONSE_CHECK_RTOL. */
+#define J_RTOL 1e-3
+
 int
 cmd_check_accuracy(session *s, const model *m)
 {
@@ -44,7 +50,7 @@ cmd_check_accuracy(session *s, const model *m)
 	rc = response_check(m, NULL, s->data->freq, s->data->n, mask, ws,
 	    &acc);
 	response_free(ws);
-	if (rc != BD_OK || acc.nbad == 0)
+	if (rc != BD_OK || acc.nbad == 0 || acc.worst_rel <= J_RTOL)
 		return 0;
 	cmd_warn(s, "the response solve keeps too few digits at %d "
 	    "frequencies: %s at %g Hz is off by %.2g relative to a "

@@ -37,9 +37,10 @@ void cmd_print_unconstrained(const model *m, const struct poles_report *r);
 void cmd_print_verdict(session *s, const model *m,
     const struct poles_report *r);
 
-/* Warns when the response of m at the data's frequencies is not
- * reproduced to RESPONSE_CHECK_RTOL by a long-double solve
- * (response_check.h), naming the worst frequency.  Returns 1 when it
+/* Warns when the response of m at the data's frequencies is off by
+ * more than a relative 1e-3 (where J's printed digits and the figures
+ * feel it) from a long-double solve (response_check.h), naming the
+ * worst frequency; 'eval check' reports smaller losses.  Returns 1 when it
  * warned, 0 otherwise (also without data). */
 int cmd_check_accuracy(session *s, const model *m);
 /* Warns when the model peaks between the data's measured frequencies

@@ -212,5 +212,6 @@ extern const cmd cmd_table_fit[];	/* ga, refine, fit, objective, ... */
 extern const cmd cmd_table_plot[];	/* plot */
 extern const cmd cmd_table_diag[];	/* diagnose, extend, compare */
 extern const cmd cmd_table_tui[];	/* edit, view */
+extern const cmd cmd_table_fits[];	/* fits, diff */
 
 #endif

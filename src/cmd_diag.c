@@ -10,6 +10,7 @@
 #include "diagnose.h"
 #include "export.h"
 #include "fit.h"
+#include "fitlog.h"
 #include "objective.h"
 #include "util.h"
 
@@ -446,9 +447,13 @@ cmd_diagnose(session *s, int argc, char **argv)
 		const diag_candidate *c = &r->cand[r->verdict];
 
 		diag_model_name(m->name, c->kind, name, sizeof name);
-		if (cmd_keep_model(s, c->m, name) >= 0)
+		if (cmd_keep_model(s, c->m, name) >= 0) {
 			printf("kept the extended model as %s (see 'models', "
 			    "'use %s', 'compare')\n", name, name);
+			if (fitlog_add_model(s->fits, "diagnose", name, c->m,
+			    s->data, s->jstar, &err) != BD_OK)
+				cmd_warn(s, "%s; it is not logged", err.msg);
+		}
 	}
 	printf("diagnose took %.1f s\n", r->time_s);
 	printf("diagnose: %d GA round%s, to %.1f s; the refits and the "

@@ -7,6 +7,7 @@
 
 #include "cli_report.h"
 #include "fit.h"
+#include "fitlog.h"
 #include "options.h"
 #include "params.h"
 #include "poles.h"
@@ -373,7 +374,7 @@ run_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 	progress_ctx pc = { s, NULL, NULL, 0, 0.0, { NULL, 0, 0, 0, 0, 0 } };
 	bd_error err;
 	double before[MODEL_MAX_PARAM];
-	int rc = BD_OK, shown, warned = 0;
+	int rc = BD_OK, shown, warned = 0, nstarts = 0;
 
 	if (s->data == NULL)
 		return cmd_error(s, "no data loaded (use 'load data FILE')");
@@ -406,6 +407,7 @@ run_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 			warn_fit_interrupted(s, &o, &sr, &res);
 			warned = 1;
 		}
+		nstarts = sr.nstarts;
 		search_result_free(&sr);
 	} else if (do_ga) {
 		rc = fit_ga(S_MODEL(s), s->data, s->jstar, &o, on_progress, &pc,
@@ -425,6 +427,9 @@ run_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 			    &session_interrupted, &res);
 		shown = print_result(s, "refine", &res, S_MODEL(s), before);
 	}
+	if (shown == CMD_OK && fitlog_add_fit(s->fits, argv[0], S_MODEL(s), &o,
+	    &res, nstarts, &err) != BD_OK)
+		cmd_warn(s, "%s; this fit is not logged", err.msg);
 	if (rc == BD_ERR_INTERRUPTED) {
 		session_use_interrupt(s);
 		if (shown == CMD_OK && !warned)

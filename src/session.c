@@ -2,6 +2,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "fitlog.h"
 #include "fitprob.h"
 #include "session.h"
 
@@ -13,6 +14,10 @@ session_init(session *s)
 	if (s->models[0] == NULL)
 		return BD_ERR_NOMEM;
 	model_paper15(s->models[0]);
+	if ((s->fits = fitlog_alloc()) == NULL) {
+		free(s->models[0]);
+		return BD_ERR_NOMEM;
+	}
 	s->nmodels = 1;
 	s->cur = 0;
 	s->seed = 1;
@@ -30,6 +35,7 @@ session_free(session *s)
 	for (i = 0; i < s->nmodels; i++)
 		free(s->models[i]);
 	table_free(s->data);
+	fitlog_free(s->fits);
 	if (s->undo_free != NULL)
 		s->undo_free(s);
 	memset(s, 0, sizeof *s);

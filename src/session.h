@@ -34,6 +34,7 @@ typedef struct session {
 	int quit;		/* set by the quit command */
 	int interrupt_used;	/* the command's long run stopped on SIGINT */
 	struct undo_state *undo;	/* undo.c: snapshots, modified models */
+	struct fitlog *fits;	/* the log of fits (fitlog.h), never NULL */
 	void (*undo_free)(struct session *);	/* frees undo, set with it */
 	const char *results;	/* --results FILE, or NULL (results.h) */
 	int results_cut;	/* a row of a run that SIGINT stopped was written */

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "cmd.h"
+#include "fitlog.h"
 #include "fitprob.h"
 #include "modelfile.h"
 #include "options.h"
@@ -432,6 +433,7 @@ sessionfile_save(session *s, const char *path)
 	}
 	if (put_settings(s, script->fp) != CMD_OK)
 		goto out;
+	fitlog_write_script(s->fits, script->fp);
 	n = -1;
 	if (atomic_commit_all(af, s->nmodels + 1, &err) != BD_OK) {
 		cmd_error(s, "%s", err.msg);

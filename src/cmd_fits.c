@@ -1,0 +1,407 @@
+/* cmd_fits.c - the log of fits at the command line: fits lists it, adds
+ * to it and reads it back from a session file; diff compares two models
+ * or two logged fits (fitlog.h holds the log). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli_report.h"
+#include "fitlog.h"
+#include "objective.h"
+#include "poles.h"
+#include "response.h"
+
+/* The constraint of e in constrain's words ("none resolved"), or "-". */
+static const char *
+constraint_text(char *buf, size_t n, int constraint, double margin,
+    int resolved)
+{
+	char mg[32] = "";
+
+	if (constraint < 0) {
+		snprintf(buf, n, "-");
+		return buf;
+	}
+	if (margin > 0.0)
+		snprintf(mg, sizeof mg, " margin=%g", margin);
+	snprintf(buf, n, "%s%s%s", cmd_constraint_names[constraint], mg,
+	    resolved ? " resolved" : "");
+	return buf;
+}
+
+/* The class of a model in a word: passive, stable (not passive) or
+ * unstable; "-" unknown. */
+static const char *
+class_text(int cls)
+{
+	static const char *const word[] = { "passive", "stable", "unstable" };
+
+	return cls < 0 ? "-" : word[cls];
+}
+
+/* fits: a title, then one line a logged fit, narrow enough for 80
+ * columns with model names of up to 12 characters. */
+static void
+print_log(const fitlog *log)
+{
+	int k, n = fitlog_count(log), w = 5;
+	char con[64], seed[24], starts[16], time[24], chi2[24], num[16];
+
+	if (n == 0) {
+		printf("fits: none yet in this session (each ga, refine and fit "
+		    "adds one; 'fits add' the current model)\n");
+		return;
+	}
+	for (k = 0; k < n; k++)
+		if ((int)strlen(fitlog_at(log, k)->model) > w)
+			w = (int)strlen(fitlog_at(log, k)->model);
+	printf("fits: %d in this session (diff fit:N fit:M shows what "
+	    "differs):\n", n);
+	printf("%-6s %-6s %-*s %9s %9s  %-13s %4s %6s %4s %7s  %s\n", "fit",
+	    "kind", w, "model", "J total", "chi2", "constraint", "seed",
+	    "starts", "conv", "time", "class");
+	for (k = 0; k < n; k++) {
+		const fitlog_entry *e = fitlog_at(log, k);
+
+		snprintf(num, sizeof num, "fit:%d", e->num);
+		snprintf(chi2, sizeof chi2, isnan(e->chi2) ? "-" : "%.4g",
+		    e->chi2);
+		snprintf(seed, sizeof seed, e->seed < 0 ? "-" : "%lld",
+		    e->seed);
+		snprintf(starts, sizeof starts, e->starts <= 0 ? "-" : "%d",
+		    e->starts);
+		snprintf(time, sizeof time, e->constraint < 0 ? "-" :
+		    "%.1f s", e->time_s);
+		printf("%-6s %-6s %-*s %9.4g %9s  %-13s %4s %6s %4s %7s  %s\n",
+		    num, e->kind, w, e->model, e->J_total, chi2,
+		    constraint_text(con, sizeof con, e->constraint, e->margin,
+		    e->resolved), seed, starts, e->converged < 0 ? "-" :
+		    e->converged ? "yes" : "no", time, class_text(e->cls));
+	}
+}
+
+static const char *const record_keys[] = { "num", "kind", "model", "J",
+	"total", "chi2", "constraint", "margin", "resolved", "seed", "starts",
+	"converged", "time", "class", NULL };
+
+/* The number v of key into *out, or CMD_FAIL after saying why. */
+static int
+record_number(session *s, const char *key, const char *v, double *out)
+{
+	char *end;
+
+	if (v == NULL)
+		return cmd_error(s, "fits record: %s= is missing", key);
+	*out = strtod(v, &end);
+	if (end == v || *end != '\0')
+		return cmd_error(s, "fits record: %s=%s: expected a number",
+		    key, v);
+	return CMD_OK;
+}
+
+/* The J= field of fits record: one number a channel, empty where the
+ * data had none. */
+static int
+record_J(session *s, const char *v, fitlog_entry *e)
+{
+	const char *p = v;
+	char *end;
+	int ch;
+
+	for (ch = 0; ch < CH_COUNT; ch++) {
+		if (*p != ',' && *p != '\0') {
+			e->J[ch] = strtod(p, &end);
+			if (end == p)
+				break;
+			e->have[ch] = 1;
+			p = end;
+		}
+		if (ch < CH_COUNT - 1 && *p++ != ',')
+			break;
+	}
+	if (ch < CH_COUNT || *p != '\0')
+		return cmd_error(s, "fits record: J=%s: expected %d numbers or "
+		    "empty fields, separated by commas", v, CH_COUNT);
+	return CMD_OK;
+}
+
+/* fits record k=v...: one entry as save session writes it. */
+static int
+fits_record(session *s, int argc, char **argv)
+{
+	const char *v[14] = { NULL };
+	double x[11];
+	fitlog_entry e;
+	bd_error err;
+	int i;
+
+	if (cmd_parse_options(s, argc, argv, 2, record_keys, v) != CMD_OK)
+		return CMD_FAIL;
+	memset(&e, 0, sizeof e);
+	if (v[1] == NULL || v[2] == NULL || v[3] == NULL)
+		return cmd_error(s, "fits record: kind=, model= and J= are "
+		    "needed");
+	if (record_J(s, v[3], &e) != CMD_OK)
+		return CMD_FAIL;
+	for (i = 0; i < 11; i++)
+		if (record_number(s, record_keys[i < 1 ? 0 : i + 3],
+		    v[i < 1 ? 0 : i + 3], &x[i]) != CMD_OK)
+			return CMD_FAIL;
+	snprintf(e.kind, sizeof e.kind, "%s", v[1]);
+	snprintf(e.model, sizeof e.model, "%s", v[2]);
+	e.num = (int)x[0];
+	e.J_total = x[1];
+	e.chi2 = x[2];
+	e.constraint = (int)x[3];
+	e.margin = x[4];
+	e.resolved = (int)x[5];
+	e.seed = (long long)x[6];
+	e.starts = (int)x[7];
+	e.converged = (int)x[8];
+	e.time_s = x[9];
+	e.cls = (int)x[10];
+	if (e.constraint < -1 || e.constraint > FIT_STABLE || e.cls < -1 ||
+	    e.cls > POLES_UNSTABLE)
+		return cmd_error(s, "fits record: constraint= or class= out of "
+		    "range");
+	if (fitlog_add_entry(s->fits, &e, &err) != BD_OK)
+		return cmd_error(s, "%s", err.msg);
+	return CMD_OK;
+}
+
+static int
+cmd_fits(session *s, int argc, char **argv)
+{
+	const fitlog_entry *e;
+	bd_error err;
+
+	if (argc >= 2 && strcmp(argv[1], "record") == 0)
+		return fits_record(s, argc, argv);
+	if (argc == 2 && strcmp(argv[1], "add") == 0) {
+		if (fitlog_add_model(s->fits, "eval", S_MODEL(s)->name,
+		    S_MODEL(s), s->data, s->jstar, &err) != BD_OK)
+			return cmd_error(s, "%s", err.msg);
+		e = fitlog_at(s->fits, fitlog_count(s->fits) - 1);
+		printf("fits: logged %s as fit:%d: J total %.4g, %s\n",
+		    e->model, e->num, e->J_total, class_text(e->cls));
+		return CMD_OK;
+	}
+	if (argc != 1)
+		return cmd_usage(s, cmd_find("fits"));
+	print_log(s->fits);
+	return CMD_OK;
+}
+
+/* diff ---------------------------------------------------------------- */
+
+/* One side of a diff: a model of the session or a logged fit. */
+typedef struct side {
+	const char *label;
+	const model *m;		/* NULL: a fit read from a session file */
+	int have[CH_COUNT];
+	double J[CH_COUNT], J_total;	/* J_total NAN: no data to say */
+	char constraint[64];
+	int cls;
+} side;
+
+/* Resolves word into d: "fit:N" is logged fit N, anything else a model
+ * of the session (its J on the session's data, the session's
+ * constraint).  Reports and returns CMD_FAIL when there is none. */
+static int
+side_of(session *s, const char *word, side *d)
+{
+	const fitlog_entry *e;
+	fitlog_entry ev;
+	fitlog *tmp;
+	bd_error err;
+	char *end;
+	int i;
+
+	memset(d, 0, sizeof *d);
+	d->label = word;
+	if (strncmp(word, "fit:", 4) == 0) {
+		long num = strtol(word + 4, &end, 10);
+
+		e = end == word + 4 || *end ? NULL : fitlog_find(s->fits,
+		    (int)num);
+		if (e == NULL)
+			return cmd_error(s, "diff: %s: no such fit in the log "
+			    "('fits' lists them as fit:N)", word);
+		d->m = e->m;
+	} else {
+		i = session_find_model(s, word);
+		if (i < 0)
+			return cmd_error(s, "diff: %s: no model or logged fit of "
+			    "that name ('models', 'fits')", word);
+		d->m = s->models[i];
+		/* the J and class a model would be logged with */
+		if ((tmp = fitlog_alloc()) == NULL)
+			return cmd_error(s, "out of memory");
+		memset(&ev, 0, sizeof ev);
+		ev.J_total = NAN;
+		ev.cls = -1;
+		if (s->data != NULL && fitlog_add_model(tmp, "eval", word,
+		    d->m, s->data, s->jstar, &err) == BD_OK)
+			ev = *fitlog_at(tmp, 0);
+		ev.constraint = s->constraint;
+		ev.margin = s->margin;
+		ev.resolved = s->resolved;
+		ev.m = NULL;
+		memcpy(d->have, ev.have, sizeof d->have);
+		memcpy(d->J, ev.J, sizeof d->J);
+		d->J_total = ev.J_total;
+		d->cls = ev.cls;
+		constraint_text(d->constraint, sizeof d->constraint,
+		    ev.constraint, ev.margin, ev.resolved);
+		fitlog_free(tmp);
+		return CMD_OK;
+	}
+	memcpy(d->have, e->have, sizeof d->have);
+	memcpy(d->J, e->J, sizeof d->J);
+	d->J_total = e->J_total;
+	d->cls = e->cls;
+	constraint_text(d->constraint, sizeof d->constraint, e->constraint,
+	    e->margin, e->resolved);
+	return CMD_OK;
+}
+
+/* The rows of a diff, printed under a header the first time. */
+typedef struct rows {
+	const side *a, *b;
+	int n, w;
+} rows;
+
+static void
+row(rows *r, const char *what, const char *va, const char *vb)
+{
+	if (strcmp(va, vb) == 0)
+		return;
+	if (r->n++ == 0)
+		printf("  %-22s %-*s %s\n", "", r->w, r->a->label,
+		    r->b->label);
+	printf("  %-22s %-*s %s\n", what, r->w, va, vb);
+}
+
+/* A number as a row's value, to 10 significant digits: numbers that
+ * agree to as many count as equal, so that round-off makes no row. */
+static void
+row_numbers(rows *r, const char *what, double a, double b)
+{
+	char va[32], vb[32];
+
+	snprintf(va, sizeof va, "%.10g", a);
+	snprintf(vb, sizeof vb, "%.10g", b);
+	row(r, what, va, vb);
+}
+
+static void
+bounds_text(char *buf, size_t n, const model_param *p)
+{
+	snprintf(buf, n, "[%g, %g]", p->lo, p->hi);
+}
+
+/* The parameter rows: value, frozen and bounds of each entry that
+ * differs, and the entries one side lacks. */
+static void
+diff_params(rows *r, const model *a, const model *b)
+{
+	char pn[64], what[80], va[40], vb[40];
+	int i, j;
+
+	for (i = 0; i < a->np; i++) {
+		const model_param *p = &a->par[i], *q;
+
+		model_param_name(a, i, pn, sizeof pn);
+		if ((j = model_param_find(b, pn)) < 0) {
+			snprintf(va, sizeof va, "%.10g", p->value);
+			row(r, pn, va, "(none)");
+			continue;
+		}
+		q = &b->par[j];
+		snprintf(what, sizeof what, "%s (%s)", pn, cmd_unit_of(pn));
+		row_numbers(r, what, p->value, q->value);
+		snprintf(what, sizeof what, "%s frozen", pn);
+		row(r, what, p->frozen ? "yes" : "no", q->frozen ? "yes" : "no");
+		snprintf(what, sizeof what, "%s bounds", pn);
+		bounds_text(va, sizeof va, p);
+		bounds_text(vb, sizeof vb, q);
+		row(r, what, va, vb);
+	}
+	for (j = 0; j < b->np; j++) {
+		model_param_name(b, j, pn, sizeof pn);
+		if (model_param_find(a, pn) < 0) {
+			snprintf(vb, sizeof vb, "%.10g", b->par[j].value);
+			row(r, pn, "(none)", vb);
+		}
+	}
+}
+
+static int
+cmd_diff(session *s, int argc, char **argv)
+{
+	side a, b;
+	rows r = { &a, &b, 0, 18 };
+	char what[40];
+	int ch;
+
+	if (argc != 3)
+		return cmd_usage(s, cmd_find("diff"));
+	if (side_of(s, argv[1], &a) != CMD_OK ||
+	    side_of(s, argv[2], &b) != CMD_OK)
+		return CMD_FAIL;
+	if ((int)strlen(a.label) > r.w)
+		r.w = (int)strlen(a.label);
+	printf("diff %s %s:\n", a.label, b.label);
+	if (!isnan(a.J_total) && !isnan(b.J_total)) {
+		row_numbers(&r, "J total", a.J_total, b.J_total);
+		for (ch = 0; ch < CH_COUNT; ch++)
+			if (a.have[ch] && b.have[ch]) {
+				snprintf(what, sizeof what, "J %s",
+				    channel_name(ch));
+				row_numbers(&r, what, a.J[ch], b.J[ch]);
+			}
+	}
+	row(&r, "class", class_text(a.cls), class_text(b.cls));
+	row(&r, "constraint", a.constraint, b.constraint);
+	if (a.m != NULL && b.m != NULL)
+		diff_params(&r, a.m, b.m);
+	else
+		printf("  (%s was read from a session file: its parameters are "
+		    "not kept, only its J, constraint and class)\n", a.m == NULL ?
+		    a.label : b.label);
+	if (r.n == 0)
+		printf("  no differences\n");
+	else
+		printf("  %d row%s differ\n", r.n, r.n == 1 ? "" : "s");
+	return CMD_OK;
+}
+
+static const char *const fits_subwords[] = { "add", "record", NULL };
+
+const cmd cmd_table_fits[] = {
+	{ "fits", "fits [add]", "list every fit of the session: model, J, "
+	  "chi2, constraint, seed, starts, converged, time, class",
+	  "Each ga, refine and fit that ends with a usable model is logged as\n"
+	  "fit:N, numbered in the order of the session, with a copy of the\n"
+	  "model it gave; diagnose logs the extended model it keeps.  chi2 is\n"
+	  "the value the fit minimised (lmfit's chisqr); conv says whether\n"
+	  "its refine ended at a stationary point (converged); class is\n"
+	  "passive, stable (but not passive) or unstable.  'fits add' logs\n"
+	  "the current model as it is (an imported or hand-set parameter\n"
+	  "set), with its J on the data.  save session keeps the log (J,\n"
+	  "chi2, constraint and the rest, but not each fit's parameters): it\n"
+	  "writes a 'fits record' line a fit, which load session reads.",
+	  cmd_fits, fits_subwords, record_keys, NULL, 0, NULL },
+	{ "diff", "diff A B", "what differs between two models or logged fits "
+	  "(fit:N): J, class, constraint, values, frozen, bounds",
+	  "A and B name models of the session or logged fits, fit:N as\n"
+	  "'fits' lists them.  Prints one row for each thing that differs: J\n"
+	  "total and J per channel (a model's on the session's data), the\n"
+	  "class, the constraint (a model's is the session's), and each\n"
+	  "entry's value, frozen mark and bounds; an entry one side lacks\n"
+	  "shows as (none).  Numbers that agree to 10 significant digits\n"
+	  "count as equal.  Equal sides print 'no differences'.",
+	  cmd_diff, NULL, NULL, NULL, CMD_ARGS(ARG_MODEL), NULL },
+	{ NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL }
+};
