@@ -83,7 +83,7 @@ print_log(const fitlog *log)
 
 static const char *const record_keys[] = { "num", "kind", "model", "J",
 	"total", "chi2", "constraint", "margin", "resolved", "seed", "starts",
-	"converged", "time", "class", NULL };
+	"converged", "time", "class", "params", NULL };
 
 /* The number v of key into *out, or CMD_FAIL after saying why. */
 static int
@@ -126,11 +126,60 @@ record_J(session *s, const char *v, fitlog_entry *e)
 	return CMD_OK;
 }
 
+/* The params= field of fits record (fitlog.h) over a copy of the
+ * session's model named e->model, into *out (malloc'd).  Leaves *out
+ * NULL, and says nothing, when there is no such model or it has another
+ * number of parameters: the fit is then logged without its model.
+ * Returns CMD_FAIL on a malformed field or no memory. */
+static int
+record_params(session *s, const char *v, const fitlog_entry *e,
+    model **out)
+{
+	const char *p = v;
+	char *end;
+	model *m;
+	double x[4];
+	int i = session_find_model(s, e->model), k, n;
+
+	*out = NULL;
+	if (i < 0)
+		return CMD_OK;
+	if ((m = malloc(sizeof *m)) == NULL)
+		return cmd_error(s, "out of memory");
+	memcpy(m, s->models[i], sizeof *m);
+	for (n = 0;; n++) {
+		for (k = 0; k < 4; k++) {
+			x[k] = strtod(p, &end);
+			if (end == p || (*end != (k < 3 ? '/' : ',') &&
+			    !(k == 3 && *end == '\0'))) {
+				free(m);
+				return cmd_error(s, "fits record: params=: entry "
+				    "%d: expected value/lo/hi/frozen", n + 1);
+			}
+			p = *end ? end + 1 : end;
+		}
+		if (n < m->np) {
+			m->par[n].value = x[0];
+			m->par[n].lo = x[1];
+			m->par[n].hi = x[2];
+			m->par[n].frozen = x[3] != 0.0;
+		}
+		if (*end == '\0')
+			break;
+	}
+	if (n + 1 == m->np)
+		*out = m;
+	else
+		free(m);	/* another model now: logged without it */
+	return CMD_OK;
+}
+
 /* fits record k=v...: one entry as save session writes it. */
 static int
 fits_record(session *s, int argc, char **argv)
 {
-	const char *v[14] = { NULL };
+	const char *v[15] = { NULL };
+	model *m = NULL;
 	double x[11];
 	fitlog_entry e;
 	bd_error err;
@@ -165,7 +214,11 @@ fits_record(session *s, int argc, char **argv)
 	    e.cls > POLES_UNSTABLE)
 		return cmd_error(s, "fits record: constraint= or class= out of "
 		    "range");
-	if (fitlog_add_entry(s->fits, &e, &err) != BD_OK)
+	if (v[14] != NULL && record_params(s, v[14], &e, &m) != CMD_OK)
+		return CMD_FAIL;
+	i = fitlog_add_entry(s->fits, &e, m, &err);
+	free(m);
+	if (i != BD_OK)
 		return cmd_error(s, "%s", err.msg);
 	return CMD_OK;
 }
@@ -367,9 +420,9 @@ cmd_diff(session *s, int argc, char **argv)
 	if (a.m != NULL && b.m != NULL)
 		diff_params(&r, a.m, b.m);
 	else
-		printf("  (%s was read from a session file: its parameters are "
-		    "not kept, only its J, constraint and class)\n", a.m == NULL ?
-		    a.label : b.label);
+		printf("  (%s was read from a session file without its model: "
+		    "only its J, constraint and class are compared)\n",
+		    a.m == NULL ? a.label : b.label);
 	if (r.n == 0)
 		printf("  no differences\n");
 	else
@@ -389,9 +442,11 @@ const cmd cmd_table_fits[] = {
 	  "its refine ended at a stationary point (converged); class is\n"
 	  "passive, stable (but not passive) or unstable.  'fits add' logs\n"
 	  "the current model as it is (an imported or hand-set parameter\n"
-	  "set), with its J on the data.  save session keeps the log (J,\n"
-	  "chi2, constraint and the rest, but not each fit's parameters): it\n"
-	  "writes a 'fits record' line a fit, which load session reads.",
+	  "set), with its J on the data.  save session keeps the log, each\n"
+	  "fit's parameters too: it writes a 'fits record' line a fit, which\n"
+	  "load session reads (over the model of the fit's name, which the\n"
+	  "session loads first; a fit whose model is gone or has changed its\n"
+	  "shape keeps its J and the rest, not its parameters).",
 	  cmd_fits, fits_subwords, record_keys, NULL, 0, NULL },
 	{ "diff", "diff A B", "what differs between two models or logged fits "
 	  "(fit:N): J, class, constraint, values, frozen, bounds",

@@ -174,19 +174,24 @@ fitlog_add_model(fitlog *log, const char *kind, const char *name,
 }
 
 int
-fitlog_add_entry(fitlog *log, const fitlog_entry *e, bd_error *err)
+fitlog_add_entry(fitlog *log, const fitlog_entry *e, const model *m,
+    bd_error *err)
 {
 	fitlog_entry c = *e;
+	int cls = e->cls, rc;
 
 	if (log->n > 0 && c.num <= log->e[log->n - 1].num)
 		c.num = 0;	/* taken: the next number */
-	return append(log, &c, NULL, err);
+	rc = append(log, &c, m, err);
+	if (rc == BD_OK)
+		log->e[log->n - 1].cls = cls;	/* as it was logged */
+	return rc;
 }
 
 void
 fitlog_write_script(const fitlog *log, FILE *fp)
 {
-	int k, ch;
+	int k, ch, i;
 
 	for (k = 0; k < log->n; k++) {
 		const fitlog_entry *e = &log->e[k];
@@ -203,8 +208,16 @@ fitlog_write_script(const fitlog *log, FILE *fp)
 		}
 		fprintf(fp, " total=%.17g chi2=%.17g constraint=%d margin=%.17g "
 		    "resolved=%d seed=%lld starts=%d converged=%d time=%.17g "
-		    "class=%d\n", e->J_total, e->chi2, e->constraint, e->margin,
+		    "class=%d", e->J_total, e->chi2, e->constraint, e->margin,
 		    e->resolved, e->seed, e->starts, e->converged, e->time_s,
 		    e->cls);
+		fputs(e->m != NULL ? " params=" : "", fp);
+		for (i = 0; e->m != NULL && i < e->m->np; i++) {
+			const model_param *p = &e->m->par[i];
+
+			fprintf(fp, "%s%.17g/%.17g/%.17g/%d", i ? "," : "",
+			    p->value, p->lo, p->hi, p->frozen);
+		}
+		fputc('\n', fp);
 	}
 }

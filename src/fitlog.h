@@ -75,15 +75,18 @@ int fitlog_add_fit(fitlog *log, const char *kind, const model *m,
 int fitlog_add_model(fitlog *log, const char *kind, const char *name,
     const model *m, const table *t, const double *jstar, bd_error *err);
 
-/* Adds a copy of e as it is, without a model: what `fits record` reads
- * back from a session file.  It keeps its number when that is above
- * every number in the log, else gets the next one (a session loaded
- * into one that has fits already).  Returns BD_OK or BD_ERR_NOMEM with
- * err filled. */
-int fitlog_add_entry(fitlog *log, const fitlog_entry *e, bd_error *err);
+/* Adds a copy of e as it is, with a copy of m (NULL: without a model,
+ * and e's class kept): what `fits record` reads back from a session
+ * file.  It keeps its number when that is above every number in the
+ * log, else gets the next one (a session loaded into one that has fits
+ * already).  Returns BD_OK or BD_ERR_NOMEM with err filled. */
+int fitlog_add_entry(fitlog *log, const fitlog_entry *e, const model *m,
+    bd_error *err);
 
 /* Writes one `fits record` line an entry to fp, with every number to
- * 17 digits, so that a session script replays the log. */
+ * 17 digits, so that a session script replays the log: with params=,
+ * the value, bounds and frozen mark of each parameter of its model,
+ * value/lo/hi/frozen, separated by commas, in the model's order. */
 void fitlog_write_script(const fitlog *log, FILE *fp);
 
 #endif
