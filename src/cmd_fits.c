@@ -40,13 +40,25 @@ class_text(int cls)
 	return cls < 0 ? "-" : word[cls];
 }
 
-/* fits: a title, then one line a logged fit, narrow enough for 80
- * columns with model names of up to 12 characters. */
+/* What a fit ran, in a word: "fit N" (its starts), ga, refine, eval or
+ * diagnose. */
+static const char *
+run_text(char *buf, size_t n, const fitlog_entry *e)
+{
+	if (strcmp(e->kind, "fit") == 0 && e->starts > 0)
+		snprintf(buf, n, "fit %d", e->starts);
+	else
+		snprintf(buf, n, "%s", e->kind);
+	return buf;
+}
+
+/* fits: a title, then one line a logged fit, within 80 columns for
+ * model names of up to 10 characters (a time below 1000 s). */
 static void
 print_log(const fitlog *log)
 {
 	int k, n = fitlog_count(log), w = 5;
-	char con[64], seed[24], starts[16], time[24], chi2[24], num[16];
+	char con[64], seed[24], run[32], time[24], chi2[24], num[16];
 
 	if (n == 0) {
 		printf("fits: none yet in this session (each ga, refine and fit "
@@ -58,9 +70,9 @@ print_log(const fitlog *log)
 			w = (int)strlen(fitlog_at(log, k)->model);
 	printf("fits: %d in this session (diff fit:N fit:M shows what "
 	    "differs):\n", n);
-	printf("%-6s %-6s %-*s %9s %9s  %-13s %4s %6s %4s %7s  %s\n", "fit",
-	    "kind", w, "model", "J total", "chi2", "constraint", "seed",
-	    "starts", "conv", "time", "class");
+	printf("%-5s %-*s %7s %7s %-13s %4s %-8s %4s %5s %s\n", "fit", w,
+	    "model", "J total", "chi2", "constraint", "seed", "run", "conv",
+	    "time", "class");
 	for (k = 0; k < n; k++) {
 		const fitlog_entry *e = fitlog_at(log, k);
 
@@ -69,14 +81,12 @@ print_log(const fitlog *log)
 		    e->chi2);
 		snprintf(seed, sizeof seed, e->seed < 0 ? "-" : "%lld",
 		    e->seed);
-		snprintf(starts, sizeof starts, e->starts <= 0 ? "-" : "%d",
-		    e->starts);
-		snprintf(time, sizeof time, e->constraint < 0 ? "-" :
-		    "%.1f s", e->time_s);
-		printf("%-6s %-6s %-*s %9.4g %9s  %-13s %4s %6s %4s %7s  %s\n",
-		    num, e->kind, w, e->model, e->J_total, chi2,
-		    constraint_text(con, sizeof con, e->constraint, e->margin,
-		    e->resolved), seed, starts, e->converged < 0 ? "-" :
+		snprintf(time, sizeof time, e->constraint < 0 ? "-" : "%.1fs",
+		    e->time_s);
+		printf("%-5s %-*s %7.4g %7s %-13s %4s %-8s %4s %5s %s\n", num, w,
+		    e->model, e->J_total, chi2, constraint_text(con, sizeof con,
+		    e->constraint, e->margin, e->resolved), seed,
+		    run_text(run, sizeof run, e), e->converged < 0 ? "-" :
 		    e->converged ? "yes" : "no", time, class_text(e->cls));
 	}
 }
@@ -437,7 +447,8 @@ const cmd cmd_table_fits[] = {
 	  "chi2, constraint, seed, starts, converged, time, class",
 	  "Each ga, refine and fit that ends with a usable model is logged as\n"
 	  "fit:N, numbered in the order of the session, with a copy of the\n"
-	  "model it gave; diagnose logs the extended model it keeps.  chi2 is\n"
+	  "model it gave; diagnose logs the extended model it keeps.  run is\n"
+	  "what ran: fit N (N starts), ga, refine, eval or diagnose.  chi2 is\n"
 	  "the value the fit minimised (lmfit's chisqr); conv says whether\n"
 	  "its refine ended at a stationary point (converged); class is\n"
 	  "passive, stable (but not passive) or unstable.  'fits add' logs\n"
