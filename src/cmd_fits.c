@@ -458,7 +458,7 @@ const cmd cmd_table_fits[] = {
 	  "load session reads (over the model of the fit's name, which the\n"
 	  "session loads first; a fit whose model is gone or has changed its\n"
 	  "shape keeps its J and the rest, not its parameters).",
-	  cmd_fits, fits_subwords, record_keys, NULL, 0, NULL },
+	  cmd_fits, fits_subwords, NULL, NULL, 0, NULL },
 	{ "diff", "diff A B", "what differs between two models or logged fits "
 	  "(fit:N): J, class, constraint, values, frozen, bounds",
 	  "A and B name models of the session or logged fits, fit:N as\n"
