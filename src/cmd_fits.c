@@ -447,7 +447,8 @@ const cmd cmd_table_fits[] = {
 	  "chi2, constraint, seed, starts, converged, time, class",
 	  "Each ga, refine and fit that ends with a usable model is logged as\n"
 	  "fit:N, numbered in the order of the session, with a copy of the\n"
-	  "model it gave; diagnose logs the extended model it keeps.  run is\n"
+	  "model it gave (undo leaves the log as it is); diagnose logs the\n"
+	  "extended model it keeps.  run is\n"
 	  "what ran: fit N (N starts), ga, refine, eval or diagnose.  chi2 is\n"
 	  "the value the fit minimised (lmfit's chisqr); conv says whether\n"
 	  "its refine ended at a stationary point (converged); class is\n"
