@@ -15,6 +15,7 @@
 
 #include "cmd.h"
 #include "dataset.h"
+#include "fitlog.h"
 #include "fitprob.h"
 #include "modelfile.h"
 #include "options.h"
@@ -485,6 +486,7 @@ sessionfile_save(session *s, const char *path)
 	}
 	if (put_settings(s, script->fp) != CMD_OK)
 		goto out;
+	fitlog_write_script(s->fits, script->fp);
 	n = -1;
 	if (atomic_commit_all(af, s->nmodels + 1, &err) != BD_OK) {
 		cmd_error(s, "%s", err.msg);
