@@ -42,7 +42,7 @@ libbiodyn_core_a_SOURCES = \
 	src/residual.c src/residual.h \
 	src/extend.c src/extend.h \
 	src/diagnose.c src/diagnose.h src/diag_int.h \
-	src/diag_score.c src/diag_cand.c \
+	src/diag_score.c src/diag_cand.c src/diag_conf.c src/diag_flex.c \
 	src/export.c src/export.h \
 	src/curves.c src/curves.h \
 	src/plot.h \
@@ -59,7 +59,8 @@ libbiodyn_cli_a_SOURCES = \
 	src/sessionfile.c src/sessionfile.h \
 	src/commands.c src/cmd_undo.c src/cmd_undo.h \
 	src/cmd_core.c src/cmd_io.c src/cmd_params.c src/cmd_eval.c \
-	src/cmd_fit.c src/cmd_diag.c src/cmd_plot.c src/cmd_tui.c \
+	src/cmd_fit.c src/cmd_diag.c src/cmd_diag_report.c src/cmd_diag_report.h \
+	src/cmd_plot.c src/cmd_tui.c \
 	src/plot_build.c src/plot_build.h \
 	src/undo.c src/undo.h \
 	src/results.c src/results.h \
@@ -286,6 +287,8 @@ SHELL_TESTS = \
 	tests/diagnose.test \
 	tests/diagnose_cases.test \
 	tests/diagnose_interrupt.test \
+	tests/diagnose_conf.test \
+	tests/diagnose_flex.test \
 	tests/psd.test \
 	tests/criteria.test \
 	tests/peaks.test \
@@ -345,6 +348,15 @@ bench-diagnose: biodyn$(EXEEXT) tests/gen_cases$(EXEEXT)
 	$(SHELL) $(top_srcdir)/bench/diagnose-cases.sh ./biodyn$(EXEEXT) \
 		./tests/gen_cases$(EXEEXT)
 .PHONY: bench-diagnose
+# diagnose confidence= on a null, a segment, a heavier body and two sensor
+# resonances with every kind of cause and 20 resamples, and the
+# flexible base at the default budget (about 10 minutes).
+check-diagnose-conf: biodyn$(EXEEXT) tests/gen_cases$(EXEEXT)
+	DIAGNOSE_CONF_CASES='none:1 segment:1 mass:1 sensor:1 sensor:2' \
+	DIAGNOSE_CONF_B=20 DIAGNOSE_CONF_KINDS= FLEX_BUDGET=90 \
+	    $(MAKE) $(AM_MAKEFLAGS) check \
+	    TESTS='tests/diagnose_conf.test tests/diagnose_flex.test'
+.PHONY: check-diagnose-conf
 # CPU seconds the peer may spend; keeps make bench to a few minutes.
 PEER_BUDGET_S = 90
 

@@ -87,10 +87,17 @@ enum { CMD_OK = 0, CMD_FAIL = 1 };
 /* What a command ran with, handed back through session.outcome (when
  * not NULL) for its --results row: the seed of ga and fit, the cause
  * diagnose named ("none" for none). */
+#define CMD_OUTCOME_CI 3
 typedef struct cmd_outcome {
 	int seeded;
 	unsigned long seed;
 	const char *verdict;	/* static text, or NULL */
+	/* diagnose confidence=B: conf is set when it ran, same_cause the
+	 * share of resamples the same cause won, and the intervals of freq_hz, mass_kg and mass_factor as
+	 * "LO..HI" ("" none) */
+	int conf;
+	double same_cause;
+	char ci[CMD_OUTCOME_CI][48];
 } cmd_outcome;
 
 /* Sets s->outcome->seed (no effect without an outcome). */

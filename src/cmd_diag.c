@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "cli_report.h"
+#include "cmd_diag_report.h"
 #include "diagnose.h"
 #include "export.h"
 #include "fit.h"
@@ -60,96 +61,6 @@ diag_progress_done(diag_progress *p)
 	if (p->shown)
 		fprintf(stderr, "\r\033[K");
 	p->shown = 0;
-}
-
-static void
-print_residuals(const diag_report *r)
-{
-	int ch, i;
-
-	printf("residuals of the model as given (z = residual / noise):\n");
-	printf("  %-7s %-9s %8s %7s %7s %7s %s\n", "channel", "noise",
-	    "level", "chi2/n", "runs_p", "acf1", "verdict");
-	for (ch = 0; ch < CH_COUNT; ch++) {
-		const residual_report *p = &r->ch[ch].rep;
-		char lvl[32], runs[16];
-
-		if (!r->ch[ch].have)
-			continue;
-		if (p->noise == RESIDUAL_NOISE_SD && !isnan(r->ch[ch].noise_c))
-			snprintf(lvl, sizeof lvl, "%.3g%%", 100 *
-			    r->ch[ch].noise_c);
-		else if (p->noise == RESIDUAL_NOISE_SD)
-			snprintf(lvl, sizeof lvl, "given");
-		else if (p->noise == RESIDUAL_NOISE_RELATIVE)
-			snprintf(lvl, sizeof lvl, "%.3g%%", 100 * p->noise_c);
-		else
-			snprintf(lvl, sizeof lvl, "%.3g", p->noise_c);
-		/* a runs test needs residuals of both signs */
-		if (isnan(p->runs_p))
-			snprintf(runs, sizeof runs, "-");
-		else
-			snprintf(runs, sizeof runs, "%.2g", p->runs_p);
-		printf("  %-7s %-9s %8s %7.3g %7s %7.2f %s\n",
-		    channel_name(ch), p->noise == RESIDUAL_NOISE_SD &&
-		    !isnan(r->ch[ch].noise_c) ? "data" :
-		    residual_noise_name(p->noise), lvl,
-		    p->chi2_n, runs, p->acf1,
-		    p->structured ? "structured" : "random");
-		for (i = 0; i < p->nfeature; i++)
-			printf("    %s at %.3g Hz, width %.3g Hz%s, %+.1f noise "
-			    "units\n", p->feature[i].sign > 0 ? "peak" : "dip",
-			    p->feature[i].f_hz, p->feature[i].width_hz,
-			    p->feature[i].open ? "+" : "", p->feature[i].size);
-		if (fabs(p->t_z_logf) > 3.0)
-			printf("    trend: %+.2g noise units per neper of f "
-			    "(t = %.1f)\n", p->slope_z_logf, p->t_z_logf);
-		if (r->ch[ch].have_lowfreq) {
-			const residual_lowfreq *lf = &r->ch[ch].lf;
-
-			if (ch < CH_APMS_X)
-				printf("    low frequency: %.4g below %.3g Hz, "
-				    "expected 1 (%+.1f noise units)%s\n",
-				    lf->mean, lf->f_hi, lf->dev, lf->flag ?
-				    "  FLAG" : "");
-			else
-				printf("    low frequency: seat carries %.4g kg "
-				    "below %.3g Hz, model total %.4g kg%s\n",
-				    lf->supported_mass, lf->f_hi, lf->expected,
-				    lf->flag ? "  FLAG: more than the model's "
-				    "mass" : "");
-		}
-	}
-}
-
-static void
-print_checks(const diag_report *r, const model *m)
-{
-	char nm[64];
-	int i;
-
-	printf("physical checks:\n");
-	if (r->have_poles && !r->poles.stable && r->poles.nunstable == 0)
-		printf("  poles: not shown stable (%d on the imaginary axis "
-		    "within the solver's resolution), %s\n",
-		    r->poles.nmarginal, r->poles.passive ? "passive" :
-		    "not passive");
-	else if (r->have_poles)
-		printf("  poles: %s (%d unstable), %s\n", r->poles.stable ?
-		    "stable" : "UNSTABLE", r->poles.nunstable,
-		    r->poles.passive ? "passive" : "not passive");
-	printf("  total mass %.4g kg\n", r->total_mass);
-	for (i = 0; i < r->nbound; i++)
-		printf("  %s at its %s bound\n", model_param_name(m,
-		    r->bound_par[i], nm, sizeof nm), r->bound_hi[i] ?
-		    "upper" : "lower");
-	if (r->nnull > 0) {
-		printf("  %d unidentifiable directions, led by", r->nnull);
-		for (i = 0; i < r->nnull && i < 3; i++)
-			printf(" %s", r->null_main[i]);
-		printf("\n");
-	} else if (r->nnull == 0)
-		printf("  every free parameter is identifiable\n");
 }
 
 static void
@@ -231,7 +142,8 @@ print_found(const diag_candidate *c, const model *base)
  * candidate it had, by dAICc, and says it was cut: its comparison is
  * incomplete, so it is no verdict of none either. */
 static void
-print_verdict(const diag_report *r, const model *base, int interrupted)
+print_verdict(const diag_report *r, const model *base, int interrupted,
+    const diag_conf *cf, const char *vname)
 {
 	const diag_candidate *c;
 
@@ -245,12 +157,13 @@ print_verdict(const diag_report *r, const model *base, int interrupted)
 		printf("the diagnosis was interrupted: the best candidate so "
 		    "far is not a verdict\n");
 		if (best < 0) {
-			printf("verdict: interrupted best=none\n");
+			printf("%s: interrupted best=none\n", vname);
 			return;
 		}
 		c = &r->cand[best];
-		printf("verdict: interrupted best=%s delta_aicc=%.2f "
-		    "delta_bic=%.2f cv_gain=%.3f", extend_kind_name(c->kind),
+		printf("%s: interrupted best=%s delta_aicc=%.2f "
+		    "delta_bic=%.2f cv_gain=%.3f", vname,
+		    extend_kind_name(c->kind),
 		    c->daicc, c->dbic, c->cv_gain);
 		print_found(c, base);
 		printf("\n");
@@ -266,7 +179,11 @@ print_verdict(const diag_report *r, const model *base, int interrupted)
 				cvg = r->cand[i].cv_gain;
 			}
 		printf("no candidate improves the fit clearly\n");
-		printf("verdict: none delta_aicc=%.2f cv_gain=%.3f\n", best, cvg);
+		diag_conf_print(r, cf);
+		printf("%s: none delta_aicc=%.2f cv_gain=%.3f", vname, best,
+		    cvg);
+		diag_conf_verdict(cf);
+		printf("\n");
 		return;
 	}
 	c = &r->cand[r->verdict];
@@ -289,8 +206,9 @@ print_verdict(const diag_report *r, const model *base, int interrupted)
 		    "%.3f)\n", c->label, r->cand[r->over].label,
 		    r->cand[r->over].daicc, c->cv_gain,
 		    r->cand[r->over].cv_gain);
-	printf("verdict: %s delta_aicc=%.2f delta_bic=%.2f cv_gain=%.3f",
-	    extend_kind_name(c->kind), c->daicc, c->dbic, c->cv_gain);
+	diag_conf_print(r, cf);
+	printf("%s: %s delta_aicc=%.2f delta_bic=%.2f cv_gain=%.3f",
+	    vname, extend_kind_name(c->kind), c->daicc, c->dbic, c->cv_gain);
 	print_found(c, base);
 	/* also=: the near-equals, another kind by its name, the same
 	 * kind elsewhere by its label */
@@ -299,14 +217,16 @@ print_verdict(const diag_report *r, const model *base, int interrupted)
 	if (r->alt >= 0)
 		printf("%s%s", r->tie >= 0 ? "," : " also=",
 		    r->cand[r->alt].label);
+	diag_conf_verdict(cf);
 	printf("\n");
 }
 
 enum { D_KINDS, D_ITER, D_START, D_BLOCKS, D_AICC, D_BIC, D_CV, D_THREADS,
-	D_BUDGET, D_ROUNDS, D_BASE, D_SEED, D_N };
+	D_BUDGET, D_ROUNDS, D_BASE, D_SEED, D_CONF, D_N };
 static const char *const diag_keys[] = {
 	"kinds", "max_iter", "start_iter", "blocks", "aicc", "bic", "cv",
-	"threads", "budget", "rounds", "base_starts", "seed", NULL
+	"threads", "budget", "rounds", "base_starts", "seed", "confidence",
+	NULL
 };
 
 static int
@@ -332,7 +252,8 @@ parse_kinds(session *s, const char *v, unsigned *kinds)
 }
 
 static int
-parse_diag_options(session *s, int argc, char **argv, diag_options *o)
+parse_diag_options(session *s, int argc, char **argv, diag_options *o,
+    int *nconf)
 {
 	const char *v[D_N] = { NULL };
 	double d;
@@ -394,32 +315,39 @@ parse_diag_options(session *s, int argc, char **argv, diag_options *o)
 			return CMD_FAIL;
 		o->seed = (unsigned long)d;
 	}
+	*nconf = 0;
+	if (v[D_CONF]) {
+		if (cmd_opt_whole(s, "confidence", v[D_CONF], 0, 10000, &d))
+			return CMD_FAIL;
+		*nconf = (int)d;
+	}
 	return CMD_OK;
 }
 
+/* One diagnosis of m with o and nconf resamples, printed, its verdict
+ * line named vname and note (when not NULL) printed before it.  Returns
+ * the diagnosis's status (BD_OK, BD_ERR_INTERRUPTED, or an error
+ * reported with cmd_error). */
 static int
-cmd_diagnose(session *s, int argc, char **argv)
+diagnose_one(session *s, const model *m, const diag_options *o, int nconf,
+    const char *vname, const char *note)
 {
-	const model *m = S_MODEL(s);
-	diag_options o;
 	diag_report *r;
 	diag_work *w;
 	bd_error err;
 	char name[MODEL_NAME_MAX];
 	diag_progress prog = { s, 0, 0, "", util_now() };
+	diag_conf cf;
 	int rc;
 
-	if (s->data == NULL)
-		return cmd_error(s, "no data loaded (use 'load data FILE')");
-	if (parse_diag_options(s, argc, argv, &o) != CMD_OK)
-		return CMD_FAIL;
 	prog.tty = s->interactive && isatty(STDERR_FILENO);
 	r = calloc(1, sizeof *r);
-	w = diag_alloc(&o);
+	w = diag_alloc(o);
 	if (r == NULL || w == NULL) {
 		free(r);
 		diag_free(w);
-		return cmd_error(s, "out of memory");
+		cmd_error(s, "out of memory");
+		return BD_ERR_NOMEM;
 	}
 	/* the stages of diagnose.h; Ctrl-C ends the rounds, and what was
 	 * found is still compared */
@@ -429,16 +357,28 @@ cmd_diagnose(session *s, int argc, char **argv)
 		rc = diag_iterate(w, &err);
 	if (rc == DIAG_DONE || rc == BD_ERR_INTERRUPTED)
 		rc = diag_finish(w, r, &err);
+	memset(&cf, 0, sizeof cf);
+	if (rc == BD_OK && nconf > 0) {
+		/* a confidence run cut by Ctrl-C keeps the verdict */
+		on_diag_progress("confidence", 0, nconf, &prog);
+		if (diag_confidence(w, r, nconf, &cf, &err) ==
+		    BD_ERR_INTERRUPTED) {
+			session_use_interrupt(s);
+			cmd_warn(s, "confidence interrupted: %d of %d "
+			    "resamples ran", cf.n, nconf);
+		}
+	}
 	diag_progress_done(&prog);
 	diag_free(w);
 	if (rc == BD_ERR_INTERRUPTED)
 		session_use_interrupt(s);
 	if (rc != BD_OK && rc != BD_ERR_INTERRUPTED) {
 		free(r);
-		return cmd_error(s, "%s", err.msg);
+		cmd_error(s, "%s", err.msg);
+		return rc;
 	}
-	print_residuals(r);
-	print_checks(r, m);
+	diag_print_residuals(r);
+	diag_print_checks(r, m);
 	print_candidates(r);
 	if (rc == BD_ERR_INTERRUPTED)
 		cmd_warn(s, "interrupted: the comparison is incomplete");
@@ -461,9 +401,58 @@ cmd_diagnose(session *s, int argc, char **argv)
 	cmd_outcome_verdict(s, rc == BD_ERR_INTERRUPTED ? "interrupted" :
 	    r->verdict >= 0 ? extend_kind_name(r->cand[r->verdict].kind) :
 	    "none");
-	print_verdict(r, r->base_model, rc == BD_ERR_INTERRUPTED);
+	diag_conf_outcome(s, &cf);
+	if (note != NULL)
+		printf("%s\n", note);
+	print_verdict(r, r->base_model, rc == BD_ERR_INTERRUPTED, &cf, vname);
 	diag_report_free(r);
 	free(r);
+	return rc;
+}
+
+/* On a base whose free entries the data do not determine, the base as
+ * given is diagnosed with 0.3 of the budget, then the diagonal base
+ * (off-diagonal entries 0 and frozen, refitted by the diagnosis's own
+ * search) with what is left: its verdict is the one to read, and the
+ * last line. */
+static int
+cmd_diagnose(session *s, int argc, char **argv)
+{
+	const model *m = S_MODEL(s);
+	diag_options o, o2;
+	diag_flex fx;
+	bd_error err;
+	model *dm;
+	char note[400];
+	double t0 = util_now();
+	int rc, nconf;
+
+	if (s->data == NULL)
+		return cmd_error(s, "no data loaded (use 'load data FILE')");
+	if (parse_diag_options(s, argc, argv, &o, &nconf) != CMD_OK)
+		return CMD_FAIL;
+	if (diag_base_flex(m, s->data, o.constraint, &fx, &err) != BD_OK ||
+	    !fx.flexible) {
+		rc = diagnose_one(s, m, &o, nconf, "verdict", NULL);
+		return rc == BD_OK ? CMD_OK : CMD_FAIL;
+	}
+	if ((dm = malloc(sizeof *dm)) == NULL)
+		return cmd_error(s, "out of memory");
+	diag_flex_print(&fx, note, sizeof note);
+	o2 = o;
+	o.budget_s *= 0.3;
+	rc = diagnose_one(s, m, &o, nconf, "verdict on the base as given",
+	    NULL);
+	if (rc == BD_OK) {
+		diag_diagonal_base(m, dm);
+		snprintf(dm->name, sizeof dm->name, "%.*s-diag",
+		    MODEL_NAME_MAX - 6, m->name);
+		o2.budget_s = fmax(0.1, o2.budget_s - (util_now() - t0));
+		printf("the diagonal base (off-diagonal entries 0 and frozen), "
+		    "refitted and diagnosed:\n");
+		rc = diagnose_one(s, dm, &o2, nconf, "verdict", note);
+	}
+	free(dm);
 	return rc == BD_OK ? CMD_OK : CMD_FAIL;
 }
 
@@ -715,7 +704,7 @@ static const cmd_sub extend_subs[] = {
 };
 
 const cmd cmd_table_diag[] = {
-	{ "diagnose", "diagnose [budget=S] [rounds=N] [k=v...]",
+	{ "diagnose", "diagnose [budget=S] [rounds=N] [confidence=B] [k=v...]",
 	  "what the fit gets wrong, and which extension explains it",
 	  "Analyses the residuals of the current model per channel (noise\n"
 	  "from _sd columns, else estimated from the measured values alone),\n"
@@ -731,8 +720,15 @@ const cmd cmd_table_diag[] = {
 	  "only when dAICc < aicc (-10), dBIC < bic (-10) and the gain on\n"
 	  "held-out frequencies (every fifth, blocks= folds) exceeds cv (0.1).\n"
 	  "The chosen model is kept as BASE+CAUSE.\n"
+	  "confidence=B refits the verdict and its nearest rival on B data\n"
+	  "sets drawn from the fitted model with the noise, says in how many\n"
+	  "the same cause wins (same_cause=S/N) and gives 95 % intervals of\n"
+	  "its key values (freq_hz_ci=, mass_kg_ci=, mass_factor_ci=).  On a\n"
+	  "base whose free entries the data do not determine (all 108 free)\n"
+	  "it says so, also diagnoses the diagonal base, and says to read its\n"
+	  "verdict, the last line.\n"
 	  "Other options: kinds=K,K... base_starts=N max_iter=N start_iter=N\n"
-	  "blocks=N aicc=D bic=D cv=G seed=N threads=N.\n"
+	  "blocks=N aicc=D bic=D cv=G seed=N threads=N confidence=B.\n"
 	  "Last line: verdict: CAUSE delta_aicc=D cv_gain=G ..., or after\n"
 	  "Ctrl-C verdict: interrupted best=CAUSE ...",
 	  cmd_diagnose, NULL, diag_keys, NULL,

@@ -8,7 +8,9 @@
  *   diag_score.c  fits and scores in noise units: chi2, refits,
  *                 cross-validation, the weighted table
  *   diag_cand.c   the candidates: their models, grids and starts, which
- *                 stay in the search, and what each found */
+ *                 stay in the search, and what each found
+ *   diag_conf.c   how sure the verdict is: resamples and intervals
+ *   diag_flex.c   a base with more free entries than the data determine */
 #ifndef BIODYN_DIAG_INT_H
 #define BIODYN_DIAG_INT_H
 
@@ -97,6 +99,11 @@ struct diag_work {
  * evaluated. */
 double diag_chi2(const model *m, const table *wt, const int *block_of, int b,
     double *chi2);
+
+/* The weight of the phase at row k of channel ch of wt, as a weighted
+ * fit has it (fitprob_phase_weight): the phase's residual in radians
+ * times it is in noise units.  0 where there is no phase. */
+double diag_phase_weight(const table *wt, int ch, int k);
 
 /* The free parameters of m. */
 int diag_count_free(const model *m);

@@ -8,10 +8,8 @@
 #include "response.h"
 #include "util.h"
 
-/* The weight of the phase at row k of channel ch of wt, as a weighted
- * fit has it (fitprob_phase_weight); 0 where there is no phase. */
-static double
-phase_weight(const table *wt, int ch, int k)
+double
+diag_phase_weight(const table *wt, int ch, int k)
 {
 	if (wt->ph[ch] == NULL || wt->val[ch] == NULL)
 		return 0.0;
@@ -47,8 +45,8 @@ diag_chi2(const model *m, const table *wt, const int *block_of, int b,
 				    (b >= 0 && block_of[k] != b))
 					continue;
 				c2 += z * z;
-				if (phase && (w = phase_weight(wt, ch, k)) >
-				    0.0) {
+				if (phase && (w = diag_phase_weight(wt, ch,
+				    k)) > 0.0) {
 					z = w * util_wrap_angle(ph[ch * nf + k] -
 					    wt->ph[ch][k] * (M_PI / 180.0));
 					c2 += z * z;

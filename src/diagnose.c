@@ -238,17 +238,48 @@ report_progress(const diag_work *w, const char *stage, int done, int total)
 
 /* The budget: every rule of the time budget is here. */
 
+/* Under a budget, the shares of it that the base's search and the
+ * candidates' fixed starts may take (from the start) before they launch
+ * no more starts, and the cap of each start's refine.  On a diagonal
+ * base they never bind; on all 108 entries the base and the fixed
+ * starts alone took the whole budget. */
+#define DIAG_BASE_SHARE 0.15
+#define DIAG_FIXED_SHARE 0.45
+
+/* Whether the search share of the budget is spent (never under
+ * rounds=). */
+static int
+share_spent(const diag_work *w)
+{
+	return w->o.rounds == 0 &&
+	    util_now() - w->t0 > w->o.search_share * w->o.budget_s;
+}
+
 /* The GA rounds run exactly o.rounds when that is set; else at least
- * o.min_rounds, then while the search share of the budget lasts. */
+ * o.min_rounds, then while the search share of the budget lasts; no
+ * GA batch is launched after it (diag_iterate), so that the rounds end
+ * near it even where one round takes half the budget. */
 static int
 rounds_over(const diag_work *w)
 {
-	const diag_options *o = &w->o;
+	if (w->o.rounds > 0)
+		return w->round >= w->o.rounds;
+	return w->round >= w->o.min_rounds && share_spent(w);
+}
 
-	if (o->rounds > 0)
-		return w->round >= o->rounds;
-	return w->round >= o->min_rounds &&
-	    util_now() - w->t0 > o->search_share * o->budget_s;
+/* Caps fo's refines and so's launching at share of the budget from the
+ * start, when there is a budget. */
+static void
+budget_search(const diag_work *w, double share, fit_options *fo,
+    search_options *so)
+{
+	double b = w->o.budget_s;
+
+	if (w->o.rounds > 0)
+		return;
+	fo->refine.time_limit_s = fmin(fo->refine.time_limit_s,
+	    DIAG_BASE_SHARE * b);
+	so->budget_s = fmax(1e-3, w->t0 + share * b - util_now());
 }
 
 /* Whether the whole budget is spent (never under rounds=). */
@@ -267,6 +298,16 @@ budget_spent(const diag_work *w)
  * base that never binds; on all 108 entries it keeps the diagnosis
  * within its budget. */
 #define DIAG_TAIL_MIN_S 0.05
+
+/* Whether the deadline of the refits has passed: the full refits of
+ * step 3 then keep their best start as it is, and the base takes no
+ * share (step 4). */
+static int
+budget_past(const diag_work *w)
+{
+	return w->deadline > 0.0 && util_now() > w->deadline;
+}
+
 static double
 diag_time_left(const diag_work *w, int units)
 {
@@ -321,6 +362,7 @@ init_base(diag_work *w, const model *m, bd_error *err)
 	report_progress(w, "base", 0, w->o.base_starts);
 	memcpy(rep->base_model, m, sizeof *m);
 	so.starts = w->o.base_starts;
+	budget_search(w, DIAG_BASE_SHARE, &fo, &so);
 	rc = search_run(rep->base_model, w->wt, NULL, &fo, &so, base_start,
 	    NULL, NULL, NULL, w->stop, &w->br, err);
 	if (rc != BD_OK && rc != BD_ERR_INTERRUPTED)
@@ -361,6 +403,7 @@ init_cands(diag_work *w, const table *t, bd_error *err)
 
 		so.starts = w->cs[i].ngrid + 1;	/* the fixed starts first */
 		fo.constraint = w->cs[i].constraint;
+		budget_search(w, DIAG_FIXED_SHARE, &fo, &so);
 		if (search_init(&w->cs[i].s, rep->base_model, w->wt, NULL, &fo,
 		    &so, diag_cand_start, &w->cs[i], NULL, NULL, w->stop) !=
 		    BD_OK)
@@ -372,6 +415,10 @@ init_cands(diag_work *w, const table *t, bd_error *err)
 	for (i = 0; i < w->nc && !w->interrupted; i++) {
 		diag_cand *c = &w->cs[i];
 
+		/* past the fixed starts' share only the nested start runs */
+		if (w->o.rounds == 0 && util_now() - w->t0 >
+		    DIAG_FIXED_SHARE * w->o.budget_s)
+			c->s.so.starts = 1;
 		while ((rc = search_iterate(&c->s)) == BD_OK)
 			;
 		if (rc == BD_ERR_INTERRUPTED)
@@ -382,6 +429,7 @@ init_cands(diag_work *w, const table *t, bd_error *err)
 			return rc;
 		}
 		c->fixed_done = 1;
+		c->s.so.budget_s = 0.0;	/* the GA rounds keep their own */
 		diag_rank_grid(c);
 		if (c->ga_starts)
 			c->s.so.starts = SEARCH_MAX_STARTS;
@@ -464,7 +512,8 @@ diag_iterate(diag_work *w, bd_error *err)
 	for (i = 0; i < w->nc && !w->interrupted; i++) {
 		diag_cand *c = &w->cs[i];
 
-		if (c->ga_starts == 0 || c->seed == NULL || c->dropped)
+		if (c->ga_starts == 0 || c->seed == NULL || c->dropped ||
+		    share_spent(w))
 			continue;
 		rc = search_iterate(&c->s);
 		if (rc == BD_ERR_INTERRUPTED)
@@ -492,6 +541,9 @@ refit_cands(diag_work *w)
 	diag_cand *cs = w->cs;
 	int i;
 
+	double tl = w->deadline > 0.0 ? fmax(DIAG_TAIL_MIN_S, 0.5 *
+	    (w->deadline - util_now()) / w->u3) : 0.0;
+
 	if (report_progress(w, "refits", 0, w->nc))
 		w->interrupted = 1;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(w->nt)
@@ -499,12 +551,20 @@ refit_cands(diag_work *w)
 		cs[i].m = malloc(sizeof *cs[i].m);
 		if (cs[i].m == NULL)
 			continue;
+		/* under a budget the full refits may take half of what
+		 * is left, the base's share and the cross-validation the
+		 * rest */
+		if (tl > 0.0)
+			cs[i].s.ffo.refine.time_limit_s = fmin(
+			    cs[i].s.ffo.refine.time_limit_s, tl);
+		if (budget_past(w))	/* the best start as it is */
+			cs[i].s.so.final_iter = 0;
 		if (search_finish(&cs[i].s, cs[i].m, &cs[i].res, NULL) !=
 		    BD_OK && cs[i].res.best < 0) {
 			free(cs[i].m);
 			cs[i].m = NULL;
 		} else if (cs[i].kind == EXT_MASS_MISMATCH &&
-		    !(w->stop && *w->stop)) {
+		    !(w->stop && *w->stop) && !budget_past(w)) {
 			diag_mass_line_search(cs[i].m, w->wt, &w->o, w->stop);
 			diag_mass_fresh_search(cs[i].m, w->rep.base_model,
 			    w->wt, &w->o, w->stop);
@@ -523,7 +583,7 @@ base_share(diag_work *w)
 	diag_report *rep = &w->rep;
 	int i;
 
-	for (i = 0; i < w->nc && !w->interrupted; i++) {
+	for (i = 0; i < w->nc && !w->interrupted && !budget_past(w); i++) {
 		diag_fit df;
 
 		if (w->cs[i].m == NULL)

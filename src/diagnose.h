@@ -51,7 +51,8 @@ typedef struct diag_options {
 	int base_starts;	/* starts of the base's search: 8 */
 	double budget_s;	/* wall seconds for the whole diagnosis: 90 */
 	double search_share;	/* of it for the candidates' GA rounds: 0.75 */
-	int min_rounds;		/* GA rounds run whatever the budget: 1 */
+	int min_rounds;		/* GA rounds at least, while the search
+				 * share of the budget lasts: 1 */
 	int rounds;		/* exactly this many rounds; 0 = budget */
 	unsigned long seed;	/* of the GA starts: 1 */
 	int nblocks;		/* cross-validation blocks: 5 */
@@ -238,5 +239,73 @@ double diag_cand_best(const diag_work *w, int i);
 
 /* The name under which a candidate's model is kept: "BASE+KIND". */
 void diag_model_name(const char *base, int kind, char *buf, size_t size);
+
+/* How sure the verdict is (diag_conf.c) ----------------------------- */
+
+#define DIAG_CONF_KEYS 2	/* key values of a verdict, at most */
+
+typedef struct diag_conf {
+	int nasked;		/* resamples asked */
+	int n;			/* resamples whose refits all ran */
+	int same;		/* of them, those the verdict's cause won */
+	int verdict;		/* the verdict, index into rep->cand, or -1 */
+	int rival;		/* its nearest rival, or -1 */
+	int rival_wins;		/* resamples the rival won */
+	int nkey;		/* key values with intervals */
+	const char *key[DIAG_CONF_KEYS];	/* freq_hz, mass_kg, mass_factor */
+	double value[DIAG_CONF_KEYS];	/* the verdict's own */
+	double lo[DIAG_CONF_KEYS], hi[DIAG_CONF_KEYS];	/* 95 % interval of
+				 * the resamples, NAN when fewer than 2 */
+	double time_s;
+} diag_conf;
+
+/* The names of the key values of a verdict of kind (names[0..1], NULL
+ * past the last): a missing segment's freq_hz (along its main axis) and
+ * mass_kg, a mass mismatch's mass_factor, a sensor resonance's freq_hz;
+ * none for the other kinds. */
+void diag_conf_keys(int kind, const char **names);
+
+/* A parametric bootstrap of rep's verdict, after diag_finish filled rep
+ * from w (and before diag_free): nb data sets drawn from the verdict's
+ * fitted model (the base when the verdict is none) with the noise every
+ * fit of w used, and on each the base, the verdict and its nearest
+ * rival (the other fitted candidate of lowest dAICc) refitted from
+ * their fits, nt resamples at a time.  The verdict's cause wins a
+ * resample when it passes the AICc and BIC bars against the base and
+ * has a lower AICc than the rival; a verdict of none wins when the
+ * rival does not pass them.  The key values' 95 % intervals are the
+ * resamples' 2.5 and 97.5 % quantiles; since each refit starts from the
+ * diagnosis's own fit, they leave out other optima.  Resample b's noise
+ * depends on o.seed and b only.  Returns BD_OK, BD_ERR_INTERRUPTED (cf
+ * holds the resamples that ran), BD_ERR_INVAL before diag_finish, or
+ * BD_ERR_NOMEM, with err filled. */
+int diag_confidence(diag_work *w, const diag_report *rep, int nb,
+    diag_conf *cf, bd_error *err);
+
+/* A base with more free entries than the data determine (diag_flex.c) */
+
+typedef struct diag_flex {
+	int nfree;		/* free parameters */
+	int noffdiag;		/* of them, off-diagonal K and C entries */
+	int nvar;		/* variables of the constraint */
+	int nnull;		/* directions the data do not determine: the
+				 * variables less the rank of the scaled
+				 * Jacobian at m; -1 when not computed */
+	int flexible;		/* nnull > 0 */
+} diag_flex;
+
+/* Counts m's free entries and, when some free off-diagonal K or C entry
+ * is not 0 (as after a fit of them; at 0 the moduli do not change with
+ * one to first order, whether the data determine it or not), the
+ * directions its Jacobian against t (under constraint) leaves
+ * undetermined.  Such a base can absorb a missing cause, so that a
+ * diagnosis of it alone reads "nothing is missing".  Returns BD_OK, or
+ * the status of fit_uncertainty_compute with err filled. */
+int diag_base_flex(const model *m, const table *t, int constraint,
+    diag_flex *fx, bd_error *err);
+
+/* The diagonal base: a copy of m into out with every off-diagonal K and
+ * C entry 0 and frozen. */
+void diag_diagonal_base(const model *m, model *out);
 
 #endif

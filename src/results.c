@@ -23,7 +23,8 @@
 const char *const results_columns[] = {
 	"time", "script", "line", "command", "data", "model", "seed",
 	"objective", "constraint", "stht_x", "stht_y", "stht_z", "apms_x",
-	"apms_y", "apms_z", "J_total", "stable", "passive", "verdict", NULL
+	"apms_y", "apms_z", "J_total", "stable", "passive", "same_cause",
+	"freq_hz_ci", "mass_kg_ci", "mass_factor_ci", "verdict", NULL
 };
 
 /* Writes the row (and the header first when head) into a malloc'd
@@ -84,6 +85,10 @@ make_row(session *s, int n, char **w, const cmd_outcome *out, char sep,
 	export_num(&t, have_j ? r.total : NAN);
 	export_text(&t, !have_poles ? NULL : pr->stable ? "yes" : "no");
 	export_text(&t, !have_poles ? NULL : pr->passive ? "yes" : "no");
+	/* diagnose confidence=B: its share and intervals, else empty */
+	export_num(&t, out->conf ? out->same_cause : NAN);
+	for (i = 0; i < CMD_OUTCOME_CI; i++)
+		export_text(&t, out->ci[i][0] != '\0' ? out->ci[i] : NULL);
 	/* A run stopped by SIGINT is not a finished result: its row says
 	 * so where a diagnose's verdict goes. */
 	export_text(&t, s->interrupt_used ? "interrupted" : out->verdict);
