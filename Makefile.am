@@ -43,6 +43,7 @@ libbiodyn_core_a_SOURCES = \
 	src/extend.c src/extend.h \
 	src/diagnose.c src/diagnose.h src/diag_int.h \
 	src/diag_score.c src/diag_cand.c src/diag_conf.c src/diag_flex.c \
+	src/diag_analyse.c \
 	src/export.c src/export.h \
 	src/curves.c src/curves.h \
 	src/plot.h \

@@ -138,9 +138,10 @@ print_found(const diag_candidate *c, const model *base)
 	}
 }
 
-/* The verdict's lines.  An interrupted diagnosis names the best
- * candidate it had, by dAICc, and says it was cut: its comparison is
- * incomplete, so it is no verdict of none either. */
+/* The verdict's lines, the last begun by vname (which may hold lines
+ * of its own before it) and cf's confidence.  An interrupted diagnosis
+ * names the best candidate it had, by dAICc, and says it was cut: its
+ * comparison is incomplete, so it is no verdict of none either. */
 static void
 print_verdict(const diag_report *r, const model *base, int interrupted,
     const diag_conf *cf, const char *vname)
@@ -335,7 +336,7 @@ diagnose_one(session *s, const model *m, const diag_options *o, int nconf,
 	diag_report *r;
 	diag_work *w;
 	bd_error err;
-	char name[MODEL_NAME_MAX];
+	char name[MODEL_NAME_MAX], head[512];
 	diag_progress prog = { s, 0, 0, "", util_now() };
 	diag_conf cf;
 	int rc;
@@ -402,9 +403,10 @@ diagnose_one(session *s, const model *m, const diag_options *o, int nconf,
 	    r->verdict >= 0 ? extend_kind_name(r->cand[r->verdict].kind) :
 	    "none");
 	diag_conf_outcome(s, &cf);
-	if (note != NULL)
-		printf("%s\n", note);
-	print_verdict(r, r->base_model, rc == BD_ERR_INTERRUPTED, &cf, vname);
+	/* the note goes just before the verdict line, after its reasons */
+	snprintf(head, sizeof head, "%s%s%s", note != NULL ? note : "",
+	    note != NULL ? "\n" : "", vname);
+	print_verdict(r, r->base_model, rc == BD_ERR_INTERRUPTED, &cf, head);
 	diag_report_free(r);
 	free(r);
 	return rc;
@@ -414,7 +416,7 @@ diagnose_one(session *s, const model *m, const diag_options *o, int nconf,
  * given is diagnosed with 0.3 of the budget, then the diagonal base
  * (off-diagonal entries 0 and frozen, refitted by the diagnosis's own
  * search) with what is left: its verdict is the one to read, and the
- * last line. */
+ * last line, and the only one confidence= tests. */
 static int
 cmd_diagnose(session *s, int argc, char **argv)
 {
@@ -441,8 +443,7 @@ cmd_diagnose(session *s, int argc, char **argv)
 	diag_flex_print(&fx, note, sizeof note);
 	o2 = o;
 	o.budget_s *= 0.3;
-	rc = diagnose_one(s, m, &o, nconf, "verdict on the base as given",
-	    NULL);
+	rc = diagnose_one(s, m, &o, 0, "verdict on the base as given", NULL);
 	if (rc == BD_OK) {
 		diag_diagonal_base(m, dm);
 		snprintf(dm->name, sizeof dm->name, "%.*s-diag",

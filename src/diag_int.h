@@ -9,6 +9,7 @@
  *                 cross-validation, the weighted table
  *   diag_cand.c   the candidates: their models, grids and starts, which
  *                 stay in the search, and what each found
+ *   diag_analyse.c  the model as given: residuals, physical checks
  *   diag_conf.c   how sure the verdict is: resamples and intervals
  *   diag_flex.c   a base with more free entries than the data determine */
 #ifndef BIODYN_DIAG_INT_H
@@ -90,6 +91,15 @@ struct diag_work {
 				 * diag_finish */
 };
 
+/* The model as given (diag_analyse.c): residuals per channel against t
+ * with the noise sigma (CH_COUNT * t->n), their low-frequency check, the
+ * poles, the parameters at bounds and the unidentifiable directions
+ * (under o's constraint), into rep.  Returns BD_OK, or BD_ERR_NOMEM,
+ * BD_ERR_SINGULAR or BD_ERR_NODATA (no channel has 4 values) with err
+ * filled. */
+int diag_analyse(const model *m, const table *t, const diag_options *o,
+    const double *sigma, diag_report *rep, bd_error *err);
+
 /* Fits and scores in noise units (diag_score.c) -------------------- */
 
 /* Squared residuals in noise units of m against wt, per channel into
@@ -141,7 +151,8 @@ double diag_cv_one(const model *m, const table *wt, const int *block_of,
 table *diag_noise_table(const table *t, const diag_report *rep,
     const double *sigma);
 
-/* Fit options of every refit here: noise units, one thread a start. */
+/* Fit options of every refit here: noise units, one thread a start,
+ * each refine capped at o->refit_time_s when it is set. */
 fit_options diag_fit_options(const diag_options *o, int max_iter);
 
 /* Search options of the searches here: nt starts at a time, as many as

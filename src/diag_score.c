@@ -178,6 +178,8 @@ diag_fit_options(const diag_options *o, int max_iter)
 	fo.resolved = o->resolved;
 	fo.screen_iter = o->start_iter;
 	fo.refine.max_iter = max_iter;
+	if (o->refit_time_s > 0.0)
+		fo.refine.time_limit_s = o->refit_time_s;
 	fo.refine.threads = 1;
 	fo.ga.seed = o->seed;
 	return fo;

@@ -42,6 +42,7 @@ diag_default_options(void)
 	o.cv_min = 0.1;
 	o.tie_aicc = 4.0;
 	o.threads = 0;
+	o.refit_time_s = 0.0;
 	return o;
 }
 
@@ -50,82 +51,6 @@ diag_model_name(const char *base, int kind, char *buf, size_t size)
 {
 	snprintf(buf, size, "%.*s+%s", (int)(MODEL_NAME_MAX - 2 -
 	    strlen(extend_kind_name(kind))), base, extend_kind_name(kind));
-}
-
-/* The model as given: residuals and physical checks ---------------- */
-
-static int
-analyse(const model *m, const table *t, const diag_options *o,
-    const double *sigma, diag_report *rep, bd_error *err)
-{
-	response_ws *ws = response_alloc(m, t->n);
-	double *out = malloc(sizeof *out * CH_COUNT * (size_t)t->n);
-	fit_uncertainty u;
-	bd_error e2;
-	int ch, i, rc = BD_OK, any = 0;
-
-	if (ws == NULL || out == NULL) {
-		rc = bd_fail(err, BD_ERR_NOMEM, "out of memory");
-		goto done;
-	}
-	if (response_eval(m, NULL, t->freq, t->n, out, ws) != BD_OK) {
-		rc = bd_fail(err, BD_ERR_SINGULAR, "diagnose: the model cannot "
-		    "be evaluated at the data frequencies");
-		goto done;
-	}
-	rep->total_mass = model_total_mass(m, NULL);
-	for (ch = 0; ch < CH_COUNT; ch++) {
-		diag_channel *dc = &rep->ch[ch];
-
-		if (table_count(t, ch) < 4)
-			continue;
-		if (residual_analyse(t->freq, t->val[ch], out + ch * t->n,
-		    sigma + ch * t->n, t->n, NULL, &dc->rep, &e2) != BD_OK)
-			continue;
-		dc->have = any = 1;
-		dc->noise_c = rep->noise_c[ch];
-		dc->have_lowfreq = residual_lowfreq_check(ch, t->freq,
-		    t->val[ch], out + ch * t->n, dc->rep.sigma, t->n,
-		    rep->total_mass, NULL, &dc->lf, &e2) == BD_OK;
-	}
-	if (!any) {
-		rc = bd_fail(err, BD_ERR_NODATA, "diagnose: no channel has 4 "
-		    "usable measured values");
-		goto done;
-	}
-	rep->have_poles = poles_compute(m, NULL, &rep->poles, &e2) == BD_OK;
-	for (i = 0; i < m->np && rep->nbound < DIAG_MAX_BOUND; i++) {
-		const model_param *p = &m->par[i];
-		double tol = 1e-6 * fmax(fabs(p->value), 1e-12);
-
-		if (p->frozen)
-			continue;
-		if (p->value <= p->lo + tol || p->value >= p->hi - tol) {
-			rep->bound_par[rep->nbound] = i;
-			rep->bound_hi[rep->nbound++] = p->value >= p->hi - tol;
-		}
-	}
-	rep->nnull = -1;
-	if (diag_count_free(m) > 0 &&
-	    fit_uncertainty_compute(m, t, o->constraint, FIT_OBJ_AUTO, &u,
-	    &e2) == BD_OK) {
-		rep->nnull = u.nnull;
-		for (i = 0; i < u.nnull && i < 3; i++) {
-			int j, best = 0;
-
-			for (j = 1; j < u.n; j++)
-				if (fabs(u.null[i * u.n + j]) >
-				    fabs(u.null[i * u.n + best]))
-					best = j;
-			snprintf(rep->null_main[i], sizeof rep->null_main[i],
-			    "%s", u.name[best]);
-		}
-		fit_uncertainty_free(&u);
-	}
-done:
-	response_free(ws);
-	free(out);
-	return rc;
 }
 
 /* The base's start function: start 0 is the model as given, refined;
@@ -462,7 +387,7 @@ diag_init(diag_work *w, const model *m, const table *t, bd_error *err)
 	if (w->sigma == NULL)
 		return bd_fail(err, BD_ERR_NOMEM, "out of memory");
 	noise_sigma(t, w->sigma, rep->noise_c);
-	rc = analyse(m, t, &w->o, w->sigma, rep, err);
+	rc = diag_analyse(m, t, &w->o, w->sigma, rep, err);
 	if (rc != BD_OK)
 		return rc;
 	w->wt = diag_noise_table(t, rep, w->sigma);
@@ -565,10 +490,20 @@ refit_cands(diag_work *w)
 			cs[i].m = NULL;
 		} else if (cs[i].kind == EXT_MASS_MISMATCH &&
 		    !(w->stop && *w->stop) && !budget_past(w)) {
-			diag_mass_line_search(cs[i].m, w->wt, &w->o, w->stop);
-			diag_mass_fresh_search(cs[i].m, w->rep.base_model,
-			    w->wt, &w->o, w->stop);
-			diag_mass_line_search(cs[i].m, w->wt, &w->o, w->stop);
+			diag_options om = w->o;
+
+			/* its refits may each take a quarter of what is
+			 * left: on a diagonal base that never binds */
+			if (w->deadline > 0.0)
+				om.refit_time_s = fmax(DIAG_TAIL_MIN_S, 0.25 *
+				    (w->deadline - util_now()));
+			diag_mass_line_search(cs[i].m, w->wt, &om, w->stop);
+			/* a fresh search launches starts for at least 5 s */
+			if (tl == 0.0 || w->deadline - util_now() > fmax(5.0,
+			    0.1 * w->o.budget_s))
+				diag_mass_fresh_search(cs[i].m,
+				    w->rep.base_model, w->wt, &om, w->stop);
+			diag_mass_line_search(cs[i].m, w->wt, &om, w->stop);
 		}
 	}
 }

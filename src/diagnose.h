@@ -61,6 +61,9 @@ typedef struct diag_options {
 	double cv_min;		/* ... and cv gain above this: 0.1 */
 	double tie_aicc;	/* two candidates within this AICc: 4 */
 	int threads;		/* OpenMP threads, 0 = default */
+	double refit_time_s;	/* cap of each refine of the fits here, 0
+				 * none (diagnose sets it for the refits
+				 * after the rounds under a budget) */
 } diag_options;
 
 diag_options diag_default_options(void);
