@@ -42,6 +42,7 @@ diag_default_options(void)
 	o.cv_min = 0.1;
 	o.tie_aicc = 4.0;
 	o.threads = 0;
+	o.refit_time_s = 0.0;
 	return o;
 }
 
@@ -50,82 +51,6 @@ diag_model_name(const char *base, int kind, char *buf, size_t size)
 {
 	snprintf(buf, size, "%.*s+%s", (int)(MODEL_NAME_MAX - 2 -
 	    strlen(extend_kind_name(kind))), base, extend_kind_name(kind));
-}
-
-/* The model as given: residuals and physical checks ---------------- */
-
-static int
-analyse(const model *m, const table *t, const diag_options *o,
-    const double *sigma, diag_report *rep, bd_error *err)
-{
-	response_ws *ws = response_alloc(m, t->n);
-	double *out = malloc(sizeof *out * CH_COUNT * (size_t)t->n);
-	fit_uncertainty u;
-	bd_error e2;
-	int ch, i, rc = BD_OK, any = 0;
-
-	if (ws == NULL || out == NULL) {
-		rc = bd_fail(err, BD_ERR_NOMEM, "out of memory");
-		goto done;
-	}
-	if (response_eval(m, NULL, t->freq, t->n, out, ws) != BD_OK) {
-		rc = bd_fail(err, BD_ERR_SINGULAR, "diagnose: the model cannot "
-		    "be evaluated at the data frequencies");
-		goto done;
-	}
-	rep->total_mass = model_total_mass(m, NULL);
-	for (ch = 0; ch < CH_COUNT; ch++) {
-		diag_channel *dc = &rep->ch[ch];
-
-		if (table_count(t, ch) < 4)
-			continue;
-		if (residual_analyse(t->freq, t->val[ch], out + ch * t->n,
-		    sigma + ch * t->n, t->n, NULL, &dc->rep, &e2) != BD_OK)
-			continue;
-		dc->have = any = 1;
-		dc->noise_c = rep->noise_c[ch];
-		dc->have_lowfreq = residual_lowfreq_check(ch, t->freq,
-		    t->val[ch], out + ch * t->n, dc->rep.sigma, t->n,
-		    rep->total_mass, NULL, &dc->lf, &e2) == BD_OK;
-	}
-	if (!any) {
-		rc = bd_fail(err, BD_ERR_NODATA, "diagnose: no channel has 4 "
-		    "usable measured values");
-		goto done;
-	}
-	rep->have_poles = poles_compute(m, NULL, &rep->poles, &e2) == BD_OK;
-	for (i = 0; i < m->np && rep->nbound < DIAG_MAX_BOUND; i++) {
-		const model_param *p = &m->par[i];
-		double tol = 1e-6 * fmax(fabs(p->value), 1e-12);
-
-		if (p->frozen)
-			continue;
-		if (p->value <= p->lo + tol || p->value >= p->hi - tol) {
-			rep->bound_par[rep->nbound] = i;
-			rep->bound_hi[rep->nbound++] = p->value >= p->hi - tol;
-		}
-	}
-	rep->nnull = -1;
-	if (diag_count_free(m) > 0 &&
-	    fit_uncertainty_compute(m, t, o->constraint, FIT_OBJ_AUTO, &u,
-	    &e2) == BD_OK) {
-		rep->nnull = u.nnull;
-		for (i = 0; i < u.nnull && i < 3; i++) {
-			int j, best = 0;
-
-			for (j = 1; j < u.n; j++)
-				if (fabs(u.null[i * u.n + j]) >
-				    fabs(u.null[i * u.n + best]))
-					best = j;
-			snprintf(rep->null_main[i], sizeof rep->null_main[i],
-			    "%s", u.name[best]);
-		}
-		fit_uncertainty_free(&u);
-	}
-done:
-	response_free(ws);
-	free(out);
-	return rc;
 }
 
 /* The base's start function: start 0 is the model as given, refined;
@@ -238,17 +163,48 @@ report_progress(const diag_work *w, const char *stage, int done, int total)
 
 /* The budget: every rule of the time budget is here. */
 
+/* Under a budget, the shares of it that the base's search and the
+ * candidates' fixed starts may take (from the start) before they launch
+ * no more starts, and the cap of each start's refine.  On a diagonal
+ * base they never bind; on all 108 entries the base and the fixed
+ * starts alone took the whole budget. */
+#define DIAG_BASE_SHARE 0.15
+#define DIAG_FIXED_SHARE 0.45
+
+/* Whether the search share of the budget is spent (never under
+ * rounds=). */
+static int
+share_spent(const diag_work *w)
+{
+	return w->o.rounds == 0 &&
+	    util_now() - w->t0 > w->o.search_share * w->o.budget_s;
+}
+
 /* The GA rounds run exactly o.rounds when that is set; else at least
- * o.min_rounds, then while the search share of the budget lasts. */
+ * o.min_rounds, then while the search share of the budget lasts; no
+ * GA batch is launched after it (diag_iterate), so that the rounds end
+ * near it even where one round takes half the budget. */
 static int
 rounds_over(const diag_work *w)
 {
-	const diag_options *o = &w->o;
+	if (w->o.rounds > 0)
+		return w->round >= w->o.rounds;
+	return w->round >= w->o.min_rounds && share_spent(w);
+}
 
-	if (o->rounds > 0)
-		return w->round >= o->rounds;
-	return w->round >= o->min_rounds &&
-	    util_now() - w->t0 > o->search_share * o->budget_s;
+/* Caps fo's refines and so's launching at share of the budget from the
+ * start, when there is a budget. */
+static void
+budget_search(const diag_work *w, double share, fit_options *fo,
+    search_options *so)
+{
+	double b = w->o.budget_s;
+
+	if (w->o.rounds > 0)
+		return;
+	fo->refine.time_limit_s = fmin(fo->refine.time_limit_s,
+	    DIAG_BASE_SHARE * b);
+	so->budget_s = fmax(1e-3, w->t0 + share * b - util_now());
 }
 
 /* Whether the whole budget is spent (never under rounds=). */
@@ -267,6 +223,16 @@ budget_spent(const diag_work *w)
  * base that never binds; on all 108 entries it keeps the diagnosis
  * within its budget. */
 #define DIAG_TAIL_MIN_S 0.05
+
+/* Whether the deadline of the refits has passed: the full refits of
+ * step 3 then keep their best start as it is, and the base takes no
+ * share (step 4). */
+static int
+budget_past(const diag_work *w)
+{
+	return w->deadline > 0.0 && util_now() > w->deadline;
+}
+
 static double
 diag_time_left(const diag_work *w, int units)
 {
@@ -321,6 +287,7 @@ init_base(diag_work *w, const model *m, bd_error *err)
 	report_progress(w, "base", 0, w->o.base_starts);
 	memcpy(rep->base_model, m, sizeof *m);
 	so.starts = w->o.base_starts;
+	budget_search(w, DIAG_BASE_SHARE, &fo, &so);
 	rc = search_run(rep->base_model, w->wt, NULL, &fo, &so, base_start,
 	    NULL, NULL, NULL, w->stop, &w->br, err);
 	if (rc != BD_OK && rc != BD_ERR_INTERRUPTED)
@@ -361,6 +328,7 @@ init_cands(diag_work *w, const table *t, bd_error *err)
 
 		so.starts = w->cs[i].ngrid + 1;	/* the fixed starts first */
 		fo.constraint = w->cs[i].constraint;
+		budget_search(w, DIAG_FIXED_SHARE, &fo, &so);
 		if (search_init(&w->cs[i].s, rep->base_model, w->wt, NULL, &fo,
 		    &so, diag_cand_start, &w->cs[i], NULL, NULL, w->stop) !=
 		    BD_OK)
@@ -372,6 +340,10 @@ init_cands(diag_work *w, const table *t, bd_error *err)
 	for (i = 0; i < w->nc && !w->interrupted; i++) {
 		diag_cand *c = &w->cs[i];
 
+		/* past the fixed starts' share only the nested start runs */
+		if (w->o.rounds == 0 && util_now() - w->t0 >
+		    DIAG_FIXED_SHARE * w->o.budget_s)
+			c->s.so.starts = 1;
 		while ((rc = search_iterate(&c->s)) == BD_OK)
 			;
 		if (rc == BD_ERR_INTERRUPTED)
@@ -382,6 +354,7 @@ init_cands(diag_work *w, const table *t, bd_error *err)
 			return rc;
 		}
 		c->fixed_done = 1;
+		c->s.so.budget_s = 0.0;	/* the GA rounds keep their own */
 		diag_rank_grid(c);
 		if (c->ga_starts)
 			c->s.so.starts = SEARCH_MAX_STARTS;
@@ -414,7 +387,7 @@ diag_init(diag_work *w, const model *m, const table *t, bd_error *err)
 	if (w->sigma == NULL)
 		return bd_fail(err, BD_ERR_NOMEM, "out of memory");
 	noise_sigma(t, w->sigma, rep->noise_c);
-	rc = analyse(m, t, &w->o, w->sigma, rep, err);
+	rc = diag_analyse(m, t, &w->o, w->sigma, rep, err);
 	if (rc != BD_OK)
 		return rc;
 	w->wt = diag_noise_table(t, rep, w->sigma);
@@ -464,7 +437,8 @@ diag_iterate(diag_work *w, bd_error *err)
 	for (i = 0; i < w->nc && !w->interrupted; i++) {
 		diag_cand *c = &w->cs[i];
 
-		if (c->ga_starts == 0 || c->seed == NULL || c->dropped)
+		if (c->ga_starts == 0 || c->seed == NULL || c->dropped ||
+		    share_spent(w))
 			continue;
 		rc = search_iterate(&c->s);
 		if (rc == BD_ERR_INTERRUPTED)
@@ -492,6 +466,9 @@ refit_cands(diag_work *w)
 	diag_cand *cs = w->cs;
 	int i;
 
+	double tl = w->deadline > 0.0 ? fmax(DIAG_TAIL_MIN_S, 0.5 *
+	    (w->deadline - util_now()) / w->u3) : 0.0;
+
 	if (report_progress(w, "refits", 0, w->nc))
 		w->interrupted = 1;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(w->nt)
@@ -499,16 +476,34 @@ refit_cands(diag_work *w)
 		cs[i].m = malloc(sizeof *cs[i].m);
 		if (cs[i].m == NULL)
 			continue;
+		/* under a budget the full refits may take half of what
+		 * is left, the base's share and the cross-validation the
+		 * rest */
+		if (tl > 0.0)
+			cs[i].s.ffo.refine.time_limit_s = fmin(
+			    cs[i].s.ffo.refine.time_limit_s, tl);
+		if (budget_past(w))	/* the best start as it is */
+			cs[i].s.so.final_iter = 0;
 		if (search_finish(&cs[i].s, cs[i].m, &cs[i].res, NULL) !=
 		    BD_OK && cs[i].res.best < 0) {
 			free(cs[i].m);
 			cs[i].m = NULL;
 		} else if (cs[i].kind == EXT_MASS_MISMATCH &&
-		    !(w->stop && *w->stop)) {
-			diag_mass_line_search(cs[i].m, w->wt, &w->o, w->stop);
-			diag_mass_fresh_search(cs[i].m, w->rep.base_model,
-			    w->wt, &w->o, w->stop);
-			diag_mass_line_search(cs[i].m, w->wt, &w->o, w->stop);
+		    !(w->stop && *w->stop) && !budget_past(w)) {
+			diag_options om = w->o;
+
+			/* its refits may each take a quarter of what is
+			 * left: on a diagonal base that never binds */
+			if (w->deadline > 0.0)
+				om.refit_time_s = fmax(DIAG_TAIL_MIN_S, 0.25 *
+				    (w->deadline - util_now()));
+			diag_mass_line_search(cs[i].m, w->wt, &om, w->stop);
+			/* a fresh search launches starts for at least 5 s */
+			if (tl == 0.0 || w->deadline - util_now() > fmax(5.0,
+			    0.1 * w->o.budget_s))
+				diag_mass_fresh_search(cs[i].m,
+				    w->rep.base_model, w->wt, &om, w->stop);
+			diag_mass_line_search(cs[i].m, w->wt, &om, w->stop);
 		}
 	}
 }
@@ -523,7 +518,7 @@ base_share(diag_work *w)
 	diag_report *rep = &w->rep;
 	int i;
 
-	for (i = 0; i < w->nc && !w->interrupted; i++) {
+	for (i = 0; i < w->nc && !w->interrupted && !budget_past(w); i++) {
 		diag_fit df;
 
 		if (w->cs[i].m == NULL)
