@@ -111,15 +111,22 @@ params_check_model(const model *m, bd_error *err)
 	return BD_OK;
 }
 
-/* The line NAME VALUE [free|frozen] [MIN MAX] sets the value, and the flag
- * and bounds when given; what the line does not say is kept. */
+/* The line NAME VALUE [free|frozen] [MIN MAX] [outside] sets the value,
+ * and the flag and bounds when given; what the line does not say is kept.
+ * `outside` lets the value lie outside the bounds, as an imported Table 2
+ * leaves it (params_print writes it there), so that such a model reads
+ * back as it was saved. */
 int
 params_apply_words(model *m, int nw, char **w, bd_error *err)
 {
 	model_param *p;
 	double value, lo, hi;
-	int i, k, st, frozen;
+	int i, k, st, frozen, outside = 0;
 
+	if (nw > 2 && strcmp(w[nw - 1], "outside") == 0) {
+		outside = 1;
+		nw--;
+	}
 	if (nw < 1)
 		return bd_fail(err, BD_ERR_PARSE, "empty parameter line");
 	if ((i = model_param_find(m, w[0])) < 0 || model_param_absent(m, i))
@@ -164,8 +171,14 @@ params_apply_words(model *m, int nw, char **w, bd_error *err)
 			    "%s: MIN %s is above MAX %s", w[0], w[k],
 			    w[k + 1]);
 	}
-	if ((st = params_check(m, i, value, lo, hi, err)) != BD_OK)
+	/* outside: the bounds and the value each as the rules want, the
+	 * value alone may lie beyond the bounds */
+	if ((st = params_check(m, i, outside ? (value < lo ? lo : value > hi ?
+	    hi : value) : value, lo, hi, err)) != BD_OK)
 		return st;
+	if (outside && !model_value_ok(p->kind, value))
+		return bd_fail(err, BD_ERR_RANGE, "%s: %g is not a value it can "
+		    "hold: %s", w[0], value, model_value_rule(p->kind));
 	p->value = value;
 	p->frozen = frozen;
 	p->lo = lo;
@@ -214,7 +227,8 @@ params_read(model *m, const char *path, bd_error *err)
 		nw = util_split(line, w, 8, 0);
 		if (nw < 0) {
 			st = bd_fail(err, BD_ERR_PARSE, "%s:%ld: too many "
-			    "words (NAME VALUE [free|frozen] [MIN MAX])",
+			    "words (NAME VALUE [free|frozen] [MIN MAX] "
+			    "[outside])",
 			    path, lineno);
 			break;
 		}
@@ -255,11 +269,12 @@ params_print(const model *m, FILE *fp)
 			continue;
 		/* Bounds always: a line without them keeps the bounds the
 		 * model has, which are not infinite by default. */
-		fprintf(fp, "%-10s %s %s %s %s\n", model_param_name(m, i, name,
-		    sizeof name), util_format_exact(a, sizeof a, p->value),
-		    p->frozen ? "frozen" : "free", util_format_exact(b,
-		    sizeof b, p->lo), util_format_exact(c, sizeof c,
-		    p->hi));
+		fprintf(fp, "%-10s %s %s %s %s%s\n", model_param_name(m, i,
+		    name, sizeof name), util_format_exact(a, sizeof a,
+		    p->value), p->frozen ? "frozen" : "free",
+		    util_format_exact(b, sizeof b, p->lo), util_format_exact(c,
+		    sizeof c, p->hi), p->value < p->lo || p->value > p->hi ?
+		    " outside" : "");
 	}
 }
 
@@ -272,7 +287,7 @@ params_write(const model *m, const char *path, bd_error *err)
 	if ((st = atomic_open(&af, path, err)) != BD_OK)
 		return st;
 	fprintf(af.fp, "# biodyn parameters of model %s\n"
-	    "# NAME VALUE free|frozen [MIN MAX]\n", m->name);
+	    "# NAME VALUE free|frozen [MIN MAX] [outside]\n", m->name);
 	params_print(m, af.fp);
 	return atomic_commit(&af, err);
 }
