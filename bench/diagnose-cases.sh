@@ -21,7 +21,8 @@
 # A verdict is right when it names the effect and its key value: a
 # segment's frequency within 15 % of one of its two resonances, a total
 # mass within 10 %, a sensor's channel and its frequency within 10 %, a
-# coupling's connection and axis pair.
+# coupling's connection and axis pair, a rotation's segment and axis and
+# its mode's frequency within 20 % (the tilt is shown, not required).
 # Prints one line a case, then `name value unit` lines, and with
 # KEEP_DIR=DIR keeps every case's files there.
 set -eu
@@ -46,6 +47,7 @@ if [ -z "$cases" ]; then
 	# does not absorb (see tests/gen_cases.c).
 	for s in 1 2 3 4; do cases="$cases hysteretic:$s"; done
 	for s in 1 2 3 4 5 6; do cases="$cases coupling:$s"; done
+	for s in 1 2 3 4 5 6; do cases="$cases rotation:$s"; done
 	cases="$cases none:1:full segment:2:full sensor:2:full"
 fi
 top=${KEEP_DIR:-$(mktemp -d "${TMPDIR:-/tmp}/biodyn-cases.XXXXXX")}
@@ -91,8 +93,8 @@ EOF
 	/^diagnose took / { dt = $3 }
 	END {
 		named = v == "" ? "error" : v
-		split("none none segment missing-segment mass mass-mismatch sensor sensor-resonance hysteretic hysteretic-damping cushion seat-cushion coupling axis-coupling", w, " ")
-		for (i = 1; i < 14; i += 2) cause[w[i]] = w[i + 1]
+		split("none none segment missing-segment mass mass-mismatch sensor sensor-resonance hysteretic hysteretic-damping cushion seat-cushion coupling axis-coupling rotation rotation", w, " ")
+		for (i = 1; i < 16; i += 2) cause[w[i]] = w[i + 1]
 		want = cause[kind]
 		ok = named == want
 		key = ""
@@ -117,6 +119,15 @@ EOF
 			ok = got["conn"] == truth["conn"] && got["axes"] == truth["axes"]
 			key = sprintf("conn %s/%s axes %s/%s", got["conn"],
 			    truth["conn"], got["axes"], truth["axes"])
+		}
+		if (ok && kind == "rotation") {
+			ok = got["segment"] == truth["segment"] &&
+			    got["axis"] == truth["axis"] &&
+			    near(got["freq_hz"], truth["freq_hz"], 0.20)
+			key = sprintf("%s/%s:%s/%s f %s/%s tilt %s/%s",
+			    got["segment"], truth["segment"], got["axis"],
+			    truth["axis"], got["freq_hz"], truth["freq_hz"],
+			    got["tilt"], truth["tilt"])
 		}
 		fitok = chi2 + 0 > 0 && chi2 <= 1.10 * truth["chi2_base_truth"]
 		printf "%s %s %s %d %.1f %.1f %s %s %d %s %s\n", kind, seed, named, ok,

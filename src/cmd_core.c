@@ -148,6 +148,15 @@ show_model(const session *s, const model *m)
 	for (i = 0; i < CH_COUNT; i++)
 		if (m->sensor[i].f >= 0)
 			printf("  sensor resonance on %s\n", channel_name(i));
+	for (i = 0; i < m->nrot; i++)
+		printf("  rotation %d %s  (%s about its joint)\n",
+		    m->rot[i].conn + 1, rot_axis_name[m->rot[i].axis],
+		    m->seg[m->rot[i].seg].name);
+	if (m->sensor_h >= 0)
+		printf("  sensor height %.4g m, tilt %s\n",
+		    m->par[m->sensor_h].value, m->tilt ? "on" : "off");
+	else if (m->tilt)
+		printf("  sensor tilt on\n");
 	if (m->seatmass >= 0)
 		printf("  seat mass %.4g kg (m.seat, moves with the seat)\n",
 		    m->par[m->seatmass].value);

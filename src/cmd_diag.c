@@ -194,6 +194,10 @@ print_candidates(const diag_report *r)
 		if (c->kind == EXT_SENSOR_RESONANCE)
 			printf("resonance %.3g Hz on %s; ", c->freq_hz,
 			    channel_name(c->channel));
+		if (c->kind == EXT_ROTATION)
+			printf("%s mode %.3g Hz on a fixed joint, tilt %s; ",
+			    rot_axis_name[c->axis], c->freq_hz, c->tilt ?
+			    "counted" : "not counted");
 		for (j = 0; j < c->npar; j++)
 			printf("%s%s=%.4g", j ? " " : "", c->parname[j],
 			    c->parval[j]);
@@ -218,6 +222,11 @@ print_found(const diag_candidate *c, const model *base)
 	case EXT_SENSOR_RESONANCE:
 		printf(" channel=%s freq_hz=%.3g", channel_name(c->channel),
 		    c->freq_hz);
+		break;
+	case EXT_ROTATION:
+		printf(" segment=%s axis=%s freq_hz=%.3g tilt=%s conn=%d",
+		    model_node_name(base, c->attach), rot_axis_name[c->axis],
+		    c->freq_hz, c->tilt ? "yes" : "no", c->conn + 1);
 		break;
 	case EXT_AXIS_COUPLING:
 		if (c->conn >= 0)
@@ -573,6 +582,25 @@ apply_extension(session *s, model *m, int kind, int argc, char **argv,
 		    n ? conns : NULL, n, er, err) : extend_hysteretic(m,
 		    n ? conns : NULL, n, 0.1, er, err);
 		break;
+	case EXT_ROTATION: {
+		int conn, ax, tilt = argc > 4 && strcmp(argv[argc - 1],
+		    "tilt") == 0;
+
+		if (argc < 4 || argc - tilt > 5)
+			return cmd_usage(s, cmd_find("extend"));
+		if (parse_conns(s, m, 3, argv, 2, &conn) != 1)
+			return CMD_FAIL;
+		ax = rot_axis_find(argv[3]);
+		if (ax < 0)
+			return cmd_error(s, "no rotation axis '%s' (pitch, roll)",
+			    argv[3]);
+		a = EXTEND_ROT_HZ0;
+		if (argc - tilt == 5 && ext_positive(s, "F_HZ", argv[4], &a))
+			return CMD_FAIL;
+		n = extend_rotation(m, conn, ax, a, EXTEND_ROT_H0,
+		    EXTEND_ROT_SENSOR_H0, tilt, er, err);
+		break;
+	}
 	case EXT_SEAT_CUSHION:
 		if (argc != 4)
 			return cmd_usage(s, cmd_find("extend"));
@@ -604,7 +632,7 @@ cmd_extend(session *s, int argc, char **argv)
 	if (kind < 0)
 		return cmd_error(s, "unknown extension '%s' (missing-segment, "
 		    "mass-mismatch, sensor-resonance, hysteretic-damping, "
-		    "seat-cushion, axis-coupling)", argv[1]);
+		    "seat-cushion, axis-coupling, rotation)", argv[1]);
 	m = malloc(sizeof *m);
 	if (m == NULL)
 		return cmd_error(s, "out of memory");
@@ -707,7 +735,8 @@ cmd_compare(session *s, int argc, char **argv)
 
 static const char *const extend_words[] = {
 	"missing-segment", "mass-mismatch", "sensor-resonance",
-	"hysteretic-damping", "seat-cushion", "axis-coupling", NULL
+	"hysteretic-damping", "seat-cushion", "axis-coupling", "rotation",
+	NULL
 };
 
 static const cmd_sub extend_subs[] = {
@@ -745,6 +774,9 @@ const cmd cmd_table_diag[] = {
 	  "extend hysteretic-damping [CONN...]\n"
 	  "extend seat-cushion K C\n"
 	  "extend axis-coupling [CONN...]\n"
+	  "extend rotation CONN pitch|roll [F_HZ] [tilt]   (the `to` segment\n"
+	  "  of CONN; Kr, Cr, h.SEG and for the head h.sensor free; tilt:\n"
+	  "  count the head sensor's tilt)\n"
 	  "The new model becomes current.",
 	  cmd_extend, extend_words, NULL, NULL,
 	  CMD_CHANGES_MODELS, extend_subs },

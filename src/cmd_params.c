@@ -1,4 +1,6 @@
-/* cmd_params.c - set, freeze, thaw, bound: editing parameters by selector. */
+/* cmd_params.c - set, freeze, thaw, bound: editing parameters by
+ * selector; sensor: where the head's accelerometer sits and whether its
+ * tilt is counted. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -147,6 +149,40 @@ cmd_bound(session *s, int argc, char **argv)
 	return CMD_OK;
 }
 
+/* sensor tilt on|off, sensor height H: the model-file lines of the same
+ * words, on the current model. */
+static int
+cmd_sensor(session *s, int argc, char **argv)
+{
+	model *m = S_MODEL(s);
+	bd_error err;
+	double h;
+
+	if (argc != 3)
+		return cmd_usage(s, cmd_find("sensor"));
+	if (strcmp(argv[1], "tilt") == 0) {
+		if (strcmp(argv[2], "on") != 0 && strcmp(argv[2], "off") != 0)
+			return cmd_error(s, "sensor tilt: '%s': expected on or "
+			    "off", argv[2]);
+		m->tilt = strcmp(argv[2], "on") == 0;
+		if (m->tilt && model_rot_find(m, m->head, ROT_PITCH) < 0 &&
+		    model_rot_find(m, m->head, ROT_ROLL) < 0)
+			cmd_warn(s, "the head does not rotate: the tilt counts "
+			    "once it pitches or rolls (rotation N pitch|roll in "
+			    "a model file, or extend rotation)");
+		return CMD_OK;
+	}
+	if (strcmp(argv[1], "height") != 0)
+		return cmd_usage(s, cmd_find("sensor"));
+	if (parse_value(s, argv[2], 0, &h) != CMD_OK)
+		return CMD_FAIL;
+	if (model_set_sensor_height(m, h, &err) != BD_OK)
+		return cmd_error(s, "%s: '%s'", err.msg, argv[2]);
+	return CMD_OK;
+}
+
+static const char *const sensor_words[] = { "tilt", "height", NULL };
+
 const cmd cmd_table_params[] = {
 	{ "set", "set SEL... VALUE", "set every entry the selector picks",
 	  "Selectors: one entry K2[x,z] C4[y,y] m.pelvis m.seat eta3; a matrix\n"
@@ -170,5 +206,13 @@ const cmd cmd_table_params[] = {
 	  "Values outside the new bounds are moved onto them, with a warning.",
 	  cmd_bound, NULL, NULL, NULL,
 	  CMD_CHANGES_MODELS | CMD_ARGS(ARG_SELECTOR), NULL },
+	{ "sensor", "sensor tilt on|off | sensor height H",
+	  "the head accelerometer: its tilt counted, its height",
+	  "sensor tilt on counts the gravity g theta that the head's\n"
+	  "accelerometer reads when the head pitches or rolls by theta (default\n"
+	  "off); sensor height H puts it H m above the head's joint (h.sensor,\n"
+	  "frozen, >= 0).  Both are model-file lines, so save model and save\n"
+	  "session keep them; undo takes them back.",
+	  cmd_sensor, sensor_words, NULL, NULL, CMD_CHANGES_MODELS, NULL },
 	{ NULL }
 };

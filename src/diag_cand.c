@@ -57,6 +57,7 @@ masses_free(const model *m)
 #define SEG_OFF_HZ 0.2	/* the switched-off segment: this soft ... */
 #define SEG_OFF_MASS (EXTEND_MASS_LO * SEG_MASS0)	/* ... and this light */
 #define SENSOR_OFF_ZETA 0.7071	/* flattest: |H|^2 = 1 / (1 + r^4) */
+#define ROT_OFF_HZ 2.0	/* a rotation switched off */
 
 /* Builds the candidate's model from its base optimum into m: the
  * extension switched off (x < 0, but for axis coupling, whose grid is
@@ -112,6 +113,13 @@ build(diag_cand *c, double x, model *m, bd_error *err)
 		 * the geometric mean of the two diagonal entries. */
 		rc = extend_coupling_pair(m, c->conn, c->axes[0], c->axes[1],
 		    off ? 0.0 : x, &er, err);
+		break;
+	case EXT_ROTATION:
+		/* switched off: the centre of mass and the sensor at the
+		 * joint, so that the angle is not excited */
+		rc = extend_rotation(m, c->conn, c->axes[0], off ? ROT_OFF_HZ :
+		    x, off ? 0.0 : EXTEND_ROT_H0, off ? 0.0 :
+		    EXTEND_ROT_SENSOR_H0, c->tilt, &er, err);
 		break;
 	default:
 		return bd_fail(err, BD_ERR_INVAL, "unknown extension");
@@ -316,6 +324,79 @@ add_freq(double *g, int n, double f, const table *t)
 	return n + 1;
 }
 
+/* The connection whose `to` segment is seg, from a segment when one is
+ * (the spine's joint on the pelvis rather than the backrest), or -1. */
+static int
+conn_to(const model *m, int seg)
+{
+	int i, any = -1;
+
+	for (i = 0; i < m->nconn; i++)
+		if (m->conn[i].to == seg) {
+			if (m->conn[i].from >= 0)
+				return i;
+			if (any < 0)
+				any = i;
+		}
+	return any;
+}
+
+/* Appends to cs[n..max) the rotation candidates: the head and the
+ * segment it hangs from, pitching when an x channel is measured and
+ * rolling when a y channel is, the head with and without its sensor's
+ * tilt.  Each runs its fixed starts only (a grid over the rotational
+ * mode's frequency), since every evaluation of a rotating model costs
+ * some 40 to 80 of the base's.  Returns the new count; says in skip why
+ * none could be tried. */
+static int
+rotation_cands(const model *base, const diag_report *rep,
+    const diag_options *o, diag_cand *cs, int n, int max, char *skip)
+{
+	static const double rot_f[] = { 1.0, 1.5, 2.2, 3.2 };
+	int seg[2], conn[2], ns = 0, i, j, ax, tilt, n0 = n;
+
+	if (base->head < 0 || (conn[0] = conn_to(base, base->head)) < 0) {
+		snprintf(skip, 128, "the model has no head segment on a joint");
+		return n;
+	}
+	seg[ns++] = base->head;
+	if (base->conn[conn[0]].from >= 0 &&
+	    (conn[1] = conn_to(base, base->conn[conn[0]].from)) >= 0)
+		seg[ns++] = base->conn[conn[0]].from;
+	for (i = 0; i < ns; i++)
+		for (ax = 0; ax < ROT_COUNT; ax++) {
+			int a = ROT_TRANS_AXIS(ax);
+
+			if ((!rep->ch[CH_STHT_X + a].have &&
+			    !rep->ch[CH_APMS_X + a].have) ||
+			    model_rot_find(base, seg[i], ax) >= 0)
+				continue;
+			for (tilt = 0; tilt < 2 && n < max; tilt++) {
+				diag_cand *c = &cs[n];
+
+				/* the tilt is the head's sensor's */
+				if (tilt != base->tilt && seg[i] != base->head)
+					continue;
+				memset(c, 0, sizeof *c);
+				c->kind = EXT_ROTATION;
+				c->attach = seg[i];
+				c->conn = conn[i];
+				c->channel = -1;
+				c->axes[0] = ax;
+				c->tilt = tilt;
+				c->base = base;
+				c->constraint = o->constraint;
+				for (j = 0; j < 4; j++)
+					c->grid[c->ngrid++] = rot_f[j];
+				n++;
+			}
+		}
+	if (n == n0)
+		snprintf(skip, 128, "no x or y channel, or the segments "
+		    "rotate already");
+	return n;
+}
+
 int
 diag_make_cands(const model *base, const table *t, const diag_report *rep,
     const diag_features *ft, const diag_options *o, diag_cand *cs, int max,
@@ -427,6 +508,9 @@ diag_make_cands(const model *base, const table *t, const diag_report *rep,
 					n++;
 				}
 	}
+	if (o->kinds & KIND_BIT(EXT_ROTATION))
+		n = rotation_cands(base, rep, o, cs, n, max,
+		    skip[EXT_ROTATION]);
 #undef NEW
 	return n;
 }
@@ -485,6 +569,19 @@ diag_describe(const diag_cand *c, diag_candidate *dc)
 		snprintf(dc->label, sizeof dc->label, "sensor-resonance@%s",
 		    channel_name(c->channel));
 		break;
+	case EXT_ROTATION: {
+		int r = model_rot_find(m, c->attach, c->axes[0]);
+
+		dc->attach = c->attach;
+		dc->conn = c->conn;
+		dc->axis = c->axes[0];
+		dc->tilt = c->tilt;
+		dc->freq_hz = extend_rotation_hz(m, r);
+		snprintf(dc->label, sizeof dc->label, "rotation@%s:%s%s",
+		    model_node_name(base, c->attach), rot_axis_name[c->axes[0]],
+		    c->tilt ? "+tilt" : "");
+		break;
+	}
 	case EXT_AXIS_COUPLING:
 		dc->conn = c->conn;
 		dc->axes[0] = c->axes[0];

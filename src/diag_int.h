@@ -38,7 +38,9 @@ typedef struct diag_features {
 typedef struct diag_cand {
 	int kind;
 	int attach, channel, conn;	/* where, by kind; -1 if none */
-	int axes[2];			/* axis coupling: the pair a < b */
+	int axes[2];			/* axis coupling: the pair a < b;
+					 * rotation: axes[0] its axis */
+	int tilt;			/* rotation: the sensor's tilt */
 	int constraint;			/* of its fits: the session's, but
 					 * symmetric for a coupling pair
 					 * when that is free, so that the

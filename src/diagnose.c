@@ -24,7 +24,8 @@ diag_default_options(void)
 
 	o.kinds = KIND_BIT(EXT_MISSING_SEGMENT) | KIND_BIT(EXT_MASS_MISMATCH) |
 	    KIND_BIT(EXT_SENSOR_RESONANCE) | KIND_BIT(EXT_HYSTERETIC_DAMPING) |
-	    KIND_BIT(EXT_SEAT_CUSHION) | KIND_BIT(EXT_AXIS_COUPLING);
+	    KIND_BIT(EXT_SEAT_CUSHION) | KIND_BIT(EXT_AXIS_COUPLING) |
+	    KIND_BIT(EXT_ROTATION);
 	o.constraint = FIT_FREE;
 	o.margin = 0.0;
 	o.resolved = 0;
@@ -153,6 +154,9 @@ elsewhere(const diag_candidate *a, const diag_candidate *b)
 	if (a->kind == EXT_AXIS_COUPLING)
 		return a->conn != b->conn || a->axes[0] != b->axes[0] ||
 		    a->axes[1] != b->axes[1];
+	if (a->kind == EXT_ROTATION)
+		return a->attach != b->attach || a->axis != b->axis ||
+		    a->tilt != b->tilt;
 	return 0;
 }
 

@@ -101,9 +101,13 @@ typedef struct diag_candidate {
 	int starts;		/* starts tried */
 	int near;		/* of them, within 1 % of the best */
 	/* what the extension found */
-	int attach;		/* missing-segment: segment index or base node */
-	int axis;		/* its main axis (AX_*), -1 if none */
-	double freq_hz;		/* its resonance on that axis, or the sensor's */
+	int attach;		/* missing-segment: segment index or base node;
+				 * rotation: the segment */
+	int axis;		/* its main axis (AX_*), -1 if none;
+				 * rotation: its axis (enum rot_axis) */
+	int tilt;		/* rotation: the sensor's tilt counted */
+	double freq_hz;		/* its resonance on that axis, or the sensor's,
+				 * or the rotation's on a fixed joint */
 	double mass_kg;		/* mass-mismatch: total mass; segment: its mass */
 	int channel;		/* sensor-resonance: the channel, else -1 */
 	int conn;		/* axis-coupling: the connection, else -1 */

@@ -27,6 +27,8 @@ static const struct {
 	  "a compliant cushion between the seat pan and the body" },
 	{ "axis-coupling",
 	  "coupling between axes through off-diagonal K and C entries" },
+	{ "rotation",
+	  "pitch or roll of a segment about its joint, an inverted pendulum" },
 };
 
 const char *
@@ -466,6 +468,85 @@ extend_coupling_pair(model *m, int conn, int a, int b, double frac,
 		pab->frozen = pba->frozen = 0;
 		note(d, p0 + a * 3 + b);
 		note(d, p0 + b * 3 + a);
+	}
+	return draft_end(d, BD_OK, m, res, err);
+}
+
+/* The parts of rotation r's pendulum: m g h and I + m h^2. */
+static void
+pendulum(const model *m, int r, double *gravity, double *inertia)
+{
+	const model_rot *rt = &m->rot[r];
+	double mass = m->par[m->seg[rt->seg].mass].value;
+	double h = m->par[m->seg[rt->seg].height].value;
+
+	*gravity = mass * MODEL_G * h;
+	*inertia = m->par[rt->inertia].value + mass * h * h;
+}
+
+double
+extend_rotation_hz(const model *m, int r)
+{
+	double g, in, k;
+
+	if (r < 0 || r >= m->nrot)
+		return NAN;
+	pendulum(m, r, &g, &in);
+	k = m->par[m->rot[r].kr].value - g;
+	if (!(k > 0.0) || !(in > 0.0))
+		return NAN;
+	return sqrt(k / in) / (2.0 * M_PI);
+}
+
+int
+extend_rotation(model *m, int conn, int axis, double f_hz, double h,
+    double h_sensor, int tilt, extend_result *res, bd_error *err)
+{
+	double g, in, w = 2.0 * M_PI * f_hz, kr, lo;
+	model_param *ph, *pk;
+	draft *d;
+	int r, seg;
+
+	if (conn < 0 || conn >= m->nconn)
+		return bd_fail(err, BD_ERR_RANGE, "no connection %d", conn + 1);
+	if (!(f_hz > 0.0) || !isfinite(f_hz))
+		return bd_fail(err, BD_ERR_RANGE, "rotation frequency must be "
+		    "positive and finite");
+	if (!(h >= 0.0 && h <= EXTEND_ROT_H_HI) ||
+	    !(h_sensor >= 0.0 && h_sensor <= EXTEND_ROT_H_HI))
+		return bd_fail(err, BD_ERR_RANGE, "heights must lie in "
+		    "[0, %g] m", EXTEND_ROT_H_HI);
+	if (!(d = draft_begin(m, EXT_ROTATION, err)))
+		return BD_ERR_NOMEM;
+	r = model_add_rotation(&d->m, conn, axis, err);
+	if (r < 0)
+		return draft_end(d, r, m, res, err);
+	seg = d->m.rot[r].seg;
+	ph = &d->m.par[d->m.seg[seg].height];
+	ph->value = h;
+	ph->lo = 0.0;
+	ph->hi = EXTEND_ROT_H_HI;
+	ph->frozen = 0;
+	note(d, d->m.seg[seg].height);
+	pendulum(&d->m, r, &g, &in);
+	lo = d->m.par[d->m.seg[seg].mass].value * MODEL_G * EXTEND_ROT_H_HI;
+	kr = fmax(g + in * w * w, lo);
+	pk = &d->m.par[d->m.rot[r].kr];
+	pk->value = kr;
+	pk->lo = lo;
+	note(d, d->m.rot[r].kr);
+	d->m.par[d->m.rot[r].cr].value = 2.0 * EXTEND_ROT_ZETA *
+	    sqrt((kr - g) * in);
+	note(d, d->m.rot[r].cr);
+	if (seg == d->m.head) {
+		model_param *ps = &d->m.par[d->m.sensor_h];
+
+		ps->value = h_sensor;
+		ps->lo = 0.0;
+		ps->hi = EXTEND_ROT_H_HI;
+		ps->frozen = 0;
+		note(d, d->m.sensor_h);
+		d->m.tilt = tilt != 0;
 	}
 	return draft_end(d, BD_OK, m, res, err);
 }

@@ -2,7 +2,8 @@
  *
  * Each extension stands for one likely cause of a misfit (a missing body
  * segment, wrong masses, a sensor's own resonance, hysteretic damping, a
- * compliant seat cushion, coupling between axes).  It edits the model and
+ * compliant seat cushion, coupling between axes, pitch or roll of a
+ * segment).  It edits the model and
  * says, in an extend_result, which parameters it added or thawed, so that
  * a refit can free just those, try several starts, and compare the fits.
  *
@@ -20,6 +21,7 @@ enum extend_kind {
 	EXT_HYSTERETIC_DAMPING,	/* "hysteretic-damping" */
 	EXT_SEAT_CUSHION,	/* "seat-cushion" */
 	EXT_AXIS_COUPLING,	/* "axis-coupling" */
+	EXT_ROTATION,		/* "rotation" */
 	EXT_COUNT
 };
 
@@ -32,6 +34,11 @@ enum extend_kind {
 #define EXTEND_SENSOR_ZETA_HI 1.0
 #define EXTEND_ETA_HI 2.0	/* loss factor in [0, 2] */
 #define EXTEND_CUSHION_MASS 1.0	/* kg */
+#define EXTEND_ROT_H_HI 0.4	/* m, h.SEG and h.sensor in [0, this] */
+#define EXTEND_ROT_ZETA 0.3	/* damping ratio of a rotation's start */
+#define EXTEND_ROT_H0 0.2	/* m, a rotation's start: h.SEG ... */
+#define EXTEND_ROT_SENSOR_H0 0.1	/* ... and the head's h.sensor */
+#define EXTEND_ROT_HZ0 1.5	/* ... and its mode, Hz */
 
 typedef struct extend_result {
 	int kind;		/* enum extend_kind */
@@ -119,5 +126,24 @@ int extend_coupling(model *m, const int *conns, int nconn,
  * Refused when the connection does not act along both axes. */
 int extend_coupling_pair(model *m, int conn, int a, int b, double frac,
     extend_result *res, bd_error *err);
+
+/* "rotation": lets the `to` segment of connection conn (0-based) pitch
+ * or roll (axis, enum rot_axis) as model_add_rotation does, with its
+ * centre of mass h m above the joint (h.SEG, in [0, EXTEND_ROT_H_HI]),
+ * Kr for a mode of f_hz on a fixed joint (extend_rotation_hz) and Cr for
+ * a damping ratio of EXTEND_ROT_ZETA.  Kr is bounded below by m g
+ * EXTEND_ROT_H_HI, so that no h within its bounds makes the segment
+ * statically unstable.  When the segment is the head, h.sensor gets the
+ * value h_sensor and the same bounds, and tilt (0 or 1) says whether
+ * the sensor's tilt is counted (m->tilt).  Free: Kr, Cr, h.SEG and, for
+ * the head, h.sensor; res->par lists them.  With h = h_sensor = 0 the
+ * segment's angle is not excited and the responses are the base's.
+ * Refused when the segment rotates about that axis already. */
+int extend_rotation(model *m, int conn, int axis, double f_hz, double h,
+    double h_sensor, int tilt, extend_result *res, bd_error *err);
+
+/* The frequency (Hz) of rotation r of m on a fixed joint:
+ * sqrt((Kr - m g h) / (I + m h^2)) / (2 pi); NAN when Kr <= m g h. */
+double extend_rotation_hz(const model *m, int r);
 
 #endif

@@ -42,7 +42,7 @@ undo_model_same(const model *a, const model *b)
 
 	if (strcmp(a->name, b->name) != 0 || a->nseg != b->nseg ||
 	    a->nconn != b->nconn || a->head != b->head ||
-	    a->nforce != b->nforce || a->np != b->np ||
+	    a->nforce != b->nforce || a->np != b->np || a->tilt != b->tilt ||
 	    memcmp(a->sensor, b->sensor, sizeof a->sensor) != 0 ||
 	    memcmp(a->force, b->force, (size_t)a->nforce * sizeof *a->force) ||
 	    memcmp(a->conn, b->conn, (size_t)a->nconn * sizeof *a->conn))

@@ -21,6 +21,8 @@
  *               K[a,b] = K[b,a] and C[a,b] = C[b,a], 0.4-0.7 of the
  *               geometric mean of the two diagonal entries, either sign
  *               (refitted as a tied pair, constrain symmetric)
+ *   rotation    the head or the spine pitching or rolling, its mode at
+ *               1-3 Hz, with or without the head sensor's tilt
  * It evaluates the six responses at 40 frequencies from 0.5 to 20 Hz and
  * multiplies each by 1 + 0.03 N(0, 1).  Odd seeds write _sd columns (the
  * true 3 %), even seeds none.
@@ -128,8 +130,43 @@ typedef struct effect {
 	char attach[16];
 	double f_z, f_xy, mass, factor, zeta, eta, frac;
 	int channel, conn, axes[2];
+	int tilt;		/* rotation: the sensor's tilt counted */
+	double h, h_sensor;	/* rotation: h.SEG and h.sensor, m */
 	extend_result er;
 } effect;
+
+/* rotation: the head (connection 6) or the spine it hangs from
+ * (connection 3) pitching or rolling, its mode on a fixed joint at 1-3
+ * Hz, damping ratio 0.15-0.35, centre of mass 0.15-0.35 m above the
+ * joint; the head's sensor 0-0.2 m above its joint, its tilt counted or
+ * not. */
+static int
+apply_rotation(model *m, effect *e, bd_error *err)
+{
+	double g, in, mass;
+	int rc, r, head = uniform() < 0.5;
+
+	e->conn = head ? 5 : 2;
+	e->axes[0] = uniform() < 0.5 ? ROT_PITCH : ROT_ROLL;
+	e->f_z = between(1.0, 3.0);
+	e->zeta = between(0.15, 0.35);
+	e->h = between(0.15, 0.35);
+	e->h_sensor = head ? between(0.0, 0.2) : 0.0;
+	e->tilt = head && uniform() < 0.5;
+	snprintf(e->attach, sizeof e->attach, "%s",
+	    m->seg[m->conn[e->conn].to].name);
+	rc = extend_rotation(m, e->conn, e->axes[0], e->f_z, e->h, e->h_sensor,
+	    e->tilt, &e->er, err);
+	if (rc != BD_OK)
+		return rc;
+	r = m->nrot - 1;
+	mass = m->par[m->seg[m->rot[r].seg].mass].value;
+	g = mass * MODEL_G * e->h;
+	in = m->par[m->rot[r].inertia].value + mass * e->h * e->h;
+	m->par[m->rot[r].cr].value = 2.0 * e->zeta * sqrt((m->par[
+	    m->rot[r].kr].value - g) * in);
+	return BD_OK;
+}
 
 /* Applies e (drawn here) to m; returns BD_OK or a status. */
 static int
@@ -193,7 +230,9 @@ apply(model *m, effect *e, bd_error *err)
 		e->frac = between(0.4, 0.7) * (uniform() < 0.5 ? -1.0 : 1.0);
 		rc = extend_coupling_pair(m, e->conn, e->axes[0], e->axes[1],
 		    e->frac, &e->er, err);
-	} else
+	} else if (strcmp(e->kind, "rotation") == 0)
+		rc = apply_rotation(m, e, err);
+	else
 		return bd_fail(err, BD_ERR_INVAL, "unknown effect %s", e->kind);
 	return rc;
 }
@@ -392,6 +431,11 @@ make_case(const char *dir, const char *kind, unsigned long seed)
 	else if (strcmp(kind, "coupling") == 0)
 		fprintf(fp, "conn %d\naxes %c%c\nfrac %.3g\n", e.conn + 1,
 		    axis_letter[e.axes[0]], axis_letter[e.axes[1]], e.frac);
+	else if (strcmp(kind, "rotation") == 0)
+		fprintf(fp, "segment %s\naxis %s\nfreq_hz %.4g\ntilt %s\n"
+		    "conn %d\nzeta %.3g\nh %.3g\nh_sensor %.3g\n", e.attach,
+		    rot_axis_name[e.axes[0]], e.f_z, e.tilt ? "yes" : "no",
+		    e.conn + 1, e.zeta, e.h, e.h_sensor);
 	fprintf(fp, "chi2_base_truth %.6g\n", ct);
 	if (isfinite(cg))
 		fprintf(fp, "chi2_base_global %.6g\n", cg);
