@@ -276,6 +276,7 @@ SHELL_TESTS = \
 	tests/figures.test \
 	tests/exports.test \
 	tests/undo.test \
+	tests/sensor.test \
 	tests/session.test \
 	tests/rules.test \
 	tests/monitor_pty.test \

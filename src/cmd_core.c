@@ -320,8 +320,8 @@ const cmd cmd_table_core[] = {
 	  CMD_CHANGES_MODELS, NULL },
 	{ "undo", "undo", "put the models back as they were before the last "
 	  "command that changed them",
-	  "fit, refine, ga, set, freeze, thaw, bound, load, import, edit,\n"
-	  "clone, extend, use and source each leave a snapshot of every\n"
+	  "fit, refine, ga, set, freeze, thaw, bound, sensor, load, import,\n"
+	  "edit, clone, extend, use and source each leave a snapshot of every\n"
 	  "model as it was before them; undo puts the newest back, and again\n"
 	  "goes further back (up to 32).  The data, settings and files are\n"
 	  "not touched.", cmd_undo, NULL, NULL, NULL, 0, NULL },

@@ -206,7 +206,7 @@ const cmd cmd_table_params[] = {
 	  "Values outside the new bounds are moved onto them, with a warning.",
 	  cmd_bound, NULL, NULL, NULL,
 	  CMD_CHANGES_MODELS | CMD_ARGS(ARG_SELECTOR), NULL },
-	{ "sensor", "sensor tilt on|off | sensor height H",
+	{ "sensor", "sensor tilt on|off | height H",
 	  "the head accelerometer: its tilt counted, its height",
 	  "sensor tilt on counts the gravity g theta that the head's\n"
 	  "accelerometer reads when the head pitches or rolls by theta (default\n"

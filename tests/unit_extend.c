@@ -379,12 +379,69 @@ test_coupling(void)
 	    "refused, model unchanged");
 }
 
+/* STHT of m at f (CH_COUNT values). */
+static void
+responses(const model *mm, double f, double *out)
+{
+	response_ws *ws = response_alloc(mm, 1);
+
+	if (ws == NULL || response_eval(mm, NULL, &f, 1, out, ws) != BD_OK)
+		out[0] = NAN;
+	response_free(ws);
+}
+
+static void
+test_rotation(void)
+{
+	static const char *const head[4] = {
+		"Kr6[pitch]", "Cr6[pitch]", "h.head", "h.sensor"
+	};
+	static const char *const spine[3] = {
+		"Kr3[roll]", "Cr3[roll]", "h.spine"
+	};
+	double a[CH_COUNT], b[CH_COUNT], lo = 5.237 * MODEL_G * 0.4, d = 0;
+	int ch;
+
+	fresh();
+	tap_ok(extend_rotation(&m, 5, ROT_PITCH, 1.5, 0.25, 0.1, 1, &res,
+	    NULL) == BD_OK && lists(head, 4) && m.tilt == 1 && m.nrot == 1,
+	    "head pitch with tilt: Kr, Cr, h.head, h.sensor free");
+	tap_ok(fabs(extend_rotation_hz(&m, 0) - 1.5) < 1e-12,
+	    "its mode on a fixed joint is the one asked for");
+	tap_ok(par("Kr6[pitch]")->lo == lo && free_at("h.head", 0.25, 0.0,
+	    0.4) && free_at("h.sensor", 0.1, 0.0, 0.4), "Kr at least m g "
+	    "0.4, the heights within [0, 0.4]");
+	fresh();
+	tap_ok(extend_rotation(&m, 2, ROT_ROLL, 2.0, 0.2, 0.3, 1, &res,
+	    NULL) == BD_OK && lists(spine, 3) && m.tilt == 0,
+	    "spine roll: no sensor height, no tilt");
+	snap();
+	tap_ok(extend_rotation(&m, 2, ROT_ROLL, 2.0, 0.2, 0.0, 0, &res,
+	    NULL) < 0 && extend_rotation(&m, 2, ROT_PITCH, 2.0, 0.5, 0.0, 0,
+	    &res, NULL) < 0 && extend_rotation(&m, 6, ROT_PITCH, 2.0, 0.2,
+	    0.0, 0, &res, NULL) < 0 && extend_rotation(&m, 2, ROT_PITCH, 0.0,
+	    0.2, 0.0, 0, &res, NULL) < 0 && unchanged(), "a second roll, a "
+	    "height over 0.4 m, no connection 7 or no frequency refused, "
+	    "model unchanged");
+	/* centre of mass and sensor at the joint: the base's responses */
+	fresh();
+	responses(&m, 1.3, a);
+	tap_ok(extend_rotation(&m, 5, ROT_ROLL, 2.0, 0.0, 0.0, 1, &res,
+	    NULL) == BD_OK, "head roll at the joint");
+	responses(&m, 1.3, b);
+	for (ch = 0; ch < CH_COUNT; ch++)
+		d = fmax(d, fabs(a[ch] - b[ch]) / fabs(a[ch]));
+	tap_ok(d < 1e-12, "with h = h.sensor = 0 the responses are the "
+	    "base's (%.1e)", d);
+}
+
 static void
 test_kinds(void)
 {
 	static const char *const names[EXT_COUNT] = {
 		"missing-segment", "mass-mismatch", "sensor-resonance",
-		"hysteretic-damping", "seat-cushion", "axis-coupling"
+		"hysteretic-damping", "seat-cushion", "axis-coupling",
+		"rotation"
 	};
 	int k, ok = 1;
 
@@ -406,6 +463,7 @@ main(void)
 	test_hysteretic();
 	test_cushion();
 	test_coupling();
+	test_rotation();
 	test_kinds();
 	return tap_done();
 }
