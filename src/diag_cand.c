@@ -608,6 +608,26 @@ diag_base_part(const model *m, model *base)
 }
 
 void
+diag_rebase(model *m, const model *base, const table *wt,
+    const diag_options *o, double time_s, volatile sig_atomic_t *stop)
+{
+	model *t = malloc(sizeof *t);
+	diag_fit df;
+	int i;
+
+	if (t == NULL)
+		return;
+	memcpy(t, m, sizeof *t);
+	for (i = 0; i < base->np; i++)
+		if (!base->par[i].frozen && base->par[i].kind != PAR_MASS)
+			t->par[i].value = base->par[i].value;
+	diag_refit(t, wt, o, o->max_iter, time_s, stop, &df);
+	if (df.ok && df.rss < diag_chi2(m, wt, NULL, -1, NULL))
+		memcpy(m, t, sizeof *m);
+	free(t);
+}
+
+void
 diag_mass_fresh_search(model *m, const model *base, const table *wt,
     const diag_options *o, volatile sig_atomic_t *stop)
 {

@@ -208,6 +208,14 @@ void diag_mass_fresh_search(model *m, const model *base, const table *wt,
  * part serves the base too. */
 void diag_base_part(const model *m, model *base);
 
+/* A candidate of fixed starts alone (a rotation) never met the base
+ * that the other candidates' searches gave back (diag_base_part):
+ * refits a copy of the fitted candidate m from base's values for the
+ * base's own free entries, the extension as m found it (at most time_s
+ * seconds when positive), and keeps it in m when it fits better. */
+void diag_rebase(model *m, const model *base, const table *wt,
+    const diag_options *o, double time_s, volatile sig_atomic_t *stop);
+
 /* Fills the parameters and findings of dc (whose m, dchi2 are set) from
  * c and its fitted model. */
 void diag_describe(const diag_cand *c, diag_candidate *dc);

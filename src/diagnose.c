@@ -547,6 +547,19 @@ base_share(diag_work *w)
 	}
 }
 
+/* Step 4b: the rotations, which run fixed starts alone, start again
+ * from the base that step 4 improved. */
+static void
+rebase_fixed(diag_work *w)
+{
+	int i;
+
+	for (i = 0; i < w->nc && !w->interrupted && w->rep.base_improved; i++)
+		if (w->cs[i].m != NULL && w->cs[i].kind == EXT_ROTATION)
+			diag_rebase(w->cs[i].m, w->rep.base_model, w->wt, &w->o,
+			    diag_time_left(w, w->u5 + 1), w->stop);
+}
+
 /* The report's candidates: cand i is cs[i], scored; the kinds skipped
  * follow. */
 static void
@@ -679,6 +692,7 @@ diag_finish(diag_work *w, diag_report *rep, bd_error *err)
 	w->u5 = ((w->nc + 1) * w->o.nblocks + w->nt - 1) / w->nt;
 	refit_cands(w);
 	base_share(w);
+	rebase_fixed(w);
 	report_cands(w);
 	rc = cross_validate(w, err);
 	if (rc != BD_OK) {
