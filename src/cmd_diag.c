@@ -290,7 +290,8 @@ print_verdict(const diag_report *r, const model *base, int interrupted)
 	if (r->alt >= 0)
 		printf("the %s is uncertain: %s fits about as well (dAICc "
 		    "%.2f, cv_gain %.3f)\n", c->kind == EXT_SENSOR_RESONANCE ?
-		    "channel" : "connection", r->cand[r->alt].label,
+		    "channel" : c->kind == EXT_ROTATION ? "rotation's segment, "
+		    "axis or tilt" : "connection", r->cand[r->alt].label,
 		    r->cand[r->alt].daicc, r->cand[r->alt].cv_gain);
 	if (r->over >= 0)
 		printf("%s is chosen over %s (dAICc %.2f): it predicts the "
