@@ -291,6 +291,7 @@ SHELL_TESTS = \
 	tests/figures.test \
 	tests/exports.test \
 	tests/undo.test \
+	tests/sensor.test \
 	tests/session.test tests/datasets.test \
 	tests/rules.test \
 	tests/ties.test \

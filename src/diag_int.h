@@ -41,7 +41,9 @@ typedef struct diag_features {
 typedef struct diag_cand {
 	int kind;
 	int attach, channel, conn;	/* where, by kind; -1 if none */
-	int axes[2];			/* axis coupling: the pair a < b */
+	int axes[2];			/* axis coupling: the pair a < b;
+					 * rotation: axes[0] its axis */
+	int tilt;			/* rotation: the sensor's tilt */
 	int constraint;			/* of its fits: the session's, but
 					 * symmetric for a coupling pair
 					 * when that is free, so that the
@@ -223,6 +225,14 @@ void diag_mass_fresh_search(model *m, const model *base, const table *wt,
  * in base), so that whatever a candidate's search found for the base's
  * part serves the base too. */
 void diag_base_part(const model *m, model *base);
+
+/* A candidate of fixed starts alone (a rotation) never met the base
+ * that the other candidates' searches gave back (diag_base_part):
+ * refits a copy of the fitted candidate m from base's values for the
+ * base's own free entries, the extension as m found it (at most time_s
+ * seconds when positive), and keeps it in m when it fits better. */
+void diag_rebase(model *m, const model *base, const table *wt,
+    const diag_options *o, double time_s, volatile sig_atomic_t *stop);
 
 /* Fills the parameters and findings of dc (whose m, dchi2 are set) from
  * c and its fitted model. */

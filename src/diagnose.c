@@ -24,7 +24,8 @@ diag_default_options(void)
 
 	o.kinds = KIND_BIT(EXT_MISSING_SEGMENT) | KIND_BIT(EXT_MASS_MISMATCH) |
 	    KIND_BIT(EXT_SENSOR_RESONANCE) | KIND_BIT(EXT_HYSTERETIC_DAMPING) |
-	    KIND_BIT(EXT_SEAT_CUSHION) | KIND_BIT(EXT_AXIS_COUPLING);
+	    KIND_BIT(EXT_SEAT_CUSHION) | KIND_BIT(EXT_AXIS_COUPLING) |
+	    KIND_BIT(EXT_ROTATION);
 	o.constraint = FIT_FREE;
 	o.margin = 0.0;
 	o.resolved = 0;
@@ -78,6 +79,9 @@ elsewhere(const diag_candidate *a, const diag_candidate *b)
 	if (a->kind == EXT_AXIS_COUPLING)
 		return a->conn != b->conn || a->axes[0] != b->axes[0] ||
 		    a->axes[1] != b->axes[1];
+	if (a->kind == EXT_ROTATION)
+		return a->attach != b->attach || a->axis != b->axis ||
+		    a->tilt != b->tilt;
 	return 0;
 }
 
@@ -538,6 +542,19 @@ base_share(diag_work *w)
 	}
 }
 
+/* Step 4b: the rotations, which run fixed starts alone, start again
+ * from the base that step 4 improved. */
+static void
+rebase_fixed(diag_work *w)
+{
+	int i;
+
+	for (i = 0; i < w->nc && !w->interrupted && w->rep.base_improved; i++)
+		if (w->cs[i].m != NULL && w->cs[i].kind == EXT_ROTATION)
+			diag_rebase(w->cs[i].m, w->rep.base_model, w->wt, &w->o,
+			    diag_time_left(w, w->u5 + 1), w->stop);
+}
+
 /* The report's candidates: cand i is cs[i], scored; the kinds skipped
  * follow. */
 static void
@@ -670,6 +687,7 @@ diag_finish(diag_work *w, diag_report *rep, bd_error *err)
 	w->u5 = ((w->nc + 1) * w->o.nblocks + w->nt - 1) / w->nt;
 	refit_cands(w);
 	base_share(w);
+	rebase_fixed(w);
 	report_cands(w);
 	rc = cross_validate(w, err);
 	if (rc != BD_OK) {
