@@ -285,6 +285,7 @@ SHELL_TESTS = \
 	tests/safety_pty.test \
 	tests/diagnose.test \
 	tests/diagnose_cases.test \
+	tests/gen_conditions.test \
 	tests/diagnose_interrupt.test \
 	tests/psd.test \
 	tests/criteria.test \

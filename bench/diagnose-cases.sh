@@ -4,13 +4,18 @@
 # per case.
 #
 # usage: diagnose-cases.sh BIODYN GEN_CASES [CASES] [DIAGNOSE_OPTIONS]
-#   CASES: space-separated KIND:SEED words (default: the 46 cases below
-#   and three on the full-matrix base); KIND:SEED:full fits the base with
-#   every K and C entry free (no `set offdiag 0`, `freeze offdiag`),
-#   where a verdict must be right or none, never a wrong cause;
+#   CASES: space-separated KIND:SEED words (default: the 46 cases below,
+#   three on the full-matrix base and 38 under other conditions);
+#   KIND:SEED:full fits the base with every K and C entry free (no `set
+#   offdiag 0`, `freeze offdiag`), where a verdict must be right or none,
+#   never a wrong cause; KIND:SEED@COND draws the table under gen_cases's
+#   condition COND (grid=, noise=, corr=, ch=, comma-separated: another
+#   grid, noise level, noise correlated along frequency, some channels
+#   only; see tests/gen_cases.c);
 #   DIAGNOSE_OPTIONS: words added to the diagnose command (e.g. budget=40).
 # Each case is made by gen_cases (a drawn passive diagonal truth, one
-# hidden effect proven detectable, 3 % noise) and diagnosed with the
+# hidden effect proven detectable under the case's condition, by default
+# 3 % independent noise at 40 frequencies) and diagnosed with the
 # script a researcher types:
 #     load data data.txt
 #     set offdiag 0
@@ -22,8 +27,10 @@
 # segment's frequency within 15 % of one of its two resonances, a total
 # mass within 10 %, a sensor's channel and its frequency within 10 %, a
 # coupling's connection and axis pair.
-# Prints one line a case, then `name value unit` lines, and with
-# KEEP_DIR=DIR keeps every case's files there.
+# Prints one line a case, then the confusion matrix of the cases on the
+# diagonal base, the same matrix for each condition (std: the default
+# one), and `name value unit` lines; with KEEP_DIR=DIR keeps every
+# case's files there.
 set -eu
 # --summary FILE: the tables of a results file of an earlier run (its
 # results.txt), for example of a run cut short.
@@ -47,6 +54,14 @@ if [ -z "$cases" ]; then
 	for s in 1 2 3 4; do cases="$cases hysteretic:$s"; done
 	for s in 1 2 3 4 5 6; do cases="$cases coupling:$s"; done
 	cases="$cases none:1:full segment:2:full sensor:2:full"
+	# Other conditions, one changed at a time: the grid, the noise,
+	# its correlation, the channels.
+	for cond in grid=fine grid=third grid=sixth grid=log grid=wide \
+	    grid=band25 noise=1.5 noise=5 corr=0.7; do
+		cases="$cases none:1@$cond segment:1@$cond mass:1@$cond sensor:1@$cond"
+	done
+	cases="$cases none:1@ch=stht segment:1@ch=stht sensor:1@ch=stht"
+	cases="$cases none:1@ch=z segment:1@ch=z mass:1@ch=z sensor:1@ch=z"
 fi
 top=${KEEP_DIR:-$(mktemp -d "${TMPDIR:-/tmp}/biodyn-cases.XXXXXX")}
 [ -n "${KEEP_DIR:-}" ] || trap 'rm -rf "$top"' EXIT
@@ -54,13 +69,23 @@ mkdir -p "$top"
 results=$top/results.txt
 : > "$results"
 for c in $cases; do
-	kind=${c%%:*}
-	seed=${c#*:}
+	word=${c%%@*}
+	cond=std
+	case $c in *@*) cond=${c#*@} ;; esac
+	kind=${word%%:*}
+	seed=${word#*:}
 	base=diag
 	case $seed in *:full) seed=${seed%:full}; base=full ;; esac
 	d=$top/$kind-$seed-$base
+	[ "$cond" = std ] || d=$d-$(echo "$cond" | tr ',=' '-_')
 	mkdir -p "$d"
-	"$gen" make "$d" "$kind" "$seed" > "$d/gen.txt"
+	# a case the generator cannot draw (no detectable effect in 50
+	# draws, or a mass case without APMS) is said and skipped
+	if ! "$gen" make "$d" "$kind" "$seed" ${cond#std} > "$d/gen.txt" \
+	    2> "$d/gen-err.txt"; then
+		echo "case $c skipped: $(cat "$d/gen-err.txt")"
+		continue
+	fi
 	if [ "$base" = diag ]; then
 		diagonal='set offdiag 0
 freeze offdiag'
@@ -79,7 +104,7 @@ EOF
 	t1=$(date +%s.%N)
 	chi2=$("$gen" chi2 "$d" "$d/fit.params" 2>/dev/null || echo nan)
 	awk -v kind="$kind" -v seed="$seed" -v base="$base" -v t0="$t0" -v t1="$t1" \
-	    -v chi2="$chi2" '
+	    -v chi2="$chi2" -v cond="$cond" '
 	function near(a, b, tol) {
 		if (a == "" || b == "" || !(a > 0) || !(b > 0)) return 0
 		return a / b - 1 < tol && b / a - 1 < tol
@@ -119,27 +144,46 @@ EOF
 			    truth["conn"], got["axes"], truth["axes"])
 		}
 		fitok = chi2 + 0 > 0 && chi2 <= 1.10 * truth["chi2_base_truth"]
-		printf "%s %s %s %d %.1f %.1f %s %s %d %s %s\n", kind, seed, named, ok,
-		    t1 - t0, dt, chi2, truth["chi2_base_truth"], fitok, base, key
+		printf "%s %s %s %d %.1f %.1f %s %s %d %s %s %s\n", kind, seed, named, ok,
+		    t1 - t0, dt, chi2, truth["chi2_base_truth"], fitok, base, cond, key
 	}' "$d/case.txt" "$d/out.txt" >> "$results"
-	tail -n 1 "$results" | awk '{ printf "case %s:%s%s named %s right %d wall %.1f s diagnose %s s fit_chi2 %s truth_chi2 %s %s %s %s %s %s\n", $1, $2, $10 == "full" ? ":full" : "", $3, $4, $5, $6, $7, $8, $11, $12, $13, $14, $15 }'
+	tail -n 1 "$results" | awk '{ printf "case %s:%s%s%s named %s right %d wall %.1f s diagnose %s s fit_chi2 %s truth_chi2 %s %s %s %s %s %s\n", $1, $2, $10 == "full" ? ":full" : "", $11 == "std" ? "" : "@" $11, $3, $4, $5, $6, $7, $8, $12, $13, $14, $15, $16 }'
 done
 }
 awk '
+# the confusion matrix of the cases of condition c ("" for all)
+function matrix(c,    k, m, j) {
+	printf "%-11s", "true\\named"
+	for (j = 1; j <= nn; j++) printf " %18s", order[j]
+	printf "\n"
+	for (k in kinds) {
+		if (c != "" && !nk[c "|" k]) continue
+		printf "%-11s", k
+		for (j = 1; j <= nn; j++) printf " %18d", conf[c "|" k "|" order[j]]
+		printf "\n"
+	}
+}
 $10 == "full" { nfull++; fright += $4; fwrong += $3 != "none" && !$4; next }
-{ n[$1]++; conf[$1 "|" $3]++; names[$3] = 1; kinds[$1] = 1
+{ n[$1]++; names[$3] = 1; kinds[$1] = 1
+  for (i = 0; i < 2; i++) { c = i ? $11 : ""; conf[c "|" $1 "|" $3]++; nk[c "|" $1]++ }
+  conds[$11] = 1; ncond[$11]++; rcond[$11] += $4
+  if ($1 == "none") { ncn[$11]++; facond[$11] += $3 != "none" }
   right[$1] += $4; wall += $5; if ($5 > maxw) maxw = $5; cases++
   if ($1 == "none") { nnull++; fa += $3 != "none"; fitn += $9 } else { neff++; reff += $4 } }
 END {
+	split("none missing-segment mass-mismatch sensor-resonance hysteretic-damping axis-coupling seat-cushion", fixed, " ")
+	for (j = 1; j in fixed; j++) if (fixed[j] in names) { order[++nn] = fixed[j]; delete names[fixed[j]] }
+	for (m in names) order[++nn] = m
 	printf "confusion matrix (rows: true cause, columns: named cause)\n"
-	printf "%-11s", "true\\named"
-	for (m in names) printf " %18s", m
-	printf "\n"
-	for (k in kinds) {
-		printf "%-11s", k
-		for (m in names) printf " %18d", conf[k "|" m]
-		printf "\n"
-	}
+	matrix("")
+	nc = 0
+	for (c in conds) nc++
+	if (nc > 1)
+		for (c in conds) {
+			printf "condition %s: %d/%d right, false alarms %d of %d\n",
+			    c, rcond[c], ncond[c], facond[c], ncn[c]
+			matrix(c)
+		}
 	for (k in kinds) printf "diagnose_right_%s %d/%d cases\n", k, right[k], n[k]
 	if (neff) printf "diagnose_effect_right_rate %.3f fraction (%d/%d)\n", reff / neff, reff, neff
 	if (nnull) printf "diagnose_null_false_alarms %d cases (of %d)\n", fa, nnull

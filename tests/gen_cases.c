@@ -2,7 +2,7 @@
  * that biodyn's fits never start from, for the diagnose benchmark and
  * tests/diagnose_cases.test.
  *
- * usage: gen_cases make DIR EFFECT SEED
+ * usage: gen_cases make DIR EFFECT SEED [CONDITION]
  *        gen_cases chi2 DIR PARAMS
  *        gen_cases phase DIR SEED CHANNELS
  *
@@ -24,6 +24,27 @@
  * It evaluates the six responses at 40 frequencies from 0.5 to 20 Hz and
  * multiplies each by 1 + 0.03 N(0, 1).  Odd seeds write _sd columns (the
  * true 3 %), even seeds none.
+ *
+ * CONDITION (default: the above) changes the table as a lab's would be:
+ * comma-separated key=value words,
+ *   grid=lin|fine|third|sixth|log|wide|band25
+ *               lin: the 40 above; fine: 0.25 Hz steps, 0.5-20 Hz (79);
+ *               third, sixth: third- and sixth-octave centres
+ *               10^(k/10) and 10^(k/20) from 0.5 to 20 Hz (17, 33); log:
+ *               40 log-spaced from 0.5 to 20 Hz; wide: 0.5 Hz steps,
+ *               0.5-30 Hz (60); band25: 0.5 Hz steps, 1-25 Hz (49)
+ *   noise=PCT   relative noise sd in percent (0.1-20; default 3)
+ *   corr=RHO    noise correlated along frequency: AR(1) with
+ *               coefficient RHO in [0, 0.95] in each channel, the same
+ *               marginal sd (default 0: independent)
+ *   ch=all|stht|x|y|z
+ *               the channels written: the six, STHT x, y, z, or STHT and
+ *               APMS of one axis; the others are absent columns
+ * A sensor resonance goes on STHT x or y when the table has both, else on
+ * the one it has, else on STHT z; a mass case needs an APMS channel (with
+ * STHT alone the base absorbs it: K and C scaled with the masses leave
+ * STHT as it was).  The standard condition draws the same tables as
+ * before conditions existed.
  *
  * Before it keeps an effect case it proves that the data can show the
  * effect: the base is refined from the truth without the effect, the
@@ -69,6 +90,7 @@
 
 #define NF 40
 #define NOISE 0.03
+#define NF_MAX 128
 #define MARGIN (-30.0)
 
 #include "rng.h"
@@ -77,6 +99,167 @@ static double
 between(double a, double b)
 {
 	return a + (b - a) * uniform();
+}
+
+/* The conditions of a table: its frequencies, its noise, whether the
+ * noise is correlated along frequency, and its channels. */
+typedef struct condition {
+	char grid[8];
+	double noise;		/* relative sd */
+	double rho;		/* AR(1) coefficient along frequency */
+	char chans[8];
+	int has[CH_COUNT];	/* whether the table has channel ch */
+	int n;
+	double f[NF_MAX];	/* Hz */
+} condition;
+
+static condition cond;
+
+/* Fills c->f and c->n for grid kind c->grid; returns 0, or -1 for an
+ * unknown kind. */
+static int
+cond_grid(condition *c)
+{
+	int k, n = 0;
+
+	if (strcmp(c->grid, "lin") == 0)
+		for (k = 0; k < NF; k++)
+			c->f[n++] = 0.5 + (20.0 - 0.5) * k / (NF - 1);
+	else if (strcmp(c->grid, "fine") == 0)
+		for (k = 0; k < 79; k++)
+			c->f[n++] = 0.5 + 0.25 * k;
+	else if (strcmp(c->grid, "third") == 0)
+		for (k = -3; k <= 13; k++)
+			c->f[n++] = pow(10.0, k / 10.0);
+	else if (strcmp(c->grid, "sixth") == 0)
+		for (k = -6; k <= 26; k++)
+			c->f[n++] = pow(10.0, k / 20.0);
+	else if (strcmp(c->grid, "log") == 0)
+		for (k = 0; k < NF; k++)
+			c->f[n++] = 0.5 * pow(40.0, k / (NF - 1.0));
+	else if (strcmp(c->grid, "wide") == 0)
+		for (k = 0; k < 60; k++)
+			c->f[n++] = 0.5 + 0.5 * k;
+	else if (strcmp(c->grid, "band25") == 0)
+		for (k = 0; k < 49; k++)
+			c->f[n++] = 1.0 + 0.5 * k;
+	else
+		return -1;
+	c->n = n;
+	return 0;
+}
+
+/* Fills c->has for channel set c->chans; returns 0, or -1 for an
+ * unknown set. */
+static int
+cond_channels(condition *c)
+{
+	int ch, axis = -1;
+
+	if (strlen(c->chans) == 1 && strchr("xyz", c->chans[0]) != NULL)
+		axis = c->chans[0] - 'x';
+	else if (strcmp(c->chans, "all") != 0 && strcmp(c->chans, "stht") != 0)
+		return -1;
+	for (ch = 0; ch < CH_COUNT; ch++)
+		c->has[ch] = strcmp(c->chans, "all") == 0 ||
+		    (strcmp(c->chans, "stht") == 0 && ch <= CH_STHT_Z) ||
+		    (axis >= 0 && ch % 3 == axis);
+	return 0;
+}
+
+/* Parses CONDITION s (NULL: the standard one) into c; returns 0, or -1
+ * after a message on stderr. */
+static int
+cond_parse(const char *s, condition *c)
+{
+	char buf[256], *w, *save = NULL;
+
+	memset(c, 0, sizeof *c);
+	snprintf(c->grid, sizeof c->grid, "lin");
+	snprintf(c->chans, sizeof c->chans, "all");
+	c->noise = NOISE;
+	snprintf(buf, sizeof buf, "%s", s != NULL ? s : "");
+	for (w = strtok_r(buf, ",", &save); w != NULL;
+	    w = strtok_r(NULL, ",", &save)) {
+		char *v = strchr(w, '='), *end;
+		double x;
+
+		if (v == NULL)
+			goto bad;
+		*v++ = '\0';
+		if (strcmp(w, "grid") == 0 && strlen(v) < sizeof c->grid)
+			snprintf(c->grid, sizeof c->grid, "%s", v);
+		else if (strcmp(w, "ch") == 0 && strlen(v) < sizeof c->chans)
+			snprintf(c->chans, sizeof c->chans, "%s", v);
+		else if (strcmp(w, "noise") == 0 || strcmp(w, "corr") == 0) {
+			x = strtod(v, &end);
+			if (*v == '\0' || *end != '\0')
+				goto bad;
+			if (w[0] == 'n' && x >= 0.1 && x <= 20.0)
+				c->noise = x / 100.0;
+			else if (w[0] == 'c' && x >= 0.0 && x <= 0.95)
+				c->rho = x;
+			else
+				goto bad;
+		} else
+			goto bad;
+	}
+	if (cond_grid(c) == 0 && cond_channels(c) == 0)
+		return 0;
+bad:
+	fprintf(stderr, "gen_cases: bad condition '%s' (grid=lin|fine|third|"
+	    "sixth|log|wide|band25, noise=PCT, corr=RHO, ch=all|stht|x|y|z)\n",
+	    s);
+	return -1;
+}
+
+/* A table at the condition's frequencies with a value and an sd column
+ * for each of its channels, or NULL. */
+static table *
+cond_table(const condition *c)
+{
+	table *t = table_alloc(c->n);
+	int ch, k;
+
+	if (t == NULL)
+		return NULL;
+	for (k = 0; k < c->n; k++)
+		t->freq[k] = c->f[k];
+	for (ch = 0; ch < CH_COUNT; ch++)
+		if (c->has[ch] && table_add_column(t, ch, 1) != BD_OK) {
+			table_free(t);
+			return NULL;
+		}
+	return t;
+}
+
+/* The channel of a sensor resonance under the condition: STHT x or y
+ * (drawn) when the table has both, else the one it has, else STHT z. */
+static int
+cond_sensor_channel(const condition *c)
+{
+	int ch = uniform() < 0.5 ? CH_STHT_X : CH_STHT_Y;
+
+	if (c->has[ch])
+		return ch;
+	ch = ch == CH_STHT_X ? CH_STHT_Y : CH_STHT_X;
+	return c->has[ch] ? ch : CH_STHT_Z;
+}
+
+/* Whether the condition's table has an APMS channel. */
+static int
+cond_has_apms(const condition *c)
+{
+	return c->has[CH_APMS_X] || c->has[CH_APMS_Y] || c->has[CH_APMS_Z];
+}
+
+/* Writes the condition's lines of case.txt. */
+static void
+cond_print(FILE *fp, const condition *c)
+{
+	fprintf(fp, "grid %s\nn_freq %d\nfreq_lo_hz %.4g\nfreq_hi_hz %.4g\n"
+	    "noise_pct %.3g\ncorr %.3g\nchannels %s\n", c->grid, c->n, c->f[0],
+	    c->f[c->n - 1], 100.0 * c->noise, c->rho, c->chans);
 }
 
 /* A physiological diagonal set per connection (x, y, z): stiffer along
@@ -168,7 +351,7 @@ apply(model *m, effect *e, bd_error *err)
 		rc = extend_mass_scale(m, e->factor, &e->er, err);
 		e->mass = model_total_mass(m, NULL);
 	} else if (strcmp(e->kind, "sensor") == 0) {
-		e->channel = uniform() < 0.5 ? CH_STHT_X : CH_STHT_Y;
+		e->channel = cond_sensor_channel(&cond);
 		e->f_z = between(10.0, 16.0);
 		e->zeta = between(0.05, 0.2);
 		rc = extend_sensor(m, e->channel, e->f_z, e->zeta, &e->er, err);
@@ -248,26 +431,33 @@ global_base(const table *t, double *chi2, double *aicc, double *bic)
 	return BD_OK;
 }
 
-/* Evaluates m at f and fills t (values with noise, true sd). */
+/* Evaluates m at t's frequencies and fills t's columns: each value
+ * times 1 + e, e the condition's relative noise (an AR(1) sequence along
+ * frequency when it is correlated), and its sd column the true sd. */
 static int
-fill(const model *m, const double *f, table *t)
+fill(const model *m, table *t)
 {
-	static double out[CH_COUNT * NF];
-	response_ws *ws = response_alloc(m, NF);
-	int ch, k, rc;
+	static double out[CH_COUNT * NF_MAX];
+	response_ws *ws = response_alloc(m, t->n);
+	double rho = cond.rho, e = 0.0;
+	int ch, k, rc, n = t->n;
 
 	if (ws == NULL)
 		return BD_ERR_NOMEM;
-	rc = response_eval(m, NULL, f, NF, out, ws);
+	rc = response_eval(m, NULL, t->freq, n, out, ws);
 	response_free(ws);
 	if (rc != BD_OK)
 		return rc;
 	for (ch = 0; ch < CH_COUNT; ch++)
-		for (k = 0; k < NF; k++) {
-			double y = out[ch * NF + k];
+		for (k = 0; k < n && t->val[ch] != NULL; k++) {
+			double y = out[ch * n + k];
 
-			t->val[ch][k] = y * (1.0 + NOISE * gauss());
-			t->sd[ch][k] = NOISE * fabs(y);
+			if (rho == 0.0 || k == 0)
+				e = gauss();
+			else
+				e = rho * e + sqrt(1.0 - rho * rho) * gauss();
+			t->val[ch][k] = y * (1.0 + cond.noise * e);
+			t->sd[ch][k] = cond.noise * fabs(y);
 		}
 	return BD_OK;
 }
@@ -276,21 +466,22 @@ static int
 make_case(const char *dir, const char *kind, unsigned long seed)
 {
 	static model base, truth, b0, x0;
-	table *t = table_alloc(NF), *w;
+	table *t = cond_table(&cond), *w;
 	effect e;
 	bd_error err;
-	double f[NF], c0 = 0, a0 = 0, bb0 = 0, c1 = 0, a1 = 0, b1 = 0;
+	double c0 = 0, a0 = 0, bb0 = 0, c1 = 0, a1 = 0, b1 = 0;
 	double ct = 0, cg = HUGE_VAL, ag = 0, bg = 0;
 	char path[4096];
 	FILE *fp;
-	int k, ch, tries, rc, i;
+	int ch, tries, rc, i;
 
 	if (t == NULL)
 		return 1;
-	for (k = 0; k < NF; k++)
-		f[k] = t->freq[k] = 0.5 + (20.0 - 0.5) * k / (NF - 1);
-	for (ch = 0; ch < CH_COUNT; ch++)
-		table_add_column(t, ch, 1);
+	if (strcmp(kind, "mass") == 0 && !cond_has_apms(&cond)) {
+		fprintf(stderr, "gen_cases: a mass case needs an APMS channel\n");
+		table_free(t);
+		return 1;
+	}
 	for (tries = 0; tries < 50; tries++) {
 		rng = (seed * 1000003ULL + (unsigned long)tries) *
 		    2654435761ULL + 12345;
@@ -305,7 +496,7 @@ make_case(const char *dir, const char *kind, unsigned long seed)
 			fprintf(stderr, "gen_cases: %s\n", err.msg);
 			return 1;
 		}
-		if (fill(&truth, f, t) != BD_OK)
+		if (fill(&truth, t) != BD_OK)
 			continue;
 		/* the base refined from the truth without the effect */
 		memcpy(&b0, &base, sizeof b0);
@@ -392,6 +583,7 @@ make_case(const char *dir, const char *kind, unsigned long seed)
 	else if (strcmp(kind, "coupling") == 0)
 		fprintf(fp, "conn %d\naxes %c%c\nfrac %.3g\n", e.conn + 1,
 		    axis_letter[e.axes[0]], axis_letter[e.axes[1]], e.frac);
+	cond_print(fp, &cond);
 	fprintf(fp, "chi2_base_truth %.6g\n", ct);
 	if (isfinite(cg))
 		fprintf(fp, "chi2_base_global %.6g\n", cg);
@@ -413,7 +605,7 @@ static int
 chi2_of(const char *dir, const char *params)
 {
 	static model m;
-	static double out[CH_COUNT * NF];
+	static double out[CH_COUNT * NF_MAX];
 	table *t;
 	response_ws *ws;
 	bd_error err;
@@ -424,6 +616,10 @@ chi2_of(const char *dir, const char *params)
 	snprintf(path, sizeof path, "%s/data_sd.txt", dir);
 	if (table_read(path, &t, &err) != BD_OK) {
 		fprintf(stderr, "%s\n", err.msg);
+		return 1;
+	}
+	if (t->n > NF_MAX) {
+		fprintf(stderr, "%s: more than %d rows\n", path, NF_MAX);
 		return 1;
 	}
 	model_paper15(&m);
@@ -438,7 +634,7 @@ chi2_of(const char *dir, const char *params)
 		return 1;
 	}
 	for (ch = 0; ch < CH_COUNT; ch++)
-		for (k = 0; k < t->n; k++) {
+		for (k = 0; k < t->n && t->val[ch] != NULL; k++) {
 			double z = (t->val[ch][k] - out[ch * t->n + k]) /
 			    t->sd[ch][k];
 			c2 += z * z;
@@ -514,13 +710,16 @@ phase_case(const char *dir, unsigned long seed, const char *channels)
 int
 main(int argc, char **argv)
 {
-	if (argc == 5 && strcmp(argv[1], "make") == 0)
+	if ((argc == 5 || argc == 6) && strcmp(argv[1], "make") == 0) {
+		if (cond_parse(argc == 6 ? argv[5] : NULL, &cond) != 0)
+			return 2;
 		return make_case(argv[2], argv[3], strtoul(argv[4], NULL, 10));
+	}
 	if (argc == 4 && strcmp(argv[1], "chi2") == 0)
 		return chi2_of(argv[2], argv[3]);
 	if (argc == 5 && strcmp(argv[1], "phase") == 0)
 		return phase_case(argv[2], strtoul(argv[3], NULL, 10), argv[4]);
-	fprintf(stderr, "usage: gen_cases make DIR EFFECT SEED\n"
+	fprintf(stderr, "usage: gen_cases make DIR EFFECT SEED [CONDITION]\n"
 	    "       gen_cases chi2 DIR PARAMS\n"
 	    "       gen_cases phase DIR SEED CHANNELS\n");
 	return 2;
