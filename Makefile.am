@@ -340,8 +340,10 @@ bench: bench/bench_model$(EXEEXT) bench/bench_rot$(EXEEXT) bench/bench_fit$(EXEE
 	    $(top_srcdir)/share/data/mandapuram2012_table1.txt \
 	    bench/fit_trace.txt $(PEER_BUDGET_S); \
 	fi
-# The user's diagnosis on 40 generated tables: the confusion matrix, the
-# rate of right verdicts and the time per case (about an hour).
+# The user's diagnosis on 92 generated tables (43 of them under other
+# grids, noise, correlated noise or channel sets): the confusion matrix
+# overall and per condition, the rate of right verdicts and the time per
+# case (about two hours).
 bench-diagnose: biodyn$(EXEEXT) tests/gen_cases$(EXEEXT)
 	$(SHELL) $(top_srcdir)/bench/diagnose-cases.sh ./biodyn$(EXEEXT) \
 		./tests/gen_cases$(EXEEXT)

@@ -5,7 +5,7 @@
 #
 # usage: diagnose-cases.sh BIODYN GEN_CASES [CASES] [DIAGNOSE_OPTIONS]
 #   CASES: space-separated KIND:SEED words (default: the 46 cases below,
-#   three on the full-matrix base and 38 under other conditions);
+#   three on the full-matrix base and 43 under other conditions);
 #   KIND:SEED:full fits the base with every K and C entry free (no `set
 #   offdiag 0`, `freeze offdiag`), where a verdict must be right or none,
 #   never a wrong cause; KIND:SEED@COND draws the table under gen_cases's
@@ -152,11 +152,12 @@ done
 }
 awk '
 # the confusion matrix of the cases of condition c ("" for all)
-function matrix(c,    k, m, j) {
+function matrix(c,    i, k, j) {
 	printf "%-11s", "true\\named"
 	for (j = 1; j <= nn; j++) printf " %18s", order[j]
 	printf "\n"
-	for (k in kinds) {
+	for (i = 1; i <= nkind; i++) {
+		k = korder[i]
 		if (c != "" && !nk[c "|" k]) continue
 		printf "%-11s", k
 		for (j = 1; j <= nn; j++) printf " %18d", conf[c "|" k "|" order[j]]
@@ -164,7 +165,9 @@ function matrix(c,    k, m, j) {
 	}
 }
 $10 == "full" { nfull++; fright += $4; fwrong += $3 != "none" && !$4; next }
-{ n[$1]++; names[$3] = 1; kinds[$1] = 1
+{ if (!($1 in kinds)) korder[++nkind] = $1
+  if (!($11 in conds)) corder[++ncond_] = $11
+  n[$1]++; names[$3] = 1; kinds[$1] = 1
   for (i = 0; i < 2; i++) { c = i ? $11 : ""; conf[c "|" $1 "|" $3]++; nk[c "|" $1]++ }
   conds[$11] = 1; ncond[$11]++; rcond[$11] += $4
   if ($1 == "none") { ncn[$11]++; facond[$11] += $3 != "none" }
@@ -176,15 +179,14 @@ END {
 	for (m in names) order[++nn] = m
 	printf "confusion matrix (rows: true cause, columns: named cause)\n"
 	matrix("")
-	nc = 0
-	for (c in conds) nc++
-	if (nc > 1)
-		for (c in conds) {
+	if (ncond_ > 1)
+		for (i = 1; i <= ncond_; i++) {
+			c = corder[i]
 			printf "condition %s: %d/%d right, false alarms %d of %d\n",
 			    c, rcond[c], ncond[c], facond[c], ncn[c]
 			matrix(c)
 		}
-	for (k in kinds) printf "diagnose_right_%s %d/%d cases\n", k, right[k], n[k]
+	for (i = 1; i <= nkind; i++) printf "diagnose_right_%s %d/%d cases\n", korder[i], right[korder[i]], n[korder[i]]
 	if (neff) printf "diagnose_effect_right_rate %.3f fraction (%d/%d)\n", reff / neff, reff, neff
 	if (nnull) printf "diagnose_null_false_alarms %d cases (of %d)\n", fa, nnull
 	if (nnull) printf "fit_null_within_10pct_rate %.3f fraction (%d/%d)\n", fitn / nnull, fitn, nnull
