@@ -401,6 +401,11 @@ diag_make_cands(const model *base, const table *t, const diag_report *rep,
 		if (!model_is_diagonal(base))
 			snprintf(skip[EXT_AXIS_COUPLING], 128, "the base has "
 			    "off-diagonal entries already");
+		else if ((rep->ch[0].have || rep->ch[3].have) +
+		    (rep->ch[1].have || rep->ch[4].have) +
+		    (rep->ch[2].have || rep->ch[5].have) < 2)
+			snprintf(skip[EXT_AXIS_COUPLING], 128, "fewer than two "
+			    "axes have data");
 		else
 			for (j = 0; j < base->nconn; j++)
 				for (i = 0; i < AX_COUNT; i++) {
@@ -409,6 +414,11 @@ diag_make_cands(const model *base, const table *t, const diag_report *rep,
 
 					if (n >= max || model_param_absent(base,
 					    base->conn[j].k + a * 3 + b))
+						continue;
+					/* coupling to an axis without data
+					 * adds a free resonance to the other */
+					if (!(rep->ch[a].have || rep->ch[a + 3].have) ||
+					    !(rep->ch[b].have || rep->ch[b + 3].have))
 						continue;
 					/* a symmetric pair of K and C, from
 					 * both signs at two fractions of
