@@ -106,6 +106,7 @@ EXTRA_DIST += \
 	bench/diagnose.sh \
 	bench/diagnose-cases.sh \
 	bench/fit-starts.sh \
+	bench/physical.sh \
 	docs/diagnose-table1.bd \
 	docs/diagnose-segment.bd \
 	docs/diagnose-segment.txt \
@@ -345,6 +346,14 @@ bench-diagnose: biodyn$(EXEEXT) tests/gen_cases$(EXEEXT)
 	$(SHELL) $(top_srcdir)/bench/diagnose-cases.sh ./biodyn$(EXEEXT) \
 		./tests/gen_cases$(EXEEXT)
 .PHONY: bench-diagnose
+# fit seed=1..7 on Table 1 under the default (stable and resolved)
+# against constrain none, each pair in one run: J, stability, peaks,
+# wall and CPU time and their ratios (some minutes).
+BENCH_PHYSICAL_SEEDS = 1 2 3 4 5 6 7
+bench-physical: biodyn$(EXEEXT)
+	$(SHELL) $(top_srcdir)/bench/physical.sh ./biodyn$(EXEEXT) \
+		$(top_srcdir)/share "$(BENCH_PHYSICAL_SEEDS)"
+.PHONY: bench-physical
 # CPU seconds the peer may spend; keeps make bench to a few minutes.
 PEER_BUDGET_S = 90
 
