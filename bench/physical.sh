@@ -65,8 +65,8 @@ for seed in $seeds; do
 done
 for name in free default; do
 	awk -v n=$name '$1 == n { print $2 }' "$d/all" | sort -g | awk -v n=$name '
-	    { v[NR] = $1 } END { m = NR % 2 ? v[(NR + 1) / 2] :
-	    (v[NR / 2] + v[NR / 2 + 1]) / 2
+	    { v[NR] = $1 } END {
+	    m = NR % 2 ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2
 	    printf "fit_%s_J_total_median %.4f\n", n, m }'
 done
 awk '{ t[$1] += $3; c[$1] += $4 } END {
