@@ -10,6 +10,8 @@
 #include "search.h"
 #include "util.h"
 
+const double search_ladder[SEARCH_LADDER_STEPS] = { 0.03, 0.3 };
+
 search_options
 search_default_options(void)
 {
@@ -67,7 +69,9 @@ search_init(search *s, const model *base, const table *t,
 	s->fo.refine.threads = 1;
 	s->fo.refine.max_iter = fo->screen_iter < fo->refine.max_iter ?
 	    fo->screen_iter : fo->refine.max_iter;
-	if (fo->margin > 0.0 || fo->resolved || fo->constraint == FIT_STABLE) {
+	s->ladder = fo->margin > 0.0 || fo->resolved ||
+	    fo->constraint == FIT_STABLE;
+	if (s->ladder) {
 		s->fo.refine.stall_iter = fo->screen_stall;
 		s->fo.refine.stall_rel = fo->screen_stall_rel;
 	}
@@ -198,7 +202,7 @@ run_one(search *s, int k, int speaker, model *m, double *v, double *va,
 	fit_options o = s->fo;
 	fit_result r;
 	relay rl = { s, k, speaker };
-	int ga = 0, rc, a;
+	int ga = 0, rc, a, step;
 
 	memcpy(m, s->base, sizeof *m);
 	*v = HUGE_VAL;
@@ -210,8 +214,12 @@ run_one(search *s, int k, int speaker, model *m, double *v, double *va,
 		return rc;
 	o.ga.seed = search_seed(s->fo.ga.seed, k);
 	if (ga) {
-		rc = fit_ga(m, s->t, s->jstar, &o, relay_progress, &rl, s->stop,
-		    &r, err);
+		fit_options og = o;
+
+		if (s->ladder)
+			og.stab_scale *= search_ladder[0];
+		rc = fit_ga(m, s->t, s->jstar, &og, relay_progress, &rl,
+		    s->stop, &r, err);
 		st->ga_steps = r.steps;
 		if (rc == BD_ERR_INTERRUPTED) {
 			*v = r.final_value;
@@ -220,9 +228,29 @@ run_one(search *s, int k, int speaker, model *m, double *v, double *va,
 		if (rc != BD_OK)
 			return rc;
 	}
-	rc = fit_refine(m, s->t, s->jstar, &o, relay_progress, &rl, s->stop,
-	    &r, err);
-	st->refine_steps = r.steps;
+	/* the ladder's lower weights, then the full one (search.h) */
+	for (step = 0; s->ladder && step < SEARCH_LADDER_STEPS; step++) {
+		fit_options ol = o;
+
+		ol.stab_scale *= search_ladder[step];
+		rc = fit_refine(m, s->t, s->jstar, &ol, relay_progress, &rl,
+		    s->stop, &r, err);
+		st->refine_steps += r.steps;
+		if (rc != BD_OK)
+			break;
+	}
+	if (!s->ladder || rc == BD_OK) {
+		rc = fit_refine(m, s->t, s->jstar, &o, relay_progress, &rl,
+		    s->stop, &r, err);
+		st->refine_steps += r.steps;
+	} else if (rc == BD_ERR_INTERRUPTED) {
+		/* cut on the ladder: the start's value at the full weight,
+		 * as every other start's */
+		o.refine.max_iter = 0;
+		if (fit_refine(m, s->t, s->jstar, &o, NULL, NULL, NULL, &r,
+		    err) != BD_OK)
+			r.final_value = HUGE_VAL;
+	}
 	if (rc == BD_ERR_INTERRUPTED)
 		st->cut = SEARCH_CUT_REFINE;
 	/* A start where the model cannot be evaluated is a lost start, not

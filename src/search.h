@@ -31,7 +31,19 @@
  * keeps, besides the best start, the best start of each axis, and before
  * the full refine tries their combination: each axis's entries from the
  * start that fitted that axis best, the shared numbers from the best
- * start, refined.  N starts so act like N^3 for the separate parts. */
+ * start, refined.  N starts so act like N^3 for the separate parts.
+ *
+ * Under a stability penalty (a margin, resolved or FIT_STABLE) each
+ * start climbs the penalty's weight: its GA weighs the penalty at
+ * search_ladder[0] of its weight (fit_options.stab_scale), its refine
+ * runs at each weight of search_ladder in turn and last at the full
+ * weight, each stage for at most screen_iter iterations.  At the full
+ * weight from the first generation the GA is led by the penalty alone
+ * into corners where the data fit badly, and the refine crawls along
+ * the constraint's edge: on Table 1 with 8 starts seed 1 ended at J
+ * 0.220 so and at 0.157 with the ladder, seed 2 at 0.830 and 0.306
+ * (bench/README).
+ * The full refine of the best start runs at the full weight. */
 #ifndef BIODYN_SEARCH_H
 #define BIODYN_SEARCH_H
 
@@ -42,6 +54,11 @@
 
 #define SEARCH_MAX_STARTS 4096
 #define SEARCH_DONE 1		/* search_iterate: nothing more to run */
+
+/* The weights below the full one that a start climbs under a stability
+ * penalty, as fractions of it (above). */
+#define SEARCH_LADDER_STEPS 2
+extern const double search_ladder[SEARCH_LADDER_STEPS];
 
 /* Prepares start k in m, a copy of the base model made for it.  Sets
  * *ga to 1 when the start should run the GA before its local fit.
@@ -66,7 +83,8 @@ enum { SEARCH_RAN, SEARCH_CUT_GA, SEARCH_CUT_REFINE };
 typedef struct search_start {
 	int cut;		/* SEARCH_RAN, SEARCH_CUT_GA, SEARCH_CUT_REFINE */
 	int ga_steps;		/* GA generations run (0: no GA) */
-	int refine_steps;	/* local refine iterations run */
+	int refine_steps;	/* local refine iterations run, every
+				   stage of the ladder added */
 } search_start;
 
 typedef struct search_result {
@@ -93,6 +111,7 @@ typedef struct search {
 	fit_options fo;		/* per start: its ga, and refine.max_iter =
 				 * screen_iter */
 	fit_options ffo;	/* the full refine */
+	int ladder;		/* the starts climb search_ladder */
 	search_options so;
 	search_start_fn fn;
 	void *ctx;
