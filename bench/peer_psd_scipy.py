@@ -18,6 +18,14 @@ values at the interval's ends, as biodyn's eval reports it.  With OUT it
 writes the final K and C into a copy of PARAMS, for biodyn's
 `load params`.
 
+With RESOLVED=1 in the environment the fit is under biodyn's
+`resolved` as well: a row 30 max(0, re lambda + pi Delta(f) + 0.01) for
+each mode (Delta the data's spacing at the mode's damped frequency f,
+ramped to 0 within one spacing outside the band, as fitmap_stable.c
+has it), the rows sorted by size; the best point is the one of least J
+plus those rows, and peer_psd_resolved_miss is the largest shortfall
+at the end over the rate asked (0 when every mode is resolved).
+
 usage: peer_psd_scipy.py TABLE1 PARAMS [BUDGET_S] [OUT]
 """
 import os
@@ -94,6 +102,42 @@ def poles(x):
     return np.linalg.eigvals(a)
 
 
+STABLE_W = 30.0
+STABLE_RATE = 0.01
+
+
+def resolved_ask(freq, f):
+    """The decay rate resolved asks of a mode at f Hz (fitmap_stable.c)."""
+    x, n = freq, len(freq)
+    d0, d1 = x[1] - x[0], x[n - 1] - x[n - 2]
+    if n == 2 or f <= 0.5 * (x[0] + x[1]):
+        d = d0
+    elif f >= 0.5 * (x[n - 2] + x[n - 1]):
+        d = d1
+    else:
+        i = 1
+        while i + 1 < n and f > 0.5 * (x[i] + x[i + 1]):
+            i += 1
+        m0, m1 = 0.5 * (x[i - 1] + x[i]), 0.5 * (x[i] + x[i + 1])
+        s0, s1 = x[i] - x[i - 1], x[i + 1] - x[i]
+        d = s0 + (s1 - s0) / (m1 - m0) * (f - m0)
+    w = 1.0
+    if f < x[0] - d0 or f > x[n - 1] + d1:
+        w = 0.0
+    elif f < x[0]:
+        w = 1.0 - (x[0] - f) / d0
+    elif f > x[n - 1]:
+        w = 1.0 - (f - x[n - 1]) / d1
+    return np.pi * d * w
+
+
+def resolved_gaps(freq, lam):
+    """Each mode's shortfall and the rate asked of it."""
+    ask = np.array([(resolved_ask(freq, abs(z.imag) / (2 * np.pi))
+                     if z.imag != 0 else 0.0) + STABLE_RATE for z in lam])
+    return lam.real + ask, ask
+
+
 def between_ratio(x, freq, lam):
     """The largest model STHT inside an interval over the larger end."""
     fd = np.abs(lam.imag) / (2 * np.pi)
@@ -145,9 +189,21 @@ def main(argv):
     best = [np.inf, to_l(x0)]
     trace = []
 
+    resolved = os.environ.get("RESOLVED", "") not in ("", "0")
+
+    def penalty(x):
+        g, _ = resolved_gaps(freq, poles(x))
+        return STABLE_W * np.sort(np.maximum(g, 0.0))[::-1]
+
     def res(l):
-        r = P.stht(to_x(l), w) - data
-        return r.reshape(r.shape[:-2] + (-1,))
+        x = to_x(l)
+        r = P.stht(x, w) - data
+        r = r.reshape(r.shape[:-2] + (-1,))
+        if not resolved:
+            return r
+        if r.ndim == 1:
+            return np.concatenate([r, penalty(x)])
+        return np.hstack([r, np.array([penalty(v) for v in x])])
 
     def fun(l):
         r = res(l)
@@ -165,7 +221,6 @@ def main(argv):
         return ((res(l[None, :] + np.diag(h)) - r0[None, :]) /
                 h[:, None]).T
 
-    j0 = float(res(best[1]) @ res(best[1]))
     try:
         while True:
             least_squares(fun, best[1], jac=jac, method="lm", ftol=1e-15,
@@ -176,11 +231,22 @@ def main(argv):
     lam = poles(x)
     zeta = -lam.real / np.abs(lam)
     ratio, where = between_ratio(x, freq, lam)
+    nd = data.size
+
+    def jpart(l):
+        r = res(l)[:nd]
+        return float(r @ r)
+
+    j0 = jpart(to_l(x0))
     print("peer_psd_J_start %.6g -" % j0)
     for t, j in trace[:: max(1, len(trace) // 20)]:
         print("peer_psd_trace %.1f %.6g" % (t, j))
     print("peer_psd_time_s %.1f s" % (time.process_time() - t0))
-    print("peer_psd_J_total %.6g -" % best[0])
+    print("peer_psd_J_total %.6g -" % jpart(best[1]))
+    if resolved:
+        g, ask = resolved_gaps(freq, lam)
+        print("peer_psd_objective %.6g -" % best[0])
+        print("peer_psd_resolved_miss %.3g -" % max(0.0, (g / ask).max()))
     print("peer_psd_zeta_min %.3g -" % zeta.min())
     print("peer_psd_between_ratio %.3g x" % ratio)
     if where is not None:
