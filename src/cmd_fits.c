@@ -11,6 +11,7 @@
 #include "objective.h"
 #include "poles.h"
 #include "response.h"
+#include "ties.h"
 
 /* The constraint of e in constrain's words ("none resolved"), or "-". */
 static const char *
@@ -364,12 +365,25 @@ bounds_text(char *buf, size_t n, const model_param *p)
 	snprintf(buf, n, "[%g, %g]", p->lo, p->hi);
 }
 
-/* The parameter rows: value, frozen and bounds of each entry that
+/* What entry i of m follows ("= 0.5*K3[x,y]"), or "no tie". */
+static void
+tie_text(char *buf, size_t n, const model *m, int i)
+{
+	char e[160];
+	int t = ties_find(m, i);
+
+	if (t < 0)
+		snprintf(buf, n, "no tie");
+	else
+		snprintf(buf, n, "= %s", ties_expr(m, t, e, sizeof e));
+}
+
+/* The parameter rows: value, frozen, bounds and tie of each entry that
  * differs, and the entries one side lacks. */
 static void
 diff_params(rows *r, const model *a, const model *b)
 {
-	char pn[64], what[80], va[40], vb[40];
+	char pn[64], what[80], va[168], vb[168];
 	int i, j;
 
 	for (i = 0; i < a->np; i++) {
@@ -389,6 +403,10 @@ diff_params(rows *r, const model *a, const model *b)
 		snprintf(what, sizeof what, "%s bounds", pn);
 		bounds_text(va, sizeof va, p);
 		bounds_text(vb, sizeof vb, q);
+		row(r, what, va, vb);
+		snprintf(what, sizeof what, "%s tie", pn);
+		tie_text(va, sizeof va, a, i);
+		tie_text(vb, sizeof vb, b, j);
 		row(r, what, va, vb);
 	}
 	for (j = 0; j < b->np; j++) {
@@ -461,12 +479,12 @@ const cmd cmd_table_fits[] = {
 	  "shape keeps its J and the rest, not its parameters).",
 	  cmd_fits, fits_subwords, NULL, NULL, 0, NULL },
 	{ "diff", "diff A B", "what differs between two models or logged fits "
-	  "(fit:N): J, class, constraint, values, frozen, bounds",
+	  "(fit:N): J, class, constraint, values, frozen, bounds, ties",
 	  "A and B name models of the session or logged fits, fit:N as\n"
 	  "'fits' lists them.  Prints one row for each thing that differs: J\n"
 	  "total and J per channel (a model's on the session's data), the\n"
 	  "class, the constraint (a model's is the session's), and each\n"
-	  "entry's value, frozen mark and bounds; an entry one side lacks\n"
+	  "entry's value, frozen mark, bounds and tie; an entry one side lacks\n"
 	  "shows as (none).  Numbers that agree to 10 significant digits\n"
 	  "count as equal.  Equal sides print 'no differences'.",
 	  cmd_diff, NULL, NULL, NULL, CMD_ARGS(ARG_MODEL), NULL },
