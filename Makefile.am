@@ -100,7 +100,8 @@ dist_biodyn_examples_DATA = \
 	share/examples/paper-figures.bd \
 	share/examples/fit-subject.bd \
 	share/examples/population.sh \
-	share/examples/slurm-array.sh
+	share/examples/slurm-array.sh \
+	share/examples/find-biodyn.sh
 EXTRA_DIST = README.md .ci/run setup.sh
 EXTRA_DIST += \
 	bench/diagnose.sh \

@@ -7,7 +7,8 @@ set -eu
 cd "$(dirname "$0")"
 
 PKGS="gcc g++ make autoconf automake libtool pkg-config libreadline-dev \
-libncurses-dev libceres-dev liblapack-dev gnuplot-nox tmux parallel python3"
+libncurses-dev libceres-dev liblapack-dev gnuplot-nox tmux parallel python3 \
+python3-pandas r-base-core"
 
 missing=""
 for p in $PKGS; do

@@ -85,18 +85,33 @@ typedef struct cmd {
 enum { CMD_OK = 0, CMD_FAIL = 1 };
 
 /* What a command ran with, handed back through session.outcome (when
- * not NULL) for its --results row: the seed of ga and fit, the cause
- * diagnose named ("none" for none). */
+ * not NULL) for its --results row: the seed of ga, fit and diagnose,
+ * the cause diagnose named ("none" for none), and named values (the
+ * verdict's attach=, freq_hz= ...) for the row's columns of those
+ * names. */
+#define CMD_OUTCOME_KEYS 24
 typedef struct cmd_outcome {
 	int seeded;
 	unsigned long seed;
 	const char *verdict;	/* static text, or NULL */
+	int nkeys;
+	struct cmd_outcome_key {
+		char key[24];
+		char text[48];
+	} keys[CMD_OUTCOME_KEYS];
 } cmd_outcome;
 
 /* Sets s->outcome->seed (no effect without an outcome). */
 void cmd_outcome_seed(session *s, unsigned long seed);
 /* Sets s->outcome->verdict to v, a string that outlives the command. */
 void cmd_outcome_verdict(session *s, const char *v);
+/* Records text (copied, cut to fit) under key, replacing an earlier
+ * value; a number is recorded with %.6g, NAN as nothing.  No effect
+ * without an outcome, or past CMD_OUTCOME_KEYS keys. */
+void cmd_outcome_key(session *s, const char *key, const char *text);
+void cmd_outcome_num(session *s, const char *key, double v);
+/* The text recorded under key, or NULL. */
+const char *cmd_outcome_get(const cmd_outcome *o, const char *key);
 
 /* ------------------------------------------------ the table (cmd_table.c) */
 

@@ -202,36 +202,72 @@ print_candidates(const diag_report *r)
 	}
 }
 
+/* Prints " key=value" for the verdict line, v with fmt, and records v
+ * for the --results row's column of that name. */
+static void
+found_num(session *s, const char *key, const char *fmt, double v)
+{
+	printf(" %s=", key);
+	printf(fmt, v);
+	cmd_outcome_num(s, key, v);
+}
+
+static void
+found_text(session *s, const char *key, const char *text)
+{
+	printf(" %s=%s", key, text);
+	cmd_outcome_key(s, key, text);
+}
+
 /* The values that say what candidate c found, " key=value" each. */
 static void
-print_found(const diag_candidate *c, const model *base)
+print_found(session *s, const diag_candidate *c, const model *base)
 {
+	char axes[3] = { 0, 0, 0 };
+
 	switch (c->kind) {
 	case EXT_MISSING_SEGMENT:
-		printf(" attach=%s freq_hz=%.3g axis=%c mass_kg=%.3g",
-		    model_node_name(base, c->attach), c->freq_hz,
-		    axis_letter[c->axis], c->mass_kg);
+		found_text(s, "attach", model_node_name(base, c->attach));
+		found_num(s, "freq_hz", "%.3g", c->freq_hz);
+		axes[0] = axis_letter[c->axis];
+		found_text(s, "axis", axes);
+		found_num(s, "mass_kg", "%.3g", c->mass_kg);
 		break;
 	case EXT_MASS_MISMATCH:
-		printf(" mass_kg=%.4g", c->mass_kg);
+		found_num(s, "mass_kg", "%.4g", c->mass_kg);
 		break;
 	case EXT_SENSOR_RESONANCE:
-		printf(" channel=%s freq_hz=%.3g", channel_name(c->channel),
-		    c->freq_hz);
+		found_text(s, "channel", channel_name(c->channel));
+		found_num(s, "freq_hz", "%.3g", c->freq_hz);
 		break;
 	case EXT_AXIS_COUPLING:
-		if (c->conn >= 0)
-			printf(" conn=%d axes=%c%c", c->conn + 1,
-			    axis_letter[c->axes[0]], axis_letter[c->axes[1]]);
+		if (c->conn >= 0) {
+			found_num(s, "conn", "%.0f", c->conn + 1.0);
+			axes[0] = axis_letter[c->axes[0]];
+			axes[1] = axis_letter[c->axes[1]];
+			found_text(s, "axes", axes);
+		}
 		break;
 	}
+}
+
+/* " delta_aicc=... delta_bic=... cv_gain=..." of c (delta_bic only when
+ * bic), printed and recorded as print_found does. */
+static void
+print_scores(session *s, double daicc, const double *dbic, double cv_gain)
+{
+	found_num(s, "delta_aicc", "%.2f", daicc);
+	if (dbic != NULL)
+		found_num(s, "delta_bic", "%.2f", *dbic);
+	found_num(s, "cv_gain", "%.3f", cv_gain);
 }
 
 /* The verdict's lines.  An interrupted diagnosis names the best
  * candidate it had, by dAICc, and says it was cut: its comparison is
  * incomplete, so it is no verdict of none either. */
 static void
-print_verdict(const diag_report *r, const model *base, int interrupted)
+print_verdict(session *s, const diag_report *r, const model *base,
+    int interrupted)
 {
 	const diag_candidate *c;
 
@@ -249,10 +285,10 @@ print_verdict(const diag_report *r, const model *base, int interrupted)
 			return;
 		}
 		c = &r->cand[best];
-		printf("verdict: interrupted best=%s delta_aicc=%.2f "
-		    "delta_bic=%.2f cv_gain=%.3f", extend_kind_name(c->kind),
-		    c->daicc, c->dbic, c->cv_gain);
-		print_found(c, base);
+		printf("verdict: interrupted best=%s",
+		    extend_kind_name(c->kind));
+		print_scores(s, c->daicc, &c->dbic, c->cv_gain);
+		print_found(s, c, base);
 		printf("\n");
 		return;
 	}
@@ -266,7 +302,9 @@ print_verdict(const diag_report *r, const model *base, int interrupted)
 				cvg = r->cand[i].cv_gain;
 			}
 		printf("no candidate improves the fit clearly\n");
-		printf("verdict: none delta_aicc=%.2f cv_gain=%.3f\n", best, cvg);
+		printf("verdict: none");
+		print_scores(s, best, NULL, cvg);
+		printf("\n");
 		return;
 	}
 	c = &r->cand[r->verdict];
@@ -289,9 +327,9 @@ print_verdict(const diag_report *r, const model *base, int interrupted)
 		    "%.3f)\n", c->label, r->cand[r->over].label,
 		    r->cand[r->over].daicc, c->cv_gain,
 		    r->cand[r->over].cv_gain);
-	printf("verdict: %s delta_aicc=%.2f delta_bic=%.2f cv_gain=%.3f",
-	    extend_kind_name(c->kind), c->daicc, c->dbic, c->cv_gain);
-	print_found(c, base);
+	printf("verdict: %s", extend_kind_name(c->kind));
+	print_scores(s, c->daicc, &c->dbic, c->cv_gain);
+	print_found(s, c, base);
 	/* also=: the near-equals, another kind by its name, the same
 	 * kind elsewhere by its label */
 	if (r->tie >= 0)
@@ -461,7 +499,8 @@ cmd_diagnose(session *s, int argc, char **argv)
 	cmd_outcome_verdict(s, rc == BD_ERR_INTERRUPTED ? "interrupted" :
 	    r->verdict >= 0 ? extend_kind_name(r->cand[r->verdict].kind) :
 	    "none");
-	print_verdict(r, r->base_model, rc == BD_ERR_INTERRUPTED);
+	cmd_outcome_seed(s, o.seed);
+	print_verdict(s, r, r->base_model, rc == BD_ERR_INTERRUPTED);
 	diag_report_free(r);
 	free(r);
 	return rc == BD_OK ? CMD_OK : CMD_FAIL;

@@ -234,6 +234,52 @@ cmd_outcome_verdict(session *s, const char *v)
 		s->outcome->verdict = v;
 }
 
+/* The index of key in o, or -1. */
+static int
+outcome_find(const cmd_outcome *o, const char *key)
+{
+	int i;
+
+	for (i = 0; o != NULL && i < o->nkeys; i++)
+		if (strcmp(o->keys[i].key, key) == 0)
+			return i;
+	return -1;
+}
+
+const char *
+cmd_outcome_get(const cmd_outcome *o, const char *key)
+{
+	int i = outcome_find(o, key);
+
+	return i < 0 ? NULL : o->keys[i].text;
+}
+
+void
+cmd_outcome_key(session *s, const char *key, const char *text)
+{
+	cmd_outcome *o = s->outcome;
+	int i = outcome_find(o, key);
+
+	if (o == NULL || (i < 0 && o->nkeys == CMD_OUTCOME_KEYS))
+		return;
+	if (i < 0) {
+		i = o->nkeys++;
+		snprintf(o->keys[i].key, sizeof o->keys[i].key, "%s", key);
+	}
+	snprintf(o->keys[i].text, sizeof o->keys[i].text, "%s", text);
+}
+
+void
+cmd_outcome_num(session *s, const char *key, double v)
+{
+	char text[32];
+
+	if (isnan(v))
+		return;
+	snprintf(text, sizeof text, "%.6g", v);
+	cmd_outcome_key(s, key, text);
+}
+
 void
 cmd_warn_replaces_data(session *s, const char *path)
 {

@@ -81,7 +81,7 @@ static int
 run_words(session *s, int n, char **words)
 {
 	const cmd *c = cmd_find(words[0]);
-	cmd_outcome out = { 0, 0, NULL }, *outer = s->outcome;
+	cmd_outcome out = { 0 }, *outer = s->outcome;
 	undo_snap snap;
 	unsigned flags;
 	int rc = CMD_OK, run;

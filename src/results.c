@@ -15,16 +15,265 @@
 #include "export.h"
 #include "objective.h"
 #include "poles.h"
+#include "residual.h"
 #include "fitprob.h"
 #include "options.h"
 #include "results.h"
 #include "util.h"
 
-const char *const results_columns[] = {
-	"time", "script", "line", "command", "data", "model", "seed",
-	"objective", "constraint", "stht_x", "stht_y", "stht_z", "apms_x",
-	"apms_y", "apms_z", "J_total", "stable", "passive", "verdict", NULL
+/* What a row is made from: the command, its outcome, and the model's
+ * J, criteria and poles against the session's data. */
+typedef struct row_ctx {
+	session *s;
+	const cmd_outcome *out;
+	char cmdline[512], when[40];
+	objective_result r;
+	int have_j;
+	residual_ic ic;
+	int have_ic;
+	poles_report *pr;
+	int have_poles;
+	int objective;		/* the objective minimised, auto resolved */
+} row_ctx;
+
+typedef void put_fn(export_table *t, const row_ctx *c, const char *name);
+
+static void
+put_time(export_table *t, const row_ctx *c, const char *name)
+{
+	(void)name;
+	export_text(t, c->when);
+}
+
+static void
+put_script(export_table *t, const row_ctx *c, const char *name)
+{
+	(void)name;
+	export_text(t, c->s->script);
+}
+
+static void
+put_line(export_table *t, const row_ctx *c, const char *name)
+{
+	(void)name;
+	export_num(t, (double)c->s->line);
+}
+
+static void
+put_command(export_table *t, const row_ctx *c, const char *name)
+{
+	(void)name;
+	export_text(t, c->cmdline);
+}
+
+static void
+put_data(export_table *t, const row_ctx *c, const char *name)
+{
+	(void)name;
+	export_text(t, c->s->data->path);
+}
+
+static void
+put_model(export_table *t, const row_ctx *c, const char *name)
+{
+	(void)name;
+	export_text(t, S_MODEL(c->s)->name);
+}
+
+/* The seed the command ran with (fit, ga, diagnose); empty for refine. */
+static void
+put_seed(export_table *t, const row_ctx *c, const char *name)
+{
+	char seed[32];
+
+	(void)name;
+	snprintf(seed, sizeof seed, "%lu", c->out->seed);
+	export_text(t, c->out->seeded ? seed : NULL);
+}
+
+static void
+put_objective(export_table *t, const row_ctx *c, const char *name)
+{
+	(void)name;
+	export_text(t, cmd_objective_names[c->objective]);
+}
+
+/* The value minimised, in the objective's own units: chi2 in noise
+ * units under noise and weighted, eq. 22 under global, the plain sum
+ * of the J_i under sum. */
+static void
+put_objective_value(export_table *t, const row_ctx *c, const char *name)
+{
+	(void)name;
+	if (c->objective == FIT_OBJ_GLOBAL)
+		export_num(t, c->have_j ? c->r.global : NAN);
+	else if (c->objective == FIT_OBJ_SUM)
+		export_num(t, c->have_j ? c->r.total : NAN);
+	else
+		export_num(t, c->have_ic ? c->ic.chi2 : NAN);
+}
+
+static void
+put_constraint(export_table *t, const row_ctx *c, const char *name)
+{
+	char constraint[32];
+
+	(void)name;
+	options_text(options_find(options_session, "constrain"), c->s, 17,
+	    constraint, sizeof constraint);
+	export_text(t, constraint);
+}
+
+/* J of the channel the column names. */
+static void
+put_channel(export_table *t, const row_ctx *c, const char *name)
+{
+	int ch = 0;
+
+	while (ch < CH_COUNT - 1 && strcmp(channel_name(ch), name) != 0)
+		ch++;
+	export_num(t, c->have_j && c->r.have[ch] ? c->r.J[ch] : NAN);
+}
+
+/* The sum of J over the channels of one quantity (J_stht, J_apms),
+ * which share a unit; empty when the data have none of them. */
+static void
+put_quantity(export_table *t, const row_ctx *c, const char *name)
+{
+	double sum = 0.0;
+	int ch, any = 0;
+
+	for (ch = 0; ch < CH_COUNT && c->have_j; ch++)
+		if (c->r.have[ch] && strncmp(channel_name(ch), name + 2, 4) == 0) {
+			sum += c->r.J[ch];
+			any = 1;
+		}
+	export_num(t, any ? sum : NAN);
+}
+
+static void
+put_aicc(export_table *t, const row_ctx *c, const char *name)
+{
+	(void)name;
+	export_num(t, c->have_ic ? c->ic.aicc : NAN);
+}
+
+static void
+put_stable(export_table *t, const row_ctx *c, const char *name)
+{
+	(void)name;
+	export_text(t, !c->have_poles ? NULL : c->pr->stable ? "yes" : "no");
+}
+
+static void
+put_passive(export_table *t, const row_ctx *c, const char *name)
+{
+	(void)name;
+	export_text(t, !c->have_poles ? NULL : c->pr->passive ? "yes" : "no");
+}
+
+/* A run stopped by SIGINT is not a finished result: its row says so
+ * where a diagnose's verdict goes. */
+static void
+put_verdict(export_table *t, const row_ctx *c, const char *name)
+{
+	(void)name;
+	export_text(t, c->s->interrupt_used ? "interrupted" :
+	    c->out->verdict);
+}
+
+/* The value the command recorded under the column's name
+ * (cmd_outcome_key), or an empty field. */
+static void
+put_key(export_table *t, const row_ctx *c, const char *name)
+{
+	export_text(t, c->s->interrupt_used ? NULL :
+	    cmd_outcome_get(c->out, name));
+}
+
+/* The columns, in order.  Adding one is a line here: a value a command
+ * records with cmd_outcome_key takes put_key. */
+static const struct column {
+	const char *name;
+	put_fn *put;
+} columns[] = {
+	{ "time", put_time },
+	{ "script", put_script },
+	{ "line", put_line },
+	{ "command", put_command },
+	{ "data", put_data },
+	{ "model", put_model },
+	{ "seed", put_seed },
+	{ "objective", put_objective },
+	{ "objective_value", put_objective_value },
+	{ "constraint", put_constraint },
+	{ "stht_x", put_channel },
+	{ "stht_y", put_channel },
+	{ "stht_z", put_channel },
+	{ "apms_x", put_channel },
+	{ "apms_y", put_channel },
+	{ "apms_z", put_channel },
+	{ "J_stht", put_quantity },
+	{ "J_apms", put_quantity },
+	{ "aicc", put_aicc },
+	{ "stable", put_stable },
+	{ "passive", put_passive },
+	{ "verdict", put_verdict },
+	/* the verdict's key values (cmd_diag.c) */
+	{ "attach", put_key },
+	{ "freq_hz", put_key },
+	{ "axis", put_key },
+	{ "mass_kg", put_key },
+	{ "channel", put_key },
+	{ "conn", put_key },
+	{ "axes", put_key },
+	{ "delta_aicc", put_key },
+	{ "delta_bic", put_key },
+	{ "cv_gain", put_key },
 };
+#define NCOLUMNS ((int)(sizeof columns / sizeof *columns))
+
+const char *
+results_column(int i)
+{
+	return i >= 0 && i < NCOLUMNS ? columns[i].name : NULL;
+}
+
+/* Fills c for the command of words w[0..n-1] and its outcome; returns
+ * 0, or -1 out of memory. */
+static int
+row_init(row_ctx *c, session *s, int n, char **w, const cmd_outcome *out)
+{
+	const model *m = S_MODEL(s);
+	response_ws *ws = response_alloc(m, s->data->n);
+	time_t now = time(NULL);
+	bd_error err;
+	int i, k = 0;
+
+	memset(c, 0, sizeof *c);
+	c->s = s;
+	c->out = out;
+	if (ws == NULL || (c->pr = malloc(sizeof *c->pr)) == NULL) {
+		response_free(ws);
+		return -1;
+	}
+	c->have_j = objective_eval(m, NULL, s->data, s->jstar, &c->r,
+	    ws) == BD_OK;
+	response_free(ws);
+	c->have_poles = poles_compute(m, NULL, c->pr, NULL) == BD_OK;
+	c->objective = s->objective == FIT_OBJ_AUTO ?
+	    fitprob_objective_auto(s->data) : s->objective;
+	c->have_ic = residual_criteria(m, s->data, s->constraint,
+	    s->objective, 0, &c->ic, &err) == BD_OK;
+	strftime(c->when, sizeof c->when, "%Y-%m-%dT%H:%M:%S%z",
+	    localtime(&now));
+	for (i = 0; i < n && k < (int)sizeof c->cmdline - 1; i++)
+		k += snprintf(c->cmdline + k, sizeof c->cmdline - k, "%s%s",
+		    i ? " " : "", w[i]);
+	if (k >= (int)sizeof c->cmdline - 1)	/* cut: say so */
+		memcpy(c->cmdline + sizeof c->cmdline - 4, "...", 4);
+	return 0;
+}
 
 /* Writes the row (and the header first when head) into a malloc'd
  * buffer; returns it with its length in *len, or NULL. */
@@ -32,64 +281,30 @@ static char *
 make_row(session *s, int n, char **w, const cmd_outcome *out, char sep,
     int head, size_t *len)
 {
-	const model *m = S_MODEL(s);
-	objective_result r;
-	poles_report *pr = malloc(sizeof *pr);
-	response_ws *ws = response_alloc(m, s->data->n);
+	const char *names[NCOLUMNS];
 	export_table t;
-	char *buf = NULL, cmdline[512], seed[32], when[40], constraint[32];
-	FILE *fp = open_memstream(&buf, len);
-	time_t now = time(NULL);
-	int ch, i, k = 0, have_poles, have_j;
+	row_ctx c;
+	char *buf = NULL;
+	FILE *fp;
+	int i;
 
-	if (fp == NULL || pr == NULL || ws == NULL) {
-		if (fp != NULL)
-			fclose(fp);
-		free(buf);
-		free(pr);
-		response_free(ws);
+	if (row_init(&c, s, n, w, out) != 0) {
+		free(c.pr);
 		return NULL;
 	}
-	have_j = objective_eval(m, NULL, s->data, s->jstar, &r, ws) == BD_OK;
-	have_poles = poles_compute(m, NULL, pr, NULL) == BD_OK;
-	strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%S%z", localtime(&now));
-	for (i = 0; i < n && k < (int)sizeof cmdline - 1; i++)
-		k += snprintf(cmdline + k, sizeof cmdline - k, "%s%s",
-		    i ? " " : "", w[i]);
-	if (k >= (int)sizeof cmdline - 1)	/* cut: say so */
-		memcpy(cmdline + sizeof cmdline - 4, "...", 4);
-	seed[0] = '\0';
-	if (out->seeded)
-		snprintf(seed, sizeof seed, "%lu", out->seed);
+	if ((fp = open_memstream(&buf, len)) == NULL) {
+		free(c.pr);
+		return NULL;
+	}
 	export_open_stream(&t, fp, sep);
+	for (i = 0; i < NCOLUMNS; i++)
+		names[i] = columns[i].name;
 	if (head)
-		export_header(&t, results_columns,
-		    (int)(sizeof results_columns / sizeof *results_columns) - 1);
-	export_text(&t, when);
-	export_text(&t, s->script);
-	export_num(&t, (double)s->line);
-	export_text(&t, cmdline);
-	export_text(&t, s->data->path);
-	export_text(&t, m->name);
-	export_text(&t, seed);
-	/* the objective minimised: auto as resolved for these data */
-	export_text(&t, cmd_objective_names[s->objective == FIT_OBJ_AUTO &&
-	    s->data != NULL ? fitprob_objective_auto(s->data) :
-	    s->objective]);
-	options_text(options_find(options_session, "constrain"), s, 17,
-	    constraint, sizeof constraint);
-	export_text(&t, constraint);
-	for (ch = 0; ch < CH_COUNT; ch++)
-		export_num(&t, have_j && r.have[ch] ? r.J[ch] : NAN);
-	export_num(&t, have_j ? r.total : NAN);
-	export_text(&t, !have_poles ? NULL : pr->stable ? "yes" : "no");
-	export_text(&t, !have_poles ? NULL : pr->passive ? "yes" : "no");
-	/* A run stopped by SIGINT is not a finished result: its row says
-	 * so where a diagnose's verdict goes. */
-	export_text(&t, s->interrupt_used ? "interrupted" : out->verdict);
+		export_header(&t, names, NCOLUMNS);
+	for (i = 0; i < NCOLUMNS; i++)
+		columns[i].put(&t, &c, columns[i].name);
 	export_end_row(&t);
-	free(pr);
-	response_free(ws);
+	free(c.pr);
 	if (fclose(fp) != 0) {
 		free(buf);
 		return NULL;

@@ -1,9 +1,12 @@
 /* results.h - one row per fit, refine, ga or diagnose in a table shared
  * by many runs (biodyn --results FILE), for population studies.
  *
- * The row says which script and data, the command and its seed, J of
- * each channel and their total, whether the model is stable and
- * passive, the verdict of a diagnose, and when.  Many biodyn processes
+ * The row says which script and data, the command and the seed it ran
+ * with, the objective and the value minimised (in its own units), J of
+ * each channel and per quantity (J_stht, J_apms: never a sum across
+ * units), AICc, whether the model is stable and passive, the verdict of
+ * a diagnose with its key values (attach, freq_hz, ... cv_gain), and
+ * when.  Many biodyn processes
  * may append to the same file at once (GNU parallel, a Slurm job array):
  * each row is appended under an exclusive flock, on a descriptor opened
  * with O_APPEND, and the header is written by whoever finds the file
@@ -32,8 +35,7 @@ int results_after(session *s, int n, char **w, const cmd_outcome *out,
  * with err filled. */
 int results_check(const char *path, bd_error *err);
 
-/* The columns of a row, NULL-terminated (for the documentation and the
- * tests). */
-extern const char *const results_columns[];
+/* The name of column i of a row (0 first), NULL past the last. */
+const char *results_column(int i);
 
 #endif

@@ -6,12 +6,15 @@
 # usage: share/examples/population.sh [-j N] TABLES_DIR [RESULTS.tsv]
 #   e.g. share/examples/population.sh -j 4 tables results.tsv
 # Tables are the folder's *.txt, *.tsv and *.csv files.  Each gets a log,
-# RESULTS.logs/NAME.log.  BIODYN names the program (default: biodyn on
-# PATH) and SCRIPT the script run on each table (default: fit-subject.bd
-# beside this file).
+# RESULTS.logs/NAME.log, and a table whose run fails is named on the
+# terminal.  BIODYN names the program (default: the biodyn built beside
+# this file, ../../biodyn, else biodyn on PATH) and SCRIPT the script run
+# on each table (default: fit-subject.bd beside this file).
 set -eu
-: "${BIODYN:=biodyn}"
-: "${SCRIPT:=$(dirname "$0")/fit-subject.bd}"
+here=$(dirname "$0")
+me=population.sh
+. "$here/find-biodyn.sh"
+: "${SCRIPT:=$here/fit-subject.bd}"
 export BIODYN SCRIPT
 if [ "${1:-}" = "--one" ]; then
 	# One table (parallel runs this): quote its name for biodyn.
@@ -29,6 +32,10 @@ if [ "${1:-}" = "--one" ]; then
 	    "$log"; then
 		echo "population.sh: $table: a results row was lost (see $log)" >&2
 		[ "$rc" -ne 0 ] || rc=1
+	elif [ "$rc" -ne 0 ]; then
+		echo "population.sh: $table: biodyn failed (status $rc):" \
+		    "$(grep -m1 -i 'error' "$log" || tail -n1 "$log")" \
+		    "(see $log)" >&2
 	fi
 	exit "$rc"
 fi

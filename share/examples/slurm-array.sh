@@ -12,8 +12,15 @@
 #SBATCH --cpus-per-task=2
 #SBATCH --time=00:30:00
 #SBATCH --output=biodyn-%A_%a.log
+# BIODYN names the program (default: the biodyn built beside this file,
+# ../../biodyn, else biodyn on PATH: find-biodyn.sh).
 set -eu
-: "${BIODYN:=biodyn}"
+here=$(dirname "$0")
+me=slurm-array.sh
+# sbatch runs a copy of this script: the recipes are then those of the
+# folder it was submitted from.
+[ -f "$here/find-biodyn.sh" ] || here=share/examples
+. "$here/find-biodyn.sh"
 : "${TABLES:=tables}"
 : "${RESULTS:=results.tsv}"
 : "${SCRIPT:=share/examples/fit-subject.bd}"
