@@ -274,6 +274,7 @@ SHELL_TESTS = \
 	tests/interrupt_pty.test \
 	tests/repl_bad.test \
 	tests/plot.test \
+	tests/figclip.test \
 	tests/figures.test \
 	tests/exports.test \
 	tests/undo.test \

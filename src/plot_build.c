@@ -430,11 +430,13 @@ plot_build(const session *s, const plot_request *r, plot_figure *fig,
 	if ((fs->grid = malloc((size_t)r->npts * sizeof *fs->grid)) == NULL)
 		return bd_fail(err, BD_ERR_NOMEM, "out of memory");
 	/* log spaced on a log axis; on a linear axis evenly spaced over
-	 * xrange=, or without it (or from 0) up to hi from near zero, so
-	 * that the curve starts at the left edge of an axis drawn from 0
-	 * (the model has no response at 0 Hz) */
-	curves_grid(r->xlog ? CURVES_LOG : r->has_xrange && lo > 0 ?
-	    CURVES_LINEAR : CURVES_FROM_ZERO, lo, hi, r->npts, fs->grid);
+	 * xrange= or the data's span, never below the first measured
+	 * frequency; without either (or from 0) up to hi from near zero,
+	 * so that the curve starts at the left edge of an axis drawn from
+	 * 0 (the model has no response at 0 Hz) */
+	curves_grid(r->xlog ? CURVES_LOG : lo > 0 && (r->has_xrange ||
+	    s->data != NULL) ? CURVES_LINEAR : CURVES_FROM_ZERO, lo, hi,
+	    r->npts, fs->grid);
 	if ((rc = evaluate(s, r, fs, err)) != BD_OK ||
 	    (rc = build_figure(s, r, fs, fig, err)) != BD_OK)
 		return rc;

@@ -372,10 +372,11 @@ one_pass(pass_ctx *c, int *again, bd_error *err)
 		plot_x_range(p, &pl->axis[0], pp->density[0]);
 		if (plot_y_axis(p, &pl->axis[0], pp, &pl->axis[1]) < 0)
 			return bd_fail(err, BD_ERR_NOMEM, "out of memory");
-		pl->clip_lo = p->has_yrange ? plot_tr(p->ymin, p->ylog) :
-		    pp->base_lo;
-		pl->clip_hi = p->has_yrange ? plot_tr(p->ymax, p->ylog) :
-		    pp->base_hi;
+		/* curves are cut where the axis is drawn to, head room for
+		 * the legend included, so that an off-scale mark sits on
+		 * the frame */
+		pl->clip_lo = plot_tr(pl->axis[1].lo, p->ylog);
+		pl->clip_hi = plot_tr(pl->axis[1].hi, p->ylog);
 		pl->nclipped = 0;
 		for (j = 0; j < p->nseries; j++)
 			if (p->series[j].style == PLOT_LINES)
