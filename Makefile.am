@@ -279,6 +279,7 @@ SHELL_TESTS = \
 	tests/exports.test \
 	tests/undo.test \
 	tests/session.test \
+	tests/session_paths.test \
 	tests/rules.test \
 	tests/monitor_pty.test \
 	tests/messages.test \

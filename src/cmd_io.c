@@ -209,8 +209,10 @@ const cmd cmd_table_io[] = {
 	  "FILE.NAME.GEN.model for each model (GEN grows with each save), then\n"
 	  "FILE, a biodyn script, and removes the old model files; running the\n"
 	  "script restores the models, parameters, flags, bounds, data, J_i*,\n"
-	  "objective, constraint, seed, threads and current model.  See FILES\n"
-	  "in biodyn(1).",
+	  "objective, constraint, seed, threads and current model.  Saved in\n"
+	  "the current folder, it names the files there relative to it, so the\n"
+	  "folder can move; elsewhere by absolute paths.  See FILES in\n"
+	  "biodyn(1).",
 	  cmd_save, save_words, NULL, NULL, CMD_ARG2(ARG_FILE), save_subs },
 	{ "import", "import table2 FILE", "read K and C in the paper's "
 	  "Table 2 layout", "Rows k_{ij} VALUE c_{ij} VALUE; i is the "

@@ -27,6 +27,7 @@
 typedef struct saver {
 	char *dir;		/* absolute folder of the script */
 	char *base;		/* the script's file name */
+	int here;		/* dir is the current folder */
 	long gen;		/* generation of the old script, 0 if none */
 	char *old[SESSION_MAX_MODELS * 4];	/* its model files */
 	int nold;
@@ -131,34 +132,54 @@ sessionfile_read_unlock(int fd)
 }
 
 /* The path in a line 'load model "PATH"' as save_session writes it, if it
- * is a model file of this session (DIR/BASE.*.model); malloc'd, or NULL. */
+ * is a model file of this session (DIR/BASE.*.model, or BASE.*.model
+ * relative to DIR); malloc'd and absolute, or NULL. */
 static char *
 old_model_path(const saver *v, const char *line)
 {
 	static const char lead[] = "load model \"";
 	size_t dn = strlen(v->dir), bn = strlen(v->base), n;
-	const char *p;
+	const char *p, *name;
 	char *path, *q;
 
 	if (strncmp(line, lead, sizeof lead - 1) != 0)
 		return NULL;
-	if ((path = q = malloc(strlen(line))) == NULL)
+	if ((path = q = malloc(strlen(line) + dn + 2)) == NULL)
 		return NULL;
-	for (p = line + sizeof lead - 1; *p && *p != '"'; p++) {
+	p = line + sizeof lead - 1;
+	if (*p != '/')	/* relative to the script's folder */
+		q += sprintf(q, "%s/", v->dir);
+	for (; *p && *p != '"'; p++) {
 		if (*p == '\\' && p[1])
 			p++;
 		*q++ = *p;
 	}
 	*q = '\0';
 	n = strlen(path);
+	name = path + dn + 1;
 	if (*p != '"' || n < dn + bn + 8 || strncmp(path, v->dir, dn) != 0 ||
-	    path[dn] != '/' || strncmp(path + dn + 1, v->base, bn) != 0 ||
-	    path[dn + 1 + bn] != '.' || strchr(path + dn + 1, '/') != NULL ||
+	    path[dn] != '/' || strncmp(name, v->base, bn) != 0 ||
+	    name[bn] != '.' || strchr(name, '/') != NULL ||
 	    strcmp(path + n - 6, ".model") != 0) {
 		free(path);
 		return NULL;
 	}
 	return path;
+}
+
+/* How the script names the file at the absolute path p: relative to its
+ * folder when that is the current folder at the save and p lies in it
+ * (so that the folder can move, or be shared, and be replayed from
+ * there), else p itself. */
+static const char *
+script_path(const saver *v, const char *p)
+{
+	size_t dn = strlen(v->dir);
+
+	if (v->here && dn > 1 && strncmp(p, v->dir, dn) == 0 && p[dn] == '/' &&
+	    p[dn + 1] != '\0')
+		return p + dn + 1;
+	return p;
 }
 
 /* Reads the old script at target, if there is one: its generation and
@@ -262,7 +283,7 @@ put_load(session *s, FILE *fp, const char *kind, const char *path)
 
 /* Writes the script's text after its load model lines. */
 static int
-put_settings(session *s, FILE *fp)
+put_settings(session *s, const saver *v, FILE *fp)
 {
 	int ch, rc = CMD_OK, early;
 
@@ -278,7 +299,7 @@ put_settings(session *s, FILE *fp)
 		/* Data whose file has gone since it was loaded cannot be
 		 * replayed; anything else stops the save. */
 		if (dp != NULL)
-			rc = put_load(s, fp, "data", dp);
+			rc = put_load(s, fp, "data", script_path(v, dp));
 		else if (errno == ENOENT)
 			cmd_warn(s, "%s: data path not saved: %s", s->data->path,
 			    strerror(errno));
@@ -310,6 +331,10 @@ saver_init(saver *v, const atomic_file *af)
 	v->base = strdup(slash != NULL ? slash + 1 : af->target);
 	v->dir = d != NULL ? realpath(d, NULL) : NULL;
 	free(d);
+	if (v->dir != NULL && (d = realpath(".", NULL)) != NULL) {
+		v->here = strcmp(d, v->dir) == 0;
+		free(d);
+	}
 	return v->dir != NULL && v->base != NULL ? BD_OK : BD_ERR_IO;
 }
 
@@ -413,7 +438,8 @@ sessionfile_save(session *s, const char *path)
 	}
 	v.gen = free_generation(s, &v);
 	fprintf(script->fp, "# biodyn session, generation %ld: replay with "
-	    "'biodyn %s'\n", v.gen, v.base);
+	    "'load session %s'%s\n", v.gen, v.base, v.here ? " from this "
+	    "folder (its paths are relative to it)" : "");
 	for (n = 0; n < s->nmodels; n++) {
 		if ((mp[n] = model_path(&v, s->models[n], v.gen)) == NULL) {
 			cmd_error(s, "%s: out of memory", path);
@@ -425,12 +451,13 @@ sessionfile_save(session *s, const char *path)
 			goto out;
 		}
 		modelfile_print(s->models[n], af[n].fp);
-		if (put_load(s, script->fp, "model", mp[n]) != CMD_OK) {
+		if (put_load(s, script->fp, "model", script_path(&v, mp[n])) !=
+		    CMD_OK) {
 			n++;
 			goto out;
 		}
 	}
-	if (put_settings(s, script->fp) != CMD_OK)
+	if (put_settings(s, &v, script->fp) != CMD_OK)
 		goto out;
 	n = -1;
 	if (atomic_commit_all(af, s->nmodels + 1, &err) != BD_OK) {

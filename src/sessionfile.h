@@ -3,8 +3,10 @@
  * A session is a script FILE with a model file for each model beside it,
  * FILE.NAME.GEN.model.  The script loads the model files, then the data,
  * and sets the J_i* and the settings of options_session (options.h), and
- * the current model.  Paths in it are absolute, so it runs from anywhere
- * (load session FILE or biodyn FILE). */
+ * the current model.  Saved in the current folder, it names the files in
+ * that folder relative to it, so that the folder can be moved or shared
+ * and replayed from there; saved elsewhere, its paths are absolute and
+ * it replays from anywhere (load session FILE or biodyn FILE). */
 #ifndef BIODYN_SESSIONFILE_H
 #define BIODYN_SESSIONFILE_H
 
