@@ -280,6 +280,7 @@ SHELL_TESTS = \
 	tests/undo.test \
 	tests/session.test \
 	tests/session_paths.test \
+	tests/options_own.test \
 	tests/rules.test \
 	tests/monitor_pty.test \
 	tests/messages.test \

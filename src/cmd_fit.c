@@ -91,6 +91,35 @@ progress_done(progress_ctx *pc)
 
 /* Options ------------------------------------------------------------ */
 
+/* Refuses an option of options_fit given (vals as options_parse fills
+ * them) that command name does not use: ga takes options_ga_keys,
+ * refine options_refine_keys, fit and the others all. */
+static int
+check_own_keys(session *s, const char *name, const char **vals)
+{
+	const char *const *own = strcmp(name, "ga") == 0 ? options_ga_keys :
+	    strcmp(name, "refine") == 0 ? options_refine_keys : NULL;
+	char list[512];
+	int i, k, n = 0;
+
+	for (i = 0; own != NULL && options_fit[i].name != NULL; i++) {
+		if (vals[i] == NULL)
+			continue;
+		for (k = 0; own[k] != NULL; k++)
+			if (strcmp(own[k], options_fit[i].name) == 0)
+				break;
+		if (own[k] != NULL)
+			continue;
+		for (k = 0; own[k] != NULL; k++)
+			n += snprintf(list + n, sizeof list - (size_t)n, " %s=",
+			    own[k]);
+		return cmd_error(s, "%s: %s= is not an option of %s, which "
+		    "ignores it (it takes%s)", name, options_fit[i].name, name,
+		    list);
+	}
+	return CMD_OK;
+}
+
 /* Fills o from the session's settings, then the key=value words of
  * options_fit: budget= alone leaves the starts to the budget and grows
  * the full refine; elite must stay below pop. */
@@ -112,6 +141,8 @@ parse_fit_options(session *s, int argc, char **argv, fit_options *o)
 	if (options_given(options_fit, v, "from") && strcmp(argv[0], "fit"))
 		return cmd_error(s, "%s: from= is fit's option; %s starts "
 		    "from the current values", argv[0], argv[0]);
+	if (check_own_keys(s, argv[0], v) != CMD_OK)
+		return CMD_FAIL;
 	if (options_given(options_fit, v, "budget")) {
 		if (!options_given(options_fit, v, "starts"))
 			o->starts = 0;	/* as many as the budget allows */
@@ -753,14 +784,16 @@ const cmd cmd_table_fit[] = {
 	  "Options: pop= gens= seed= threads= time= (seconds) target=\n"
 	  "pc= (crossover rate) pm= (mutation rate) elite=.  The same seed\n"
 	  "gives the same result whatever the thread count.  Ctrl-C stops\n"
-	  "and keeps the best individual.", cmd_ga, NULL, options_fit_keys, NULL,
+	  "and keeps the best individual.  refine's and fit's options\n"
+	  "(max_iter=, starts= ...) are refused.", cmd_ga, NULL, options_ga_keys, NULL,
 	  CMD_CHANGES_MODELS | CMD_SHOWS_MOVED | CMD_LOGS_RESULT, NULL },
 	{ "refine", "refine [k=v...]", "Ceres least squares from the current "
 	  "parameters",
 	  "Options: max_iter= refine_time= (seconds) loss=none|huber|cauchy\n"
 	  "loss_scale= ftol= gtol= ptol= (function, gradient and parameter\n"
 	  "tolerances).  Analytic derivatives; bounds and frozen entries are\n"
-	  "honoured.", cmd_refine, NULL, options_fit_keys, NULL,
+	  "honoured.  ga's and fit's options (pop=, starts= ...) are refused.",
+	  cmd_refine, NULL, options_refine_keys, NULL,
 	  CMD_CHANGES_MODELS | CMD_SHOWS_MOVED | CMD_LOGS_RESULT, NULL },
 	{ "fit", "fit [starts=N] [budget=S] [k=v...]", "parallel ga starts, "
 	  "each refined; the best refined in full",

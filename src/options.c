@@ -21,47 +21,61 @@ static const char *const from_names[] = { "start", "current", NULL };
  * text gives some defaults; tests/unit_options holds it to
  * fit_default_options. */
 #define FIT_OPTIONS(X) \
-	X("pop", WHOLE, 4, 100000, NULL, ga.pop, "GA population size") \
-	X("gens", WHOLE, 0, 1e7, NULL, ga.gens, "GA generations") \
-	X("seed", WHOLE, 0, 4294967295.0, NULL, ga.seed, \
+	X("pop", WHOLE, 4, 100000, NULL, ga.pop, G, "GA population size") \
+	X("gens", WHOLE, 0, 1e7, NULL, ga.gens, G, "GA generations") \
+	X("seed", WHOLE, 0, 4294967295.0, NULL, ga.seed, G, \
 	    "GA seed; fit derives each start's from it") \
-	X("threads", WHOLE, 0, 256, NULL, threads, \
+	X("threads", WHOLE, 0, 256, NULL, threads, G, \
 	    "threads of the GA and parallel starts of fit; 0 = all cores") \
-	X("time", NUMBER, 0, 1e6, NULL, ga.time_limit_s, \
+	X("time", NUMBER, 0, 1e6, NULL, ga.time_limit_s, G, \
 	    "GA time limit in seconds; 0 = none") \
-	X("target", NUMBER, -1e300, 1e300, NULL, ga.target, \
+	X("target", NUMBER, -1e300, 1e300, NULL, ga.target, G, \
 	    "the GA stops at this objective") \
-	X("pc", NUMBER, 0, 1, NULL, ga.crossover_rate, "crossover rate") \
-	X("pm", NUMBER, 0, 1, NULL, ga.mutation_rate, "mutation rate") \
-	X("elite", WHOLE, 0, 1000, NULL, ga.elite, \
+	X("pc", NUMBER, 0, 1, NULL, ga.crossover_rate, G, "crossover rate") \
+	X("pm", NUMBER, 0, 1, NULL, ga.mutation_rate, G, "mutation rate") \
+	X("elite", WHOLE, 0, 1000, NULL, ga.elite, G, \
 	    "best individuals kept unchanged; below pop") \
-	X("max_iter", WHOLE, 0, 1e7, NULL, refine.max_iter, \
+	X("max_iter", WHOLE, 0, 1e7, NULL, refine.max_iter, R, \
 	    "refine iterations (fit: of the full refine)") \
-	X("refine_time", NUMBER, 0, 1e6, NULL, refine.time_limit_s, \
+	X("refine_time", NUMBER, 0, 1e6, NULL, refine.time_limit_s, R, \
 	    "refine time limit in seconds") \
-	X("loss", CHOICE, 0, 0, loss_names, refine.loss, "the robust loss") \
-	X("loss_scale", NUMBER, 1e-300, 1e300, NULL, refine.loss_scale, \
+	X("loss", CHOICE, 0, 0, loss_names, refine.loss, R, \
+	    "the robust loss") \
+	X("loss_scale", NUMBER, 1e-300, 1e300, NULL, refine.loss_scale, R, \
 	    "the loss's scale") \
-	X("ftol", NUMBER, 0, 1, NULL, refine.function_tol, \
+	X("ftol", NUMBER, 0, 1, NULL, refine.function_tol, R, \
 	    "refine's function tolerance") \
-	X("gtol", NUMBER, 0, 1, NULL, refine.gradient_tol, \
+	X("gtol", NUMBER, 0, 1, NULL, refine.gradient_tol, R, \
 	    "refine's gradient tolerance") \
-	X("ptol", NUMBER, 0, 1, NULL, refine.parameter_tol, \
+	X("ptol", NUMBER, 0, 1, NULL, refine.parameter_tol, R, \
 	    "refine's parameter tolerance") \
-	X("starts", WHOLE, 1, 1000, NULL, starts, "fit's independent GA runs") \
-	X("screen_iter", WHOLE, 0, 1e7, NULL, screen_iter, \
+	X("starts", WHOLE, 1, 1000, NULL, starts, F, \
+	    "fit's independent GA runs") \
+	X("screen_iter", WHOLE, 0, 1e7, NULL, screen_iter, F, \
 	    "fit's refine iterations for each start") \
-	X("budget", NUMBER, 0.01, 1e6, NULL, budget_s, \
+	X("budget", NUMBER, 0.01, 1e6, NULL, budget_s, F, \
 	    "fit's seconds for launching starts") \
-	X("from", CHOICE, 0, 0, from_names, from, \
+	X("from", CHOICE, 0, 0, from_names, from, F, \
 	    "fit's start: the model file's values or the current ones")
 
-#define FIT_KEY(key, type, lo, hi, ch, field, text) key,
-#define FIT_ENTRY(key, type, lo, hi, ch, field, text) \
+#define FIT_KEY(key, type, lo, hi, ch, field, who, text) key,
+#define FIT_ENTRY(key, type, lo, hi, ch, field, who, text) \
 	{ key, OPT_##type, lo, hi, ch, offsetof(fit_options, field), \
 	  STORE(fit_options, field), NULL, 0, text },
+/* The keys of one command: who pasted onto GA_ or REFINE_ keeps the key
+ * or drops it. */
+#define GA_KEY(key, type, lo, hi, ch, field, who, text) GA_##who(key)
+#define GA_G(key) key,
+#define GA_R(key)
+#define GA_F(key)
+#define REFINE_KEY(key, type, lo, hi, ch, field, who, text) REFINE_##who(key)
+#define REFINE_G(key)
+#define REFINE_R(key) key,
+#define REFINE_F(key)
 
 const char *const options_fit_keys[] = { FIT_OPTIONS(FIT_KEY) NULL };
+const char *const options_ga_keys[] = { FIT_OPTIONS(GA_KEY) NULL };
+const char *const options_refine_keys[] = { FIT_OPTIONS(REFINE_KEY) NULL };
 const opt_entry options_fit[] = { FIT_OPTIONS(FIT_ENTRY) { NULL } };
 
 #define SETTING(key, type, lo, hi, ch, field, line, sparse, text) \

@@ -51,6 +51,10 @@ typedef struct opt_entry {
  * options). */
 extern const opt_entry options_fit[];
 extern const char *const options_fit_keys[];
+/* The keys ga and refine take, each a part of options_fit_keys (fit
+ * takes them all). */
+extern const char *const options_ga_keys[];
+extern const char *const options_refine_keys[];
 
 /* The session's settings, into session, in the order `save session`
  * writes them. */

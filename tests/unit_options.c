@@ -50,6 +50,30 @@ check_defaults(const char *cname)
 	return n;
 }
 
+/* Whether key is in the NULL-ended list keys. */
+static int
+has_key(const char *const *keys, const char *key)
+{
+	int i;
+
+	for (i = 0; keys[i] != NULL; i++)
+		if (strcmp(keys[i], key) == 0)
+			return 1;
+	return 0;
+}
+
+/* Whether every key of keys is one of options_fit_keys. */
+static int
+is_part(const char *const *keys)
+{
+	int i;
+
+	for (i = 0; keys[i] != NULL; i++)
+		if (!has_key(options_fit_keys, keys[i]))
+			return 0;
+	return i > 0;
+}
+
 static void
 test_tables(void)
 {
@@ -63,9 +87,15 @@ test_tables(void)
 	tap_ok(i == n && options_fit_keys[n] == NULL,
 	    "options_fit_keys are the entries' names, in order");
 	tap_ok(cmd_find("fit")->options == options_fit_keys &&
-	    cmd_find("ga")->options == options_fit_keys &&
-	    cmd_find("refine")->options == options_fit_keys,
-	    "ga, refine and fit complete the table's keys");
+	    cmd_find("ga")->options == options_ga_keys &&
+	    cmd_find("refine")->options == options_refine_keys,
+	    "fit completes the table's keys, ga and refine their own");
+	tap_ok(is_part(options_ga_keys) && is_part(options_refine_keys) &&
+	    options_find(options_fit, "pop") != NULL &&
+	    !has_key(options_refine_keys, "pop") &&
+	    !has_key(options_ga_keys, "max_iter"),
+	    "ga's and refine's keys are table keys, pop= not refine's, "
+	    "max_iter= not ga's");
 	tap_ok(check_defaults("fit") >= 4, "fit's help names 4 defaults");
 }
 
