@@ -281,6 +281,7 @@ SHELL_TESTS = \
 	tests/session.test \
 	tests/session_paths.test \
 	tests/options_own.test \
+	tests/view_range.test \
 	tests/rules.test \
 	tests/monitor_pty.test \
 	tests/messages.test \

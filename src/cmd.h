@@ -174,6 +174,12 @@ void cmd_warn(session *s, const char *fmt, ...)
 int cmd_parse_options(session *s, int argc, char **argv, int first,
     const char *const *keys, const char **vals);
 
+/* Parses "A:B" (two finite numbers, A < B, within plot.h's range
+ * limits) of option key (xrange, yrange) into *lo, *hi (cmd_plot.c).
+ * Returns CMD_OK, or reports and returns CMD_FAIL. */
+int cmd_parse_range(session *s, const char *key, const char *v, double *lo,
+    double *hi);
+
 /* The value v of option key as a number in [lo, hi] (cmd_opt_number) or
  * as a whole number in [lo, hi] (cmd_opt_whole: 2.5 is refused, not
  * rounded; 1e3 is 1000).  Stores it in *out and returns CMD_OK, or

@@ -37,9 +37,8 @@ static const char *const option_keys[] = {
 	"xrange", "yrange", NULL
 };
 
-/* Parses "A:B" (two numbers, A < B) of option key into *lo, *hi. */
-static int
-parse_range(session *s, const char *key, const char *v, double *lo,
+int
+cmd_parse_range(session *s, const char *key, const char *v, double *lo,
     double *hi)
 {
 	const char *colon = strchr(v, ':');
@@ -168,7 +167,7 @@ apply_options(session *s, const char **v, plot_request *r, char *unit)
 	}
 	r->title = v[O_TITLE];
 	if (v[O_XRANGE] != NULL) {
-		if (parse_range(s, "xrange", v[O_XRANGE], &r->xmin, &r->xmax) !=
+		if (cmd_parse_range(s, "xrange", v[O_XRANGE], &r->xmin, &r->xmax) !=
 		    CMD_OK)
 			return CMD_FAIL;
 		if (r->xmin < 0 || (r->xlog && r->xmin <= 0))
@@ -183,7 +182,7 @@ apply_options(session *s, const char **v, plot_request *r, char *unit)
 	if (v[O_YRANGE] != NULL && strcmp(v[O_YRANGE], "auto") == 0)
 		r->yrange = YR_ALL;
 	else if (v[O_YRANGE] != NULL) {
-		if (parse_range(s, "yrange", v[O_YRANGE], &r->ymin, &r->ymax) !=
+		if (cmd_parse_range(s, "yrange", v[O_YRANGE], &r->ymin, &r->ymax) !=
 		    CMD_OK)
 			return CMD_FAIL;
 		if (r->ylog && r->ymin <= 0)

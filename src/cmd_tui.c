@@ -52,15 +52,45 @@ term_size(int *cols, int *lines)
 }
 
 /* Picks the channels of `view [stht|apms] [x|y|z] | view all` into
- * want[CH_COUNT].  Returns 0 for words it does not know. */
-static int
-view_channels(int argc, char **argv, int *want)
-{
-	int kind = -1, axis = -1, i, ch;
+ * want[CH_COUNT], and xrange=A:B and yrange=A:B|auto into *r (has_* set
+ * for a range given).  Returns CMD_OK, or CMD_FAIL after the usage or
+ * the range's error. */
+typedef struct view_ranges {
+	int has_x, has_y, yauto;
+	double xlo, xhi, ylo, yhi;
+} view_ranges;
 
+static int
+view_words_parse(session *s, int argc, char **argv, int *want,
+    view_ranges *r)
+{
+	int i, ch, kind = -1, axis = -1, all = 0, nw = 0;
+
+	memset(r, 0, sizeof *r);
 	for (i = 1; i < argc; i++) {
-		if (strcmp(argv[i], "all") == 0 && argc == 2)
+		if (strncmp(argv[i], "xrange=", 7) == 0) {
+			if (cmd_parse_range(s, "xrange", argv[i] + 7, &r->xlo,
+			    &r->xhi) != CMD_OK)
+				return CMD_FAIL;
+			if (!(r->xlo >= 0))
+				return cmd_error(s, "xrange=%s: frequencies are "
+				    "not negative", argv[i] + 7);
+			r->has_x = 1;
 			continue;
+		}
+		if (strncmp(argv[i], "yrange=", 7) == 0) {
+			if (strcmp(argv[i] + 7, "auto") == 0)
+				r->yauto = 1;
+			else if (cmd_parse_range(s, "yrange", argv[i] + 7,
+			    &r->ylo, &r->yhi) != CMD_OK)
+				return CMD_FAIL;
+			else
+				r->has_y = 1;
+			continue;
+		}
+		nw++;
+		if (strcmp(argv[i], "all") == 0)
+			all = 1;
 		else if (strcmp(argv[i], "stht") == 0 && kind < 0)
 			kind = 0;
 		else if (strcmp(argv[i], "apms") == 0 && kind < 0)
@@ -69,12 +99,64 @@ view_channels(int argc, char **argv, int *want)
 		    axis < 0)
 			axis = (int)(strchr("xyz", argv[i][0]) - "xyz");
 		else
-			return 0;
+			return cmd_usage(s, cmd_find("view"));
 	}
+	if (all && nw != 1)
+		return cmd_usage(s, cmd_find("view"));
 	for (ch = 0; ch < CH_COUNT; ch++)
 		want[ch] = (kind < 0 || ch / 3 == kind) &&
 		    (axis < 0 || ch % 3 == axis);
-	return 1;
+	return CMD_OK;
+}
+
+/* Widens [*lo, *hi] (*any: not empty yet) by the finite y of the points
+ * whose x lies in [xlo, xhi]. */
+static void
+widen(const double *x, const double *y, int n, double xlo, double xhi,
+    double *lo, double *hi, int *any)
+{
+	int i;
+
+	for (i = 0; x != NULL && i < n; i++)
+		if (isfinite(y[i]) && x[i] >= xlo && x[i] <= xhi) {
+			if (!*any || y[i] < *lo)
+				*lo = y[i];
+			if (!*any || y[i] > *hi)
+				*hi = y[i];
+			*any = 1;
+		}
+}
+
+/* The y range of panel p when none is given, as plot's: the measured
+ * points, and the model curve at most their spread beyond them (a spike
+ * is cut, and the legend says so); from 0 when the points lie well above
+ * it.  Without measured points (or with yrange=auto) gnuplot's own. */
+static void
+view_y_range(tui_view_panel *p, double xlo, double xhi)
+{
+	double mlo = 0, mhi = 0, clo = 0, chi = 0, span;
+	int hm = 0, hc = 0;
+
+	widen(p->df, p->dv, p->dn, xlo, xhi, &mlo, &mhi, &hm);
+	widen(p->mf, p->mv, p->mn, xlo, xhi, &clo, &chi, &hc);
+	if (!hm)
+		return;
+	span = mhi - mlo;
+	if (!(span > 1e-9 * fabs(mhi)))
+		span = fabs(mhi) > 0 ? fabs(mhi) / 2 : 1;
+	p->ylo = hc && clo < mlo ? clo : mlo;
+	p->yhi = hc && chi > mhi ? chi : mhi;
+	if (p->ylo < mlo - span) {
+		p->ylo = mlo - span;
+		p->cut = 1;
+	}
+	if (p->yhi > mhi + span) {
+		p->yhi = mhi + span;
+		p->cut = 1;
+	}
+	if (p->ylo >= 0 && p->ylo <= 0.5 * p->yhi)
+		p->ylo = 0;
+	p->has_yrange = 1;
 }
 
 static int
@@ -84,14 +166,19 @@ cmd_view(session *s, int argc, char **argv)
 		"STHT z", "APMS x", "APMS y", "APMS z" };
 	const table *t = s->data;
 	tui_view_panel p[CH_COUNT];
+	view_ranges vr;
 	double lo, hi, *f, *out;
 	response_ws *ws;
 	bd_error err;
 	int want[CH_COUNT], np = 0, ch, rc, cols, lines;
 
-	if (!view_channels(argc, argv, want))
-		return cmd_usage(s, cmd_find("view"));
+	if (view_words_parse(s, argc, argv, want, &vr) != CMD_OK)
+		return CMD_FAIL;
 	curves_span(t, 1, &lo, &hi);
+	if (vr.has_x) {
+		lo = vr.xlo > 0 ? vr.xlo : vr.xhi / VIEW_POINTS;
+		hi = vr.xhi;
+	}
 	f = malloc(VIEW_POINTS * sizeof *f);
 	out = malloc(CH_COUNT * VIEW_POINTS * sizeof *out);
 	ws = response_alloc(S_MODEL(s), VIEW_POINTS);
@@ -131,6 +218,21 @@ cmd_view(session *s, int argc, char **argv)
 			p[np].dv = t->val[ch];
 			p[np].dn = t->n;
 		}
+		p[np].has_xrange = vr.has_x;
+		p[np].xlo = vr.xlo;
+		p[np].xhi = vr.xhi;
+		if (vr.has_y) {
+			double clo = 0, chi = 0;
+			int hc = 0;
+
+			p[np].has_yrange = 1;
+			p[np].ylo = vr.ylo;
+			p[np].yhi = vr.yhi;
+			widen(p[np].mf, p[np].mv, p[np].mn, lo, hi, &clo, &chi,
+			    &hc);
+			p[np].cut = hc && (clo < vr.ylo || chi > vr.yhi);
+		} else if (!vr.yauto)
+			view_y_range(&p[np], lo, hi);
 		np++;
 	}
 	term_size(&cols, &lines);
@@ -144,6 +246,7 @@ cmd_view(session *s, int argc, char **argv)
 
 static const char *const view_words[] = { "stht", "apms", "all", "x", "y",
 	"z", NULL };
+static const char *const view_keys[] = { "xrange", "yrange", NULL };
 
 const cmd cmd_table_tui[] = {
 	{ "edit", "edit", "edit the K and C matrices on a full screen",
@@ -153,12 +256,16 @@ const cmd cmd_table_tui[] = {
 	  "u undoes, q quits keeping the changes, ? lists the keys.\n"
 	  "Needs a terminal.", cmd_edit, NULL, NULL, NULL, CMD_CHANGES_MODELS,
 	  NULL },
-	{ "view", "view [stht|apms] [x|y|z] | view all",
+	{ "view", "view [stht|apms] [x|y|z] | view all [xrange=A:B] "
+	  "[yrange=A:B|auto]",
 	  "measured vs model as a text plot in the terminal",
 	  "Plots through gnuplot's dumb terminal ($BIODYN_GNUPLOT, else\n"
 	  "gnuplot), sized to the terminal (80x24, or $COLUMNS x $LINES,\n"
 	  "when not at one).  The model curve covers the data's frequencies,\n"
-	  "0.5-20 Hz without data.", cmd_view, view_words, NULL, NULL,
-	  0, NULL },
+	  "0.5-20 Hz without data, or xrange= (Hz).  The y range follows the\n"
+	  "measured points, as plot's does: a model spike beyond their spread\n"
+	  "is cut, and the legend says \"off scale cut\"; yrange=A:B sets it,\n"
+	  "yrange=auto shows the whole curve.", cmd_view, view_words,
+	  view_keys, NULL, 0, NULL },
 	{ NULL }
 };

@@ -72,7 +72,7 @@ write_script(FILE *fp, const tui_view_panel *p, int np, int cols, int lines,
 
 	fprintf(fp, "set terminal dumb size %d,%d\n",
 	    cols, lines);
-	fprintf(fp, "set key top right\nset xlabel \"f (Hz)\"\n");
+	fprintf(fp, "set key top right opaque\nset xlabel \"f (Hz)\"\n");
 	if (np > 1)
 		fprintf(fp, "set multiplot layout %d,%d\n", rows,
 		    (np + rows - 1) / rows);
@@ -90,14 +90,21 @@ write_script(FILE *fp, const tui_view_panel *p, int np, int cols, int lines,
 			    "plot NaN notitle\nset autoscale\n");
 			continue;
 		}
+		if (p[i].has_xrange)
+			fprintf(fp, "set xrange [%.9g:%.9g]\n", p[i].xlo,
+			    p[i].xhi);
+		if (p[i].has_yrange)
+			fprintf(fp, "set yrange [%.9g:%.9g]\n", p[i].ylo,
+			    p[i].yhi);
 		fprintf(fp, "plot ");
 		if (nm > 0)
-			fprintf(fp, "$m%d with lines title \"model\"%s", i,
+			fprintf(fp, "$m%d with lines title \"model%s\"%s", i,
+			    p[i].cut ? " (off scale cut)" : "",
 			    nd > 0 ? ", " : "");
 		if (nd > 0)
 			fprintf(fp, "$d%d with points pt \"o\" "
 			    "title \"measured\"", i);
-		fprintf(fp, "\n");
+		fprintf(fp, "\nset autoscale\n");
 	}
 	if (np > 1)
 		fprintf(fp, "unset multiplot\n");

@@ -14,9 +14,14 @@ typedef struct tui_view_panel {
 	int mn;
 	const double *df, *dv;		/* measured points (NAN skipped) */
 	int dn;
+	int has_xrange, has_yrange;	/* the axes' ranges, else gnuplot's */
+	double xlo, xhi, ylo, yhi;
+	int cut;			/* the curve leaves the y range */
 } tui_view_panel;
 
-/* Draws the panels (one, or a grid of them) as a cols x lines text plot
+/* Draws the panels (one, or a grid of them) as a cols x lines text plot,
+ * each on its ranges (a curve is cut at the y range's ends, and its
+ * legend then says "off scale cut")
  * on standard output by running `program` (gnuplot) with the script on a
  * pipe (plot.h's plot_run_script; no shell is involved).  Returns BD_OK,
  * or BD_ERR_IO when the program cannot be run or fails, BD_ERR_NODATA
