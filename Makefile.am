@@ -271,6 +271,7 @@ SHELL_TESTS = \
 	tests/repl.test \
 	tests/tui_batch.test \
 	tests/edit_pty.test \
+	tests/edit_small_pty.test \
 	tests/interrupt_pty.test \
 	tests/repl_bad.test \
 	tests/plot.test \

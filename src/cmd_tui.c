@@ -254,7 +254,8 @@ const cmd cmd_table_tui[] = {
 	  "hjkl move, PgUp/PgDn page, Enter or a digit types a value (Enter\n"
 	  "accepts, Esc abandons), f freezes or thaws, b sets bounds,\n"
 	  "u undoes, q quits keeping the changes, ? lists the keys.\n"
-	  "Needs a terminal.", cmd_edit, NULL, NULL, NULL, CMD_CHANGES_MODELS,
+	  "Entries of an axis a connection does not act along show -.\n"
+	  "Needs a terminal of 72x11 or more.", cmd_edit, NULL, NULL, NULL, CMD_CHANGES_MODELS,
 	  NULL },
 	{ "view", "view [stht|apms] [x|y|z] | view all [xrange=A:B] "
 	  "[yrange=A:B|auto]",

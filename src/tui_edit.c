@@ -33,6 +33,14 @@ tui_edit_init(tui_edit *e, model *m)
 		return BD_ERR_INVAL;
 	e->m = m;
 	e->per_page = 1;
+	/* the cursor starts on an entry the first connection has */
+	while (model_param_absent(m, tui_edit_param(e)) && e->row < 2)
+		if (++e->col == 3) {
+			e->col = 0;
+			e->row++;
+		}
+	while (model_param_absent(m, tui_edit_param(e)) && e->col < 2)
+		e->col++;
 	return BD_OK;
 }
 
@@ -119,6 +127,27 @@ push_undo(tui_edit *e, int i)
 	e->undo[e->nundo].with_next = 0;
 	e->nundo++;
 	e->changed = 1;
+	return 1;
+}
+
+/* Whether the entry under the cursor is one its connection lacks (it
+ * acts along other axes); says so on the status line. */
+static int
+absent(tui_edit *e)
+{
+	const model_conn *c = &e->m->conn[e->conn];
+	char name[64], ax[AX_COUNT + 1];
+	int a, n = 0;
+
+	if (!model_param_absent(e->m, tui_edit_param(e)))
+		return 0;
+	for (a = 0; a < AX_COUNT; a++)
+		if (!(c->off_axes >> a & 1u))
+			ax[n++] = axis_letter[a];
+	ax[n] = '\0';
+	model_param_name(e->m, tui_edit_param(e), name, sizeof name);
+	say(e, "%s: connection %d acts along %s alone; this entry is not "
+	    "in the model", name, e->conn + 1, ax);
 	return 1;
 }
 
@@ -288,16 +317,20 @@ browse_key(tui_edit *e, int key)
 	case TK_PGUP: page(e, -1); break;
 	case TK_PGDN: page(e, 1); break;
 	case TK_ENTER: case '\r':
+		if (absent(e))
+			break;
 		snprintf(num, sizeof num, "%.17g", p->value);
 		start_input(e, TUI_EDIT_VALUE, num);
 		break;
 	case 'f':
-		if (push_undo(e, i)) {
+		if (!absent(e) && push_undo(e, i)) {
 			p->frozen = !p->frozen;
 			say(e, "%s %s", name, p->frozen ? "frozen" : "free");
 		}
 		break;
 	case 'b':
+		if (absent(e))
+			break;
 		if (isinf(p->lo) && isinf(p->hi))
 			num[0] = '\0';
 		else
@@ -321,7 +354,8 @@ browse_key(tui_edit *e, int key)
 	case 'q': e->quit = 1; break;
 	case '?': e->mode = TUI_EDIT_HELP; break;
 	default:
-		if (isdigit(key) || key == '-' || key == '+' || key == '.') {
+		if ((isdigit(key) || key == '-' || key == '+' || key == '.') &&
+		    !absent(e)) {
 			num[0] = (char)key;
 			num[1] = '\0';
 			start_input(e, TUI_EDIT_VALUE, num);

@@ -14,6 +14,8 @@
 #define BLOCK_LINES 6	/* title, axis header, three rows, blank */
 #define CELL 10		/* columns of one matrix entry */
 #define C_LEFT 40	/* where the C grid starts */
+#define MIN_COLS (C_LEFT + 2 + 3 * CELL)	/* K and C side by side */
+#define MIN_LINES (5 + BLOCK_LINES)	/* header, one block, 3 lines */
 
 /* Maps an ncurses key to the editor's key codes; -1 for none. */
 static int
@@ -58,10 +60,17 @@ draw_grid(const tui_edit *e, int i, int kind, int y, int x)
 			attr_t a = (here ? A_REVERSE : 0) |
 			    (p->frozen ? A_DIM : 0);
 
+			/* an entry of an axis the connection lacks: "-" */
+			if (model_param_absent(m, first + 3 * r + col))
+				a = (here ? A_REVERSE : 0) | A_DIM;
 			attron(a);
-			mvprintw(y + 2 + r, x + 2 + col * CELL, "%*s%c",
-			    CELL - 2, tui_eng(p->value, num, sizeof num),
-			    p->frozen ? '*' : ' ');
+			if (model_param_absent(m, first + 3 * r + col))
+				mvprintw(y + 2 + r, x + 2 + col * CELL, "%*s ",
+				    CELL - 2, "-");
+			else
+				mvprintw(y + 2 + r, x + 2 + col * CELL,
+				    "%*s%c", CELL - 2, tui_eng(p->value, num,
+				    sizeof num), p->frozen ? '*' : ' ');
 			attroff(a);
 		}
 	}
@@ -99,6 +108,16 @@ draw(tui_edit *e, const char *jline)
 	char name[64], lo[32], hi[32];
 	int first, i, y;
 
+	if (COLS < MIN_COLS || LINES < MIN_LINES) {
+		/* the grids would wrap and overwrite each other */
+		erase();
+		mvprintw(0, 0, "window too small for the editor:");
+		mvprintw(1, 0, "needs %dx%d, is %dx%d; enlarge it (q quits)",
+		    MIN_COLS, MIN_LINES, COLS, LINES);
+		curs_set(0);
+		refresh();
+		return;
+	}
 	e->per_page = (LINES - 5) / BLOCK_LINES;
 	if (e->per_page < 1)
 		e->per_page = 1;
