@@ -302,9 +302,9 @@ cmd_compare_commit(session *s, export_table *x, const char *path)
 	return CMD_OK;
 }
 
-/* For a selector that matched nothing: the parameter, matrix or group
- * name nearest to the first word that fails alone (edit distance <= 2),
- * or NULL.  The name is in a static buffer. */
+/* For a selector that matched nothing: the parameter (one the model
+ * has), matrix or group name nearest to the first word that fails alone
+ * (edit distance <= 2), or NULL.  The name is in a static buffer. */
 static const char *
 nearest_selector(const model *m, int nw, char **w)
 {
@@ -323,8 +323,10 @@ nearest_selector(const model *m, int nw, char **w)
 		snprintf(names[n++], sizeof names[0], "K%d", i + 1);
 		snprintf(names[n++], sizeof names[0], "C%d", i + 1);
 	}
+	/* not the entries of axes a connection does not act along */
 	for (i = 0; i < m->np; i++)
-		model_param_name(m, i, names[n++], sizeof names[0]);
+		if (!model_param_absent(m, i))
+			model_param_name(m, i, names[n++], sizeof names[0]);
 	for (i = 0; i < n; i++)
 		list[i] = names[i];
 	list[n] = NULL;
