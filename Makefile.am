@@ -107,7 +107,8 @@ dist_biodyn_examples_DATA = \
 	share/examples/paper-figures.bd \
 	share/examples/fit-subject.bd \
 	share/examples/population.sh \
-	share/examples/slurm-array.sh
+	share/examples/slurm-array.sh \
+	share/examples/find-biodyn.sh
 EXTRA_DIST = README.md .ci/run setup.sh
 EXTRA_DIST += \
 	bench/diagnose.sh \
@@ -286,14 +287,19 @@ SHELL_TESTS = \
 	tests/repl.test \
 	tests/tui_batch.test \
 	tests/edit_pty.test \
+	tests/edit_small_pty.test \
 	tests/interrupt_pty.test \
 	tests/repl_bad.test \
 	tests/plot.test \
+	tests/figclip.test \
 	tests/figures.test \
 	tests/exports.test \
 	tests/undo.test \
 	tests/sensor.test \
 	tests/session.test tests/datasets.test \
+	tests/session_paths.test \
+	tests/options_own.test \
+	tests/view_range.test \
 	tests/rules.test \
 	tests/ties.test \
 	tests/monitor_pty.test \

@@ -151,19 +151,18 @@ diag_conf_verdict(const diag_conf *cf)
 void
 diag_conf_outcome(session *s, const diag_conf *cf)
 {
-	static const char *const cols[] = { "freq_hz", "mass_kg",
-	    "mass_factor" };
-	int j, c;
+	char iv[64], col[40];
+	int j;
 
-	if (s->outcome == NULL || cf == NULL || cf->nasked < 1)
+	if (cf == NULL || cf->nasked < 1)
 		return;
-	s->outcome->conf = 1;
-	s->outcome->same_cause = cf->n > 0 ? (double)cf->same / cf->n : NAN;
-	for (j = 0; j < cf->nkey; j++)
-		for (c = 0; c < CMD_OUTCOME_CI; c++)
-			if (strcmp(cf->key[j], cols[c]) == 0)
-				interval_text(cf, j, s->outcome->ci[c],
-				    sizeof s->outcome->ci[c]);
+	cmd_outcome_num(s, "same_cause", cf->n > 0 ? (double)cf->same /
+	    cf->n : NAN);
+	for (j = 0; j < cf->nkey; j++) {
+		interval_text(cf, j, iv, sizeof iv);
+		snprintf(col, sizeof col, "%s_ci", cf->key[j]);
+		cmd_outcome_key(s, col, iv);
+	}
 }
 
 void

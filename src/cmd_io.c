@@ -177,8 +177,9 @@ const cmd cmd_table_io[] = {
 	  "FILE, a biodyn script, and removes the old model files; running the\n"
 	  "script restores the models, parameters, flags, bounds, data, J_i*,\n"
 	  "data sets with their masks and ranges, objective, constraint, seed,\n"
-	  "threads and current model and data set.  See FILES\n"
-	  "in biodyn(1).",
+	  "threads and current model and data set.  Saved in the current\n"
+	  "folder, it names the files there relative to it, so the folder can\n"
+	  "move; elsewhere by absolute paths.  See FILES in biodyn(1).",
 	  cmd_save, save_words, NULL, NULL, CMD_ARG2(ARG_FILE), save_subs },
 	{ "import", "import table2 FILE", "read K and C in the paper's "
 	  "Table 2 layout", "Rows k_{ij} VALUE c_{ij} VALUE; i is the "
