@@ -233,7 +233,8 @@ extern const cmd cmd_table_io[];	/* load, save, import */
 extern const cmd cmd_table_data[];	/* data, mask, unmask, range */
 extern const cmd cmd_table_params[];	/* set, freeze, thaw, bound */
 extern const cmd cmd_table_eval[];	/* eval, poles, export */
-extern const cmd cmd_table_fit[];	/* ga, refine, fit, objective, ... */
+extern const cmd cmd_table_settings[];	/* objective, constrain */
+extern const cmd cmd_table_fit[];	/* jstar, seed, ga, refine, fit, ... */
 extern const cmd cmd_table_plot[];	/* plot */
 extern const cmd cmd_table_diag[];	/* diagnose, extend, compare */
 extern const cmd cmd_table_tui[];	/* edit, view */
