@@ -283,6 +283,7 @@ SHELL_TESTS = \
 	tests/complete_pty.test \
 	tests/population.test \
 	tests/safety_pty.test \
+	tests/history_pty.test \
 	tests/diagnose.test \
 	tests/diagnose_cases.test \
 	tests/diagnose_interrupt.test \

@@ -58,23 +58,60 @@ history_path(void)
 }
 
 /* Reads the lines of path into a malloc'd array (*n entries, last
- * HISTORY_MAX kept).  A missing file gives no lines. */
+ * HISTORY_MAX kept).  A missing file gives no lines.  A line that is not
+ * text (a NUL byte) or longer than UTIL_LINE_MAX is skipped, and the
+ * lines after it are read.  Sets *whole to 0, with a message in err, when
+ * the file could not be read to its end (a read error, no memory): the
+ * caller must then not rewrite it from these lines.  Sets *bad to the
+ * number of lines skipped and *first_bad to the first of them. */
 static char **
-history_read_file(const char *path, int *n)
+history_read_file(const char *path, int *n, int *whole, long *bad,
+    long *first_bad, bd_error *err)
 {
 	char **v, *line = NULL;
-	size_t cap = 0;
+	size_t cap = 0, len;
 	long lineno = 0;
-	bd_error err;
+	int st, c;
 	FILE *fp;
 
 	*n = 0;
+	*whole = 1;
+	*bad = *first_bad = 0;
 	v = calloc(HISTORY_MAX, sizeof *v);
-	if (v == NULL || (fp = fopen(path, "r")) == NULL)
+	if (v == NULL || (fp = fopen(path, "r")) == NULL) {
+		if (v == NULL || errno != ENOENT) {
+			*whole = 0;
+			bd_fail(err, v == NULL ? BD_ERR_NOMEM : BD_ERR_IO,
+			    "%s: %s", path, strerror(v == NULL ? ENOMEM : errno));
+		}
 		return v;
-	/* Up to the first line that cannot be read (util.h's cap on the
-	 * length): history is a convenience, never worth a hang. */
-	while (util_getline(fp, path, &line, &cap, &lineno, &err) == 1) {
+	}
+	for (;;) {
+		len = 0;
+		while ((st = util_readline(fp, &line, &cap, &len)) ==
+		    BD_ERR_INTERRUPTED)
+			;
+		if (st == 0)
+			break;
+		lineno++;
+		if (st == BD_ERR_RANGE) {
+			/* The rest of the long line, to its end. */
+			while ((c = getc(fp)) != EOF && c != '\n')
+				;
+			if (c == EOF && ferror(fp))
+				st = BD_ERR_IO;
+		}
+		if (st < 0 && st != BD_ERR_RANGE) {
+			*whole = 0;
+			util_read_fail(err, st, path, lineno);
+			break;
+		}
+		if (st < 0 || memchr(line, '\0', len) != NULL) {
+			if ((*bad)++ == 0)
+				*first_bad = lineno;
+			continue;
+		}
+		util_chomp(line);
 		if (*line == '\0')
 			continue;
 		if (*n == HISTORY_MAX) {
@@ -98,17 +135,28 @@ history_free_lines(char **v, int n)
 	free(v);
 }
 
-/* Loads the history file into readline's list. */
+/* Loads the history file into readline's list, and says which lines
+ * it skipped or why it could not read the file to its end. */
 static void
 history_load(const char *path)
 {
+	bd_error err;
 	char **v;
-	int n, i;
+	int n, i, whole;
+	long bad, first_bad;
 
 	stifle_history(HISTORY_MAX);
 	if (path == NULL)
 		return;
-	v = history_read_file(path, &n);
+	v = history_read_file(path, &n, &whole, &bad, &first_bad, &err);
+	if (bad > 0)
+		fprintf(stderr, "biodyn: %s:%ld: %ld history line%s skipped "
+		    "(a NUL byte or over %ld MiB); dropped when the history "
+		    "is saved\n", path, first_bad, bad, bad == 1 ? "" : "s",
+		    UTIL_LINE_MAX >> 20);
+	if (!whole)
+		fprintf(stderr, "biodyn: history: %s; the file will be kept "
+		    "as it is\n", err.msg);
 	for (i = 0; i < n; i++)
 		add_history(v[i]);
 	history_free_lines(v, n);
@@ -116,7 +164,8 @@ history_load(const char *path)
 
 /* Appends this session's lines (the last `added` entries) to the
  * file as it is now, so that two sessions do not lose each other's lines,
- * keeps the last HISTORY_MAX lines, and writes the file atomically. */
+ * keeps the last HISTORY_MAX lines, and writes the file atomically.  A
+ * file that cannot be read to its end is left as it is. */
 static void
 history_save(const char *path, int added)
 {
@@ -124,12 +173,13 @@ history_save(const char *path, int added)
 	atomic_file af;
 	bd_error err;
 	char **v;
-	int n, i, first;
+	int n, i, first, whole;
+	long bad, first_bad;
 
 	if (path == NULL || h == NULL || added == 0)
 		return;
-	v = history_read_file(path, &n);
-	if (atomic_open(&af, path, &err) != BD_OK) {
+	v = history_read_file(path, &n, &whole, &bad, &first_bad, &err);
+	if (!whole || atomic_open(&af, path, &err) != BD_OK) {
 		fprintf(stderr, "biodyn: history not saved: %s\n", err.msg);
 		history_free_lines(v, n);
 		return;
