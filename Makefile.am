@@ -284,6 +284,7 @@ SHELL_TESTS = \
 	tests/population.test \
 	tests/safety_pty.test \
 	tests/history_pty.test \
+	tests/plot_pty.test \
 	tests/diagnose.test \
 	tests/diagnose_cases.test \
 	tests/diagnose_interrupt.test \

@@ -310,6 +310,7 @@ parse_request(session *s, int argc, char **argv, plot_request *r)
 	r->nmodel = 1;
 	r->npts = DEFAULT_POINTS;
 	r->o = plot_default_options();
+	r->o.stop = &session_interrupted;
 	if (argc < 2)
 		return cmd_error(s, "usage: %s (WHAT: stht AXIS, apms AXIS, "
 		    "all, residuals or compare MODEL...; see 'help plot')",

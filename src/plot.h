@@ -13,6 +13,7 @@
 #ifndef BIODYN_PLOT_H
 #define BIODYN_PLOT_H
 
+#include <signal.h>
 #include <stdio.h>
 
 #include "status.h"
@@ -99,10 +100,14 @@ typedef struct plot_options {
 	double fontsize;
 	double linewidth;
 	int keep;
+	/* When not NULL, polled while the figure is made: once *stop is
+	 * set, gnuplot is ended and plot_render gives BD_ERR_INTERRUPTED
+	 * (nothing written).  *stop is left set. */
+	volatile sig_atomic_t *stop;
 } plot_options;
 
 /* Returns the defaults: size 0 (by layout), inches, 300 dpi, DejaVu Sans
- * at 9 pt, line width 1, keep off. */
+ * at 9 pt, line width 1, keep off, no stop flag. */
 plot_options plot_default_options(void);
 
 /* The gnuplot program to run: $BIODYN_GNUPLOT when set and not empty,
@@ -132,6 +137,15 @@ int plot_check_text(const char *s, const char *what, bd_error *err);
  * BD_ERR_NOMEM with a message. */
 int plot_run_script(const char *prog, const char *script, size_t len,
     char **text, int *status, bd_error *err);
+
+/* plot_run_script, polling *stop (when stop is not NULL) while prog
+ * runs.  With text not NULL, prog runs in a process group of its own, so
+ * that a Ctrl-C at the terminal reaches biodyn alone.  Once *stop is set,
+ * prog gets SIGTERM (SIGKILL if it has not ended within a second), is
+ * waited for, and the call returns BD_ERR_INTERRUPTED with "interrupted"
+ * in err (*text is then NULL). */
+int plot_run_script_stop(const char *prog, const char *script, size_t len,
+    char **text, int *status, volatile sig_atomic_t *stop, bd_error *err);
 
 /* Draws fig into outfile, whose extension picks the format: .png
  * (pngcairo), .pdf (pdfcairo) or .svg.  The file appears only when

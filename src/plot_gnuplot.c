@@ -57,6 +57,7 @@ plot_default_options(void)
 	o.fontsize = 9;
 	o.linewidth = 1;
 	o.keep = 0;
+	o.stop = NULL;
 	return o;
 }
 
@@ -450,17 +451,29 @@ first_lines(const char *text, char *out, size_t size)
 			*s = ' ';
 }
 
+/* The message of a figure stopped by Ctrl-C; returns
+ * BD_ERR_INTERRUPTED. */
+static int
+interrupted(const char *outfile, bd_error *err)
+{
+	return bd_fail(err, BD_ERR_INTERRUPTED, "%s: interrupted; nothing "
+	    "written", outfile);
+}
+
 /* Runs gnuplot on script and turns a failure into a message about
- * outfile.  Returns BD_OK when gnuplot exited with status 0. */
+ * outfile.  Returns BD_OK when gnuplot exited with status 0, and
+ * BD_ERR_INTERRUPTED once *stop is set. */
 static int
 run_gnuplot(const char *script, size_t len, const char *outfile,
-    bd_error *err)
+    volatile sig_atomic_t *stop, bd_error *err)
 {
 	const char *prog = plot_gnuplot_program();
 	char *text, lines[300];
 	int rc, status;
 
-	rc = plot_run_script(prog, script, len, &text, &status, err);
+	rc = plot_run_script_stop(prog, script, len, &text, &status, stop, err);
+	if (rc == BD_ERR_INTERRUPTED)
+		return interrupted(outfile, err);
 	if (rc != BD_OK)
 		return rc;
 	if (status == 0) {
@@ -654,7 +667,11 @@ plot_render_info(const plot_figure *fig, const plot_options *opt,
 		rc = bd_fail(err, BD_ERR_NOMEM, "plot: out of memory");
 		goto fail;
 	}
-	if ((rc = run_gnuplot(script, len, outfile, err)) != BD_OK)
+	if (o->stop != NULL && *o->stop) {
+		rc = interrupted(outfile, err);
+		goto fail;
+	}
+	if ((rc = run_gnuplot(script, len, outfile, o->stop, err)) != BD_OK)
 		goto fail;
 	if (stat(c.output, &st) != 0 || st.st_size == 0) {
 		rc = bd_fail(err, BD_ERR_IO, "%s: gnuplot wrote nothing",

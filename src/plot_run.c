@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "plot.h"
@@ -41,9 +42,63 @@ cloexec_pipe(int fd[2])
 	return 0;
 }
 
+/* Ends pid, and its process group when group is set (SIGTERM, then
+ * SIGKILL after a second), and waits for it. */
+static void
+end_child(pid_t pid, int group, int *status)
+{
+	struct timespec tick = { 0, 20000000 };
+	int i;
+
+	kill(group ? -pid : pid, SIGTERM);
+	for (i = 0; i < 50; i++) {
+		pid_t w = waitpid(pid, status, WNOHANG);
+
+		if (w == pid || (w < 0 && errno != EINTR))
+			return;
+		nanosleep(&tick, NULL);
+	}
+	kill(group ? -pid : pid, SIGKILL);
+	while (waitpid(pid, status, 0) < 0 && errno == EINTR)
+		;
+}
+
+/* Waits for pid; with stop not NULL, polls *stop meanwhile and ends pid
+ * (and its group when group is set) once it is set.  Returns whether it
+ * was stopped. */
+static int
+wait_child(pid_t pid, int group, int *status, volatile sig_atomic_t *stop)
+{
+	struct timespec tick = { 0, 20000000 };
+	pid_t w;
+
+	for (;;) {
+		if (stop != NULL && *stop) {
+			end_child(pid, group, status);
+			return 1;
+		}
+		w = waitpid(pid, status, stop != NULL ? WNOHANG : 0);
+		if (w == pid)
+			return 0;
+		if (w < 0 && errno != EINTR) {
+			*status = -1;
+			return 0;
+		}
+		if (w == 0)
+			nanosleep(&tick, NULL);
+	}
+}
+
 int
 plot_run_script(const char *prog, const char *script, size_t len, char **text,
     int *status, bd_error *err)
+{
+	return plot_run_script_stop(prog, script, len, text, status, NULL, err);
+}
+
+int
+plot_run_script_stop(const char *prog, const char *script, size_t len,
+    char **text, int *status, volatile sig_atomic_t *stop, bd_error *err)
 {
 	int in[2] = { -1, -1 }, out[2] = { -1, -1 };
 	posix_spawn_file_actions_t fa;
@@ -53,7 +108,7 @@ plot_run_script(const char *prog, const char *script, size_t len, char **text,
 	char *buf;
 	size_t nbuf = 0, done = 0;
 	pid_t pid;
-	int rc, had_pipe;
+	int rc, had_pipe, stopped = 0;
 
 	if (text != NULL) {
 		*text = NULL;
@@ -84,8 +139,12 @@ plot_run_script(const char *prog, const char *script, size_t len, char **text,
 	posix_spawnattr_init(&attr);
 	posix_spawnattr_setsigmask(&attr, &empty);
 	posix_spawnattr_setsigdefault(&attr, &pipeset);
+	/* With its output collected, gnuplot never needs the terminal: in a
+	 * group of its own, the terminal's Ctrl-C reaches biodyn alone,
+	 * which ends gnuplot itself (P3). */
+	posix_spawnattr_setpgroup(&attr, 0);
 	posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK |
-	    POSIX_SPAWN_SETSIGDEF);
+	    POSIX_SPAWN_SETSIGDEF | (text != NULL ? POSIX_SPAWN_SETPGROUP : 0));
 	argv[0] = (char *)prog;
 	argv[1] = NULL;
 	rc = posix_spawnp(&pid, prog, &fa, &attr, argv, environ);
@@ -119,6 +178,10 @@ plot_run_script(const char *prog, const char *script, size_t len, char **text,
 		ssize_t k;
 		char junk[4096];
 
+		if (stop != NULL && *stop) {
+			stopped = 1;
+			break;
+		}
 		if (in[1] >= 0) {
 			pfd[np].fd = in[1];
 			pfd[np].events = POLLOUT;
@@ -129,7 +192,8 @@ plot_run_script(const char *prog, const char *script, size_t len, char **text,
 			pfd[np].events = POLLIN;
 			op = np++;
 		}
-		if (poll(pfd, np, -1) < 0) {
+		/* A SIGINT may land on another thread: poll *stop often. */
+		if (poll(pfd, np, stop != NULL ? 100 : -1) < 0) {
 			if (errno == EINTR)
 				continue;
 			break;
@@ -171,11 +235,14 @@ plot_run_script(const char *prog, const char *script, size_t len, char **text,
 	}
 	pthread_sigmask(SIG_SETMASK, &oldset, NULL);
 
-	while (waitpid(pid, status, 0) < 0)
-		if (errno != EINTR) {
-			*status = -1;
-			break;
-		}
+	if (stopped)
+		end_child(pid, text != NULL, status);
+	else
+		stopped = wait_child(pid, text != NULL, status, stop);
+	if (stopped) {
+		free(buf);
+		return bd_fail(err, BD_ERR_INTERRUPTED, "interrupted");
+	}
 	if (text != NULL) {
 		buf[nbuf] = '\0';
 		*text = buf;
