@@ -22,7 +22,12 @@ enum bd_status {
 	BD_ERR_UNSUPPORTED = -11	/* not possible in this build or model */
 };
 
-#define BD_ERROR_MAX 512
+#define BD_ERROR_MAX 2048
+
+/* What stands for the middle of a message too long for BD_ERROR_MAX
+ * bytes (a deep path): its start and its end, where the reason is, are
+ * kept. */
+#define BD_ERROR_CUT "[...]"
 
 /* A message for the user, filled by the call that failed. */
 typedef struct bd_error {
@@ -33,13 +38,15 @@ typedef struct bd_error {
 const char *bd_strerror(int status);
 
 /* Formats a message into e (if e is not NULL) and returns status, so that
- * callers can write `return bd_fail(err, BD_ERR_PARSE, "...", ...);`. */
+ * callers can write `return bd_fail(err, BD_ERR_PARSE, "...", ...);`.
+ * A message over BD_ERROR_MAX - 1 bytes loses its middle, marked by
+ * BD_ERROR_CUT. */
 int bd_fail(bd_error *e, int status, const char *fmt, ...)
 	__attribute__((format(printf, 3, 4)));
 
 /* Puts the formatted text before the message e holds already (which may
- * be e's own words from a call that failed beneath), truncating at
- * BD_ERROR_MAX, and returns status: `bd_prefix(err, rc, "load: ")`.
+ * be e's own words from a call that failed beneath), cut in the middle
+ * as bd_fail cuts, and returns status: `bd_prefix(err, rc, "load: ")`.
  * Does nothing to a NULL e. */
 int bd_prefix(bd_error *e, int status, const char *fmt, ...)
 	__attribute__((format(printf, 3, 4)));
