@@ -224,6 +224,9 @@ resolve(atomic_file *af, struct stat *old, bd_error *err)
 	int e;
 
 	memset(old, 0, sizeof *old);
+	if (*path == '\0')
+		return bd_fail(err, BD_ERR_INVAL, "no file name (\"\" is "
+		    "empty)");
 	if (stat(path, old) != 0) {
 		e = errno;
 		if (e == ENOTDIR)
