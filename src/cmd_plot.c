@@ -97,6 +97,10 @@ parse_size(session *s, const char *v, plot_request *r, char *unit)
 	if (!ok)
 		return cmd_error(s, "size=%s: expected WxH (pixels for PNG, "
 		    "or with 'in' or 'cm', e.g. size=3.5x2.6in)", v);
+	if (w > (*unit == 'c' ? 254 : *unit == 'i' ? 100 : 20000) ||
+	    h > (*unit == 'c' ? 254 : *unit == 'i' ? 100 : 20000))
+		return cmd_error(s, "size=%s: too large (at most 20000 pixels, "
+		    "100 in or 254 cm a side)", v);
 	r->o.width = w;
 	r->o.height = h;
 	r->o.unit = *unit == 'c' ? PLOT_CM : PLOT_INCH;

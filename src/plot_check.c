@@ -142,12 +142,18 @@ int
 plot_check_options(const plot_options *o, bd_error *err)
 {
 	if (!isfinite(o->width) || !isfinite(o->height) || o->width < 0 ||
-	    o->height < 0 || !(o->dpi > 0 && o->dpi < 10000) ||
-	    !(o->fontsize > 0 && o->fontsize < 200) ||
-	    !(o->linewidth > 0 && o->linewidth < 100) ||
-	    (o->unit != PLOT_INCH && o->unit != PLOT_CM))
-		return bd_fail(err, BD_ERR_INVAL, "plot: bad size, dpi, font "
-		    "size or line width");
+	    o->height < 0 || (o->unit != PLOT_INCH && o->unit != PLOT_CM))
+		return bd_fail(err, BD_ERR_INVAL, "size %gx%g is not a size",
+		    o->width, o->height);
+	if (!(o->dpi > 0 && o->dpi < 10000))
+		return bd_fail(err, BD_ERR_INVAL, "dpi=%g outside (0, 10000)",
+		    o->dpi);
+	if (!(o->fontsize > 0 && o->fontsize < 200))
+		return bd_fail(err, BD_ERR_INVAL, "font size %g outside "
+		    "(0, 200) pt", o->fontsize);
+	if (!(o->linewidth > 0 && o->linewidth < 100))
+		return bd_fail(err, BD_ERR_INVAL, "line width %g outside "
+		    "(0, 100)", o->linewidth);
 	if (o->font == NULL || *o->font == '\0' ||
 	    strpbrk(o->font, ",'") != NULL ||
 	    plot_check_text(o->font, "font", err) != BD_OK)

@@ -88,7 +88,7 @@ static int
 figure_size(const plot_figure *fig, const plot_options *o, enum fmt fmt,
     double *win, double *hin, long *px, long *py, bd_error *err)
 {
-	double cellw;
+	double cellw, wpx, hpx;
 
 	if (o->width > 0 && o->height > 0) {
 		if (fmt == FMT_PNG) {
@@ -100,7 +100,7 @@ figure_size(const plot_figure *fig, const plot_options *o, enum fmt fmt,
 			    o->height;
 		}
 	} else if (o->width > 0 || o->height > 0) {
-		return bd_fail(err, BD_ERR_INVAL, "plot: give both width and "
+		return bd_fail(err, BD_ERR_INVAL, "give both width and "
 		    "height, or neither");
 	} else if (fig->rows == 1 && fig->cols == 1) {
 		*win = 3.5;	/* one journal column */
@@ -110,17 +110,18 @@ figure_size(const plot_figure *fig, const plot_options *o, enum fmt fmt,
 		cellw = *win / fig->cols;
 		*hin = fig->rows * cellw * 0.8;
 	}
-	*px = lround(fmt == FMT_PNG && o->width > 0 ? o->width :
-	    *win * o->dpi);
-	*py = lround(fmt == FMT_PNG && o->height > 0 ? o->height :
-	    *hin * o->dpi);
-	if (fmt == FMT_PNG && (*px < 16 || *py < 16 || *px > PNG_MAX ||
-	    *py > PNG_MAX))
-		return bd_fail(err, BD_ERR_INVAL, "plot: PNG size %ldx%ld "
-		    "outside 16..%d pixels", *px, *py, PNG_MAX);
-	if (*win < 0.5 || *hin < 0.5 || *win > 100 || *hin > 100)
-		return bd_fail(err, BD_ERR_INVAL, "plot: figure size %.2gx%.2g "
-		    "in outside 0.5..100 in", *win, *hin);
+	/* Checked as doubles: lround of 1e308 has no value (size=1e308x1). */
+	wpx = fmt == FMT_PNG && o->width > 0 ? o->width : *win * o->dpi;
+	hpx = fmt == FMT_PNG && o->height > 0 ? o->height : *hin * o->dpi;
+	if (fmt == FMT_PNG && !(wpx >= 15.5 && hpx >= 15.5 &&
+	    wpx < PNG_MAX + 0.5 && hpx < PNG_MAX + 0.5))
+		return bd_fail(err, BD_ERR_INVAL, "PNG size %.6gx%.6g outside "
+		    "16..%d pixels", wpx, hpx, PNG_MAX);
+	if (!(*win >= 0.5 && *hin >= 0.5 && *win <= 100 && *hin <= 100))
+		return bd_fail(err, BD_ERR_INVAL, "figure size %.2gx%.2g in "
+		    "outside 0.5..100 in", *win, *hin);
+	*px = lround(wpx);
+	*py = lround(hpx);
 	return BD_OK;
 }
 

@@ -1,0 +1,1 @@
+plot stht z to x.png size=1e308x1
