@@ -193,13 +193,22 @@ cmd_print_verdict(session *s, const model *m, const poles_report *pr)
 	}
 	if (pr->nunstable > 0)
 		cmd_warn(s, "the fitted model is unstable (%d unstable "
-		    "eigenvalues): %s; try 'constrain stable' or "
-		    "'constrain psd'", pr->nunstable,
+		    "eigenvalues): %s; %s", pr->nunstable,
 		    s->data != NULL && table_has_phase(s->data) ?
 		    "phases rule out unstable modes only where the "
 		    "data see them, not outside the measured band or "
 		    "where a mode barely shows" :
-		    "moduli alone cannot tell");
+		    "moduli alone cannot tell",
+		    /* the advice of a constraint not in force already */
+		    s->constraint == FIT_STABLE && s->margin < 1 ?
+		    "try a larger margin ('constrain stable margin=M', "
+		    "up to 1), or 'constrain psd'" :
+		    s->constraint == FIT_STABLE ? "the stability penalty "
+		    "fell short in this fit: try a longer one (budget=, "
+		    "max_iter=) or 'constrain psd'" :
+		    s->constraint == FIT_PSD ? "try a longer fit (budget=, "
+		    "max_iter=)" :
+		    "try 'constrain stable' or 'constrain psd'");
 	else if (neutral)
 		cmd_warn(s, "the fitted model is neutrally stable, not "
 		    "asymptotically: %s, within the solver's resolution "

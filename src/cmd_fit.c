@@ -582,6 +582,9 @@ cmd_jstar(session *s, int argc, char **argv)
 		return cmd_error(s, "'%s': J* must be a positive number",
 		    argv[2]);
 	s->jstar[ch] = v;
+	if (s->data != NULL && s->data->val[ch] == NULL)
+		cmd_warn(s, "jstar %s: the data have no %s column; J* is kept "
+		    "for data that have one", channel_name(ch), channel_name(ch));
 	return CMD_OK;
 }
 
