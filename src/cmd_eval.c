@@ -211,7 +211,9 @@ cmd_poles(session *s, int argc, char **argv)
 	/* The verdict stands alone on the last line (the scripting
 	 * contract); its reasons come on the line before. */
 	if (r->n == 0)
-		printf("(no connection reaches any degree of freedom)\n");
+		printf("(no connection reaches any degree of freedom: every "
+		    "mode is a rigid-body mode at 0 rad/s, which neither "
+		    "decays nor grows)\n");
 	else if (r->stable && r->certified && r->nmarginal)
 		printf("(passive, K and C positive definite: stable by theorem; "
 		    "%d slow modes are below the solver's resolution)\n",
