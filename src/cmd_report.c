@@ -124,7 +124,7 @@ int
 cmd_parse_options(session *s, int argc, char **argv, int first,
     const char *const *keys, const char **vals)
 {
-	int i, k;
+	int i, j, k;
 
 	for (i = first; i < argc; i++) {
 		const char *eq = strchr(argv[i], '=');
@@ -139,7 +139,6 @@ cmd_parse_options(session *s, int argc, char **argv, int first,
 				break;
 		if (keys[k] == NULL) {
 			char known[256] = "";
-			int j;
 
 			for (j = 0; keys[j] != NULL; j++) {
 				strncat(known, j ? ", " : "", sizeof known -
@@ -160,6 +159,11 @@ cmd_parse_options(session *s, int argc, char **argv, int first,
 			return cmd_error(s, "unknown option '%.*s' (known: %s)",
 			    (int)n, argv[i], known);
 		}
+		/* The last of two values would win unseen (ga pop=8 pop=9). */
+		for (j = first; j < i; j++)
+			if (strncmp(argv[j], argv[i], n + 1) == 0)
+				return cmd_error(s, "%.*s= given twice (%s and "
+				    "%s)", (int)n, argv[i], argv[j], argv[i]);
 		vals[k] = eq + 1;
 	}
 	return CMD_OK;

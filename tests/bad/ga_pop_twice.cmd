@@ -1,0 +1,1 @@
+ga pop=8 pop=9
