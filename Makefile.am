@@ -307,6 +307,8 @@ SHELL_TESTS = \
 	tests/complete_pty.test \
 	tests/population.test \
 	tests/safety_pty.test \
+	tests/history_pty.test \
+	tests/plot_pty.test \
 	tests/diagnose.test \
 	tests/diagnose_cases.test \
 	tests/gen_conditions.test \
