@@ -46,6 +46,8 @@ libbiodyn_core_a_SOURCES = \
 	src/diagnose.c src/diagnose.h src/diag_int.h \
 	src/diag_score.c src/diag_cand.c src/diag_conf.c src/diag_flex.c \
 	src/diag_analyse.c \
+	src/resample.c src/resample.h \
+	src/poles_ci.c src/poles_ci.h \
 	src/export.c src/export.h \
 	src/fitlog.c src/fitlog.h \
 	src/curves.c src/curves.h \
@@ -502,6 +504,7 @@ EXTRA_DIST += \
 # Honest poles, the seat-fixed mass and the library of published models.
 SHELL_TESTS += \
 	tests/poles.test \
+	tests/poles_ci.test \
 	tests/seatmass.test \
 	tests/rotation.test \
 	tests/library.test

@@ -11,6 +11,7 @@
 #include "fit.h"
 #include "objective.h"
 #include "poles.h"
+#include "poles_ci.h"
 #include "response.h"
 #include "response_check.h"
 
@@ -151,6 +152,92 @@ write_poles(session *s, const poles_report *r, const char *path)
 
 static const char *const eval_words[] = { "check", NULL };
 
+/* An interval lo..hi as %.4g, or "-" when it is undefined. */
+static const char *
+interval_text(double lo, double hi, char *buf, size_t size)
+{
+	if (isnan(lo) || isnan(hi))
+		snprintf(buf, size, "-");
+	else
+		snprintf(buf, size, "%.4g..%.4g", lo, hi);
+	return buf;
+}
+
+/* poles confidence=B: each mode's fn and zeta with its resampled and its
+ * local 95 % interval (poles_ci.h), and what the marks mean. */
+static int
+poles_confidence(session *s, int nb)
+{
+	poles_ci_options o = poles_ci_default_options();
+	poles_ci_report *r;
+	bd_error err;
+	char a[64], b[64], c[64], d[64];
+	int i, rc, untrusted = 0, unmatched = 0;
+
+	o.nb = nb;
+	o.constraint = s->constraint;
+	o.objective = s->objective;
+	o.margin = s->margin;
+	o.resolved = s->resolved;
+	o.jstar = s->jstar;
+	o.seed = s->seed;
+	o.threads = s->threads;
+	r = malloc(sizeof *r);
+	if (r == NULL)
+		return cmd_error(s, "out of memory");
+	if (s->nsets > 1)
+		printf("data set %s\n", session_data_name(s));
+	rc = poles_ci_compute(S_MODEL(s), s->data, &o, &session_interrupted,
+	    r, &err);
+	if (rc == BD_ERR_INTERRUPTED) {
+		session_use_interrupt(s);
+		cmd_warn(s, "poles: confidence interrupted: %d of %d resamples "
+		    "ran", r->nran, nb);
+	} else if (rc != BD_OK) {
+		free(r);
+		return cmd_error(s, "poles: %s", err.msg);
+	}
+	printf("confidence: %d of %d data sets drawn from the model with the "
+	    "data's noise, each refitted from it (%.1f s)\n", r->nran, nb,
+	    r->time_s);
+	printf("%10s %-19s %-19s %8s %-17s %-17s %s\n", "fn (Hz)",
+	    "95% resampled", "95% local", "zeta", "95% resampled",
+	    "95% local", "matched");
+	for (i = 0; i < r->nmode; i++) {
+		const poles_ci_mode *md = &r->mode[i];
+		int bad = r->nran > 0 && !md->local_trust &&
+		    !isnan(md->fn_se) && !isnan(md->fn_lo);
+
+		printf("%10.4g %-19s %-19s %8.3g %-17s %-17s %d/%d%s%s\n",
+		    md->fn, interval_text(md->fn_lo, md->fn_hi, a, sizeof a),
+		    interval_text(md->fn - POLES_CI_Z * md->fn_se, md->fn +
+		    POLES_CI_Z * md->fn_se, b, sizeof b), md->zeta,
+		    interval_text(md->zeta_lo, md->zeta_hi, c, sizeof c),
+		    interval_text(md->zeta - POLES_CI_Z * md->zeta_se,
+		    md->zeta + POLES_CI_Z * md->zeta_se, d, sizeof d), md->n,
+		    r->nran, md->n < r->nran ? "  unmatched in some" : "",
+		    bad ? "  local untrusted" : "");
+		untrusted += bad;
+		unmatched += md->n < r->nran;
+	}
+	printf("(resampled: 2.5 and 97.5 %% quantiles over the resamples in "
+	    "which the mode was matched; local: +-1.96 standard errors from "
+	    "the fit's covariance, as report computes it%s)\n", r->local ?
+	    "" : ", which could not be had");
+	if (unmatched > 0)
+		printf("(%d %s could not be matched to a mode of the refit in "
+		    "some resamples: the interval is over those matched)\n",
+		    unmatched, unmatched == 1 ? "mode" : "modes");
+	if (untrusted > 0)
+		printf("(%d %s: the local interval disagrees with the resampled "
+		    "one, more than twice or less than half as wide or off "
+		    "its middle: the local one is not to be trusted)\n",
+		    untrusted, untrusted == 1 ? "mode is local untrusted" :
+		    "modes are local untrusted");
+	free(r);
+	return CMD_OK;
+}
+
 static int
 cmd_poles(session *s, int argc, char **argv)
 {
@@ -158,13 +245,29 @@ cmd_poles(session *s, int argc, char **argv)
 	poles_report *r;
 	bd_error err;
 	const char *to = NULL;
-	int i, all = 0;
+	int i, all = 0, nb = 0;
 
 	if (cmd_take_to(s, &argc, argv, &to) != CMD_OK)
 		return CMD_FAIL;
-	if (argc > 2 || (argc == 2 && strcmp(argv[1], "all") != 0))
-		return cmd_usage(s, cmd_find("poles"));
-	all = argc == 2;
+	for (i = 1; i < argc; i++) {
+		double v;
+
+		if (strcmp(argv[i], "all") == 0 && !all)
+			all = 1;
+		else if (strncmp(argv[i], "confidence=", 11) == 0 && nb == 0) {
+			if (cmd_opt_whole(s, "confidence", argv[i] + 11, 2,
+			    10000, &v) != CMD_OK)
+				return CMD_FAIL;
+			nb = (int)v;
+		} else
+			return cmd_usage(s, cmd_find("poles"));
+	}
+	if (nb > 0 && to != NULL)
+		return cmd_error(s, "poles: confidence= prints its intervals; "
+		    "it cannot go with 'to FILE'");
+	if (nb > 0 && s->data == NULL)
+		return cmd_error(s, "poles: confidence=%d needs the data the "
+		    "model was fitted to (use 'load data FILE')", nb);
 	r = malloc(sizeof *r);
 	if (r == NULL)
 		return cmd_error(s, "out of memory");
@@ -207,6 +310,10 @@ cmd_poles(session *s, int argc, char **argv)
 			    r->c_symmetric[i] ? "" : " C asymmetric",
 			    r->c_psd[i] ? "" : " C not PSD");
 	cmd_print_unconstrained(m, r);
+	if (nb > 0 && poles_confidence(s, nb) != CMD_OK) {
+		free(r);
+		return CMD_FAIL;
+	}
 	printf("passive: %s\n", r->passive ? "yes" : "no");
 	/* The verdict stands alone on the last line (the scripting
 	 * contract); its reasons come on the line before. */
@@ -464,6 +571,7 @@ done:
 }
 
 static const char *const poles_words[] = { "all", "to", NULL };
+static const char *const poles_keys[] = { "confidence", NULL };
 static const char *const export_words[] = { "model", NULL };
 static const char *const export_keys[] = { "grid", NULL };
 static const char *const export_flags[] = { "measured", "residuals",
@@ -489,8 +597,9 @@ const cmd cmd_table_eval[] = {
 	  "same after their result.  check: also prints 'reference J ...'\n"
 	  "from that solve and the worst difference.",
 	  cmd_eval, eval_words, NULL, NULL, CMD_READS_DATA, NULL },
-	{ "poles", "poles [all] [to FILE]", "eigenvalues of the state matrix: "
-	  "fn, zeta, fd; stability, passivity",
+	{ "poles", "poles [all] [confidence=B] [to FILE]", "eigenvalues of "
+	  "the state matrix: fn, zeta, fd (with intervals); stability, "
+	  "passivity",
 	  "Lists one eigenvalue of each conjugate pair (all: both) with its\n"
 	  "undamped natural frequency fn = |lambda|/2pi, damping ratio zeta =\n"
 	  "-re/|lambda| and damped frequency fd = |im|/2pi; flags each K and C\n"
@@ -501,7 +610,21 @@ const cmd cmd_table_eval[] = {
 	  "eigenvalue as a table (re_rad_s, im_rad_s, fn_hz undamped, zeta,\n"
 	  "fd_hz damped, stability; .csv commas, else tabs) and prints the\n"
 	  "passive and\n"
-	  "stable lines.", cmd_poles, poles_words, NULL, NULL, 0, NULL },
+	  "stable lines.\n"
+	  "confidence=B (B >= 2; needs the data) adds each mode's fn and zeta\n"
+	  "with two 95 % intervals: resampled, from B data sets drawn from\n"
+	  "the model with the data's noise (its sd columns, else the noise\n"
+	  "estimated from the measured values), each refitted from the\n"
+	  "current values with the session's objective and constraint, whose\n"
+	  "modes are paired with the model's (an optimal assignment on\n"
+	  "|ln lambda - ln mu|, so two close modes never take the same one);\n"
+	  "and local, +-1.96 standard errors by the delta method from the\n"
+	  "eigenvalue derivatives and the covariance that report uses.\n"
+	  "matched says in how many refits a mode was found ('unmatched in\n"
+	  "some' when not all); 'local untrusted' marks a mode whose local\n"
+	  "interval is more than twice or less than half as wide as the\n"
+	  "resampled one, or off its middle.  The seed is the session's.",
+	  cmd_poles, poles_words, poles_keys, NULL, 0, NULL },
 	{ "export", "export model FILE [grid=N] [measured] [residuals] [phase]",
 	  "write the model's responses as a table for R, pandas or 'load data'",
 	  "Columns freq_hz and the six responses of the current model at the\n"

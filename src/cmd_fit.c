@@ -833,7 +833,8 @@ const cmd cmd_table_fit[] = {
 	  "meaningless (inf) when n - k - 1 <= 0.  Another warns, as eval\n"
 	  "does, when the model peaks between the measured frequencies.  to\n"
 	  "FILE writes a table instead: quantity, unit, value, std_error\n"
-	  "(.csv commas, else tabs).", cmd_report, report_words, NULL,
+	  "(.csv commas, else tabs).  Each mode's fn and zeta with intervals:\n"
+	  "'poles confidence=B'.", cmd_report, report_words, NULL,
 	  cmd_to_word, CMD_READS_DATA, NULL },
 	{ NULL }
 };

@@ -7,67 +7,8 @@
 #include <string.h>
 
 #include "diag_int.h"
-#include "response.h"
+#include "resample.h"
 #include "util.h"
-
-/* A resample's own generator (64-bit LCG, Knuth's MMIX constants), so
- * that resample b draws the same noise whatever thread runs it. */
-static double
-conf_uniform(uint64_t *s)
-{
-	*s = *s * 6364136223846793005ULL + 1442695040888963407ULL;
-	return ((double)(*s >> 11) + 0.5) / 9007199254740992.0;
-}
-
-static double
-conf_gauss(uint64_t *s)
-{
-	double u = conf_uniform(s), v = conf_uniform(s);
-
-	return sqrt(-2.0 * log(u)) * cos(2.0 * M_PI * v);
-}
-
-/* A copy of wt whose measured values are truth's responses plus noise of
- * wt's sd (and its phases plus noise of the phase's weight, where wt has
- * them); the values wt lacks stay missing.  NULL when out of memory or
- * when truth cannot be evaluated. */
-static table *
-resample_table(const model *truth, const table *wt, uint64_t seed)
-{
-	const int nf = wt->n, phase = table_has_phase(wt);
-	table *tb = table_copy(wt);
-	response_ws *ws = response_alloc(truth, nf);
-	double *out = malloc(sizeof *out * 2 * CH_COUNT * (size_t)nf);
-	double *ph = out != NULL ? out + CH_COUNT * nf : NULL;
-	uint64_t s = seed * 0x9E3779B97F4A7C15ULL + 1;
-	int ch, k, ok = 0;
-
-	if (tb != NULL && ws != NULL && out != NULL)
-		ok = (phase ? response_phase(truth, NULL, wt->freq, nf, out,
-		    ph, ws) : response_eval(truth, NULL, wt->freq, nf, out,
-		    ws)) == BD_OK;
-	for (ch = 0; ok && ch < CH_COUNT; ch++)
-		for (k = 0; wt->val[ch] != NULL && wt->sd[ch] != NULL &&
-		    k < nf; k++) {
-			double sd = wt->sd[ch][k], w;
-
-			if (isnan(wt->val[ch][k]) || !(sd > 0.0))
-				continue;
-			tb->val[ch][k] = out[ch * nf + k] + sd * conf_gauss(&s);
-			if (phase && wt->ph[ch] != NULL &&
-			    !isnan(wt->ph[ch][k]) &&
-			    (w = diag_phase_weight(wt, ch, k)) > 0.0)
-				tb->ph[ch][k] = (ph[ch * nf + k] +
-				    conf_gauss(&s) / w) * (180.0 / M_PI);
-		}
-	response_free(ws);
-	free(out);
-	if (!ok) {
-		table_free(tb);
-		return NULL;
-	}
-	return tb;
-}
 
 /* The key values of candidate dc (fitted as m) in the order of
  * diag_conf_keys; returns how many. */
@@ -197,20 +138,6 @@ out:
 	return won;
 }
 
-/* The p quantile of the n sorted values x, interpolated (R's type 7). */
-static double
-quantile(const double *x, int n, double p)
-{
-	double h = (n - 1) * p;
-	int i = (int)floor(h);
-
-	if (n == 0)
-		return NAN;
-	if (i >= n - 1)
-		return x[n - 1];
-	return x[i] + (h - i) * (x[i + 1] - x[i]);
-}
-
 /* Fills the intervals of cf from the resamples' key values keys[b *
  * DIAG_CONF_KEYS + j] of the resamples that ran (ran[b]). */
 static void
@@ -224,11 +151,7 @@ intervals(diag_conf *cf, double *keys, const int *ran, int nb)
 		for (b = n = 0; x != NULL && b < nb; b++)
 			if (ran[b] && isfinite(keys[b * DIAG_CONF_KEYS + j]))
 				x[n++] = keys[b * DIAG_CONF_KEYS + j];
-		if (n < 2)
-			continue;
-		qsort(x, (size_t)n, sizeof *x, util_cmp_double);
-		cf->lo[j] = quantile(x, n, 0.025);
-		cf->hi[j] = quantile(x, n, 0.975);
+		resample_interval(x, n, &cf->lo[j], &cf->hi[j]);
 	}
 	free(x);
 }

@@ -5,18 +5,14 @@
 #include <string.h>
 
 #include "diag_int.h"
+#include "resample.h"
 #include "response.h"
 #include "util.h"
 
 double
 diag_phase_weight(const table *wt, int ch, int k)
 {
-	if (wt->ph[ch] == NULL || wt->val[ch] == NULL)
-		return 0.0;
-	return fitprob_phase_weight(wt->val[ch][k], wt->ph[ch][k],
-	    wt->ph_sd[ch] != NULL ? wt->ph_sd[ch][k] : NAN,
-	    wt->sd[ch] != NULL && wt->sd[ch][k] > 0.0 ? 1.0 / wt->sd[ch][k] :
-	    0.0, FIT_OBJ_WEIGHTED);
+	return resample_phase_weight(wt, ch, k);
 }
 
 double
