@@ -224,6 +224,14 @@ poles_confidence(session *s, int nb)
 	    "which the mode was matched; local: +-1.96 standard errors from "
 	    "the fit's covariance, as report computes it%s)\n", r->local ?
 	    "" : ", which could not be had");
+	if (r->left_out != 0) {
+		printf("(left out of the resamples, their noise unknown: no sd "
+		    "column, and too few or only zero values:");
+		for (i = 0; i < CH_COUNT; i++)
+			if (r->left_out & (1u << i))
+				printf(" %s", channel_name(i));
+		printf(")\n");
+	}
 	if (unmatched > 0)
 		printf("(%d %s could not be matched to a mode of the refit in "
 		    "some resamples: the interval is over those matched)\n",

@@ -407,33 +407,38 @@ intervals(poles_ci_report *r, const double *fn, const double *zeta, int nb)
 	free(x);
 }
 
-/* The noise table of t (resample.h) into *wt.  Returns BD_OK, or
- * BD_ERR_INVAL (a channel whose noise cannot be had) or BD_ERR_NOMEM
- * with err filled. */
+/* The noise table of t (resample.h) into *wt, and in *left the bits of
+ * the measured channels it left out (no sd column, and a noise that
+ * cannot be estimated: too few values, or all zero).  Returns BD_OK, or
+ * BD_ERR_NODATA (no channel is left) or BD_ERR_NOMEM with err filled. */
 static int
-noise_table(const table *t, table **wt, bd_error *err)
+noise_table(const table *t, table **wt, unsigned *left, bd_error *err)
 {
 	double *sigma = malloc(sizeof *sigma * CH_COUNT * (size_t)t->n);
-	int ch, k, rc = BD_OK;
+	int ch, kept = 0;
 
 	*wt = NULL;
+	*left = 0;
 	if (sigma == NULL)
 		return bd_fail(err, BD_ERR_NOMEM, "out of memory");
-	if (noise_sigma(t, sigma, NULL) > 0) {
-		for (ch = 0; ch < CH_COUNT; ch++)
-			for (k = 0; t->val[ch] != NULL && k < t->n; k++)
-				if (!isnan(t->val[ch][k]) &&
-				    isnan(sigma[ch * t->n + k]))
-					goto found;
-found:
-		rc = bd_fail(err, BD_ERR_INVAL, "the noise of %s cannot be "
-		    "had: no sd column and fewer than %d values",
-		    ch < CH_COUNT ? channel_name(ch) : "a channel",
-		    NOISE_MIN_POINTS);
-	} else if ((*wt = resample_noise_table(t, sigma)) == NULL)
-		rc = bd_fail(err, BD_ERR_NOMEM, "out of memory");
+	noise_sigma(t, sigma, NULL);
+	*wt = resample_noise_table(t, sigma);
 	free(sigma);
-	return rc;
+	if (*wt == NULL)
+		return bd_fail(err, BD_ERR_NOMEM, "out of memory");
+	for (ch = 0; ch < CH_COUNT; ch++)
+		if (table_count(t, ch) > 0 && table_count(*wt, ch) == 0)
+			*left |= 1u << ch;
+		else
+			kept += table_count(t, ch) > 0;
+	if (kept == 0) {
+		table_free(*wt);
+		*wt = NULL;
+		return bd_fail(err, BD_ERR_NODATA, "no measured channel has "
+		    "a noise to draw from (no sd column, and too few or only "
+		    "zero values)");
+	}
+	return BD_OK;
 }
 
 int
@@ -467,7 +472,7 @@ poles_ci_compute(const model *m, const table *t, const poles_ci_options *o,
 		r->mode[i].fn = fn_of(fre[i], fim[i]);
 		r->mode[i].zeta = zeta_of(fre[i], fim[i]);
 	}
-	if ((rc = noise_table(t, &wt, err)) != BD_OK)
+	if ((rc = noise_table(t, &wt, &r->left_out, err)) != BD_OK)
 		return rc;
 	local_errors(m, t, o->constraint, fo.objective, r);
 	fn = malloc(sizeof *fn * 2 * (size_t)nb * (size_t)(r->nmode + 1));

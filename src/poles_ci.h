@@ -5,7 +5,8 @@
  *
  *   resampled: B data sets drawn from the fitted model with the noise of
  *     the data (noise_sigma: the sd columns where the table has them,
- *     else the noise estimated from the measured values; resample.h),
+ *     else the noise estimated from the measured values; resample.h;
+ *     a channel with neither, all zero or too short, is left out),
  *     each refitted from the fitted values with the fit's objective and
  *     constraint, their poles computed and matched to the fit's; the 2.5
  *     and 97.5 % quantiles of the matched modes' fn and zeta.  This is
@@ -72,6 +73,9 @@ typedef struct poles_ci_report {
 	int nasked;		/* resamples asked */
 	int nran;		/* refits that ran and gave poles */
 	int local;		/* the covariance could be computed */
+	unsigned left_out;	/* bit ch: a measured channel left out of the
+				   draws and refits, its noise unknown (no
+				   sd, and too few or only zero values) */
 	double time_s;
 } poles_ci_report;
 
@@ -81,8 +85,9 @@ typedef struct poles_ci_report {
 /* Fills r for m, the model fitted to t, with o.  *stop (may be NULL)
  * ends the resamples early; what ran is kept.  Returns BD_OK,
  * BD_ERR_INTERRUPTED (r holds the resamples that ran), or with err
- * filled BD_ERR_INVAL (fewer than 2 resamples, or a channel whose noise
- * cannot be had), BD_ERR_NOMEM, or the status of poles_compute.  r is
+ * filled BD_ERR_INVAL (fewer than 2 resamples), BD_ERR_NODATA (no
+ * channel whose noise can be had), BD_ERR_NOMEM, or the status of
+ * poles_compute.  r is
  * the caller's (it is large: malloc it). */
 int poles_ci_compute(const model *m, const table *t,
     const poles_ci_options *o, volatile sig_atomic_t *stop,
