@@ -46,6 +46,8 @@ libbiodyn_core_a_SOURCES = \
 	src/diagnose.c src/diagnose.h src/diag_int.h \
 	src/diag_score.c src/diag_cand.c src/diag_conf.c src/diag_flex.c \
 	src/diag_analyse.c \
+	src/resample.c src/resample.h \
+	src/poles_ci.c src/poles_ci.h \
 	src/export.c src/export.h \
 	src/fitlog.c src/fitlog.h \
 	src/curves.c src/curves.h \
@@ -523,6 +525,7 @@ EXTRA_DIST += \
 # Honest poles, the seat-fixed mass and the library of published models.
 SHELL_TESTS += \
 	tests/poles.test \
+	tests/poles_ci.test \
 	tests/seatmass.test \
 	tests/rotation.test \
 	tests/library.test
@@ -532,6 +535,10 @@ UNIT_TESTS += tests/unit_seatmass
 tests_unit_seatmass_SOURCES = tests/unit_seatmass.c tests/tap.h
 tests_unit_seatmass_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_seatmass_SOURCES = dummy.cxx
+UNIT_TESTS += tests/unit_poles_ci
+tests_unit_poles_ci_SOURCES = tests/unit_poles_ci.c tests/tap.h
+tests_unit_poles_ci_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_poles_ci_SOURCES = dummy.cxx
 UNIT_TESTS += tests/unit_rotation
 tests_unit_rotation_SOURCES = tests/unit_rotation.c tests/tap.h
 tests_unit_rotation_LDADD = $(UNIT_LDADD)
