@@ -397,7 +397,15 @@ fit_uncertainty_compute(const model *m, const table *t, int constraint,
 	rc = residual_criteria(m, t, constraint, objective, 0, &ic, err);
 	if (rc != BD_OK)
 		return rc;
-	rc = fitprob_init(&fp, m, t, constraint, FIT_OBJ_SUM, 0, NULL, err);
+	/* The residuals as the fit weighs them (in noise units under noise
+	 * and weighted, so that STHT and APMS in kg pool into one variance
+	 * of about 1), with global and one channel's objective read as sum,
+	 * as residual_criteria reads them. */
+	if (objective == FIT_OBJ_AUTO)
+		objective = fitprob_objective_auto(t);
+	if (objective == FIT_OBJ_GLOBAL || objective == FIT_OBJ_CHANNEL)
+		objective = FIT_OBJ_SUM;
+	rc = fitprob_init(&fp, m, t, constraint, objective, 0, NULL, err);
 	if (rc != BD_OK)
 		return rc;
 	n = fp.n;

@@ -155,8 +155,12 @@ int fit_jstar(const model *m, const table *t, const fit_options *o,
     fit_progress_fn cb, void *ctx, volatile sig_atomic_t *stop,
     double *jstar, bd_error *err);
 
-/* Uncertainty at m's current values (eqs. 16-21 residuals, the model's
- * constraint).  The Jacobian's columns are scaled by each variable's
+/* Uncertainty at m's current values, from the residuals as objective
+ * weighs them (in noise units under noise and weighted, plain under sum;
+ * global and one channel's are read as sum) under the constraint.  The
+ * standard errors scale the covariance by the residuals' own variance
+ * (chi2 over the data rows less the rank), so that STHT and APMS in kg,
+ * each in its noise units, pool into one.  The Jacobian's columns are scaled by each variable's
  * magnitude before the analysis, so the rank and the null directions are
  * about relative changes.  rss, aicc, bic and their n and k are
  * residual_criteria's under constraint and objective, the numbers that
