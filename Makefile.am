@@ -37,7 +37,7 @@ libbiodyn_core_a_SOURCES = \
 	src/noise.c src/noise.h \
 	src/fitprob.c src/fitprob.h src/fitmap.h \
 	src/fitmap_free.c src/fitmap_sym.c src/fitmap_psd.c src/fitmap_stable.c \
-	src/fit.c src/fit.h src/fit_run.c \
+	src/fit.c src/fit.h src/fit_run.c src/joint.c src/joint.h \
 	src/search.c src/search.h \
 	src/ga.c src/ga.h \
 	src/refine_ceres.cc src/refine.h \
@@ -65,6 +65,7 @@ libbiodyn_cli_a_SOURCES = \
 	src/cmd_core.c src/cmd_io.c src/cmd_data.c src/cmd_data.h \
 	src/cmd_params.c src/cmd_eval.c \
 	src/cmd_fit.c src/cmd_fits.c src/cmd_diag.c \
+	src/cmd_joint.c src/cmd_joint.h \
 	src/cmd_diag_report.c src/cmd_diag_report.h \
 	src/cmd_plot.c src/cmd_tui.c \
 	src/plot_build.c src/plot_build.h \

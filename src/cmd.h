@@ -224,5 +224,6 @@ extern const cmd cmd_table_plot[];	/* plot */
 extern const cmd cmd_table_diag[];	/* diagnose, extend, compare */
 extern const cmd cmd_table_tui[];	/* edit, view */
 extern const cmd cmd_table_fits[];	/* fits, diff */
+extern const cmd cmd_table_joint[];	/* per, unper, differ */
 
 #endif

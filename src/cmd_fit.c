@@ -7,6 +7,7 @@
 
 #include "cli_report.h"
 #include "cmd_data.h"
+#include "cmd_joint.h"
 #include "fit.h"
 #include "fitlog.h"
 #include "options.h"
@@ -92,39 +93,6 @@ progress_done(progress_ctx *pc)
 }
 
 /* Options ------------------------------------------------------------ */
-
-/* Fills o from the session's settings, then the key=value words of
- * options_fit: budget= alone leaves the starts to the budget and grows
- * the full refine; elite must stay below pop. */
-static int
-parse_fit_options(session *s, int argc, char **argv, fit_options *o)
-{
-	const char *v[OPTIONS_MAX];
-
-	*o = fit_constraint_options(s->constraint);
-	o->margin = s->margin;
-	o->resolved = s->resolved;
-	o->objective = s->objective;
-	o->ga.seed = s->seed;
-	o->threads = s->threads;
-	if (options_parse(s, argc, argv, 1, options_fit, options_fit_keys, o,
-	    v) != CMD_OK)
-		return CMD_FAIL;
-	o->ga.threads = o->threads;	/* threads= is one knob for both */
-	if (options_given(options_fit, v, "from") && strcmp(argv[0], "fit"))
-		return cmd_error(s, "%s: from= is fit's option; %s starts "
-		    "from the current values", argv[0], argv[0]);
-	if (options_given(options_fit, v, "budget")) {
-		if (!options_given(options_fit, v, "starts"))
-			o->starts = 0;	/* as many as the budget allows */
-		fit_scale_final(o, o->budget_s, options_given(options_fit, v,
-		    "max_iter"), options_given(options_fit, v, "refine_time"));
-	}
-	if (o->ga.elite >= o->ga.pop)
-		return cmd_error(s, "elite=%d must be smaller than pop=%d",
-		    o->ga.elite, o->ga.pop);
-	return CMD_OK;
-}
 
 /* Reporting ---------------------------------------------------------- */
 
@@ -379,7 +347,7 @@ stage_words(session *s, int argc, char **argv, int do_ga, int do_refine)
 
 	if (s->data == NULL)
 		return cmd_error(s, "no data loaded (use 'load data FILE')");
-	if (parse_fit_options(s, argc, argv, &o) != CMD_OK ||
+	if (options_fit_read(s, argc, argv, &o) != CMD_OK ||
 	    cmd_check_constraint(s, S_MODEL(s), &o) != CMD_OK)
 		return CMD_FAIL;
 	if (do_ga)
@@ -450,7 +418,8 @@ run_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 
 	if (av == NULL)
 		return CMD_FAIL;
-	rc = stage_words(s, argc, av, do_ga, do_refine);
+	rc = cmd_joint_wanted(argc, av) ? cmd_joint_stage(s, argc, av, do_ga,
+	    do_refine) : stage_words(s, argc, av, do_ga, do_refine);
 	if (rc != CMD_OK)
 		cmd_data_restore(s, &was);	/* a failed fit changes nothing */
 	if (av != argv)
@@ -580,7 +549,7 @@ cmd_jstar(session *s, int argc, char **argv)
 
 		if (s->data == NULL)
 			return cmd_error(s, "no data loaded");
-		if (parse_fit_options(s, argc - 1, argv + 1, &o) != CMD_OK)
+		if (options_fit_read(s, argc - 1, argv + 1, &o) != CMD_OK)
 			return CMD_FAIL;
 		rc = fit_jstar(S_MODEL(s), s->data, &o, on_progress, &pc,
 		    &session_interrupted, js, &err);

@@ -11,7 +11,8 @@
 /* Every table of commands, in the order `help` lists them. */
 static const cmd *const tables[] = {
 	cmd_table_core, cmd_table_io, cmd_table_data, cmd_table_params,
-	cmd_table_eval, cmd_table_fit, cmd_table_fits, cmd_table_plot,
+	cmd_table_eval, cmd_table_fit, cmd_table_joint, cmd_table_fits,
+	cmd_table_plot,
 	cmd_table_diag, cmd_table_tui
 };
 #define NTABLES (sizeof tables / sizeof tables[0])

@@ -297,3 +297,36 @@ options_setting_cmd(session *s, int argc, char **argv)
 	set_value(e, s, n);
 	return CMD_OK;
 }
+
+/* Fills o from the session's settings, then the key=value words of
+ * options_fit: budget= alone leaves the starts to the budget and grows
+ * the full refine; elite must stay below pop. */
+int
+options_fit_read(session *s, int argc, char **argv, fit_options *o)
+{
+	const char *v[OPTIONS_MAX];
+
+	*o = fit_constraint_options(s->constraint);
+	o->margin = s->margin;
+	o->resolved = s->resolved;
+	o->objective = s->objective;
+	o->ga.seed = s->seed;
+	o->threads = s->threads;
+	if (options_parse(s, argc, argv, 1, options_fit, options_fit_keys, o,
+	    v) != CMD_OK)
+		return CMD_FAIL;
+	o->ga.threads = o->threads;	/* threads= is one knob for both */
+	if (options_given(options_fit, v, "from") && strcmp(argv[0], "fit"))
+		return cmd_error(s, "%s: from= is fit's option; %s starts "
+		    "from the current values", argv[0], argv[0]);
+	if (options_given(options_fit, v, "budget")) {
+		if (!options_given(options_fit, v, "starts"))
+			o->starts = 0;	/* as many as the budget allows */
+		fit_scale_final(o, o->budget_s, options_given(options_fit, v,
+		    "max_iter"), options_given(options_fit, v, "refine_time"));
+	}
+	if (o->ga.elite >= o->ga.pop)
+		return cmd_error(s, "elite=%d must be smaller than pop=%d",
+		    o->ga.elite, o->ga.pop);
+	return CMD_OK;
+}

@@ -106,4 +106,12 @@ void options_put_settings(FILE *fp, const session *s, const char *skip);
  * it, "NAME N" sets it.  Returns CMD_OK or reports. */
 int options_setting_cmd(session *s, int argc, char **argv);
 
+/* Fills o from the session's settings (constraint, margin, resolved,
+ * objective, seed, threads), then the key=value words of options_fit in
+ * argv[1..]: what ga, refine, fit and differ take.  CMD_OK, or CMD_FAIL
+ * after an error. */
+struct fit_options;
+int options_fit_read(session *s, int argc, char **argv,
+    struct fit_options *o);
+
 #endif

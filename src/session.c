@@ -5,6 +5,7 @@
 #include "dataset.h"
 #include "fitlog.h"
 #include "fitprob.h"
+#include "joint.h"
 #include "session.h"
 
 int
@@ -38,6 +39,7 @@ session_free(session *s)
 	for (i = 0; i < s->nsets; i++)
 		dataset_free(s->sets[i]);
 	table_free(s->data);
+	joint_state_free(s->joint);
 	fitlog_free(s->fits);
 	if (s->undo_free != NULL)
 		s->undo_free(s);

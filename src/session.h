@@ -25,6 +25,8 @@ typedef struct session {
 	int nsets;
 	int curset;
 	table *data;
+	struct joint_state *joint;	/* per-set entries and values
+					   (joint.h), NULL until one is marked */
 	double jstar[CH_COUNT];	/* the current set's J_i* for eq. 22; <= 0
 				   unknown */
 	unsigned long seed;	/* default seed for ga/fit */

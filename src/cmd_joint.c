@@ -1,0 +1,546 @@
+/* cmd_joint.c - several data sets fitted at once: per, unper, fit (ga,
+ * refine) sets=A,B|all and differ (joint.h). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli_report.h"
+#include "cmd.h"
+#include "cmd_joint.h"
+#include "dataset.h"
+#include "fit.h"
+#include "joint.h"
+#include "options.h"
+#include "selector.h"
+
+/* differ: an entry differs between the sets when letting it do lowers
+ * AICc and BIC both by more than this (diagnose's threshold). */
+#define DIFFER_DELTA 10.0
+
+static joint_state *
+state(session *s)
+{
+	if (s->joint == NULL)
+		s->joint = calloc(1, sizeof *s->joint);
+	return s->joint;
+}
+
+/* The sets of a joint fit, their views and their models. */
+typedef struct jsetup {
+	int n;
+	int idx[JOINT_MAX_SETS];
+	table *view[JOINT_MAX_SETS];
+	model *m[JOINT_MAX_SETS];
+} jsetup;
+
+static void
+setup_free(jsetup *j)
+{
+	int i;
+
+	for (i = 0; i < j->n; i++) {
+		table_free(j->view[i]);
+		free(j->m[i]);
+	}
+	j->n = 0;
+}
+
+/* The sets named by v ("all" or NAME,NAME,...) into j->idx. */
+static int
+parse_sets(session *s, const char *v, jsetup *j)
+{
+	char buf[1024], *w, *save = NULL;
+	int i;
+
+	j->n = 0;
+	if (strcmp(v, "all") == 0) {
+		for (i = 0; i < s->nsets && i < JOINT_MAX_SETS; i++)
+			j->idx[j->n++] = i;
+	} else {
+		snprintf(buf, sizeof buf, "%s", v);
+		for (w = strtok_r(buf, ",", &save); w != NULL;
+		    w = strtok_r(NULL, ",", &save)) {
+			if ((i = session_find_data(s, w)) < 0)
+				return cmd_error(s, "sets=%s: no data set named "
+				    "'%s' (see 'data')", v, w);
+			if (j->n == JOINT_MAX_SETS)
+				return cmd_error(s, "sets=%s: at most %d sets",
+				    v, JOINT_MAX_SETS);
+			j->idx[j->n++] = i;
+		}
+	}
+	if (j->n < 2)
+		return cmd_error(s, "sets=%s: a joint fit needs two data sets "
+		    "or more (%d loaded)", v, s->nsets);
+	return CMD_OK;
+}
+
+/* Builds each set's view and model: the current model with the values
+ * stored for that set of its per-set entries. */
+static int
+setup_open(session *s, const char *v, jsetup *j)
+{
+	const model *base = S_MODEL(s);
+	char name[64];
+	bd_error err;
+	int i, p, n;
+
+	if (parse_sets(s, v, j) != CMD_OK)
+		return CMD_FAIL;
+	n = j->n;
+	j->n = 0;
+	for (i = 0; i < n; i++) {
+		const dataset *d = s->sets[j->idx[i]];
+		double x;
+
+		if ((j->m[i] = malloc(sizeof *j->m[i])) == NULL) {
+			setup_free(j);
+			return cmd_error(s, "out of memory");
+		}
+		if (dataset_view(d, &j->view[i], &err) != BD_OK) {
+			free(j->m[i]);
+			setup_free(j);
+			return cmd_error(s, "data set %s: %s", d->name, err.msg);
+		}
+		j->n = i + 1;
+		memcpy(j->m[i], base, sizeof *base);
+		for (p = 0; p < base->np; p++) {
+			model_param_name(base, p, name, sizeof name);
+			if (joint_state_is_per(s->joint, name) &&
+			    joint_state_get(s->joint, d->name, name, &x))
+				j->m[i]->par[p].value = x;
+		}
+	}
+	return CMD_OK;
+}
+
+/* per[p] = 1 for each entry of the current model marked per set. */
+static int
+per_mask(session *s, unsigned char *per)
+{
+	const model *m = S_MODEL(s);
+	char name[64];
+	int p, n = 0;
+
+	for (p = 0; p < m->np; p++) {
+		model_param_name(m, p, name, sizeof name);
+		per[p] = (unsigned char)joint_state_is_per(s->joint, name);
+		n += per[p];
+	}
+	return n;
+}
+
+/* The objective of joint fits: noise units (noise, or weighted). */
+static int
+joint_objective(session *s, fit_options *o)
+{
+	if (o->objective == FIT_OBJ_AUTO)
+		o->objective = FIT_OBJ_NOISE;
+	if (o->objective != FIT_OBJ_NOISE && o->objective != FIT_OBJ_WEIGHTED)
+		return cmd_error(s, "a joint fit sums the sets in noise units: "
+		    "use 'objective noise' (or auto, or weighted)");
+	return CMD_OK;
+}
+
+/* Keeps the joint fit's result: the per-set values by set name, and in
+ * the current model the shared values with the per-set ones of the
+ * current set (of the first set when the current one is not fitted). */
+static int
+keep(session *s, const jsetup *j, const unsigned char *per)
+{
+	model *cur = S_MODEL(s);
+	char name[64];
+	int i, p, from = 0;
+
+	for (i = 0; i < j->n; i++) {
+		if (j->idx[i] == s->curset)
+			from = i;
+		for (p = 0; p < cur->np; p++) {
+			if (!per[p])
+				continue;
+			model_param_name(cur, p, name, sizeof name);
+			if (joint_state_put(state(s), s->sets[j->idx[i]]->name,
+			    name, j->m[i]->par[p].value) != BD_OK)
+				return cmd_error(s, "out of memory");
+		}
+	}
+	for (p = 0; p < cur->np; p++)
+		cur->par[p].value = j->m[from]->par[p].value;
+	return CMD_OK;
+}
+
+/* Runs one joint fit of j's models under per and o; fills ic. */
+static int
+run(session *s, jsetup *j, const unsigned char *per, const fit_options *o,
+    int do_ga, int do_refine, joint *jp, joint_result *res,
+    residual_ic *ic)
+{
+	bd_error err;
+	int rc;
+
+	rc = joint_init(jp, j->m, (const table *const *)j->view, j->n, per, o,
+	    &err);
+	if (rc != BD_OK)
+		return cmd_error(s, "%s", err.msg);
+	rc = joint_fit(jp, o, do_ga, do_refine, &session_interrupted, res,
+	    &err);
+	if (rc == BD_ERR_INTERRUPTED)
+		session_use_interrupt(s);
+	else if (rc != BD_OK) {
+		joint_free(jp);
+		return cmd_error(s, "%s", err.msg);
+	}
+	if (joint_criteria(jp, ic, &err) != BD_OK) {
+		joint_free(jp);
+		return cmd_error(s, "%s", err.msg);
+	}
+	return CMD_OK;
+}
+
+static void
+print_ic(const residual_ic *ic)
+{
+	printf("chi2 %.6g  n %d  k %d  aicc %.6g  bic %.6g\n", ic->chi2, ic->n,
+	    ic->k, ic->aicc, ic->bic);
+}
+
+/* The free entries after a joint fit: "NAME value" shared, "NAME@SET
+ * value" per set. */
+static void
+print_vars(session *s, const jsetup *j, const unsigned char *per)
+{
+	const model *m = j->m[0];
+	char name[64];
+	int i, p;
+
+	for (p = 0; p < m->np; p++) {
+		if (m->par[p].frozen)
+			continue;
+		model_param_name(m, p, name, sizeof name);
+		if (!per[p]) {
+			printf("  %-24s %.6g\n", name, m->par[p].value);
+			continue;
+		}
+		for (i = 0; i < j->n; i++)
+			printf("  %s@%-*s %.6g\n", name, (int)(23 - strlen(name)),
+			    s->sets[j->idx[i]]->name, j->m[i]->par[p].value);
+	}
+}
+
+int
+cmd_joint_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
+{
+	char **av = malloc(sizeof *av * (size_t)argc), setsv[1024];
+	unsigned char per[MODEL_MAX_PARAM];
+	fit_options o;
+	jsetup j = { 0 };
+	joint jp;
+	joint_result res;
+	residual_ic ic;
+	int i, n = 0, rc;
+
+	if (av == NULL)
+		return cmd_error(s, "out of memory");
+	setsv[0] = '\0';
+	for (i = 0; i < argc; i++)
+		if (strncmp(argv[i], "sets=", 5) == 0)
+			snprintf(setsv, sizeof setsv, "%s", argv[i] + 5);
+		else
+			av[n++] = argv[i];
+	rc = options_fit_read(s, n, av, &o);
+	free(av);
+	if (rc != CMD_OK || joint_objective(s, &o) != CMD_OK ||
+	    setup_open(s, setsv, &j) != CMD_OK)
+		return CMD_FAIL;
+	per_mask(s, per);
+	if (do_ga)
+		cmd_outcome_seed(s, (unsigned long)o.ga.seed);
+	rc = run(s, &j, per, &o, do_ga, do_refine, &jp, &res, &ic);
+	if (rc == CMD_OK) {
+		printf("joint %s of %d data sets: %d variables, %d shared, "
+		    "%d per set; objective %s\n", argv[0], j.n, jp.n,
+		    jp.nshared, jp.n - jp.nshared, o.objective ==
+		    FIT_OBJ_WEIGHTED ? "weighted" : "noise");
+		printf("value %.6g -> %.6g (%s; %.2f s)\n", res.start_value,
+		    res.final_value, res.message, res.time_s);
+		print_ic(&ic);
+		print_vars(s, &j, per);
+		rc = keep(s, &j, per);
+		joint_free(&jp);
+	}
+	setup_free(&j);
+	return rc;
+}
+
+/* Words of differ: the selector words, the sets= value, and the rest
+ * (options) from av[1] on. */
+static int
+differ_words(session *s, int argc, char **argv, char **sel, int *nsel,
+    char **av, int *nav, const char **setsv)
+{
+	int i;
+
+	*nsel = 0;
+	*nav = 1;
+	av[0] = argv[0];
+	*setsv = "all";
+	for (i = 1; i < argc; i++)
+		if (strncmp(argv[i], "sets=", 5) == 0)
+			*setsv = argv[i] + 5;
+		else if (strchr(argv[i], '=') != NULL)
+			av[(*nav)++] = argv[i];
+		else
+			sel[(*nsel)++] = argv[i];
+	if (*nsel == 0)
+		return cmd_error(s, "usage: differ SEL... [sets=A,B,...|all]");
+	return CMD_OK;
+}
+
+/* The models of a differ run, one a set. */
+typedef model *dmodels[JOINT_MAX_SETS];
+
+static int
+dmodels_alloc(dmodels d, int n)
+{
+	int i;
+
+	for (i = 0; i < n; i++)
+		if ((d[i] = malloc(sizeof *d[i])) == NULL)
+			return BD_ERR_NOMEM;
+	return BD_OK;
+}
+
+static void
+dmodels_copy(dmodels to, model *const *from, int n)
+{
+	int i;
+
+	for (i = 0; i < n; i++)
+		memcpy(to[i], from[i], sizeof *to[i]);
+}
+
+/* A refine of j's sets under per, from the models from; j->m holds its
+ * result and ic its criteria. */
+static int
+trial(session *s, jsetup *j, model *const *from, const unsigned char *per,
+    const fit_options *o, residual_ic *ic)
+{
+	joint jp;
+	joint_result res;
+
+	dmodels_copy(j->m, from, j->n);
+	if (run(s, j, per, o, 0, 1, &jp, &res, ic) != CMD_OK)
+		return CMD_FAIL;
+	joint_free(&jp);
+	return CMD_OK;
+}
+
+static int
+passes(double da, double db)
+{
+	return da < -DIFFER_DELTA && db < -DIFFER_DELTA;
+}
+
+/* Forward selection: while letting one more selected entry be per set
+ * passes, the one that lowers AICc most becomes per set.  best holds
+ * the chosen fit's models and ic0 its criteria; da, db each entry's
+ * last change (per minus shared) among those left shared. */
+static int
+differ_forward(session *s, jsetup *j, const unsigned char *want,
+    unsigned char *per, const fit_options *o, dmodels best, dmodels cand,
+    residual_ic *ic0, double *da, double *db)
+{
+	residual_ic ic, icb;
+	int p, pick;
+
+	for (;;) {
+		pick = -1;
+		for (p = 0; p < j->m[0]->np; p++) {
+			if (!want[p] || per[p] || best[0]->par[p].frozen)
+				continue;
+			per[p] = 1;
+			if (trial(s, j, best, per, o, &ic) != CMD_OK)
+				return CMD_FAIL;
+			per[p] = 0;
+			da[p] = ic.aicc - ic0->aicc;
+			db[p] = ic.bic - ic0->bic;
+			if (passes(da[p], db[p]) && (pick < 0 || da[p] < da[pick])) {
+				pick = p;
+				icb = ic;
+				dmodels_copy(cand, j->m, j->n);
+			}
+		}
+		if (pick < 0)
+			return CMD_OK;
+		per[pick] = 1;
+		*ic0 = icb;
+		dmodels_copy(best, cand, j->n);
+	}
+}
+
+/* Prints each selected entry's verdict: one chosen per set against it
+ * shared again, one left shared by its last trial. */
+static int
+differ_print(session *s, jsetup *j, const unsigned char *want,
+    unsigned char *per, const fit_options *o, dmodels best,
+    const residual_ic *ic0, double *da, double *db)
+{
+	residual_ic ic;
+	char name[64];
+	int p, i;
+
+	for (p = 0; p < best[0]->np; p++) {
+		if (!want[p] || best[0]->par[p].frozen)
+			continue;
+		model_param_name(best[0], p, name, sizeof name);
+		if (!per[p]) {
+			printf("%s does not differ between the sets (dAICc %.1f, "
+			    "dBIC %.1f)\n", name, da[p], db[p]);
+			continue;
+		}
+		per[p] = 0;
+		if (trial(s, j, best, per, o, &ic) != CMD_OK)
+			return CMD_FAIL;
+		per[p] = 1;
+		printf("%s differs between the sets (dAICc %.1f, dBIC %.1f):",
+		    name, ic0->aicc - ic.aicc, ic0->bic - ic.bic);
+		for (i = 0; i < j->n; i++)
+			printf(" %s %.6g", s->sets[j->idx[i]]->name,
+			    best[i]->par[p].value);
+		printf("\n");
+	}
+	return CMD_OK;
+}
+
+static int
+cmd_differ(session *s, int argc, char **argv)
+{
+	char **sel = malloc(sizeof *sel * (size_t)argc);
+	char **av = malloc(sizeof *av * (size_t)argc);
+	unsigned char per[MODEL_MAX_PARAM], want[MODEL_MAX_PARAM];
+	double da[MODEL_MAX_PARAM], db[MODEL_MAX_PARAM];
+	dmodels best = { NULL }, cand = { NULL };
+	const char *setsv;
+	fit_options o;
+	jsetup j = { 0 };
+	residual_ic ic0;
+	int nsel, nav, p, i, rc = CMD_FAIL;
+
+	if (sel == NULL || av == NULL)
+		goto out;
+	if (differ_words(s, argc, argv, sel, &nsel, av, &nav, &setsv) !=
+	    CMD_OK || cmd_select(s, nsel, sel, want) < 0 ||
+	    options_fit_read(s, nav, av, &o) != CMD_OK ||
+	    joint_objective(s, &o) != CMD_OK ||
+	    setup_open(s, setsv, &j) != CMD_OK)
+		goto out;
+	if (dmodels_alloc(best, j.n) != BD_OK ||
+	    dmodels_alloc(cand, j.n) != BD_OK) {
+		cmd_error(s, "out of memory");
+		goto out;
+	}
+	per_mask(s, per);
+	for (p = 0; p < S_MODEL(s)->np; p++)
+		if (want[p])
+			per[p] = 0;
+	dmodels_copy(best, j.m, j.n);
+	if (trial(s, &j, best, per, &o, &ic0) != CMD_OK)
+		goto out;
+	dmodels_copy(best, j.m, j.n);
+	printf("all shared: ");
+	print_ic(&ic0);
+	if (differ_forward(s, &j, want, per, &o, best, cand, &ic0, da, db) ==
+	    CMD_OK)
+		rc = differ_print(s, &j, want, per, &o, best, &ic0, da, db);
+out:
+	for (i = 0; i < JOINT_MAX_SETS; i++) {
+		free(best[i]);
+		free(cand[i]);
+	}
+	setup_free(&j);
+	free(sel);
+	free(av);
+	return rc;
+}
+
+/* per SEL... marks entries per set; per alone lists them. */
+static int
+cmd_per(session *s, int argc, char **argv)
+{
+	unsigned char mask[MODEL_MAX_PARAM];
+	const model *m = S_MODEL(s);
+	joint_state *js = state(s);
+	char name[64];
+	int p, i, on = strcmp(argv[0], "per") == 0;
+
+	if (js == NULL)
+		return cmd_error(s, "out of memory");
+	if (argc == 1 && on) {
+		for (i = 0; i < js->nper; i++)
+			printf("per %s\n", js->per[i]);
+		for (i = 0; i < js->nval; i++)
+			if (joint_state_is_per(js, js->val[i].par))
+				printf("  %s@%s %.6g\n", js->val[i].par,
+				    js->val[i].set, js->val[i].v);
+		if (js->nper == 0)
+			printf("no entry is per set: every entry is shared\n");
+		return CMD_OK;
+	}
+	if (argc == 2 && !on && strcmp(argv[1], "all") == 0) {
+		js->nper = 0;
+		return CMD_OK;
+	}
+	if (argc == 1)
+		return cmd_error(s, "usage: unper SEL...|all");
+	if (cmd_select(s, argc - 1, argv + 1, mask) < 0)
+		return CMD_FAIL;
+	for (p = 0; p < m->np; p++)
+		if (mask[p] && joint_state_mark(js, model_param_name(m, p, name,
+		    sizeof name), on) != BD_OK)
+			return cmd_error(s, "out of memory");
+	return CMD_OK;
+}
+
+const cmd cmd_table_joint[] = {
+	{ "per", "per [SEL...]", "mark entries as per data set in joint fits "
+	  "(fit sets=); list them and their values",
+	  "A joint fit (fit, ga or refine with sets=A,B,...|all) fits the\n"
+	  "current model to several data sets at once.  Each entry is shared\n"
+	  "(one value for every set) unless 'per SEL' marks it per set: each\n"
+	  "set then has its own copy, named ENTRY@SET (K1[z,z]@a), which\n"
+	  "'per' lists.  After a joint fit the model holds the shared values\n"
+	  "and the current set's per-set ones (the first set's when the\n"
+	  "current one was not fitted).  The objective sums every set's\n"
+	  "residuals in its own noise units (objective noise, or weighted),\n"
+	  "so a set with more points or less noise weighs more; the Jacobian\n"
+	  "stays analytic.  Under psd an entry L(K)[a,b] is per set when\n"
+	  "K[a,b] is.  The marks are kept by name across models.",
+	  cmd_per, NULL, NULL, NULL, CMD_ARGS(ARG_SELECTOR), NULL },
+	{ "unper", "unper SEL...|all", "share entries between the data sets "
+	  "again", NULL, cmd_per, NULL, NULL, NULL, CMD_ARGS(ARG_SELECTOR),
+	  NULL },
+	{ "differ", "differ SEL... [sets=A,B,...|all]", "say which entries "
+	  "differ between data sets (joint fits, AICc and BIC)",
+	  "Refines the joint fit of the sets (all by default) with every\n"
+	  "entry SEL selects shared (and the entries 'per' marks per set),\n"
+	  "then, from there, each selected free entry per set in turn, and\n"
+	  "compares the two by AICc and BIC (n every set's measured values, k\n"
+	  "the joint variables + 1): an entry differs when both fall by more\n"
+	  "than 10.  It prints 'K1[z,z] differs between the sets (dAICc\n"
+	  "-40.2, dBIC -37.9): a 48000 b 61000' and leaves the model as it\n"
+	  "was.  Start from a joint fit (fit sets=...), since differ refines.",
+	  cmd_differ, NULL, NULL, NULL, CMD_ARGS(ARG_SELECTOR), NULL },
+	{ NULL }
+};
+
+int
+cmd_joint_wanted(int argc, char **argv)
+{
+	int i;
+
+	for (i = 1; i < argc; i++)
+		if (strncmp(argv[i], "sets=", 5) == 0)
+			return 1;
+	return 0;
+}
