@@ -292,7 +292,7 @@ SHELL_TESTS = \
 	tests/figures.test \
 	tests/exports.test \
 	tests/undo.test \
-	tests/session.test tests/datasets.test \
+	tests/session.test tests/datasets.test tests/joint.test \
 	tests/rules.test \
 	tests/ties.test \
 	tests/monitor_pty.test \
