@@ -785,7 +785,10 @@ const cmd cmd_table_fit[] = {
 	  "it cut (start k of N, in its ga or its refine), gives the J kept\n"
 	  "and says which starts and whether the full refine did not run.\n"
 	  "range=LO:HI (fit, ga, refine) fits those frequencies alone and\n"
-	  "keeps them as the data set's range (see 'help range').",
+	  "keeps them as the data set's range (see 'help range').\n"
+	  "sets=A,B,...|all (fit, ga, refine) fits the model to those data\n"
+	  "sets at once, from the current values, the entries 'per' marks\n"
+	  "per set (see 'help per'); the GA's box and the refine are fit's.",
 	  cmd_fitc, NULL, options_fit_keys, NULL,
 	  CMD_CHANGES_MODELS | CMD_SHOWS_MOVED | CMD_LOGS_RESULT |
 	  CMD_READS_DATA, NULL },

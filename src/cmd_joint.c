@@ -527,9 +527,11 @@ const cmd cmd_table_joint[] = {
 	  "then, from there, each selected free entry per set in turn, and\n"
 	  "compares the two by AICc and BIC (n every set's measured values, k\n"
 	  "the joint variables + 1): an entry differs when both fall by more\n"
-	  "than 10.  It prints 'K1[z,z] differs between the sets (dAICc\n"
-	  "-40.2, dBIC -37.9): a 48000 b 61000' and leaves the model as it\n"
-	  "was.  Start from a joint fit (fit sets=...), since differ refines.",
+	  "than 10, one entry at a time, the best first (forward selection).\n"
+	  "It prints 'K1[z,z] differs between the sets (dAICc -1101.2, dBIC\n"
+	  "-1093.5): a 32439.3 b 45715.6 c 62547.8' and 'C1[z,z] does not\n"
+	  "differ ...', and leaves the model as it was.  Start from a joint\n"
+	  "fit (fit sets=...), since differ refines.",
 	  cmd_differ, NULL, NULL, NULL, CMD_ARGS(ARG_SELECTOR), NULL },
 	{ NULL }
 };
