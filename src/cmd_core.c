@@ -7,6 +7,7 @@
 
 #include "cli_report.h"
 #include "cmd_data.h"
+#include "cmd_joint.h"
 #include "cmd_undo.h"
 #include "options.h"
 #include "ties.h"
@@ -235,6 +236,8 @@ cmd_show(session *s, int argc, char **argv)
 	}
 	if (argc == 2 && strcmp(argv[1], "data") == 0)
 		return cmd_data_show(s);
+	if (argc == 2 && strchr(argv[1], '@') != NULL)
+		return cmd_joint_show(s, argv[1]);	/* K1[z,z]@a */
 	return show_selected(s, argc - 1, argv + 1);
 }
 

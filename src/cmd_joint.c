@@ -508,14 +508,16 @@ const cmd cmd_table_joint[] = {
 	  "A joint fit (fit, ga or refine with sets=A,B,...|all) fits the\n"
 	  "current model to several data sets at once.  Each entry is shared\n"
 	  "(one value for every set) unless 'per SEL' marks it per set: each\n"
-	  "set then has its own copy, named ENTRY@SET (K1[z,z]@a), which\n"
-	  "'per' lists.  After a joint fit the model holds the shared values\n"
-	  "and the current set's per-set ones (the first set's when the\n"
-	  "current one was not fitted).  The objective sums every set's\n"
-	  "residuals in its own noise units (objective noise, or weighted),\n"
-	  "so a set with more points or less noise weighs more; the Jacobian\n"
-	  "stays analytic.  Under psd an entry L(K)[a,b] is per set when\n"
-	  "K[a,b] is.  The marks are kept by name across models.",
+	  "set then has its own copy, named ENTRY@SET (K1[z,z]@a), with the\n"
+	  "entry's flags and bounds, which 'per' lists, 'show K1[z,z]@a'\n"
+	  "shows and 'set K1[z,z]@a 50000' sets; save session keeps them.\n"
+	  "After a joint fit the model holds the shared values and the\n"
+	  "current set's per-set ones (the first set's when the current one\n"
+	  "was not fitted).  The objective sums every set's residuals in its\n"
+	  "own noise units (objective noise, or weighted), so a set with more\n"
+	  "points or less noise weighs more; the Jacobian stays analytic.\n"
+	  "Under psd an entry L(K)[a,b] is per set when K[a,b] is.  The marks\n"
+	  "are kept by name across models.",
 	  cmd_per, NULL, NULL, NULL, CMD_ARGS(ARG_SELECTOR), NULL },
 	{ "unper", "unper SEL...|all", "share entries between the data sets "
 	  "again", NULL, cmd_per, NULL, NULL, NULL, CMD_ARGS(ARG_SELECTOR),
@@ -545,4 +547,88 @@ cmd_joint_wanted(int argc, char **argv)
 		if (strncmp(argv[i], "sets=", 5) == 0)
 			return 1;
 	return 0;
+}
+
+/* Splits NAME@SET into the entry p of the current model and the set;
+ * CMD_FAIL after an error naming word. */
+static int
+split_at(session *s, const char *word, int *p, const char **set)
+{
+	const char *at = strrchr(word, '@');
+	char name[64];
+
+	if (at == NULL || at == word || (size_t)(at - word) >= sizeof name)
+		return cmd_error(s, "%s: expected ENTRY@SET (K1[z,z]@a)", word);
+	snprintf(name, sizeof name, "%.*s", (int)(at - word), word);
+	if ((*p = model_param_find(S_MODEL(s), name)) < 0)
+		return cmd_error(s, "%s: model %s has no entry %s", word,
+		    S_MODEL(s)->name, name);
+	if (session_find_data(s, at + 1) < 0)
+		return cmd_error(s, "%s: no data set named '%s' (see 'data')",
+		    word, at + 1);
+	*set = at + 1;
+	return CMD_OK;
+}
+
+int
+cmd_joint_set(session *s, const char *word, const char *value)
+{
+	model *m = S_MODEL(s);
+	const char *set;
+	char name[64], *end;
+	double v;
+	int p;
+
+	if (split_at(s, word, &p, &set) != CMD_OK)
+		return CMD_FAIL;
+	v = strtod(value, &end);
+	if (end == value || *end != '\0')
+		return cmd_error(s, "%s: not a number", value);
+	if (!model_value_ok(m->par[p].kind, v))
+		return cmd_error(s, "%s %s: %s", word, value,
+		    model_value_rule(m->par[p].kind));
+	model_param_name(m, p, name, sizeof name);
+	if (state(s) == NULL || joint_state_put(s->joint, set, name, v) !=
+	    BD_OK)
+		return cmd_error(s, "out of memory");
+	if (joint_state_is_per(s->joint, name) &&
+	    strcmp(set, session_data_name(s)) == 0)
+		m->par[p].value = v;
+	return CMD_OK;
+}
+
+int
+cmd_joint_show(session *s, const char *word)
+{
+	const char *set;
+	char name[64];
+	double v;
+	int p;
+
+	if (split_at(s, word, &p, &set) != CMD_OK)
+		return CMD_FAIL;
+	model_param_name(S_MODEL(s), p, name, sizeof name);
+	if (!joint_state_get(s->joint, set, name, &v))
+		return cmd_error(s, "%s: no value for data set %s yet (a joint "
+		    "fit with 'per %s' stores one)", word, set, name);
+	printf("%-26s %.6g%s\n", word, v, joint_state_is_per(s->joint, name) ?
+	    "" : "  (not per set: 'per' marks it)");
+	return CMD_OK;
+}
+
+void
+cmd_joint_put(session *s, FILE *fp)
+{
+	const joint_state *js = s->joint;
+	int i;
+
+	if (js == NULL)
+		return;
+	for (i = 0; i < js->nper; i++)
+		fprintf(fp, "per %s\n", js->per[i]);
+	for (i = 0; i < js->nval; i++)
+		if (session_find_data(s, js->val[i].set) >= 0 &&
+		    model_param_find(S_MODEL(s), js->val[i].par) >= 0)
+			fprintf(fp, "set %s@%s %.17g\n", js->val[i].par,
+			    js->val[i].set, js->val[i].v);
 }

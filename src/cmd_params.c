@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "cli_report.h"
+#include "cmd_joint.h"
 #include "params.h"
 #include "fitprob.h"
 #include "rules.h"
@@ -46,6 +47,8 @@ cmd_set(session *s, int argc, char **argv)
 
 	if (argc < 3)
 		return cmd_usage(s, cmd_find("set"));
+	if (argc == 3 && strchr(argv[1], '@') != NULL)
+		return cmd_joint_set(s, argv[1], argv[2]);	/* K1[z,z]@a */
 	if (parse_value(s, argv[argc - 1], 0, &v) != CMD_OK)
 		return CMD_FAIL;
 	if (cmd_select(s, argc - 2, argv + 1, mask) < 0)

@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "cmd.h"
+#include "cmd_joint.h"
 #include "dataset.h"
 #include "fitlog.h"
 #include "fitprob.h"
@@ -347,6 +348,7 @@ put_settings(session *s, FILE *fp)
 	rc = put_data(s, fp);
 	options_put_settings(fp, s, early ? "objective" : NULL);
 	fprintf(fp, "use %s\n", S_MODEL(s)->name);
+	cmd_joint_put(s, fp);	/* per marks and per-set values */
 	return rc;
 }
 
