@@ -332,13 +332,14 @@ EXTRA_DIST += \
 	bench/README \
 	bench/timing.h \
 	bench/constrained.sh \
+	bench/joint.sh \
 	bench/phase-seeds.sh \
 	bench/peer_scipy.py \
 	bench/peer_psd_scipy.py
 CLEANFILES = $(EXTRA_PROGRAMS) bench/fit_trace.txt
 
 .PHONY: bench
-bench: bench/bench_model$(EXEEXT) bench/bench_rot$(EXEEXT) bench/bench_fit$(EXEEXT) biodyn$(EXEEXT) tests/gen_diag$(EXEEXT)
+bench: bench/bench_model$(EXEEXT) bench/bench_rot$(EXEEXT) bench/bench_fit$(EXEEXT) biodyn$(EXEEXT) tests/gen_diag$(EXEEXT) tests/gen_cases$(EXEEXT)
 	./bench/bench_model$(EXEEXT) $(top_srcdir)/share
 	./bench/bench_rot$(EXEEXT)
 	./bench/bench_fit$(EXEEXT) $(top_srcdir)/share bench/fit_trace.txt
@@ -348,6 +349,8 @@ bench: bench/bench_model$(EXEEXT) bench/bench_rot$(EXEEXT) bench/bench_fit$(EXEE
 		$(top_srcdir)/share/data/mandapuram2012_table1.txt
 	$(SHELL) $(top_srcdir)/bench/constrained.sh ./biodyn$(EXEEXT) \
 		$(top_srcdir)/share
+	$(SHELL) $(top_srcdir)/bench/joint.sh ./biodyn$(EXEEXT) \
+		./tests/gen_cases$(EXEEXT)
 	@py=; for c in '$(PYTHON3)' /usr/bin/python3; do \
 	  if test -n "$$c" && "$$c" -c 'import numpy, scipy' 2>/dev/null; \
 	  then py=$$c; break; fi; \

@@ -262,8 +262,9 @@ cmd_joint_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 		    "%d per set; objective %s\n", argv[0], j.n, jp.n,
 		    jp.nshared, jp.n - jp.nshared, o.objective ==
 		    FIT_OBJ_WEIGHTED ? "weighted" : "noise");
-		printf("value %.6g -> %.6g (%s; %.2f s)\n", res.start_value,
-		    res.final_value, res.message, res.time_s);
+		printf("value %.6g -> %.6g (%s; %d generations, %d "
+		    "iterations, %.3f s)\n", res.start_value, res.final_value,
+		    res.message, res.ga_gens, res.iterations, res.time_s);
 		print_ic(&ic);
 		print_vars(s, &j, per);
 		rc = keep(s, &j, per);
