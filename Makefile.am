@@ -115,6 +115,7 @@ EXTRA_DIST += \
 	bench/diagnose-cases.sh \
 	bench/fit-starts.sh \
 	docs/diagnose-table1.bd \
+	docs/joint-subjects.sh \
 	docs/diagnose-segment.bd \
 	docs/diagnose-segment.txt \
 	docs/diagnose-segment-residuals.png \
