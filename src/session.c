@@ -122,9 +122,12 @@ session_put_data(session *s, int i, dataset *d, bd_error *err)
 		    SESSION_MAX_DATA);
 	if ((rc = dataset_view(d, &v, err)) != BD_OK)
 		return rc;
+	/* new data bring no per-set values (joint.h) */
+	joint_state_forget_set(s->joint, d->name);
 	if (i == s->nsets)
 		s->sets[s->nsets++] = d;
 	else {
+		joint_state_forget_set(s->joint, s->sets[i]->name);
 		dataset_free(s->sets[i]);
 		s->sets[i] = d;
 	}
@@ -160,6 +163,7 @@ session_drop_data(session *s, int i, bd_error *err)
 		else
 			memset(s->jstar, 0, sizeof s->jstar);
 	}
+	joint_state_forget_set(s->joint, s->sets[i]->name);
 	dataset_free(s->sets[i]);
 	memmove(&s->sets[i], &s->sets[i + 1],
 	    (size_t)(s->nsets - i - 1) * sizeof s->sets[0]);

@@ -93,6 +93,9 @@ int session_put_data(session *s, int i, struct dataset *d, bd_error *err);
  * own, and data becomes set i's view.  On failure nothing changes. */
 int session_use_data(session *s, int i, bd_error *err);
 
+/* session_put_data and session_drop_data forget the per-set values
+ * (joint.h) of the sets they replace, drop or add. */
+
 /* Drops set i.  When it is the current one, the set before it (or the
  * next) becomes current, or none is.  On failure (no memory for the new
  * current set's view) nothing changes. */
