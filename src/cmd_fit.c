@@ -611,6 +611,8 @@ cmd_report(session *s, int argc, char **argv)
 	const char *to;
 	int i, j, e, shown = 0, all;
 
+	if (cmd_joint_wanted(argc, argv))
+		return cmd_joint_report(s, argc, argv);
 	if (cmd_take_to(s, &argc, argv, &to) != CMD_OK)
 		return CMD_FAIL;
 	all = argc == 2 && strcmp(argv[1], "all") == 0;
@@ -805,7 +807,10 @@ const cmd cmd_table_fit[] = {
 	  "meaningless (inf) when n - k - 1 <= 0.  Another warns, as eval\n"
 	  "does, when the model peaks between the measured frequencies.  to\n"
 	  "FILE writes a table instead: quantity, unit, value, std_error\n"
-	  "(.csv commas, else tabs).", cmd_report, report_words, NULL,
+	  "(.csv commas, else tabs).  report sets=A,B,...|all reports the\n"
+	  "joint fit of those data sets (help per): its chi2, n, k, AICc and\n"
+	  "BIC and each joint variable (ENTRY@SET per set) with its standard\n"
+	  "error.", cmd_report, report_words, NULL,
 	  cmd_to_word, CMD_READS_DATA, NULL },
 	{ NULL }
 };

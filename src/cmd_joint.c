@@ -274,6 +274,76 @@ cmd_joint_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 	return rc;
 }
 
+/* The name of joint variable i: "K1[z,z]" shared, "K1[z,z]@a" per set. */
+static void
+var_name(session *s, const joint *jp, const jsetup *j, int i, char *buf,
+    size_t size)
+{
+	char name[64];
+	int sv = jp->owner[i] < 0 ? 0 : jp->owner[i];
+
+	fitprob_var_name(&jp->set[sv].fp, jp->src[i], name, sizeof name);
+	if (jp->owner[i] < 0)
+		snprintf(buf, size, "%s", name);
+	else
+		snprintf(buf, size, "%s@%s", name, s->sets[j->idx[sv]]->name);
+}
+
+int
+cmd_joint_report(session *s, int argc, char **argv)
+{
+	unsigned char per[MODEL_MAX_PARAM];
+	char name[96];
+	const char *setsv = NULL;
+	double *x = NULL, *se = NULL;
+	fit_options o;
+	jsetup j = { 0 };
+	joint jp;
+	residual_ic ic;
+	bd_error err;
+	int i, rc = CMD_FAIL;
+
+	for (i = 1; i < argc; i++)
+		if (strncmp(argv[i], "sets=", 5) == 0 && setsv == NULL)
+			setsv = argv[i] + 5;
+		else
+			return cmd_error(s, "usage: report sets=A,B,...|all");
+	if (options_fit_read(s, 1, argv, &o) != CMD_OK ||
+	    joint_objective(s, &o) != CMD_OK ||
+	    setup_open(s, setsv, &j) != CMD_OK)
+		return CMD_FAIL;
+	per_mask(s, per);
+	if (joint_init(&jp, j.m, (const table *const *)j.view, j.n, per, &o,
+	    &err) != BD_OK) {
+		setup_free(&j);
+		return cmd_error(s, "%s", err.msg);
+	}
+	x = malloc(sizeof *x * (size_t)jp.n);
+	se = malloc(sizeof *se * (size_t)jp.n);
+	if (x == NULL || se == NULL)
+		cmd_error(s, "out of memory");
+	else if (joint_criteria(&jp, &ic, &err) != BD_OK ||
+	    joint_std_errors(&jp, &ic, se, &err) != BD_OK)
+		cmd_error(s, "%s", err.msg);
+	else {
+		printf("joint report of %d data sets: %d variables, %d shared, "
+		    "%d per set\n", j.n, jp.n, jp.nshared, jp.n - jp.nshared);
+		print_ic(&ic);
+		joint_start(&jp, x);
+		printf("%-26s %14s %14s\n", "variable", "value", "std_error");
+		for (i = 0; i < jp.n; i++) {
+			var_name(s, &jp, &j, i, name, sizeof name);
+			printf("%-26s %14.6g %14.3g\n", name, x[i], se[i]);
+		}
+		rc = CMD_OK;
+	}
+	free(x);
+	free(se);
+	joint_free(&jp);
+	setup_free(&j);
+	return rc;
+}
+
 /* Words of differ: the selector words, the sets= value, and the rest
  * (options) from av[1] on. */
 static int

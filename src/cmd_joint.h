@@ -14,6 +14,10 @@
 int cmd_joint_stage(session *s, int argc, char **argv, int do_ga,
     int do_refine);
 
+/* report sets=A,B,...|all: the joint fit's criteria and each joint
+ * variable with its standard error, at the current values. */
+int cmd_joint_report(session *s, int argc, char **argv);
+
 /* Whether argv holds a word sets=. */
 int cmd_joint_wanted(int argc, char **argv);
 

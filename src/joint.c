@@ -496,3 +496,82 @@ joint_state_free(joint_state *js)
 	free(js->val);
 	free(js);
 }
+
+extern void dsyev_(char *jobz, char *uplo, int *n, double *a, int *lda,
+    double *w, double *work, int *lwork, int *info);
+
+/* se from the eigen-decomposition of the scaled J^T J in A (n x n,
+ * overwritten by its eigenvectors), w its eigenvalues. */
+static void
+se_from_eigen(int n, const double *A, const double *w, const double *scale,
+    double s2, double *se)
+{
+	double tol = 1e-12 * w[n - 1], v;
+	int i, k;
+
+	for (i = 0; i < n; i++) {
+		v = 0.0;
+		for (k = 0; k < n; k++) {
+			double e = A[(size_t)k * (size_t)n + (size_t)i];
+
+			if (w[k] <= tol) {
+				if (fabs(e) > 1e-6) {
+					v = NAN;
+					break;
+				}
+				continue;
+			}
+			v += e * e / w[k];
+		}
+		se[i] = isnan(v) ? NAN : sqrt(s2 * v) * scale[i];
+	}
+}
+
+int
+joint_std_errors(joint *j, const residual_ic *ic, double *se, bd_error *err)
+{
+	const size_t n = (size_t)j->n, m = (size_t)j->nres;
+	/* one block: x, scale, w (n each), r (m), jac (m n), A (n n) */
+	double *x = malloc(sizeof *x * (3 * n + m + m * n + n * n));
+	double *scale = x + n, *w = x + 2 * n, *r = x + 3 * n;
+	double *jac = r + m, *A = jac + m * n, *work = NULL, q;
+	int a, b, i, lwork = -1, info = 0, rc = BD_OK, nn = j->n;
+
+	if (x == NULL)
+		return bd_fail(err, BD_ERR_NOMEM, "out of memory");
+	joint_start(j, x);
+	if (joint_residuals(x, r, jac, j) != 0) {
+		rc = bd_fail(err, BD_ERR_SINGULAR, "the models cannot be "
+		    "evaluated at their current values");
+		goto out;
+	}
+	for (b = 0; b < nn; b++)
+		scale[b] = fabs(x[b]) > 0.0 ? fabs(x[b]) : 1.0;
+	for (a = 0; a < nn; a++)
+		for (b = 0; b < nn; b++) {
+			double sum = 0.0;
+
+			for (i = 0; i < j->nres; i++)
+				sum += jac[(size_t)i * n + (size_t)a] *
+				    jac[(size_t)i * n + (size_t)b];
+			A[(size_t)a * n + (size_t)b] = sum * scale[a] * scale[b];
+		}
+	dsyev_("V", "U", &nn, A, &nn, w, &q, &lwork, &info);
+	lwork = info == 0 ? (int)q : 3 * nn;
+	if ((work = malloc(sizeof *work * (size_t)(lwork > 1 ? lwork : 1))) ==
+	    NULL) {
+		rc = bd_fail(err, BD_ERR_NOMEM, "out of memory");
+		goto out;
+	}
+	dsyev_("V", "U", &nn, A, &nn, w, work, &lwork, &info);
+	if (info != 0 || !(w[nn - 1] > 0.0)) {
+		rc = bd_fail(err, BD_ERR_SOLVER, "the Jacobian has no rank");
+		goto out;
+	}
+	se_from_eigen(nn, A, w, scale, ic->n > ic->k ? ic->chi2 /
+	    (ic->n - ic->k) : NAN, se);
+out:
+	free(x);
+	free(work);
+	return rc;
+}

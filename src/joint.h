@@ -93,6 +93,16 @@ void joint_store(joint *j, const double *x);
  * variables + 1.  Returns BD_OK or residual_criteria's status. */
 int joint_criteria(const joint *j, residual_ic *ic, bd_error *err);
 
+/* Standard errors of the joint variables at the models' current values
+ * (se, n values): from (J^T J)^+ of the stacked Jacobian, its columns
+ * scaled by each variable's magnitude, times chi2 / (n - k) of
+ * joint_criteria's ic; NAN where the data cannot determine a variable
+ * (an eigenvalue of the scaled J^T J below 1e-12 of the largest touches
+ * it).  Returns BD_OK, BD_ERR_SINGULAR (no Jacobian there), BD_ERR_NOMEM
+ * or BD_ERR_SOLVER. */
+int joint_std_errors(joint *j, const residual_ic *ic, double *se,
+    bd_error *err);
+
 /* What joint_fit did. */
 typedef struct joint_result {
 	double start_value, final_value;	/* joint_value */
