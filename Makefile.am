@@ -170,6 +170,7 @@ UNIT_TESTS = \
 	tests/unit_fit \
 	tests/unit_ties \
 	tests/unit_psd \
+	tests/unit_joint \
 	tests/unit_tui_edit \
 	tests/unit_tui_view \
 	tests/unit_tui_monitor \
@@ -247,6 +248,9 @@ nodist_EXTRA_tests_unit_residual_SOURCES = dummy.cxx
 tests_unit_diagnose_SOURCES = tests/unit_diagnose.c tests/tap.h
 tests_unit_diagnose_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_diagnose_SOURCES = dummy.cxx
+tests_unit_joint_SOURCES = tests/unit_joint.c tests/tap.h
+tests_unit_joint_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_joint_SOURCES = dummy.cxx
 tests_unit_psd_SOURCES = tests/unit_psd.c tests/tap.h tests/testdir.h
 tests_unit_psd_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_psd_SOURCES = dummy.cxx
