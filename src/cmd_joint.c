@@ -170,11 +170,13 @@ keep(session *s, const jsetup *j, const unsigned char *per)
 	return CMD_OK;
 }
 
-/* Runs one joint fit of j's models under per and o; fills ic. */
+/* Runs one joint fit of j's models under per and o; fills ic and, when
+ * interrupted is not NULL, sets it when SIGINT stopped the fit (its best
+ * point kept).  Without interrupted an interrupt is an error (differ). */
 static int
 run(session *s, jsetup *j, const unsigned char *per, const fit_options *o,
     int do_ga, int do_refine, joint *jp, joint_result *res,
-    residual_ic *ic)
+    residual_ic *ic, int *interrupted)
 {
 	bd_error err;
 	int rc;
@@ -185,9 +187,14 @@ run(session *s, jsetup *j, const unsigned char *per, const fit_options *o,
 		return cmd_error(s, "%s", err.msg);
 	rc = joint_fit(jp, o, do_ga, do_refine, &session_interrupted, res,
 	    &err);
-	if (rc == BD_ERR_INTERRUPTED)
+	if (rc == BD_ERR_INTERRUPTED) {
 		session_use_interrupt(s);
-	else if (rc != BD_OK) {
+		if (interrupted == NULL) {
+			joint_free(jp);
+			return cmd_error(s, "interrupted; the model is as it was");
+		}
+		*interrupted = 1;
+	} else if (rc != BD_OK) {
 		joint_free(jp);
 		return cmd_error(s, "%s", err.msg);
 	}
@@ -238,7 +245,7 @@ cmd_joint_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 	joint jp;
 	joint_result res;
 	residual_ic ic;
-	int i, n = 0, rc;
+	int i, n = 0, rc, cut = 0;
 
 	if (av == NULL)
 		return cmd_error(s, "out of memory");
@@ -256,7 +263,7 @@ cmd_joint_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 	per_mask(s, per);
 	if (do_ga)
 		cmd_outcome_seed(s, (unsigned long)o.ga.seed);
-	rc = run(s, &j, per, &o, do_ga, do_refine, &jp, &res, &ic);
+	rc = run(s, &j, per, &o, do_ga, do_refine, &jp, &res, &ic, &cut);
 	if (rc == CMD_OK) {
 		printf("joint %s of %d data sets: %d variables, %d shared, "
 		    "%d per set; objective %s\n", argv[0], j.n, jp.n,
@@ -269,6 +276,9 @@ cmd_joint_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 		print_vars(s, &j, per);
 		rc = keep(s, &j, per);
 		joint_free(&jp);
+		if (cut)
+			cmd_warn(s, "interrupted; the best parameters found "
+			    "are kept");
 	}
 	setup_free(&j);
 	return rc;
@@ -401,7 +411,7 @@ trial(session *s, jsetup *j, model *const *from, const unsigned char *per,
 	joint_result res;
 
 	dmodels_copy(j->m, from, j->n);
-	if (run(s, j, per, o, 0, 1, &jp, &res, ic) != CMD_OK)
+	if (run(s, j, per, o, 0, 1, &jp, &res, ic, NULL) != CMD_OK)
 		return CMD_FAIL;
 	joint_free(&jp);
 	return CMD_OK;
