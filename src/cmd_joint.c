@@ -61,9 +61,15 @@ parse_sets(session *s, const char *v, jsetup *j)
 		snprintf(buf, sizeof buf, "%s", v);
 		for (w = strtok_r(buf, ",", &save); w != NULL;
 		    w = strtok_r(NULL, ",", &save)) {
+			int k;
+
 			if ((i = session_find_data(s, w)) < 0)
 				return cmd_error(s, "sets=%s: no data set named "
 				    "'%s' (see 'data')", v, w);
+			for (k = 0; k < j->n; k++)
+				if (j->idx[k] == i)
+					return cmd_error(s, "sets=%s: %s is named "
+					    "twice", v, w);
 			if (j->n == JOINT_MAX_SETS)
 				return cmd_error(s, "sets=%s: at most %d sets",
 				    v, JOINT_MAX_SETS);
@@ -638,7 +644,8 @@ split_at(session *s, const char *word, int *p, const char **set)
 	const char *at = strrchr(word, '@');
 	char name[64];
 
-	if (at == NULL || at == word || (size_t)(at - word) >= sizeof name)
+	if (at == NULL || at == word || at[1] == '\0' ||
+	    (size_t)(at - word) >= sizeof name)
 		return cmd_error(s, "%s: expected ENTRY@SET (K1[z,z]@a)", word);
 	snprintf(name, sizeof name, "%.*s", (int)(at - word), word);
 	if ((*p = model_param_find(S_MODEL(s), name)) < 0)
