@@ -37,7 +37,7 @@ libbiodyn_core_a_SOURCES = \
 	src/noise.c src/noise.h \
 	src/fitprob.c src/fitprob.h src/fitmap.h \
 	src/fitmap_free.c src/fitmap_sym.c src/fitmap_psd.c src/fitmap_stable.c \
-	src/fit.c src/fit.h src/fit_run.c \
+	src/fit.c src/fit.h src/fit_run.c src/joint.c src/joint.h \
 	src/search.c src/search.h \
 	src/ga.c src/ga.h \
 	src/refine_ceres.cc src/refine.h \
@@ -67,6 +67,7 @@ libbiodyn_cli_a_SOURCES = \
 	src/cmd_core.c src/cmd_io.c src/cmd_data.c src/cmd_data.h \
 	src/cmd_params.c src/cmd_eval.c \
 	src/cmd_settings.c src/cmd_fit.c src/cmd_fits.c src/cmd_diag.c \
+	src/cmd_joint.c src/cmd_joint.h \
 	src/cmd_diag_report.c src/cmd_diag_report.h \
 	src/cmd_plot.c src/cmd_tui.c \
 	src/plot_build.c src/plot_build.h \
@@ -118,6 +119,7 @@ EXTRA_DIST += \
 	bench/fit-starts.sh \
 	bench/physical.sh \
 	docs/diagnose-table1.bd \
+	docs/joint-subjects.sh \
 	docs/diagnose-segment.bd \
 	docs/diagnose-segment.txt \
 	docs/diagnose-segment-residuals.png \
@@ -172,6 +174,7 @@ UNIT_TESTS = \
 	tests/unit_fit \
 	tests/unit_ties \
 	tests/unit_psd \
+	tests/unit_joint \
 	tests/unit_tui_edit \
 	tests/unit_tui_view \
 	tests/unit_tui_monitor \
@@ -249,6 +252,9 @@ nodist_EXTRA_tests_unit_residual_SOURCES = dummy.cxx
 tests_unit_diagnose_SOURCES = tests/unit_diagnose.c tests/tap.h
 tests_unit_diagnose_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_diagnose_SOURCES = dummy.cxx
+tests_unit_joint_SOURCES = tests/unit_joint.c tests/tap.h
+tests_unit_joint_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_joint_SOURCES = dummy.cxx
 tests_unit_psd_SOURCES = tests/unit_psd.c tests/tap.h tests/testdir.h
 tests_unit_psd_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_psd_SOURCES = dummy.cxx
@@ -298,7 +304,7 @@ SHELL_TESTS = \
 	tests/exports.test \
 	tests/undo.test \
 	tests/sensor.test \
-	tests/session.test tests/datasets.test \
+	tests/session.test tests/datasets.test tests/joint.test \
 	tests/session_paths.test \
 	tests/options_own.test \
 	tests/view_range.test \
@@ -344,13 +350,14 @@ EXTRA_DIST += \
 	bench/README \
 	bench/timing.h \
 	bench/constrained.sh \
+	bench/joint.sh \
 	bench/phase-seeds.sh \
 	bench/peer_scipy.py \
 	bench/peer_psd_scipy.py
 CLEANFILES = $(EXTRA_PROGRAMS) bench/fit_trace.txt
 
 .PHONY: bench
-bench: bench/bench_model$(EXEEXT) bench/bench_rot$(EXEEXT) bench/bench_fit$(EXEEXT) biodyn$(EXEEXT) tests/gen_diag$(EXEEXT)
+bench: bench/bench_model$(EXEEXT) bench/bench_rot$(EXEEXT) bench/bench_fit$(EXEEXT) biodyn$(EXEEXT) tests/gen_diag$(EXEEXT) tests/gen_cases$(EXEEXT)
 	./bench/bench_model$(EXEEXT) $(top_srcdir)/share
 	./bench/bench_rot$(EXEEXT)
 	./bench/bench_fit$(EXEEXT) $(top_srcdir)/share bench/fit_trace.txt
@@ -360,6 +367,8 @@ bench: bench/bench_model$(EXEEXT) bench/bench_rot$(EXEEXT) bench/bench_fit$(EXEE
 		$(top_srcdir)/share/data/mandapuram2012_table1.txt
 	$(SHELL) $(top_srcdir)/bench/constrained.sh ./biodyn$(EXEEXT) \
 		$(top_srcdir)/share
+	$(SHELL) $(top_srcdir)/bench/joint.sh ./biodyn$(EXEEXT) \
+		./tests/gen_cases$(EXEEXT)
 	@py=; for c in '$(PYTHON3)' /usr/bin/python3; do \
 	  if test -n "$$c" && "$$c" -c 'import numpy, scipy' 2>/dev/null; \
 	  then py=$$c; break; fi; \

@@ -7,6 +7,7 @@
 
 #include "cli_report.h"
 #include "cmd_data.h"
+#include "cmd_joint.h"
 #include "fit.h"
 #include "fitlog.h"
 #include "options.h"
@@ -81,70 +82,6 @@ progress_done(progress_ctx *pc)
 }
 
 /* Options ------------------------------------------------------------ */
-
-/* Refuses an option of options_fit given (vals as options_parse fills
- * them) that command name does not use: ga takes options_ga_keys,
- * refine options_refine_keys, fit and the others all. */
-static int
-check_own_keys(session *s, const char *name, const char **vals)
-{
-	const char *const *own = strcmp(name, "ga") == 0 ? options_ga_keys :
-	    strcmp(name, "refine") == 0 ? options_refine_keys : NULL;
-	char list[512];
-	int i, k, n = 0;
-
-	for (i = 0; own != NULL && options_fit[i].name != NULL; i++) {
-		if (vals[i] == NULL)
-			continue;
-		for (k = 0; own[k] != NULL; k++)
-			if (strcmp(own[k], options_fit[i].name) == 0)
-				break;
-		if (own[k] != NULL)
-			continue;
-		for (k = 0; own[k] != NULL; k++)
-			n += snprintf(list + n, sizeof list - (size_t)n, " %s=",
-			    own[k]);
-		return cmd_error(s, "%s: %s= is not an option of %s, which "
-		    "ignores it (it takes%s)", name, options_fit[i].name, name,
-		    list);
-	}
-	return CMD_OK;
-}
-
-/* Fills o from the session's settings, then the key=value words of
- * options_fit: budget= alone leaves the starts to the budget and grows
- * the full refine; elite must stay below pop. */
-static int
-parse_fit_options(session *s, int argc, char **argv, fit_options *o)
-{
-	const char *v[OPTIONS_MAX];
-
-	*o = fit_constraint_options(s->constraint);
-	o->margin = s->margin;
-	o->resolved = s->resolved;
-	o->objective = s->objective;
-	o->ga.seed = s->seed;
-	o->threads = s->threads;
-	if (options_parse(s, argc, argv, 1, options_fit, options_fit_keys, o,
-	    v) != CMD_OK)
-		return CMD_FAIL;
-	o->ga.threads = o->threads;	/* threads= is one knob for both */
-	if (options_given(options_fit, v, "from") && strcmp(argv[0], "fit"))
-		return cmd_error(s, "%s: from= is fit's option; %s starts "
-		    "from the current values", argv[0], argv[0]);
-	if (check_own_keys(s, argv[0], v) != CMD_OK)
-		return CMD_FAIL;
-	if (options_given(options_fit, v, "budget")) {
-		if (!options_given(options_fit, v, "starts"))
-			o->starts = 0;	/* as many as the budget allows */
-		fit_scale_final(o, o->budget_s, options_given(options_fit, v,
-		    "max_iter"), options_given(options_fit, v, "refine_time"));
-	}
-	if (o->ga.elite >= o->ga.pop)
-		return cmd_error(s, "elite=%d must be smaller than pop=%d",
-		    o->ga.elite, o->ga.pop);
-	return CMD_OK;
-}
 
 /* Reporting ---------------------------------------------------------- */
 
@@ -399,7 +336,7 @@ stage_words(session *s, int argc, char **argv, int do_ga, int do_refine)
 
 	if (s->data == NULL)
 		return cmd_error(s, "no data loaded (use 'load data FILE')");
-	if (parse_fit_options(s, argc, argv, &o) != CMD_OK ||
+	if (options_fit_read(s, argc, argv, &o) != CMD_OK ||
 	    cmd_check_constraint(s, S_MODEL(s), &o) != CMD_OK)
 		return CMD_FAIL;
 	if (do_ga)
@@ -470,7 +407,8 @@ run_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 
 	if (av == NULL)
 		return CMD_FAIL;
-	rc = stage_words(s, argc, av, do_ga, do_refine);
+	rc = cmd_joint_wanted(argc, av) ? cmd_joint_stage(s, argc, av, do_ga,
+	    do_refine) : stage_words(s, argc, av, do_ga, do_refine);
 	if (rc != CMD_OK)
 		cmd_data_restore(s, &was);	/* a failed fit changes nothing */
 	if (av != argv)
@@ -518,7 +456,7 @@ cmd_jstar(session *s, int argc, char **argv)
 
 		if (s->data == NULL)
 			return cmd_error(s, "no data loaded");
-		if (parse_fit_options(s, argc - 1, argv + 1, &o) != CMD_OK)
+		if (options_fit_read(s, argc - 1, argv + 1, &o) != CMD_OK)
 			return CMD_FAIL;
 		rc = fit_jstar(S_MODEL(s), s->data, &o, on_progress, &pc,
 		    &session_interrupted, js, &err);
@@ -583,6 +521,8 @@ cmd_report(session *s, int argc, char **argv)
 	const char *to;
 	int i, j, e, shown = 0, all;
 
+	if (cmd_joint_wanted(argc, argv))
+		return cmd_joint_report(s, argc, argv);
 	if (cmd_take_to(s, &argc, argv, &to) != CMD_OK)
 		return CMD_FAIL;
 	all = argc == 2 && strcmp(argv[1], "all") == 0;
@@ -712,7 +652,10 @@ const cmd cmd_table_fit[] = {
 	  "it cut (start k of N, in its ga or its refine), gives the J kept\n"
 	  "and says which starts and whether the full refine did not run.\n"
 	  "range=LO:HI (fit, ga, refine) fits those frequencies alone and\n"
-	  "keeps them as the data set's range (see 'help range').",
+	  "keeps them as the data set's range (see 'help range').\n"
+	  "sets=A,B,...|all (fit, ga, refine) fits the model to those data\n"
+	  "sets at once, from the current values, the entries 'per' marks\n"
+	  "per set (see 'help per'); the GA's box and the refine are fit's.",
 	  cmd_fitc, NULL, options_fit_keys, NULL,
 	  CMD_CHANGES_MODELS | CMD_SHOWS_MOVED | CMD_LOGS_RESULT |
 	  CMD_READS_DATA, NULL },
@@ -729,8 +672,11 @@ const cmd cmd_table_fit[] = {
 	  "meaningless (inf) when n - k - 1 <= 0.  Another warns, as eval\n"
 	  "does, when the model peaks between the measured frequencies.  to\n"
 	  "FILE writes a table instead: quantity, unit, value, std_error\n"
-	  "(.csv commas, else tabs).  Each mode's fn and zeta with intervals:\n"
-	  "'poles confidence=B'.", cmd_report, report_words, NULL,
+	  "(.csv commas, else tabs).  report sets=A,B,...|all reports the\n"
+	  "joint fit of those data sets (help per): its chi2, n, k, AICc and\n"
+	  "BIC and each joint variable (ENTRY@SET per set) with its standard\n"
+	  "error.  Each mode's fn and zeta with intervals: 'poles\n"
+	  "confidence=B'.", cmd_report, report_words, NULL,
 	  cmd_to_word, CMD_READS_DATA, NULL },
 	{ NULL }
 };

@@ -25,6 +25,8 @@ typedef struct session {
 	int nsets;
 	int curset;
 	table *data;
+	struct joint_state *joint;	/* per-set entries and values
+					   (joint.h), NULL until one is marked */
 	double jstar[CH_COUNT];	/* the current set's J_i* for eq. 22; <= 0
 				   unknown */
 	unsigned long seed;	/* default seed for ga/fit */
@@ -90,6 +92,9 @@ int session_put_data(session *s, int i, struct dataset *d, bd_error *err);
 /* Makes set i current: the one before keeps its J_i*, set i brings its
  * own, and data becomes set i's view.  On failure nothing changes. */
 int session_use_data(session *s, int i, bd_error *err);
+
+/* session_put_data and session_drop_data forget the per-set values
+ * (joint.h) of the sets they replace, drop or add. */
 
 /* Drops set i.  When it is the current one, the set before it (or the
  * next) becomes current, or none is.  On failure (no memory for the new
