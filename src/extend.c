@@ -57,7 +57,7 @@ extend_describe(int kind)
 double
 extend_segment_hz(double k, double mass)
 {
-	if (!(k > 0.0) || !(mass > 0.0))
+	if (!(k >= 0.0) || !(mass > 0.0))
 		return NAN;
 	return sqrt(k / mass) / (2.0 * M_PI);
 }

@@ -68,7 +68,9 @@ int extend_segment(model *m, int attach, double mass, double k, double c,
 
 /* Uncoupled resonance of a mass on a spring, the attachment held still:
  * f = sqrt(k / mass) / (2 pi), and the stiffness that gives f, k = mass
- * (2 pi f)^2.  NAN for arguments that are not positive. */
+ * (2 pi f)^2.  f is 0 for k = 0 (a mass on no spring, as a segment
+ * whose fit left its stiffness at 0 along the axis); NAN for a negative
+ * k or a mass that is not positive. */
 double extend_segment_hz(double k, double mass);
 double extend_segment_k(double f_hz, double mass);
 /* Damping that gives damping ratio zeta on that spring: 2 zeta sqrt(k m). */

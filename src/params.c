@@ -152,6 +152,10 @@ params_apply_words(model *m, int nw, char **w, bd_error *err)
 		k++;
 		lo = p->lo;
 	}
+	if (k < nw && k == 3 && (strcmp(w[k], "free") == 0 ||
+	    strcmp(w[k], "frozen") == 0))
+		return bd_fail(err, BD_ERR_PARSE, "%s: '%s' after '%s': one "
+		    "flag at most (free or frozen)", w[0], w[k], w[k - 1]);
 	if (nw - k == 1)
 		return bd_fail(err, BD_ERR_PARSE,
 		    "%s: bound '%s' needs a second bound (MIN MAX)", w[0],

@@ -91,6 +91,8 @@ test_segment(void)
 	tap_close(extend_segment_hz(k, 3.0), 8.0, 1e-12, "frequency round trip");
 	tap_close(extend_segment_c(0.5, 4.0, 1.0), 2.0, 1e-12,
 	    "c = 2 zeta sqrt(k m)");
+	tap_close(extend_segment_hz(0.0, 2.0), 0.0, 0.0, "a mass on no spring "
+	    "resonates at 0 Hz, not nan");
 	tap_ok(isnan(extend_segment_hz(-1.0, 1.0)), "negative k has no "
 	    "frequency");
 

@@ -134,6 +134,8 @@ refusals(void)
 	    "bad bound 'lots'");
 	refuse("MIN above MAX", "K1[x,x] 1 free 5 2\n", BD_ERR_RANGE, 1,
 	    "MIN 5 is above MAX 2");
+	refuse("two flags", "K1[x,x] 1 frozen free\n", BD_ERR_PARSE, 1,
+	    "K1[x,x]: 'free' after 'frozen': one flag at most");
 	refuse("value outside bounds", "K1[x,x] 10 0 5\n", BD_ERR_RANGE, 1,
 	    "outside its bounds");
 	refuse("value outside the bounds of its line", "m.head 1 frozen 2 "
