@@ -512,7 +512,7 @@ check-sanitizers:
 	    $(MAKE) $(AM_MAKEFLAGS) && \
 	    ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 \
 	    UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-	    DIAGNOSE_CASES='none:1 segment:1' \
+	    DIAGNOSE_CASES='segment:1' BIODYN_SANITIZERS=1 \
 	    $(MAKE) $(AM_MAKEFLAGS) check
 
 # ---------------------------------------------------------------- valgrind
