@@ -38,20 +38,9 @@ check_one(const model *m, int i, double v, bd_error *err)
 	if ((rc = params_check(m, i, v, m->par[i].lo, m->par[i].hi, err)) !=
 	    BD_OK)
 		return rc;
-	for (t = 0; t < m->ntie; t++) {
-		const model_tie *tie = &m->tie[t];
-		double s = tie->source == i ? v : m->par[tie->source].value;
-		double f = tie->factor < 0 ? 1.0 : tie->factor == i ? v :
-		    m->par[tie->factor].value;
-		const model_param *q = &m->par[tie->target];
-
-		if ((tie->source == i || tie->factor == i) &&
-		    (rc = params_check(m, tie->target, tie->c * f * s, q->lo,
-		    q->hi, err)) != BD_OK)
-			return bd_prefix(err, rc, "%s: an entry tied to it "
-			    "cannot follow: ", model_param_name(m, i, name,
-			    sizeof name));
-	}
+	if ((rc = ties_check_set(m, i, v, err)) != BD_OK)
+		return bd_prefix(err, rc, "%s: an entry tied to it cannot "
+		    "follow: ", model_param_name(m, i, name, sizeof name));
 	return BD_OK;
 }
 

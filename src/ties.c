@@ -87,6 +87,26 @@ ties_check(const model *m, int t, bd_error *err)
 }
 
 int
+ties_check_set(const model *m, int i, double v, bd_error *err)
+{
+	double p[MODEL_MAX_PARAM];
+	int t, rc;
+
+	model_get_values(m, p);
+	p[i] = v;
+	for (t = 0; t < m->ntie; t++) {
+		const model_tie *tie = &m->tie[t];
+		const model_param *q = &m->par[tie->target];
+
+		if ((tie->source == i || tie->factor == i) &&
+		    (rc = params_check(m, tie->target, tie_value(tie, p), q->lo,
+		    q->hi, err)) != BD_OK)
+			return rc;
+	}
+	return BD_OK;
+}
+
+int
 ties_add(model *m, int target, int source, int factor, double c,
     bd_error *err)
 {
@@ -133,15 +153,13 @@ ties_apply(const model *m, double *p)
 void
 ties_refresh(model *m)
 {
+	double p[MODEL_MAX_PARAM];
 	int t;
 
+	model_get_values(m, p);
 	for (t = 0; t < m->ntie; t++) {
-		const model_tie *tie = &m->tie[t];
-		double f = tie->factor >= 0 ? m->par[tie->factor].value : 1.0;
-
-		m->par[tie->target].value = tie->c * f *
-		    m->par[tie->source].value;
-		m->par[tie->target].frozen = 1;
+		m->par[m->tie[t].target].value = tie_value(&m->tie[t], p);
+		m->par[m->tie[t].target].frozen = 1;
 	}
 }
 

@@ -57,6 +57,10 @@ char *ties_expr(const model *m, int t, char *buf, size_t size);
  * BD_ERR_RANGE with "NAME: reason" in err. */
 int ties_check(const model *m, int t, bd_error *err);
 
+/* Whether every entry tied to parameter i can hold what it would follow
+ * to were i set to v: BD_OK, or BD_ERR_RANGE with the target's reason. */
+int ties_check_set(const model *m, int i, double v, bd_error *err);
+
 /* The words of "tie TARGET... = RHS" after "tie" (words[0] .. up to and
  * past "="; a right-hand side may be split into several words around
  * '*'): ties each target the selector words pick to the matching entry
