@@ -64,213 +64,9 @@ diag_progress_done(diag_progress *p)
 	p->shown = 0;
 }
 
-static void
-print_candidates(const diag_report *r)
-{
-	int i, j, ch;
-
-	printf("base refitted in noise units: chi2 %.4g over %d values, "
-	    "k %d, AICc %.2f, BIC %.2f, held-out chi2 %.4g\n", r->base.rss,
-	    r->base.n, r->base.k, r->base.aicc, r->base.bic, r->base.cv_err);
-	printf("search: base %d starts (%d within 1%% of the best), "
-	    "candidates %d GA round%s%s", r->base_starts, r->base_near,
-	    r->rounds, r->rounds == 1 ? "" : "s", r->budget_hit ?
-	    ", budget spent" : "");
-	if (r->base_improved > 0)
-		printf("; %d candidate search%s bettered the base", 
-		    r->base_improved, r->base_improved == 1 ? "" : "es");
-	putchar('\n');
-	printf("%-28s %5s %9s %9s %8s  %s\n", "candidate", "k+", "dAICc",
-	    "dBIC", "cv_gain", "dchi2 per channel");
-	for (i = 0; i < r->ncand; i++) {
-		const diag_candidate *c = &r->cand[i];
-
-		if (c->skip[0] != '\0' || !c->fit.ok) {
-			printf("%-28s skipped: %s\n", c->label, c->skip[0] ?
-			    c->skip : "the refit failed");
-			continue;
-		}
-		printf("%-28s %5d %9.2f %9.2f %8.3f ", c->label,
-		    c->fit.k - r->base.k, c->daicc, c->dbic, c->cv_gain);
-		for (ch = 0; ch < CH_COUNT; ch++)
-			if (r->ch[ch].have)
-				printf(" %s %+.3g", channel_name(ch),
-				    c->dchi2[ch]);
-		printf("%s\n", c->significant ? "  *" : "");
-		printf("    ");
-		if (c->kind == EXT_MISSING_SEGMENT)
-			printf("main resonance %.3g Hz along %c, mass %.3g kg; ",
-			    c->freq_hz, axis_letter[c->axis], c->mass_kg);
-		if (c->kind == EXT_MASS_MISMATCH)
-			printf("total mass %.4g kg; ", c->mass_kg);
-		if (c->kind == EXT_SENSOR_RESONANCE)
-			printf("resonance %.3g Hz on %s; ", c->freq_hz,
-			    channel_name(c->channel));
-		if (c->kind == EXT_ROTATION)
-			printf("%s mode %.3g Hz on a fixed joint, tilt %s; ",
-			    rot_axis_name[c->axis], c->freq_hz, c->tilt ?
-			    "counted" : "not counted");
-		for (j = 0; j < c->npar; j++)
-			printf("%s%s=%.4g", j ? " " : "", c->parname[j],
-			    c->parval[j]);
-		printf("  (%d starts, %d within 1%%)\n", c->starts,
-		    c->near);
-	}
-}
-
-/* Prints " key=value" for the verdict line, v with fmt, and records v
- * for the --results row's column of that name. */
-static void
-found_num(session *s, const char *key, const char *fmt, double v)
-{
-	printf(" %s=", key);
-	printf(fmt, v);
-	cmd_outcome_num(s, key, v);
-}
-
-static void
-found_text(session *s, const char *key, const char *text)
-{
-	printf(" %s=%s", key, text);
-	cmd_outcome_key(s, key, text);
-}
-
-/* The values that say what candidate c found, " key=value" each. */
-static void
-print_found(session *s, const diag_candidate *c, const model *base)
-{
-	char axes[3] = { 0, 0, 0 };
-
-	switch (c->kind) {
-	case EXT_MISSING_SEGMENT:
-		found_text(s, "attach", model_node_name(base, c->attach));
-		found_num(s, "freq_hz", "%.3g", c->freq_hz);
-		axes[0] = axis_letter[c->axis];
-		found_text(s, "axis", axes);
-		found_num(s, "mass_kg", "%.3g", c->mass_kg);
-		break;
-	case EXT_MASS_MISMATCH:
-		found_num(s, "mass_kg", "%.4g", c->mass_kg);
-		break;
-	case EXT_SENSOR_RESONANCE:
-		found_text(s, "channel", channel_name(c->channel));
-		found_num(s, "freq_hz", "%.3g", c->freq_hz);
-		break;
-	case EXT_ROTATION:
-		found_text(s, "segment", model_node_name(base, c->attach));
-		found_text(s, "axis", rot_axis_name[c->axis]);
-		found_num(s, "freq_hz", "%.3g", c->freq_hz);
-		found_text(s, "tilt", c->tilt ? "yes" : "no");
-		found_num(s, "conn", "%.0f", c->conn + 1.0);
-		break;
-	case EXT_AXIS_COUPLING:
-		if (c->conn >= 0) {
-			found_num(s, "conn", "%.0f", c->conn + 1.0);
-			axes[0] = axis_letter[c->axes[0]];
-			axes[1] = axis_letter[c->axes[1]];
-			found_text(s, "axes", axes);
-		}
-		break;
-	}
-}
-
-/* " delta_aicc=... delta_bic=... cv_gain=..." of c (delta_bic only when
- * bic), printed and recorded as print_found does. */
-static void
-print_scores(session *s, double daicc, const double *dbic, double cv_gain)
-{
-	found_num(s, "delta_aicc", "%.2f", daicc);
-	if (dbic != NULL)
-		found_num(s, "delta_bic", "%.2f", *dbic);
-	found_num(s, "cv_gain", "%.3f", cv_gain);
-}
-
-/* The verdict's lines, the last begun by vname (which may hold lines
- * of its own before it) and cf's confidence.  An interrupted diagnosis
- * names the best candidate it had, by dAICc, and says it was cut: its
- * comparison is incomplete, so it is no verdict of none either. */
-static void
-print_verdict(session *s, const diag_report *r, const model *base,
-    int interrupted, const diag_conf *cf, const char *vname)
-{
-	const diag_candidate *c;
-
-	if (interrupted) {
-		int i, best = r->verdict;
-
-		for (i = 0; i < r->ncand && r->verdict < 0; i++)
-			if (r->cand[i].fit.ok && r->cand[i].m != NULL &&
-			    (best < 0 || r->cand[i].daicc < r->cand[best].daicc))
-				best = i;
-		printf("the diagnosis was interrupted: the best candidate so "
-		    "far is not a verdict\n");
-		if (best < 0) {
-			printf("%s: interrupted best=none\n", vname);
-			return;
-		}
-		c = &r->cand[best];
-		printf("%s: interrupted best=%s", vname,
-		    extend_kind_name(c->kind));
-		print_scores(s, c->daicc, &c->dbic, c->cv_gain);
-		print_found(s, c, base);
-		printf("\n");
-		return;
-	}
-	if (r->verdict < 0) {
-		double best = 0.0, cvg = 0.0;
-		int i;
-
-		for (i = 0; i < r->ncand; i++)
-			if (r->cand[i].fit.ok && r->cand[i].daicc < best) {
-				best = r->cand[i].daicc;
-				cvg = r->cand[i].cv_gain;
-			}
-		printf("no candidate improves the fit clearly\n");
-		diag_conf_print(r, cf);
-		printf("%s: none", vname);
-		print_scores(s, best, NULL, cvg);
-		diag_conf_verdict(cf);
-		printf("\n");
-		return;
-	}
-	c = &r->cand[r->verdict];
-	if (r->tie >= 0)
-		printf("%s and %s explain the data about equally well "
-		    "(dAICc %.2f and %.2f)\n", c->label, r->cand[r->tie].label,
-		    c->daicc, r->cand[r->tie].daicc);
-	if (r->where >= 0)
-		printf("the location is uncertain: attached to %s fits about "
-		    "as well (dAICc %.2f)\n", model_node_name(base,
-		    r->cand[r->where].attach), r->cand[r->where].daicc);
-	if (r->alt >= 0)
-		printf("the %s is uncertain: %s fits about as well (dAICc "
-		    "%.2f, cv_gain %.3f)\n", c->kind == EXT_SENSOR_RESONANCE ?
-		    "channel" : c->kind == EXT_ROTATION ? "rotation's segment, "
-		    "axis or tilt" : "connection", r->cand[r->alt].label,
-		    r->cand[r->alt].daicc, r->cand[r->alt].cv_gain);
-	if (r->over >= 0)
-		printf("%s is chosen over %s (dAICc %.2f): it predicts the "
-		    "held-out frequencies better (cv_gain %.3f against "
-		    "%.3f)\n", c->label, r->cand[r->over].label,
-		    r->cand[r->over].daicc, c->cv_gain,
-		    r->cand[r->over].cv_gain);
-	diag_conf_print(r, cf);
-	printf("%s: %s", vname, extend_kind_name(c->kind));
-	print_scores(s, c->daicc, &c->dbic, c->cv_gain);
-	print_found(s, c, base);
-	/* also=: the near-equals, another kind by its name, the same
-	 * kind elsewhere by its label */
-	if (r->tie >= 0)
-		printf(" also=%s", extend_kind_name(r->cand[r->tie].kind));
-	if (r->alt >= 0)
-		printf("%s%s", r->tie >= 0 ? "," : " also=",
-		    r->cand[r->alt].label);
-	diag_conf_verdict(cf);
-	printf("\n");
-}
-
 enum { D_KINDS, D_ITER, D_START, D_BLOCKS, D_AICC, D_BIC, D_CV, D_THREADS,
 	D_BUDGET, D_ROUNDS, D_BASE, D_SEED, D_CONF, D_N };
+
 static const char *const diag_keys[] = {
 	"kinds", "max_iter", "start_iter", "blocks", "aicc", "bic", "cv",
 	"threads", "budget", "rounds", "base_starts", "seed", "confidence",
@@ -427,7 +223,7 @@ diagnose_one(session *s, const model *m, const diag_options *o, int nconf,
 	}
 	diag_print_residuals(r);
 	diag_print_checks(r, m);
-	print_candidates(r);
+	diag_print_candidates(r);
 	if (rc == BD_ERR_INTERRUPTED)
 		cmd_warn(s, "interrupted: the comparison is incomplete");
 	if (r->verdict >= 0) {
@@ -458,7 +254,7 @@ diagnose_one(session *s, const model *m, const diag_options *o, int nconf,
 	/* the note goes just before the verdict line, after its reasons */
 	snprintf(head, sizeof head, "%s%s%s", note != NULL ? note : "",
 	    note != NULL ? "\n" : "", vname);
-	print_verdict(s, r, r->base_model, rc == BD_ERR_INTERRUPTED, &cf, head);
+	diag_print_verdict(s, r, r->base_model, rc == BD_ERR_INTERRUPTED, &cf, head);
 	diag_report_free(r);
 	free(r);
 	return rc;

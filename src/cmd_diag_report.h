@@ -36,4 +36,15 @@ void diag_conf_outcome(session *s, const diag_conf *cf);
  * before the diagonal base's verdict that says it is the one to read. */
 void diag_flex_print(const diag_flex *fx, char *note, size_t size);
 
+/* The fitted candidates, one line each with its dAICc, dBIC, CV gain and
+ * change of chi2 per channel, then what it found. */
+void diag_print_candidates(const diag_report *r);
+
+/* The verdict's lines, the last begun by vname (which may hold lines of
+ * its own before it), with cf's confidence; the verdict's key values go
+ * to the --results row too.  An interrupted diagnosis names the best
+ * candidate it had and says it was cut. */
+void diag_print_verdict(session *s, const diag_report *r, const model *base,
+    int interrupted, const diag_conf *cf, const char *vname);
+
 #endif
