@@ -16,7 +16,7 @@ AM_CXXFLAGS = -std=c++17 -Wall $(EIGEN_CFLAGS) $(OPENMP_CFLAGS)
 noinst_LIBRARIES = libbiodyn_core.a libbiodyn_cli.a
 libbiodyn_core_a_SOURCES = \
 	src/status.c src/status.h \
-	src/util.c src/util.h \
+	src/util.c src/util_atomic.c src/util.h \
 	src/model.c src/model.h \
 	src/rotation.c src/rotation.h \
 	src/modelfile.c src/modelfile.h \
