@@ -333,6 +333,9 @@ cmd_poles(session *s, int argc, char **argv)
 		printf("(passive, K and C positive definite: stable by theorem; "
 		    "%d slow modes are below the solver's resolution)\n",
 		    r->nmarginal);
+	else if (!r->stable && r->nunstable == 0 && r->nmarginal > 0)
+		printf("(not shown stable: %d on the imaginary axis within the "
+		    "solver's resolution, none growing)\n", r->nmarginal);
 	else if (!r->stable)
 		printf("(%d unstable, %d marginal eigenvalues)\n", r->nunstable,
 		    r->nmarginal);
