@@ -8,6 +8,7 @@
 
 #include "cmd.h"
 #include "curves.h"
+#include "interrupt.h"
 #include "plot.h"
 #include "response.h"
 #include "tui_screen.h"
@@ -236,7 +237,8 @@ cmd_view(session *s, int argc, char **argv)
 		np++;
 	}
 	term_size(&cols, &lines);
-	rc = tui_view_plot(plot_gnuplot_program(), p, np, cols, lines, &err);
+	rc = tui_view_plot(plot_gnuplot_program(), p, np, cols, lines,
+	    &session_interrupted, &err);
 	free(f);
 	free(out);
 	if (rc != BD_OK)

@@ -113,7 +113,7 @@ write_script(FILE *fp, const tui_view_panel *p, int np, int cols, int lines,
 
 int
 tui_view_plot(const char *program, const tui_view_panel *p, int np,
-    int cols, int lines, bd_error *err)
+    int cols, int lines, volatile sig_atomic_t *stop, bd_error *err)
 {
 	char *script = NULL;
 	size_t len = 0;
@@ -131,7 +131,8 @@ tui_view_plot(const char *program, const tui_view_panel *p, int np,
 	}
 	/* gnuplot draws on our standard output: what we wrote comes first */
 	fflush(stdout);
-	rc = plot_run_script(program, script, len, NULL, &status, err);
+	rc = plot_run_script_stop(program, script, len, NULL, &status, stop,
+	    err);
 	free(script);
 	if (rc == BD_ERR_UNSUPPORTED) {
 		/* cannot be started: the exit status a shell gives */

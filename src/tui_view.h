@@ -3,6 +3,7 @@
 #ifndef BIODYN_TUI_VIEW_H
 #define BIODYN_TUI_VIEW_H
 
+#include <signal.h>
 #include <stdio.h>
 
 #include "status.h"
@@ -26,9 +27,11 @@ typedef struct tui_view_panel {
  * pipe (plot.h's plot_run_script; no shell is involved).  Returns BD_OK,
  * or BD_ERR_IO when the program cannot be run or fails, BD_ERR_NODATA
  * when no panel has a point, BD_ERR_INVAL when a title or label holds a
- * control character (nothing is run then), with a message. */
+ * control character (nothing is run then), BD_ERR_INTERRUPTED when *stop
+ * became nonzero while gnuplot drew (gnuplot is ended), with a message.
+ * stop may be NULL. */
 int tui_view_plot(const char *program, const tui_view_panel *p, int np,
-    int cols, int lines, bd_error *err);
+    int cols, int lines, volatile sig_atomic_t *stop, bd_error *err);
 
 /* Appends s to fp as a gnuplot string expression that gnuplot takes
  * literally: single-quoted parts, where gnuplot substitutes nothing.  In

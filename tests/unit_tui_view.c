@@ -3,6 +3,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "tap.h"
@@ -10,8 +11,8 @@
 
 /* Runs tui_view_plot with standard output sent to path. */
 static int
-plot_to(const char *path, const char *prog, const tui_view_panel *p,
-    int np, bd_error *err)
+plot_to_stop(const char *path, const char *prog, const tui_view_panel *p,
+    int np, volatile sig_atomic_t *stop, bd_error *err)
 {
 	int fd, saved, rc;
 
@@ -20,11 +21,18 @@ plot_to(const char *path, const char *prog, const tui_view_panel *p,
 	fd = open(path, O_WRONLY | O_CREAT | O_TRUNC, 0600);
 	dup2(fd, 1);
 	close(fd);
-	rc = tui_view_plot(prog, p, np, 80, 24, err);
+	rc = tui_view_plot(prog, p, np, 80, 24, stop, err);
 	fflush(stdout);
 	dup2(saved, 1);
 	close(saved);
 	return rc;
+}
+
+static int
+plot_to(const char *path, const char *prog, const tui_view_panel *p,
+    int np, bd_error *err)
+{
+	return plot_to_stop(path, prog, p, np, NULL, err);
 }
 
 static char *
@@ -138,6 +146,26 @@ main(void)
 
 	rc = plot_to(path, "/nonexistent/gnuplot", p, 1, &err);
 	tap_ok(rc == BD_ERR_IO, "a missing program fails: %s", err.msg);
+
+	/* Ctrl-C while gnuplot draws: the flag ends it (a gnuplot that
+	 * would take a minute) and the call says so. */
+	{
+		static const char slow[] = "/tmp/biodyn-view-slow.sh";
+		volatile sig_atomic_t stop = 1;
+		FILE *fp = fopen(slow, "w");
+
+		if (fp != NULL) {
+			fputs("#!/bin/sh\nexec sleep 60\n", fp);
+			fclose(fp);
+		}
+		chmod(slow, 0700);
+		p[0] = (tui_view_panel){ "z", "", f, v, 100, NULL, NULL, 0 };
+		rc = plot_to_stop(path, slow, p, 1, &stop, &err);
+		tap_ok(rc == BD_ERR_INTERRUPTED && strstr(err.msg,
+		    "interrupted") != NULL, "the stop flag ends gnuplot: %s",
+		    err.msg);
+		unlink(slow);
+	}
 	unlink(path);
 	return tap_done();
 }
