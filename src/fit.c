@@ -377,74 +377,92 @@ fit_uncertainty_free(fit_uncertainty *u)
 	free(u->value);
 	free(u->se);
 	free(u->corr);
+	free(u->cov);
 	free(u->null);
 	free(u->name);
 	memset(u, 0, sizeof *u);
 }
 
-int
-fit_uncertainty_compute(const model *m, const table *t, int constraint,
-    int objective, fit_uncertainty *u, bd_error *err)
+/* The covariance of u's n variables from the eigenvectors A (by
+ * columns) and eigenvalues w of the scaled J^T J, over those above tol,
+ * times s2 (u->cov), and the standard errors and correlations, NAN
+ * where a variable takes part in a null direction of u. */
+static void
+covariance(fit_uncertainty *u, const double *A, const double *w,
+    double tol, double s2, const double *scale)
 {
-	residual_ic ic;
-	fitprob fp;
-	double *x = NULL, *r = NULL, *jac = NULL, *A = NULL, *w = NULL;
-	double *work = NULL, *scale = NULL, s2, tol;
-	int n, i, j, k, rc, lwork, info;
+	const int n = u->n;
+	int i, j;
+
+	/* Covariance in scaled units: V diag(1/w) V^T over the range. */
+	for (i = 0; i < n; i++)
+		for (j = 0; j < n; j++) {
+			double c = 0.0;
+			int e;
+			for (e = 0; e < n; e++)
+				if (w[e] > tol)
+					c += A[(size_t)e * n + i] *
+					    A[(size_t)e * n + j] / w[e];
+			u->corr[(size_t)i * n + j] = c;
+			u->cov[(size_t)i * n + j] = c * s2 * scale[i] *
+			    scale[j];
+		}
+	for (i = 0; i < n; i++) {
+		int unid = 0, e;
+
+		/* A variable that takes part in a null direction has no
+		 * meaningful standard error. */
+		for (e = 0; e < u->nnull; e++)
+			if (fabs(u->null[(size_t)e * n + i]) > 0.05)
+				unid = 1;
+		u->se[i] = unid ? NAN :
+		    sqrt(u->corr[(size_t)i * n + i] * s2) * scale[i];
+	}
+	for (i = 0; i < n; i++)
+		for (j = 0; j < n; j++) {
+			double d = u->corr[(size_t)i * n + i] *
+			    u->corr[(size_t)j * n + j];
+			if (j == i)
+				continue;
+			u->corr[(size_t)i * n + j] = isnan(u->se[i]) ||
+			    isnan(u->se[j]) || !(d > 0) ? NAN :
+			    u->corr[(size_t)i * n + j] / sqrt(d);
+		}
+	for (i = 0; i < n; i++)
+		u->corr[(size_t)i * n + i] = isnan(u->se[i]) ? NAN : 1.0;
+}
+
+int
+fit_uncertainty_jacobian(const double *x, const double *jac, int nres,
+    int n, double ss, int ndata, fit_uncertainty *u, bd_error *err)
+{
+	double *A = NULL, *w = NULL, *work = NULL, *scale = NULL, s2, tol;
+	int i, j, k, rc = BD_OK, lwork = 8 * n + 8, info;
 	char jobz = 'V', uplo = 'U';
 
-	memset(u, 0, sizeof *u);
-	rc = residual_criteria(m, t, constraint, objective, 0, &ic, err);
-	if (rc != BD_OK)
-		return rc;
-	/* The residuals as the fit weighs them (in noise units under noise
-	 * and weighted, so that STHT and APMS in kg pool into one variance
-	 * of about 1), with global and one channel's objective read as sum,
-	 * as residual_criteria reads them. */
-	if (objective == FIT_OBJ_AUTO)
-		objective = fitprob_objective_auto(t);
-	if (objective == FIT_OBJ_GLOBAL || objective == FIT_OBJ_CHANNEL)
-		objective = FIT_OBJ_SUM;
-	rc = fitprob_init(&fp, m, t, constraint, objective, 0, NULL, err);
-	if (rc != BD_OK)
-		return rc;
-	n = fp.n;
 	u->n = n;
-	u->nres = fp.nres;
-	lwork = 8 * n + 8;
-	x = malloc(sizeof *x * (size_t)n);
+	u->nres = nres;
 	scale = malloc(sizeof *scale * (size_t)n);
-	r = malloc(sizeof *r * (size_t)fp.nres);
-	jac = malloc(sizeof *jac * (size_t)fp.nres * (size_t)n);
 	A = malloc(sizeof *A * (size_t)n * (size_t)n);
 	w = malloc(sizeof *w * (size_t)n);
 	work = malloc(sizeof *work * (size_t)lwork);
 	u->value = malloc(sizeof *u->value * (size_t)n);
 	u->se = malloc(sizeof *u->se * (size_t)n);
 	u->corr = malloc(sizeof *u->corr * (size_t)n * (size_t)n);
+	u->cov = malloc(sizeof *u->cov * (size_t)n * (size_t)n);
 	u->null = malloc(sizeof *u->null * (size_t)n * (size_t)n);
-	u->name = malloc(sizeof *u->name * (size_t)n);
-	if (!x || !scale || !r || !jac || !A || !w || !work || !u->value ||
-	    !u->se || !u->corr || !u->null || !u->name) {
+	u->name = calloc((size_t)n, sizeof *u->name);
+	if (!scale || !A || !w || !work || !u->value || !u->se || !u->corr ||
+	    !u->cov || !u->null || !u->name) {
 		rc = bd_fail(err, BD_ERR_NOMEM, "out of memory");
 		goto out;
 	}
-	fitprob_start(&fp, x);
-	if (fitprob_residuals(&fp, x, r, jac) != 0) {
-		rc = bd_fail(err, BD_ERR_SINGULAR, "the model cannot be "
-		    "evaluated at its current parameters");
-		goto out;
-	}
-	u->nvalues = ic.n;
-	u->k = ic.k;
-	u->rss = ic.chi2;
 	/* Scale each column by the variable's magnitude (relative changes). */
 	for (j = 0; j < n; j++) {
 		double cn = 0.0;
 
-		fitprob_var_name(&fp, j, u->name[j], sizeof u->name[j]);
 		u->value[j] = x[j];
-		for (i = 0; i < fp.nres; i++)
+		for (i = 0; i < nres; i++)
 			cn += jac[(size_t)i * n + j] * jac[(size_t)i * n + j];
 		scale[j] = fabs(x[j]) > 0.0 ? fabs(x[j]) :
 		    (cn > 0.0 ? 1.0 / sqrt(cn) : 1.0);
@@ -453,7 +471,7 @@ fit_uncertainty_compute(const model *m, const table *t, int constraint,
 	for (j = 0; j < n; j++)
 		for (k = j; k < n; k++) {
 			double sum = 0.0;
-			for (i = 0; i < fp.nres; i++)
+			for (i = 0; i < nres; i++)
 				sum += jac[(size_t)i * n + j] *
 				    jac[(size_t)i * n + k];
 			A[(size_t)j * n + k] = A[(size_t)k * n + j] =
@@ -481,55 +499,73 @@ fit_uncertainty_compute(const model *m, const table *t, int constraint,
 		}
 	}
 	u->cond = w[0] > 0 ? sqrt(w[n - 1] / w[0]) : HUGE_VAL;
-	for (s2 = 0.0, i = 0; i < fp.ndata; i++)
-		s2 += r[i] * r[i];
-	s2 = fp.ndata > u->rank ? s2 / (fp.ndata - u->rank) : NAN;
-	/* Covariance in scaled units: V diag(1/w) V^T over the range. */
-	for (i = 0; i < n; i++)
-		for (j = 0; j < n; j++) {
-			double c = 0.0;
-			int e;
-			for (e = 0; e < n; e++)
-				if (w[e] > tol)
-					c += A[(size_t)e * n + i] *
-					    A[(size_t)e * n + j] / w[e];
-			u->corr[(size_t)i * n + j] = c;
-		}
-	for (i = 0; i < n; i++) {
-		int unid = 0, e;
-
-		/* A variable that takes part in a null direction has no
-		 * meaningful standard error. */
-		for (e = 0; e < u->nnull; e++)
-			if (fabs(u->null[(size_t)e * n + i]) > 0.05)
-				unid = 1;
-		u->se[i] = unid ? NAN :
-		    sqrt(u->corr[(size_t)i * n + i] * s2) * scale[i];
-	}
-	for (i = 0; i < n; i++)
-		for (j = 0; j < n; j++) {
-			double d = u->corr[(size_t)i * n + i] *
-			    u->corr[(size_t)j * n + j];
-			if (j == i)
-				continue;
-			u->corr[(size_t)i * n + j] = isnan(u->se[i]) ||
-			    isnan(u->se[j]) || !(d > 0) ? NAN :
-			    u->corr[(size_t)i * n + j] / sqrt(d);
-		}
-	for (i = 0; i < n; i++)
-		u->corr[(size_t)i * n + i] = isnan(u->se[i]) ? NAN : 1.0;
-	u->aicc = ic.aicc;
-	u->bic = ic.bic;
-	u->aicc_trust = ic.trust;
-	rc = BD_OK;
+	s2 = ndata > u->rank ? ss / (ndata - u->rank) : NAN;
+	covariance(u, A, w, tol, s2, scale);
 out:
-	free(x);
 	free(scale);
-	free(r);
-	free(jac);
 	free(A);
 	free(w);
 	free(work);
+	if (rc != BD_OK)
+		fit_uncertainty_free(u);
+	return rc;
+}
+
+int
+fit_uncertainty_compute(const model *m, const table *t, int constraint,
+    int objective, fit_uncertainty *u, bd_error *err)
+{
+	residual_ic ic;
+	fitprob fp;
+	double *x = NULL, *r = NULL, *jac = NULL, ss;
+	int i, j, rc;
+
+	memset(u, 0, sizeof *u);
+	rc = residual_criteria(m, t, constraint, objective, 0, &ic, err);
+	if (rc != BD_OK)
+		return rc;
+	/* The residuals as the fit weighs them (in noise units under noise
+	 * and weighted, so that STHT and APMS in kg pool into one variance
+	 * of about 1), with global and one channel's objective read as sum,
+	 * as residual_criteria reads them. */
+	if (objective == FIT_OBJ_AUTO)
+		objective = fitprob_objective_auto(t);
+	if (objective == FIT_OBJ_GLOBAL || objective == FIT_OBJ_CHANNEL)
+		objective = FIT_OBJ_SUM;
+	rc = fitprob_init(&fp, m, t, constraint, objective, 0, NULL, err);
+	if (rc != BD_OK)
+		return rc;
+	x = malloc(sizeof *x * (size_t)fp.n);
+	r = malloc(sizeof *r * (size_t)fp.nres);
+	jac = malloc(sizeof *jac * (size_t)fp.nres * (size_t)fp.n);
+	if (!x || !r || !jac) {
+		rc = bd_fail(err, BD_ERR_NOMEM, "out of memory");
+		goto out;
+	}
+	fitprob_start(&fp, x);
+	if (fitprob_residuals(&fp, x, r, jac) != 0) {
+		rc = bd_fail(err, BD_ERR_SINGULAR, "the model cannot be "
+		    "evaluated at its current parameters");
+		goto out;
+	}
+	for (ss = 0.0, i = 0; i < fp.ndata; i++)
+		ss += r[i] * r[i];
+	rc = fit_uncertainty_jacobian(x, jac, fp.nres, fp.n, ss, fp.ndata, u,
+	    err);
+	if (rc != BD_OK)
+		goto out;
+	for (j = 0; j < fp.n; j++)
+		fitprob_var_name(&fp, j, u->name[j], sizeof u->name[j]);
+	u->nvalues = ic.n;
+	u->k = ic.k;
+	u->rss = ic.chi2;
+	u->aicc = ic.aicc;
+	u->bic = ic.bic;
+	u->aicc_trust = ic.trust;
+out:
+	free(x);
+	free(r);
+	free(jac);
 	fitprob_free(&fp);
 	if (rc != BD_OK)
 		fit_uncertainty_free(u);

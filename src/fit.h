@@ -178,6 +178,11 @@ typedef struct fit_uncertainty {
 	double *value;		/* n: variable values */
 	double *se;		/* n: standard errors; NAN where unidentifiable */
 	double *corr;		/* n x n correlations (NAN unidentifiable) */
+	double *cov;		/* n x n covariance in the variables' units
+				   over the determined directions alone
+				   (the pseudo-inverse): the delta method's
+				   local covariance; NAN when the residuals
+				   leave no degrees of freedom */
 	int nnull;		/* unidentifiable directions */
 	double *null;		/* nnull x n: unit vectors in scaled units */
 	char (*name)[64];	/* n variable names */
@@ -185,6 +190,18 @@ typedef struct fit_uncertainty {
 
 int fit_uncertainty_compute(const model *m, const table *t,
     int constraint, int objective, fit_uncertainty *u, bd_error *err);
+
+/* The covariance part of fit_uncertainty_compute from a Jacobian of
+ * one's own (a joint fit's, stacked over its sets): jac (nres x n,
+ * row-major, the residuals as the fit weighs them) at the n variables
+ * x, ss the sum of squares of the ndata residuals of the data (the
+ * variance is ss / (ndata - rank)).  Fills n, nres, value, rank, cond,
+ * null, nnull, se, corr and cov of u, which must be zeroed; name is
+ * allocated with every name empty, and the criteria are left 0.
+ * Returns BD_OK, or BD_ERR_NOMEM or BD_ERR_SOLVER with err filled (u
+ * then freed). */
+int fit_uncertainty_jacobian(const double *x, const double *jac, int nres,
+    int n, double ss, int ndata, fit_uncertainty *u, bd_error *err);
 void fit_uncertainty_free(fit_uncertainty *u);
 
 #endif
