@@ -48,6 +48,7 @@ libbiodyn_core_a_SOURCES = \
 	src/diag_analyse.c \
 	src/resample.c src/resample.h \
 	src/poles_ci.c src/poles_ci.h \
+	src/band.c src/band.h \
 	src/export.c src/export.h \
 	src/fitlog.c src/fitlog.h \
 	src/curves.c src/curves.h \
@@ -552,3 +553,11 @@ UNIT_TESTS += tests/unit_rotation
 tests_unit_rotation_SOURCES = tests/unit_rotation.c tests/tap.h
 tests_unit_rotation_LDADD = $(UNIT_LDADD)
 nodist_EXTRA_tests_unit_rotation_SOURCES = dummy.cxx
+
+# ---------------------------------------------------------------- bands
+# Confidence bands on the plotted model curves (plot ... band).
+SHELL_TESTS += tests/band.test
+UNIT_TESTS += tests/unit_band
+tests_unit_band_SOURCES = tests/unit_band.c tests/tap.h
+tests_unit_band_LDADD = $(UNIT_LDADD)
+nodist_EXTRA_tests_unit_band_SOURCES = dummy.cxx

@@ -13,8 +13,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "band.h"
 #include "cmd.h"
 #include "dataset.h"
+#include "fitlog.h"
+#include "joint.h"
 #include "plot.h"
 #include "plot_build.h"
 #include "plot_layout.h"
@@ -27,15 +30,15 @@ static const char *const kind_words[] = { "stht", "apms", "all",
 	"residuals", "compare", NULL };
 
 /* Words after the figure, besides key=value. */
-static const char *const plot_words[] = { "to", "keep", NULL };
+static const char *const plot_words[] = { "to", "keep", "band", NULL };
 
 /* Options ------------------------------------------------------------ */
 
 enum { O_SIZE, O_FONT, O_LOG, O_POINTS, O_TITLE, O_CHANNEL, O_MODEL,
-	O_DPI, O_XRANGE, O_YRANGE, O_SETS, O_NOPT };
+	O_DPI, O_XRANGE, O_YRANGE, O_SETS, O_BAND, O_NOPT };
 static const char *const option_keys[] = {
 	"size", "font", "log", "points", "title", "channel", "model", "dpi",
-	"xrange", "yrange", "sets", NULL
+	"xrange", "yrange", "sets", "band", NULL
 };
 
 /* sets=all or sets=A,B,...: the data sets to overlay, each drawn with
@@ -262,6 +265,12 @@ apply_options(session *s, const char **v, plot_request *r, char *unit)
 	}
 	if (v[O_SETS] != NULL && parse_sets(s, v[O_SETS], r) != CMD_OK)
 		return CMD_FAIL;
+	if (v[O_BAND] != NULL && cmd_opt_number(s, "band", v[O_BAND],
+	    BAND_LEVEL_MIN, BAND_LEVEL_MAX, &r->band))
+		return CMD_FAIL;
+	if (r->band > 0 && r->kind != FIG_ONE && r->kind != FIG_ALL)
+		return cmd_error(s, "band is for plot all and plot of one "
+		    "response (one model's curves)");
 	return CMD_OK;
 }
 
@@ -378,13 +387,16 @@ parse_request(session *s, int argc, char **argv, plot_request *r)
 				cmd_warn_replaces_data(s, r->out = argv[++i]);
 		} else if (strcmp(argv[i], "keep") == 0) {
 			r->o.keep = 1;
+		} else if (strcmp(argv[i], "band") == 0) {
+			r->band = BAND_LEVEL_DEFAULT;
 		} else if (strcmp(argv[i], "title=") == 0) {
 			notitle = 1;	/* no title, not even the model's name */
 		} else if (strchr(argv[i], '=') != NULL) {
 			opt[nopt++] = argv[i];
 		} else {
 			rc = cmd_error(s, "plot: unexpected word '%s' (options "
-			    "are 'to FILE', 'keep' and key=value)", argv[i]);
+			    "are 'to FILE', 'keep', 'band' and key=value)",
+			    argv[i]);
 		}
 	}
 	if (rc == CMD_OK)
@@ -468,6 +480,59 @@ say_written(session *s, const plot_request *r, const char *out, int existed)
 	putchar('\n');
 }
 
+/* Whether the log holds a fit (ga, refine, fit) of the model named
+ * name. */
+static int
+was_fitted(const session *s, const char *name)
+{
+	int k;
+
+	for (k = 0; k < fitlog_count(s->fits); k++) {
+		const fitlog_entry *e = fitlog_at(s->fits, k);
+
+		if (strcmp(e->model, name) == 0 && e->constraint >= 0)
+			return 1;
+	}
+	return 0;
+}
+
+/* Says what the bands of r came to: local (and how far) or not, and
+ * the curves left without one, or without a fit behind them. */
+static void
+say_band(session *s, const plot_request *r, const figure_store *fs)
+{
+	plot_band_info bi;
+	int i;
+
+	plot_build_band_info(fs, &bi);
+	for (i = 0; i < (r->nset > 0 ? r->nset : 1); i++)
+		if (!was_fitted(s, s->models[r->model[i]]->name)) {
+			cmd_warn(s, "band: model %s has no fit in this "
+			    "session; its band is the covariance at its "
+			    "current values", s->models[r->model[i]]->name);
+			break;
+		}
+	if (r->nset > 0 && s->joint != NULL && s->joint->nper > 0)
+		cmd_warn(s, "band: an overlay draws each set's model, not the "
+		    "joint fit's per-set values; a curve shared by several "
+		    "sets gets the band of one fit to them all");
+	if (bi.drawn < bi.wanted)
+		cmd_warn(s, "band: %d of %d curves drawn without a band: %s",
+		    bi.wanted - bi.drawn, bi.wanted, bi.why);
+	if (bi.drawn == 0)
+		return;
+	if (bi.n == 0)
+		printf("plot: band: of zero width (nothing of the model is "
+		    "free)\n");
+	else if (bi.nnull > 0)
+		printf("plot: band: local, %d of %d directions undetermined "
+		    "(see 'report'); the %g %% band leaves them out\n",
+		    bi.nnull, bi.n, r->band);
+	else
+		printf("plot: band: %g %% from the covariance of %d "
+		    "variables\n", r->band, bi.n);
+}
+
 static int
 cmd_plot(session *s, int argc, char **argv)
 {
@@ -494,6 +559,8 @@ cmd_plot(session *s, int argc, char **argv)
 	if (singular)
 		cmd_warn(s, "the system is singular at some frequencies; the "
 		    "curve has gaps there");
+	if (r->band > 0)
+		say_band(s, r, fs);
 	default_name(r, defname, sizeof defname);
 	out = r->out != NULL ? r->out : defname;
 	grid_size(&fig, out, &r->o);
@@ -524,7 +591,7 @@ static const cmd_sub plot_subs[] = {
 };
 
 const cmd cmd_table_plot[] = {
-	{ "plot", "plot WHAT [to FILE] [keep] [k=v...]",
+	{ "plot", "plot WHAT [to FILE] [keep] [band[=LEVEL]] [k=v...]",
 	  "figures of the model against the data, through gnuplot",
 	  "WHAT is one of:\n"
 	  "stht x, apms z, ...: one response, measured points and the model\n"
@@ -536,6 +603,14 @@ const cmd cmd_table_plot[] = {
 	  "residuals wrapped to +-180).\n"
 	  "to FILE: .png, .pdf or .svg (default biodyn-WHAT.png here).\n"
 	  "keep: also FILE.gp and FILE.dat, to restyle it with gnuplot.\n"
+	  "band, band=LEVEL (all, one response; 50-99.9, default 95): a\n"
+	  "shaded band around each model curve, the delta-method interval\n"
+	  "from the fit's covariance against the data (report's), under the\n"
+	  "current constraint and objective.  Where the data leave some\n"
+	  "directions of the variables undetermined the band is only local\n"
+	  "(said, and '(local)' in the legend).  Needs data.  With sets=, a\n"
+	  "curve drawn for several sets gets the band of one fit to all of\n"
+	  "them (a joint fit with every entry shared).\n"
 	  "Options: size=WxH (pixels for PNG; 3.5x2.6in or 9x6cm for any)\n"
 	  "font=\"Name,9\" log=x|y|xy|none points=N (curve points, 400)\n"
 	  "dpi=N (PNG, 300) title=TEXT (default: the model's name when the\n"

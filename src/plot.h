@@ -23,7 +23,12 @@ enum plot_style {
 	PLOT_LINES,		/* a model curve: coloured line, own dash type */
 	PLOT_POINTS,		/* measured data: black open markers */
 	PLOT_ERRORBARS,		/* measured data with err[] = sd: markers, bars */
-	PLOT_IMPULSES		/* residuals: bars from zero, zero line drawn */
+	PLOT_IMPULSES,		/* residuals: bars from zero, zero line drawn */
+	PLOT_BAND		/* a model's confidence band: shaded from y
+				 * to yhi in the colour of the next curve
+				 * (list it just before its curve, which is
+				 * then drawn over it); like a curve, it is
+				 * cut at the y range and never widens it */
 };
 
 /* Where a panel's legend goes. */
@@ -48,6 +53,7 @@ typedef struct plot_series {
 	const double *x;	/* n values */
 	const double *y;	/* n values; NAN leaves a gap */
 	const double *err;	/* n values, PLOT_ERRORBARS only */
+	const double *yhi;	/* n values, PLOT_BAND only: the upper edge */
 } plot_series;
 
 typedef struct plot_panel {

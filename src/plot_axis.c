@@ -175,11 +175,11 @@ log_round_out(double *lo, double *hi)
 /* Data spans --------------------------------------------------------- */
 
 /* Whether series s is measured data (points, error bars or residual
- * stems), as opposed to a model curve. */
+ * stems), as opposed to a model curve or band. */
 static int
 is_measured(const plot_series *s)
 {
-	return s->style != PLOT_LINES;
+	return s->style != PLOT_LINES && s->style != PLOT_BAND;
 }
 
 /* Widens [*lo, *hi] (drawn scale) by v. */
@@ -205,7 +205,7 @@ y_span(const plot_panel *p, int measured, double xlo, double xhi,
 	for (j = 0; j < p->nseries; j++) {
 		const plot_series *s = &p->series[j];
 
-		if (is_measured(s) != measured)
+		if (is_measured(s) != measured || s->style == PLOT_BAND)
 			continue;
 		for (i = 0; i < s->n; i++) {
 			double x = s->x[i], y = s->y[i];
@@ -238,7 +238,7 @@ curve_quantiles(const plot_panel *p, double xlo, double xhi, double *q05,
 	double *v;
 
 	for (j = 0; j < p->nseries; j++)
-		if (!is_measured(&p->series[j]))
+		if (p->series[j].style == PLOT_LINES)
 			cap += p->series[j].n;
 	if (cap == 0)
 		return 0;
@@ -247,7 +247,7 @@ curve_quantiles(const plot_panel *p, double xlo, double xhi, double *q05,
 	for (j = 0; j < p->nseries; j++) {
 		const plot_series *s = &p->series[j];
 
-		if (is_measured(s))
+		if (s->style != PLOT_LINES)
 			continue;
 		for (i = 0; i < s->n; i++)
 			if (plot_drawable(s->x[i], p->xlog) &&

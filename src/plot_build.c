@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "band.h"
 #include "curves.h"
 #include "dataset.h"
 #include "objective.h"
@@ -16,6 +17,10 @@
 
 #define LEGEND_MAX (MODEL_NAME_MAX + 48)
 
+/* Series a panel may hold: measured points, curves and bands of each
+ * model or set, and two more. */
+#define NSERIES (3 * SESSION_MAX_MODELS + 2)
+
 /* A panel shows a slot: channel ch's modulus (slot ch) or its phase
  * (slot CH_COUNT + ch). */
 #define NSLOT (2 * CH_COUNT)
@@ -23,8 +28,8 @@
 /* Everything a figure points at; plot_render only reads it. */
 typedef struct figure_store {
 	plot_panel panel[NSLOT];
-	plot_series series[NSLOT][2 * SESSION_MAX_MODELS + 2];
-	char legend[NSLOT][2 * SESSION_MAX_MODELS + 2][LEGEND_MAX];
+	plot_series series[NSLOT][NSERIES];
+	char legend[NSLOT][NSERIES][LEGEND_MAX];
 	table *view[SESSION_MAX_MODELS];	/* sets=: each set's view */
 	char ptitle[NSLOT][64];
 	double *grid;		/* npts frequencies */
@@ -40,6 +45,12 @@ typedef struct figure_store {
 	int phase;		/* the data have phase: phase panels */
 	objective_result J[SESSION_MAX_MODELS];
 	int singular;		/* some curve point could not be solved */
+	/* r->band: curve i's band, lower and upper edges of the moduli
+	 * ([i][0]) and of the phases in degrees around the curve as drawn
+	 * ([i][1]), CH_COUNT * npts each; NULL where it has none */
+	double *band_lo[SESSION_MAX_MODELS][2], *band_hi[SESSION_MAX_MODELS][2];
+	char band_title[LEGEND_MAX];	/* "95 % band (local)" */
+	plot_band_info binfo;
 } figure_store;
 
 static const char *const ylabel_of[2] = { "STHT (-)", "Apparent mass (kg)" };
@@ -105,6 +116,85 @@ place_phases(const plot_request *r, figure_store *fs, const table *t)
 	}
 }
 
+/* The band of curve i (r->band): model i against the data it is drawn
+ * with (the sets that share the curve, stacked, in an overlay), with the
+ * session's constraint and objective.  A band that cannot be had leaves
+ * the curve without one, the reason in fs->binfo.why. */
+static void
+curve_band(const session *s, const plot_request *r, figure_store *fs,
+    int i)
+{
+	const model *m = s->models[r->model[i]];
+	const table *tab[SESSION_MAX_MODELS];
+	band_options o = band_default_options();
+	band_result b;
+	bd_error err;
+	size_t e, sz = (size_t)CH_COUNT * r->npts;
+	int j, nt = 0, q, nq = 1 + fs->phase;
+
+	for (j = 0; j < r->nset; j++)
+		if (r->model[j] == r->model[i])
+			tab[nt++] = fs->view[j];
+	if (r->nset == 0)
+		tab[nt++] = s->data;
+	o.constraint = s->constraint;
+	o.objective = s->objective;
+	o.level = r->band;
+	o.phases = fs->phase ? (1u << CH_COUNT) - 1 : 0;
+	fs->binfo.wanted++;
+	if (band_compute(m, tab, nt, &o, fs->grid, r->npts, &b, &err) !=
+	    BD_OK) {
+		if (fs->binfo.why[0] == '\0')
+			snprintf(fs->binfo.why, sizeof fs->binfo.why, "%.200s",
+			    err.msg);
+		band_free(&b);
+		return;
+	}
+	for (q = 0; q < nq; q++) {
+		fs->band_lo[i][q] = malloc(sz * sizeof(double));
+		fs->band_hi[i][q] = malloc(sz * sizeof(double));
+		if (fs->band_lo[i][q] == NULL || fs->band_hi[i][q] == NULL) {
+			snprintf(fs->binfo.why, sizeof fs->binfo.why, "out of "
+			    "memory");
+			for (; q >= 0; q--) {
+				free(fs->band_lo[i][q]);
+				free(fs->band_hi[i][q]);
+				fs->band_lo[i][q] = fs->band_hi[i][q] = NULL;
+			}
+			band_free(&b);
+			return;
+		}
+	}
+	memcpy(fs->band_lo[i][0], b.lo, sz * sizeof(double));
+	memcpy(fs->band_hi[i][0], b.hi, sz * sizeof(double));
+	for (e = 0; nq > 1 && e < sz; e++) {
+		double h = b.ph_half[e] * (180.0 / M_PI);
+
+		fs->band_lo[i][1][e] = fs->curve[i][1][e] - h;
+		fs->band_hi[i][1][e] = fs->curve[i][1][e] + h;
+	}
+	fs->binfo.drawn++;
+	fs->binfo.n = b.n > fs->binfo.n ? b.n : fs->binfo.n;
+	if (b.nnull > fs->binfo.nnull) {
+		fs->binfo.nnull = b.nnull;
+		fs->binfo.n = b.n;
+	}
+	band_free(&b);
+}
+
+/* Whether curve i is drawn: in an overlay a model shared by several
+ * sets is drawn once, for the first of them. */
+static int
+curve_drawn(const plot_request *r, int i)
+{
+	int j;
+
+	for (j = 0; j < i && r->nset > 0; j++)
+		if (r->model[j] == r->model[i])
+			return 0;
+	return 1;
+}
+
 /* Evaluates each requested model on the grid, at the data, and against
  * the data (J per channel, eqs. 16-21, and the phase errors), with the
  * phases when the data have them.  Returns BD_OK, or an error with a
@@ -165,7 +255,11 @@ evaluate(const session *s, const plot_request *r, figure_store *fs,
 		    BD_ERR_SINGULAR)
 			fs->singular = 1;
 		response_free(ws);
+		if (r->band > 0 && curve_drawn(r, i))
+			curve_band(s, r, fs, i);
 	}
+	snprintf(fs->band_title, sizeof fs->band_title, "%g %% band%s",
+	    r->band, fs->binfo.nnull > 0 ? " (local)" : "");
 	if (fs->phase)
 		place_phases(r, fs, t);
 	return BD_OK;
@@ -249,6 +343,27 @@ measured_of(const figure_store *fs, const table *t, int sl,
 	    NULL;
 }
 
+/* Appends curve i's band in slot sl to sr[*ns] when it has one, the
+ * first band of the panel with the legend entry. */
+static void
+band_series(const plot_request *r, figure_store *fs, plot_series *sr,
+    int *ns, int sl, int i, int *titled)
+{
+	int ch = sl % CH_COUNT, q = sl >= CH_COUNT;
+
+	if (fs->band_lo[i][q] == NULL)
+		return;
+	memset(&sr[*ns], 0, sizeof sr[*ns]);
+	sr[*ns].title = *titled ? NULL : fs->band_title;
+	sr[*ns].style = PLOT_BAND;
+	sr[*ns].n = r->npts;
+	sr[*ns].x = fs->grid;
+	sr[*ns].y = fs->band_lo[i][q] + (size_t)ch * r->npts;
+	sr[*ns].yhi = fs->band_hi[i][q] + (size_t)ch * r->npts;
+	*titled = 1;
+	(*ns)++;
+}
+
 /* Builds the panel of slot sl of an overlay (sets=): each set's measured
  * points, named by the set with its model's J, then each set's model
  * curve ("SET: MODEL"), drawn once ("MODEL") when the sets share it. */
@@ -257,7 +372,7 @@ overlay_panel(const session *s, const plot_request *r, figure_store *fs,
     plot_panel *p, int sl, double lo, double hi, int titled)
 {
 	plot_series *sr = fs->series[sl];
-	int i, j, ns = 0, ch = sl % CH_COUNT, shared = 1, points = 0;
+	int i, ns = 0, ch = sl % CH_COUNT, shared = 1, points = 0, banded = 0;
 
 	panel_frame(r, fs, p, sl, lo, hi, titled);
 	p->title = titled ? fs->ptitle[sl] : NULL;
@@ -286,10 +401,9 @@ overlay_panel(const session *s, const plot_request *r, figure_store *fs,
 	for (i = 0; i < r->nset; i++) {
 		const char *m = s->models[r->model[i]]->name;
 
-		for (j = 0; j < i && r->model[j] != r->model[i]; j++)
-			;
-		if (j < i)
+		if (!curve_drawn(r, i))
 			continue;
+		band_series(r, fs, sr, &ns, sl, i, &banded);
 		snprintf(fs->legend[sl][ns], LEGEND_MAX, "%s%s%s", shared ?
 		    "" : s->sets[r->set[i]]->name, shared ? "" : ": model ",
 		    m);
@@ -315,7 +429,7 @@ model_panel(const session *s, const plot_request *r, figure_store *fs,
 	const table *t = s->data;
 	plot_series *sr = fs->series[sl];
 	const double *err, *y = measured_of(fs, t, sl, &err);
-	int i, ns = 0, ch = sl % CH_COUNT, q = sl >= CH_COUNT;
+	int i, ns = 0, ch = sl % CH_COUNT, q = sl >= CH_COUNT, banded = 0;
 
 	panel_frame(r, fs, p, sl, lo, hi, titled);
 	if (y != NULL) {
@@ -333,6 +447,7 @@ model_panel(const session *s, const plot_request *r, figure_store *fs,
 		const char *name = r->kind == FIG_COMPARE ?
 		    s->models[r->model[i]]->name : "Model";
 
+		band_series(r, fs, sr, &ns, sl, i, &banded);
 		if (titled && r->nmodel == 1 && !q)
 			snprintf(fs->legend[sl][ns], LEGEND_MAX, "%s", name);
 		else
@@ -479,8 +594,11 @@ plot_build_free(figure_store *fs)
 
 	if (fs == NULL)
 		return;
-	for (i = 0; i < 2 * SESSION_MAX_MODELS; i++)
+	for (i = 0; i < 2 * SESSION_MAX_MODELS; i++) {
 		free(fs->curve[i / 2][i % 2]);
+		free(fs->band_lo[i / 2][i % 2]);
+		free(fs->band_hi[i / 2][i % 2]);
+	}
 	for (i = 0; i < 2; i++) {
 		free(fs->fitted[i]);
 		free(fs->resid[i]);
@@ -504,6 +622,10 @@ plot_build(const session *s, const plot_request *r, plot_figure *fig,
 	*singular = 0;
 	if (fs == NULL)
 		return bd_fail(err, BD_ERR_NOMEM, "out of memory");
+	if (r->band > 0 && r->nset == 0 && s->data == NULL)
+		return bd_fail(err, BD_ERR_NODATA, "plot: a band needs data: "
+		    "it comes from the fit's covariance against the data (load "
+		    "data FILE, then fit)");
 	for (i = 0; i < r->nset; i++)
 		if ((rc = dataset_view(s->sets[r->set[i]], &fs->view[i], err)) !=
 		    BD_OK)
@@ -524,4 +646,10 @@ plot_build(const session *s, const plot_request *r, plot_figure *fig,
 		return rc;
 	*singular = fs->singular;
 	return BD_OK;
+}
+
+void
+plot_build_band_info(const figure_store *fs, plot_band_info *bi)
+{
+	*bi = fs->binfo;
 }

@@ -33,6 +33,8 @@ typedef struct plot_request {
 	int yrange;		/* enum yrange_mode */
 	double ymin, ymax;
 	int npts;		/* points of each model curve */
+	double band;		/* band=LEVEL (percent) around each model
+				 * curve (band.h), 0 for none */
 	const char *title;	/* figure title, or NULL */
 	const char *out;	/* output file, or NULL for the default */
 	plot_options o;
@@ -47,11 +49,26 @@ typedef struct figure_store figure_store;
  * the data, and lays out fig with panels in *fsp.  *fsp is to be freed
  * with plot_build_free once fig is drawn, also after a failure.  A
  * singular system at some frequency is no failure: *singular says the
- * curves have gaps.  Returns BD_OK, or BD_ERR_NOMEM, BD_ERR_NODATA (no
- * data for residuals) or a model's error, with a message. */
+ * curves have gaps.  With r->band each curve gets its band (band.h)
+ * from the data it is drawn with; a band that cannot be had is no
+ * failure either (plot_build_band_info says why).  Returns BD_OK, or
+ * BD_ERR_NOMEM, BD_ERR_NODATA (no data for residuals or for a band) or
+ * a model's error, with a message. */
 int plot_build(const session *s, const plot_request *r, plot_figure *fig,
     figure_store **fsp, int *singular, bd_error *err);
 
 void plot_build_free(figure_store *fs);
+
+/* What the bands of a figure built with r->band came to: how many
+ * curves got one, and of the fit's n variables the most directions any
+ * band could not see (nnull > 0: the bands are only local).  When a
+ * curve got none, why is in why (the first such reason). */
+typedef struct plot_band_info {
+	int drawn, wanted;
+	int nnull, n;
+	char why[256];
+} plot_band_info;
+
+void plot_build_band_info(const figure_store *fs, plot_band_info *bi);
 
 #endif

@@ -126,10 +126,11 @@ plot_check_figure(const plot_figure *fig, bd_error *err)
 			    "title", i + 1, j + 1);
 			if ((rc = plot_check_text(s->title, what, err)) != BD_OK)
 				return rc;
-			if ((unsigned)s->style > PLOT_IMPULSES || s->n < 0 ||
+			if ((unsigned)s->style > PLOT_BAND || s->n < 0 ||
 			    (s->n > 0 && (s->x == NULL || s->y == NULL)) ||
 			    (s->n > 0 && s->style == PLOT_ERRORBARS &&
-			    s->err == NULL))
+			    s->err == NULL) || (s->n > 0 &&
+			    s->style == PLOT_BAND && s->yhi == NULL))
 				return bd_fail(err, BD_ERR_INVAL, "panel %d "
 				    "series %d: bad style or missing data",
 				    i + 1, j + 1);

@@ -147,7 +147,39 @@ copy_series(const plot_series *s, plot_drawn *d)
 	return 0;
 }
 
-/* Points of s that can be drawn. */
+/* Fills d with band s, both edges held within [lo, hi] (drawn scale):
+ * an edge beyond the range, or below zero on a log axis, is drawn on
+ * its edge, so the shading stays inside the frame; a NaN edge leaves a
+ * gap.  d->err holds the upper edge.  Returns 0, or -1 when out of
+ * memory. */
+static int
+clamp_band(const plot_series *s, const plot_panel *p, double lo, double hi,
+    plot_drawn *d)
+{
+	size_t n = (size_t)s->n;
+	int i;
+
+	d->x = malloc(n * sizeof *d->x);
+	d->y = malloc(n * sizeof *d->y);
+	d->err = malloc(n * sizeof *d->err);
+	if (d->x == NULL || d->y == NULL || d->err == NULL)
+		return -1;
+	for (i = 0; i < s->n; i++) {
+		double a = s->y[i], b = s->yhi[i];
+		int ok = isfinite(a) && isfinite(b);
+
+		d->x[i] = s->x[i];
+		a = plot_drawable(a, p->ylog) ? plot_tr(a, p->ylog) : lo;
+		b = plot_drawable(b, p->ylog) ? plot_tr(b, p->ylog) : lo;
+		d->y[i] = ok ? plot_untr(fmin(fmax(a, lo), hi), p->ylog) : NAN;
+		d->err[i] = ok ? plot_untr(fmin(fmax(b, lo), hi), p->ylog) :
+		    NAN;
+	}
+	d->n = s->n;
+	return 0;
+}
+
+/* Points of s that can be drawn (a band's by its upper edge). */
 int
 plot_usable(const plot_series *s, const plot_panel *p)
 {
@@ -155,7 +187,8 @@ plot_usable(const plot_series *s, const plot_panel *p)
 
 	for (i = 0; i < s->n; i++)
 		n += plot_drawable(s->x[i], p->xlog) &&
-		    plot_drawable(s->y[i], p->ylog);
+		    plot_drawable(s->style == PLOT_BAND ? s->yhi[i] : s->y[i],
+		    p->ylog);
 	return n;
 }
 
@@ -173,7 +206,9 @@ plot_extreme_in(const plot_panel *p, const panel_plan *pl, double xa,
 		const plot_series *s = &p->series[j];
 
 		for (i = 0; i < s->n; i++) {
-			double x = s->x[i], y = s->y[i], t;
+			double x = s->x[i], t;
+			double y = s->style == PLOT_BAND && top ? s->yhi[i] :
+			    s->y[i];
 
 			if (!plot_drawable(x, p->xlog) ||
 			    !plot_drawable(y, p->ylog) || x < xa || x > xb)
@@ -185,7 +220,7 @@ plot_extreme_in(const plot_panel *p, const panel_plan *pl, double xa,
 				if (plot_drawable(e, p->ylog))
 					t = plot_tr(e, p->ylog);
 			}
-			if (s->style == PLOT_LINES) {
+			if (s->style == PLOT_LINES || s->style == PLOT_BAND) {
 				if (t > pl->base_hi)
 					t = pl->base_hi;
 				if (t < pl->base_lo)
@@ -229,6 +264,11 @@ plot_make_drawn(const plot_panel *p, plot_panel_layout *pl)
 			d->ls = PLOT_LS_IMPULSE;
 			pl->impulses = 1;
 			break;
+		case PLOT_BAND:		/* the colour of the curve after it */
+			d->ls = PLOT_LS_MODEL(nmodel);
+			if (clamp_band(s, p, pl->clip_lo, pl->clip_hi, d) < 0)
+				return -1;
+			continue;
 		}
 		if (s->style != PLOT_LINES) {
 			if (copy_series(s, d) < 0)

@@ -176,11 +176,13 @@ put_data(FILE *f, const script_ctx *c, int inline_blocks)
 				fputs("EOD\n", f);
 			} else {
 				fprintf(f, "%s# index %d: panel %d, series %d"
-				    " '%s'%s: x y%s\n", k ? "\n\n" : "", k,
+				    " '%s'%s: x %s\n", k ? "\n\n" : "", k,
 				    i + 1, d->series + 1, t ? t : "",
 				    d->markers ? ", off-scale marks" :
 				    d->style == PLOT_LINES ? ", cut to the y range" :
-				    "", d->err != NULL ? " sd" : "");
+				    d->style == PLOT_BAND ? ", band held within "
+				    "the y range" : "", d->style == PLOT_BAND ?
+				    "lower upper" : d->err != NULL ? "y sd" : "y");
 				put_points(f, d);
 			}
 			k++;
@@ -198,6 +200,8 @@ point_scale(const script_ctx *c)
 
 /* Size of the off-scale triangles. */
 #define OFFSCALE_PS 0.7
+/* The shading of a band: its curve's colour, this opaque. */
+#define BAND_FILL "fs transparent solid 0.22 noborder"
 
 /* Writes the terminal and the figure-wide look. */
 static void
@@ -296,7 +300,7 @@ put_text(FILE *f, const script_ctx *c, int n, const plot_text *t)
  * or an off-scale triangle. */
 static void
 put_mark(FILE *f, const script_ctx *c, int *nlabel, int *narrow,
-    const plot_mark *m)
+    int *nobject, const plot_mark *m)
 {
 	double xm = (m->x0 + m->x1) / 2 / c->win, y = m->y / c->hin;
 	double bar = 0.35 * m->pt / 72.0 / c->hin;
@@ -321,6 +325,13 @@ put_mark(FILE *f, const script_ctx *c, int *nlabel, int *narrow,
 		    "ls %d pt 9 ps %.3g front\n", ++*nlabel, xm, y, m->style,
 		    OFFSCALE_PS * point_scale(c));
 		break;
+	case SAMPLE_BAND:
+		fprintf(f, "set object %d rect from screen %.5f, screen %.5f "
+		    "to screen %.5f, screen %.5f fc rgb '%s' " BAND_FILL
+		    " front\n", ++*nobject, m->x0 / c->win, y - 1.4 * bar,
+		    m->x1 / c->win, y + 1.4 * bar,
+		    model_colour[(m->style - 1) % NMODEL_STYLES]);
+		break;
 	}
 }
 
@@ -330,7 +341,7 @@ static void
 put_panel(FILE *f, const script_ctx *c, int i, int *block)
 {
 	const plot_panel_layout *pl = &c->layout->panel[i];
-	int j, nlabel = 0, narrow = 0;
+	int j, nlabel = 0, narrow = 0, nobject = 0;
 
 	fprintf(f, "\n# panel %d\n", i + 1);
 	fprintf(f, "set lmargin at screen %.5f\nset rmargin at screen %.5f\n"
@@ -339,14 +350,14 @@ put_panel(FILE *f, const script_ctx *c, int i, int *block)
 	    pl->y1 / c->hin);
 	put_axis(f, "x", &pl->axis[0]);
 	put_axis(f, "y", &pl->axis[1]);
-	fputs("unset label\nunset arrow\n", f);
+	fputs("unset label\nunset arrow\nunset object\n", f);
 	if (i == 0)
 		for (j = 0; j < c->layout->ntext; j++)
 			put_text(f, c, ++nlabel, &c->layout->text[j]);
 	for (j = 0; j < pl->ntext; j++)
 		put_text(f, c, ++nlabel, &pl->text[j]);
 	for (j = 0; j < pl->nmark; j++)
-		put_mark(f, c, &nlabel, &narrow, &pl->mark[j]);
+		put_mark(f, c, &nlabel, &narrow, &nobject, &pl->mark[j]);
 	fprintf(f, "%s xzeroaxis%s\n", pl->impulses ? "set" : "unset",
 	    pl->impulses ? " lt -1 lw 0.8" : "");
 	if (pl->ndrawn == 0) {
@@ -373,6 +384,9 @@ put_panel(FILE *f, const script_ctx *c, int i, int *block)
 			fprintf(f, " using 1:2 with points ls %d", d->ls);
 		else if (d->style == PLOT_ERRORBARS)
 			fprintf(f, " using 1:2:3 with yerrorbars ls %d", d->ls);
+		else if (d->style == PLOT_BAND)
+			fprintf(f, " using 1:2:3 with filledcurves ls %d "
+			    BAND_FILL, d->ls);
 		else
 			fprintf(f, " using 1:2 with impulses ls %d", d->ls);
 		fputs(" notitle", f);

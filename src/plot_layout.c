@@ -541,7 +541,8 @@ make_texts(pass_ctx *c, int i)
 		if (!has_text(s->title))
 			continue;
 		kind = s->style == PLOT_POINTS ? SAMPLE_POINT :
-		    s->style == PLOT_ERRORBARS ? SAMPLE_ERRORBAR : SAMPLE_LINE;
+		    s->style == PLOT_ERRORBARS ? SAMPLE_ERRORBAR :
+		    s->style == PLOT_BAND ? SAMPLE_BAND : SAMPLE_LINE;
 		if (add_mark(pl, kind, dr->ls, x, x + SAMPLE_LEN * lem, y,
 		    pp->legend_pt) < 0 ||
 		    add_text(&pl->text, &pl->ntext, tx, y, pp->legend_pt,

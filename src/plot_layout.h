@@ -51,7 +51,7 @@ typedef struct plot_box {
 
 /* A legend sample. */
 enum plot_sample { SAMPLE_LINE, SAMPLE_POINT, SAMPLE_ERRORBAR,
-	SAMPLE_OFFSCALE };
+	SAMPLE_OFFSCALE, SAMPLE_BAND };
 typedef struct plot_mark {
 	enum plot_sample kind;
 	int style;		/* gnuplot line style */
@@ -67,7 +67,8 @@ typedef struct plot_drawn {
 	enum plot_style style;
 	int ls;			/* gnuplot line style */
 	int n;
-	double *x, *y, *err;	/* owned; err only for PLOT_ERRORBARS */
+	double *x, *y, *err;	/* owned; err only for PLOT_ERRORBARS, and
+				 * for PLOT_BAND its upper edge */
 } plot_drawn;
 
 typedef struct plot_tick {
