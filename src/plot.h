@@ -65,10 +65,12 @@ typedef struct plot_panel {
 	int has_xrange, has_yrange;	/* non-zero: use the limits below */
 	double xmin, xmax, ymin, ymax;
 	/* Without has_yrange the y range keeps the measured points (every
-	 * series but PLOT_LINES) in view and cuts model curves that go
-	 * further than the points' spread beyond them, marking each cut
-	 * spike "off scale"; without measured points the curves' own 5-95 %
-	 * spread serves.  yfit_all non-zero: the range holds everything. */
+	 * series but PLOT_LINES and PLOT_BAND) in view and cuts model
+	 * curves that go further than the points' spread beyond them,
+	 * marking each cut spike "off scale"; without measured points the
+	 * curves' own 5-95 % spread serves.  yfit_all non-zero: the range
+	 * holds everything but bands.  A band never widens the range: it
+	 * is held within it. */
 	int yfit_all;
 	enum plot_key key;
 	const plot_series *series;

@@ -1,8 +1,9 @@
 /* unit_band.c - the confidence band of band.h against a propagation of
  * the same covariance by central differences: the band's half width at
  * a few frequencies off the data's grid, for the moduli and the phases,
- * under the free variables and under psd's reparametrisation (L of
- * K = L L^T), equals z sqrt(g^T V g) with g by central differences of
+ * under the free variables, under psd's reparametrisation (L of
+ * K = L L^T) and with a tie (K2[z,z] = 0.8 K3[z,z], its derivative
+ * folded into its source's), equals z sqrt(g^T V g) with g by central differences of
  * fitprob_expand and response_phase.  Two copies of one table stacked
  * (one model fitted to both, every entry shared) narrow it by
  * sqrt((n - r) / (2 n - r)), n data residuals, rank r: half the
@@ -19,6 +20,7 @@
 #include "model.h"
 #include "response.h"
 #include "table.h"
+#include "ties.h"
 #include "util.h"
 #include "tap.h"
 
@@ -212,6 +214,20 @@ main(void)
 		    "(worst difference %.2g)", want, worst);
 		band_free(&b1);
 		band_free(&b2);
+	}
+	{	/* a tie: the target follows its source */
+		double dm, dp;
+		int rc = ties_add(m, model_param_find(m, "K2[z,z]"),
+		    model_param_find(m, "K3[z,z]"), -1, 0.8, &err);
+
+		tap_ok(rc == BD_OK && band_compute(m, (const table *const *)&t,
+		    1, &o, f, NGRID, &b, &err) == BD_OK, "tied: band_compute "
+		    "runs (%s)", rc == BD_OK ? "ok" : err.msg);
+		dm = check_band(m, t, FIT_FREE, &b, f, &dp);
+		tap_ok(dm < 1e-4 && dp < 1e-4 && b.n == 35, "tied: the half "
+		    "widths are z sqrt(g^T V g) over the 35 variables left "
+		    "(worst relative difference %.2g, phases %.2g)", dm, dp);
+		band_free(&b);
 	}
 	for (i = 0; i < m->np; i++)
 		m->par[i].frozen = 1;
