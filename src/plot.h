@@ -23,7 +23,12 @@ enum plot_style {
 	PLOT_LINES,		/* a model curve: coloured line, own dash type */
 	PLOT_POINTS,		/* measured data: black open markers */
 	PLOT_ERRORBARS,		/* measured data with err[] = sd: markers, bars */
-	PLOT_IMPULSES		/* residuals: bars from zero, zero line drawn */
+	PLOT_IMPULSES,		/* residuals: bars from zero, zero line drawn */
+	PLOT_BAND		/* a model's confidence band: shaded from y
+				 * to yhi in the colour of the next curve
+				 * (list it just before its curve, which is
+				 * then drawn over it); like a curve, it is
+				 * cut at the y range and never widens it */
 };
 
 /* Where a panel's legend goes. */
@@ -48,6 +53,7 @@ typedef struct plot_series {
 	const double *x;	/* n values */
 	const double *y;	/* n values; NAN leaves a gap */
 	const double *err;	/* n values, PLOT_ERRORBARS only */
+	const double *yhi;	/* n values, PLOT_BAND only: the upper edge */
 } plot_series;
 
 typedef struct plot_panel {
@@ -59,10 +65,12 @@ typedef struct plot_panel {
 	int has_xrange, has_yrange;	/* non-zero: use the limits below */
 	double xmin, xmax, ymin, ymax;
 	/* Without has_yrange the y range keeps the measured points (every
-	 * series but PLOT_LINES) in view and cuts model curves that go
-	 * further than the points' spread beyond them, marking each cut
-	 * spike "off scale"; without measured points the curves' own 5-95 %
-	 * spread serves.  yfit_all non-zero: the range holds everything. */
+	 * series but PLOT_LINES and PLOT_BAND) in view and cuts model
+	 * curves that go further than the points' spread beyond them,
+	 * marking each cut spike "off scale"; without measured points the
+	 * curves' own 5-95 % spread serves.  yfit_all non-zero: the range
+	 * holds everything but bands.  A band never widens the range: it
+	 * is held within it. */
 	int yfit_all;
 	enum plot_key key;
 	const plot_series *series;
