@@ -53,6 +53,24 @@ run_text(char *buf, size_t n, const fitlog_entry *e)
 	return buf;
 }
 
+/* The sets of joint fit e, under its row: each set's J and chi2, and the
+ * entries fitted per set. */
+static void
+print_sets(const fitlog_entry *e)
+{
+	int i;
+
+	printf("      sets");
+	for (i = 0; i < e->nsets; i++)
+		printf("%s %s J %.4g chi2 %.4g", i ? "," : "", e->sets[i].name,
+		    e->sets[i].J, e->sets[i].chi2);
+	printf("; per set:");
+	for (i = 0; i < e->nper && strcmp(e->per[i].set, e->sets[0].name) == 0;
+	    i++)
+		printf(" %s", e->per[i].par);
+	printf("%s\n", i == 0 ? " none" : "");
+}
+
 /* fits: a title, then one line a logged fit, within 80 columns for
  * model names of up to 10 characters (a time below 1000 s). */
 static void
@@ -89,12 +107,14 @@ print_log(const fitlog *log)
 		    e->constraint, e->margin, e->resolved), seed,
 		    run_text(run, sizeof run, e), e->converged < 0 ? "-" :
 		    e->converged ? "yes" : "no", time, class_text(e->cls));
+		if (e->nsets > 0)
+			print_sets(e);
 	}
 }
 
 static const char *const record_keys[] = { "num", "kind", "model", "J",
 	"total", "chi2", "constraint", "margin", "resolved", "seed", "starts",
-	"converged", "time", "class", "params", NULL };
+	"converged", "time", "class", "params", "sets", "per", NULL };
 
 /* The number v of key into *out, or CMD_FAIL after saying why. */
 static int
@@ -185,11 +205,79 @@ record_params(session *s, const char *v, const fitlog_entry *e,
 	return CMD_OK;
 }
 
+/* The sets= field of fits record: NAME:J:chi2 a set, separated by
+ * commas, into e. */
+static int
+record_sets(session *s, const char *v, fitlog_entry *e)
+{
+	const char *p = v;
+	char *end;
+	size_t len;
+
+	for (e->nsets = 0; *p != '\0'; e->nsets++) {
+		fitlog_set *f = &e->sets[e->nsets];
+
+		len = strcspn(p, ":");
+		if (e->nsets == JOINT_MAX_SETS || len == 0 ||
+		    len >= sizeof f->name || p[len] != ':')
+			break;
+		snprintf(f->name, sizeof f->name, "%.*s", (int)len, p);
+		f->J = strtod(p + len + 1, &end);
+		if (end == p + len + 1 || *end != ':')
+			break;
+		p = end + 1;
+		f->chi2 = strtod(p, &end);
+		if (end == p || (*end != ',' && *end != '\0'))
+			break;
+		p = *end ? end + 1 : end;
+	}
+	if (*p != '\0' || e->nsets == 0)
+		return cmd_error(s, "fits record: sets=%s: expected NAME:J:chi2 "
+		    "a set, separated by commas", v);
+	return CMD_OK;
+}
+
+/* The per= field of fits record: ENTRY@SET:VALUE, separated by
+ * semicolons, into e->per (malloc'd, the caller frees it). */
+static int
+record_per(session *s, const char *v, fitlog_entry *e)
+{
+	const char *p = v, *at, *colon;
+	joint_entry *x;
+	char *end;
+	int n = 1;
+
+	for (at = v; *at; at++)
+		n += *at == ';';
+	if ((e->per = calloc((size_t)n, sizeof *e->per)) == NULL)
+		return cmd_error(s, "out of memory");
+	for (e->nper = 0; e->nper < n; e->nper++) {
+		x = &e->per[e->nper];
+		colon = strchr(p, ':');
+		at = colon != NULL ? memchr(p, '@', (size_t)(colon - p)) : NULL;
+		if (at == NULL || at == p || colon == at + 1 ||
+		    at - p >= (int)sizeof x->par ||
+		    colon - at - 1 >= (int)sizeof x->set)
+			break;
+		snprintf(x->par, sizeof x->par, "%.*s", (int)(at - p), p);
+		snprintf(x->set, sizeof x->set, "%.*s", (int)(colon - at - 1),
+		    at + 1);
+		x->v = strtod(colon + 1, &end);
+		if (end == colon + 1 || (*end != ';' && *end != '\0'))
+			break;
+		p = end + 1;
+	}
+	if (e->nper < n)
+		return cmd_error(s, "fits record: per=%s: expected ENTRY@SET:"
+		    "VALUE, separated by semicolons", v);
+	return CMD_OK;
+}
+
 /* fits record k=v...: one entry as save session writes it. */
 static int
 fits_record(session *s, int argc, char **argv)
 {
-	const char *v[15] = { NULL };
+	const char *v[17] = { NULL };
 	model *m = NULL;
 	double x[11];
 	fitlog_entry e;
@@ -225,10 +313,15 @@ fits_record(session *s, int argc, char **argv)
 	    e.cls > POLES_UNSTABLE)
 		return cmd_error(s, "fits record: constraint= or class= out of "
 		    "range");
-	if (v[14] != NULL && record_params(s, v[14], &e, &m) != CMD_OK)
+	if ((v[15] != NULL && record_sets(s, v[15], &e) != CMD_OK) ||
+	    (v[16] != NULL && record_per(s, v[16], &e) != CMD_OK) ||
+	    (v[14] != NULL && record_params(s, v[14], &e, &m) != CMD_OK)) {
+		free(e.per);
 		return CMD_FAIL;
+	}
 	i = fitlog_add_entry(s->fits, &e, m, &err);
 	free(m);
+	free(e.per);
 	if (i != BD_OK)
 		return cmd_error(s, "%s", err.msg);
 	return CMD_OK;
@@ -267,6 +360,7 @@ typedef struct side {
 	double J[CH_COUNT], J_total;	/* J_total NAN: no data to say */
 	char constraint[64];
 	int cls;
+	const fitlog_entry *e;	/* the logged fit, or NULL for a model */
 } side;
 
 /* Resolves word into d: "fit:N" is logged fit N, anything else a model
@@ -293,6 +387,7 @@ side_of(session *s, const char *word, side *d)
 			return cmd_error(s, "diff: %s: no such fit in the log "
 			    "('fits' lists them as fit:N)", word);
 		d->m = e->m;
+		d->e = e;
 	} else {
 		i = session_find_model(s, word);
 		if (i < 0)
@@ -418,6 +513,93 @@ diff_params(rows *r, const model *a, const model *b)
 	}
 }
 
+/* The sets of d, comma separated, or "-" for one set. */
+static void
+sets_text(char *buf, size_t n, const side *d)
+{
+	size_t len = 0;
+	int i;
+
+	snprintf(buf, n, "-");
+	for (i = 0; d->e != NULL && i < d->e->nsets && len < n; i++)
+		len += snprintf(buf + len, n - len, "%s%s", i ? "," : "",
+		    d->e->sets[i].name);
+}
+
+/* A per-set value of a joint fit: entry ENTRY@SET of d, or NULL. */
+static const joint_entry *
+per_of(const side *d, const char *par, const char *set)
+{
+	int i;
+
+	for (i = 0; d->e != NULL && i < d->e->nper; i++)
+		if (strcmp(d->e->per[i].par, par) == 0 &&
+		    strcmp(d->e->per[i].set, set) == 0)
+			return &d->e->per[i];
+	return NULL;
+}
+
+/* A row of x's number against y's (NULL: y has none), in the order a
+ * then b (flip: x is b's). */
+static void
+row_side(rows *r, const char *what, double x, const double *y, int flip)
+{
+	char vx[32];
+
+	if (y != NULL) {
+		row_numbers(r, what, flip ? *y : x, flip ? x : *y);
+		return;
+	}
+	snprintf(vx, sizeof vx, "%.10g", x);
+	row(r, what, flip ? "(none)" : vx, flip ? vx : "(none)");
+}
+
+/* The rows of joint fit x against y (flip: x is b): each set's J and
+ * chi2, and the per-set values; what both have is a's row alone. */
+static void
+diff_sets(rows *r, const side *x, const side *y, int flip)
+{
+	const fitlog_entry *e = x->e, *o = y->e;
+	const joint_entry *w;
+	char what[104];
+	int i, m;
+
+	for (i = 0; e != NULL && i < e->nsets; i++) {
+		const fitlog_set *f = &e->sets[i], *g = NULL;
+
+		for (m = 0; o != NULL && m < o->nsets; m++)
+			if (strcmp(o->sets[m].name, f->name) == 0)
+				g = &o->sets[m];
+		if (g != NULL && flip)
+			continue;
+		snprintf(what, sizeof what, "J %s", f->name);
+		row_side(r, what, f->J, g != NULL ? &g->J : NULL, flip);
+		snprintf(what, sizeof what, "chi2 %s", f->name);
+		row_side(r, what, f->chi2, g != NULL ? &g->chi2 : NULL, flip);
+	}
+	for (i = 0; e != NULL && i < e->nper; i++) {
+		w = per_of(y, e->per[i].par, e->per[i].set);
+		if (w != NULL && flip)
+			continue;
+		snprintf(what, sizeof what, "%s@%s", e->per[i].par,
+		    e->per[i].set);
+		row_side(r, what, e->per[i].v, w != NULL ? &w->v : NULL, flip);
+	}
+}
+
+/* The rows of a joint fit: its sets, then diff_sets both ways. */
+static void
+diff_joint(rows *r, const side *a, const side *b)
+{
+	char va[256], vb[256];
+
+	sets_text(va, sizeof va, a);
+	sets_text(vb, sizeof vb, b);
+	row(r, "sets", va, vb);
+	diff_sets(r, a, b, 0);
+	diff_sets(r, b, a, 1);
+}
+
 static int
 cmd_diff(session *s, int argc, char **argv)
 {
@@ -445,6 +627,8 @@ cmd_diff(session *s, int argc, char **argv)
 	}
 	row(&r, "class", class_text(a.cls), class_text(b.cls));
 	row(&r, "constraint", a.constraint, b.constraint);
+	if ((a.e != NULL && a.e->nsets > 0) || (b.e != NULL && b.e->nsets > 0))
+		diff_joint(&r, &a, &b);
 	if (a.m != NULL && b.m != NULL)
 		diff_params(&r, a.m, b.m);
 	else
@@ -472,7 +656,9 @@ const cmd cmd_table_fits[] = {
 	  "its refine ended at a stationary point (converged); class is\n"
 	  "passive, stable (but not passive) or unstable.  'fits add' logs\n"
 	  "the current model as it is (an imported or hand-set parameter\n"
-	  "set), with its J on the data.  save session keeps the log, each\n"
+	  "set), with its J on the data.  A joint fit (sets=) has a second\n"
+	  "line: each set's J and chi2 (they add up to the row's), and the\n"
+	  "entries fitted per set.  save session keeps the log, each\n"
 	  "fit's parameters too: it writes a 'fits record' line a fit, which\n"
 	  "load session reads (over the model of the fit's name, which the\n"
 	  "session loads first; a fit whose model is gone or has changed its\n"
@@ -484,7 +670,9 @@ const cmd cmd_table_fits[] = {
 	  "'fits' lists them.  Prints one row for each thing that differs: J\n"
 	  "total and J per channel (a model's on the session's data), the\n"
 	  "class, the constraint (a model's is the session's), and each\n"
-	  "entry's value, frozen mark, bounds and tie; an entry one side lacks\n"
+	  "entry's value, frozen mark, bounds and tie; of joint fits also the\n"
+	  "sets, each set's J and chi2 and each per-set value (K1[z,z]@a).  An\n"
+	  "entry one side lacks\n"
 	  "shows as (none).  Numbers that agree to 10 significant digits\n"
 	  "count as equal.  Equal sides print 'no differences'.",
 	  cmd_diff, NULL, NULL, NULL, CMD_ARGS(ARG_MODEL), NULL },

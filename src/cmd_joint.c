@@ -10,6 +10,7 @@
 #include "cmd_joint.h"
 #include "dataset.h"
 #include "fit.h"
+#include "fitlog.h"
 #include "joint.h"
 #include "options.h"
 #include "selector.h"
@@ -241,6 +242,22 @@ print_vars(session *s, const jsetup *j, const unsigned char *per)
 	}
 }
 
+/* Logs the joint fit (fitlog.h), or warns that it cannot. */
+static void
+log_fit(session *s, const char *kind, const jsetup *j, const joint *jp,
+    const unsigned char *per, const fit_options *o, const joint_result *res)
+{
+	const char *names[JOINT_MAX_SETS];
+	bd_error err;
+	int i;
+
+	for (i = 0; i < j->n; i++)
+		names[i] = s->sets[j->idx[i]]->name;
+	if (fitlog_add_joint(s->fits, kind, S_MODEL(s), o, jp, names, per,
+	    res, strcmp(kind, "fit") == 0, &err) != BD_OK)
+		cmd_warn(s, "%s; this fit is not logged", err.msg);
+}
+
 int
 cmd_joint_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 {
@@ -281,6 +298,8 @@ cmd_joint_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 		print_ic(&ic);
 		print_vars(s, &j, per);
 		rc = keep(s, &j, per);
+		if (rc == CMD_OK)
+			log_fit(s, argv[0], &j, &jp, per, &o, &res);
 		joint_free(&jp);
 		if (cut)
 			cmd_warn(s, "interrupted; the best parameters found "

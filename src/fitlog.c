@@ -6,6 +6,7 @@
 #include "fitlog.h"
 #include "objective.h"
 #include "poles.h"
+#include "residual.h"
 #include "response.h"
 
 struct fitlog {
@@ -26,8 +27,10 @@ fitlog_free(fitlog *log)
 
 	if (log == NULL)
 		return;
-	for (k = 0; k < log->n; k++)
+	for (k = 0; k < log->n; k++) {
 		free(log->e[k].m);
+		free(log->e[k].per);
+	}
 	free(log->e);
 	free(log);
 }
@@ -72,8 +75,9 @@ class_of(const model *m)
 	return cls;
 }
 
-/* Appends e, with a copy of m when m is not NULL (and its class), under
- * the next number.  On error the log is as it was. */
+/* Appends e, with a copy of m when m is not NULL (and its class) and
+ * of e's per values, under the next number.  On error the log is as it
+ * was. */
 static int
 append(fitlog *log, fitlog_entry *e, const model *m, bd_error *err)
 {
@@ -87,9 +91,20 @@ append(fitlog *log, fitlog_entry *e, const model *m, bd_error *err)
 		log->cap = cap;
 	}
 	e->m = NULL;
-	if (m != NULL) {
-		if ((e->m = malloc(sizeof *e->m)) == NULL)
+	if (e->nper > 0) {
+		joint_entry *per = malloc(sizeof *per * (size_t)e->nper);
+
+		if (per == NULL)
 			return bd_fail(err, BD_ERR_NOMEM, "fits: out of memory");
+		memcpy(per, e->per, sizeof *per * (size_t)e->nper);
+		e->per = per;
+	} else
+		e->per = NULL;
+	if (m != NULL) {
+		if ((e->m = malloc(sizeof *e->m)) == NULL) {
+			free(e->per);
+			return bd_fail(err, BD_ERR_NOMEM, "fits: out of memory");
+		}
 		memcpy(e->m, m, sizeof *m);
 		e->cls = class_of(m);
 	}
@@ -126,27 +141,105 @@ entry_init(fitlog_entry *e, const char *kind, const char *name)
 	e->cls = -1;
 }
 
+/* What a fit of kind e->kind ran into e: its value chi2, o's constraint
+ * and seed (not a refine's), its starts, whether its refine (not a
+ * ga's) ended "converged" by message, and its time. */
+static void
+put_run(fitlog_entry *e, const fit_options *o, double chi2, int nstarts,
+    const char *message, double time_s)
+{
+	e->chi2 = chi2;
+	e->constraint = o->constraint;
+	e->margin = o->margin;
+	e->resolved = o->resolved;
+	if (strcmp(e->kind, "refine") != 0)
+		e->seed = (long long)o->ga.seed;
+	e->starts = nstarts;
+	if (strcmp(e->kind, "ga") != 0)
+		e->converged = strncmp(message, "converged", 9) == 0;
+	e->time_s = time_s;
+}
+
 int
 fitlog_add_fit(fitlog *log, const char *kind, const model *m,
     const fit_options *o, const fit_result *res, int nstarts,
     bd_error *err)
 {
 	fitlog_entry e;
-	int refined = strcmp(kind, "ga") != 0;
 
 	entry_init(&e, kind, m->name);
 	put_J(&e, &res->r);
-	e.chi2 = res->final_value;
-	e.constraint = o->constraint;
-	e.margin = o->margin;
-	e.resolved = o->resolved;
-	if (strcmp(kind, "refine") != 0)
-		e.seed = (long long)o->ga.seed;
-	e.starts = nstarts;
-	if (refined)
-		e.converged = strncmp(res->message, "converged", 9) == 0;
-	e.time_s = res->time_s;
+	put_run(&e, o, res->final_value, nstarts, res->message, res->time_s);
 	return append(log, &e, m, err);
+}
+
+/* Set s of j into e->sets[s] and its J into e's sums; its per-set
+ * values onto e->per (room for them there). */
+static int
+put_set(fitlog_entry *e, const joint *j, int s, const char *name,
+    const unsigned char *per, bd_error *err)
+{
+	const joint_set *js = &j->set[s];
+	objective_result r;
+	residual_ic ic;
+	response_ws *ws = response_alloc(js->m, js->t->n);
+	int rc, ch, p;
+
+	if (ws == NULL)
+		return bd_fail(err, BD_ERR_NOMEM, "fits: out of memory");
+	rc = objective_eval(js->m, NULL, js->t, NULL, &r, ws);
+	response_free(ws);
+	if (rc != BD_OK)
+		return bd_fail(err, rc, "fits: set %s: the response cannot be "
+		    "solved (%s)", name, bd_strerror(rc));
+	if ((rc = residual_criteria(js->m, js->t, js->fp.constraint,
+	    js->fp.objective, 0, &ic, err)) != BD_OK)
+		return rc;
+	snprintf(e->sets[s].name, sizeof e->sets[s].name, "%s", name);
+	e->sets[s].J = r.total;
+	e->sets[s].chi2 = ic.chi2;
+	for (ch = 0; ch < CH_COUNT; ch++)
+		if (r.have[ch]) {
+			e->have[ch] = 1;
+			e->J[ch] += r.J[ch];
+		}
+	e->J_total += r.total;
+	for (p = 0; p < js->m->np; p++)
+		if (per[p]) {
+			joint_entry *v = &e->per[e->nper++];
+
+			snprintf(v->set, sizeof v->set, "%s", name);
+			model_param_name(js->m, p, v->par, sizeof v->par);
+			v->v = js->m->par[p].value;
+		}
+	return BD_OK;
+}
+
+int
+fitlog_add_joint(fitlog *log, const char *kind, const model *m,
+    const fit_options *o, const joint *j, const char *const *names,
+    const unsigned char *per, const joint_result *res, int nstarts,
+    bd_error *err)
+{
+	fitlog_entry e;
+	joint_entry *buf = NULL;
+	int s, p, nper = 0, rc = BD_OK;
+
+	entry_init(&e, kind, m->name);
+	for (p = 0; p < m->np; p++)
+		nper += per[p] != 0;
+	if (nper > 0 && (buf = malloc(sizeof *buf * (size_t)nper *
+	    (size_t)j->nsets)) == NULL)
+		return bd_fail(err, BD_ERR_NOMEM, "fits: out of memory");
+	e.per = buf;	/* append copies it */
+	e.nsets = j->nsets;
+	for (s = 0; s < j->nsets && rc == BD_OK; s++)
+		rc = put_set(&e, j, s, names[s], per, err);
+	put_run(&e, o, res->final_value, nstarts, res->message, res->time_s);
+	if (rc == BD_OK)
+		rc = append(log, &e, m, err);
+	free(buf);
+	return rc;
 }
 
 int
@@ -211,6 +304,12 @@ fitlog_write_script(const fitlog *log, FILE *fp)
 		    "class=%d", e->J_total, e->chi2, e->constraint, e->margin,
 		    e->resolved, e->seed, e->starts, e->converged, e->time_s,
 		    e->cls);
+		for (i = 0; i < e->nsets; i++)
+			fprintf(fp, "%s%s:%.17g:%.17g", i ? "," : " sets=",
+			    e->sets[i].name, e->sets[i].J, e->sets[i].chi2);
+		for (i = 0; i < e->nper; i++)
+			fprintf(fp, "%s%s@%s:%.17g", i ? ";" : " per=",
+			    e->per[i].par, e->per[i].set, e->per[i].v);
 		fputs(e->m != NULL ? " params=" : "", fp);
 		for (i = 0; e->m != NULL && i < e->m->np; i++) {
 			const model_param *p = &e->m->par[i];

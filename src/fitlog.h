@@ -8,7 +8,9 @@
  * the time it took, the class of the model it gave, and a copy of that
  * model, so that two fits can be compared entry by entry later.  A model
  * that was not fitted here (an imported parameter set, diagnose's chosen
- * extension) can be logged with its J on the data.
+ * extension) can be logged with its J on the data.  A joint fit of
+ * several data sets logs each set's J and chi2, and the values its
+ * per-set entries took in each set.
  *
  * The log never prints; fitlog_write_script writes it to a file for
  * save session, as lines that `fits record` reads back. */
@@ -18,11 +20,19 @@
 #include <stdio.h>
 
 #include "fit.h"
+#include "joint.h"
 #include "model.h"
 #include "status.h"
 #include "table.h"
 
 #define FITLOG_KIND_MAX 12
+
+/* One data set of a joint fit: its name, J total (eqs. 16-21) and its
+ * part of chi2. */
+typedef struct fitlog_set {
+	char name[32];
+	double J, chi2;
+} fitlog_set;
 
 typedef struct fitlog_entry {
 	int num;		/* 1, 2, ... in the order of the session */
@@ -45,6 +55,12 @@ typedef struct fitlog_entry {
 	model *m;		/* a copy of the model after the fit, owned by
 				   the log; NULL when read from a session
 				   file */
+	int nsets;		/* data sets of a joint fit; 0 for one set,
+				   whose J and chi2 are then the sums */
+	fitlog_set sets[JOINT_MAX_SETS];
+	int nper;		/* per-set values of a joint fit */
+	joint_entry *per;	/* nper of them, set by set, in the model's
+				   order within a set; owned by the log */
 } fitlog_entry;
 
 typedef struct fitlog fitlog;
@@ -68,6 +84,17 @@ int fitlog_add_fit(fitlog *log, const char *kind, const model *m,
     const fit_options *o, const fit_result *res, int nstarts,
     bd_error *err);
 
+/* Adds the result of a joint fit (joint.h): kind as for fitlog_add_fit,
+ * m the current model after it, j the joint problem (its sets' models
+ * fitted), names[s] the name of set s, per[p] != 0 for the entries of m
+ * fitted per set.  J per channel and J total are the sums over the sets
+ * (with no J*), chi2 res->final_value.  Returns BD_OK, or BD_ERR_NOMEM
+ * or BD_ERR_SINGULAR with err filled and the log as it was. */
+int fitlog_add_joint(fitlog *log, const char *kind, const model *m,
+    const fit_options *o, const joint *j, const char *const *names,
+    const unsigned char *per, const joint_result *res, int nstarts,
+    bd_error *err);
+
 /* Adds m, named name, as a model not fitted here (kind "eval" or
  * "diagnose"), with its J on t (jstar as objective_eval takes it, may be
  * NULL).  Returns BD_OK, or BD_ERR_NOMEM, BD_ERR_SINGULAR or
@@ -75,8 +102,8 @@ int fitlog_add_fit(fitlog *log, const char *kind, const model *m,
 int fitlog_add_model(fitlog *log, const char *kind, const char *name,
     const model *m, const table *t, const double *jstar, bd_error *err);
 
-/* Adds a copy of e as it is, with a copy of m (NULL: without a model,
- * and e's class kept): what `fits record` reads back from a session
+/* Adds a copy of e as it is (its per values copied), with a copy of m
+ * (NULL: without a model, and e's class kept): what `fits record` reads back from a session
  * file.  It keeps its number when that is above every number in the
  * log, else gets the next one (a session loaded into one that has fits
  * already).  Returns BD_OK or BD_ERR_NOMEM with err filled. */
@@ -86,7 +113,9 @@ int fitlog_add_entry(fitlog *log, const fitlog_entry *e, const model *m,
 /* Writes one `fits record` line an entry to fp, with every number to
  * 17 digits, so that a session script replays the log: with params=,
  * the value, bounds and frozen mark of each parameter of its model,
- * value/lo/hi/frozen, separated by commas, in the model's order. */
+ * value/lo/hi/frozen, separated by commas, in the model's order; a
+ * joint fit's sets as sets=NAME:J:chi2,... and its per-set values as
+ * per=ENTRY@SET:VALUE;... */
 void fitlog_write_script(const fitlog *log, FILE *fp);
 
 #endif
