@@ -325,8 +325,10 @@ const cmd cmd_table_core[] = {
 	  "fit, refine, ga, set, freeze, thaw, bound, sensor, load, import,\n"
 	  "edit, clone, extend, use and source each leave a snapshot of every\n"
 	  "model as it was before them; undo puts the newest back, and again\n"
-	  "goes further back (up to 32).  The data, settings and files are\n"
-	  "not touched.", cmd_undo, NULL, NULL, NULL, 0, NULL },
+	  "goes further back (up to 32).  The snapshot holds the 'per' marks\n"
+	  "and per-set values (ENTRY@SET) too, so undo takes back per, unper,\n"
+	  "set ENTRY@SET and joint fits to the last digit.  The data, settings\n"
+	  "and files are not touched.", cmd_undo, NULL, NULL, NULL, 0, NULL },
 	{ "source", "source FILE", "run the commands of a script in this "
 	  "session (load session FILE is the same)",
 	  "The lines run as in batch mode: an error names FILE:LINE and\n"

@@ -13,7 +13,9 @@
 #include "fitlog.h"
 #include "joint.h"
 #include "options.h"
+#include "rules.h"
 #include "selector.h"
+#include "util.h"
 
 /* differ: an entry differs between the sets when letting it do lowers
  * AICc and BIC both by more than this (diagnose's threshold). */
@@ -616,7 +618,9 @@ const cmd cmd_table_joint[] = {
 	  "(one value for every set) unless 'per SEL' marks it per set: each\n"
 	  "set then has its own copy, named ENTRY@SET (K1[z,z]@a), with the\n"
 	  "entry's flags and bounds, which 'per' lists, 'show K1[z,z]@a'\n"
-	  "shows and 'set K1[z,z]@a 50000' sets; save session keeps them.\n"
+	  "shows and 'set K1[z,z]@a 50000' sets (within the entry's bounds,\n"
+	  "as set checks it); save session keeps them, and undo takes back\n"
+	  "per, unper and set ENTRY@SET.\n"
 	  "After a joint fit the model holds the shared values and the\n"
 	  "current set's per-set ones (the first set's when the current one\n"
 	  "was not fitted).  The objective sums every set's residuals in its\n"
@@ -624,10 +628,11 @@ const cmd cmd_table_joint[] = {
 	  "points or less noise weighs more; the Jacobian stays analytic.\n"
 	  "Under psd an entry L(K)[a,b] is per set when K[a,b] is.  The marks\n"
 	  "are kept by name across models.",
-	  cmd_per, NULL, NULL, NULL, CMD_ARGS(ARG_SELECTOR), NULL },
+	  cmd_per, NULL, NULL, NULL, CMD_CHANGES_MODELS |
+	  CMD_ARGS(ARG_SELECTOR), NULL },
 	{ "unper", "unper SEL...|all", "share entries between the data sets "
-	  "again", NULL, cmd_per, NULL, NULL, NULL, CMD_ARGS(ARG_SELECTOR),
-	  NULL },
+	  "again", NULL, cmd_per, NULL, NULL, NULL, CMD_CHANGES_MODELS |
+	  CMD_ARGS(ARG_SELECTOR), NULL },
 	{ "differ", "differ SEL... [sets=A,B,...|all]", "say which entries "
 	  "differ between data sets (joint fits, AICc and BIC)",
 	  "Refines the joint fit of the sets (all by default) with every\n"
@@ -682,19 +687,25 @@ cmd_joint_set(session *s, const char *word, const char *value)
 {
 	model *m = S_MODEL(s);
 	const char *set;
-	char name[64], *end;
+	char name[64];
+	bd_error err;
 	double v;
-	int p;
+	int p, rc;
 
 	if (split_at(s, word, &p, &set) != CMD_OK)
 		return CMD_FAIL;
-	v = strtod(value, &end);
-	if (end == value || *end != '\0')
-		return cmd_error(s, "%s: not a number", value);
-	if (!model_value_ok(m->par[p].kind, v))
-		return cmd_error(s, "%s %s: %s", word, value,
-		    model_value_rule(m->par[p].kind));
+	if ((rc = util_parse_double(value, &v)) != BD_OK)
+		return cmd_error(s, "'%s': %s", value, rc == BD_ERR_RANGE ?
+		    "number out of range" : "not a number");
 	model_param_name(m, p, name, sizeof name);
+	/* set's own check, the message naming ENTRY@SET for ENTRY */
+	if (rules_check(m, p, v, 0, &err) != BD_OK) {
+		size_t len = strlen(name);
+
+		if (strncmp(err.msg, name, len) == 0 && err.msg[len] == ':')
+			return cmd_error(s, "%s%s", word, err.msg + len);
+		return cmd_error(s, "%s: %s", word, err.msg);
+	}
 	if (state(s) == NULL || joint_state_put(s->joint, set, name, v) !=
 	    BD_OK)
 		return cmd_error(s, "out of memory");

@@ -497,6 +497,52 @@ joint_state_free(joint_state *js)
 	free(js);
 }
 
+joint_state *
+joint_state_copy(const joint_state *js, int *failed)
+{
+	joint_state *c;
+
+	*failed = 0;
+	if (js == NULL)
+		return NULL;
+	if ((c = calloc(1, sizeof *c)) == NULL)
+		goto fail;
+	c->nper = c->capper = js->nper;
+	c->nval = c->capval = js->nval;
+	if ((js->nper > 0 && (c->per = malloc(sizeof *c->per *
+	    (size_t)js->nper)) == NULL) || (js->nval > 0 && (c->val =
+	    malloc(sizeof *c->val * (size_t)js->nval)) == NULL))
+		goto fail;
+	if (js->nper > 0)
+		memcpy(c->per, js->per, sizeof *c->per * (size_t)js->nper);
+	if (js->nval > 0)
+		memcpy(c->val, js->val, sizeof *c->val * (size_t)js->nval);
+	return c;
+fail:
+	joint_state_free(c);
+	*failed = 1;
+	return NULL;
+}
+
+int
+joint_state_same(const joint_state *a, const joint_state *b)
+{
+	int i;
+
+	if ((a ? a->nper : 0) != (b ? b->nper : 0) ||
+	    (a ? a->nval : 0) != (b ? b->nval : 0))
+		return 0;
+	for (i = 0; a != NULL && i < a->nper; i++)
+		if (strcmp(a->per[i], b->per[i]) != 0)
+			return 0;
+	for (i = 0; a != NULL && i < a->nval; i++)
+		if (strcmp(a->val[i].set, b->val[i].set) != 0 ||
+		    strcmp(a->val[i].par, b->val[i].par) != 0 ||
+		    memcmp(&a->val[i].v, &b->val[i].v, sizeof a->val[i].v) != 0)
+			return 0;
+	return 1;
+}
+
 extern void dsyev_(char *jobz, char *uplo, int *n, double *a, int *lda,
     double *w, double *work, int *lwork, int *info);
 

@@ -150,6 +150,12 @@ int joint_state_put(joint_state *js, const char *set, const char *par,
     double v);
 /* Forgets the values of data set set (dropped). */
 void joint_state_forget_set(joint_state *js, const char *set);
+/* A copy of js (NULL for NULL), owned by the caller; NULL with *failed
+ * set when out of memory. */
+joint_state *joint_state_copy(const joint_state *js, int *failed);
+/* Whether a and b hold the same marks and values, in the same order, to
+ * the last bit (NULL is the same as empty). */
+int joint_state_same(const joint_state *a, const joint_state *b);
 /* Frees js itself too; NULL is fine. */
 void joint_state_free(joint_state *js);
 

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "joint.h"
 #include "undo.h"
 
 struct undo_state {
@@ -33,6 +34,8 @@ undo_snap_free(undo_snap *snap)
 {
 	free(snap->models);
 	snap->models = NULL;
+	joint_state_free(snap->joint);
+	snap->joint = NULL;
 }
 
 int
@@ -109,7 +112,7 @@ undo_renamed(session *s, const char *from, const char *to)
 void
 undo_before(session *s, undo_snap *snap, int take, int n, char **w)
 {
-	int i, len = 0;
+	int i, len = 0, failed;
 
 	memset(snap, 0, sizeof *snap);
 	if (!take)
@@ -119,6 +122,9 @@ undo_before(session *s, undo_snap *snap, int take, int n, char **w)
 	snap->models = malloc((size_t)s->nmodels * sizeof *snap->models);
 	for (i = 0; snap->models != NULL && i < s->nmodels; i++)
 		memcpy(&snap->models[i], s->models[i], sizeof(model));
+	snap->joint = joint_state_copy(s->joint, &failed);
+	if (failed)
+		undo_snap_free(snap);	/* no snapshot rather than half a one */
 	for (i = 0; i < n && len < (int)sizeof snap->what - 1; i++)
 		len += snprintf(snap->what + len, sizeof snap->what - len,
 		    "%s%s", i ? " " : "", w[i]);
@@ -173,6 +179,8 @@ undo_after(session *s, undo_snap *snap, const char *why, unsigned saved,
 	changed = snap->nmodels != s->nmodels || snap->cur != s->cur;
 	for (i = 0; i < s->nmodels && !changed; i++)
 		changed = !undo_model_same(&snap->models[i], s->models[i]);
+	if (!changed)
+		changed = !joint_state_same(snap->joint, s->joint);
 	track(s, snap, why, saved, rc);
 	return changed;
 }
@@ -193,6 +201,7 @@ undo_keep(session *s, undo_snap *snap)
 	}
 	u->entry[u->n++] = *snap;
 	snap->models = NULL;
+	snap->joint = NULL;
 }
 
 int
@@ -259,6 +268,9 @@ undo_pop(session *s, char *what, size_t size, int *left)
 	}
 	s->nmodels = e->nmodels;
 	s->cur = e->cur;
+	joint_state_free(s->joint);
+	s->joint = e->joint;
+	e->joint = NULL;
 	snprintf(what, size, "%s", e->what);
 	undo_snap_free(e);
 	u->n--;

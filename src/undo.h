@@ -6,7 +6,9 @@
  * (not the lines of a sourced script, which count with it) keep their
  * snapshots (undo_keep).  A command that changes any model leaves a
  * snapshot of every model as they were before it; undo_pop puts the
- * newest back, and repeating it goes further back.  A model is
+ * newest back, and repeating it goes further back.  The snapshot holds
+ * the per-set marks and values of joint fits (joint.h) too, so that
+ * undo after per, unper, set ENTRY@SET or a joint fit brings them back.  A model is
  * "modified" from the moment a command changes it until it is loaded
  * from or saved to a file.  This is state alone: it never prints,
  * prompts or reads files, and reports through return values. */
@@ -24,6 +26,7 @@ typedef struct undo_snap {
 	int nmodels, cur;
 	model *models;		/* nmodels copies, or NULL: none taken or
 				 * out of memory */
+	struct joint_state *joint;	/* a copy of the session's, or NULL */
 	char what[96];		/* the command line, for messages */
 	int skipped;		/* the command was not run */
 } undo_snap;
@@ -32,13 +35,15 @@ typedef struct undo_snap {
 enum { UNDO_SAVED_CURRENT = 1, UNDO_SAVED_ALL = 2 };
 
 /* Before the command of words w[0..n-1]: takes the snapshot of every
- * model when take is set, else leaves snap empty. */
+ * model and of the per-set state when take is set, else (or out of
+ * memory) leaves snap empty. */
 void undo_before(session *s, undo_snap *snap, int take, int n, char **w);
 
 /* After the command (rc its result, 0 for success): the models it
  * changed or added are modified, marked with why (its name); then, when
  * it succeeded, saved (UNDO_SAVED_*) clears the marks it says.  Returns
- * 1 when snap holds a snapshot and the models differ from it, else 0.
+ * 1 when snap holds a snapshot and the models or the per-set state
+ * differ from it, else 0.
  * snap is left as it is (undo_keep or undo_snap_free it). */
 int undo_after(session *s, undo_snap *snap, const char *why, unsigned saved,
     int rc);
@@ -58,7 +63,8 @@ const model *undo_snap_find(const undo_snap *snap, const char *name);
  * parameter with its bounds and flag. */
 int undo_model_same(const model *a, const model *b);
 
-/* Puts the models back as in the newest snapshot, which is dropped; the
+/* Puts the models and the per-set state back as in the newest snapshot,
+ * which is dropped; the
  * models that changes are modified afterwards.  Copies its command line
  * into what (size bytes) and the number of snapshots left into *left.
  * Returns BD_OK, BD_ERR_RANGE when there is nothing to undo, or
