@@ -49,7 +49,7 @@ g1=$(timed one 'ga gens=150')
 g5=$(timed five 'ga gens=150')
 f1=$(timed one 'ga gens=40
 refine max_iter=500')
-f5=$(timed five 'fit gens=40 max_iter=500')
+f5=$(timed five 'fit gens=40 max_iter=500 starts=1')
 awk -v r1="$r1" -v n1="$n1" -v r5="$r5" -v n5="$n5" -v g1="$g1" \
     -v g5="$g5" -v f1="$f1" -v f5="$f5" 'BEGIN {
 	printf "joint_refine_iter_ratio %.2f x\n", (r5 / n5) / (r1 / n1)

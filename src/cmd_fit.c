@@ -655,7 +655,9 @@ const cmd cmd_table_fit[] = {
 	  "keeps them as the data set's range (see 'help range').\n"
 	  "sets=A,B,...|all (fit, ga, refine) fits the model to those data\n"
 	  "sets at once, from the current values, the entries 'per' marks\n"
-	  "per set (see 'help per'); the GA's box and the refine are fit's.",
+	  "per set (see 'help per'); the GA's box and the refine are fit's,\n"
+	  "and fit sets= runs its starts= (with screen_iter= and budget=) in\n"
+	  "parallel on threads=, the same for any thread count.",
 	  cmd_fitc, NULL, options_fit_keys, NULL,
 	  CMD_CHANGES_MODELS | CMD_SHOWS_MOVED | CMD_LOGS_RESULT |
 	  CMD_READS_DATA, NULL },

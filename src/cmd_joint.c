@@ -194,8 +194,9 @@ run(session *s, jsetup *j, const unsigned char *per, const fit_options *o,
 	    &err);
 	if (rc != BD_OK)
 		return cmd_error(s, "%s", err.msg);
-	rc = joint_fit(jp, o, do_ga, do_refine, &session_interrupted, res,
-	    &err);
+	rc = do_ga && do_refine ? joint_fit_starts(jp, per, o,
+	    &session_interrupted, res, &err) : joint_fit(jp, o, do_ga,
+	    do_refine, &session_interrupted, res, &err);
 	if (rc == BD_ERR_INTERRUPTED) {
 		session_use_interrupt(s);
 		if (interrupted == NULL) {
@@ -256,7 +257,7 @@ log_fit(session *s, const char *kind, const jsetup *j, const joint *jp,
 	for (i = 0; i < j->n; i++)
 		names[i] = s->sets[j->idx[i]]->name;
 	if (fitlog_add_joint(s->fits, kind, S_MODEL(s), o, jp, names, per,
-	    res, strcmp(kind, "fit") == 0, &err) != BD_OK)
+	    res, res->nstarts, &err) != BD_OK)
 		cmd_warn(s, "%s; this fit is not logged", err.msg);
 }
 
@@ -294,9 +295,13 @@ cmd_joint_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 		    "%d per set; objective %s\n", argv[0], j.n, jp.n,
 		    jp.nshared, jp.n - jp.nshared, o.objective ==
 		    FIT_OBJ_WEIGHTED ? "weighted" : "noise");
-		printf("value %.6g -> %.6g (%s; %d generations, %d "
-		    "iterations, %.3f s)\n", res.start_value, res.final_value,
-		    res.message, res.ga_gens, res.iterations, res.time_s);
+		printf("value %.6g -> %.6g (%s; ", res.start_value,
+		    res.final_value, res.message);
+		if (res.nstarts > 0)
+			printf("%d start%s%s, ", res.nstarts, res.nstarts == 1 ?
+			    "" : "s", res.budget_hit ? " (the budget's)" : "");
+		printf("%d generations, %d iterations, %.3f s)\n", res.ga_gens,
+		    res.iterations, res.time_s);
 		print_ic(&ic);
 		print_vars(s, &j, per);
 		rc = keep(s, &j, per);
@@ -626,6 +631,10 @@ const cmd cmd_table_joint[] = {
 	  "was not fitted).  The objective sums every set's residuals in its\n"
 	  "own noise units (objective noise, or weighted), so a set with more\n"
 	  "points or less noise weighs more; the Jacobian stays analytic.\n"
+	  "fit sets= runs fit's starts (starts=, screen_iter=, budget=) in\n"
+	  "parallel on threads=, each a GA of its own seed and a short\n"
+	  "refine, and refines the best in full; the same seed gives the same\n"
+	  "fit whatever the thread count.\n"
 	  "Under psd an entry L(K)[a,b] is per set when K[a,b] is.  The marks\n"
 	  "are kept by name across models.",
 	  cmd_per, NULL, NULL, NULL, CMD_CHANGES_MODELS |

@@ -289,13 +289,11 @@ joint_criteria(const joint *j, residual_ic *ic, bd_error *err)
 	return BD_OK;
 }
 
-/* The GA over the joint box from x, which takes its best point when
- * that is better. */
-static int
-run_ga(joint *j, const fit_options *o, double *x, double fx,
-    volatile sig_atomic_t *stop, joint_result *res, bd_error *err)
+int
+joint_ga(joint *j, const ga_options *go, double *x, double fx,
+    volatile sig_atomic_t *stop, int *gens, bd_error *err)
 {
-	ga_workspace *w = ga_alloc(j->n, &o->ga);
+	ga_workspace *w = ga_alloc(j->n, go);
 	double *box = malloc(sizeof *box * 2 * (size_t)j->n);
 	double *xb = malloc(sizeof *xb * (size_t)j->n), best;
 	int *scale = malloc(sizeof *scale * (size_t)j->n), i, rc;
@@ -315,7 +313,7 @@ run_ga(joint *j, const fit_options *o, double *x, double fx,
 	if (rc == BD_OK || rc == BD_ERR_INTERRUPTED) {
 		ga_best(w, xb, &best);
 		ga_get_progress(w, &gp);
-		res->ga_gens = gp.generation;
+		*gens = gp.generation;
 		if (isfinite(best) && best < fx)
 			memcpy(x, xb, sizeof *x * (size_t)j->n);
 	} else
@@ -328,9 +326,11 @@ out:
 	return rc;
 }
 
-int
-joint_fit(joint *j, const fit_options *o, int do_ga, int do_refine,
-    volatile sig_atomic_t *stop, joint_result *res, bd_error *err)
+/* joint_fit from x0 (NULL: the models' current values). */
+static int
+fit_from(joint *j, const fit_options *o, const double *x0, int do_ga,
+    int do_refine, volatile sig_atomic_t *stop, joint_result *res,
+    bd_error *err)
 {
 	double *x = malloc(sizeof *x * (size_t)j->n), t0 = util_now(), v;
 	refine_options ro = o->refine;
@@ -341,7 +341,10 @@ joint_fit(joint *j, const fit_options *o, int do_ga, int do_refine,
 	memset(&sum, 0, sizeof sum);
 	if (x == NULL)
 		return bd_fail(err, BD_ERR_NOMEM, "out of memory");
-	joint_start(j, x);
+	if (x0 != NULL)
+		memcpy(x, x0, sizeof *x * (size_t)j->n);
+	else
+		joint_start(j, x);
 	res->start_value = joint_value(x, j, 0);
 	if (!isfinite(res->start_value)) {
 		free(x);
@@ -349,7 +352,8 @@ joint_fit(joint *j, const fit_options *o, int do_ga, int do_refine,
 		    "evaluated at its current parameters");
 	}
 	if (do_ga)
-		rc = run_ga(j, o, x, res->start_value, stop, res, err);
+		rc = joint_ga(j, &o->ga, x, res->start_value, stop,
+		    &res->ga_gens, err);
 	if (rc == BD_OK && do_refine) {
 		ro.stop = stop;
 		ro.progress = NULL;
@@ -378,6 +382,20 @@ joint_fit(joint *j, const fit_options *o, int do_ga, int do_refine,
 	refine_summary_free(&sum);
 	free(x);
 	return rc;
+}
+
+int
+joint_fit(joint *j, const fit_options *o, int do_ga, int do_refine,
+    volatile sig_atomic_t *stop, joint_result *res, bd_error *err)
+{
+	return fit_from(j, o, NULL, do_ga, do_refine, stop, res, err);
+}
+
+int
+joint_refine_at(joint *j, const fit_options *o, const double *x,
+    volatile sig_atomic_t *stop, joint_result *res, bd_error *err)
+{
+	return fit_from(j, o, x, 0, 1, stop, res, err);
 }
 
 /* Per-set marks and values ------------------------------------------- */

@@ -103,10 +103,19 @@ int joint_criteria(const joint *j, residual_ic *ic, bd_error *err);
 int joint_std_errors(joint *j, const residual_ic *ic, double *se,
     bd_error *err);
 
+/* The GA (go) over joint_search_box from x, whose value is fx; x takes
+ * its best point when that is better.  *gens the generations run.
+ * Returns BD_OK, BD_ERR_INTERRUPTED (stop set; x as said) or
+ * BD_ERR_NOMEM. */
+int joint_ga(joint *j, const ga_options *go, double *x, double fx,
+    volatile sig_atomic_t *stop, int *gens, bd_error *err);
+
 /* What joint_fit did. */
 typedef struct joint_result {
 	double start_value, final_value;	/* joint_value */
-	int ga_gens, iterations;
+	int ga_gens, iterations;	/* every start's, added */
+	int nstarts;		/* starts run (joint_fit_starts); 0 */
+	int budget_hit;		/* the budget stopped the launching */
 	double time_s;
 	char message[256];
 } joint_result;
@@ -120,6 +129,27 @@ typedef struct joint_result {
  * status. */
 int joint_fit(joint *j, const fit_options *o, int do_ga, int do_refine,
     volatile sig_atomic_t *stop, joint_result *res, bd_error *err);
+
+/* joint_fit's refine alone, from the joint variables x (n doubles, not
+ * the models' values; the models keep the better of x and the refine's
+ * end). */
+int joint_refine_at(joint *j, const fit_options *o, const double *x,
+    volatile sig_atomic_t *stop, joint_result *res, bd_error *err);
+
+/* fit's strategy on the joint problem (joint_starts.c): o->starts
+ * starts (o->starts 0: as many as o->budget_s allows; with a budget no
+ * new one is launched once it is spent), each a GA of its own seed
+ * (search_seed of o->ga.seed and its index) then a refine of at most
+ * o->screen_iter iterations, run in parallel on o->threads threads
+ * (0: all cores), each thread on its own copy of the problem built with
+ * per and o as joint_init; then the best start refined in full by
+ * joint_fit.  A start depends on its index alone and ties go to the
+ * lower index, so the result does not depend on the thread count.  The
+ * models keep the best point, never a worse one than the start.
+ * Returns as joint_fit does; an interrupt skips the full refine. */
+int joint_fit_starts(joint *j, const unsigned char *per,
+    const fit_options *o, volatile sig_atomic_t *stop, joint_result *res,
+    bd_error *err);
 
 /* Which entries are per set, and the per-set values, by name, so that
  * they survive a change of model: "K1[z,z]" per set, and

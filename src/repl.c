@@ -17,7 +17,10 @@
 
 #include "cmd.h"
 #include "cmd_undo.h"
+#include "dataset.h"
+#include "extend.h"
 #include "frontend.h"
+#include "options.h"
 #include "util.h"
 
 #define HISTORY_MAX 1000
@@ -246,10 +249,13 @@ cand_add_list(const char *text, const char *const *list)
 		cand_add(text, *list);
 }
 
-/* The key=value options of c, offered as "key=". */
+/* The key=value options of c, offered as "key=": for fit, ga and
+ * refine (the commands with their keys that change models) also the
+ * range= and sets= they take before their options. */
 static void
 cand_add_options(const char *text, const cmd *c)
 {
+	static const char *const fitting[] = { "range=", "sets=", NULL };
 	const char *const *k;
 	char buf[64];
 
@@ -257,6 +263,27 @@ cand_add_options(const char *text, const cmd *c)
 		snprintf(buf, sizeof buf, "%s=", *k);
 		cand_add(text, buf);
 	}
+	if ((c->options == options_fit_keys || c->options == options_ga_keys ||
+	    c->options == options_refine_keys) &&
+	    (c->flags & CMD_CHANGES_MODELS))
+		cand_add_list(text, fitting);
+}
+
+/* One item of a comma-separated value (sets=a,b kinds=rotation,...):
+ * word after what text has up to its last comma. */
+static void
+cand_add_item(const char *text, const char *word)
+{
+	const char *comma = strrchr(text, ',');
+	char buf[256];
+
+	if (comma == NULL) {
+		cand_add(text, word);
+		return;
+	}
+	snprintf(buf, sizeof buf, "%.*s%s", (int)(comma + 1 - text), text,
+	    word);
+	cand_add(text, buf);
 }
 
 /* The names of the session's models. */
@@ -278,8 +305,8 @@ cand_add_channels(const char *text)
 		cand_add(text, channel_name(ch));
 }
 
-/* Values of an option after "key=": models, channels and the words some
- * options take. */
+/* Values of an option after "key=": models, channels, data sets
+ * (sets=), diagnose's kinds (kinds=) and the words some options take. */
 static void
 cand_add_values(const char *text, const char *key)
 {
@@ -287,6 +314,7 @@ cand_add_values(const char *text, const char *key)
 	static const char *const losses[] = { "none", "huber", "cauchy",
 	    NULL };
 	static const char *const yranges[] = { "auto", NULL };
+	int i;
 
 	if (strcmp(key, "model=") == 0)
 		cand_add_models(text);
@@ -298,6 +326,14 @@ cand_add_values(const char *text, const char *key)
 		cand_add_list(text, losses);
 	else if (strcmp(key, "yrange=") == 0)
 		cand_add_list(text, yranges);
+	else if (strcmp(key, "sets=") == 0) {
+		if (strchr(text, ',') == NULL)
+			cand_add(text, "all");
+		for (i = 0; i < repl_session->nsets; i++)
+			cand_add_item(text, repl_session->sets[i]->name);
+	} else if (strcmp(key, "kinds=") == 0)
+		for (i = 0; i < EXT_COUNT; i++)
+			cand_add_item(text, extend_kind_name(i));
 }
 
 /* Parameter names of the current model.  Entries of a matrix are offered
