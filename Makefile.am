@@ -38,7 +38,7 @@ libbiodyn_core_a_SOURCES = \
 	src/fitprob.c src/fitprob.h src/fitmap.h \
 	src/fitmap_free.c src/fitmap_sym.c src/fitmap_psd.c src/fitmap_stable.c \
 	src/fit.c src/fit.h src/fit_run.c src/joint.c src/joint.h \
-	src/joint_starts.c \
+	src/joint_starts.c src/joint_cv.c \
 	src/search.c src/search.h \
 	src/ga.c src/ga.h \
 	src/refine_ceres.cc src/refine.h \

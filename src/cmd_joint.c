@@ -9,6 +9,7 @@
 #include "cmd.h"
 #include "cmd_joint.h"
 #include "dataset.h"
+#include "diagnose.h"
 #include "fit.h"
 #include "fitlog.h"
 #include "joint.h"
@@ -492,34 +493,68 @@ differ_forward(session *s, jsetup *j, const unsigned char *want,
 	}
 }
 
+/* The CV error of j's sets under per from the models from (joint_cv
+ * with diagnose's folds). */
+static int
+cv_of(session *s, jsetup *j, model *const *from, const unsigned char *per,
+    const fit_options *o, double *e)
+{
+	bd_error err;
+
+	if (joint_cv(from, (const table *const *)j->view, j->n, per, o,
+	    diag_default_options().nblocks, &session_interrupted, e, &err) !=
+	    BD_OK)
+		return cmd_error(s, "%s", err.msg);
+	return CMD_OK;
+}
+
 /* Prints each selected entry's verdict: one chosen per set against it
- * shared again, one left shared by its last trial. */
+ * shared again, one left shared by its last trial; beside dAICc and
+ * dBIC the CV gain of per set over shared (1 - its held-out error over
+ * the shared one's), which must pass too, as diagnose's does. */
 static int
 differ_print(session *s, jsetup *j, const unsigned char *want,
     unsigned char *per, const fit_options *o, dmodels best,
     const residual_ic *ic0, double *da, double *db)
 {
+	const double cv_min = diag_default_options().cv_min;
 	residual_ic ic;
 	char name[64];
-	int p, i;
+	double cv0, cv, gain;
+	int p, i, ic_ok, cv_ok;
 
+	if (cv_of(s, j, best, per, o, &cv0) != CMD_OK)
+		return CMD_FAIL;
 	for (p = 0; p < best[0]->np; p++) {
 		if (!want[p] || best[0]->par[p].frozen)
 			continue;
 		model_param_name(best[0], p, name, sizeof name);
-		if (!per[p]) {
-			printf("%s does not differ between the sets (dAICc %.1f, "
-			    "dBIC %.1f)\n", name, da[p], db[p]);
-			continue;
-		}
-		per[p] = 0;
-		if (trial(s, j, best, per, o, &ic) != CMD_OK)
+		per[p] = !per[p];
+		if (cv_of(s, j, best, per, o, &cv) != CMD_OK)
 			return CMD_FAIL;
-		per[p] = 1;
-		printf("%s differs between the sets (dAICc %.1f, dBIC %.1f):",
-		    name, ic0->aicc - ic.aicc, ic0->bic - ic.bic);
-		for (i = 0; i < j->n; i++)
-			printf(" %s %.6g", s->sets[j->idx[i]]->name,
+		per[p] = !per[p];
+		gain = per[p] ? 1.0 - cv0 / cv : 1.0 - cv / cv0;
+		if (per[p]) {
+			per[p] = 0;
+			if (trial(s, j, best, per, o, &ic) != CMD_OK)
+				return CMD_FAIL;
+			per[p] = 1;
+			da[p] = ic0->aicc - ic.aicc;
+			db[p] = ic0->bic - ic.bic;
+		}
+		ic_ok = per[p] != 0;
+		cv_ok = gain > cv_min;
+		printf("%s %s between the sets (dAICc %.1f, dBIC %.1f, CV gain "
+		    "%.2f)", name, ic_ok && cv_ok ? "differs" : "does not differ",
+		    da[p], db[p], gain);
+		if (ic_ok && !cv_ok)
+			printf(": AICc and BIC say it differs, cross-validation "
+			    "does not");
+		else if (!ic_ok && cv_ok)
+			printf(": cross-validation says it differs, AICc and BIC "
+			    "do not");
+		for (i = 0; ic_ok && cv_ok && i < j->n; i++)
+			printf("%s %s %.6g", i ? "" : ":", s->sets[j->idx[i]]->name,
 			    best[i]->par[p].value);
 		printf("\n");
 	}
@@ -643,17 +678,22 @@ const cmd cmd_table_joint[] = {
 	  "again", NULL, cmd_per, NULL, NULL, NULL, CMD_CHANGES_MODELS |
 	  CMD_ARGS(ARG_SELECTOR), NULL },
 	{ "differ", "differ SEL... [sets=A,B,...|all]", "say which entries "
-	  "differ between data sets (joint fits, AICc and BIC)",
+	  "differ between data sets (joint fits, AICc, BIC and CV)",
 	  "Refines the joint fit of the sets (all by default) with every\n"
 	  "entry SEL selects shared (and the entries 'per' marks per set),\n"
 	  "then, from there, each selected free entry per set in turn, and\n"
 	  "compares the two by AICc and BIC (n every set's measured values, k\n"
 	  "the joint variables + 1): an entry differs when both fall by more\n"
 	  "than 10, one entry at a time, the best first (forward selection).\n"
-	  "It prints 'K1[z,z] differs between the sets (dAICc -1101.2, dBIC\n"
-	  "-1093.5): a 32439.3 b 45715.6 c 62547.8' and 'C1[z,z] does not\n"
-	  "differ ...', and leaves the model as it was.  Start from a joint\n"
-	  "fit (fit sets=...), since differ refines.",
+	  "Beside them it gives the CV gain of per set over shared, as\n"
+	  "diagnose does: 1 - the held-out error over the shared one's, on 5\n"
+	  "interleaved folds of every set's frequencies, each refitted\n"
+	  "without its fold; an entry differs only when the gain is above\n"
+	  "0.1 too, and where AICc and CV disagree the line says so.  It\n"
+	  "prints 'K1[z,z] differs between the sets (dAICc -1101.2, dBIC\n"
+	  "-1093.5, CV gain 0.96): a 32439.3 b 45715.6 c 62547.8' and\n"
+	  "'C1[z,z] does not differ ...', and leaves the model as it was.\n"
+	  "Start from a joint fit (fit sets=...), since differ refines.",
 	  cmd_differ, NULL, NULL, NULL, CMD_ARGS(ARG_SELECTOR), NULL },
 	{ NULL }
 };

@@ -151,6 +151,19 @@ int joint_fit_starts(joint *j, const unsigned char *per,
     const fit_options *o, volatile sig_atomic_t *stop, joint_result *res,
     bd_error *err);
 
+/* Cross-validation of the joint fit of the models m against the tables
+ * t under per and o (as joint_init takes them), as diagnose does it:
+ * each set's frequencies split into nfolds interleaved folds
+ * (residual_cv_interleaved); for each fold, copies of the models are
+ * refined (joint_fit's refine) to every set without that fold, and
+ * their squared residuals in noise units on that fold of every set
+ * (the full tables' fitting problems) are added into *cv_err.  m and t
+ * are not changed.  Returns BD_OK, BD_ERR_INVAL (a set with fewer than
+ * 2 nfolds frequencies), BD_ERR_INTERRUPTED or the refits' status. */
+int joint_cv(model *const *m, const table *const *t, int nsets,
+    const unsigned char *per, const fit_options *o, int nfolds,
+    volatile sig_atomic_t *stop, double *cv_err, bd_error *err);
+
 /* Which entries are per set, and the per-set values, by name, so that
  * they survive a change of model: "K1[z,z]" per set, and
  * K1[z,z]@A = 51000 for data set A.  Owned by the session. */
