@@ -9,10 +9,14 @@
 #include "cmd.h"
 #include "cmd_joint.h"
 #include "dataset.h"
+#include "diagnose.h"
 #include "fit.h"
+#include "fitlog.h"
 #include "joint.h"
 #include "options.h"
+#include "rules.h"
 #include "selector.h"
+#include "util.h"
 
 /* differ: an entry differs between the sets when letting it do lowers
  * AICc and BIC both by more than this (diagnose's threshold). */
@@ -191,8 +195,9 @@ run(session *s, jsetup *j, const unsigned char *per, const fit_options *o,
 	    &err);
 	if (rc != BD_OK)
 		return cmd_error(s, "%s", err.msg);
-	rc = joint_fit(jp, o, do_ga, do_refine, &session_interrupted, res,
-	    &err);
+	rc = do_ga && do_refine ? joint_fit_starts(jp, per, o,
+	    &session_interrupted, res, &err) : joint_fit(jp, o, do_ga,
+	    do_refine, &session_interrupted, res, &err);
 	if (rc == BD_ERR_INTERRUPTED) {
 		session_use_interrupt(s);
 		if (interrupted == NULL) {
@@ -241,6 +246,22 @@ print_vars(session *s, const jsetup *j, const unsigned char *per)
 	}
 }
 
+/* Logs the joint fit (fitlog.h), or warns that it cannot. */
+static void
+log_fit(session *s, const char *kind, const jsetup *j, const joint *jp,
+    const unsigned char *per, const fit_options *o, const joint_result *res)
+{
+	const char *names[JOINT_MAX_SETS];
+	bd_error err;
+	int i;
+
+	for (i = 0; i < j->n; i++)
+		names[i] = s->sets[j->idx[i]]->name;
+	if (fitlog_add_joint(s->fits, kind, S_MODEL(s), o, jp, names, per,
+	    res, res->nstarts, &err) != BD_OK)
+		cmd_warn(s, "%s; this fit is not logged", err.msg);
+}
+
 int
 cmd_joint_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 {
@@ -275,12 +296,18 @@ cmd_joint_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 		    "%d per set; objective %s\n", argv[0], j.n, jp.n,
 		    jp.nshared, jp.n - jp.nshared, o.objective ==
 		    FIT_OBJ_WEIGHTED ? "weighted" : "noise");
-		printf("value %.6g -> %.6g (%s; %d generations, %d "
-		    "iterations, %.3f s)\n", res.start_value, res.final_value,
-		    res.message, res.ga_gens, res.iterations, res.time_s);
+		printf("value %.6g -> %.6g (%s; ", res.start_value,
+		    res.final_value, res.message);
+		if (res.nstarts > 0)
+			printf("%d start%s%s, ", res.nstarts, res.nstarts == 1 ?
+			    "" : "s", res.budget_hit ? " (the budget's)" : "");
+		printf("%d generations, %d iterations, %.3f s)\n", res.ga_gens,
+		    res.iterations, res.time_s);
 		print_ic(&ic);
 		print_vars(s, &j, per);
 		rc = keep(s, &j, per);
+		if (rc == CMD_OK)
+			log_fit(s, argv[0], &j, &jp, per, &o, &res);
 		joint_free(&jp);
 		if (cut)
 			cmd_warn(s, "interrupted; the best parameters found "
@@ -466,34 +493,68 @@ differ_forward(session *s, jsetup *j, const unsigned char *want,
 	}
 }
 
+/* The CV error of j's sets under per from the models from (joint_cv
+ * with diagnose's folds). */
+static int
+cv_of(session *s, jsetup *j, model *const *from, const unsigned char *per,
+    const fit_options *o, double *e)
+{
+	bd_error err;
+
+	if (joint_cv(from, (const table *const *)j->view, j->n, per, o,
+	    diag_default_options().nblocks, &session_interrupted, e, &err) !=
+	    BD_OK)
+		return cmd_error(s, "%s", err.msg);
+	return CMD_OK;
+}
+
 /* Prints each selected entry's verdict: one chosen per set against it
- * shared again, one left shared by its last trial. */
+ * shared again, one left shared by its last trial; beside dAICc and
+ * dBIC the CV gain of per set over shared (1 - its held-out error over
+ * the shared one's), which must pass too, as diagnose's does. */
 static int
 differ_print(session *s, jsetup *j, const unsigned char *want,
     unsigned char *per, const fit_options *o, dmodels best,
     const residual_ic *ic0, double *da, double *db)
 {
+	const double cv_min = diag_default_options().cv_min;
 	residual_ic ic;
 	char name[64];
-	int p, i;
+	double cv0, cv, gain;
+	int p, i, ic_ok, cv_ok;
 
+	if (cv_of(s, j, best, per, o, &cv0) != CMD_OK)
+		return CMD_FAIL;
 	for (p = 0; p < best[0]->np; p++) {
 		if (!want[p] || best[0]->par[p].frozen)
 			continue;
 		model_param_name(best[0], p, name, sizeof name);
-		if (!per[p]) {
-			printf("%s does not differ between the sets (dAICc %.1f, "
-			    "dBIC %.1f)\n", name, da[p], db[p]);
-			continue;
-		}
-		per[p] = 0;
-		if (trial(s, j, best, per, o, &ic) != CMD_OK)
+		per[p] = !per[p];
+		if (cv_of(s, j, best, per, o, &cv) != CMD_OK)
 			return CMD_FAIL;
-		per[p] = 1;
-		printf("%s differs between the sets (dAICc %.1f, dBIC %.1f):",
-		    name, ic0->aicc - ic.aicc, ic0->bic - ic.bic);
-		for (i = 0; i < j->n; i++)
-			printf(" %s %.6g", s->sets[j->idx[i]]->name,
+		per[p] = !per[p];
+		gain = per[p] ? 1.0 - cv0 / cv : 1.0 - cv / cv0;
+		if (per[p]) {
+			per[p] = 0;
+			if (trial(s, j, best, per, o, &ic) != CMD_OK)
+				return CMD_FAIL;
+			per[p] = 1;
+			da[p] = ic0->aicc - ic.aicc;
+			db[p] = ic0->bic - ic.bic;
+		}
+		ic_ok = per[p] != 0;
+		cv_ok = gain > cv_min;
+		printf("%s %s between the sets (dAICc %.1f, dBIC %.1f, CV gain "
+		    "%.2f)", name, ic_ok && cv_ok ? "differs" : "does not differ",
+		    da[p], db[p], gain);
+		if (ic_ok && !cv_ok)
+			printf(": AICc and BIC say it differs, cross-validation "
+			    "does not");
+		else if (!ic_ok && cv_ok)
+			printf(": cross-validation says it differs, AICc and BIC "
+			    "do not");
+		for (i = 0; ic_ok && cv_ok && i < j->n; i++)
+			printf("%s %s %.6g", i ? "" : ":", s->sets[j->idx[i]]->name,
 			    best[i]->par[p].value);
 		printf("\n");
 	}
@@ -597,30 +658,42 @@ const cmd cmd_table_joint[] = {
 	  "(one value for every set) unless 'per SEL' marks it per set: each\n"
 	  "set then has its own copy, named ENTRY@SET (K1[z,z]@a), with the\n"
 	  "entry's flags and bounds, which 'per' lists, 'show K1[z,z]@a'\n"
-	  "shows and 'set K1[z,z]@a 50000' sets; save session keeps them.\n"
+	  "shows and 'set K1[z,z]@a 50000' sets (within the entry's bounds,\n"
+	  "as set checks it); save session keeps them, and undo takes back\n"
+	  "per, unper and set ENTRY@SET.\n"
 	  "After a joint fit the model holds the shared values and the\n"
 	  "current set's per-set ones (the first set's when the current one\n"
 	  "was not fitted).  The objective sums every set's residuals in its\n"
 	  "own noise units (objective noise, or weighted), so a set with more\n"
 	  "points or less noise weighs more; the Jacobian stays analytic.\n"
+	  "fit sets= runs fit's starts (starts=, screen_iter=, budget=) in\n"
+	  "parallel on threads=, each a GA of its own seed and a short\n"
+	  "refine, and refines the best in full; the same seed gives the same\n"
+	  "fit whatever the thread count.\n"
 	  "Under psd an entry L(K)[a,b] is per set when K[a,b] is.  The marks\n"
 	  "are kept by name across models.",
-	  cmd_per, NULL, NULL, NULL, CMD_ARGS(ARG_SELECTOR), NULL },
+	  cmd_per, NULL, NULL, NULL, CMD_CHANGES_MODELS |
+	  CMD_ARGS(ARG_SELECTOR), NULL },
 	{ "unper", "unper SEL...|all", "share entries between the data sets "
-	  "again", NULL, cmd_per, NULL, NULL, NULL, CMD_ARGS(ARG_SELECTOR),
-	  NULL },
+	  "again", NULL, cmd_per, NULL, NULL, NULL, CMD_CHANGES_MODELS |
+	  CMD_ARGS(ARG_SELECTOR), NULL },
 	{ "differ", "differ SEL... [sets=A,B,...|all]", "say which entries "
-	  "differ between data sets (joint fits, AICc and BIC)",
+	  "differ between data sets (joint fits, AICc, BIC and CV)",
 	  "Refines the joint fit of the sets (all by default) with every\n"
 	  "entry SEL selects shared (and the entries 'per' marks per set),\n"
 	  "then, from there, each selected free entry per set in turn, and\n"
 	  "compares the two by AICc and BIC (n every set's measured values, k\n"
 	  "the joint variables + 1): an entry differs when both fall by more\n"
 	  "than 10, one entry at a time, the best first (forward selection).\n"
-	  "It prints 'K1[z,z] differs between the sets (dAICc -1101.2, dBIC\n"
-	  "-1093.5): a 32439.3 b 45715.6 c 62547.8' and 'C1[z,z] does not\n"
-	  "differ ...', and leaves the model as it was.  Start from a joint\n"
-	  "fit (fit sets=...), since differ refines.",
+	  "Beside them it gives the CV gain of per set over shared, as\n"
+	  "diagnose does: 1 - the held-out error over the shared one's, on 5\n"
+	  "interleaved folds of every set's frequencies, each refitted\n"
+	  "without its fold; an entry differs only when the gain is above\n"
+	  "0.1 too, and where AICc and CV disagree the line says so.  It\n"
+	  "prints 'K1[z,z] differs between the sets (dAICc -1101.2, dBIC\n"
+	  "-1093.5, CV gain 0.96): a 32439.3 b 45715.6 c 62547.8' and\n"
+	  "'C1[z,z] does not differ ...', and leaves the model as it was.\n"
+	  "Start from a joint fit (fit sets=...), since differ refines.",
 	  cmd_differ, NULL, NULL, NULL, CMD_ARGS(ARG_SELECTOR), NULL },
 	{ NULL }
 };
@@ -663,19 +736,25 @@ cmd_joint_set(session *s, const char *word, const char *value)
 {
 	model *m = S_MODEL(s);
 	const char *set;
-	char name[64], *end;
+	char name[64];
+	bd_error err;
 	double v;
-	int p;
+	int p, rc;
 
 	if (split_at(s, word, &p, &set) != CMD_OK)
 		return CMD_FAIL;
-	v = strtod(value, &end);
-	if (end == value || *end != '\0')
-		return cmd_error(s, "%s: not a number", value);
-	if (!model_value_ok(m->par[p].kind, v))
-		return cmd_error(s, "%s %s: %s", word, value,
-		    model_value_rule(m->par[p].kind));
+	if ((rc = util_parse_double(value, &v)) != BD_OK)
+		return cmd_error(s, "'%s': %s", value, rc == BD_ERR_RANGE ?
+		    "number out of range" : "not a number");
 	model_param_name(m, p, name, sizeof name);
+	/* set's own check, the message naming ENTRY@SET for ENTRY */
+	if (rules_check(m, p, v, 0, &err) != BD_OK) {
+		size_t len = strlen(name);
+
+		if (strncmp(err.msg, name, len) == 0 && err.msg[len] == ':')
+			return cmd_error(s, "%s%s", word, err.msg + len);
+		return cmd_error(s, "%s: %s", word, err.msg);
+	}
 	if (state(s) == NULL || joint_state_put(s->joint, set, name, v) !=
 	    BD_OK)
 		return cmd_error(s, "out of memory");
