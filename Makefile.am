@@ -135,7 +135,8 @@ EXTRA_DIST += \
 	docs/table1-stable.bd \
 	docs/table1-stable.png \
 	docs/table1-rotation.bd \
-	docs/table1-rotation.png
+	docs/table1-rotation.png \
+	docs/joint-subjects.png
 
 man_MANS = man/biodyn.1
 EXTRA_DIST += $(man_MANS)
@@ -558,7 +559,7 @@ nodist_EXTRA_tests_unit_rotation_SOURCES = dummy.cxx
 
 # ---------------------------------------------------------------- bands
 # Confidence bands on the plotted model curves (plot ... band).
-SHELL_TESTS += tests/band.test
+SHELL_TESTS += tests/band.test tests/joint_example.test
 UNIT_TESTS += tests/unit_band
 tests_unit_band_SOURCES = tests/unit_band.c tests/tap.h
 tests_unit_band_LDADD = $(UNIT_LDADD)

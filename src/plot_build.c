@@ -547,13 +547,18 @@ build_figure(const session *s, const plot_request *r, figure_store *fs,
 	static const int all_order[CH_COUNT] = { CH_STHT_X, CH_STHT_Y,
 	    CH_STHT_Z, CH_APMS_X, CH_APMS_Y, CH_APMS_Z };
 	double lo, hi;
-	int ch, np = 0, present[CH_COUNT];
+	int ch, np = 0, one, present[CH_COUNT];
 
 	freq_span(s, r, fs, &lo, &hi);
 	memset(fig, 0, sizeof *fig);
-	/* With several models in the session, say which one this is. */
+	/* With several models in the session, say which one this is; an
+	 * overlay of sets with models of their own names each in its
+	 * legend. */
+	for (one = 1; one < r->nset && r->model[one] == r->model[0]; one++)
+		;
 	fig->title = r->title != NULL ? r->title : s->nmodels > 1 &&
-	    r->kind != FIG_COMPARE ? s->models[r->model[0]]->name : NULL;
+	    r->kind != FIG_COMPARE && one >= r->nset ?
+	    s->models[r->model[0]]->name : NULL;
 	fig->panels = fs->panel;
 	if (r->kind == FIG_RESIDUALS) {
 		if (s->data == NULL)

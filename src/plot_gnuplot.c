@@ -37,9 +37,10 @@ static const char *const model_colour[] = {
 	"#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9"
 };
 #define NMODEL_STYLES 6
-/* Measured data: black open circle, square, triangle, diamond. */
-static const int measured_pt[] = { 6, 4, 8, 12 };
-#define NMEASURED_STYLES 4
+/* Measured data: black open circle, square, triangle, diamond,
+ * inverted triangle, pentagon (an overlay of up to six sets). */
+static const int measured_pt[] = { 6, 4, 8, 12, 10, 14 };
+#define NMEASURED_STYLES 6
 
 /* The largest PNG side accepted, in pixels. */
 #define PNG_MAX 20000

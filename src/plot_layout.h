@@ -110,7 +110,7 @@ typedef struct plot_layout {
 
 /* The gnuplot line style of model curve k and measured series k. */
 #define PLOT_LS_MODEL(k) (1 + (k) % 6)
-#define PLOT_LS_MEASURED(k) (11 + (k) % 4)
+#define PLOT_LS_MEASURED(k) (11 + (k) % 6)
 #define PLOT_LS_IMPULSE 21
 
 /* Lays out fig (already checked) on a canvas of win x hin inches with the
