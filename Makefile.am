@@ -69,7 +69,8 @@ libbiodyn_cli_a_SOURCES = \
 	src/cmd_core.c src/cmd_io.c src/cmd_data.c src/cmd_data.h \
 	src/cmd_params.c src/cmd_eval.c \
 	src/cmd_settings.c src/cmd_fit.c src/cmd_fits.c src/cmd_diag.c \
-	src/cmd_joint.c src/cmd_joint.h \
+	src/cmd_joint.c src/cmd_joint.h src/cmd_joint_int.h \
+	src/cmd_differ.c \
 	src/cmd_diag_report.c src/cmd_diag_report.h \
 	src/cmd_plot.c src/cmd_tui.c \
 	src/plot_build.c src/plot_build.h \

@@ -239,6 +239,7 @@ extern const cmd cmd_table_plot[];	/* plot */
 extern const cmd cmd_table_diag[];	/* diagnose, extend, compare */
 extern const cmd cmd_table_tui[];	/* edit, view */
 extern const cmd cmd_table_fits[];	/* fits, diff */
-extern const cmd cmd_table_joint[];	/* per, unper, differ */
+extern const cmd cmd_table_joint[];	/* per, unper */
+extern const cmd cmd_table_differ[];	/* differ */
 
 #endif

@@ -1,5 +1,5 @@
 /* cmd_joint.c - several data sets fitted at once: per, unper, fit (ga,
- * refine) sets=A,B|all and differ (joint.h). */
+ * refine) sets=A,B|all, report sets= (joint.h); differ is in cmd_differ.c. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -8,6 +8,7 @@
 #include "cli_report.h"
 #include "cmd.h"
 #include "cmd_joint.h"
+#include "cmd_joint_int.h"
 #include "dataset.h"
 #include "diagnose.h"
 #include "fit.h"
@@ -18,10 +19,6 @@
 #include "selector.h"
 #include "util.h"
 
-/* differ: an entry differs between the sets when letting it do lowers
- * AICc and BIC both by more than this (diagnose's threshold). */
-#define DIFFER_DELTA 10.0
-
 static joint_state *
 state(session *s)
 {
@@ -30,16 +27,8 @@ state(session *s)
 	return s->joint;
 }
 
-/* The sets of a joint fit, their views and their models. */
-typedef struct jsetup {
-	int n;
-	int idx[JOINT_MAX_SETS];
-	table *view[JOINT_MAX_SETS];
-	model *m[JOINT_MAX_SETS];
-} jsetup;
-
-static void
-setup_free(jsetup *j)
+void
+jcmd_setup_free(jsetup *j)
 {
 	int i;
 
@@ -88,8 +77,8 @@ parse_sets(session *s, const char *v, jsetup *j)
 
 /* Builds each set's view and model: the current model with the values
  * stored for that set of its per-set entries. */
-static int
-setup_open(session *s, const char *v, jsetup *j)
+int
+jcmd_setup_open(session *s, const char *v, jsetup *j)
 {
 	const model *base = S_MODEL(s);
 	char name[64];
@@ -105,12 +94,12 @@ setup_open(session *s, const char *v, jsetup *j)
 		double x;
 
 		if ((j->m[i] = malloc(sizeof *j->m[i])) == NULL) {
-			setup_free(j);
+			jcmd_setup_free(j);
 			return cmd_error(s, "out of memory");
 		}
 		if (dataset_view(d, &j->view[i], &err) != BD_OK) {
 			free(j->m[i]);
-			setup_free(j);
+			jcmd_setup_free(j);
 			return cmd_error(s, "data set %s: %s", d->name, err.msg);
 		}
 		j->n = i + 1;
@@ -126,8 +115,8 @@ setup_open(session *s, const char *v, jsetup *j)
 }
 
 /* per[p] = 1 for each entry of the current model marked per set. */
-static int
-per_mask(session *s, unsigned char *per)
+int
+jcmd_per_mask(session *s, unsigned char *per)
 {
 	const model *m = S_MODEL(s);
 	char name[64];
@@ -142,8 +131,8 @@ per_mask(session *s, unsigned char *per)
 }
 
 /* The objective of joint fits: noise units (noise, or weighted). */
-static int
-joint_objective(session *s, fit_options *o)
+int
+jcmd_objective(session *s, fit_options *o)
 {
 	if (o->objective == FIT_OBJ_AUTO)
 		o->objective = FIT_OBJ_NOISE;
@@ -183,10 +172,10 @@ keep(session *s, const jsetup *j, const unsigned char *per)
 /* Runs one joint fit of j's models under per and o; fills ic and, when
  * interrupted is not NULL, sets it when SIGINT stopped the fit (its best
  * point kept).  Without interrupted an interrupt is an error (differ). */
-static int
-run(session *s, jsetup *j, const unsigned char *per, const fit_options *o,
-    int do_ga, int do_refine, joint *jp, joint_result *res,
-    residual_ic *ic, int *interrupted)
+int
+jcmd_run(session *s, jsetup *j, const unsigned char *per,
+    const fit_options *o, int do_ga, int do_refine, joint *jp,
+    joint_result *res, residual_ic *ic, int *interrupted)
 {
 	bd_error err;
 	int rc;
@@ -216,8 +205,8 @@ run(session *s, jsetup *j, const unsigned char *per, const fit_options *o,
 	return CMD_OK;
 }
 
-static void
-print_ic(const residual_ic *ic)
+void
+jcmd_print_ic(const residual_ic *ic)
 {
 	printf("chi2 %.6g  n %d  k %d  aicc %.6g  bic %.6g\n", ic->chi2, ic->n,
 	    ic->k, ic->aicc, ic->bic);
@@ -284,13 +273,13 @@ cmd_joint_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 			av[n++] = argv[i];
 	rc = options_fit_read(s, n, av, &o);
 	free(av);
-	if (rc != CMD_OK || joint_objective(s, &o) != CMD_OK ||
-	    setup_open(s, setsv, &j) != CMD_OK)
+	if (rc != CMD_OK || jcmd_objective(s, &o) != CMD_OK ||
+	    jcmd_setup_open(s, setsv, &j) != CMD_OK)
 		return CMD_FAIL;
-	per_mask(s, per);
+	jcmd_per_mask(s, per);
 	if (do_ga)
 		cmd_outcome_seed(s, (unsigned long)o.ga.seed);
-	rc = run(s, &j, per, &o, do_ga, do_refine, &jp, &res, &ic, &cut);
+	rc = jcmd_run(s, &j, per, &o, do_ga, do_refine, &jp, &res, &ic, &cut);
 	if (rc == CMD_OK) {
 		printf("joint %s of %d data sets: %d variables, %d shared, "
 		    "%d per set; objective %s\n", argv[0], j.n, jp.n,
@@ -303,7 +292,7 @@ cmd_joint_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 			    "" : "s", res.budget_hit ? " (the budget's)" : "");
 		printf("%d generations, %d iterations, %.3f s)\n", res.ga_gens,
 		    res.iterations, res.time_s);
-		print_ic(&ic);
+		jcmd_print_ic(&ic);
 		print_vars(s, &j, per);
 		rc = keep(s, &j, per);
 		if (rc == CMD_OK)
@@ -313,7 +302,7 @@ cmd_joint_stage(session *s, int argc, char **argv, int do_ga, int do_refine)
 			cmd_warn(s, "interrupted; the best parameters found "
 			    "are kept");
 	}
-	setup_free(&j);
+	jcmd_setup_free(&j);
 	return rc;
 }
 
@@ -352,13 +341,13 @@ cmd_joint_report(session *s, int argc, char **argv)
 		else
 			return cmd_error(s, "usage: report sets=A,B,...|all");
 	if (options_fit_read(s, 1, argv, &o) != CMD_OK ||
-	    joint_objective(s, &o) != CMD_OK ||
-	    setup_open(s, setsv, &j) != CMD_OK)
+	    jcmd_objective(s, &o) != CMD_OK ||
+	    jcmd_setup_open(s, setsv, &j) != CMD_OK)
 		return CMD_FAIL;
-	per_mask(s, per);
+	jcmd_per_mask(s, per);
 	if (joint_init(&jp, j.m, (const table *const *)j.view, j.n, per, &o,
 	    &err) != BD_OK) {
-		setup_free(&j);
+		jcmd_setup_free(&j);
 		return cmd_error(s, "%s", err.msg);
 	}
 	x = malloc(sizeof *x * (size_t)jp.n);
@@ -371,7 +360,7 @@ cmd_joint_report(session *s, int argc, char **argv)
 	else {
 		printf("joint report of %d data sets: %d variables, %d shared, "
 		    "%d per set\n", j.n, jp.n, jp.nshared, jp.n - jp.nshared);
-		print_ic(&ic);
+		jcmd_print_ic(&ic);
 		joint_start(&jp, x);
 		printf("%-26s %14s %14s\n", "variable", "value", "std_error");
 		for (i = 0; i < jp.n; i++) {
@@ -383,232 +372,7 @@ cmd_joint_report(session *s, int argc, char **argv)
 	free(x);
 	free(se);
 	joint_free(&jp);
-	setup_free(&j);
-	return rc;
-}
-
-/* Words of differ: the selector words, the sets= value, and the rest
- * (options) from av[1] on. */
-static int
-differ_words(session *s, int argc, char **argv, char **sel, int *nsel,
-    char **av, int *nav, const char **setsv)
-{
-	int i;
-
-	*nsel = 0;
-	*nav = 1;
-	av[0] = argv[0];
-	*setsv = "all";
-	for (i = 1; i < argc; i++)
-		if (strncmp(argv[i], "sets=", 5) == 0)
-			*setsv = argv[i] + 5;
-		else if (strchr(argv[i], '=') != NULL)
-			av[(*nav)++] = argv[i];
-		else
-			sel[(*nsel)++] = argv[i];
-	if (*nsel == 0)
-		return cmd_error(s, "usage: differ SEL... [sets=A,B,...|all]");
-	return CMD_OK;
-}
-
-/* The models of a differ run, one a set. */
-typedef model *dmodels[JOINT_MAX_SETS];
-
-static int
-dmodels_alloc(dmodels d, int n)
-{
-	int i;
-
-	for (i = 0; i < n; i++)
-		if ((d[i] = malloc(sizeof *d[i])) == NULL)
-			return BD_ERR_NOMEM;
-	return BD_OK;
-}
-
-static void
-dmodels_copy(dmodels to, model *const *from, int n)
-{
-	int i;
-
-	for (i = 0; i < n; i++)
-		memcpy(to[i], from[i], sizeof *to[i]);
-}
-
-/* A refine of j's sets under per, from the models from; j->m holds its
- * result and ic its criteria. */
-static int
-trial(session *s, jsetup *j, model *const *from, const unsigned char *per,
-    const fit_options *o, residual_ic *ic)
-{
-	joint jp;
-	joint_result res;
-
-	dmodels_copy(j->m, from, j->n);
-	if (run(s, j, per, o, 0, 1, &jp, &res, ic, NULL) != CMD_OK)
-		return CMD_FAIL;
-	joint_free(&jp);
-	return CMD_OK;
-}
-
-static int
-passes(double da, double db)
-{
-	return da < -DIFFER_DELTA && db < -DIFFER_DELTA;
-}
-
-/* Forward selection: while letting one more selected entry be per set
- * passes, the one that lowers AICc most becomes per set.  best holds
- * the chosen fit's models and ic0 its criteria; da, db each entry's
- * last change (per minus shared) among those left shared. */
-static int
-differ_forward(session *s, jsetup *j, const unsigned char *want,
-    unsigned char *per, const fit_options *o, dmodels best, dmodels cand,
-    residual_ic *ic0, double *da, double *db)
-{
-	residual_ic ic, icb;
-	int p, pick;
-
-	for (;;) {
-		pick = -1;
-		for (p = 0; p < j->m[0]->np; p++) {
-			if (!want[p] || per[p] || best[0]->par[p].frozen)
-				continue;
-			per[p] = 1;
-			if (trial(s, j, best, per, o, &ic) != CMD_OK)
-				return CMD_FAIL;
-			per[p] = 0;
-			da[p] = ic.aicc - ic0->aicc;
-			db[p] = ic.bic - ic0->bic;
-			if (passes(da[p], db[p]) && (pick < 0 || da[p] < da[pick])) {
-				pick = p;
-				icb = ic;
-				dmodels_copy(cand, j->m, j->n);
-			}
-		}
-		if (pick < 0)
-			return CMD_OK;
-		per[pick] = 1;
-		*ic0 = icb;
-		dmodels_copy(best, cand, j->n);
-	}
-}
-
-/* The CV error of j's sets under per from the models from (joint_cv
- * with diagnose's folds). */
-static int
-cv_of(session *s, jsetup *j, model *const *from, const unsigned char *per,
-    const fit_options *o, double *e)
-{
-	bd_error err;
-
-	if (joint_cv(from, (const table *const *)j->view, j->n, per, o,
-	    diag_default_options().nblocks, &session_interrupted, e, &err) !=
-	    BD_OK)
-		return cmd_error(s, "%s", err.msg);
-	return CMD_OK;
-}
-
-/* Prints each selected entry's verdict: one chosen per set against it
- * shared again, one left shared by its last trial; beside dAICc and
- * dBIC the CV gain of per set over shared (1 - its held-out error over
- * the shared one's), which must pass too, as diagnose's does. */
-static int
-differ_print(session *s, jsetup *j, const unsigned char *want,
-    unsigned char *per, const fit_options *o, dmodels best,
-    const residual_ic *ic0, double *da, double *db)
-{
-	const double cv_min = diag_default_options().cv_min;
-	residual_ic ic;
-	char name[64];
-	double cv0, cv, gain;
-	int p, i, ic_ok, cv_ok;
-
-	if (cv_of(s, j, best, per, o, &cv0) != CMD_OK)
-		return CMD_FAIL;
-	for (p = 0; p < best[0]->np; p++) {
-		if (!want[p] || best[0]->par[p].frozen)
-			continue;
-		model_param_name(best[0], p, name, sizeof name);
-		per[p] = !per[p];
-		if (cv_of(s, j, best, per, o, &cv) != CMD_OK)
-			return CMD_FAIL;
-		per[p] = !per[p];
-		gain = per[p] ? 1.0 - cv0 / cv : 1.0 - cv / cv0;
-		if (per[p]) {
-			per[p] = 0;
-			if (trial(s, j, best, per, o, &ic) != CMD_OK)
-				return CMD_FAIL;
-			per[p] = 1;
-			da[p] = ic0->aicc - ic.aicc;
-			db[p] = ic0->bic - ic.bic;
-		}
-		ic_ok = per[p] != 0;
-		cv_ok = gain > cv_min;
-		printf("%s %s between the sets (dAICc %.1f, dBIC %.1f, CV gain "
-		    "%.2f)", name, ic_ok && cv_ok ? "differs" : "does not differ",
-		    da[p], db[p], gain);
-		if (ic_ok && !cv_ok)
-			printf(": AICc and BIC say it differs, cross-validation "
-			    "does not");
-		else if (!ic_ok && cv_ok)
-			printf(": cross-validation says it differs, AICc and BIC "
-			    "do not");
-		for (i = 0; ic_ok && cv_ok && i < j->n; i++)
-			printf("%s %s %.6g", i ? "" : ":", s->sets[j->idx[i]]->name,
-			    best[i]->par[p].value);
-		printf("\n");
-	}
-	return CMD_OK;
-}
-
-static int
-cmd_differ(session *s, int argc, char **argv)
-{
-	char **sel = malloc(sizeof *sel * (size_t)argc);
-	char **av = malloc(sizeof *av * (size_t)argc);
-	unsigned char per[MODEL_MAX_PARAM], want[MODEL_MAX_PARAM];
-	double da[MODEL_MAX_PARAM], db[MODEL_MAX_PARAM];
-	dmodels best = { NULL }, cand = { NULL };
-	const char *setsv;
-	fit_options o;
-	jsetup j = { 0 };
-	residual_ic ic0;
-	int nsel, nav, p, i, rc = CMD_FAIL;
-
-	if (sel == NULL || av == NULL)
-		goto out;
-	if (differ_words(s, argc, argv, sel, &nsel, av, &nav, &setsv) !=
-	    CMD_OK || cmd_select(s, nsel, sel, want) < 0 ||
-	    options_fit_read(s, nav, av, &o) != CMD_OK ||
-	    joint_objective(s, &o) != CMD_OK ||
-	    setup_open(s, setsv, &j) != CMD_OK)
-		goto out;
-	if (dmodels_alloc(best, j.n) != BD_OK ||
-	    dmodels_alloc(cand, j.n) != BD_OK) {
-		cmd_error(s, "out of memory");
-		goto out;
-	}
-	per_mask(s, per);
-	for (p = 0; p < S_MODEL(s)->np; p++)
-		if (want[p])
-			per[p] = 0;
-	dmodels_copy(best, j.m, j.n);
-	if (trial(s, &j, best, per, &o, &ic0) != CMD_OK)
-		goto out;
-	dmodels_copy(best, j.m, j.n);
-	printf("all shared: ");
-	print_ic(&ic0);
-	if (differ_forward(s, &j, want, per, &o, best, cand, &ic0, da, db) ==
-	    CMD_OK)
-		rc = differ_print(s, &j, want, per, &o, best, &ic0, da, db);
-out:
-	for (i = 0; i < JOINT_MAX_SETS; i++) {
-		free(best[i]);
-		free(cand[i]);
-	}
-	setup_free(&j);
-	free(sel);
-	free(av);
+	jcmd_setup_free(&j);
 	return rc;
 }
 
@@ -677,24 +441,6 @@ const cmd cmd_table_joint[] = {
 	{ "unper", "unper SEL...|all", "share entries between the data sets "
 	  "again", NULL, cmd_per, NULL, NULL, NULL, CMD_CHANGES_MODELS |
 	  CMD_ARGS(ARG_SELECTOR), NULL },
-	{ "differ", "differ SEL... [sets=A,B,...|all]", "say which entries "
-	  "differ between data sets (joint fits, AICc, BIC and CV)",
-	  "Refines the joint fit of the sets (all by default) with every\n"
-	  "entry SEL selects shared (and the entries 'per' marks per set),\n"
-	  "then, from there, each selected free entry per set in turn, and\n"
-	  "compares the two by AICc and BIC (n every set's measured values, k\n"
-	  "the joint variables + 1): an entry differs when both fall by more\n"
-	  "than 10, one entry at a time, the best first (forward selection).\n"
-	  "Beside them it gives the CV gain of per set over shared, as\n"
-	  "diagnose does: 1 - the held-out error over the shared one's, on 5\n"
-	  "interleaved folds of every set's frequencies, each refitted\n"
-	  "without its fold; an entry differs only when the gain is above\n"
-	  "0.1 too, and where AICc and CV disagree the line says so.  It\n"
-	  "prints 'K1[z,z] differs between the sets (dAICc -1101.2, dBIC\n"
-	  "-1093.5, CV gain 0.96): a 32439.3 b 45715.6 c 62547.8' and\n"
-	  "'C1[z,z] does not differ ...', and leaves the model as it was.\n"
-	  "Start from a joint fit (fit sets=...), since differ refines.",
-	  cmd_differ, NULL, NULL, NULL, CMD_ARGS(ARG_SELECTOR), NULL },
 	{ NULL }
 };
 

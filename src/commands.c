@@ -12,6 +12,7 @@
 static const cmd *const tables[] = {
 	cmd_table_core, cmd_table_io, cmd_table_data, cmd_table_params,
 	cmd_table_eval, cmd_table_settings, cmd_table_fit, cmd_table_joint,
+	cmd_table_differ,
 	cmd_table_fits, cmd_table_plot,
 	cmd_table_diag, cmd_table_tui
 };
