@@ -2,6 +2,7 @@
  * BLAS calls on vectors of three (poles_hqr.h). */
 #include <math.h>
 #include <stddef.h>
+#include <stdlib.h>
 
 #include "poles_hqr.h"
 
@@ -94,8 +95,9 @@ hqr_elmhes(double *a, int n)
 	}
 }
 
-int
-poles_hqr(double *a, int n, double *wr, double *wi)
+/* The balanced Hessenberg QR of one block (poles_hqr without the split). */
+static int
+hqr_block(double *a, int n, double *wr, double *wi)
 {
 	int nn, m, l, k, j, its, i, mmin;
 	double z, y, x, w, v, u, t, s, r = 0.0, q = 0.0, p = 0.0, anorm = 0.0;
@@ -234,3 +236,67 @@ poles_hqr(double *a, int n, double *wr, double *wi)
 	return 0;
 }
 #undef A_
+
+/* The root of i's set in the forest up (path halving). */
+static int
+find_root(int *up, int i)
+{
+	while (up[i] != i) {
+		up[i] = up[up[i]];
+		i = up[i];
+	}
+	return i;
+}
+
+int
+poles_hqr(double *a, int n, double *wr, double *wi)
+{
+	int *up, *idx, i, j, r, q, s, off, nblock = 0, rc = 0;
+	double *b;
+
+	if (n <= 2)
+		return hqr_block(a, n, wr, wi);
+	b = malloc(sizeof *b * (size_t)n * n + sizeof *up * 2 * (size_t)n);
+	if (b == NULL)
+		return hqr_block(a, n, wr, wi);
+	up = (int *)(b + (size_t)n * n);
+	idx = up + n;
+	/* the coordinates that a nonzero entry joins, either way */
+	for (i = 0; i < n; i++)
+		up[i] = i;
+	for (j = 0; j < n; j++)
+		for (i = 0; i < j; i++)
+			if (a[i + (size_t)j * n] != 0.0 ||
+			    a[j + (size_t)i * n] != 0.0) {
+				int ri = find_root(up, i), rj = find_root(up, j);
+
+				if (ri != rj)
+					up[ri > rj ? ri : rj] = ri < rj ? ri : rj;
+			}
+	for (i = 0; i < n; i++)
+		if (find_root(up, i) == i)
+			nblock++;
+	if (nblock == 1) {
+		free(b);
+		return hqr_block(a, n, wr, wi);
+	}
+	/* each block alone, in the order of its first coordinate: a
+	 * permutation makes a block diagonal, whose eigenvalues are its
+	 * blocks' */
+	off = 0;
+	for (r = 0; r < n && rc == 0; r++) {
+		if (find_root(up, r) != r)
+			continue;
+		for (s = 0, i = r; i < n; i++)
+			if (find_root(up, i) == r)
+				idx[s++] = i;
+		for (q = 0; q < s; q++)
+			for (i = 0; i < s; i++)
+				b[i + (size_t)q * s] = a[idx[i] +
+				    (size_t)idx[q] * n];
+		rc = hqr_block(b, s, wr + off, wi + off);
+		off += s;
+	}
+	free(b);
+	return rc;
+}

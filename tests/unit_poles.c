@@ -316,9 +316,11 @@ test_flags(void)
  * alone (eig_hqr) agree with those that come with the vectors (dgeev),
  * and the derivatives of each eigenvalue from the pencil's null vectors
  * (poles_mode_sensitivity) with those from the state matrix's
- * eigenvectors. */
+ * eigenvectors.  uncouple 1 sets every off-diagonal entry to 0 (the
+ * eigenvalues alone then come from three blocks, one an axis), 2 those
+ * that join y to x or z (two blocks: x and z together, y alone). */
 static void
-test_mode_sensitivity(void)
+mode_sensitivity(int uncouple, const char *what)
 {
 	static model m;
 	static double p[MODEL_MAX_PARAM], dre[POLES_MAX * MODEL_MAX_PARAM];
@@ -343,11 +345,15 @@ test_mode_sensitivity(void)
 			    1e4 * u1;
 			p[m.conn[i].c + j] = j % 4 == 0 ? 550.0 + 450.0 * u2 :
 			    100.0 * u2;
+			/* entries 1, 3, 5, 7 join y to another axis */
+			if ((uncouple == 1 && j % 4 != 0) ||
+			    (uncouple == 2 && j % 2 == 1))
+				p[m.conn[i].k + j] = p[m.conn[i].c + j] = 0.0;
 		}
 	n = 6 * m.nseg;
 	ok = poles_sensitivity(&m, p, re2, im2, NULL, NULL) == BD_OK &&
 	    poles_sensitivity(&m, p, re, im, dre, dim) == BD_OK;
-	tap_ok(ok, "perturbed 15-DoF: eigenvalues with and without vectors");
+	tap_ok(ok, "%s: eigenvalues with and without vectors", what);
 	for (k = 0; ok && k < n; k++) {
 		double best = HUGE_VAL, sc = 0.0, d = 0.0;
 
@@ -367,10 +373,18 @@ test_mode_sensitivity(void)
 		}
 		dv = fmax(dv, d / sc);
 	}
-	tap_ok(ok && ev <= 1e-12 * big, "eigenvalues alone agree with "
-	    "dgeev's (%g of max |lambda|)", ev / big);
-	tap_ok(ok && dv < 1e-9, "each eigenvalue's derivatives from the "
-	    "pencil agree with the eigenvectors' (rel %g)", dv);
+	tap_ok(ok && ev <= 1e-12 * big, "%s: eigenvalues alone agree with "
+	    "dgeev's (%g of max |lambda|)", what, ev / big);
+	tap_ok(ok && dv < 1e-9, "%s: each eigenvalue's derivatives from the "
+	    "pencil agree with the eigenvectors' (rel %g)", what, dv);
+}
+
+static void
+test_mode_sensitivity(void)
+{
+	mode_sensitivity(0, "perturbed 15-DoF");
+	mode_sensitivity(1, "perturbed 15-DoF, diagonal");
+	mode_sensitivity(2, "perturbed 15-DoF, y uncoupled");
 }
 
 int
