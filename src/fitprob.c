@@ -464,9 +464,10 @@ channel_errors(const fitprob *fp, const double *out, const double *ph,
 	}
 }
 
-double
-fitprob_value(fitprob *fp, const double *x, int thread,
-    objective_result *r)
+/* fitprob_value and fitprob_value_below (fitprob.h). */
+static double
+value_below(fitprob *fp, const double *x, int thread, objective_result *r,
+    double cutoff)
 {
 	const int nf = fp->t->n;
 	double *p = fp->scratch_p + (size_t)thread * (size_t)fp->m->np;
@@ -508,9 +509,22 @@ fitprob_value(fitprob *fp, const double *x, int thread,
 	}
 	if (fp->ncap > 0)
 		value += fp->map->penalty(fp, p, L, NULL, NULL);
-	if (fp->nstab > 0)
+	if (fp->nstab > 0 && !(value >= cutoff))
 		value += fitmap_stability_penalty(fp, p, L, NULL, NULL);
 	return isfinite(value) ? value : HUGE_VAL;
+}
+
+double
+fitprob_value(fitprob *fp, const double *x, int thread,
+    objective_result *r)
+{
+	return value_below(fp, x, thread, r, HUGE_VAL);
+}
+
+double
+fitprob_value_below(fitprob *fp, const double *x, int thread, double cutoff)
+{
+	return value_below(fp, x, thread, NULL, cutoff);
 }
 
 /* The Jacobians at p with the ties folded in (ties_fold): the moduli's
