@@ -106,9 +106,9 @@ start_problem(fitprob *fp, model *m, const table *t, const double *jstar,
 /* GA callbacks ------------------------------------------------------ */
 
 static double
-ga_cost(const double *x, void *ctx, int thread, double cutoff)
+ga_cost(const double *x, void *ctx, int thread)
 {
-	return fitprob_value_below(ctx, x, thread, cutoff);
+	return fitprob_value(ctx, x, thread, NULL);
 }
 
 typedef struct relay {

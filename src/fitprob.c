@@ -464,10 +464,9 @@ channel_errors(const fitprob *fp, const double *out, const double *ph,
 	}
 }
 
-/* fitprob_value and fitprob_value_below (fitprob.h). */
-static double
-value_below(fitprob *fp, const double *x, int thread, objective_result *r,
-    double cutoff)
+double
+fitprob_value(fitprob *fp, const double *x, int thread,
+    objective_result *r)
 {
 	const int nf = fp->t->n;
 	double *p = fp->scratch_p + (size_t)thread * (size_t)fp->m->np;
@@ -509,22 +508,9 @@ value_below(fitprob *fp, const double *x, int thread, objective_result *r,
 	}
 	if (fp->ncap > 0)
 		value += fp->map->penalty(fp, p, L, NULL, NULL);
-	if (fp->nstab > 0 && !(value >= cutoff))
+	if (fp->nstab > 0)
 		value += fitmap_stability_penalty(fp, p, L, NULL, NULL);
 	return isfinite(value) ? value : HUGE_VAL;
-}
-
-double
-fitprob_value(fitprob *fp, const double *x, int thread,
-    objective_result *r)
-{
-	return value_below(fp, x, thread, r, HUGE_VAL);
-}
-
-double
-fitprob_value_below(fitprob *fp, const double *x, int thread, double cutoff)
-{
-	return value_below(fp, x, thread, NULL, cutoff);
 }
 
 /* The Jacobians at p with the ties folded in (ties_fold): the moduli's

@@ -277,13 +277,6 @@ int fitprob_clamp(const fitprob *fp, double *p);
 double fitprob_value(fitprob *fp, const double *x, int thread,
     objective_result *r);
 
-/* fitprob_value without r, except that when the data term and the
- * bounds' penalty already reach cutoff it returns their sum, at least
- * cutoff and at most the value, without the stability penalty's
- * eigenvalues (the GA's cutoff, ga.h). */
-double fitprob_value_below(fitprob *fp, const double *x, int thread,
-    double cutoff);
-
 /* Residuals (nres) and, when jac is not NULL, their Jacobian (nres x n,
  * row-major) at x.  Returns 0, or -1 when the model is singular there.
  * Not thread-safe (uses thread 0's workspace and one Jacobian buffer). */

@@ -323,11 +323,9 @@ elapsed(const ga_workspace *w)
 
 /* Evaluates individuals [from, pop) of population u into fit, in parallel,
  * then updates the best point and the generation's statistics in index
- * order, so the outcome does not depend on the thread count.  cutoff is
- * passed to the objective (ga.h). */
+ * order, so the outcome does not depend on the thread count. */
 static void
-evaluate(ga_workspace *w, const double *u, double *fit, int from,
-    double cutoff)
+evaluate(ga_workspace *w, const double *u, double *fit, int from)
 {
 	int n = w->n, pop = w->o.pop, i, j, nt = 1, nfin;
 	double sum;
@@ -348,7 +346,7 @@ evaluate(ga_workspace *w, const double *u, double *fit, int from,
 #ifdef _OPENMP
 		th = omp_get_thread_num();
 #endif
-		v = w->f(w->x + (size_t)i * n, w->ctx, th, cutoff);
+		v = w->f(w->x + (size_t)i * n, w->ctx, th);
 		fit[i] = isnan(v) ? HUGE_VAL : v;
 	}
 	w->evals += pop - from;
@@ -439,7 +437,7 @@ ga_init(ga_workspace *w, const double *x0, const double *lo,
 	w->evals = 0;
 	w->stop_reason = GA_STOP_NONE;
 	clock_gettime(CLOCK_MONOTONIC, &w->t0);
-	evaluate(w, w->u, w->fit, 0, HUGE_VAL);
+	evaluate(w, w->u, w->fit, 0);
 	sort_population(w);
 	w->ready = 1;
 	return BD_OK;
@@ -580,10 +578,7 @@ ga_iterate(ga_workspace *w)
 		mutate(w, c1);
 		mutate(w, c2);
 	}
-	/* the parents' median: beyond it a child wins a tournament of two
-	 * or more only against others beyond it (ga.h) */
-	evaluate(w, w->nu, w->nfit, e, w->o.tournament >= 2 ?
-	    w->fit[w->order[pop / 2]] : HUGE_VAL);
+	evaluate(w, w->nu, w->nfit, e);
 	t = w->u;
 	w->u = w->nu;
 	w->nu = t;

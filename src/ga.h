@@ -79,16 +79,8 @@ typedef struct ga_options {
 /* The objective: a value to minimise.  HUGE_VAL or NAN means infeasible
  * (NAN counts as +inf).  thread is the OpenMP thread number, in
  * [0, number of threads), so that the caller can keep a workspace per
- * thread; f is called from several threads at once with the same ctx.
- * cutoff is a value the individual need not be ranked beyond: when a
- * part of the objective already reaches it, f may return any value in
- * [cutoff, objective] without computing the rest.  It is HUGE_VAL for
- * the first population, after it the median of the parents' values
- * (beyond it an individual wins a tournament of three only against
- * others beyond it, and it cannot be elite or best) under a tournament
- * of two or more; f may always ignore it. */
-typedef double (*ga_objective_fn)(const double *x, void *ctx, int thread,
-    double cutoff);
+ * thread; f is called from several threads at once with the same ctx. */
+typedef double (*ga_objective_fn)(const double *x, void *ctx, int thread);
 
 /* What ga_run reports after each generation. */
 typedef struct ga_progress {

@@ -222,14 +222,6 @@ joint_value(const double *x, void *ctx, int thread)
 	return isfinite(v) ? v : HUGE_VAL;
 }
 
-/* The GA's cost (ga.h): joint_value, whose cutoff is not used. */
-static double
-joint_ga_value(const double *x, void *ctx, int thread, double cutoff)
-{
-	(void)cutoff;
-	return joint_value(x, ctx, thread);
-}
-
 int
 joint_residuals(const double *x, double *r, double *jac, void *ctx)
 {
@@ -315,7 +307,7 @@ joint_ga(joint *j, const ga_options *go, double *x, double fx,
 	for (i = 0; i < j->n; i++)
 		scale[i] = j->logscale[i] ? GA_SCALE_LOG : GA_SCALE_LINEAR;
 	joint_search_box(j, box, box + j->n);
-	rc = ga_init(w, x, box, box + j->n, scale, joint_ga_value, j);
+	rc = ga_init(w, x, box, box + j->n, scale, joint_value, j);
 	if (rc == BD_OK)
 		rc = ga_run(w, NULL, NULL, stop);
 	if (rc == BD_OK || rc == BD_ERR_INTERRUPTED) {

@@ -651,47 +651,10 @@ test_scale_final(void)
 	    o.refine.max_iter, o.refine.time_limit_s);
 }
 
-/* fitprob_value_below (fitprob.h): with every C a thousandth of the
- * truth's, modes are too narrow for the grid and the stability penalty
- * is positive; below a cutoff the value is fitprob_value's, at or above
- * it the data term alone, without the penalty. */
-static void
-test_value_below(void)
-{
-	static model m;
-	fitprob fp;
-	double *x, v, v0, vinf, vjust;
-	int i, ok;
-
-	memcpy(&m, &truth, sizeof m);
-	for (i = 0; i < m.np; i++)
-		if (m.par[i].kind == PAR_C)
-			m.par[i].value *= 1e-3;
-	ok = fitprob_init(&fp, &m, data, FIT_STABLE, FIT_OBJ_SUM, 0, NULL,
-	    NULL) == BD_OK;
-	if (!ok) {
-		tap_ok(0, "value_below: fitprob_init");
-		return;
-	}
-	fitprob_set_margin(&fp, 0.0, 1);
-	x = malloc(sizeof *x * fp.n);
-	fitprob_start(&fp, x);
-	v = fitprob_value(&fp, x, 0, NULL);
-	v0 = fitprob_value_below(&fp, x, 0, 0.0);
-	vinf = fitprob_value_below(&fp, x, 0, HUGE_VAL);
-	vjust = fitprob_value_below(&fp, x, 0, v0 * (1.0 + 1e-9));
-	tap_ok(isfinite(v) && v0 > 0.0 && v0 < v && vinf == v &&
-	    vjust == v, "value below a cutoff: the penalty is left out only "
-	    "where the data term reaches the cutoff (%.6g, data %.6g)", v, v0);
-	free(x);
-	fitprob_free(&fp);
-}
-
 int
 main(void)
 {
 	make_data();
-	test_value_below();
 	test_chain(FIT_FREE, FIT_OBJ_SUM, "free, sum");
 	test_chain(FIT_SYMMETRIC, FIT_OBJ_SUM, "symmetric, sum");
 	test_chain(FIT_PSD, FIT_OBJ_SUM, "psd, sum");

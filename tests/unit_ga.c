@@ -22,20 +22,14 @@ typedef struct problem {
 	int max_thread;
 	double fmin;		/* smallest value handed back */
 	long calls;
-	int lazy;		/* return the cutoff when it is reached */
-	long uncut;		/* calls with no cutoff (HUGE_VAL) */
-	long lazy_calls;	/* calls answered by the cutoff */
-	long stray;		/* cutoffs that no earlier call returned */
-	double seen[4096];	/* the values returned, in call order */
 } problem;
 
 static double
-objective(const double *x, void *ctx, int thread, double cutoff)
+objective(const double *x, void *ctx, int thread)
 {
 	problem *p = ctx;
 	double f = 0.0, a, b;
 	int i, bad = 0;
-
 
 	for (i = 0; i < p->n; i++)
 		if (!(x[i] >= p->lo[i] && x[i] <= p->hi[i]))
@@ -58,23 +52,6 @@ objective(const double *x, void *ctx, int thread, double cutoff)
 		f = NAN;
 #pragma omp critical
 	{
-		long k;
-
-		if (cutoff == HUGE_VAL)
-			p->uncut++;
-		else {
-			/* the cutoff is a value handed back before (ga.h) */
-			for (k = 0; k < p->calls && k < 4096 &&
-			    p->seen[k] != cutoff; k++)
-				;
-			p->stray += k == p->calls || k == 4096;
-			if (p->lazy && f >= cutoff) {
-				f = cutoff;
-				p->lazy_calls++;
-			}
-		}
-		if (p->calls < 4096)
-			p->seen[p->calls] = f;
 		p->outside += bad;
 		if (thread > p->max_thread)
 			p->max_thread = thread;
@@ -282,7 +259,7 @@ test_stop(void)
 	tap_ok(rc == BD_ERR_INTERRUPTED && ga_generation(w) == 5 &&
 	    ga_stop_reason(w) == GA_STOP_USER,
 	    "stop flag from the progress callback interrupts after gen 5");
-	tap_ok(f == p.fmin && f == objective(x, &p, 0, HUGE_VAL),
+	tap_ok(f == p.fmin && f == objective(x, &p, 0),
 	    "interrupted run keeps the best point and its value");
 
 	p.calls = 0;
@@ -340,47 +317,6 @@ test_log(void)
 	    "log scale, [0, inf) from x0 = 1e3: %.6g", x[0]);
 }
 
-/* The cutoff (ga.h): none for the first population, then a value the
- * objective handed back before; none under a tournament of one; and an
- * objective that answers with the cutoff when it reaches it still finds
- * the sphere's centre. */
-static void
-test_cutoff(void)
-{
-	problem p;
-	ga_options o = ga_default_options();
-	double x[MAXN], f, c[] = { 1.5, -2.0, 0.3 }, err = 0.0;
-	int i, rc;
-
-	o.pop = 20;
-	o.gens = 100;
-	o.threads = 1;
-	problem_box(&p, 3, 0, -5.0, 5.0);
-	memcpy(p.c, c, sizeof c);
-	rc = run(&p, &o, NULL, NULL, x, &f);
-	tap_ok(rc == BD_OK && p.uncut == o.pop && p.stray == 0 &&
-	    p.calls > 10 * o.pop, "cutoff: none for the first %d calls, "
-	    "then an earlier value (%ld calls, %ld not)", o.pop, p.calls,
-	    p.stray);
-
-	problem_box(&p, 3, 0, -5.0, 5.0);
-	memcpy(p.c, c, sizeof c);
-	p.lazy = 1;
-	rc = run(&p, &o, NULL, NULL, x, &f);
-	for (i = 0; i < 3; i++)
-		err = fmax(err, fabs(x[i] - c[i]));
-	tap_ok(rc == BD_OK && p.stray == 0 && p.lazy_calls > p.calls / 10 &&
-	    err < 1e-2, "an objective that stops at the cutoff (%ld of %ld "
-	    "calls) finds the centre to %.2g", p.lazy_calls, p.calls, err);
-
-	o.tournament = 1;
-	problem_box(&p, 3, 0, -5.0, 5.0);
-	memcpy(p.c, c, sizeof c);
-	rc = run(&p, &o, NULL, NULL, x, &f);
-	tap_ok(rc == BD_OK && p.uncut == p.calls, "tournament of one: no "
-	    "cutoff (%ld of %ld calls)", p.uncut, p.calls);
-}
-
 int
 main(void)
 {
@@ -395,6 +331,5 @@ main(void)
 	test_threads();
 	test_stop();
 	test_log();
-	test_cutoff();
 	return tap_done();
 }
