@@ -363,12 +363,18 @@ diag_print_verdict(session *s, const diag_report *r, const model *base,
 		    "channel" : c->kind == EXT_ROTATION ? "rotation's segment, "
 		    "axis or tilt" : "connection", r->cand[r->alt].label,
 		    r->cand[r->alt].daicc, r->cand[r->alt].cv_gain);
-	if (r->over >= 0)
+	if (r->over >= 0 && r->cand[r->over].fit.k == c->fit.k)
 		printf("%s is chosen over %s (dAICc %.2f): it predicts the "
 		    "held-out frequencies better (cv_gain %.3f against "
 		    "%.3f)\n", c->label, r->cand[r->over].label,
 		    r->cand[r->over].daicc, c->cv_gain,
 		    r->cand[r->over].cv_gain);
+	else if (r->over >= 0)
+		printf("%s is chosen over %s (dAICc %.2f): it has %s "
+		    "parameters and the lower BIC (dBIC %.2f against %.2f)\n",
+		    c->label, r->cand[r->over].label, r->cand[r->over].daicc,
+		    c->fit.k < r->cand[r->over].fit.k ? "fewer" : "more",
+		    c->dbic, r->cand[r->over].dbic);
 	diag_conf_print(r, cf);
 	printf("%s: %s", vname, extend_kind_name(c->kind));
 	print_scores(s, c->daicc, &c->dbic, c->cv_gain);

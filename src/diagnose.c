@@ -130,6 +130,18 @@ other_place(const diag_report *rep, int v, int i)
 	    elsewhere(&rep->cand[v], &rep->cand[i]);
 }
 
+/* Whether near-equal a beats b: of the same size, by the better
+ * held-out gain; of different sizes, by the lower BIC, which for
+ * near-equal AICc is the one with fewer parameters unless it fits
+ * clearly worse (diagnose.h). */
+static int
+tie_beats(const diag_candidate *a, const diag_candidate *b)
+{
+	if (a->fit.k == b->fit.k)
+		return a->cv_gain > b->cv_gain;
+	return a->dbic < b->dbic;
+}
+
 void
 diag_decide(diag_report *rep, const diag_options *o)
 {
@@ -148,7 +160,7 @@ diag_decide(diag_report *rep, const diag_options *o)
 	for (i = 0; i < rep->ncand; i++)
 		if (rep->cand[i].significant && rep->cand[i].daicc <
 		    rep->cand[low].daicc + o->tie_aicc &&
-		    rep->cand[i].cv_gain > rep->cand[rep->verdict].cv_gain)
+		    tie_beats(&rep->cand[i], &rep->cand[rep->verdict]))
 			rep->verdict = i;
 	if (rep->verdict != low)
 		rep->over = low;

@@ -160,16 +160,20 @@ typedef struct diag_report {
 				 * tie_aicc, or -1 */
 	int over;		/* the candidate of lowest dAICc when the
 				 * verdict went to a near-equal with the
-				 * better held-out gain, or -1 */
+				 * better held-out gain or, of another size,
+				 * the lower BIC; or -1 */
 	double time_s;
 } diag_report;
 
 /* The verdict from rep's scored candidates (fit, daicc, dbic, cv_gain,
  * kind, channel, conn, axes): marks each significant (dAICc below
  * aicc_max, dBIC below bic_max, CV gain above cv_min), and among the
- * significant ones within tie_aicc of the lowest dAICc chooses the one
- * with the best CV gain, since near-equals in AICc are told apart best
- * by how they predict held-out frequencies.  Then fills tie, where and
+ * significant ones within tie_aicc of the lowest dAICc chooses: between
+ * two of the same size (fit.k), the one with the better CV gain, since
+ * near-equals in AICc are told apart best by how they predict held-out
+ * frequencies; between two of different sizes, the one with the lower
+ * BIC (a mass scale of 1 parameter beside a segment of 7 that fits
+ * about as well: the scale).  Then fills tie, where and
  * alt: the nearest rival of another kind, at another attachment, or of
  * the same kind elsewhere, within tie_aicc of the verdict.  Sets
  * verdict, tie, where, alt and over (-1 where none). */

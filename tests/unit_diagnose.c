@@ -252,6 +252,31 @@ test_decide(void)
 	tap_ok(rep.verdict == 0 && rep.tie < 0,
 	    "a rival that is not significant is not chosen (verdict %d)",
 	    rep.verdict);
+	/* near-equals of different sizes (bench-diagnose's mass:1): a mass
+	 * scale (1 parameter) and a segment (7) with a better held-out
+	 * gain; the lower BIC, the scale's, wins either way round */
+	memset(&rep, 0, sizeof rep);
+	score(&rep, 0, EXT_MISSING_SEGMENT, 0, -157.47, 0.354);
+	rep.cand[0].dbic = -139.50;
+	rep.cand[0].fit.k = 44;
+	score(&rep, 1, EXT_MASS_MISMATCH, -1, -159.80, 0.317);
+	rep.cand[1].dbic = -157.14;
+	rep.cand[1].fit.k = 38;
+	diag_decide(&rep, &o);
+	tap_ok(rep.verdict == 1 && rep.over < 0 && rep.tie == 0,
+	    "a mass scale beside a segment that fits as well: the scale, the "
+	    "segment said (verdict %d, tie %d)", rep.verdict, rep.tie);
+	rep.cand[0].daicc = -160.5;
+	rep.cand[0].dbic = -142.5;
+	diag_decide(&rep, &o);
+	tap_ok(rep.verdict == 1 && rep.over == 0 && rep.tie == 0,
+	    "... also when the segment's AICc is 0.7 lower (verdict %d, over "
+	    "%d)", rep.verdict, rep.over);
+	/* of different sizes, far apart: the lower AICc */
+	rep.cand[0].daicc = -170.0;
+	diag_decide(&rep, &o);
+	tap_ok(rep.verdict == 0 && rep.over < 0, "10 units apart: the "
+	    "segment (verdict %d)", rep.verdict);
 }
 
 int
