@@ -273,9 +273,11 @@ poles_hqr(double *a, int n, double *wr, double *wi)
 				if (ri != rj)
 					up[ri > rj ? ri : rj] = ri < rj ? ri : rj;
 			}
-	for (i = 0; i < n; i++)
-		if (find_root(up, i) == i)
-			nblock++;
+	/* each coordinate's root, once: up[i] == i marks a block's first */
+	for (i = 0; i < n; i++) {
+		up[i] = find_root(up, i);
+		nblock += up[i] == i;
+	}
 	if (nblock == 1) {
 		free(b);
 		return hqr_block(a, n, wr, wi);
@@ -285,10 +287,10 @@ poles_hqr(double *a, int n, double *wr, double *wi)
 	 * blocks' */
 	off = 0;
 	for (r = 0; r < n && rc == 0; r++) {
-		if (find_root(up, r) != r)
+		if (up[r] != r)
 			continue;
 		for (s = 0, i = r; i < n; i++)
-			if (find_root(up, i) == r)
+			if (up[i] == r)
 				idx[s++] = i;
 		for (q = 0; q < s; q++)
 			for (i = 0; i < s; i++)
