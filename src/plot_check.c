@@ -92,7 +92,7 @@ plot_check_figure(const plot_figure *fig, bd_error *err)
 	if (fig == NULL || fig->panels == NULL || fig->rows < 1 ||
 	    fig->cols < 1 || fig->rows > 10 || fig->cols > 10 ||
 	    fig->npanels < 1 || fig->npanels > fig->rows * fig->cols)
-		return bd_fail(err, BD_ERR_INVAL, "plot: a figure needs 1 to "
+		return bd_fail(err, BD_ERR_INVAL, "a figure needs 1 to "
 		    "rows x cols panels on a grid of at most 10 x 10");
 	if ((rc = plot_check_text(fig->title, "figure title", err)) != BD_OK)
 		return rc;
@@ -158,7 +158,7 @@ plot_check_options(const plot_options *o, bd_error *err)
 	if (o->font == NULL || *o->font == '\0' ||
 	    strpbrk(o->font, ",'") != NULL ||
 	    plot_check_text(o->font, "font", err) != BD_OK)
-		return bd_fail(err, BD_ERR_INVAL, "plot: bad font name (a "
+		return bd_fail(err, BD_ERR_INVAL, "bad font name (a "
 		    "family name without commas or control characters)");
 	return BD_OK;
 }

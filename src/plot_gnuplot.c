@@ -532,7 +532,7 @@ keep_write(atomic_file *gp, atomic_file *dat, const script_ctx *c,
 	if (gpname == NULL || datname == NULL) {
 		free(gpname);
 		free(datname);
-		return bd_fail(err, BD_ERR_NOMEM, "plot: out of memory");
+		return bd_fail(err, BD_ERR_NOMEM, "out of memory");
 	}
 	snprintf(gpname, base + 4, "%.*s.gp", (int)base, outfile);
 	snprintf(datname, base + 5, "%.*s.dat", (int)base, outfile);
@@ -641,7 +641,7 @@ plot_render_info(const plot_figure *fig, const plot_options *opt,
 	int nf = 0, rc, i;
 
 	if (outfile == NULL || *outfile == '\0')
-		return bd_fail(err, BD_ERR_INVAL, "plot: no output file");
+		return bd_fail(err, BD_ERR_INVAL, "no output file");
 	if ((rc = plot_check_text(outfile, "output file name", err)) != BD_OK ||
 	    (rc = plot_check_figure(fig, err)) != BD_OK ||
 	    (rc = plot_check_options(o, err)) != BD_OK)
@@ -680,7 +680,7 @@ plot_render_info(const plot_figure *fig, const plot_options *opt,
 	    BD_OK)
 		goto fail;
 	if ((script = script_text(&c, &len)) == NULL) {
-		rc = bd_fail(err, BD_ERR_NOMEM, "plot: out of memory");
+		rc = bd_fail(err, BD_ERR_NOMEM, "out of memory");
 		goto fail;
 	}
 	if (o->stop != NULL && *o->stop) {

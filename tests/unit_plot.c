@@ -200,6 +200,13 @@ refusals(void)
 	o.font = "Evil', system('id";
 	tap_ok(plot_render(&fig, &o, in_dir("font.png"), &err) ==
 	    BD_ERR_INVAL, "a font name with a quote is refused");
+	/* the front end says "plot: " before the library's message */
+	tap_ok(strncmp(err.msg, "plot:", 5) != 0, "the message does not "
+	    "name the command itself: %s", err.msg);
+	o = plot_default_options();
+	tap_ok(plot_render(&fig, &o, NULL, &err) == BD_ERR_INVAL &&
+	    strncmp(err.msg, "plot:", 5) != 0, "no output file refused, "
+	    "without the command's name: %s", err.msg);
 	tap_ok(dir_entries() == n0, "refusals leave no file");
 }
 
