@@ -324,6 +324,7 @@ SHELL_TESTS = \
 	tests/plot_pty.test \
 	tests/diagnose.test \
 	tests/diagnose_cases.test \
+	tests/diagnose_hold.test \
 	tests/gen_conditions.test \
 	tests/diagnose_interrupt.test \
 	tests/diagnose_conf.test \

@@ -274,6 +274,35 @@ neutral_base(const model *base, model *m)
 	}
 }
 
+/* The start of a coupling or a rotation at a grid value: the base's part
+ * refined first with the extension held there, then the search's refine
+ * frees all.  The base optimum has bent around the effect, so a refine
+ * of all at once from it falls back to the extension's nothing, where
+ * a coupling has no gradient and a rotation little.  The extension's
+ * variables are those the base does not have or holds frozen. */
+static void
+hold_refine(diag_cand *c, model *m)
+{
+	const model *base = c->base;
+	fit_options fo = c->s.fo;
+	fit_result r;
+	bd_error err;
+	int i, nheld = 0, held[MODEL_MAX_PARAM];
+
+	for (i = 0; i < m->np; i++)
+		if (!m->par[i].frozen && (i >= base->np ||
+		    base->par[i].frozen)) {
+			held[nheld++] = i;
+			m->par[i].frozen = 1;
+		}
+	/* a refine that fails leaves m as it was: the plain grid start */
+	if (nheld > 0)
+		(void)fit_refine(m, c->s.t, c->s.jstar, &fo, NULL, NULL,
+		    c->s.stop, &r, &err);
+	for (i = 0; i < nheld; i++)
+		m->par[held[i]].frozen = 0;
+}
+
 int
 diag_cand_start(int k, model *m, int *ga, void *ctx)
 {
@@ -286,9 +315,13 @@ diag_cand_start(int k, model *m, int *ga, void *ctx)
 	if (k == 0)
 		return build(c, c->kind == EXT_AXIS_COUPLING ? 0.0 : -1.0, m,
 		    &err) == BD_OK ? 0 : BD_ERR_INVAL;
-	if (k <= c->ngrid)
-		return build(c, c->grid[k - 1], m, &err) == BD_OK ? 0 :
-		    BD_ERR_INVAL;
+	if (k <= c->ngrid) {
+		if (build(c, c->grid[k - 1], m, &err) != BD_OK)
+			return BD_ERR_INVAL;
+		if (c->kind == EXT_AXIS_COUPLING || c->kind == EXT_ROTATION)
+			hold_refine(c, m);
+		return 0;
+	}
 	if (c->ga_starts == 0 || c->seed == NULL)
 		return 1;
 	*ga = 1;
