@@ -274,12 +274,12 @@ neutral_base(const model *base, model *m)
 	}
 }
 
-/* The start of a coupling or a rotation at a grid value: the base's part
- * refined first with the extension held there, then the search's refine
- * frees all.  The base optimum has bent around the effect, so a refine
- * of all at once from it falls back to the extension's nothing, where
- * a coupling has no gradient and a rotation little.  The extension's
- * variables are those the base does not have or holds frozen. */
+/* A held start of a coupling at a grid value: the base's part refined
+ * first with the extension held there, then the search's refine frees
+ * all.  The base optimum can bend around the effect, so that a refine of
+ * all at once from it falls back to the extension's nothing, where a
+ * coupling has no gradient.  The extension's variables are those the
+ * base does not have or holds frozen. */
 static void
 hold_refine(diag_cand *c, model *m)
 {
@@ -318,7 +318,7 @@ diag_cand_start(int k, model *m, int *ga, void *ctx)
 	if (k <= c->ngrid) {
 		if (build(c, c->grid[k - 1], m, &err) != BD_OK)
 			return BD_ERR_INVAL;
-		if (c->kind == EXT_AXIS_COUPLING || c->kind == EXT_ROTATION)
+		if (k > c->ngrid - c->nheld)
 			hold_refine(c, m);
 		return 0;
 	}
@@ -543,11 +543,12 @@ diag_make_cands(const model *base, const table *t, const diag_report *rep,
 					c->axes[1] = b;
 					if (c->constraint == FIT_FREE)
 						c->constraint = FIT_SYMMETRIC;
-					c->grid[0] = 0.35;
-					c->grid[1] = -0.35;
-					c->grid[2] = 0.65;
-					c->grid[3] = -0.65;
-					c->ngrid = 4;
+					c->grid[0] = c->grid[4] = 0.35;
+					c->grid[1] = c->grid[5] = -0.35;
+					c->grid[2] = c->grid[6] = 0.65;
+					c->grid[3] = c->grid[7] = -0.65;
+					c->ngrid = 8;	/* plain, then held */
+					c->nheld = 4;
 					n++;
 				}
 	}

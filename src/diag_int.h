@@ -50,6 +50,8 @@ typedef struct diag_cand {
 					 * pair is tied */
 	const model *base;		/* the base optimum it extends */
 	int ngrid;			/* fixed starts after the nested one */
+	int nheld;			/* the last nheld of them held starts
+					 * (diag_cand_start) */
 	double grid[16];		/* frequency, factor, eta or sign */
 	int order[16];			/* grid points, best fixed start first */
 	int ga_starts;			/* 0: no GA starts */
@@ -179,7 +181,11 @@ int diag_make_cands(const model *base, const table *t, const diag_report *rep,
 
 /* The search's start function for a candidate (ctx): start 0 is the
  * extension switched off on the base optimum (a nested candidate can
- * then never end worse than the base); starts 1..ngrid its grid; later
+ * then never end worse than the base); starts 1..ngrid its grid, the
+ * last nheld of them held starts (the base refitted with the extension
+ * held at its grid value, then all freed: a coupling's, whose plain
+ * starts a base bent around the effect can hold at nothing, and whose
+ * held starts can miss what a plain one finds, as on Table 1); later
  * starts run the GA over the whole extended model: one in four from the
  * best of those, the others fresh (the base's part neutral, the
  * extension at the grid points in the order their fixed starts ranked
