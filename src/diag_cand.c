@@ -284,7 +284,6 @@ static void
 hold_refine(diag_cand *c, model *m)
 {
 	const model *base = c->base;
-	fit_options fo = c->s.fo;
 	fit_result r;
 	bd_error err;
 	int i, nheld = 0, held[MODEL_MAX_PARAM];
@@ -297,7 +296,7 @@ hold_refine(diag_cand *c, model *m)
 		}
 	/* a refine that fails leaves m as it was: the plain grid start */
 	if (nheld > 0)
-		(void)fit_refine(m, c->s.t, c->s.jstar, &fo, NULL, NULL,
+		(void)fit_refine(m, c->s.t, c->s.jstar, &c->s.fo, NULL, NULL,
 		    c->s.stop, &r, &err);
 	for (i = 0; i < nheld; i++)
 		m->par[held[i]].frozen = 0;
