@@ -325,6 +325,7 @@ SHELL_TESTS = \
 	tests/diagnose.test \
 	tests/diagnose_cases.test \
 	tests/diagnose_hold.test \
+	tests/diagnose_share.test \
 	tests/gen_conditions.test \
 	tests/diagnose_interrupt.test \
 	tests/diagnose_conf.test \

@@ -64,12 +64,12 @@ diag_progress_done(diag_progress *p)
 	p->shown = 0;
 }
 
-enum { D_KINDS, D_ITER, D_START, D_BLOCKS, D_AICC, D_BIC, D_CV, D_THREADS,
-	D_BUDGET, D_ROUNDS, D_BASE, D_SEED, D_CONF, D_N };
+enum { D_KINDS, D_ITER, D_START, D_BLOCKS, D_AICC, D_BIC, D_CV, D_SHARE,
+	D_THREADS, D_BUDGET, D_ROUNDS, D_BASE, D_SEED, D_CONF, D_N };
 
 static const char *const diag_keys[] = {
 	"kinds", "max_iter", "start_iter", "blocks", "aicc", "bic", "cv",
-	"threads", "budget", "rounds", "base_starts", "seed", "confidence",
+	"cv_share", "threads", "budget", "rounds", "base_starts", "seed", "confidence",
 	NULL
 };
 
@@ -135,6 +135,9 @@ parse_diag_options(session *s, int argc, char **argv, diag_options *o,
 	    &o->bic_max))
 		return CMD_FAIL;
 	if (v[D_CV] && cmd_opt_number(s, "cv", v[D_CV], -1, 1, &o->cv_min))
+		return CMD_FAIL;
+	if (v[D_SHARE] && cmd_opt_number(s, "cv_share", v[D_SHARE], 0, 1e6,
+	    &o->cv_share))
 		return CMD_FAIL;
 	if (v[D_THREADS]) {
 		if (cmd_opt_whole(s, "threads", v[D_THREADS], 0, 256, &d))
@@ -587,7 +590,9 @@ const cmd cmd_table_diag[] = {
 	  "nothing, for a result that does not depend on the machine's\n"
 	  "speed).  A cause is named\n"
 	  "only when dAICc < aicc (-10), dBIC < bic (-10) and the gain on\n"
-	  "held-out frequencies (every fifth, blocks= folds) exceeds cv (0.1).\n"
+	  "held-out frequencies (every fifth, blocks= folds) exceeds cv (0.1)\n"
+	  "or, in noise units, is at least cv_share (0.25) of the gain on\n"
+	  "the fitted ones.\n"
 	  "The chosen model is kept as BASE+CAUSE.\n"
 	  "confidence=B refits the verdict and its nearest rival on B data\n"
 	  "sets drawn from the fitted model with the noise, says in how many\n"
@@ -597,7 +602,8 @@ const cmd cmd_table_diag[] = {
 	  "it says so, also diagnoses the diagonal base, and says to read its\n"
 	  "verdict, the last line.\n"
 	  "Other options: kinds=K,K... base_starts=N max_iter=N start_iter=N\n"
-	  "blocks=N aicc=D bic=D cv=G seed=N threads=N confidence=B.\n"
+	  "blocks=N aicc=D bic=D cv=G cv_share=S seed=N threads=N\n"
+	  "confidence=B.\n"
 	  "Last line: verdict: CAUSE delta_aicc=D cv_gain=G ..., or after\n"
 	  "Ctrl-C verdict: interrupted best=CAUSE ...",
 	  cmd_diagnose, NULL, diag_keys, NULL,

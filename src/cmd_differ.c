@@ -141,7 +141,9 @@ cv_of(session *s, jsetup *j, model *const *from, const unsigned char *per,
 /* Prints each selected entry's verdict: one chosen per set against it
  * shared again, one left shared by its last trial; beside dAICc and
  * dBIC the CV gain of per set over shared (1 - its held-out error over
- * the shared one's), which must pass too, as diagnose's does. */
+ * the shared one's), which must pass diagnose's cv (0.1) too; its
+ * cv_share rule, for a gain that the noise makes small, is not applied
+ * here. */
 static int
 differ_print(session *s, jsetup *j, const unsigned char *want,
     unsigned char *per, const fit_options *o, dmodels best,

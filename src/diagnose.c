@@ -41,6 +41,7 @@ diag_default_options(void)
 	o.aicc_max = -10.0;
 	o.bic_max = -10.0;
 	o.cv_min = 0.1;
+	o.cv_share = 0.25;
 	o.tie_aicc = 4.0;
 	o.threads = 0;
 	o.refit_time_s = 0.0;
@@ -130,6 +131,24 @@ other_place(const diag_report *rep, int v, int i)
 	    elsewhere(&rep->cand[v], &rep->cand[i]);
 }
 
+/* Whether c predicts held-out frequencies well enough to be named: its
+ * CV gain above cv_min, or its held-out chi2 gain (noise units) above
+ * 0 and at least cv_share of its in-sample chi2 gain.  Under 5 % noise
+ * a proven mass scale (dAICc -64) gains 0.065 of the base's held-out
+ * chi2, since the noise's share of that chi2 grows with the noise; it
+ * keeps 0.30 of its in-sample gain, which does not fall so. */
+static int
+cv_passes(const diag_report *rep, const diag_candidate *c,
+    const diag_options *o)
+{
+	double in = rep->base.rss - c->fit.rss;
+	double out = rep->base.cv_err - c->fit.cv_err;
+
+	if (c->cv_gain > o->cv_min)
+		return 1;
+	return isfinite(out) && out > 0.0 && out >= o->cv_share * in;
+}
+
 /* Whether near-equal a beats b: of the same size, by the better
  * held-out gain; of different sizes, by the lower BIC, which for
  * near-equal AICc is the one with fewer parameters unless it fits
@@ -152,7 +171,7 @@ diag_decide(diag_report *rep, const diag_options *o)
 		diag_candidate *c = &rep->cand[i];
 
 		c->significant = c->fit.ok && c->daicc < o->aicc_max &&
-		    c->dbic < o->bic_max && c->cv_gain > o->cv_min;
+		    c->dbic < o->bic_max && cv_passes(rep, c, o);
 	}
 	if ((low = nearest(rep, -1, 0.0, is_significant)) < 0)
 		return;

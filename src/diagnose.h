@@ -58,7 +58,10 @@ typedef struct diag_options {
 	int nblocks;		/* cross-validation blocks: 5 */
 	double aicc_max;	/* significant: delta AICc below this: -10 */
 	double bic_max;		/* ... and delta BIC below this: -10 */
-	double cv_min;		/* ... and cv gain above this: 0.1 */
+	double cv_min;		/* ... and cv gain above this: 0.1, */
+	double cv_share;	/* or a held-out chi2 gain above 0 and at
+				 * least this share of its in-sample
+				 * chi2 gain: 0.25 */
 	double tie_aicc;	/* two candidates within this AICc: 4 */
 	int threads;		/* OpenMP threads, 0 = default */
 	double refit_time_s;	/* cap of each refine of the fits here, 0
@@ -167,7 +170,9 @@ typedef struct diag_report {
 
 /* The verdict from rep's scored candidates (fit, daicc, dbic, cv_gain,
  * kind, channel, conn, axes): marks each significant (dAICc below
- * aicc_max, dBIC below bic_max, CV gain above cv_min), and among the
+ * aicc_max, dBIC below bic_max, and CV gain above cv_min or a held-out
+ * chi2 gain above 0 and at least cv_share of the in-sample one: the
+ * relative gain falls with the noise, the share does not), and among the
  * significant ones within tie_aicc of the lowest dAICc chooses: between
  * two of the same size (fit.k), the one with the better CV gain, since
  * near-equals in AICc are told apart best by how they predict held-out

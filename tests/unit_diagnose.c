@@ -210,6 +210,45 @@ score(diag_report *rep, int i, int kind, int where, double daicc,
 		rep->ncand = i + 1;
 }
 
+/* A held-out gain that the noise makes small: bench-diagnose's mass 1
+ * under 5 % noise (base chi2 283 and held-out chi2 317.1; the scale
+ * gains 68.6 fitted and 20.6 held out, a CV gain of 0.065).  It is
+ * named by the share it keeps, not by its CV gain; one that keeps a
+ * tenth of its gain is not. */
+static void
+test_decide_share(diag_report *rep)
+{
+	diag_options o = diag_default_options();
+	diag_candidate *c;
+
+	memset(rep, 0, sizeof *rep);
+	rep->base.rss = 283.0;
+	rep->base.cv_err = 317.1;
+	score(rep, 0, EXT_MASS_MISMATCH, -1, -63.85, 0.0);
+	c = &rep->cand[0];
+	c->dbic = -61.19;
+	c->fit.rss = 283.0 - 68.55;
+	c->fit.cv_err = 317.1 - 20.6;
+	c->cv_gain = 1.0 - c->fit.cv_err / rep->base.cv_err;
+	diag_decide(rep, &o);
+	tap_ok(rep->verdict == 0 && c->significant, "a CV gain of %.3f that "
+	    "keeps 0.30 of the fitted gain: named", c->cv_gain);
+	o.cv_share = 0.5;
+	diag_decide(rep, &o);
+	tap_ok(rep->verdict < 0 && !c->significant, "cv_share=0.5: not "
+	    "named (verdict %d)", rep->verdict);
+	o.cv_share = 0.25;
+	c->fit.cv_err = 317.1 - 6.9;
+	c->cv_gain = 1.0 - c->fit.cv_err / rep->base.cv_err;
+	diag_decide(rep, &o);
+	tap_ok(rep->verdict < 0 && !c->significant, "a tenth of the fitted "
+	    "gain held out: not named (verdict %d)", rep->verdict);
+	c->fit.cv_err = HUGE_VAL;
+	c->cv_gain = -HUGE_VAL;
+	diag_decide(rep, &o);
+	tap_ok(rep->verdict < 0, "a held-out refit that failed: not named");
+}
+
 /* The decision on made-up scores: near-equals in AICc are said and told
  * apart by their held-out gain. */
 static void
@@ -277,6 +316,7 @@ test_decide(void)
 	diag_decide(&rep, &o);
 	tap_ok(rep.verdict == 0 && rep.over < 0, "10 units apart: the "
 	    "segment (verdict %d)", rep.verdict);
+	test_decide_share(&rep);
 }
 
 int
