@@ -45,7 +45,8 @@ libbiodyn_core_a_SOURCES = \
 	src/residual.c src/residual.h \
 	src/extend.c src/extend.h \
 	src/diagnose.c src/diagnose.h src/diag_int.h \
-	src/diag_score.c src/diag_cand.c src/diag_conf.c src/diag_flex.c \
+	src/diag_score.c src/diag_cand.c src/diag_decide.c src/diag_conf.c \
+	src/diag_flex.c \
 	src/diag_analyse.c \
 	src/resample.c src/resample.h \
 	src/poles_ci.c src/poles_ci.h \

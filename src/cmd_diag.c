@@ -69,8 +69,8 @@ enum { D_KINDS, D_ITER, D_START, D_BLOCKS, D_AICC, D_BIC, D_CV, D_SHARE,
 
 static const char *const diag_keys[] = {
 	"kinds", "max_iter", "start_iter", "blocks", "aicc", "bic", "cv",
-	"cv_share", "threads", "budget", "rounds", "base_starts", "seed", "confidence",
-	NULL
+	"cv_share", "threads", "budget", "rounds", "base_starts", "seed",
+	"confidence", NULL
 };
 
 static int

@@ -437,6 +437,8 @@ diag_make_cands(const model *base, const table *t, const diag_report *rep,
 	static const double seg_f[] = { 5.0, 7.0, 9.5, 12.5, 16.0 };
 	static const double sens_f[] = { 6.0, 9.0, 12.0, 15.0, 19.0, 30.0 };
 	static const double cush_f[] = { 4.0, 6.0, 8.0, 11.0, 15.0, 30.0 };
+	/* a coupling: signed fractions of the diagonal's geometric mean */
+	static const double cpl_f[4] = { 0.35, -0.35, 0.65, -0.65 };
 	static const double mass_f[] = { 0.6, 0.7, 0.8, 0.9, 1.1, 1.2, 1.3,
 		1.4, 1.5, 1.65, 1.8 };
 	int n = 0, att, ch, i, j, apms = 0;
@@ -542,11 +544,10 @@ diag_make_cands(const model *base, const table *t, const diag_report *rep,
 					c->axes[1] = b;
 					if (c->constraint == FIT_FREE)
 						c->constraint = FIT_SYMMETRIC;
-					c->grid[0] = c->grid[4] = 0.35;
-					c->grid[1] = c->grid[5] = -0.35;
-					c->grid[2] = c->grid[6] = 0.65;
-					c->grid[3] = c->grid[7] = -0.65;
-					c->ngrid = 8;	/* plain, then held */
+					/* plain, then held */
+					memcpy(c->grid, cpl_f, sizeof cpl_f);
+					memcpy(c->grid + 4, cpl_f, sizeof cpl_f);
+					c->ngrid = 8;
 					c->nheld = 4;
 					n++;
 				}

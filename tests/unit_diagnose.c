@@ -216,8 +216,10 @@ score(diag_report *rep, int i, int kind, int where, double daicc,
  * named by the share it keeps, not by its CV gain; one that keeps a
  * tenth of its gain is not. */
 static void
-test_decide_share(diag_report *rep)
+test_decide_share(void)
 {
+	static diag_report r;
+	diag_report *rep = &r;
 	diag_options o = diag_default_options();
 	diag_candidate *c;
 
@@ -316,7 +318,6 @@ test_decide(void)
 	diag_decide(&rep, &o);
 	tap_ok(rep.verdict == 0 && rep.over < 0, "10 units apart: the "
 	    "segment (verdict %d)", rep.verdict);
-	test_decide_share(&rep);
 }
 
 int
@@ -330,6 +331,7 @@ main(void)
 	if (!tap_ok(t != NULL, "the table is built"))
 		return tap_done();
 	test_decide();
+	test_decide_share();
 	test_base_error(&base, t);
 	test_stages(&base, t);
 	table_free(t);
